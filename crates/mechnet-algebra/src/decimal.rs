@@ -1,0 +1,102 @@
+//! Exact conversion of decimal literals (`1.2e4`, `0.001`) to rationals.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Zero};
+
+/// Largest decimal exponent accepted, so that a literal like `1e999999999` cannot exhaust memory.
+pub const MAX_DECIMAL_EXPONENT: i64 = 400;
+
+/// Why a decimal literal could not be converted.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum DecimalError {
+    /// The text is not a decimal number.
+    #[error("`{0}` is not a number")]
+    Malformed(String),
+    /// The exponent is out of the supported range.
+    #[error("the exponent of `{0}` is out of range (at most ±{MAX_DECIMAL_EXPONENT})")]
+    ExponentRange(String),
+}
+
+/// Parses `[+-]digits[.digits][(e|E)[+-]digits]` exactly.
+pub fn parse_decimal(text: &str) -> Result<BigRational, DecimalError> {
+    let malformed = || DecimalError::Malformed(text.to_owned());
+    let (negative, body) = match text.as_bytes().first() {
+        Some(b'-') => (true, &text[1..]),
+        Some(b'+') => (false, &text[1..]),
+        _ => (false, text),
+    };
+    let (mantissa, exponent) = match body.find(['e', 'E']) {
+        Some(at) => (&body[..at], Some(&body[at + 1..])),
+        None => (body, None),
+    };
+    let (int_part, frac_part) = match mantissa.find('.') {
+        Some(at) => (&mantissa[..at], &mantissa[at + 1..]),
+        None => (mantissa, ""),
+    };
+    let all_digits = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
+    if (int_part.is_empty() && frac_part.is_empty()) || !all_digits(int_part) || !all_digits(frac_part) {
+        return Err(malformed());
+    }
+    let mut exp: i64 = match exponent {
+        None => 0,
+        Some(e) => {
+            let digits = e.strip_prefix(['+', '-']).unwrap_or(e);
+            if digits.is_empty() || !all_digits(digits) {
+                return Err(malformed());
+            }
+            if digits.len() > 6 {
+                return Err(DecimalError::ExponentRange(text.to_owned()));
+            }
+            let v: i64 = digits.parse().map_err(|_| malformed())?;
+            if e.starts_with('-') { -v } else { v }
+        }
+    };
+    if exp.abs() > MAX_DECIMAL_EXPONENT {
+        return Err(DecimalError::ExponentRange(text.to_owned()));
+    }
+    let digits = format!("{int_part}{frac_part}");
+    exp -= frac_part.len() as i64;
+    let mut numer: BigInt = digits.parse().map_err(|_| malformed())?;
+    if negative {
+        numer = -numer;
+    }
+    if numer.is_zero() {
+        return Ok(BigRational::zero());
+    }
+    let ten_pow = |n: u64| num_traits::pow(BigInt::from(10), n as usize);
+    Ok(if exp >= 0 {
+        BigRational::from_integer(numer * ten_pow(exp as u64))
+    } else {
+        BigRational::new(numer, ten_pow((-exp) as u64) * BigInt::one())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(n: i64, d: i64) -> BigRational {
+        BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn decimals_are_exact() {
+        assert_eq!(parse_decimal("1.2e4").unwrap(), q(12000, 1));
+        assert_eq!(parse_decimal("0.001").unwrap(), q(1, 1000));
+        assert_eq!(parse_decimal("-2.5").unwrap(), q(-5, 2));
+        assert_eq!(parse_decimal(".5").unwrap(), q(1, 2));
+        assert_eq!(parse_decimal("5.").unwrap(), q(5, 1));
+        assert_eq!(parse_decimal("12E-2").unwrap(), q(3, 25));
+        assert_eq!(parse_decimal("0e0").unwrap(), q(0, 1));
+    }
+
+    #[test]
+    fn malformed_and_huge_are_rejected() {
+        for bad in ["", ".", "e5", "1e", "1.2.3", "1e+", "--1", "1x"] {
+            assert!(matches!(parse_decimal(bad), Err(DecimalError::Malformed(_))), "{bad}");
+        }
+        assert!(matches!(parse_decimal("1e401"), Err(DecimalError::ExponentRange(_))));
+        assert!(matches!(parse_decimal("1e99999999999"), Err(DecimalError::ExponentRange(_))));
+    }
+}

@@ -1,0 +1,39 @@
+//! Exact algebra for mechnet: the number types every later stage computes with.
+//!
+//! * [`ZPoly`]: dense polynomials in `s` with integer coefficients, with an exact gcd.
+//! * [`RationalFn`]: an exact rational function `N(s)/D(s)` kept in lowest terms.
+//! * [`MPoly`]: sparse polynomials in `s` and named parameters with integer coefficients.
+//! * [`SymbolicFn`]: a ratio of two [`MPoly`] with the cheap common factors cancelled.
+//!
+//! Nothing here knows about networks: the types are plain algebra, and every operation is exact.
+
+mod decimal;
+mod mono;
+mod mpoly;
+mod ratfn;
+mod symbolic;
+mod zpoly;
+
+pub use decimal::{DecimalError, parse_decimal};
+pub use mono::{MAX_VARS, Mono};
+pub use mpoly::MPoly;
+pub use ratfn::RationalFn;
+pub use symbolic::SymbolicFn;
+pub use zpoly::ZPoly;
+
+pub use num_bigint::BigInt;
+pub use num_rational::BigRational;
+
+/// Why a symbolic computation was given up.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SymbolicLimit {
+    /// An exponent would exceed [`Mono::MAX_EXPONENT`].
+    #[error("an exponent exceeds {}", Mono::MAX_EXPONENT)]
+    Exponent,
+    /// A polynomial would have more than [`MPoly::MAX_TERMS`] terms.
+    #[error("a polynomial exceeds {} terms", MPoly::MAX_TERMS)]
+    Terms,
+    /// More distinct symbols than a monomial can hold.
+    #[error("more than {} parameters", MAX_VARS - 1)]
+    Symbols,
+}

@@ -1,0 +1,154 @@
+//! Exact rational functions of `s` in lowest terms.
+
+use num_bigint::BigInt;
+use num_complex::Complex64;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use crate::ZPoly;
+use crate::zpoly::horner;
+
+/// An exact rational function `N(s)/D(s)`.
+///
+/// Invariant: `D ≠ 0`; `N` and `D` have no common factor of positive degree; the integer
+/// contents of `N` and `D` together are coprime; the leading coefficient of `D` is positive;
+/// the zero function is `0/1`. So equal functions have equal representations.
+#[derive(Clone, PartialEq, Eq, Debug, Hash)]
+pub struct RationalFn {
+    num: ZPoly,
+    den: ZPoly,
+}
+
+impl RationalFn {
+    /// `num/den` in lowest terms, or `None` when `den` is zero.
+    pub fn new(num: ZPoly, den: ZPoly) -> Option<RationalFn> {
+        if den.is_zero() {
+            return None;
+        }
+        if num.is_zero() {
+            return Some(RationalFn::zero());
+        }
+        let shift = num.s_valuation().min(den.s_valuation());
+        let (mut num, mut den) = (num.shift_down(shift), den.shift_down(shift));
+        if num.degree() > Some(0) && den.degree() > Some(0) {
+            let g = num.gcd(&den);
+            if g.degree() > Some(0) {
+                num = num.exact_div(&g).expect("gcd divides the numerator");
+                den = den.exact_div(&g).expect("gcd divides the denominator");
+            }
+        }
+        let mut c = num.content().gcd(&den.content());
+        if den.leading().is_negative() {
+            c = -c;
+        }
+        Some(RationalFn { num: num.div_exact_integer(&c), den: den.div_exact_integer(&c) })
+    }
+
+    /// The zero function.
+    pub fn zero() -> RationalFn {
+        RationalFn { num: ZPoly::zero(), den: ZPoly::constant(BigInt::one()) }
+    }
+
+    /// `value · s^power` for a rational value and `power` in any integer.
+    pub fn monomial(value: &BigRational, power: i32) -> RationalFn {
+        let up = power.max(0) as usize;
+        let down = (-power).max(0) as usize;
+        RationalFn::new(
+            ZPoly::monomial(value.numer().clone(), up),
+            ZPoly::monomial(value.denom().clone(), down),
+        )
+        .expect("a rational's denominator is nonzero")
+    }
+
+    /// The numerator, in lowest terms.
+    pub fn num(&self) -> &ZPoly {
+        &self.num
+    }
+
+    /// The denominator, in lowest terms, with a positive leading coefficient.
+    pub fn den(&self) -> &ZPoly {
+        &self.den
+    }
+
+    /// Whether this is the zero function.
+    pub fn is_zero(&self) -> bool {
+        self.num.is_zero()
+    }
+
+    /// `self + other`.
+    pub fn add(&self, other: &RationalFn) -> RationalFn {
+        if self.is_zero() {
+            return other.clone();
+        }
+        if other.is_zero() {
+            return self.clone();
+        }
+        if self.den == other.den {
+            return RationalFn::new(self.num.add(&other.num), self.den.clone()).expect("nonzero");
+        }
+        let num = self.num.mul(&other.den).add(&other.num.mul(&self.den));
+        RationalFn::new(num, self.den.mul(&other.den)).expect("product of nonzero denominators")
+    }
+
+    /// `self · other`.
+    pub fn mul(&self, other: &RationalFn) -> RationalFn {
+        RationalFn::new(self.num.mul(&other.num), self.den.mul(&other.den)).expect("nonzero")
+    }
+
+    /// `self / other`, or `None` when `other` is zero.
+    pub fn div(&self, other: &RationalFn) -> Option<RationalFn> {
+        RationalFn::new(self.num.mul(&other.den), self.den.mul(&other.num))
+    }
+
+    /// The numerator's and denominator's coefficients as f64, ascending in `s`, both divided
+    /// exactly by the denominator's leading coefficient before rounding.
+    pub fn coefficients_f64(&self) -> (Vec<f64>, Vec<f64>) {
+        let lead = self.den.leading();
+        (self.num.to_f64_scaled(&lead), self.den.to_f64_scaled(&lead))
+    }
+
+    /// Evaluates at a complex point in floating point.
+    pub fn eval(&self, s: Complex64) -> Complex64 {
+        let (n, d) = self.coefficients_f64();
+        horner(&n, s) / horner(&d, s)
+    }
+
+    /// Exact evaluation at a rational point, or `None` at a pole.
+    pub fn eval_exact(&self, s: &BigRational) -> Option<BigRational> {
+        let d = self.den.eval_exact(s);
+        (!d.is_zero()).then(|| self.num.eval_exact(s) / d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn q(n: i64) -> BigRational {
+        BigRational::from_integer(n.into())
+    }
+    fn series(a: &RationalFn, b: &RationalFn) -> RationalFn {
+        a.mul(b).div(&a.add(b)).unwrap()
+    }
+
+    #[test]
+    fn two_springs_in_series_cancel_exactly() {
+        let k1 = RationalFn::monomial(&q(48000), -1);
+        let k2 = RationalFn::monomial(&q(24000), -1);
+        let s = series(&k1, &k2);
+        // k1 k2 / ((k1 + k2) s) = 16000 / s
+        assert_eq!(s, RationalFn::monomial(&q(16000), -1));
+        assert_eq!(s.den().coeffs().len(), 2);
+    }
+
+    #[test]
+    fn normal_form_is_unique() {
+        let half = BigRational::new(1.into(), 2.into());
+        let a = RationalFn::monomial(&half, 1).add(&RationalFn::monomial(&half, 1));
+        assert_eq!(a, RationalFn::monomial(&q(1), 1));
+        let neg = RationalFn::new(ZPoly::constant((-2).into()), ZPoly::constant((-4).into())).unwrap();
+        assert_eq!(neg, RationalFn::monomial(&half, 0));
+        assert!(RationalFn::new(ZPoly::constant(1.into()), ZPoly::zero()).is_none());
+    }
+}

@@ -1,0 +1,287 @@
+//! Dense polynomials in `s` with integer coefficients, and their exact gcd.
+
+use num_bigint::BigInt;
+use num_complex::Complex64;
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+
+/// A polynomial `c0 + c1·s + c2·s² + …` with integer coefficients.
+///
+/// Invariant: the highest stored coefficient is nonzero (the zero polynomial stores none).
+#[derive(Clone, PartialEq, Eq, Debug, Default, Hash)]
+pub struct ZPoly {
+    coeffs: Vec<BigInt>,
+}
+
+impl ZPoly {
+    /// Builds a polynomial from ascending coefficients.
+    pub fn new(mut coeffs: Vec<BigInt>) -> ZPoly {
+        while coeffs.last().is_some_and(Zero::is_zero) {
+            coeffs.pop();
+        }
+        ZPoly { coeffs }
+    }
+
+    /// The zero polynomial.
+    pub fn zero() -> ZPoly {
+        ZPoly { coeffs: Vec::new() }
+    }
+
+    /// The constant `c`.
+    pub fn constant(c: BigInt) -> ZPoly {
+        ZPoly::new(vec![c])
+    }
+
+    /// `c · s^power`.
+    pub fn monomial(c: BigInt, power: usize) -> ZPoly {
+        let mut coeffs = vec![BigInt::zero(); power];
+        coeffs.push(c);
+        ZPoly::new(coeffs)
+    }
+
+    /// The ascending coefficients.
+    pub fn coeffs(&self) -> &[BigInt] {
+        &self.coeffs
+    }
+
+    /// Whether this is the zero polynomial.
+    pub fn is_zero(&self) -> bool {
+        self.coeffs.is_empty()
+    }
+
+    /// The degree, or `None` for the zero polynomial.
+    pub fn degree(&self) -> Option<usize> {
+        self.coeffs.len().checked_sub(1)
+    }
+
+    /// The leading coefficient (zero for the zero polynomial).
+    pub fn leading(&self) -> BigInt {
+        self.coeffs.last().cloned().unwrap_or_default()
+    }
+
+    /// The power of `s` that divides the polynomial (0 for the zero polynomial).
+    pub fn s_valuation(&self) -> usize {
+        self.coeffs.iter().position(|c| !c.is_zero()).unwrap_or(0)
+    }
+
+    /// Divides by `s^k`, which must divide the polynomial.
+    pub fn shift_down(&self, k: usize) -> ZPoly {
+        ZPoly { coeffs: self.coeffs[k.min(self.coeffs.len())..].to_vec() }
+    }
+
+    /// `self + other`.
+    pub fn add(&self, other: &ZPoly) -> ZPoly {
+        let n = self.coeffs.len().max(other.coeffs.len());
+        let zero = BigInt::zero();
+        ZPoly::new(
+            (0..n)
+                .map(|i| self.coeffs.get(i).unwrap_or(&zero) + other.coeffs.get(i).unwrap_or(&zero))
+                .collect(),
+        )
+    }
+
+    /// `self - other`.
+    pub fn sub(&self, other: &ZPoly) -> ZPoly {
+        self.add(&other.scale(&BigInt::from(-1)))
+    }
+
+    /// `self · other`.
+    pub fn mul(&self, other: &ZPoly) -> ZPoly {
+        if self.is_zero() || other.is_zero() {
+            return ZPoly::zero();
+        }
+        let mut out = vec![BigInt::zero(); self.coeffs.len() + other.coeffs.len() - 1];
+        for (i, a) in self.coeffs.iter().enumerate() {
+            if a.is_zero() {
+                continue;
+            }
+            for (j, b) in other.coeffs.iter().enumerate() {
+                out[i + j] += a * b;
+            }
+        }
+        ZPoly::new(out)
+    }
+
+    /// `c · self`.
+    pub fn scale(&self, c: &BigInt) -> ZPoly {
+        ZPoly::new(self.coeffs.iter().map(|x| x * c).collect())
+    }
+
+    /// Divides every coefficient by `c`, which must divide them all.
+    pub fn div_exact_integer(&self, c: &BigInt) -> ZPoly {
+        ZPoly { coeffs: self.coeffs.iter().map(|x| x / c).collect() }
+    }
+
+    /// The gcd of the coefficients (positive; zero for the zero polynomial).
+    pub fn content(&self) -> BigInt {
+        let mut g = BigInt::zero();
+        for c in &self.coeffs {
+            g = g.gcd(c);
+            if g.is_one() {
+                break;
+            }
+        }
+        g
+    }
+
+    /// The primitive part with a positive leading coefficient.
+    pub fn primitive(&self) -> ZPoly {
+        if self.is_zero() {
+            return ZPoly::zero();
+        }
+        let mut g = self.content();
+        if self.leading().is_negative() {
+            g = -g;
+        }
+        self.div_exact_integer(&g)
+    }
+
+    /// The pseudo-remainder `lc(d)^(deg a - deg d + 1) · a mod d`.
+    fn pseudo_rem(&self, d: &ZPoly) -> ZPoly {
+        let dd = d.degree().expect("nonzero divisor");
+        let lc = d.leading();
+        let mut r = self.coeffs.clone();
+        while r.len() > dd && !r.is_empty() {
+            let top = r.len() - 1;
+            let t = r[top].clone();
+            for x in r.iter_mut() {
+                *x *= &lc;
+            }
+            for (i, dc) in d.coeffs.iter().enumerate() {
+                r[top - dd + i] -= &t * dc;
+            }
+            while r.last().is_some_and(Zero::is_zero) {
+                r.pop();
+            }
+        }
+        ZPoly::new(r)
+    }
+
+    /// The greatest common divisor, primitive with a positive leading coefficient
+    /// (primitive polynomial remainder sequence; the integer content is not included).
+    pub fn gcd(&self, other: &ZPoly) -> ZPoly {
+        let (mut a, mut b) = (self.primitive(), other.primitive());
+        if a.degree() < b.degree() {
+            std::mem::swap(&mut a, &mut b);
+        }
+        while !b.is_zero() {
+            if b.degree() == Some(0) {
+                return ZPoly::constant(BigInt::one());
+            }
+            let r = a.pseudo_rem(&b).primitive();
+            a = b;
+            b = r;
+        }
+        a
+    }
+
+    /// `self / d` when `d` divides `self` exactly over the integers, else `None`.
+    pub fn exact_div(&self, d: &ZPoly) -> Option<ZPoly> {
+        let dd = d.degree()?;
+        if self.is_zero() {
+            return Some(ZPoly::zero());
+        }
+        let n = self.degree()?;
+        if n < dd {
+            return None;
+        }
+        let lc = d.leading();
+        let mut r = self.coeffs.clone();
+        let mut q = vec![BigInt::zero(); n - dd + 1];
+        for k in (0..=n - dd).rev() {
+            let (qk, rem) = r[k + dd].div_rem(&lc);
+            if !rem.is_zero() {
+                return None;
+            }
+            for (i, dc) in d.coeffs.iter().enumerate() {
+                r[k + i] -= &qk * dc;
+            }
+            q[k] = qk;
+        }
+        r.iter().all(Zero::is_zero).then(|| ZPoly::new(q))
+    }
+
+    /// Exact evaluation at a rational point.
+    pub fn eval_exact(&self, s: &BigRational) -> BigRational {
+        self.coeffs.iter().rev().fold(BigRational::zero(), |acc, c| acc * s + BigRational::from_integer(c.clone()))
+    }
+
+    /// The coefficients divided by `scale`, each rounded to the nearest f64.
+    pub fn to_f64_scaled(&self, scale: &BigInt) -> Vec<f64> {
+        self.coeffs
+            .iter()
+            .map(|c| BigRational::new(c.clone(), scale.clone()).to_f64().unwrap_or(f64::NAN))
+            .collect()
+    }
+
+    /// Renders with descending powers, e.g. `480000*s^3 + 28800*s + 7`.
+    pub fn display(&self) -> String {
+        if self.is_zero() {
+            return "0".into();
+        }
+        let mut out = String::new();
+        for (p, c) in self.coeffs.iter().enumerate().rev() {
+            if c.is_zero() {
+                continue;
+            }
+            let s = match p {
+                0 => String::new(),
+                1 => "s".into(),
+                _ => format!("s^{p}"),
+            };
+            let mag = c.abs();
+            let body = match (mag.is_one(), s.is_empty()) {
+                (_, true) => mag.to_string(),
+                (true, false) => s,
+                (false, false) => format!("{mag}*{s}"),
+            };
+            match (out.is_empty(), c.is_negative()) {
+                (true, true) => out.push('-'),
+                (true, false) => {}
+                (false, true) => out.push_str(" - "),
+                (false, false) => out.push_str(" + "),
+            }
+            out.push_str(&body);
+        }
+        out
+    }
+}
+
+/// Evaluates the polynomial with coefficients `coeffs` (ascending) at `s` by Horner's rule.
+pub fn horner(coeffs: &[f64], s: Complex64) -> Complex64 {
+    coeffs.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(c: &[i64]) -> ZPoly {
+        ZPoly::new(c.iter().map(|&x| BigInt::from(x)).collect())
+    }
+
+    #[test]
+    fn gcd_finds_the_common_factor() {
+        // (s+1)(s+2) and (s+1)(2s+3)
+        let a = p(&[2, 3, 1]);
+        let b = p(&[3, 5, 2]);
+        assert_eq!(a.gcd(&b), p(&[1, 1]));
+        assert_eq!(p(&[6, 12]).gcd(&p(&[0, 4])), p(&[1]));
+        assert_eq!(p(&[0, 0, 3]).gcd(&p(&[0, 5])), p(&[0, 1]));
+        assert_eq!(p(&[]).gcd(&p(&[2, 4])), p(&[1, 2]));
+    }
+
+    #[test]
+    fn exact_division() {
+        let a = p(&[2, 3, 1]);
+        assert_eq!(a.exact_div(&p(&[1, 1])), Some(p(&[2, 1])));
+        assert_eq!(a.exact_div(&p(&[1, 2])), None);
+        assert_eq!(p(&[4, 6]).exact_div(&p(&[2])), Some(p(&[2, 3])));
+    }
+
+    #[test]
+    fn display_descends() {
+        assert_eq!(p(&[7, 0, -1, 3]).display(), "3*s^3 - s^2 + 7");
+    }
+}

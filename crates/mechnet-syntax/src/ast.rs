@@ -1,0 +1,225 @@
+//! The syntax tree. Every node keeps the [`Span`] it was parsed from, so later stages can
+//! point at the source.
+
+use crate::Span;
+
+/// A parsed `.mnet` file: its items in source order.
+#[derive(Clone, PartialEq, Debug, Default)]
+pub struct File {
+    /// Top-level declarations that parsed without error.
+    pub items: Vec<Item>,
+    /// Names of declarations left out because of syntax errors. Later stages treat them as
+    /// declared, so that one mistake is reported once rather than at every use.
+    pub broken: Vec<Ident>,
+}
+
+/// A top-level declaration.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Item {
+    /// `param NAME = QUANTITY [in LO .. HI]`
+    Param(Param),
+    /// `network NAME = EXPR` or `network NAME { … }`
+    Network(Network),
+}
+
+impl Item {
+    /// The declared name; all items share one namespace.
+    pub fn name(&self) -> &Ident {
+        match self {
+            Item::Param(p) => &p.name,
+            Item::Network(n) => &n.name,
+        }
+    }
+
+    /// What kind of item this is, in words.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Item::Param(_) => "parameter",
+            Item::Network(_) => "network",
+        }
+    }
+}
+
+/// An identifier `[A-Za-z_][A-Za-z0-9_]*` and where it stands.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Ident {
+    /// The text.
+    pub name: String,
+    /// Where.
+    pub span: Span,
+}
+
+/// `param NAME = QUANTITY [in LO .. HI]`
+#[derive(Clone, PartialEq, Debug)]
+pub struct Param {
+    /// The parameter's name.
+    pub name: Ident,
+    /// Its value.
+    pub value: Quantity,
+    /// Optional bounds, used by optimisation studies.
+    pub bounds: Option<Bounds>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `in LO .. HI`
+#[derive(Clone, PartialEq, Debug)]
+pub struct Bounds {
+    /// Lower bound.
+    pub lower: Quantity,
+    /// Upper bound.
+    pub upper: Quantity,
+    /// From `in` to the end of the upper bound.
+    pub span: Span,
+}
+
+/// A number with an optional unit, e.g. `1.2 kN*s/m`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Quantity {
+    /// The number as written (`-1.2e4`); converted exactly by the semantic stage.
+    pub number: String,
+    /// Where the number stands.
+    pub number_span: Span,
+    /// The unit, if written; without one the number is in SI units.
+    pub unit: Option<Unit>,
+    /// The whole quantity.
+    pub span: Span,
+}
+
+/// A unit expression such as `kN*s/m` or `kg*m^2`.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Unit {
+    /// The factors; a factor after `/` has its power negated.
+    pub factors: Vec<UnitFactor>,
+    /// The whole unit.
+    pub span: Span,
+}
+
+/// One unit symbol with an optional SI prefix and a power: `kN`, `s^-1`, `/m` (power −1).
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct UnitFactor {
+    /// The symbol as written, prefix included (`kN`, `mm`, `lbf`).
+    pub symbol: String,
+    /// The power, negative for factors after `/`.
+    pub power: i32,
+    /// Where the symbol stands.
+    pub span: Span,
+}
+
+/// `network NAME = EXPR` or `network NAME { terminals A, B … }`
+#[derive(Clone, PartialEq, Debug)]
+pub struct Network {
+    /// The network's name.
+    pub name: Ident,
+    /// Its definition.
+    pub body: NetworkBody,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// How a network is defined.
+#[derive(Clone, PartialEq, Debug)]
+pub enum NetworkBody {
+    /// A series-parallel expression.
+    Expr(Expr),
+    /// A node-to-node netlist.
+    Graph(Graph),
+}
+
+/// The body of `network NAME { … }`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Graph {
+    /// `terminals A, B`, if present (its absence is reported by the semantic stage).
+    pub terminals: Option<Terminals>,
+    /// One branch a line.
+    pub branches: Vec<Branch>,
+    /// The `{ … }` block.
+    pub span: Span,
+}
+
+/// `terminals A, B`: the two nodes the network's admittance is taken between.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Terminals {
+    /// The first terminal (the top of a strut).
+    pub first: Ident,
+    /// The second terminal.
+    pub second: Ident,
+    /// The whole line.
+    pub span: Span,
+}
+
+/// `EXPR NODE NODE`: an element (or any network expression) between two nodes.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Branch {
+    /// What is connected.
+    pub element: Expr,
+    /// One end.
+    pub from: Ident,
+    /// The other end.
+    pub to: Ident,
+    /// The whole line.
+    pub span: Span,
+}
+
+/// A series-parallel network expression.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Expr {
+    /// What it is.
+    pub kind: ExprKind,
+    /// Where.
+    pub span: Span,
+}
+
+/// The forms of [`Expr`].
+#[derive(Clone, PartialEq, Debug)]
+pub enum ExprKind {
+    /// `spring(x)`, `damper(x)`, `inerter(x)`.
+    Element(ElementKind, Value),
+    /// `a | b | …` or `parallel(a, b, …)`: same relative velocity, forces add.
+    Parallel(Vec<Expr>),
+    /// `a -- b -- …` or `series(a, b, …)`: same force, velocities add.
+    Series(Vec<Expr>),
+    /// Another network, by name.
+    Ref(Ident),
+}
+
+/// The three ideal mechanical elements.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum ElementKind {
+    /// Force ∝ relative displacement: admittance k/s.
+    Spring,
+    /// Force ∝ relative velocity: admittance c.
+    Damper,
+    /// Force ∝ relative acceleration: admittance b·s.
+    Inerter,
+}
+
+impl ElementKind {
+    /// The keyword, `spring`, `damper` or `inerter`.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            ElementKind::Spring => "spring",
+            ElementKind::Damper => "damper",
+            ElementKind::Inerter => "inerter",
+        }
+    }
+}
+
+/// An element's value: a parameter's name or a literal quantity.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Value {
+    /// A parameter.
+    Name(Ident),
+    /// A number with an optional unit.
+    Literal(Quantity),
+}
+
+impl Value {
+    /// Where the value stands.
+    pub fn span(&self) -> Span {
+        match self {
+            Value::Name(i) => i.span,
+            Value::Literal(q) => q.span,
+        }
+    }
+}

@@ -1,0 +1,118 @@
+//! The one diagnostic type every stage reports in.
+
+use serde::Serialize;
+
+use crate::Span;
+
+/// What kind of problem a diagnostic reports; each is documented in `docs/diagnostics.md`.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Code {
+    /// The text does not follow the grammar.
+    Syntax,
+    /// A name is used but never declared.
+    UndefinedName,
+    /// A name is declared twice.
+    DuplicateName,
+    /// A name refers to the wrong kind of thing (a network where a parameter is needed, …).
+    WrongKind,
+    /// A unit that mechnet does not know.
+    UnknownUnit,
+    /// A quantity of the wrong physical dimension.
+    WrongDimension,
+    /// A number that is malformed, out of range, or negative where it must not be.
+    BadValue,
+    /// A parameter's value lies outside its declared bounds, or the bounds are reversed.
+    OutOfBounds,
+    /// A graph network without two distinct declared terminals, or a terminal no element touches.
+    MissingTerminal,
+    /// A node or element that cannot carry force: dangling, a self-loop, or cut off from the terminals.
+    DisconnectedNode,
+    /// The two terminals are not connected, so the admittance is zero.
+    DisconnectedTerminals,
+    /// Networks that name each other in a cycle.
+    ReferenceCycle,
+    /// An input exceeds one of mechnet's limits.
+    Limit,
+    /// A `--set` override that names no parameter or cannot be applied.
+    BadOverride,
+}
+
+impl Code {
+    /// The stable kebab-case name shown in brackets, e.g. `error[undefined-name]`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Code::Syntax => "syntax",
+            Code::UndefinedName => "undefined-name",
+            Code::DuplicateName => "duplicate-name",
+            Code::WrongKind => "wrong-kind",
+            Code::UnknownUnit => "unknown-unit",
+            Code::WrongDimension => "wrong-dimension",
+            Code::BadValue => "bad-value",
+            Code::OutOfBounds => "out-of-bounds",
+            Code::MissingTerminal => "missing-terminal",
+            Code::DisconnectedNode => "disconnected-node",
+            Code::DisconnectedTerminals => "disconnected-terminals",
+            Code::ReferenceCycle => "reference-cycle",
+            Code::Limit => "limit",
+            Code::BadOverride => "bad-override",
+        }
+    }
+}
+
+/// A span of source with a message, shown as a caret line under the source.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize)]
+pub struct Label {
+    /// Where.
+    pub span: Span,
+    /// What is wrong there (may be empty).
+    pub message: String,
+}
+
+/// One error, with where it is and what to do about it.
+#[derive(Clone, PartialEq, Eq, Debug, Serialize)]
+pub struct Diagnostic {
+    /// The kind of problem.
+    pub code: Code,
+    /// One sentence saying what is wrong.
+    pub message: String,
+    /// The primary location first, then related ones; empty when no source location applies
+    /// (an over-long line, a command-line override).
+    pub labels: Vec<Label>,
+    /// What to do about it.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// A diagnostic whose primary label is `span` with `label`.
+    pub fn new(code: Code, message: impl Into<String>, span: Span, label: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            code,
+            message: message.into(),
+            labels: vec![Label { span, message: label.into() }],
+            help: None,
+        }
+    }
+
+    /// A diagnostic with no source location.
+    pub fn unlocated(code: Code, message: impl Into<String>) -> Diagnostic {
+        Diagnostic { code, message: message.into(), labels: Vec::new(), help: None }
+    }
+
+    /// Adds a related location.
+    pub fn with_label(mut self, span: Span, message: impl Into<String>) -> Diagnostic {
+        self.labels.push(Label { span, message: message.into() });
+        self
+    }
+
+    /// Adds the sentence saying what to do.
+    pub fn with_help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// The primary span, if any.
+    pub fn span(&self) -> Option<Span> {
+        self.labels.first().map(|l| l.span)
+    }
+}

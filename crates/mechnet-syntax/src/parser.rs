@@ -1,0 +1,733 @@
+//! A recursive-descent parser over nom token parsers, with error recovery.
+//!
+//! Tokens (identifiers, numbers, units, whitespace and comments) are nom parsers; the
+//! structure above them is hand-written so that each failure can say what was expected in
+//! words. After an error the parser skips to the next line that begins an item, so one file
+//! reports all its errors.
+
+use nom::branch::alt;
+use nom::bytes::complete::take_while;
+use nom::character::complete::{char, digit0, digit1, multispace1, not_line_ending, one_of, satisfy};
+use nom::combinator::{opt, recognize, value};
+use nom::multi::many0_count;
+use nom::{IResult, Parser as _};
+
+use crate::ast::*;
+use crate::limits::{MAX_DIAGNOSTICS, MAX_LINE_BYTES, MAX_NESTING, MAX_SOURCE_BYTES};
+use crate::{Code, Diagnostic, ITEM_KEYWORDS, Span};
+
+/// A tree together with the diagnostics found while building it.
+#[derive(Clone, Debug)]
+pub struct Parsed<T> {
+    /// What could be parsed; items with errors are left out.
+    pub tree: T,
+    /// Every error found, in source order.
+    pub diagnostics: Vec<Diagnostic>,
+}
+
+/// Parses a whole `.mnet` source. Never fails: errors come back in [`Parsed::diagnostics`].
+pub fn parse(src: &str) -> Parsed<File> {
+    if let Some(d) = check_size(src) {
+        return Parsed { tree: File::default(), diagnostics: vec![d] };
+    }
+    let mut p = Parser { src, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
+    let items = p.file();
+    Parsed { tree: File { items, broken: p.broken }, diagnostics: p.diagnostics }
+}
+
+/// Parses a lone quantity such as `25 kN/m` (for command-line overrides); spans are relative to `text`.
+pub fn parse_quantity(text: &str) -> Result<Quantity, Diagnostic> {
+    if text.len() > MAX_LINE_BYTES {
+        return Err(Diagnostic::unlocated(Code::Limit, "the value is too long"));
+    }
+    let mut p = Parser { src: text, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
+    let i = ws(text);
+    let (i, q) = p.quantity(i, "a value such as `25 kN/m`").map_err(Fail::into_diagnostic)?;
+    let i = ws(i);
+    if !i.is_empty() {
+        return Err(p.unexpected(i, "a value such as `25 kN/m`").into_diagnostic());
+    }
+    Ok(q)
+}
+
+fn check_size(src: &str) -> Option<Diagnostic> {
+    if src.len() > MAX_SOURCE_BYTES {
+        return Some(
+            Diagnostic::unlocated(
+                Code::Limit,
+                format!("the file is {} bytes long; mechnet reads files of at most {MAX_SOURCE_BYTES} bytes", src.len()),
+            )
+            .with_help("split the networks over several files"),
+        );
+    }
+    let (line, len) = src.split('\n').enumerate().map(|(n, l)| (n + 1, l.len())).max_by_key(|&(_, l)| l)?;
+    (len > MAX_LINE_BYTES).then(|| {
+        Diagnostic::unlocated(
+            Code::Limit,
+            format!("line {line} is {len} bytes long; mechnet accepts lines of at most {MAX_LINE_BYTES} bytes"),
+        )
+        .with_help("break the line, or check that this is a network file")
+    })
+}
+
+type In<'a> = &'a str;
+
+/// A parse failure on its way up to the item level.
+struct Fail {
+    diagnostic: Diagnostic,
+    /// Where to resume: `None` means the next line that begins an item.
+    resume_at: Option<usize>,
+}
+
+impl Fail {
+    fn into_diagnostic(self) -> Diagnostic {
+        self.diagnostic
+    }
+}
+
+type PResult<'a, T> = Result<(In<'a>, T), Fail>;
+
+// ---- tokens (nom) ----
+
+fn nom_ident(i: In) -> IResult<In, In> {
+    recognize((satisfy(|c| c.is_ascii_alphabetic() || c == '_'), take_while(|c: char| c.is_ascii_alphanumeric() || c == '_')))
+        .parse(i)
+}
+
+fn nom_number(i: In) -> IResult<In, In> {
+    recognize((
+        opt(one_of("+-")),
+        alt((recognize((digit1, opt((char('.'), digit0)))), recognize((char('.'), digit1)))),
+        opt((one_of("eE"), opt(one_of("+-")), digit1)),
+    ))
+    .parse(i)
+}
+
+fn nom_ws(i: In) -> IResult<In, ()> {
+    value((), many0_count(alt((multispace1, recognize((char('#'), not_line_ending)))))).parse(i)
+}
+
+/// Skips whitespace, newlines and comments.
+fn ws(i: In) -> In {
+    nom_ws(i).map_or(i, |(rest, ())| rest)
+}
+
+/// Skips spaces and tabs only.
+fn inline_ws(i: In) -> In {
+    i.trim_start_matches([' ', '\t'])
+}
+
+fn is_ident_char(c: char) -> bool {
+    c.is_ascii_alphanumeric() || c == '_'
+}
+
+struct Parser<'s> {
+    src: &'s str,
+    diagnostics: Vec<Diagnostic>,
+    /// The name of the item being parsed, once known.
+    item_name: Option<Ident>,
+    /// Names of items dropped because of errors.
+    broken: Vec<Ident>,
+}
+
+impl<'s> Parser<'s> {
+    fn pos(&self, i: In<'s>) -> usize {
+        self.src.len() - i.len()
+    }
+
+    fn span(&self, from: In<'s>, to: In<'s>) -> Span {
+        Span::new(self.pos(from), self.pos(to))
+    }
+
+    /// The span and a description of the next token, for "found …" messages.
+    fn next_token(&self, i: In<'s>) -> (Span, String) {
+        let start = self.pos(i);
+        let Some(c) = i.chars().next() else {
+            return (Span::new(start, start), "the end of the file".into());
+        };
+        if c == '\n' || c == '\r' {
+            return (Span::new(start, start + c.len_utf8()), "the end of the line".into());
+        }
+        let len = if let Ok((rest, _)) = nom_ident(i) {
+            i.len() - rest.len()
+        } else if let Ok((rest, _)) = nom_number(i) {
+            i.len() - rest.len()
+        } else if i.starts_with("--") || i.starts_with("..") {
+            2
+        } else {
+            c.len_utf8()
+        };
+        let text = &i[..len];
+        let shown: String = if c.is_control() || (!c.is_ascii() && !c.is_alphanumeric()) {
+            format!("the character {:?}", c)
+        } else if text.chars().count() > 24 {
+            format!("`{}…`", text.chars().take(24).collect::<String>())
+        } else {
+            format!("`{text}`")
+        };
+        (Span::new(start, start + len), shown)
+    }
+
+    fn unexpected(&self, i: In<'s>, expected: &str) -> Fail {
+        let (span, found) = self.next_token(i);
+        Fail {
+            diagnostic: Diagnostic::new(Code::Syntax, format!("expected {expected}, found {found}"), span, format!("expected {expected}")),
+            resume_at: None,
+        }
+    }
+
+    fn fail(&self, d: Diagnostic) -> Fail {
+        Fail { diagnostic: d, resume_at: None }
+    }
+
+    fn push(&mut self, d: Diagnostic) {
+        if self.diagnostics.len() < MAX_DIAGNOSTICS {
+            self.diagnostics.push(d);
+        } else if self.diagnostics.len() == MAX_DIAGNOSTICS {
+            self.diagnostics.push(Diagnostic::unlocated(
+                Code::Limit,
+                format!("too many errors; stopped after the first {MAX_DIAGNOSTICS}"),
+            ));
+        }
+    }
+
+    fn too_many(&self) -> bool {
+        self.diagnostics.len() > MAX_DIAGNOSTICS
+    }
+
+    fn ident(&self, i: In<'s>) -> Option<(In<'s>, Ident)> {
+        let (rest, name) = nom_ident(i).ok()?;
+        Some((rest, Ident { name: name.to_owned(), span: self.span(i, rest) }))
+    }
+
+    fn expect_ident(&self, i: In<'s>, what: &str) -> PResult<'s, Ident> {
+        self.ident(i).ok_or_else(|| self.unexpected(i, what))
+    }
+
+    fn keyword(&self, i: In<'s>, kw: &str) -> Option<In<'s>> {
+        let rest = i.strip_prefix(kw)?;
+        (!rest.starts_with(is_ident_char)).then_some(rest)
+    }
+
+    fn expect_punct(&self, i: In<'s>, p: &str, context: &str) -> PResult<'s, Span> {
+        match i.strip_prefix(p) {
+            Some(rest) => Ok((rest, self.span(i, rest))),
+            None => Err(self.unexpected(i, &format!("`{p}` {context}"))),
+        }
+    }
+
+    /// Requires the rest of the line to be blank or a comment.
+    fn end_of_line(&self, i: In<'s>, what: &str) -> PResult<'s, ()> {
+        let j = inline_ws(i);
+        let j = if j.starts_with('#') { not_line_ending::<_, nom::error::Error<In>>(j).map_or(j, |(r, _)| r) } else { j };
+        if j.is_empty() || j.starts_with('\n') || j.starts_with("\r\n") {
+            Ok((j, ()))
+        } else {
+            let (span, found) = self.next_token(j);
+            Err(self.fail(
+                Diagnostic::new(Code::Syntax, format!("unexpected {found} after {what}"), span, "expected the end of the line")
+                    .with_help("put each declaration on a line of its own"),
+            ))
+        }
+    }
+
+    /// Offset of the start of the line containing `at`.
+    fn line_start(&self, at: usize) -> usize {
+        self.src[..at].rfind('\n').map_or(0, |n| n + 1)
+    }
+
+    /// Where to resume after an error at `at` in an item starting at `item`: the first line
+    /// that begins an item, not before the error's own line when that line follows the item's.
+    fn recovery_point(&self, item: usize, at: usize) -> usize {
+        let own = self.line_start(at);
+        if own > item {
+            let line = self.src[own..].trim_start_matches([' ', '\t']);
+            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
+                return own;
+            }
+        }
+        let mut at = at;
+        loop {
+            match self.src[at..].find('\n') {
+                None => return self.src.len(),
+                Some(nl) => at += nl + 1,
+            }
+            let line = self.src[at..].trim_start_matches([' ', '\t']);
+            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
+                return at;
+            }
+        }
+    }
+
+    // ---- items ----
+
+    fn file(&mut self) -> Vec<Item> {
+        let mut items = Vec::new();
+        let mut i = ws(self.src);
+        while !i.is_empty() && !self.too_many() {
+            self.item_name = None;
+            let errors_before = self.diagnostics.len();
+            match self.item(i) {
+                Ok((rest, item)) => {
+                    if self.diagnostics.len() == errors_before {
+                        items.push(item);
+                    } else {
+                        self.broken.push(item.name().clone());
+                    }
+                    i = rest;
+                }
+                Err(fail) => {
+                    self.broken.extend(self.item_name.take());
+                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
+                    let resume = fail.resume_at.unwrap_or_else(|| self.recovery_point(self.pos(i), at));
+                    self.push(fail.diagnostic);
+                    i = &self.src[resume.max(self.pos(i) + 1).min(self.src.len())..];
+                    // Never resume inside a multi-byte character.
+                    while !self.src.is_char_boundary(self.pos(i)) {
+                        i = &self.src[self.pos(i) + 1..];
+                    }
+                }
+            }
+            i = ws(i);
+        }
+        items
+    }
+
+    fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
+        let expected = "a declaration (`param` or `network`)";
+        let Some((rest, kw)) = self.ident(i) else { return Err(self.unexpected(i, expected)) };
+        match kw.name.as_str() {
+            "param" => self.param(i, rest).map(|(r, p)| (r, Item::Param(p))),
+            "network" => self.network(i, rest).map(|(r, n)| (r, Item::Network(n))),
+            _ => Err(self.unexpected(i, expected)),
+        }
+    }
+
+    fn param(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Param> {
+        let (i, name) = self.expect_ident(ws(i), "a parameter name after `param`")?;
+        self.item_name = Some(name.clone());
+        let (i, _) = self.expect_punct(ws(i), "=", "after the parameter name")?;
+        let (i, value) = self.quantity(ws(i), "a value such as `24 kN/m`")?;
+        let j = ws(i);
+        let (i, bounds) = match self.keyword(j, "in") {
+            Some(after_in) => {
+                let (k, lower) = self.quantity(ws(after_in), "a lower bound after `in`")?;
+                let (k, _) = self.expect_punct(ws(k), "..", "between the lower and upper bound")?;
+                let (k, upper) = self.quantity(ws(k), "an upper bound after `..`")?;
+                let span = self.span(j, k);
+                (k, Some(Bounds { lower, upper, span }))
+            }
+            None => (i, None),
+        };
+        let span = self.span(start, i);
+        let (i, ()) = self.end_of_line(i, "the parameter declaration")?;
+        Ok((i, Param { name, value, bounds, span }))
+    }
+
+    fn network(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Network> {
+        let (i, name) = self.expect_ident(ws(i), "a network name after `network`")?;
+        self.item_name = Some(name.clone());
+        let i = ws(i);
+        let (i, body) = if let Some(rest) = i.strip_prefix('=') {
+            let (rest, e) = self.expr(ws(rest))?;
+            (rest, NetworkBody::Expr(e))
+        } else if let Some(rest) = i.strip_prefix('{') {
+            let (rest, g) = self.graph(i, rest)?;
+            (rest, NetworkBody::Graph(g))
+        } else {
+            return Err(self.unexpected(i, "`=` (an expression) or `{` (a netlist) after the network name"));
+        };
+        let span = self.span(start, i);
+        let (i, ()) = self.end_of_line(i, "the network declaration")?;
+        Ok((i, Network { name, body, span }))
+    }
+
+    fn graph(&mut self, open: In<'s>, i: In<'s>) -> PResult<'s, Graph> {
+        let open_span = self.span(open, &open[1..]);
+        let mut terminals: Option<Terminals> = None;
+        let mut branches = Vec::new();
+        let (after_open, ()) = self.end_of_line(i, "`{`")?;
+        let mut line = after_open;
+        loop {
+            let i = ws(line);
+            if let Some(rest) = i.strip_prefix('}') {
+                return Ok((rest, Graph { terminals, branches, span: open_span.to(self.span(i, rest)) }));
+            }
+            let starts_item = ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some());
+            if i.is_empty() || starts_item {
+                let (span, found) = self.next_token(i);
+                return Err(Fail {
+                    diagnostic: Diagnostic::new(Code::Syntax, format!("expected `}}` to close the netlist, found {found}"), span, "expected `}`")
+                        .with_label(open_span, "the netlist opened here")
+                        .with_help("end the netlist with `}` on a line of its own"),
+                    resume_at: Some(self.pos(i)),
+                });
+            }
+            if self.too_many() {
+                return Err(self.unexpected(i, "`}`"));
+            }
+            let result = if let Some(rest) = self.keyword(i, "terminals") {
+                self.terminals(i, rest).map(|(r, t)| {
+                    if let Some(first) = &terminals {
+                        self.push(
+                            Diagnostic::new(Code::Syntax, "a netlist declares its terminals once", t.span, "second `terminals` line")
+                                .with_label(first.span, "first declared here"),
+                        );
+                    } else {
+                        terminals = Some(t);
+                    }
+                    r
+                })
+            } else {
+                self.branch(i).map(|(r, b)| {
+                    branches.push(b);
+                    r
+                })
+            };
+            match result.and_then(|r| self.end_of_line(r, "the netlist line")) {
+                Ok((r, ())) => line = r,
+                Err(fail) => {
+                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
+                    self.push(fail.diagnostic);
+                    // Resume on the error's own line when the branch ran onto it (say, onto
+                    // the closing `}`), else on the next line.
+                    let own = self.line_start(at);
+                    let resume = if own > self.pos(i) {
+                        own
+                    } else {
+                        self.src[at..].find('\n').map_or(self.src.len(), |n| at + n)
+                    };
+                    line = &self.src[resume..];
+                }
+            }
+        }
+    }
+
+    fn terminals(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Terminals> {
+        let (i, first) = self.expect_ident(inline_ws(i), "a terminal name after `terminals`")?;
+        let (i, _) = self.expect_punct(inline_ws(i), ",", "between the two terminal names")?;
+        let (i, second) = self.expect_ident(inline_ws(i), "the second terminal name")?;
+        Ok((i, Terminals { first, second, span: self.span(start, i) }))
+    }
+
+    fn branch(&mut self, start: In<'s>) -> PResult<'s, Branch> {
+        let (i, element) = self.expr(start)?;
+        let (i, from) = self.expect_ident(inline_ws(i), "the first node name after the element")?;
+        let (i, to) = self.expect_ident(inline_ws(i), "the second node name")?;
+        Ok((i, Branch { element, from, to, span: self.span(start, i) }))
+    }
+
+    // ---- expressions ----
+
+    /// Parses an expression without recursion: open `(`, `parallel(` and `series(` groups sit
+    /// on an explicit stack, so nesting depth costs heap, not call stack.
+    fn expr(&mut self, i: In<'s>) -> PResult<'s, Expr> {
+        const EXPECTED: &str = "an element such as `spring(k)`, a network name or `(`";
+        let mut groups = vec![Group::new(GroupKind::Top, Span::default())];
+        let mut i = i;
+        loop {
+            // An operand is expected here.
+            let j = ws(i);
+            let operand = if let Some(rest) = j.strip_prefix('(') {
+                self.open_group(&mut groups, GroupKind::Paren, self.span(j, rest), j)?;
+                i = rest;
+                continue;
+            } else if let Some((rest, id)) = self.ident(j) {
+                let call = inline_ws(rest).strip_prefix('(');
+                let element = match id.name.as_str() {
+                    "spring" => Some(ElementKind::Spring),
+                    "damper" => Some(ElementKind::Damper),
+                    "inerter" => Some(ElementKind::Inerter),
+                    _ => None,
+                };
+                match (call, element, id.name.as_str()) {
+                    (Some(args), Some(kind), _) => {
+                        let what = format!("a parameter name or a value with a unit inside `{}(…)`", kind.keyword());
+                        let (args, value) = self.value(ws(args), &what)?;
+                        let (end, _) = self.expect_punct(ws(args), ")", &format!("to close `{}(`", kind.keyword()))?;
+                        i = end;
+                        Expr { kind: ExprKind::Element(kind, value), span: self.span(j, end) }
+                    }
+                    (Some(args), None, name @ ("parallel" | "series")) => {
+                        let kind = if name == "parallel" { GroupKind::Parallel } else { GroupKind::Series };
+                        self.open_group(&mut groups, kind, self.span(j, args), j)?;
+                        i = args;
+                        continue;
+                    }
+                    (Some(_), None, _) => {
+                        return Err(self.fail(
+                            Diagnostic::new(Code::Syntax, format!("`{}` is not an element or a combinator", id.name), id.span, "unknown")
+                                .with_help("the elements are `spring(…)`, `damper(…)` and `inerter(…)`; combine them with `parallel(…)`, `series(…)`, `|` and `--`"),
+                        ));
+                    }
+                    (None, _, _) => {
+                        i = rest;
+                        Expr { span: id.span, kind: ExprKind::Ref(id) }
+                    }
+                }
+            } else if nom_number(j).is_ok() {
+                let (span, _) = self.next_token(j);
+                return Err(self.fail(
+                    Diagnostic::new(Code::Syntax, "a number is not a network", span, "a bare number")
+                        .with_help("wrap the value in an element: `spring(24 kN/m)`, `damper(1200 N*s/m)` or `inerter(20 kg)`"),
+                ));
+            } else {
+                return Err(self.unexpected(j, EXPECTED));
+            };
+            groups.last_mut().expect("the top group").series.push(operand);
+            // An operator, a separator or a closing parenthesis may follow.
+            loop {
+                let j = ws(i);
+                let group = groups.last_mut().expect("the top group");
+                if let Some(rest) = j.strip_prefix('|') {
+                    group.end_series();
+                    i = rest;
+                    break;
+                } else if let Some(rest) = j.strip_prefix("--") {
+                    i = rest;
+                    break;
+                } else if let (Some(rest), GroupKind::Parallel | GroupKind::Series) = (j.strip_prefix(','), group.kind) {
+                    let arg = group.finish();
+                    group.args.push(arg);
+                    i = rest;
+                    break;
+                } else if let (Some(rest), GroupKind::Paren | GroupKind::Parallel | GroupKind::Series) =
+                    (j.strip_prefix(')'), group.kind)
+                {
+                    let mut g = groups.pop().expect("an open group");
+                    let inner = g.finish();
+                    let span = g.open.to(self.span(j, rest));
+                    let closed = match g.kind {
+                        GroupKind::Paren => Expr { span, ..inner },
+                        GroupKind::Parallel | GroupKind::Series => {
+                            g.args.push(inner);
+                            let kind = if g.kind == GroupKind::Parallel { ExprKind::Parallel(g.args) } else { ExprKind::Series(g.args) };
+                            Expr { kind, span }
+                        }
+                        GroupKind::Top => unreachable!("the top group is never closed"),
+                    };
+                    groups.last_mut().expect("the top group").series.push(closed);
+                    i = rest;
+                } else if group.kind == GroupKind::Top {
+                    return Ok((i, group.finish()));
+                } else {
+                    let what = match group.kind {
+                        GroupKind::Paren => "`)`".to_owned(),
+                        _ => "`,` or `)`".to_owned(),
+                    };
+                    let open = group.open;
+                    let mut f = self.unexpected(j, &what);
+                    f.diagnostic = f.diagnostic.with_label(open, "to close this");
+                    return Err(f);
+                }
+            }
+        }
+    }
+
+    fn open_group(&self, groups: &mut Vec<Group>, kind: GroupKind, open: Span, at: In<'s>) -> Result<(), Fail> {
+        if groups.len() > MAX_NESTING {
+            let (span, _) = self.next_token(at);
+            return Err(self.fail(
+                Diagnostic::new(Code::Limit, format!("expression nested more than {MAX_NESTING} levels deep"), span, "too deep")
+                    .with_help("give inner parts names with `network NAME = …` and use the names"),
+            ));
+        }
+        groups.push(Group::new(kind, open));
+        Ok(())
+    }
+
+    fn value(&mut self, i: In<'s>, what: &str) -> PResult<'s, Value> {
+        if let Some((rest, id)) = self.ident(i) {
+            return Ok((rest, Value::Name(id)));
+        }
+        let (rest, q) = self.quantity(i, what)?;
+        Ok((rest, Value::Literal(q)))
+    }
+
+    fn quantity(&mut self, i: In<'s>, what: &str) -> PResult<'s, Quantity> {
+        let Ok((rest, number)) = nom_number(i) else { return Err(self.unexpected(i, what)) };
+        let number_span = self.span(i, rest);
+        let after_space = inline_ws(rest);
+        let (rest, unit) = match self.unit(after_space)? {
+            Some((r, u)) => (r, Some(u)),
+            None => (rest, None),
+        };
+        Ok((rest, Quantity { number: number.to_owned(), number_span, unit, span: self.span(i, rest) }))
+    }
+
+    /// A unit, if one starts here. `in` cannot start a unit: it introduces bounds
+    /// (inches are written after `/` or `*`, as in `lbf/in`).
+    fn unit(&mut self, i: In<'s>) -> Result<Option<(In<'s>, Unit)>, Fail> {
+        match self.ident(i) {
+            Some((_, id)) if id.name == "in" => return Ok(None),
+            None => return Ok(None),
+            Some(_) => {}
+        }
+        let mut factors = Vec::new();
+        let (mut rest, first) = self.unit_factor(i, 1)?;
+        factors.push(first);
+        loop {
+            let sign = if rest.starts_with('*') {
+                1
+            } else if rest.starts_with('/') {
+                -1
+            } else {
+                break;
+            };
+            let (r, f) = self.unit_factor(&rest[1..], sign)?;
+            factors.push(f);
+            rest = r;
+        }
+        Ok(Some((rest, Unit { factors, span: self.span(i, rest) })))
+    }
+
+    fn unit_factor(&mut self, i: In<'s>, sign: i32) -> PResult<'s, UnitFactor> {
+        let (rest, id) = self.expect_ident(i, "a unit symbol such as `N`, `m`, `s` or `kg`")?;
+        let Some(exp) = rest.strip_prefix('^') else {
+            return Ok((rest, UnitFactor { symbol: id.name, power: sign, span: id.span }));
+        };
+        let (neg, digits) = match exp.strip_prefix('-') {
+            Some(d) => (true, d),
+            None => (false, exp),
+        };
+        let Ok((after, d)) = digit1::<_, nom::error::Error<In>>(digits) else {
+            return Err(self.unexpected(digits, "an integer power after `^`"));
+        };
+        let span = self.span(i, after);
+        let power: i32 = match d.parse::<i32>() {
+            Ok(p) if p <= 9 => p,
+            _ => {
+                return Err(self.fail(Diagnostic::new(Code::BadValue, "unit powers go up to 9", span, "too large")));
+            }
+        };
+        Ok((after, UnitFactor { symbol: id.name, power: sign * if neg { -power } else { power }, span }))
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum GroupKind {
+    Top,
+    Paren,
+    Parallel,
+    Series,
+}
+
+/// An open group while parsing an expression: the parallel parts finished so far and the
+/// series chain being built.
+struct Group {
+    kind: GroupKind,
+    open: Span,
+    /// Finished arguments of `parallel(…)` / `series(…)`.
+    args: Vec<Expr>,
+    parallel: Vec<Expr>,
+    series: Vec<Expr>,
+}
+
+impl Group {
+    fn new(kind: GroupKind, open: Span) -> Group {
+        Group { kind, open, args: Vec::new(), parallel: Vec::new(), series: Vec::new() }
+    }
+
+    fn combine(mut parts: Vec<Expr>, make: fn(Vec<Expr>) -> ExprKind) -> Expr {
+        if parts.len() == 1 {
+            return parts.pop().expect("one part");
+        }
+        let span = parts[0].span.to(parts[parts.len() - 1].span);
+        Expr { kind: make(parts), span }
+    }
+
+    fn end_series(&mut self) {
+        let chain = std::mem::take(&mut self.series);
+        self.parallel.push(Group::combine(chain, ExprKind::Series));
+    }
+
+    fn finish(&mut self) -> Expr {
+        self.end_series();
+        Group::combine(std::mem::take(&mut self.parallel), ExprKind::Parallel)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ok(src: &str) -> File {
+        let p = parse(src);
+        assert!(p.diagnostics.is_empty(), "{src}: {:#?}", p.diagnostics);
+        p.tree
+    }
+    fn errors(src: &str) -> Vec<String> {
+        parse(src).diagnostics.into_iter().map(|d| d.message).collect()
+    }
+
+    #[test]
+    fn precedence_series_binds_tighter() {
+        let f = ok("network n = spring(k) | damper(c) -- inerter(b)\n");
+        let Item::Network(n) = &f.items[0] else { panic!() };
+        let NetworkBody::Expr(e) = &n.body else { panic!() };
+        let ExprKind::Parallel(parts) = &e.kind else { panic!("{e:?}") };
+        assert!(matches!(parts[0].kind, ExprKind::Element(ElementKind::Spring, _)));
+        assert!(matches!(&parts[1].kind, ExprKind::Series(s) if s.len() == 2));
+    }
+
+    #[test]
+    fn units_and_bounds() {
+        let f = ok("param c = 1.2 kN*s/m in 1e3 Ns/m .. 1400 N*s/m  # damping\nparam r = 100 lbf/in\n");
+        let Item::Param(p) = &f.items[0] else { panic!() };
+        assert_eq!(p.value.number, "1.2");
+        let u = p.value.unit.as_ref().unwrap();
+        let syms: Vec<_> = u.factors.iter().map(|f| (f.symbol.as_str(), f.power)).collect();
+        assert_eq!(syms, [("kN", 1), ("s", 1), ("m", -1)]);
+        assert!(p.bounds.is_some());
+        let Item::Param(r) = &f.items[1] else { panic!() };
+        assert_eq!(r.value.unit.as_ref().unwrap().factors[1].symbol, "in");
+    }
+
+    #[test]
+    fn keywords_are_contextual() {
+        ok("network series = spring(k) -- spring(k)\nnetwork parallel = series | series(series, series)\n");
+    }
+
+    #[test]
+    fn recovers_and_reports_every_error() {
+        let src = "param = 3\nnetwork a = spring(k) |\nparam ok = 1\nnetwork b = spring(\nparam ok2 = 2\n";
+        let p = parse(src);
+        let errs: Vec<_> = p.diagnostics.iter().map(|d| d.message.clone()).collect();
+        assert_eq!(errs.len(), 3, "{errs:?}");
+        assert_eq!(p.tree.items.len(), 2, "both good parameters survive");
+        assert!(errs[0].contains("a parameter name"));
+    }
+
+    #[test]
+    fn graph_lines_recover_individually() {
+        let src = "network g {\n  terminals a, b\n  spring(k) a\n  damper(c) a b\n  inerter(\n}\n";
+        let p = parse(src);
+        assert_eq!(p.diagnostics.len(), 2, "{:#?}", p.diagnostics);
+        assert!(p.diagnostics[1].message.contains("inside `inerter(…)`, found `}`"));
+        assert!(p.tree.items.is_empty(), "a netlist with errors is left out");
+        assert_eq!(p.tree.broken[0].name, "g", "but its name is kept");
+    }
+
+    #[test]
+    fn nesting_limit() {
+        let deep = |n: usize| format!("network n = {}spring(k){}\n", "(\n".repeat(n), ")\n".repeat(n));
+        ok(&deep(512));
+        let errs = errors(&deep(10_000));
+        assert_eq!(errs.len(), 1);
+        assert!(errs[0].contains("nested more than"));
+    }
+
+    #[test]
+    fn long_lines_are_refused() {
+        let errs = errors(&"x".repeat(MAX_LINE_BYTES + 1));
+        assert!(errs[0].contains("bytes long"), "{errs:?}");
+    }
+
+    #[test]
+    fn quantities_for_overrides() {
+        let q = parse_quantity(" 25 kN/m ").unwrap();
+        assert_eq!(q.number, "25");
+        assert!(parse_quantity("25 kN/m x").is_err());
+        assert!(parse_quantity("").is_err());
+    }
+}
