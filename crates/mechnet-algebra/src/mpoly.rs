@@ -34,7 +34,13 @@ impl MPoly {
 
     /// The single term `c · m`.
     pub fn term(m: Mono, c: BigInt) -> MPoly {
-        if c.is_zero() { MPoly::zero() } else { MPoly { terms: vec![(m, c)] } }
+        if c.is_zero() {
+            MPoly::zero()
+        } else {
+            MPoly {
+                terms: vec![(m, c)],
+            }
+        }
     }
 
     /// Builds a polynomial from terms in any order, merging equal monomials.
@@ -87,7 +93,11 @@ impl MPoly {
                     j += 1;
                 }
                 Ordering::Equal => {
-                    let c = if negate_other { &a[i].1 - &b[j].1 } else { &a[i].1 + &b[j].1 };
+                    let c = if negate_other {
+                        &a[i].1 - &b[j].1
+                    } else {
+                        &a[i].1 + &b[j].1
+                    };
                     if !c.is_zero() {
                         out.push((a[i].0, c));
                     }
@@ -113,7 +123,9 @@ impl MPoly {
 
     /// `-self`.
     pub fn neg(&self) -> MPoly {
-        MPoly { terms: self.terms.iter().map(|(m, c)| (*m, -c)).collect() }
+        MPoly {
+            terms: self.terms.iter().map(|(m, c)| (*m, -c)).collect(),
+        }
     }
 
     /// `self · other`, or the limit that stopped it.
@@ -173,7 +185,9 @@ impl MPoly {
     /// The monomial gcd of all terms (1 for the zero polynomial).
     pub fn monomial_content(&self) -> Mono {
         let mut it = self.terms.iter();
-        let Some((first, _)) = it.next() else { return Mono::ONE };
+        let Some((first, _)) = it.next() else {
+            return Mono::ONE;
+        };
         it.fold(*first, |g, (m, _)| g.gcd(m))
     }
 
@@ -226,7 +240,9 @@ impl MPoly {
 
     /// The coefficients of `s^0, s^1, …` as polynomials in the parameters alone.
     pub fn by_s_power(&self) -> Vec<MPoly> {
-        let Some((lead, _)) = self.leading() else { return Vec::new() };
+        let Some((lead, _)) = self.leading() else {
+            return Vec::new();
+        };
         let mut out = vec![Vec::new(); lead.s_power() as usize + 1];
         for (m, c) in &self.terms {
             let mut p = *m;
@@ -238,7 +254,9 @@ impl MPoly {
 
     /// Substitutes `values[i-1]` for parameter `i`, giving the coefficients of `s^0, s^1, …`.
     pub fn substitute(&self, values: &[BigRational]) -> Vec<BigRational> {
-        let Some((lead, _)) = self.leading() else { return Vec::new() };
+        let Some((lead, _)) = self.leading() else {
+            return Vec::new();
+        };
         let mut out = vec![BigRational::zero(); lead.s_power() as usize + 1];
         for (m, c) in &self.terms {
             let mut t = BigRational::from_integer(c.clone());
@@ -282,7 +300,11 @@ impl MPoly {
                 (c.is_negative(), factors.join("*"))
             } else {
                 let inner = coef.display_flat(names);
-                let body = if s_part.is_empty() { format!("({inner})") } else { format!("({inner})*{s_part}") };
+                let body = if s_part.is_empty() {
+                    format!("({inner})")
+                } else {
+                    format!("({inner})*{s_part}")
+                };
                 (false, body)
             };
             match (out.is_empty(), negative) {
@@ -323,7 +345,11 @@ fn monomial_factors(m: &Mono, names: &[String]) -> Vec<String> {
         .filter(|&(_, &e)| e > 0)
         .map(|(var, &e)| {
             let name = names.get(var - 1).map_or("?", String::as_str);
-            if e == 1 { name.to_owned() } else { format!("{name}^{e}") }
+            if e == 1 {
+                name.to_owned()
+            } else {
+                format!("{name}^{e}")
+            }
         })
         .collect()
 }
@@ -347,9 +373,16 @@ mod tests {
         let (b, c, k1, k2) = (v(1), v(2), v(3), v(4));
         let s2 = s().mul(&s()).unwrap();
         let s3 = s2.mul(&s()).unwrap();
-        let den = b.mul(&s3).unwrap().add(&c.mul(&s2).unwrap()).add(&k1.add(&k2).mul(&s()).unwrap());
+        let den = b
+            .mul(&s3)
+            .unwrap()
+            .add(&c.mul(&s2).unwrap())
+            .add(&k1.add(&k2).mul(&s()).unwrap());
         assert_eq!(den.display(&names()), "b*s^3 + c*s^2 + (k1+k2)*s");
-        let p = k1.mul(&k2).unwrap().sub(&MPoly::constant(3.into()).mul(&s()).unwrap());
+        let p = k1
+            .mul(&k2)
+            .unwrap()
+            .sub(&MPoly::constant(3.into()).mul(&s()).unwrap());
         assert_eq!(p.display(&names()), "-3*s + k1*k2");
         assert_eq!(MPoly::constant((-7).into()).display(&names()), "-7");
     }

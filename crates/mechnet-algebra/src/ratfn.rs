@@ -42,12 +42,18 @@ impl RationalFn {
         if den.leading().is_negative() {
             c = -c;
         }
-        Some(RationalFn { num: num.div_exact_integer(&c), den: den.div_exact_integer(&c) })
+        Some(RationalFn {
+            num: num.div_exact_integer(&c),
+            den: den.div_exact_integer(&c),
+        })
     }
 
     /// The zero function.
     pub fn zero() -> RationalFn {
-        RationalFn { num: ZPoly::zero(), den: ZPoly::constant(BigInt::one()) }
+        RationalFn {
+            num: ZPoly::zero(),
+            den: ZPoly::constant(BigInt::one()),
+        }
     }
 
     /// `value · s^power` for a rational value and `power` in any integer.
@@ -147,7 +153,8 @@ mod tests {
         let half = BigRational::new(1.into(), 2.into());
         let a = RationalFn::monomial(&half, 1).add(&RationalFn::monomial(&half, 1));
         assert_eq!(a, RationalFn::monomial(&q(1), 1));
-        let neg = RationalFn::new(ZPoly::constant((-2).into()), ZPoly::constant((-4).into())).unwrap();
+        let neg =
+            RationalFn::new(ZPoly::constant((-2).into()), ZPoly::constant((-4).into())).unwrap();
         assert_eq!(neg, RationalFn::monomial(&half, 0));
         assert!(RationalFn::new(ZPoly::constant(1.into()), ZPoly::zero()).is_none());
     }

@@ -67,7 +67,9 @@ impl ZPoly {
 
     /// Divides by `s^k`, which must divide the polynomial.
     pub fn shift_down(&self, k: usize) -> ZPoly {
-        ZPoly { coeffs: self.coeffs[k.min(self.coeffs.len())..].to_vec() }
+        ZPoly {
+            coeffs: self.coeffs[k.min(self.coeffs.len())..].to_vec(),
+        }
     }
 
     /// `self + other`.
@@ -110,7 +112,9 @@ impl ZPoly {
 
     /// Divides every coefficient by `c`, which must divide them all.
     pub fn div_exact_integer(&self, c: &BigInt) -> ZPoly {
-        ZPoly { coeffs: self.coeffs.iter().map(|x| x / c).collect() }
+        ZPoly {
+            coeffs: self.coeffs.iter().map(|x| x / c).collect(),
+        }
     }
 
     /// The gcd of the coefficients (positive; zero for the zero polynomial).
@@ -204,14 +208,23 @@ impl ZPoly {
 
     /// Exact evaluation at a rational point.
     pub fn eval_exact(&self, s: &BigRational) -> BigRational {
-        self.coeffs.iter().rev().fold(BigRational::zero(), |acc, c| acc * s + BigRational::from_integer(c.clone()))
+        self.coeffs
+            .iter()
+            .rev()
+            .fold(BigRational::zero(), |acc, c| {
+                acc * s + BigRational::from_integer(c.clone())
+            })
     }
 
     /// The coefficients divided by `scale`, each rounded to the nearest f64.
     pub fn to_f64_scaled(&self, scale: &BigInt) -> Vec<f64> {
         self.coeffs
             .iter()
-            .map(|c| BigRational::new(c.clone(), scale.clone()).to_f64().unwrap_or(f64::NAN))
+            .map(|c| {
+                BigRational::new(c.clone(), scale.clone())
+                    .to_f64()
+                    .unwrap_or(f64::NAN)
+            })
             .collect()
     }
 
@@ -250,7 +263,10 @@ impl ZPoly {
 
 /// Evaluates the polynomial with coefficients `coeffs` (ascending) at `s` by Horner's rule.
 pub fn horner(coeffs: &[f64], s: Complex64) -> Complex64 {
-    coeffs.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
+    coeffs
+        .iter()
+        .rev()
+        .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
 }
 
 #[cfg(test)]

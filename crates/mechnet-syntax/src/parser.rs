@@ -7,7 +7,9 @@
 
 use nom::branch::alt;
 use nom::bytes::complete::take_while;
-use nom::character::complete::{char, digit0, digit1, multispace1, not_line_ending, one_of, satisfy};
+use nom::character::complete::{
+    char, digit0, digit1, multispace1, not_line_ending, one_of, satisfy,
+};
 use nom::combinator::{opt, recognize, value};
 use nom::multi::many0_count;
 use nom::{IResult, Parser as _};
@@ -28,11 +30,25 @@ pub struct Parsed<T> {
 /// Parses a whole `.mnet` source. Never fails: errors come back in [`Parsed::diagnostics`].
 pub fn parse(src: &str) -> Parsed<File> {
     if let Some(d) = check_size(src) {
-        return Parsed { tree: File::default(), diagnostics: vec![d] };
+        return Parsed {
+            tree: File::default(),
+            diagnostics: vec![d],
+        };
     }
-    let mut p = Parser { src, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
+    let mut p = Parser {
+        src,
+        diagnostics: Vec::new(),
+        item_name: None,
+        broken: Vec::new(),
+    };
     let items = p.file();
-    Parsed { tree: File { items, broken: p.broken }, diagnostics: p.diagnostics }
+    Parsed {
+        tree: File {
+            items,
+            broken: p.broken,
+        },
+        diagnostics: p.diagnostics,
+    }
 }
 
 /// Parses a lone quantity such as `25 kN/m` (for command-line overrides); spans are relative to `text`.
@@ -40,12 +56,21 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, Diagnostic> {
     if text.len() > MAX_LINE_BYTES {
         return Err(Diagnostic::unlocated(Code::Limit, "the value is too long"));
     }
-    let mut p = Parser { src: text, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
+    let mut p = Parser {
+        src: text,
+        diagnostics: Vec::new(),
+        item_name: None,
+        broken: Vec::new(),
+    };
     let i = ws(text);
-    let (i, q) = p.quantity(i, "a value such as `25 kN/m`").map_err(Fail::into_diagnostic)?;
+    let (i, q) = p
+        .quantity(i, "a value such as `25 kN/m`")
+        .map_err(Fail::into_diagnostic)?;
     let i = ws(i);
     if !i.is_empty() {
-        return Err(p.unexpected(i, "a value such as `25 kN/m`").into_diagnostic());
+        return Err(p
+            .unexpected(i, "a value such as `25 kN/m`")
+            .into_diagnostic());
     }
     Ok(q)
 }
@@ -60,7 +85,11 @@ fn check_size(src: &str) -> Option<Diagnostic> {
             .with_help("split the networks over several files"),
         );
     }
-    let (line, len) = src.split('\n').enumerate().map(|(n, l)| (n + 1, l.len())).max_by_key(|&(_, l)| l)?;
+    let (line, len) = src
+        .split('\n')
+        .enumerate()
+        .map(|(n, l)| (n + 1, l.len()))
+        .max_by_key(|&(_, l)| l)?;
     (len > MAX_LINE_BYTES).then(|| {
         Diagnostic::unlocated(
             Code::Limit,
@@ -90,21 +119,31 @@ type PResult<'a, T> = Result<(In<'a>, T), Fail>;
 // ---- tokens (nom) ----
 
 fn nom_ident(i: In) -> IResult<In, In> {
-    recognize((satisfy(|c| c.is_ascii_alphabetic() || c == '_'), take_while(|c: char| c.is_ascii_alphanumeric() || c == '_')))
-        .parse(i)
+    recognize((
+        satisfy(|c| c.is_ascii_alphabetic() || c == '_'),
+        take_while(|c: char| c.is_ascii_alphanumeric() || c == '_'),
+    ))
+    .parse(i)
 }
 
 fn nom_number(i: In) -> IResult<In, In> {
     recognize((
         opt(one_of("+-")),
-        alt((recognize((digit1, opt((char('.'), digit0)))), recognize((char('.'), digit1)))),
+        alt((
+            recognize((digit1, opt((char('.'), digit0)))),
+            recognize((char('.'), digit1)),
+        )),
         opt((one_of("eE"), opt(one_of("+-")), digit1)),
     ))
     .parse(i)
 }
 
 fn nom_ws(i: In) -> IResult<In, ()> {
-    value((), many0_count(alt((multispace1, recognize((char('#'), not_line_ending)))))).parse(i)
+    value(
+        (),
+        many0_count(alt((multispace1, recognize((char('#'), not_line_ending))))),
+    )
+    .parse(i)
 }
 
 /// Skips whitespace, newlines and comments.
@@ -146,7 +185,10 @@ impl<'s> Parser<'s> {
             return (Span::new(start, start), "the end of the file".into());
         };
         if c == '\n' || c == '\r' {
-            return (Span::new(start, start + c.len_utf8()), "the end of the line".into());
+            return (
+                Span::new(start, start + c.len_utf8()),
+                "the end of the line".into(),
+            );
         }
         let len = if let Ok((rest, _)) = nom_ident(i) {
             i.len() - rest.len()
@@ -171,13 +213,21 @@ impl<'s> Parser<'s> {
     fn unexpected(&self, i: In<'s>, expected: &str) -> Fail {
         let (span, found) = self.next_token(i);
         Fail {
-            diagnostic: Diagnostic::new(Code::Syntax, format!("expected {expected}, found {found}"), span, format!("expected {expected}")),
+            diagnostic: Diagnostic::new(
+                Code::Syntax,
+                format!("expected {expected}, found {found}"),
+                span,
+                format!("expected {expected}"),
+            ),
             resume_at: None,
         }
     }
 
     fn fail(&self, d: Diagnostic) -> Fail {
-        Fail { diagnostic: d, resume_at: None }
+        Fail {
+            diagnostic: d,
+            resume_at: None,
+        }
     }
 
     fn push(&mut self, d: Diagnostic) {
@@ -197,7 +247,13 @@ impl<'s> Parser<'s> {
 
     fn ident(&self, i: In<'s>) -> Option<(In<'s>, Ident)> {
         let (rest, name) = nom_ident(i).ok()?;
-        Some((rest, Ident { name: name.to_owned(), span: self.span(i, rest) }))
+        Some((
+            rest,
+            Ident {
+                name: name.to_owned(),
+                span: self.span(i, rest),
+            },
+        ))
     }
 
     fn expect_ident(&self, i: In<'s>, what: &str) -> PResult<'s, Ident> {
@@ -219,14 +275,23 @@ impl<'s> Parser<'s> {
     /// Requires the rest of the line to be blank or a comment.
     fn end_of_line(&self, i: In<'s>, what: &str) -> PResult<'s, ()> {
         let j = inline_ws(i);
-        let j = if j.starts_with('#') { not_line_ending::<_, nom::error::Error<In>>(j).map_or(j, |(r, _)| r) } else { j };
+        let j = if j.starts_with('#') {
+            not_line_ending::<_, nom::error::Error<In>>(j).map_or(j, |(r, _)| r)
+        } else {
+            j
+        };
         if j.is_empty() || j.starts_with('\n') || j.starts_with("\r\n") {
             Ok((j, ()))
         } else {
             let (span, found) = self.next_token(j);
             Err(self.fail(
-                Diagnostic::new(Code::Syntax, format!("unexpected {found} after {what}"), span, "expected the end of the line")
-                    .with_help("put each declaration on a line of its own"),
+                Diagnostic::new(
+                    Code::Syntax,
+                    format!("unexpected {found} after {what}"),
+                    span,
+                    "expected the end of the line",
+                )
+                .with_help("put each declaration on a line of its own"),
             ))
         }
     }
@@ -242,7 +307,10 @@ impl<'s> Parser<'s> {
         let own = self.line_start(at);
         if own > item {
             let line = self.src[own..].trim_start_matches([' ', '\t']);
-            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
+            if ITEM_KEYWORDS
+                .iter()
+                .any(|kw| self.keyword(line, kw).is_some())
+            {
                 return own;
             }
         }
@@ -253,7 +321,10 @@ impl<'s> Parser<'s> {
                 Some(nl) => at += nl + 1,
             }
             let line = self.src[at..].trim_start_matches([' ', '\t']);
-            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
+            if ITEM_KEYWORDS
+                .iter()
+                .any(|kw| self.keyword(line, kw).is_some())
+            {
                 return at;
             }
         }
@@ -278,8 +349,13 @@ impl<'s> Parser<'s> {
                 }
                 Err(fail) => {
                     self.broken.extend(self.item_name.take());
-                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
-                    let resume = fail.resume_at.unwrap_or_else(|| self.recovery_point(self.pos(i), at));
+                    let at = fail
+                        .diagnostic
+                        .span()
+                        .map_or(self.pos(i), |s| s.start as usize);
+                    let resume = fail
+                        .resume_at
+                        .unwrap_or_else(|| self.recovery_point(self.pos(i), at));
                     self.push(fail.diagnostic);
                     i = &self.src[resume.max(self.pos(i) + 1).min(self.src.len())..];
                     // Never resume inside a multi-byte character.
@@ -295,7 +371,9 @@ impl<'s> Parser<'s> {
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
         let expected = "a declaration (`param` or `network`)";
-        let Some((rest, kw)) = self.ident(i) else { return Err(self.unexpected(i, expected)) };
+        let Some((rest, kw)) = self.ident(i) else {
+            return Err(self.unexpected(i, expected));
+        };
         match kw.name.as_str() {
             "param" => self.param(i, rest).map(|(r, p)| (r, Item::Param(p))),
             "network" => self.network(i, rest).map(|(r, n)| (r, Item::Network(n))),
@@ -321,7 +399,15 @@ impl<'s> Parser<'s> {
         };
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the parameter declaration")?;
-        Ok((i, Param { name, value, bounds, span }))
+        Ok((
+            i,
+            Param {
+                name,
+                value,
+                bounds,
+                span,
+            },
+        ))
     }
 
     fn network(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Network> {
@@ -335,7 +421,10 @@ impl<'s> Parser<'s> {
             let (rest, g) = self.graph(i, rest)?;
             (rest, NetworkBody::Graph(g))
         } else {
-            return Err(self.unexpected(i, "`=` (an expression) or `{` (a netlist) after the network name"));
+            return Err(self.unexpected(
+                i,
+                "`=` (an expression) or `{` (a netlist) after the network name",
+            ));
         };
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the network declaration")?;
@@ -351,15 +440,27 @@ impl<'s> Parser<'s> {
         loop {
             let i = ws(line);
             if let Some(rest) = i.strip_prefix('}') {
-                return Ok((rest, Graph { terminals, branches, span: open_span.to(self.span(i, rest)) }));
+                return Ok((
+                    rest,
+                    Graph {
+                        terminals,
+                        branches,
+                        span: open_span.to(self.span(i, rest)),
+                    },
+                ));
             }
             let starts_item = ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some());
             if i.is_empty() || starts_item {
                 let (span, found) = self.next_token(i);
                 return Err(Fail {
-                    diagnostic: Diagnostic::new(Code::Syntax, format!("expected `}}` to close the netlist, found {found}"), span, "expected `}`")
-                        .with_label(open_span, "the netlist opened here")
-                        .with_help("end the netlist with `}` on a line of its own"),
+                    diagnostic: Diagnostic::new(
+                        Code::Syntax,
+                        format!("expected `}}` to close the netlist, found {found}"),
+                        span,
+                        "expected `}`",
+                    )
+                    .with_label(open_span, "the netlist opened here")
+                    .with_help("end the netlist with `}` on a line of its own"),
                     resume_at: Some(self.pos(i)),
                 });
             }
@@ -370,8 +471,13 @@ impl<'s> Parser<'s> {
                 self.terminals(i, rest).map(|(r, t)| {
                     if let Some(first) = &terminals {
                         self.push(
-                            Diagnostic::new(Code::Syntax, "a netlist declares its terminals once", t.span, "second `terminals` line")
-                                .with_label(first.span, "first declared here"),
+                            Diagnostic::new(
+                                Code::Syntax,
+                                "a netlist declares its terminals once",
+                                t.span,
+                                "second `terminals` line",
+                            )
+                            .with_label(first.span, "first declared here"),
                         );
                     } else {
                         terminals = Some(t);
@@ -387,7 +493,10 @@ impl<'s> Parser<'s> {
             match result.and_then(|r| self.end_of_line(r, "the netlist line")) {
                 Ok((r, ())) => line = r,
                 Err(fail) => {
-                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
+                    let at = fail
+                        .diagnostic
+                        .span()
+                        .map_or(self.pos(i), |s| s.start as usize);
                     self.push(fail.diagnostic);
                     // Resume on the error's own line when the branch ran onto it (say, onto
                     // the closing `}`), else on the next line.
@@ -407,14 +516,29 @@ impl<'s> Parser<'s> {
         let (i, first) = self.expect_ident(inline_ws(i), "a terminal name after `terminals`")?;
         let (i, _) = self.expect_punct(inline_ws(i), ",", "between the two terminal names")?;
         let (i, second) = self.expect_ident(inline_ws(i), "the second terminal name")?;
-        Ok((i, Terminals { first, second, span: self.span(start, i) }))
+        Ok((
+            i,
+            Terminals {
+                first,
+                second,
+                span: self.span(start, i),
+            },
+        ))
     }
 
     fn branch(&mut self, start: In<'s>) -> PResult<'s, Branch> {
         let (i, element) = self.expr(start)?;
         let (i, from) = self.expect_ident(inline_ws(i), "the first node name after the element")?;
         let (i, to) = self.expect_ident(inline_ws(i), "the second node name")?;
-        Ok((i, Branch { element, from, to, span: self.span(start, i) }))
+        Ok((
+            i,
+            Branch {
+                element,
+                from,
+                to,
+                span: self.span(start, i),
+            },
+        ))
     }
 
     // ---- expressions ----
@@ -442,14 +566,28 @@ impl<'s> Parser<'s> {
                 };
                 match (call, element, id.name.as_str()) {
                     (Some(args), Some(kind), _) => {
-                        let what = format!("a parameter name or a value with a unit inside `{}(…)`", kind.keyword());
+                        let what = format!(
+                            "a parameter name or a value with a unit inside `{}(…)`",
+                            kind.keyword()
+                        );
                         let (args, value) = self.value(ws(args), &what)?;
-                        let (end, _) = self.expect_punct(ws(args), ")", &format!("to close `{}(`", kind.keyword()))?;
+                        let (end, _) = self.expect_punct(
+                            ws(args),
+                            ")",
+                            &format!("to close `{}(`", kind.keyword()),
+                        )?;
                         i = end;
-                        Expr { kind: ExprKind::Element(kind, value), span: self.span(j, end) }
+                        Expr {
+                            kind: ExprKind::Element(kind, value),
+                            span: self.span(j, end),
+                        }
                     }
                     (Some(args), None, name @ ("parallel" | "series")) => {
-                        let kind = if name == "parallel" { GroupKind::Parallel } else { GroupKind::Series };
+                        let kind = if name == "parallel" {
+                            GroupKind::Parallel
+                        } else {
+                            GroupKind::Series
+                        };
                         self.open_group(&mut groups, kind, self.span(j, args), j)?;
                         i = args;
                         continue;
@@ -462,7 +600,10 @@ impl<'s> Parser<'s> {
                     }
                     (None, _, _) => {
                         i = rest;
-                        Expr { span: id.span, kind: ExprKind::Ref(id) }
+                        Expr {
+                            span: id.span,
+                            kind: ExprKind::Ref(id),
+                        }
                     }
                 }
             } else if nom_number(j).is_ok() {
@@ -474,7 +615,11 @@ impl<'s> Parser<'s> {
             } else {
                 return Err(self.unexpected(j, EXPECTED));
             };
-            groups.last_mut().expect("the top group").series.push(operand);
+            groups
+                .last_mut()
+                .expect("the top group")
+                .series
+                .push(operand);
             // An operator, a separator or a closing parenthesis may follow.
             loop {
                 let j = ws(i);
@@ -486,13 +631,17 @@ impl<'s> Parser<'s> {
                 } else if let Some(rest) = j.strip_prefix("--") {
                     i = rest;
                     break;
-                } else if let (Some(rest), GroupKind::Parallel | GroupKind::Series) = (j.strip_prefix(','), group.kind) {
+                } else if let (Some(rest), GroupKind::Parallel | GroupKind::Series) =
+                    (j.strip_prefix(','), group.kind)
+                {
                     let arg = group.finish();
                     group.args.push(arg);
                     i = rest;
                     break;
-                } else if let (Some(rest), GroupKind::Paren | GroupKind::Parallel | GroupKind::Series) =
-                    (j.strip_prefix(')'), group.kind)
+                } else if let (
+                    Some(rest),
+                    GroupKind::Paren | GroupKind::Parallel | GroupKind::Series,
+                ) = (j.strip_prefix(')'), group.kind)
                 {
                     let mut g = groups.pop().expect("an open group");
                     let inner = g.finish();
@@ -501,12 +650,20 @@ impl<'s> Parser<'s> {
                         GroupKind::Paren => Expr { span, ..inner },
                         GroupKind::Parallel | GroupKind::Series => {
                             g.args.push(inner);
-                            let kind = if g.kind == GroupKind::Parallel { ExprKind::Parallel(g.args) } else { ExprKind::Series(g.args) };
+                            let kind = if g.kind == GroupKind::Parallel {
+                                ExprKind::Parallel(g.args)
+                            } else {
+                                ExprKind::Series(g.args)
+                            };
                             Expr { kind, span }
                         }
                         GroupKind::Top => unreachable!("the top group is never closed"),
                     };
-                    groups.last_mut().expect("the top group").series.push(closed);
+                    groups
+                        .last_mut()
+                        .expect("the top group")
+                        .series
+                        .push(closed);
                     i = rest;
                 } else if group.kind == GroupKind::Top {
                     return Ok((i, group.finish()));
@@ -524,12 +681,23 @@ impl<'s> Parser<'s> {
         }
     }
 
-    fn open_group(&self, groups: &mut Vec<Group>, kind: GroupKind, open: Span, at: In<'s>) -> Result<(), Fail> {
+    fn open_group(
+        &self,
+        groups: &mut Vec<Group>,
+        kind: GroupKind,
+        open: Span,
+        at: In<'s>,
+    ) -> Result<(), Fail> {
         if groups.len() > MAX_NESTING {
             let (span, _) = self.next_token(at);
             return Err(self.fail(
-                Diagnostic::new(Code::Limit, format!("expression nested more than {MAX_NESTING} levels deep"), span, "too deep")
-                    .with_help("give inner parts names with `network NAME = …` and use the names"),
+                Diagnostic::new(
+                    Code::Limit,
+                    format!("expression nested more than {MAX_NESTING} levels deep"),
+                    span,
+                    "too deep",
+                )
+                .with_help("give inner parts names with `network NAME = …` and use the names"),
             ));
         }
         groups.push(Group::new(kind, open));
@@ -545,14 +713,24 @@ impl<'s> Parser<'s> {
     }
 
     fn quantity(&mut self, i: In<'s>, what: &str) -> PResult<'s, Quantity> {
-        let Ok((rest, number)) = nom_number(i) else { return Err(self.unexpected(i, what)) };
+        let Ok((rest, number)) = nom_number(i) else {
+            return Err(self.unexpected(i, what));
+        };
         let number_span = self.span(i, rest);
         let after_space = inline_ws(rest);
         let (rest, unit) = match self.unit(after_space)? {
             Some((r, u)) => (r, Some(u)),
             None => (rest, None),
         };
-        Ok((rest, Quantity { number: number.to_owned(), number_span, unit, span: self.span(i, rest) }))
+        Ok((
+            rest,
+            Quantity {
+                number: number.to_owned(),
+                number_span,
+                unit,
+                span: self.span(i, rest),
+            },
+        ))
     }
 
     /// A unit, if one starts here. `in` cannot start a unit: it introduces bounds
@@ -578,13 +756,26 @@ impl<'s> Parser<'s> {
             factors.push(f);
             rest = r;
         }
-        Ok(Some((rest, Unit { factors, span: self.span(i, rest) })))
+        Ok(Some((
+            rest,
+            Unit {
+                factors,
+                span: self.span(i, rest),
+            },
+        )))
     }
 
     fn unit_factor(&mut self, i: In<'s>, sign: i32) -> PResult<'s, UnitFactor> {
         let (rest, id) = self.expect_ident(i, "a unit symbol such as `N`, `m`, `s` or `kg`")?;
         let Some(exp) = rest.strip_prefix('^') else {
-            return Ok((rest, UnitFactor { symbol: id.name, power: sign, span: id.span }));
+            return Ok((
+                rest,
+                UnitFactor {
+                    symbol: id.name,
+                    power: sign,
+                    span: id.span,
+                },
+            ));
         };
         let (neg, digits) = match exp.strip_prefix('-') {
             Some(d) => (true, d),
@@ -597,10 +788,22 @@ impl<'s> Parser<'s> {
         let power: i32 = match d.parse::<i32>() {
             Ok(p) if p <= 9 => p,
             _ => {
-                return Err(self.fail(Diagnostic::new(Code::BadValue, "unit powers go up to 9", span, "too large")));
+                return Err(self.fail(Diagnostic::new(
+                    Code::BadValue,
+                    "unit powers go up to 9",
+                    span,
+                    "too large",
+                )));
             }
         };
-        Ok((after, UnitFactor { symbol: id.name, power: sign * if neg { -power } else { power }, span }))
+        Ok((
+            after,
+            UnitFactor {
+                symbol: id.name,
+                power: sign * if neg { -power } else { power },
+                span,
+            },
+        ))
     }
 }
 
@@ -625,7 +828,13 @@ struct Group {
 
 impl Group {
     fn new(kind: GroupKind, open: Span) -> Group {
-        Group { kind, open, args: Vec::new(), parallel: Vec::new(), series: Vec::new() }
+        Group {
+            kind,
+            open,
+            args: Vec::new(),
+            parallel: Vec::new(),
+            series: Vec::new(),
+        }
     }
 
     fn combine(mut parts: Vec<Expr>, make: fn(Vec<Expr>) -> ExprKind) -> Expr {
@@ -633,7 +842,10 @@ impl Group {
             return parts.pop().expect("one part");
         }
         let span = parts[0].span.to(parts[parts.len() - 1].span);
-        Expr { kind: make(parts), span }
+        Expr {
+            kind: make(parts),
+            span,
+        }
     }
 
     fn end_series(&mut self) {
@@ -657,35 +869,59 @@ mod tests {
         p.tree
     }
     fn errors(src: &str) -> Vec<String> {
-        parse(src).diagnostics.into_iter().map(|d| d.message).collect()
+        parse(src)
+            .diagnostics
+            .into_iter()
+            .map(|d| d.message)
+            .collect()
     }
 
     #[test]
     fn precedence_series_binds_tighter() {
         let f = ok("network n = spring(k) | damper(c) -- inerter(b)\n");
-        let Item::Network(n) = &f.items[0] else { panic!() };
-        let NetworkBody::Expr(e) = &n.body else { panic!() };
-        let ExprKind::Parallel(parts) = &e.kind else { panic!("{e:?}") };
-        assert!(matches!(parts[0].kind, ExprKind::Element(ElementKind::Spring, _)));
+        let Item::Network(n) = &f.items[0] else {
+            panic!()
+        };
+        let NetworkBody::Expr(e) = &n.body else {
+            panic!()
+        };
+        let ExprKind::Parallel(parts) = &e.kind else {
+            panic!("{e:?}")
+        };
+        assert!(matches!(
+            parts[0].kind,
+            ExprKind::Element(ElementKind::Spring, _)
+        ));
         assert!(matches!(&parts[1].kind, ExprKind::Series(s) if s.len() == 2));
     }
 
     #[test]
     fn units_and_bounds() {
-        let f = ok("param c = 1.2 kN*s/m in 1e3 Ns/m .. 1400 N*s/m  # damping\nparam r = 100 lbf/in\n");
-        let Item::Param(p) = &f.items[0] else { panic!() };
+        let f =
+            ok("param c = 1.2 kN*s/m in 1e3 Ns/m .. 1400 N*s/m  # damping\nparam r = 100 lbf/in\n");
+        let Item::Param(p) = &f.items[0] else {
+            panic!()
+        };
         assert_eq!(p.value.number, "1.2");
         let u = p.value.unit.as_ref().unwrap();
-        let syms: Vec<_> = u.factors.iter().map(|f| (f.symbol.as_str(), f.power)).collect();
+        let syms: Vec<_> = u
+            .factors
+            .iter()
+            .map(|f| (f.symbol.as_str(), f.power))
+            .collect();
         assert_eq!(syms, [("kN", 1), ("s", 1), ("m", -1)]);
         assert!(p.bounds.is_some());
-        let Item::Param(r) = &f.items[1] else { panic!() };
+        let Item::Param(r) = &f.items[1] else {
+            panic!()
+        };
         assert_eq!(r.value.unit.as_ref().unwrap().factors[1].symbol, "in");
     }
 
     #[test]
     fn keywords_are_contextual() {
-        ok("network series = spring(k) -- spring(k)\nnetwork parallel = series | series(series, series)\n");
+        ok(
+            "network series = spring(k) -- spring(k)\nnetwork parallel = series | series(series, series)\n",
+        );
     }
 
     #[test]
@@ -703,14 +939,24 @@ mod tests {
         let src = "network g {\n  terminals a, b\n  spring(k) a\n  damper(c) a b\n  inerter(\n}\n";
         let p = parse(src);
         assert_eq!(p.diagnostics.len(), 2, "{:#?}", p.diagnostics);
-        assert!(p.diagnostics[1].message.contains("inside `inerter(…)`, found `}`"));
+        assert!(
+            p.diagnostics[1]
+                .message
+                .contains("inside `inerter(…)`, found `}`")
+        );
         assert!(p.tree.items.is_empty(), "a netlist with errors is left out");
         assert_eq!(p.tree.broken[0].name, "g", "but its name is kept");
     }
 
     #[test]
     fn nesting_limit() {
-        let deep = |n: usize| format!("network n = {}spring(k){}\n", "(\n".repeat(n), ")\n".repeat(n));
+        let deep = |n: usize| {
+            format!(
+                "network n = {}spring(k){}\n",
+                "(\n".repeat(n),
+                ")\n".repeat(n)
+            )
+        };
         ok(&deep(512));
         let errs = errors(&deep(10_000));
         assert_eq!(errs.len(), 1);

@@ -1,0 +1,822 @@
+//! Lowering: names resolved in one namespace, parameters evaluated (with overrides), every
+//! network expanded into a validated two-terminal multigraph.
+
+use std::collections::HashMap;
+
+use mechnet_algebra::BigRational;
+use mechnet_syntax::ast::{self, ElementKind, Expr, ExprKind, Item, NetworkBody, Value};
+use mechnet_syntax::limits::MAX_ELEMENTS;
+use mechnet_syntax::{Code, Diagnostic, Span, parse_quantity};
+use num_traits::Signed;
+use petgraph::graph::{NodeIndex, UnGraph};
+
+use crate::ir::{Element, ElementValue, Form, Network, Node, Parameter};
+use crate::suggest::closest;
+use crate::units::{Dimension, format_si, resolve_quantity};
+
+/// A `--set NAME=VALUE` override of a parameter's value; `value` may carry a unit.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Override {
+    /// The parameter.
+    pub name: String,
+    /// The new value as written, e.g. `25 kN/m` or `25000`.
+    pub value: String,
+}
+
+/// The resolved content of a file.
+#[derive(Clone, Debug, Default)]
+pub struct Lowered {
+    /// Parameters that resolved, in source order.
+    pub parameters: Vec<Parameter>,
+    /// Networks that lowered without error, in source order.
+    pub networks: Vec<Network>,
+}
+
+/// What a name refers to.
+#[derive(Clone, Copy)]
+enum Entry {
+    /// Index into the parameter list.
+    Param(usize),
+    /// Index into the file's items.
+    Network(usize),
+    /// Declared, but unusable because of an earlier error (already reported).
+    Broken,
+}
+
+/// The dimension each element's value must have.
+fn required_dimension(kind: ElementKind) -> Dimension {
+    match kind {
+        ElementKind::Spring => Dimension::STIFFNESS,
+        ElementKind::Damper => Dimension::DAMPING,
+        ElementKind::Inerter => Dimension::MASS,
+    }
+}
+
+fn quantity_name(kind: ElementKind) -> &'static str {
+    match kind {
+        ElementKind::Spring => "stiffness",
+        ElementKind::Damper => "damping",
+        ElementKind::Inerter => "inertance",
+    }
+}
+
+/// Resolves a parsed file. Returns what resolved, and a diagnostic for everything that did not.
+pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnostic>) {
+    let mut l = Lowerer {
+        file,
+        names: HashMap::new(),
+        params: Vec::new(),
+        diags: Vec::new(),
+        lowered: HashMap::new(),
+    };
+    l.declare();
+    l.apply_overrides(overrides);
+    let order = l.network_order();
+    for item in order {
+        let Item::Network(decl) = &file.items[item] else {
+            continue;
+        };
+        if let Some(net) = l.network(decl) {
+            l.lowered.insert(item, net);
+        }
+    }
+    let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
+    networks.sort_by_key(|(i, _)| *i);
+    let lowered = Lowered {
+        parameters: l.params,
+        networks: networks.into_iter().map(|(_, n)| n).collect(),
+    };
+    let mut diags = l.diags;
+    diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
+    (lowered, diags)
+}
+
+struct Lowerer<'a> {
+    file: &'a ast::File,
+    names: HashMap<&'a str, (Entry, Span)>,
+    params: Vec<Parameter>,
+    diags: Vec<Diagnostic>,
+    /// Lowered networks by item index.
+    lowered: HashMap<usize, Network>,
+}
+
+impl<'a> Lowerer<'a> {
+    fn declare(&mut self) {
+        for (index, item) in self.file.items.iter().enumerate() {
+            let name = item.name();
+            if let Some((_, first)) = self.names.get(name.name.as_str()) {
+                self.diags.push(
+                    Diagnostic::new(Code::DuplicateName, format!("`{}` is declared twice", name.name), name.span, "declared again here")
+                        .with_label(*first, "first declared here")
+                        .with_help("rename one of them: parameters, networks and everything else in a file share one namespace"),
+                );
+                continue;
+            }
+            let entry = match item {
+                Item::Param(p) => match self.parameter(p) {
+                    Some(param) => {
+                        self.params.push(param);
+                        Entry::Param(self.params.len() - 1)
+                    }
+                    None => Entry::Broken,
+                },
+                Item::Network(_) => Entry::Network(index),
+            };
+            self.names.insert(&name.name, (entry, name.span));
+        }
+        for b in &self.file.broken {
+            self.names.entry(&b.name).or_insert((Entry::Broken, b.span));
+        }
+    }
+
+    fn parameter(&mut self, p: &ast::Param) -> Option<Parameter> {
+        let (value, mut dim) = self.resolve(&p.value)?;
+        let mut bounds = None;
+        if let Some(b) = &p.bounds {
+            let (lower, ldim) = self.resolve(&b.lower)?;
+            let (upper, udim) = self.resolve(&b.upper)?;
+            for (q, d, which) in [
+                (&b.lower, ldim, "lower bound"),
+                (&b.upper, udim, "upper bound"),
+            ] {
+                match (dim, d) {
+                    (Some(v), Some(d)) if v != d => {
+                        self.diags.push(
+                            Diagnostic::new(
+                                Code::WrongDimension,
+                                format!(
+                                    "the {which} of `{}` is {}, but its value is {}",
+                                    p.name.name,
+                                    d.describe(),
+                                    v.describe()
+                                ),
+                                q.span,
+                                "wrong dimension",
+                            )
+                            .with_label(p.value.span, "the value")
+                            .with_help(
+                                "write the bounds in a unit of the same dimension as the value",
+                            ),
+                        );
+                        return None;
+                    }
+                    (None, Some(d)) => dim = Some(d),
+                    _ => {}
+                }
+            }
+            if lower > upper {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::OutOfBounds,
+                        format!("the bounds of `{}` are reversed", p.name.name),
+                        b.span,
+                        "lower bound above upper bound",
+                    )
+                    .with_help("write the smaller bound first: `in LOW .. HIGH`"),
+                );
+                return None;
+            }
+            if value < lower || value > upper {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::OutOfBounds,
+                        format!(
+                            "`{}` = {} lies outside its bounds {} .. {}",
+                            p.name.name,
+                            format_si(&value, dim),
+                            format_si(&lower, dim),
+                            format_si(&upper, dim)
+                        ),
+                        p.value.span,
+                        "outside the bounds",
+                    )
+                    .with_label(b.span, "bounds declared here")
+                    .with_help("change the value or widen the bounds"),
+                );
+                return None;
+            }
+            bounds = Some((lower, upper));
+        }
+        Some(Parameter {
+            name: p.name.name.clone(),
+            value,
+            dimension: dim,
+            bounds,
+            overridden: false,
+            span: p.span,
+        })
+    }
+
+    fn resolve(&mut self, q: &ast::Quantity) -> Option<(BigRational, Option<Dimension>)> {
+        resolve_quantity(q).map_err(|d| self.diags.push(d)).ok()
+    }
+
+    fn apply_overrides(&mut self, overrides: &[Override]) {
+        for o in overrides {
+            let what = format!("--set {}={}", o.name, o.value);
+            let fail = |message: String| {
+                Diagnostic::unlocated(Code::BadOverride, format!("{what}: {message}"))
+            };
+            let index = match self.names.get(o.name.as_str()) {
+                Some((Entry::Param(i), _)) => *i,
+                Some((Entry::Broken, _)) => continue,
+                Some((Entry::Network(_), _)) => {
+                    self.diags
+                        .push(fail(format!("`{}` is a network, not a parameter", o.name)));
+                    continue;
+                }
+                None => {
+                    let names = self.params.iter().map(|p| p.name.as_str());
+                    let help = match closest(&o.name, names) {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => format!(
+                            "the parameters are: {}",
+                            self.params
+                                .iter()
+                                .map(|p| format!("`{}`", p.name))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    };
+                    self.diags
+                        .push(fail(format!("no parameter named `{}`", o.name)).with_help(help));
+                    continue;
+                }
+            };
+            let resolved = parse_quantity(&o.value).and_then(|q| resolve_quantity(&q));
+            let (value, dim) =
+                match resolved {
+                    Ok(v) => v,
+                    Err(d) => {
+                        self.diags.push(fail(d.message).with_help(
+                            "write a number with an optional unit, e.g. `--set k=25kN/m`",
+                        ));
+                        continue;
+                    }
+                };
+            let p = &self.params[index];
+            if let (Some(pd), Some(d)) = (p.dimension, dim)
+                && pd != d
+            {
+                let d = fail(format!(
+                    "`{}` is {}, but the value is {}",
+                    p.name,
+                    pd.describe(),
+                    d.describe()
+                ))
+                .with_label(p.span, "declared here");
+                self.diags.push(d);
+                continue;
+            }
+            if let Some((lo, hi)) = &p.bounds
+                && (&value < lo || &value > hi)
+            {
+                let d = fail(format!(
+                    "{} lies outside the bounds {} .. {} of `{}`",
+                    format_si(&value, p.dimension),
+                    format_si(lo, p.dimension),
+                    format_si(hi, p.dimension),
+                    p.name
+                ))
+                .with_label(p.span, "bounds declared here")
+                .with_help("choose a value within the bounds, or widen them in the file");
+                self.diags.push(d);
+                continue;
+            }
+            let p = &mut self.params[index];
+            p.value = value;
+            p.overridden = true;
+        }
+    }
+
+    /// Network items in dependency order (each after the networks it names). Networks in a
+    /// reference cycle are reported and left out.
+    fn network_order(&mut self) -> Vec<usize> {
+        let deps: HashMap<usize, Vec<(usize, Span)>> = self
+            .file
+            .items
+            .iter()
+            .enumerate()
+            .filter_map(|(i, item)| match item {
+                Item::Network(n) if matches!(self.names.get(n.name.name.as_str()), Some((Entry::Network(j), _)) if *j == i) => {
+                    Some((i, self.references(n)))
+                }
+                _ => None,
+            })
+            .collect();
+        let mut keys: Vec<usize> = deps.keys().copied().collect();
+        keys.sort_unstable();
+        // Iterative depth-first search: 0 unvisited, 1 on the stack, 2 done.
+        let mut state: HashMap<usize, u8> = HashMap::new();
+        let mut in_cycle = std::collections::HashSet::new();
+        let mut order = Vec::new();
+        for &root in &keys {
+            if state.get(&root).is_some() {
+                continue;
+            }
+            let mut stack: Vec<(usize, usize)> = vec![(root, 0)];
+            state.insert(root, 1);
+            while let Some(&mut (node, ref mut next)) = stack.last_mut() {
+                let edges = &deps[&node];
+                if *next == edges.len() {
+                    stack.pop();
+                    state.insert(node, 2);
+                    order.push(node);
+                    continue;
+                }
+                let (child, _) = edges[*next];
+                *next += 1;
+                match state.get(&child) {
+                    None => {
+                        state.insert(child, 1);
+                        stack.push((child, 0));
+                    }
+                    Some(1) => {
+                        let from = stack
+                            .iter()
+                            .position(|&(n, _)| n == child)
+                            .expect("on the stack");
+                        let cycle: Vec<usize> = stack[from..].iter().map(|&(n, _)| n).collect();
+                        self.report_cycle(&cycle, &deps);
+                        in_cycle.extend(cycle);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        order.retain(|i| !in_cycle.contains(i));
+        order
+    }
+
+    fn report_cycle(&mut self, cycle: &[usize], deps: &HashMap<usize, Vec<(usize, Span)>>) {
+        let name = |i: usize| self.file.items[i].name().name.clone();
+        let reference = |from: usize, to: usize| {
+            deps[&from]
+                .iter()
+                .find(|(c, _)| *c == to)
+                .map(|(_, s)| *s)
+                .expect("edge")
+        };
+        let first = reference(cycle[cycle.len() - 1], cycle[0]);
+        let d = if cycle.len() == 1 {
+            Diagnostic::new(
+                Code::ReferenceCycle,
+                format!("network `{}` refers to itself", name(cycle[0])),
+                first,
+                "refers to itself",
+            )
+        } else {
+            let names: Vec<String> = cycle.iter().map(|&i| format!("`{}`", name(i))).collect();
+            let mut d = Diagnostic::new(
+                Code::ReferenceCycle,
+                format!(
+                    "networks {} refer to each other in a cycle",
+                    names.join(", ")
+                ),
+                first,
+                format!(
+                    "`{}` refers to `{}`",
+                    name(cycle[cycle.len() - 1]),
+                    name(cycle[0])
+                ),
+            );
+            for w in cycle.windows(2) {
+                d = d.with_label(
+                    reference(w[0], w[1]),
+                    format!("`{}` refers to `{}`", name(w[0]), name(w[1])),
+                );
+            }
+            d
+        };
+        self.diags.push(d.with_help(
+            "a network cannot contain itself; break the cycle by writing one of them out in full",
+        ));
+    }
+
+    /// The networks a declaration names, with where it names them.
+    fn references(&self, n: &ast::Network) -> Vec<(usize, Span)> {
+        let mut stack: Vec<&Expr> = match &n.body {
+            NetworkBody::Expr(e) => vec![e],
+            NetworkBody::Graph(g) => g.branches.iter().map(|b| &b.element).collect(),
+        };
+        let mut out = Vec::new();
+        while let Some(e) = stack.pop() {
+            match &e.kind {
+                ExprKind::Parallel(parts) | ExprKind::Series(parts) => stack.extend(parts),
+                ExprKind::Ref(id) => {
+                    if let Some((Entry::Network(i), _)) = self.names.get(id.name.as_str()) {
+                        out.push((*i, id.span));
+                    }
+                }
+                ExprKind::Element(..) => {}
+            }
+        }
+        out
+    }
+
+    fn network(&mut self, decl: &'a ast::Network) -> Option<Network> {
+        let mut graph = UnGraph::<Node, Element>::new_undirected();
+        let mut ok = true;
+        let (top, bottom, form) = match &decl.body {
+            NetworkBody::Expr(e) => {
+                let top = graph.add_node(Node::default());
+                let bottom = graph.add_node(Node::default());
+                self.expr(e, top, bottom, &mut graph, &mut ok);
+                (top, bottom, Form::Expression)
+            }
+            NetworkBody::Graph(g) => {
+                let (top, bottom) = self.netlist(decl, g, &mut graph, &mut ok)?;
+                (top, bottom, Form::Netlist)
+            }
+        };
+        ok.then(|| Network {
+            name: decl.name.name.clone(),
+            span: decl.span,
+            form,
+            graph,
+            top,
+            bottom,
+        })
+    }
+
+    fn netlist(
+        &mut self,
+        decl: &ast::Network,
+        g: &'a ast::Graph,
+        graph: &mut UnGraph<Node, Element>,
+        ok: &mut bool,
+    ) -> Option<(NodeIndex, NodeIndex)> {
+        let name = &decl.name.name;
+        let Some(t) = &g.terminals else {
+            self.diags.push(
+                Diagnostic::new(Code::MissingTerminal, format!("netlist `{name}` has no `terminals` line"), g.span, "no terminals declared")
+                    .with_help("add a line `terminals top, bottom` naming the two nodes the network is measured between"),
+            );
+            return None;
+        };
+        if t.first.name == t.second.name {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::MissingTerminal,
+                    format!("the terminals of `{name}` are the same node"),
+                    t.span,
+                    "both terminals are the same",
+                )
+                .with_help("name two different nodes"),
+            );
+            return None;
+        }
+        let mut nodes: HashMap<&str, (NodeIndex, Span)> = HashMap::new();
+        let mut node = |id: &'a ast::Ident, graph: &mut UnGraph<Node, Element>| {
+            nodes
+                .entry(id.name.as_str())
+                .or_insert_with(|| {
+                    (
+                        graph.add_node(Node {
+                            name: Some(id.name.clone()),
+                        }),
+                        id.span,
+                    )
+                })
+                .0
+        };
+        let top = node(&t.first, graph);
+        let bottom = node(&t.second, graph);
+        // The netlist's own topology: branch i joins ends[i].
+        let mut ends = Vec::new();
+        for b in &g.branches {
+            let (from, to) = (node(&b.from, graph), node(&b.to, graph));
+            if from == to {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DisconnectedNode,
+                        format!(
+                            "both ends of this element are node `{}`, so it carries no force",
+                            b.from.name
+                        ),
+                        b.span,
+                        "joins a node to itself",
+                    )
+                    .with_help("connect the element between two different nodes"),
+                );
+                *ok = false;
+                continue;
+            }
+            self.expr(&b.element, from, to, graph, ok);
+            ends.push((from, to, b));
+        }
+        let span_of: HashMap<NodeIndex, (&str, Span)> =
+            nodes.iter().map(|(n, (i, s))| (*i, (*n, *s))).collect();
+        let mut neighbours: HashMap<NodeIndex, Vec<NodeIndex>> = HashMap::new();
+        for &(a, b, _) in &ends {
+            neighbours.entry(a).or_default().push(b);
+            neighbours.entry(b).or_default().push(a);
+        }
+        for v in neighbours.values_mut() {
+            v.sort_unstable();
+            v.dedup();
+        }
+        for term in [&t.first, &t.second] {
+            let idx = nodes[term.name.as_str()].0;
+            if !neighbours.contains_key(&idx) {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::MissingTerminal,
+                        format!("terminal `{}` is not connected to any element", term.name),
+                        term.span,
+                        "nothing connects here",
+                    )
+                    .with_help(format!(
+                        "connect an element to `{}`, or name another node as the terminal",
+                        term.name
+                    )),
+                );
+                *ok = false;
+            }
+        }
+        if !*ok {
+            return None;
+        }
+        let mut dangling: Vec<(NodeIndex, NodeIndex)> = neighbours
+            .iter()
+            .filter(|(n, nb)| **n != top && **n != bottom && nb.len() == 1)
+            .map(|(n, nb)| (*n, nb[0]))
+            .collect();
+        dangling.sort_unstable();
+        for (n, only) in dangling {
+            let (nname, span) = span_of[&n];
+            self.diags.push(
+                Diagnostic::new(
+                    Code::DisconnectedNode,
+                    format!("node `{nname}` connects only to `{}`, so the elements between them carry no force", span_of[&only].0),
+                    span,
+                    "a dead end",
+                )
+                .with_help(format!("connect `{nname}` to another node, or remove the elements that end there")),
+            );
+            *ok = false;
+        }
+        // Which nodes the top terminal reaches through the netlist's branches.
+        let mut reached = std::collections::HashSet::from([top]);
+        let mut frontier = vec![top];
+        while let Some(n) = frontier.pop() {
+            for &m in neighbours.get(&n).into_iter().flatten() {
+                if reached.insert(m) {
+                    frontier.push(m);
+                }
+            }
+        }
+        if !reached.contains(&bottom) {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::DisconnectedTerminals,
+                    format!(
+                        "the terminals `{}` and `{}` are not connected, so Q(s) = 0",
+                        t.first.name, t.second.name
+                    ),
+                    t.span,
+                    "no path of elements joins these",
+                )
+                .with_help("add elements that form a path from one terminal to the other"),
+            );
+            return None;
+        }
+        let mut reported = std::collections::HashSet::new();
+        for &(a, _, b) in &ends {
+            if !reached.contains(&a) && reported.insert(a) {
+                // Report each cut-off part once, at its first element.
+                let mut part = vec![a];
+                while let Some(n) = part.pop() {
+                    for &m in neighbours.get(&n).into_iter().flatten() {
+                        if reported.insert(m) {
+                            part.push(m);
+                        }
+                    }
+                }
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DisconnectedNode,
+                        "this element is not connected to the terminals",
+                        b.span,
+                        "cut off from the terminals",
+                    )
+                    .with_help("connect this part of the netlist to the rest, or remove it"),
+                );
+                *ok = false;
+            }
+        }
+        ok.then_some((top, bottom))
+    }
+
+    fn expr(
+        &mut self,
+        e: &Expr,
+        from: NodeIndex,
+        to: NodeIndex,
+        graph: &mut UnGraph<Node, Element>,
+        ok: &mut bool,
+    ) {
+        if !*ok && graph.edge_count() > MAX_ELEMENTS {
+            return;
+        }
+        match &e.kind {
+            ExprKind::Element(kind, value) => match self.element(*kind, value) {
+                Some(el) => {
+                    graph.add_edge(from, to, Element { span: e.span, ..el });
+                }
+                None => *ok = false,
+            },
+            ExprKind::Parallel(parts) => {
+                for p in parts {
+                    self.expr(p, from, to, graph, ok);
+                }
+            }
+            ExprKind::Series(parts) => {
+                let mut a = from;
+                for (i, p) in parts.iter().enumerate() {
+                    let b = if i + 1 == parts.len() {
+                        to
+                    } else {
+                        graph.add_node(Node::default())
+                    };
+                    self.expr(p, a, b, graph, ok);
+                    a = b;
+                }
+            }
+            ExprKind::Ref(id) => match self.names.get(id.name.as_str()) {
+                Some((Entry::Network(i), _)) => match self.lowered.get(i) {
+                    Some(sub) => inline(sub, from, to, graph),
+                    None => *ok = false, // failed or in a cycle: reported already
+                },
+                Some((Entry::Param(_), _)) => {
+                    self.diags.push(
+                        Diagnostic::new(Code::WrongKind, format!("`{}` is a parameter, not a network", id.name), id.span, "a parameter")
+                            .with_help(format!("use it inside an element: `spring({0})`, `damper({0})` or `inerter({0})`", id.name)),
+                    );
+                    *ok = false;
+                }
+                Some((Entry::Broken, _)) => *ok = false,
+                None => {
+                    let networks = self
+                        .file
+                        .items
+                        .iter()
+                        .filter(|i| matches!(i, Item::Network(_)))
+                        .map(|i| i.name().name.as_str());
+                    let help = match closest(&id.name, networks) {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => format!(
+                            "declare it with `network {} = …`, or use an element such as `spring(…)`",
+                            id.name
+                        ),
+                    };
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::UndefinedName,
+                            format!("no network named `{}`", id.name),
+                            id.span,
+                            "not declared",
+                        )
+                        .with_help(help),
+                    );
+                    *ok = false;
+                }
+            },
+        }
+        if graph.edge_count() > MAX_ELEMENTS && *ok {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::Limit,
+                    format!("this network has more than {MAX_ELEMENTS} elements once the networks it names are expanded"),
+                    e.span,
+                    "too many elements",
+                )
+                .with_help("mechnet reduces networks of up to 100000 elements; check for networks that name each other many times over"),
+            );
+            *ok = false;
+        }
+    }
+
+    fn element(&mut self, kind: ElementKind, value: &Value) -> Option<Element> {
+        let need = required_dimension(kind);
+        let (element_value, si, dim, declared) = match value {
+            Value::Literal(q) => {
+                let (v, d) = self.resolve(q)?;
+                (ElementValue::Literal(v.clone()), v, d, None)
+            }
+            Value::Name(id) => match self.names.get(id.name.as_str()) {
+                Some((Entry::Param(i), _)) => {
+                    let p = &self.params[*i];
+                    (
+                        ElementValue::Param(*i),
+                        p.value.clone(),
+                        p.dimension,
+                        Some((p.span, p.name.clone())),
+                    )
+                }
+                Some((Entry::Broken, _)) => return None,
+                Some((Entry::Network(_), _)) => {
+                    self.diags.push(
+                        Diagnostic::new(Code::WrongKind, format!("`{}` is a network, not a parameter", id.name), id.span, "a network")
+                            .with_help(format!("an element takes a parameter or a value; to use the network, write `{}` alone", id.name)),
+                    );
+                    return None;
+                }
+                None => {
+                    let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str()))
+                    {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => format!(
+                            "declare it with `param {} = …`, or write a value such as `24 kN/m`",
+                            id.name
+                        ),
+                    };
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::UndefinedName,
+                            format!("no parameter named `{}`", id.name),
+                            id.span,
+                            "not declared",
+                        )
+                        .with_help(help),
+                    );
+                    return None;
+                }
+            },
+        };
+        if let Some(d) = dim
+            && d != need
+        {
+            let what = match value {
+                Value::Name(id) => format!("`{}` is {}", id.name, d.describe()),
+                Value::Literal(_) => format!("this value is {}", d.describe()),
+            };
+            let mut diag = Diagnostic::new(
+                Code::WrongDimension,
+                format!("`{}` needs {}, but {what}", kind.keyword(), need.describe()),
+                value.span(),
+                format!("expected {}", need.describe()),
+            );
+            if let Some((span, name)) = &declared {
+                diag = diag.with_label(*span, format!("`{name}` declared here"));
+            }
+            self.diags.push(diag.with_help(format!(
+                "a spring takes a stiffness (N/m), a damper a damping (N*s/m), an inerter an inertance (kg); did you mean `{}({})`?",
+                match d {
+                    Dimension::STIFFNESS => "spring",
+                    Dimension::DAMPING => "damper",
+                    Dimension::MASS => "inerter",
+                    _ => kind.keyword(),
+                },
+                match value {
+                    Value::Name(id) => id.name.clone(),
+                    Value::Literal(q) => q.number.clone() + q.unit.as_ref().map_or("", |_| " …"),
+                }
+            )));
+            return None;
+        }
+        if si.is_negative() {
+            let mut diag = Diagnostic::new(
+                Code::BadValue,
+                format!("a {}'s {} must not be negative", kind.keyword(), quantity_name(kind)),
+                value.span(),
+                format!("{} here", format_si(&si, Some(need))),
+            )
+            .with_help("passive elements have positive values (zero leaves the element open); to test a non-passive admittance, write it out");
+            if let Some((span, _)) = declared {
+                diag = diag.with_label(span, "declared here");
+            }
+            self.diags.push(diag);
+            return None;
+        }
+        Some(Element {
+            kind,
+            value: element_value,
+            span: value.span(),
+        })
+    }
+}
+
+/// Copies `sub` into `graph` with its terminals placed at `from` and `to`.
+fn inline(sub: &Network, from: NodeIndex, to: NodeIndex, graph: &mut UnGraph<Node, Element>) {
+    let map: Vec<NodeIndex> = sub
+        .graph
+        .node_indices()
+        .map(|n| {
+            if n == sub.top {
+                from
+            } else if n == sub.bottom {
+                to
+            } else {
+                graph.add_node(Node::default())
+            }
+        })
+        .collect();
+    for e in sub.graph.raw_edges() {
+        graph.add_edge(
+            map[e.source().index()],
+            map[e.target().index()],
+            e.weight.clone(),
+        );
+    }
+}

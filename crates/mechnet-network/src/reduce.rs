@@ -1,0 +1,302 @@
+//! Reduction of a network to its admittance by node elimination.
+//!
+//! One mechanism serves every network: internal nodes are eliminated one at a time, fewest
+//! neighbours first, by the star–mesh (Kron) transformation — eliminating node v with
+//! neighbours u_i joined by admittances y_i adds y_i·y_j / Σy between each pair u_i, u_j —
+//! and parallel edges merge by adding their admittances. A node with two neighbours is a
+//! series reduction (y₁y₂/(y₁+y₂)), so on a series-parallel network this *is* series-parallel
+//! reduction; a network is series-parallel exactly when no eliminated node ever has more than
+//! two neighbours. Otherwise (a bridge) the same steps are Gaussian elimination of the nodal
+//! admittance matrix, i.e. general nodal analysis. The result is the admittance left between
+//! the two terminals.
+
+use std::cmp::Reverse;
+use std::collections::{BTreeMap, BinaryHeap};
+use std::convert::Infallible;
+
+use mechnet_algebra::{BigInt, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit};
+use mechnet_syntax::{Code, Diagnostic};
+use num_traits::One;
+use serde::Serialize;
+
+use crate::ir::{Element, ElementValue, Network, Parameter};
+
+/// How a network reduced.
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize)]
+pub enum Structure {
+    /// By series and parallel steps alone.
+    #[serde(rename = "series-parallel")]
+    SeriesParallel,
+    /// Needed general nodal elimination (e.g. a bridge).
+    #[serde(rename = "graph")]
+    General,
+}
+
+impl Structure {
+    /// `series-parallel` or `graph`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Structure::SeriesParallel => "series-parallel",
+            Structure::General => "graph",
+        }
+    }
+}
+
+/// Q(s) in the parameters' names, with the names its variables stand for.
+#[derive(Clone, PartialEq, Debug)]
+pub struct SymbolicAdmittance {
+    /// N/D; variable `i ≥ 1` of each monomial is `symbols[i - 1]`, variable 0 is `s`.
+    pub function: SymbolicFn,
+    /// The parameter names, sorted.
+    pub symbols: Vec<String>,
+}
+
+impl SymbolicAdmittance {
+    /// The numerator, e.g. `b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2`.
+    pub fn num_display(&self) -> String {
+        self.function.num.display(&self.symbols)
+    }
+
+    /// The denominator.
+    pub fn den_display(&self) -> String {
+        self.function.den.display(&self.symbols)
+    }
+
+    /// `N / D`.
+    pub fn display(&self) -> String {
+        self.function.display(&self.symbols)
+    }
+}
+
+/// A network's admittance Q(s) = force / relative velocity.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Admittance {
+    /// Exact, for the parameters' values, in lowest terms.
+    pub exact: RationalFn,
+    /// Symbolic in the parameters, or why it was given up (or `None` if not asked for).
+    pub symbolic: Option<Result<SymbolicAdmittance, SymbolicLimit>>,
+}
+
+/// What reducing a network found.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Reduction {
+    /// Series-parallel or general.
+    pub structure: Structure,
+    /// Q(s).
+    pub admittance: Admittance,
+}
+
+/// What to compute.
+#[derive(Clone, Copy, Debug)]
+pub struct ReduceOptions {
+    /// Also compute Q(s) symbolically in the parameters.
+    pub symbolic: bool,
+}
+
+impl Default for ReduceOptions {
+    fn default() -> Self {
+        ReduceOptions { symbolic: true }
+    }
+}
+
+/// Reduces a network to its admittance.
+///
+/// Fails only when Q(s) is identically zero for the parameters' values (every path between
+/// the terminals passes through an element whose value is zero).
+pub fn reduce(
+    network: &Network,
+    parameters: &[Parameter],
+    options: ReduceOptions,
+) -> Result<Reduction, Diagnostic> {
+    let (exact, structure) = match eliminate(network, |e| {
+        Ok::<_, Infallible>(exact_weight(e, parameters))
+    }) {
+        Ok(r) => r,
+        Err(never) => match never {},
+    };
+    if exact.is_zero() {
+        return Err(Diagnostic::new(
+            Code::DisconnectedTerminals,
+            format!("the admittance of `{}` is zero for these parameter values", network.name),
+            network.span,
+            "no force passes between the terminals",
+        )
+        .with_help("every path between the terminals has an element whose value is zero; give those elements nonzero values"));
+    }
+    let symbolic = options.symbolic.then(|| symbolic(network, parameters));
+    Ok(Reduction {
+        structure,
+        admittance: Admittance { exact, symbolic },
+    })
+}
+
+fn exact_weight(e: &Element, parameters: &[Parameter]) -> RationalFn {
+    RationalFn::monomial(e.si_value(parameters), e.s_power())
+}
+
+fn symbolic(
+    network: &Network,
+    parameters: &[Parameter],
+) -> Result<SymbolicAdmittance, SymbolicLimit> {
+    let mut used: Vec<usize> = network
+        .graph
+        .edge_weights()
+        .filter_map(|e| match e.value {
+            ElementValue::Param(i) => Some(i),
+            ElementValue::Literal(_) => None,
+        })
+        .collect();
+    used.sort_unstable_by(|a, b| parameters[*a].name.cmp(&parameters[*b].name));
+    used.dedup();
+    if used.len() > MAX_VARS - 1 {
+        return Err(SymbolicLimit::Symbols);
+    }
+    let var_of = |param: usize| used.iter().position(|&u| u == param).expect("collected") + 1;
+    let s = Mono::var(0, 1);
+    let (function, _) = eliminate(network, |e| {
+        // value · s^power with value a symbol or a literal p/q.
+        let (mut num, mut den) = match &e.value {
+            ElementValue::Param(i) => (
+                MPoly::term(Mono::var(var_of(*i), 1), BigInt::one()),
+                MPoly::constant(BigInt::one()),
+            ),
+            ElementValue::Literal(v) => (
+                MPoly::constant(v.numer().clone()),
+                MPoly::constant(v.denom().clone()),
+            ),
+        };
+        match e.s_power() {
+            1 => num = num.mul_term(&s, &BigInt::one())?,
+            -1 => den = den.mul_term(&s, &BigInt::one())?,
+            _ => {}
+        }
+        Ok(SymbolicFn::new(num, den).expect("nonzero denominator"))
+    })?;
+    Ok(SymbolicAdmittance {
+        function,
+        symbols: used.iter().map(|&i| parameters[i].name.clone()).collect(),
+    })
+}
+
+/// Admittances that node elimination can combine.
+trait Weight: Clone {
+    type Error;
+    fn zero() -> Self;
+    fn is_zero(&self) -> bool;
+    fn add(&self, other: &Self) -> Result<Self, Self::Error>;
+    /// `a · b / sum`, with `sum` nonzero.
+    fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, Self::Error>;
+}
+
+impl Weight for RationalFn {
+    type Error = Infallible;
+    fn zero() -> Self {
+        RationalFn::zero()
+    }
+    fn is_zero(&self) -> bool {
+        RationalFn::is_zero(self)
+    }
+    fn add(&self, other: &Self) -> Result<Self, Infallible> {
+        Ok(RationalFn::add(self, other))
+    }
+    fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, Infallible> {
+        Ok(a.mul(b).div(sum).expect("nonzero sum"))
+    }
+}
+
+impl Weight for SymbolicFn {
+    type Error = SymbolicLimit;
+    fn zero() -> Self {
+        SymbolicFn::zero()
+    }
+    fn is_zero(&self) -> bool {
+        SymbolicFn::is_zero(self)
+    }
+    fn add(&self, other: &Self) -> Result<Self, SymbolicLimit> {
+        SymbolicFn::add(self, other)
+    }
+    fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, SymbolicLimit> {
+        Ok(a.mul(b)?.div(sum)?.expect("nonzero sum"))
+    }
+}
+
+/// Eliminates every internal node; returns the admittance between the terminals and whether
+/// only series and parallel steps were needed.
+fn eliminate<W: Weight>(
+    network: &Network,
+    weight: impl Fn(&Element) -> Result<W, W::Error>,
+) -> Result<(W, Structure), W::Error> {
+    let n = network.graph.node_count();
+    // Merged edges: adjacency maps a neighbour to an index into `weights`.
+    let mut adjacency: Vec<BTreeMap<usize, usize>> = vec![BTreeMap::new(); n];
+    let mut weights: Vec<W> = Vec::new();
+    let connect = |adjacency: &mut Vec<BTreeMap<usize, usize>>,
+                   weights: &mut Vec<W>,
+                   a: usize,
+                   b: usize,
+                   w: W| {
+        match adjacency[a].get(&b) {
+            Some(&id) => weights[id] = weights[id].add(&w)?,
+            None => {
+                weights.push(w);
+                adjacency[a].insert(b, weights.len() - 1);
+                adjacency[b].insert(a, weights.len() - 1);
+            }
+        }
+        Ok::<_, W::Error>(())
+    };
+    for e in network.graph.raw_edges() {
+        let (a, b) = (e.source().index(), e.target().index());
+        if a != b {
+            connect(&mut adjacency, &mut weights, a, b, weight(&e.weight)?)?;
+        }
+    }
+    let (top, bottom) = (network.top.index(), network.bottom.index());
+    let mut alive = vec![true; n];
+    let mut structure = Structure::SeriesParallel;
+    // Fewest neighbours first (ties: lowest index), from a heap whose stale entries (the
+    // degree has changed since) are skipped.
+    let mut queue: BinaryHeap<Reverse<(usize, usize)>> = (0..n)
+        .filter(|&v| v != top && v != bottom)
+        .map(|v| Reverse((adjacency[v].len(), v)))
+        .collect();
+    while let Some(Reverse((degree, v))) = queue.pop() {
+        if !alive[v] || degree != adjacency[v].len() {
+            continue;
+        }
+        alive[v] = false;
+        let star = std::mem::take(&mut adjacency[v]);
+        if star.len() > 2 {
+            structure = Structure::General;
+        }
+        for u in star.keys() {
+            adjacency[*u].remove(&v);
+        }
+        let arms: Vec<(usize, W)> = star
+            .into_iter()
+            .map(|(u, id)| (u, weights[id].clone()))
+            .collect();
+        let mut sum = W::zero();
+        for (_, w) in &arms {
+            sum = sum.add(w)?;
+        }
+        if sum.is_zero() {
+            continue; // every element at this node is open
+        }
+        for i in 0..arms.len() {
+            for j in i + 1..arms.len() {
+                let w = W::mesh(&arms[i].1, &arms[j].1, &sum)?;
+                connect(&mut adjacency, &mut weights, arms[i].0, arms[j].0, w)?;
+            }
+        }
+        for (u, _) in &arms {
+            if *u != top && *u != bottom {
+                queue.push(Reverse((adjacency[*u].len(), *u)));
+            }
+        }
+    }
+    let q = adjacency[top]
+        .get(&bottom)
+        .map_or_else(W::zero, |&id| weights[id].clone());
+    Ok((q, structure))
+}

@@ -1,0 +1,89 @@
+//! mechnet as a library: compile `.mnet` source into networks with their exact and symbolic
+//! admittance Q(s), and render diagnostics the way the command line does.
+//!
+//! ```
+//! let src = "param k = 24 kN/m\nparam c = 1200 N*s/m\nnetwork base = spring(k) | damper(c)\n";
+//! let module = mechnet::compile(src, &mechnet::CompileOptions::default()).unwrap();
+//! let base = module.network("base").unwrap();
+//! assert_eq!(base.reduction.admittance.symbolic.as_ref().unwrap().as_ref().unwrap().display(), "(c*s + k) / s");
+//! // Exact coefficients, ascending in s, denominator monic: (1200 s + 24000) / s.
+//! let (num, den) = base.reduction.admittance.exact.coefficients_f64();
+//! assert_eq!((num, den), (vec![24000.0, 1200.0], vec![0.0, 1.0]));
+//! ```
+//!
+//! API boundary: this crate does no I/O. The command line (`mechnet-cli`) reads files, prints,
+//! and chooses exit codes.
+
+mod render;
+pub mod report;
+
+pub use mechnet_algebra as algebra;
+pub use mechnet_network::{
+    Admittance, Element, ElementKind, ElementValue, Form, Network, Override, Parameter,
+    ReduceOptions, Reduction, Structure, SymbolicAdmittance, units,
+};
+pub use mechnet_syntax::{Code, Diagnostic, Label, Span, ast, limits};
+pub use render::render_diagnostics;
+
+/// How to compile.
+#[derive(Clone, Debug, Default)]
+pub struct CompileOptions {
+    /// `--set NAME=VALUE` overrides, applied in order.
+    pub overrides: Vec<Override>,
+    /// Leave out the symbolic Q(s) (it grows quickly with network size; the exact numeric
+    /// result does not need it).
+    pub numeric_only: bool,
+}
+
+/// A network together with its reduction.
+#[derive(Clone, Debug)]
+pub struct CompiledNetwork {
+    /// The lowered network.
+    pub network: Network,
+    /// Its admittance and structure.
+    pub reduction: Reduction,
+}
+
+/// Everything a file defines, resolved and reduced.
+#[derive(Clone, Debug)]
+pub struct Module {
+    /// The parameters, with overrides applied.
+    pub parameters: Vec<Parameter>,
+    /// Every network, in source order.
+    pub networks: Vec<CompiledNetwork>,
+}
+
+impl Module {
+    /// The network with this name.
+    pub fn network(&self, name: &str) -> Option<&CompiledNetwork> {
+        self.networks.iter().find(|n| n.network.name == name)
+    }
+}
+
+/// Parses, resolves and reduces a whole source file. On failure, returns every diagnostic
+/// found (syntax errors and resolution errors alike), in source order.
+pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
+    let parsed = mechnet_syntax::parse(source);
+    let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides);
+    let mut diagnostics = parsed.diagnostics;
+    diagnostics.extend(semantic);
+    let reduce_options = ReduceOptions {
+        symbolic: !options.numeric_only,
+    };
+    let mut networks = Vec::with_capacity(lowered.networks.len());
+    for network in lowered.networks {
+        match mechnet_network::reduce(&network, &lowered.parameters, reduce_options) {
+            Ok(reduction) => networks.push(CompiledNetwork { network, reduction }),
+            Err(d) => diagnostics.push(d),
+        }
+    }
+    if diagnostics.is_empty() {
+        Ok(Module {
+            parameters: lowered.parameters,
+            networks,
+        })
+    } else {
+        diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
+        Err(diagnostics)
+    }
+}

@@ -1,0 +1,93 @@
+//! Serialisable reports: the JSON the command line prints, available to library users.
+
+use serde::Serialize;
+
+use crate::{CompiledNetwork, Form, Module};
+
+/// `{"networks": [...]}`, the output of `mechnet compile --json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct CompileReport {
+    /// One entry a network.
+    pub networks: Vec<NetworkReport>,
+}
+
+/// One network's structure and admittance.
+#[derive(Clone, Debug, Serialize)]
+pub struct NetworkReport {
+    /// Its name.
+    pub name: String,
+    /// `series-parallel` or `graph`: how it reduced.
+    pub kind: &'static str,
+    /// `expression` or `netlist`: how it was written.
+    pub form: &'static str,
+    /// Number of springs, dampers and inerters.
+    pub elements: usize,
+    /// Q(s).
+    pub admittance: AdmittanceReport,
+}
+
+/// Q(s) = N(s)/D(s).
+#[derive(Clone, Debug, Serialize)]
+pub struct AdmittanceReport {
+    /// N's coefficients, ascending powers of s, scaled so that D's highest coefficient is 1;
+    /// each is the exact lowest-terms coefficient rounded to the nearest f64.
+    pub num: Vec<f64>,
+    /// D's coefficients, likewise; the last is 1.
+    pub den: Vec<f64>,
+    /// N's coefficients in lowest terms as exact integers (decimal strings), ascending.
+    pub num_exact: Vec<String>,
+    /// D's coefficients, likewise.
+    pub den_exact: Vec<String>,
+    /// N in the parameters, e.g. `b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2`; null when not computed.
+    pub num_symbolic: Option<String>,
+    /// D in the parameters.
+    pub den_symbolic: Option<String>,
+    /// Why the symbolic form was given up, when it was.
+    pub symbolic_limit: Option<String>,
+}
+
+impl NetworkReport {
+    /// The report for one compiled network.
+    pub fn new(n: &CompiledNetwork) -> NetworkReport {
+        let a = &n.reduction.admittance;
+        let (num, den) = a.exact.coefficients_f64();
+        let exact =
+            |p: &crate::algebra::ZPoly| p.coeffs().iter().map(ToString::to_string).collect();
+        let (num_symbolic, den_symbolic, symbolic_limit) = match &a.symbolic {
+            Some(Ok(s)) => (Some(s.num_display()), Some(s.den_display()), None),
+            Some(Err(limit)) => (None, None, Some(format!("symbolic form given up: {limit}"))),
+            None => (None, None, None),
+        };
+        NetworkReport {
+            name: n.network.name.clone(),
+            kind: n.reduction.structure.as_str(),
+            form: match n.network.form {
+                Form::Expression => "expression",
+                Form::Netlist => "netlist",
+            },
+            elements: n.network.element_count(),
+            admittance: AdmittanceReport {
+                num,
+                den,
+                num_exact: exact(a.exact.num()),
+                den_exact: exact(a.exact.den()),
+                num_symbolic,
+                den_symbolic,
+                symbolic_limit,
+            },
+        }
+    }
+}
+
+impl CompileReport {
+    /// The report for the chosen networks of a module (all when `only` is empty).
+    pub fn new(module: &Module, only: &[String]) -> CompileReport {
+        let networks = module
+            .networks
+            .iter()
+            .filter(|n| only.is_empty() || only.contains(&n.network.name))
+            .map(NetworkReport::new)
+            .collect();
+        CompileReport { networks }
+    }
+}

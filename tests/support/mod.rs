@@ -1,0 +1,85 @@
+//! Independent ways to compute an admittance, for checking the reduction against.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+
+use mechnet::SymbolicAdmittance;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+/// An element's admittance at `s`: k/s, c or b·s.
+pub fn element(kind: &str, value: f64, s: Complex64) -> Complex64 {
+    match kind {
+        "spring" => value / s,
+        "damper" => Complex64::new(value, 0.0),
+        "inerter" => s * value,
+        other => panic!("unknown element {other}"),
+    }
+}
+
+/// The admittance between `top` and `bottom` of a netlist, by solving the nodal equations
+/// Y·v = i directly in complex arithmetic (LU), with `bottom` grounded and a unit current
+/// injected at `top`: Q = 1 / v_top.
+pub fn nodal_admittance(
+    nodes: usize,
+    top: usize,
+    bottom: usize,
+    branches: &[(usize, usize, Complex64)],
+) -> Complex64 {
+    let mut y = DMatrix::<Complex64>::zeros(nodes, nodes);
+    for &(a, b, w) in branches {
+        y[(a, a)] += w;
+        y[(b, b)] += w;
+        y[(a, b)] -= w;
+        y[(b, a)] -= w;
+    }
+    let keep: Vec<usize> = (0..nodes).filter(|&n| n != bottom).collect();
+    let reduced = DMatrix::from_fn(keep.len(), keep.len(), |i, j| y[(keep[i], keep[j])]);
+    let mut current = DVector::<Complex64>::zeros(keep.len());
+    let t = keep.iter().position(|&n| n == top).unwrap();
+    current[t] = Complex64::new(1.0, 0.0);
+    let v = reduced
+        .lu()
+        .solve(&current)
+        .expect("the nodal matrix of a connected network is regular");
+    Complex64::new(1.0, 0.0) / v[t]
+}
+
+/// Evaluates a symbolic admittance at parameter values and `s`, in f64.
+pub fn eval_symbolic(
+    sym: &SymbolicAdmittance,
+    values: &HashMap<&str, f64>,
+    s: Complex64,
+) -> Complex64 {
+    let eval = |p: &mechnet::algebra::MPoly| {
+        p.terms()
+            .iter()
+            .map(|(m, c)| {
+                let mut t = Complex64::new(c.to_string().parse::<f64>().unwrap(), 0.0);
+                t *= s.powu(m.s_power() as u32);
+                for (i, name) in sym.symbols.iter().enumerate() {
+                    t *= values[name.as_str()].powi(m.0[i + 1] as i32);
+                }
+                t
+            })
+            .sum::<Complex64>()
+    };
+    eval(&sym.function.num) / eval(&sym.function.den)
+}
+
+/// Relative difference, scaled by the larger magnitude.
+pub fn rel_err(a: Complex64, b: Complex64) -> f64 {
+    (a - b).norm() / a.norm().max(b.norm()).max(f64::MIN_POSITIVE)
+}
+
+/// Compiles source that must be valid.
+pub fn compile(src: &str) -> mechnet::Module {
+    match mechnet::compile(src, &mechnet::CompileOptions::default()) {
+        Ok(m) => m,
+        Err(d) => panic!(
+            "{}\n{}",
+            mechnet::render_diagnostics(&d, "test.mnet", src),
+            src
+        ),
+    }
+}
