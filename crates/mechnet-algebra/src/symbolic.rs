@@ -74,7 +74,10 @@ impl SymbolicFn {
             if work > Self::TRIAL_DIVISION_BUDGET {
                 continue;
             }
-            while let (Some(n), Some(d)) = (self.num.exact_div(f), self.den.exact_div(f)) {
+            // Monomial and integer factors are cancelled separately (and may already be gone),
+            // so only the candidate's primitive, monomial-free part is tried.
+            let f = f.div_term_exact(&f.monomial_content(), &f.integer_content());
+            while let (Some(n), Some(d)) = (self.num.exact_div(&f), self.den.exact_div(&f)) {
                 self = SymbolicFn::new(n, d).expect("nonzero denominator");
             }
         }
