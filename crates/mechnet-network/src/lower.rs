@@ -221,8 +221,10 @@ impl<'a> Lowerer<'a> {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
                 Some((Entry::Network(_), _)) => {
-                    self.diags
-                        .push(fail(format!("`{}` is a network, not a parameter", o.name)));
+                    self.diags.push(
+                        fail(format!("`{}` is a network, not a parameter", o.name))
+                            .with_help("--set changes parameters only"),
+                    );
                     continue;
                 }
                 None => {
@@ -264,7 +266,8 @@ impl<'a> Lowerer<'a> {
                     pd.describe(),
                     d.describe()
                 ))
-                .with_label(p.span, "declared here");
+                .with_label(p.span, "declared here")
+                .with_help(format!("give the value in a unit of {}", pd.describe()));
                 self.diags.push(d);
                 continue;
             }

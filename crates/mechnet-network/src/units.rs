@@ -244,8 +244,10 @@ pub fn resolve_unit(unit: &Unit) -> Result<(BigRational, Dimension), Diagnostic>
 
 /// A quantity's exact SI value and its dimension (`None` when written without a unit).
 pub fn resolve_quantity(q: &Quantity) -> Result<(BigRational, Option<Dimension>), Diagnostic> {
-    let number = parse_decimal(&q.number)
-        .map_err(|e| Diagnostic::new(Code::BadValue, e.to_string(), q.number_span, "here"))?;
+    let number = parse_decimal(&q.number).map_err(|e| {
+        Diagnostic::new(Code::BadValue, e.to_string(), q.number_span, "here")
+            .with_help("write numbers like `24`, `0.5` or `1.2e4`, with exponents from -400 to 400")
+    })?;
     match &q.unit {
         None => Ok((number, None)),
         Some(u) => {

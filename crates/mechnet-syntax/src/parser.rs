@@ -54,7 +54,8 @@ pub fn parse(src: &str) -> Parsed<File> {
 /// Parses a lone quantity such as `25 kN/m` (for command-line overrides); spans are relative to `text`.
 pub fn parse_quantity(text: &str) -> Result<Quantity, Diagnostic> {
     if text.len() > MAX_LINE_BYTES {
-        return Err(Diagnostic::unlocated(Code::Limit, "the value is too long"));
+        return Err(Diagnostic::unlocated(Code::Limit, "the value is too long")
+            .with_help("write a number with an optional unit"));
     }
     let mut p = Parser {
         src: text,
@@ -218,7 +219,10 @@ impl<'s> Parser<'s> {
                 format!("expected {expected}, found {found}"),
                 span,
                 format!("expected {expected}"),
-            ),
+            )
+            .with_help(format!(
+                "write {expected} here; the grammar is in grammar/mechnet.ebnf"
+            )),
             resume_at: None,
         }
     }
@@ -234,10 +238,13 @@ impl<'s> Parser<'s> {
         if self.diagnostics.len() < MAX_DIAGNOSTICS {
             self.diagnostics.push(d);
         } else if self.diagnostics.len() == MAX_DIAGNOSTICS {
-            self.diagnostics.push(Diagnostic::unlocated(
-                Code::Limit,
-                format!("too many errors; stopped after the first {MAX_DIAGNOSTICS}"),
-            ));
+            self.diagnostics.push(
+                Diagnostic::unlocated(
+                    Code::Limit,
+                    format!("too many errors; stopped after the first {MAX_DIAGNOSTICS}"),
+                )
+                .with_help("fix the errors above and run again; is this a network file?"),
+            );
         }
     }
 
@@ -258,6 +265,23 @@ impl<'s> Parser<'s> {
 
     fn expect_ident(&self, i: In<'s>, what: &str) -> PResult<'s, Ident> {
         self.ident(i).ok_or_else(|| self.unexpected(i, what))
+    }
+
+    /// A name being declared: an identifier that is not a reserved word.
+    fn declared_name(&self, i: In<'s>, what: &str) -> PResult<'s, Ident> {
+        let (rest, id) = self.expect_ident(i, what)?;
+        if ITEM_KEYWORDS.contains(&id.name.as_str()) {
+            return Err(self.fail(
+                Diagnostic::new(
+                    Code::Syntax,
+                    format!("`{}` is a keyword and cannot be a name", id.name),
+                    id.span,
+                    "a keyword",
+                )
+                .with_help("choose another name"),
+            ));
+        }
+        Ok((rest, id))
     }
 
     fn keyword(&self, i: In<'s>, kw: &str) -> Option<In<'s>> {
@@ -382,7 +406,7 @@ impl<'s> Parser<'s> {
     }
 
     fn param(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Param> {
-        let (i, name) = self.expect_ident(ws(i), "a parameter name after `param`")?;
+        let (i, name) = self.declared_name(ws(i), "a parameter name after `param`")?;
         self.item_name = Some(name.clone());
         let (i, _) = self.expect_punct(ws(i), "=", "after the parameter name")?;
         let (i, value) = self.quantity(ws(i), "a value such as `24 kN/m`")?;
@@ -411,7 +435,7 @@ impl<'s> Parser<'s> {
     }
 
     fn network(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Network> {
-        let (i, name) = self.expect_ident(ws(i), "a network name after `network`")?;
+        let (i, name) = self.declared_name(ws(i), "a network name after `network`")?;
         self.item_name = Some(name.clone());
         let i = ws(i);
         let (i, body) = if let Some(rest) = i.strip_prefix('=') {
@@ -477,7 +501,8 @@ impl<'s> Parser<'s> {
                                 t.span,
                                 "second `terminals` line",
                             )
-                            .with_label(first.span, "first declared here"),
+                            .with_label(first.span, "first declared here")
+                            .with_help("keep one `terminals` line"),
                         );
                     } else {
                         terminals = Some(t);
@@ -556,7 +581,10 @@ impl<'s> Parser<'s> {
                 self.open_group(&mut groups, GroupKind::Paren, self.span(j, rest), j)?;
                 i = rest;
                 continue;
-            } else if let Some((rest, id)) = self.ident(j) {
+            } else if let Some((rest, id)) = self
+                .ident(j)
+                .filter(|(_, id)| !ITEM_KEYWORDS.contains(&id.name.as_str()))
+            {
                 let call = inline_ws(rest).strip_prefix('(');
                 let element = match id.name.as_str() {
                     "spring" => Some(ElementKind::Spring),
@@ -788,12 +816,10 @@ impl<'s> Parser<'s> {
         let power: i32 = match d.parse::<i32>() {
             Ok(p) if p <= 9 => p,
             _ => {
-                return Err(self.fail(Diagnostic::new(
-                    Code::BadValue,
-                    "unit powers go up to 9",
-                    span,
-                    "too large",
-                )));
+                return Err(self.fail(
+                    Diagnostic::new(Code::BadValue, "unit powers go up to 9", span, "too large")
+                        .with_help("write a power from -9 to 9, e.g. `kg*m^2`"),
+                ));
             }
         };
         Ok((

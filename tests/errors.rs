@@ -1,0 +1,170 @@
+//! Every kind of error, rendered as the command line shows it (snapshots in tests/snapshots),
+//! and the limits that keep malformed input from hanging or crashing.
+
+use std::path::Path;
+
+use mechnet::{Code, CompileOptions, compile, render_diagnostics};
+
+fn errors_of(src: &str) -> Vec<mechnet::Diagnostic> {
+    compile(src, &CompileOptions::default())
+        .err()
+        .unwrap_or_default()
+}
+
+#[test]
+fn each_error_kind_renders_with_location_caret_and_help() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert!(files.len() >= 20);
+    for path in files {
+        let name = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        let src = std::fs::read_to_string(&path).unwrap();
+        let diags = errors_of(&src);
+        assert!(!diags.is_empty(), "{name} compiled without error");
+        let shown = format!("tests/in/err/{name}.mnet");
+        let text = render_diagnostics(&diags, &shown, &src);
+        for d in &diags {
+            assert!(
+                d.help.is_some(),
+                "{name}: `{}` says what is wrong but not what to do",
+                d.message
+            );
+            if !d.labels.is_empty() {
+                assert!(
+                    text.contains(&format!("{shown}:")),
+                    "{name}: no file:line:col"
+                );
+            }
+        }
+        insta::with_settings!({ snapshot_path => "snapshots", prepend_module_to_snapshot => false }, {
+            insta::assert_snapshot!(name, text);
+        });
+    }
+}
+
+#[test]
+fn several_errors_in_one_file_are_all_reported() {
+    let src = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err/several.mnet"),
+    )
+    .unwrap();
+    let codes: Vec<Code> = errors_of(&src).iter().map(|d| d.code).collect();
+    assert_eq!(
+        codes,
+        [
+            Code::Syntax,
+            Code::Syntax,
+            Code::Syntax,
+            Code::UndefinedName
+        ]
+    );
+}
+
+#[test]
+fn nesting_of_256_levels_compiles_and_10000_is_refused() {
+    let nested = |n: usize| {
+        format!(
+            "param k = 24 kN/m\nnetwork n = {}spring(k){}\n",
+            "(\n".repeat(n),
+            "\n)".repeat(n)
+        )
+    };
+    for depth in [256, 512] {
+        let m = compile(&nested(depth), &CompileOptions::default()).unwrap();
+        assert_eq!(m.networks[0].network.element_count(), 1);
+    }
+    let deep = "param k = 24 kN/m\nnetwork n = ".to_owned()
+        + &"parallel(\n".repeat(10_000)
+        + "spring(k)"
+        + &")".repeat(10_000);
+    let d = errors_of(&deep);
+    assert_eq!(d.len(), 1);
+    assert_eq!(d[0].code, Code::Limit);
+}
+
+#[test]
+fn huge_inputs_are_refused_quickly() {
+    let line = "#".repeat(100 * 1024 * 1024);
+    let d = errors_of(&line);
+    assert_eq!(d[0].code, Code::Limit);
+    let long_line = format!("network n = {}", "spring(1) | ".repeat(1000));
+    assert_eq!(errors_of(&long_line)[0].code, Code::Limit);
+}
+
+#[test]
+fn exponential_expansion_hits_the_element_limit() {
+    // n_i = n_(i-1) | n_(i-1) doubles the element count each line: 2^40 elements.
+    let mut src = String::from("network n0 = spring(1)\n");
+    for i in 1..=40 {
+        src.push_str(&format!("network n{i} = n{} | n{}\n", i - 1, i - 1));
+    }
+    let d = errors_of(&src);
+    assert!(d.iter().any(|d| d.code == Code::Limit), "{d:?}");
+}
+
+#[test]
+fn long_chains_of_references_and_long_series_compile() {
+    // 5000 networks each naming the previous: lowering does not recurse across references.
+    let mut src = String::from("network n0 = spring(1)\n");
+    for i in 1..5000 {
+        src.push_str(&format!("network n{i} = n{}\n", i - 1));
+    }
+    let m = compile(
+        &src,
+        &CompileOptions {
+            numeric_only: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(m.networks.len(), 5000);
+    // 2^14 springs of 1 N/m in series: 1/16384 N/m.
+    let mut src = String::from("network n0 = spring(1)\n");
+    for i in 1..=14 {
+        src.push_str(&format!("network n{i} = n{} -- n{}\n", i - 1, i - 1));
+    }
+    let m = compile(&src, &CompileOptions::default()).unwrap();
+    let q = &m.network("n14").unwrap().reduction.admittance.exact;
+    assert_eq!(q.coefficients_f64(), (vec![1.0 / 16384.0], vec![0.0, 1.0]));
+}
+
+#[test]
+fn overrides_are_checked() {
+    let src = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\nnetwork a = spring(k)\n";
+    let with = |name: &str, value: &str| {
+        let o = vec![mechnet::Override {
+            name: name.into(),
+            value: value.into(),
+        }];
+        compile(
+            src,
+            &CompileOptions {
+                overrides: o,
+                ..Default::default()
+            },
+        )
+        .err()
+        .unwrap_or_default()
+    };
+    assert!(with("k", "25000").is_empty());
+    for (name, value, expect) in [
+        ("kk", "25000", "no parameter named `kk`"),
+        ("a", "1", "`a` is a network, not a parameter"),
+        ("k", "30 kN/m", "outside the bounds"),
+        (
+            "k",
+            "25 kg",
+            "is a stiffness (N/m), but the value is a mass",
+        ),
+        ("k", "x", "expected"),
+    ] {
+        let d = with(name, value);
+        assert_eq!(d.len(), 1, "{name}={value}");
+        assert_eq!(d[0].code, Code::BadOverride);
+        assert!(d[0].message.contains(expect), "{}", d[0].message);
+    }
+}
