@@ -8,43 +8,21 @@ use num_complex::Complex64;
 use support::{compile, element, eval_symbolic, nodal_admittance, rel_err};
 
 fn fsae() -> mechnet::Module {
-    compile(
-        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet"))
-            .unwrap(),
-    )
+    compile(&std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap())
 }
 
 fn symbolic(m: &mechnet::Module, name: &str) -> (String, String) {
-    let s = m
-        .network(name)
-        .unwrap()
-        .reduction
-        .admittance
-        .symbolic
-        .clone()
-        .unwrap()
-        .unwrap();
+    let s = m.network(name).unwrap().reduction.admittance.symbolic.clone().unwrap().unwrap();
     (s.num_display(), s.den_display())
 }
 
 fn exact(m: &mechnet::Module, name: &str) -> (Vec<f64>, Vec<f64>) {
-    m.network(name)
-        .unwrap()
-        .reduction
-        .admittance
-        .exact
-        .coefficients_f64()
+    m.network(name).unwrap().reduction.admittance.exact.coefficients_f64()
 }
 
 /// Parameter values of networks/fsae.mnet.
 fn values() -> HashMap<&'static str, f64> {
-    HashMap::from([
-        ("k", 24000.0),
-        ("c", 1200.0),
-        ("b", 20.0),
-        ("k1", 48000.0),
-        ("k2", 24000.0),
-    ])
+    HashMap::from([("k", 24000.0), ("c", 1200.0), ("b", 20.0), ("k1", 48000.0), ("k2", 24000.0)])
 }
 
 #[test]
@@ -59,14 +37,8 @@ fn eq9_base_strut() {
 fn eq10_parallel_strut() {
     let m = fsae();
     // Q = k/s + c + b s = (b s² + c s + k)/s.
-    assert_eq!(
-        symbolic(&m, "parallel"),
-        ("b*s^2 + c*s + k".into(), "s".into())
-    );
-    assert_eq!(
-        exact(&m, "parallel"),
-        (vec![24000.0, 1200.0, 20.0], vec![0.0, 1.0])
-    );
+    assert_eq!(symbolic(&m, "parallel"), ("b*s^2 + c*s + k".into(), "s".into()));
+    assert_eq!(exact(&m, "parallel"), (vec![24000.0, 1200.0, 20.0], vec![0.0, 1.0]));
 }
 
 #[test]
@@ -76,49 +48,25 @@ fn eq11_series_strut() {
     // expanded by hand: (b c s³ + b k1 s² + c k2 s + k1 k2) / (b s³ + c s² + (k1 + k2) s).
     assert_eq!(
         symbolic(&m, "series"),
-        (
-            "b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2".into(),
-            "b*s^3 + c*s^2 + (k1+k2)*s".into()
-        )
+        ("b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2".into(), "b*s^3 + c*s^2 + (k1+k2)*s".into())
     );
     // With b = 20, c = 1200, k1 = 48000, k2 = 24000, divided by b:
     // (1200 s³ + 48000 s² + 1440000 s + 57600000) / (s³ + 60 s² + 3600 s).
-    assert_eq!(
-        exact(&m, "series"),
-        (
-            vec![57_600_000.0, 1_440_000.0, 48_000.0, 1200.0],
-            vec![0.0, 3600.0, 60.0, 1.0]
-        )
-    );
+    assert_eq!(exact(&m, "series"), (vec![57_600_000.0, 1_440_000.0, 48_000.0, 1200.0], vec![0.0, 3600.0, 60.0, 1.0]));
 }
 
 #[test]
 fn paper_struts_match_their_formulas_at_complex_points() {
     let m = fsae();
     let v = values();
-    for &(re, im) in &[
-        (0.0, 1.0),
-        (0.0, 37.0),
-        (-3.0, 12.0),
-        (5.0, -0.5),
-        (0.0, 600.0),
-    ] {
+    for &(re, im) in &[(0.0, 1.0), (0.0, 37.0), (-3.0, 12.0), (5.0, -0.5), (0.0, 600.0)] {
         let s = Complex64::new(re, im);
         let (k, c, b, k1, k2) = (v["k"], v["c"], v["b"], v["k1"], v["k2"]);
         let closed = [
             ("base", k / s + c),
             ("parallel", k / s + c + b * s),
-            (
-                "series",
-                1.0 / (1.0 / (c + k1 / s) + 1.0 / (b * s + k2 / s)),
-            ),
-            (
-                "layered",
-                k / s
-                    + 1.0
-                        / (1.0 / 1200.0
-                            + 1.0 / (1.0 / (1.0 / (c + k1 / s) + 1.0 / (b * s + k2 / s)))),
-            ),
+            ("series", 1.0 / (1.0 / (c + k1 / s) + 1.0 / (b * s + k2 / s))),
+            ("layered", k / s + 1.0 / (1.0 / 1200.0 + 1.0 / (1.0 / (1.0 / (c + k1 / s) + 1.0 / (b * s + k2 / s))))),
         ];
         for (name, want) in closed {
             let got = m.network(name).unwrap().reduction.admittance.exact.eval(s);
@@ -141,13 +89,7 @@ fn bridge_matches_hand_derivation_and_nodal_solve() {
     let m = fsae();
     let bridge = m.network("bridge").unwrap();
     assert_eq!(bridge.reduction.structure, mechnet::Structure::General);
-    let sym = bridge
-        .reduction
-        .admittance
-        .symbolic
-        .clone()
-        .unwrap()
-        .unwrap();
+    let sym = bridge.reduction.admittance.symbolic.clone().unwrap().unwrap();
     // Symbolically: at random parameter values (not just the file's), symbolic Q equals the
     // hand formula.
     let mut seed = 0x2545_f491_4f6c_dd1du64;
@@ -175,18 +117,7 @@ fn bridge_matches_hand_derivation_and_nodal_solve() {
         let hand = bridge_by_hand(y);
         assert!(rel_err(eval_symbolic(&sym, &vals, s), hand) < 1e-9);
         // Nodes: top 0, bottom 1, n1 2, n2 3.
-        let nodal = nodal_admittance(
-            4,
-            0,
-            1,
-            &[
-                (0, 2, y[0]),
-                (2, 1, y[1]),
-                (0, 3, y[2]),
-                (3, 1, y[3]),
-                (2, 3, y[4]),
-            ],
-        );
+        let nodal = nodal_admittance(4, 0, 1, &[(0, 2, y[0]), (2, 1, y[1]), (0, 3, y[2]), (3, 1, y[3]), (2, 3, y[4])]);
         assert!(rel_err(nodal, hand) < 1e-9);
     }
     // Numerically at the file's values, at random frequencies.
@@ -207,8 +138,7 @@ fn bridge_matches_hand_derivation_and_nodal_solve() {
 
 #[test]
 fn springs_in_series_cancel_exactly() {
-    let m =
-        compile("param k1 = 48 kN/m\nparam k2 = 24 kN/m\nnetwork two = spring(k1) -- spring(k2)\n");
+    let m = compile("param k1 = 48 kN/m\nparam k2 = 24 kN/m\nnetwork two = spring(k1) -- spring(k2)\n");
     // k1 k2 / ((k1 + k2) s): degree 0 over degree 1, not s² over s³.
     assert_eq!(symbolic(&m, "two"), ("k1*k2".into(), "(k1+k2)*s".into()));
     let a = &m.network("two").unwrap().reduction.admittance.exact;
@@ -221,10 +151,7 @@ fn springs_in_series_cancel_exactly() {
 fn overrides_change_the_exact_value_only() {
     let src = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\nparam c = 1200 Ns/m\nnetwork base = spring(k) | damper(c)\n";
     let options = mechnet::CompileOptions {
-        overrides: vec![mechnet::Override {
-            name: "k".into(),
-            value: "25kN/m".into(),
-        }],
+        overrides: vec![mechnet::Override { name: "k".into(), value: "25kN/m".into() }],
         ..Default::default()
     };
     let m = mechnet::compile(src, &options).unwrap();

@@ -6,18 +6,13 @@ use std::path::Path;
 use mechnet::{Code, CompileOptions, compile, render_diagnostics};
 
 fn errors_of(src: &str) -> Vec<mechnet::Diagnostic> {
-    compile(src, &CompileOptions::default())
-        .err()
-        .unwrap_or_default()
+    compile(src, &CompileOptions::default()).err().unwrap_or_default()
 }
 
 #[test]
 fn each_error_kind_renders_with_location_caret_and_help() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
     assert!(files.len() >= 20);
     for path in files {
@@ -28,16 +23,9 @@ fn each_error_kind_renders_with_location_caret_and_help() {
         let shown = format!("tests/in/err/{name}.mnet");
         let text = render_diagnostics(&diags, &shown, &src);
         for d in &diags {
-            assert!(
-                d.help.is_some(),
-                "{name}: `{}` says what is wrong but not what to do",
-                d.message
-            );
+            assert!(d.help.is_some(), "{name}: `{}` says what is wrong but not what to do", d.message);
             if !d.labels.is_empty() {
-                assert!(
-                    text.contains(&format!("{shown}:")),
-                    "{name}: no file:line:col"
-                );
+                assert!(text.contains(&format!("{shown}:")), "{name}: no file:line:col");
             }
         }
         insta::with_settings!({ snapshot_path => "snapshots", prepend_module_to_snapshot => false }, {
@@ -48,31 +36,14 @@ fn each_error_kind_renders_with_location_caret_and_help() {
 
 #[test]
 fn several_errors_in_one_file_are_all_reported() {
-    let src = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err/several.mnet"),
-    )
-    .unwrap();
+    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err/several.mnet")).unwrap();
     let codes: Vec<Code> = errors_of(&src).iter().map(|d| d.code).collect();
-    assert_eq!(
-        codes,
-        [
-            Code::Syntax,
-            Code::Syntax,
-            Code::Syntax,
-            Code::UndefinedName
-        ]
-    );
+    assert_eq!(codes, [Code::Syntax, Code::Syntax, Code::Syntax, Code::UndefinedName]);
 }
 
 #[test]
 fn nesting_of_256_levels_compiles_and_10000_is_refused() {
-    let nested = |n: usize| {
-        format!(
-            "param k = 24 kN/m\nnetwork n = {}spring(k){}\n",
-            "(\n".repeat(n),
-            "\n)".repeat(n)
-        )
-    };
+    let nested = |n: usize| format!("param k = 24 kN/m\nnetwork n = {}spring(k){}\n", "(\n".repeat(n), "\n)".repeat(n));
     for depth in [256, 512] {
         let m = compile(&nested(depth), &CompileOptions::default()).unwrap();
         assert_eq!(m.networks[0].network.element_count(), 1);
@@ -113,14 +84,7 @@ fn long_chains_of_references_and_long_series_compile() {
     for i in 1..5000 {
         src.push_str(&format!("network n{i} = n{}\n", i - 1));
     }
-    let m = compile(
-        &src,
-        &CompileOptions {
-            numeric_only: true,
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let m = compile(&src, &CompileOptions { numeric_only: true, ..Default::default() }).unwrap();
     assert_eq!(m.networks.len(), 5000);
     // 2^14 springs of 1 N/m in series: 1/16384 N/m.
     let mut src = String::from("network n0 = spring(1)\n");
@@ -136,30 +100,15 @@ fn long_chains_of_references_and_long_series_compile() {
 fn overrides_are_checked() {
     let src = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\nnetwork a = spring(k)\n";
     let with = |name: &str, value: &str| {
-        let o = vec![mechnet::Override {
-            name: name.into(),
-            value: value.into(),
-        }];
-        compile(
-            src,
-            &CompileOptions {
-                overrides: o,
-                ..Default::default()
-            },
-        )
-        .err()
-        .unwrap_or_default()
+        let o = vec![mechnet::Override { name: name.into(), value: value.into() }];
+        compile(src, &CompileOptions { overrides: o, ..Default::default() }).err().unwrap_or_default()
     };
     assert!(with("k", "25000").is_empty());
     for (name, value, expect) in [
         ("kk", "25000", "no parameter named `kk`"),
         ("a", "1", "`a` is a network, not a parameter"),
         ("k", "30 kN/m", "outside the bounds"),
-        (
-            "k",
-            "25 kg",
-            "is a stiffness (N/m), but the value is a mass",
-        ),
+        ("k", "25 kg", "is a stiffness (N/m), but the value is a mass"),
         ("k", "x", "expected"),
     ] {
         let d = with(name, value);

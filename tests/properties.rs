@@ -36,10 +36,8 @@ fn tree(params: usize) -> impl Strategy<Value = Tree> {
     let leaf = (0..3usize, val(params)).prop_map(|(k, v)| Tree::Leaf(k, v));
     leaf.prop_recursive(4, 12, 3, |inner| {
         prop_oneof![
-            (prop::collection::vec(inner.clone(), 2..4), any::<bool>())
-                .prop_map(|(v, f)| Tree::Parallel(v, f)),
-            (prop::collection::vec(inner, 2..4), any::<bool>())
-                .prop_map(|(v, f)| Tree::Series(v, f)),
+            (prop::collection::vec(inner.clone(), 2..4), any::<bool>()).prop_map(|(v, f)| Tree::Parallel(v, f)),
+            (prop::collection::vec(inner, 2..4), any::<bool>()).prop_map(|(v, f)| Tree::Series(v, f)),
         ]
     })
 }
@@ -55,22 +53,10 @@ fn value_text(v: &Val) -> String {
 fn source(t: &Tree) -> String {
     match t {
         Tree::Leaf(k, v) => format!("{}({})", KINDS[*k], value_text(v)),
-        Tree::Parallel(parts, true) => format!(
-            "parallel({})",
-            parts.iter().map(source).collect::<Vec<_>>().join(", ")
-        ),
-        Tree::Series(parts, true) => format!(
-            "series({})",
-            parts.iter().map(source).collect::<Vec<_>>().join(", ")
-        ),
-        Tree::Parallel(parts, false) => format!(
-            "({})",
-            parts.iter().map(source).collect::<Vec<_>>().join(" | ")
-        ),
-        Tree::Series(parts, false) => format!(
-            "({})",
-            parts.iter().map(source).collect::<Vec<_>>().join(" -- ")
-        ),
+        Tree::Parallel(parts, true) => format!("parallel({})", parts.iter().map(source).collect::<Vec<_>>().join(", ")),
+        Tree::Series(parts, true) => format!("series({})", parts.iter().map(source).collect::<Vec<_>>().join(", ")),
+        Tree::Parallel(parts, false) => format!("({})", parts.iter().map(source).collect::<Vec<_>>().join(" | ")),
+        Tree::Series(parts, false) => format!("({})", parts.iter().map(source).collect::<Vec<_>>().join(" -- ")),
     }
 }
 
@@ -86,12 +72,7 @@ fn eval_tree(t: &Tree, params: &[String], s: Complex64) -> Complex64 {
     match t {
         Tree::Leaf(k, v) => element(KINDS[*k], value_of(v, params).parse().unwrap(), s),
         Tree::Parallel(parts, _) => parts.iter().map(|p| eval_tree(p, params, s)).sum(),
-        Tree::Series(parts, _) => {
-            1.0 / parts
-                .iter()
-                .map(|p| 1.0 / eval_tree(p, params, s))
-                .sum::<Complex64>()
-        }
+        Tree::Series(parts, _) => 1.0 / parts.iter().map(|p| 1.0 / eval_tree(p, params, s)).sum::<Complex64>(),
     }
 }
 
@@ -108,10 +89,7 @@ fn eval_tree_exact(t: &Tree, params: &[String], s: &BigRational) -> BigRational 
         }
         Tree::Parallel(parts, _) => parts.iter().map(|p| eval_tree_exact(p, params, s)).sum(),
         Tree::Series(parts, _) => {
-            let inv: BigRational = parts
-                .iter()
-                .map(|p| eval_tree_exact(p, params, s).recip())
-                .sum();
+            let inv: BigRational = parts.iter().map(|p| eval_tree_exact(p, params, s).recip()).sum();
             inv.recip()
         }
     }
@@ -147,10 +125,7 @@ fn poly_mul(a: &[BigRational], b: &[BigRational]) -> Vec<BigRational> {
 }
 
 fn to_q(p: &mechnet::algebra::ZPoly) -> Vec<BigRational> {
-    p.coeffs()
-        .iter()
-        .map(|c| BigRational::from_integer(c.clone()))
-        .collect()
+    p.coeffs().iter().map(|c| BigRational::from_integer(c.clone())).collect()
 }
 
 /// Checks shared by trees and netlists: sign of coefficients, and the symbolic form
@@ -158,27 +133,14 @@ fn to_q(p: &mechnet::algebra::ZPoly) -> Vec<BigRational> {
 fn check_algebra(m: &mechnet::Module, params: &[String]) -> Result<(), TestCaseError> {
     let a = &m.networks[0].reduction.admittance;
     let nonneg = |p: &mechnet::algebra::ZPoly| p.coeffs().iter().all(|c| *c >= 0.into());
-    prop_assert!(
-        nonneg(a.exact.num()) && nonneg(a.exact.den()),
-        "negative coefficient in {:?}",
-        a.exact
-    );
+    prop_assert!(nonneg(a.exact.num()) && nonneg(a.exact.den()), "negative coefficient in {:?}", a.exact);
     let sym = a.symbolic.clone().unwrap().unwrap();
     let positive = |p: &MPoly| p.terms().iter().all(|(_, c)| *c > 0.into());
     prop_assert!(positive(&sym.function.num) && positive(&sym.function.den));
-    let values: Vec<BigRational> = sym
-        .symbols
-        .iter()
-        .map(|name| parse_decimal(&params[name[1..].parse::<usize>().unwrap()]).unwrap())
-        .collect();
-    let (sn, sd) = (
-        sym.function.num.substitute(&values),
-        sym.function.den.substitute(&values),
-    );
-    prop_assert_eq!(
-        poly_mul(&sn, &to_q(a.exact.den())),
-        poly_mul(&to_q(a.exact.num()), &sd)
-    );
+    let values: Vec<BigRational> =
+        sym.symbols.iter().map(|name| parse_decimal(&params[name[1..].parse::<usize>().unwrap()]).unwrap()).collect();
+    let (sn, sd) = (sym.function.num.substitute(&values), sym.function.den.substitute(&values));
+    prop_assert_eq!(poly_mul(&sn, &to_q(a.exact.den())), poly_mul(&to_q(a.exact.num()), &sd));
     Ok(())
 }
 

@@ -20,12 +20,7 @@ pub fn element(kind: &str, value: f64, s: Complex64) -> Complex64 {
 /// The admittance between `top` and `bottom` of a netlist, by solving the nodal equations
 /// Y·v = i directly in complex arithmetic (LU), with `bottom` grounded and a unit current
 /// injected at `top`: Q = 1 / v_top.
-pub fn nodal_admittance(
-    nodes: usize,
-    top: usize,
-    bottom: usize,
-    branches: &[(usize, usize, Complex64)],
-) -> Complex64 {
+pub fn nodal_admittance(nodes: usize, top: usize, bottom: usize, branches: &[(usize, usize, Complex64)]) -> Complex64 {
     let mut y = DMatrix::<Complex64>::zeros(nodes, nodes);
     for &(a, b, w) in branches {
         y[(a, a)] += w;
@@ -38,19 +33,12 @@ pub fn nodal_admittance(
     let mut current = DVector::<Complex64>::zeros(keep.len());
     let t = keep.iter().position(|&n| n == top).unwrap();
     current[t] = Complex64::new(1.0, 0.0);
-    let v = reduced
-        .lu()
-        .solve(&current)
-        .expect("the nodal matrix of a connected network is regular");
+    let v = reduced.lu().solve(&current).expect("the nodal matrix of a connected network is regular");
     Complex64::new(1.0, 0.0) / v[t]
 }
 
 /// Evaluates a symbolic admittance at parameter values and `s`, in f64.
-pub fn eval_symbolic(
-    sym: &SymbolicAdmittance,
-    values: &HashMap<&str, f64>,
-    s: Complex64,
-) -> Complex64 {
+pub fn eval_symbolic(sym: &SymbolicAdmittance, values: &HashMap<&str, f64>, s: Complex64) -> Complex64 {
     let eval = |p: &mechnet::algebra::MPoly| {
         p.terms()
             .iter()
@@ -76,10 +64,6 @@ pub fn rel_err(a: Complex64, b: Complex64) -> f64 {
 pub fn compile(src: &str) -> mechnet::Module {
     match mechnet::compile(src, &mechnet::CompileOptions::default()) {
         Ok(m) => m,
-        Err(d) => panic!(
-            "{}\n{}",
-            mechnet::render_diagnostics(&d, "test.mnet", src),
-            src
-        ),
+        Err(d) => panic!("{}\n{}", mechnet::render_diagnostics(&d, "test.mnet", src), src),
     }
 }

@@ -35,10 +35,7 @@ pub fn parse_decimal(text: &str) -> Result<BigRational, DecimalError> {
         None => (mantissa, ""),
     };
     let all_digits = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
-    if (int_part.is_empty() && frac_part.is_empty())
-        || !all_digits(int_part)
-        || !all_digits(frac_part)
-    {
+    if (int_part.is_empty() && frac_part.is_empty()) || !all_digits(int_part) || !all_digits(frac_part) {
         return Err(malformed());
     }
     let mut exp: i64 = match exponent {
@@ -97,18 +94,9 @@ mod tests {
     #[test]
     fn malformed_and_huge_are_rejected() {
         for bad in ["", ".", "e5", "1e", "1.2.3", "1e+", "--1", "1x"] {
-            assert!(
-                matches!(parse_decimal(bad), Err(DecimalError::Malformed(_))),
-                "{bad}"
-            );
+            assert!(matches!(parse_decimal(bad), Err(DecimalError::Malformed(_))), "{bad}");
         }
-        assert!(matches!(
-            parse_decimal("1e401"),
-            Err(DecimalError::ExponentRange(_))
-        ));
-        assert!(matches!(
-            parse_decimal("1e99999999999"),
-            Err(DecimalError::ExponentRange(_))
-        ));
+        assert!(matches!(parse_decimal("1e401"), Err(DecimalError::ExponentRange(_))));
+        assert!(matches!(parse_decimal("1e99999999999"), Err(DecimalError::ExponentRange(_))));
     }
 }

@@ -2,6 +2,8 @@
 
 use crate::SymbolicLimit;
 
+const _: () = assert!(MAX_VARS == 16, "Mono's order reads the exponents as one u128");
+
 /// How many variables a monomial holds: `s` (index 0) and up to `MAX_VARS - 1` parameters.
 pub const MAX_VARS: usize = 16;
 
@@ -9,8 +11,22 @@ pub const MAX_VARS: usize = 16;
 ///
 /// The derived order is lexicographic with `s` most significant, so sorting terms by
 /// monomial groups them by power of `s`.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Default, Debug)]
 pub struct Mono(pub [u8; MAX_VARS]);
+
+impl Ord for Mono {
+    /// Lexicographic on the exponents, computed as one comparison of the bytes read as a
+    /// big-endian integer.
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        u128::from_be_bytes(self.0).cmp(&u128::from_be_bytes(other.0))
+    }
+}
+
+impl PartialOrd for Mono {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
 
 impl Mono {
     /// The largest exponent a variable may carry.

@@ -34,13 +34,7 @@ impl MPoly {
 
     /// The single term `c · m`.
     pub fn term(m: Mono, c: BigInt) -> MPoly {
-        if c.is_zero() {
-            MPoly::zero()
-        } else {
-            MPoly {
-                terms: vec![(m, c)],
-            }
-        }
+        if c.is_zero() { MPoly::zero() } else { MPoly { terms: vec![(m, c)] } }
     }
 
     /// Builds a polynomial from terms in any order, merging equal monomials.
@@ -93,11 +87,7 @@ impl MPoly {
                     j += 1;
                 }
                 Ordering::Equal => {
-                    let c = if negate_other {
-                        &a[i].1 - &b[j].1
-                    } else {
-                        &a[i].1 + &b[j].1
-                    };
+                    let c = if negate_other { &a[i].1 - &b[j].1 } else { &a[i].1 + &b[j].1 };
                     if !c.is_zero() {
                         out.push((a[i].0, c));
                     }
@@ -123,9 +113,7 @@ impl MPoly {
 
     /// `-self`.
     pub fn neg(&self) -> MPoly {
-        MPoly {
-            terms: self.terms.iter().map(|(m, c)| (*m, -c)).collect(),
-        }
+        MPoly { terms: self.terms.iter().map(|(m, c)| (*m, -c)).collect() }
     }
 
     /// `self · other`, or the limit that stopped it.
@@ -162,11 +150,7 @@ impl MPoly {
         if c.is_zero() {
             return Ok(MPoly::zero());
         }
-        let terms = self
-            .terms
-            .iter()
-            .map(|(tm, tc)| Ok((tm.mul(m)?, tc * c)))
-            .collect::<Result<_, SymbolicLimit>>()?;
+        let terms = self.terms.iter().map(|(tm, tc)| Ok((tm.mul(m)?, tc * c))).collect::<Result<_, SymbolicLimit>>()?;
         Ok(MPoly { terms })
     }
 
@@ -216,7 +200,17 @@ impl MPoly {
         if divisor.terms.len() > self.terms.len() {
             return None;
         }
+        // Cheap necessary conditions first: the extreme terms of a product are the products
+        // of the extreme terms, and no variable's degree can exceed the dividend's.
+        let (tm, tc) = self.terms.last().expect("nonzero");
+        let (dtm, dtc) = divisor.terms.last().expect("nonzero");
+        if tm.div(dtm).is_none() || !(tc % dtc).is_zero() || self.leading().and_then(|(m, _)| m.div(dm)).is_none() {
+            return None;
+        }
         let bound = self.degree_bound();
+        if !divisor.degree_bound().fits_under(&bound) {
+            return None;
+        }
         let mut rest = self.clone();
         let mut quotient = Vec::new();
         while let Some((m, c)) = rest.leading() {
@@ -300,11 +294,7 @@ impl MPoly {
                 (c.is_negative(), factors.join("*"))
             } else {
                 let inner = coef.display_flat(names);
-                let body = if s_part.is_empty() {
-                    format!("({inner})")
-                } else {
-                    format!("({inner})*{s_part}")
-                };
+                let body = if s_part.is_empty() { format!("({inner})") } else { format!("({inner})*{s_part}") };
                 (false, body)
             };
             match (out.is_empty(), negative) {
@@ -345,11 +335,7 @@ fn monomial_factors(m: &Mono, names: &[String]) -> Vec<String> {
         .filter(|&(_, &e)| e > 0)
         .map(|(var, &e)| {
             let name = names.get(var - 1).map_or("?", String::as_str);
-            if e == 1 {
-                name.to_owned()
-            } else {
-                format!("{name}^{e}")
-            }
+            if e == 1 { name.to_owned() } else { format!("{name}^{e}") }
         })
         .collect()
 }
@@ -373,16 +359,9 @@ mod tests {
         let (b, c, k1, k2) = (v(1), v(2), v(3), v(4));
         let s2 = s().mul(&s()).unwrap();
         let s3 = s2.mul(&s()).unwrap();
-        let den = b
-            .mul(&s3)
-            .unwrap()
-            .add(&c.mul(&s2).unwrap())
-            .add(&k1.add(&k2).mul(&s()).unwrap());
+        let den = b.mul(&s3).unwrap().add(&c.mul(&s2).unwrap()).add(&k1.add(&k2).mul(&s()).unwrap());
         assert_eq!(den.display(&names()), "b*s^3 + c*s^2 + (k1+k2)*s");
-        let p = k1
-            .mul(&k2)
-            .unwrap()
-            .sub(&MPoly::constant(3.into()).mul(&s()).unwrap());
+        let p = k1.mul(&k2).unwrap().sub(&MPoly::constant(3.into()).mul(&s()).unwrap());
         assert_eq!(p.display(&names()), "-3*s + k1*k2");
         assert_eq!(MPoly::constant((-7).into()).display(&names()), "-7");
     }

@@ -38,33 +38,24 @@ impl RationalFn {
                 den = den.exact_div(&g).expect("gcd divides the denominator");
             }
         }
-        let mut c = num.content().gcd(&den.content());
+        let mut c = num.joint_content(&den);
         if den.leading().is_negative() {
             c = -c;
         }
-        Some(RationalFn {
-            num: num.div_exact_integer(&c),
-            den: den.div_exact_integer(&c),
-        })
+        Some(RationalFn { num: num.div_exact_integer(&c), den: den.div_exact_integer(&c) })
     }
 
     /// The zero function.
     pub fn zero() -> RationalFn {
-        RationalFn {
-            num: ZPoly::zero(),
-            den: ZPoly::constant(BigInt::one()),
-        }
+        RationalFn { num: ZPoly::zero(), den: ZPoly::constant(BigInt::one()) }
     }
 
     /// `value · s^power` for a rational value and `power` in any integer.
     pub fn monomial(value: &BigRational, power: i32) -> RationalFn {
         let up = power.max(0) as usize;
         let down = (-power).max(0) as usize;
-        RationalFn::new(
-            ZPoly::monomial(value.numer().clone(), up),
-            ZPoly::monomial(value.denom().clone(), down),
-        )
-        .expect("a rational's denominator is nonzero")
+        RationalFn::new(ZPoly::monomial(value.numer().clone(), up), ZPoly::monomial(value.denom().clone(), down))
+            .expect("a rational's denominator is nonzero")
     }
 
     /// The numerator, in lowest terms.
@@ -82,7 +73,24 @@ impl RationalFn {
         self.num.is_zero()
     }
 
-    /// `self + other`.
+    /// `num/den` for coprime `num` and `den` (den nonzero): only the integer content and the
+    /// sign are normalised.
+    fn from_coprime(num: ZPoly, den: ZPoly) -> RationalFn {
+        if num.is_zero() {
+            return RationalFn::zero();
+        }
+        let mut c = num.joint_content(&den);
+        if den.leading().is_negative() {
+            c = -c;
+        }
+        if c.is_one() {
+            return RationalFn { num, den };
+        }
+        RationalFn { num: num.div_exact_integer(&c), den: den.div_exact_integer(&c) }
+    }
+
+    /// `self + other`. Both operands are in lowest terms, so only the gcd of the
+    /// denominators is needed (Henrici's algorithm).
     pub fn add(&self, other: &RationalFn) -> RationalFn {
         if self.is_zero() {
             return other.clone();
@@ -90,21 +98,49 @@ impl RationalFn {
         if other.is_zero() {
             return self.clone();
         }
-        if self.den == other.den {
-            return RationalFn::new(self.num.add(&other.num), self.den.clone()).expect("nonzero");
+        let g = self.den.gcd_fast(&other.den);
+        if g.is_one() {
+            let num = self.num.mul(&other.den).add(&other.num.mul(&self.den));
+            return RationalFn::from_coprime(num, self.den.mul(&other.den));
         }
-        let num = self.num.mul(&other.den).add(&other.num.mul(&self.den));
-        RationalFn::new(num, self.den.mul(&other.den)).expect("product of nonzero denominators")
+        let b = self.den.exact_div(&g).expect("gcd divides");
+        let d = other.den.exact_div(&g).expect("gcd divides");
+        let t = self.num.mul(&d).add(&other.num.mul(&b));
+        let g2 = t.gcd_fast(&g);
+        let (t, g) = if g2.is_one() {
+            (t, g)
+        } else {
+            (t.exact_div(&g2).expect("gcd divides"), g.exact_div(&g2).expect("gcd divides"))
+        };
+        RationalFn::from_coprime(t, b.mul(&d).mul(&g))
     }
 
-    /// `self · other`.
+    /// `self · other`, cancelling across the operands (Henrici's algorithm).
     pub fn mul(&self, other: &RationalFn) -> RationalFn {
-        RationalFn::new(self.num.mul(&other.num), self.den.mul(&other.den)).expect("nonzero")
+        if self.is_zero() || other.is_zero() {
+            return RationalFn::zero();
+        }
+        let cancel = |n: &ZPoly, d: &ZPoly| {
+            let g = n.gcd_fast(d);
+            if g.is_one() {
+                (n.clone(), d.clone())
+            } else {
+                (n.exact_div(&g).expect("divides"), d.exact_div(&g).expect("divides"))
+            }
+        };
+        let (a, d) = cancel(&self.num, &other.den);
+        let (c, b) = cancel(&other.num, &self.den);
+        RationalFn::from_coprime(a.mul(&c), b.mul(&d))
+    }
+
+    /// `1 / self`, or `None` when `self` is zero.
+    pub fn recip(&self) -> Option<RationalFn> {
+        (!self.is_zero()).then(|| RationalFn::from_coprime(self.den.clone(), self.num.clone()))
     }
 
     /// `self / other`, or `None` when `other` is zero.
     pub fn div(&self, other: &RationalFn) -> Option<RationalFn> {
-        RationalFn::new(self.num.mul(&other.den), self.den.mul(&other.num))
+        Some(self.mul(&other.recip()?))
     }
 
     /// The numerator's and denominator's coefficients as f64, ascending in `s`, both divided
@@ -153,8 +189,7 @@ mod tests {
         let half = BigRational::new(1.into(), 2.into());
         let a = RationalFn::monomial(&half, 1).add(&RationalFn::monomial(&half, 1));
         assert_eq!(a, RationalFn::monomial(&q(1), 1));
-        let neg =
-            RationalFn::new(ZPoly::constant((-2).into()), ZPoly::constant((-4).into())).unwrap();
+        let neg = RationalFn::new(ZPoly::constant((-2).into()), ZPoly::constant((-4).into())).unwrap();
         assert_eq!(neg, RationalFn::monomial(&half, 0));
         assert!(RationalFn::new(ZPoly::constant(1.into()), ZPoly::zero()).is_none());
     }

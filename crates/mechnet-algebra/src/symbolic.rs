@@ -36,18 +36,12 @@ impl SymbolicFn {
         if m.is_one() && c.is_one() {
             return Some(SymbolicFn { num, den });
         }
-        Some(SymbolicFn {
-            num: num.div_term_exact(&m, &c),
-            den: den.div_term_exact(&m, &c),
-        })
+        Some(SymbolicFn { num: num.div_term_exact(&m, &c), den: den.div_term_exact(&m, &c) })
     }
 
     /// The zero function `0/1`.
     pub fn zero() -> SymbolicFn {
-        SymbolicFn {
-            num: MPoly::zero(),
-            den: MPoly::constant(One::one()),
-        }
+        SymbolicFn { num: MPoly::zero(), den: MPoly::constant(One::one()) }
     }
 
     /// Whether this is the zero function.
@@ -65,12 +59,7 @@ impl SymbolicFn {
             if f.terms().len() < 2 {
                 continue; // monomials and constants are already cancelled
             }
-            let work = self
-                .num
-                .terms()
-                .len()
-                .max(self.den.terms().len())
-                .saturating_mul(f.terms().len());
+            let work = self.num.terms().len().max(self.den.terms().len()).saturating_mul(f.terms().len());
             if work > Self::TRIAL_DIVISION_BUDGET {
                 continue;
             }
@@ -99,33 +88,31 @@ impl SymbolicFn {
         let one = One::one();
         let ra = self.den.div_term_exact(&ma, &one);
         let rb = other.den.div_term_exact(&mb, &one);
-        let (fa, fb) = (
-            mb.div(&g).expect("gcd divides"),
-            ma.div(&g).expect("gcd divides"),
-        );
+        let (fa, fb) = (mb.div(&g).expect("gcd divides"), ma.div(&g).expect("gcd divides"));
         let result = if ra == rb {
-            let num = self
-                .num
-                .mul_term(&fa, &one)?
-                .add(&other.num.mul_term(&fb, &one)?);
+            let num = self.num.mul_term(&fa, &one)?.add(&other.num.mul_term(&fb, &one)?);
             SymbolicFn::new(num, self.den.mul_term(&fa, &one)?)
         } else {
-            let num = self
-                .num
-                .mul(&rb)?
-                .mul_term(&fa, &one)?
-                .add(&other.num.mul(&ra)?.mul_term(&fb, &one)?);
+            let num = self.num.mul(&rb)?.mul_term(&fa, &one)?.add(&other.num.mul(&ra)?.mul_term(&fb, &one)?);
             SymbolicFn::new(num, self.den.mul(&rb)?.mul_term(&fa, &one)?)
         };
-        Ok(result
-            .expect("nonzero denominator")
-            .cancel_factors(&[&self.den, &other.den]))
+        let result = result.expect("nonzero denominator");
+        // With operands in lowest terms, a common factor of the sum can only come from a
+        // factor the two rests share; when one rest is a constant there is none.
+        if ra != rb && (ra.is_monomial() || rb.is_monomial()) {
+            return Ok(result);
+        }
+        Ok(result.cancel_factors(&[&self.den, &other.den]))
+    }
+
+    /// `1 / self` (the caller ensures `self` is nonzero).
+    pub fn recip(&self) -> SymbolicFn {
+        SymbolicFn::new(self.den.clone(), self.num.clone()).expect("a nonzero function's reciprocal")
     }
 
     /// `self · other`.
     pub fn mul(&self, other: &SymbolicFn) -> Result<SymbolicFn, SymbolicLimit> {
-        let r =
-            SymbolicFn::new(self.num.mul(&other.num)?, self.den.mul(&other.den)?).expect("nonzero");
+        let r = SymbolicFn::new(self.num.mul(&other.num)?, self.den.mul(&other.den)?).expect("nonzero");
         Ok(r.cancel_factors(&[&self.num, &self.den, &other.num, &other.den]))
     }
 
@@ -134,11 +121,8 @@ impl SymbolicFn {
         if other.is_zero() {
             return Ok(None);
         }
-        let r =
-            SymbolicFn::new(self.num.mul(&other.den)?, self.den.mul(&other.num)?).expect("nonzero");
-        Ok(Some(r.cancel_factors(&[
-            &self.num, &self.den, &other.num, &other.den,
-        ])))
+        let r = SymbolicFn::new(self.num.mul(&other.den)?, self.den.mul(&other.num)?).expect("nonzero");
+        Ok(Some(r.cancel_factors(&[&self.num, &self.den, &other.num, &other.den])))
     }
 
     /// Renders as `N / D` with the parentheses the precedence needs, and `N` alone when `D = 1`.
@@ -147,11 +131,7 @@ impl SymbolicFn {
         let d = self.den.display(names);
         // A sum needs parentheses on either side; a product only below the bar.
         let n = if n.contains(' ') { format!("({n})") } else { n };
-        let d = if d.contains([' ', '*']) {
-            format!("({d})")
-        } else {
-            d
-        };
+        let d = if d.contains([' ', '*']) { format!("({d})") } else { d };
         if d == "1" { n } else { format!("{n} / {d}") }
     }
 }
@@ -162,18 +142,11 @@ mod tests {
     use crate::{BigInt, Mono};
 
     fn v(var: usize) -> SymbolicFn {
-        SymbolicFn::new(
-            MPoly::term(Mono::var(var, 1), BigInt::one()),
-            MPoly::constant(BigInt::one()),
-        )
-        .unwrap()
+        SymbolicFn::new(MPoly::term(Mono::var(var, 1), BigInt::one()), MPoly::constant(BigInt::one())).unwrap()
     }
     fn spring(var: usize) -> SymbolicFn {
-        SymbolicFn::new(
-            MPoly::term(Mono::var(var, 1), BigInt::one()),
-            MPoly::term(Mono::var(0, 1), BigInt::one()),
-        )
-        .unwrap()
+        SymbolicFn::new(MPoly::term(Mono::var(var, 1), BigInt::one()), MPoly::term(Mono::var(0, 1), BigInt::one()))
+            .unwrap()
     }
     fn series(a: &SymbolicFn, b: &SymbolicFn) -> SymbolicFn {
         a.mul(b).unwrap().div(&a.add(b).unwrap()).unwrap().unwrap()
@@ -189,10 +162,7 @@ mod tests {
         let left = v(2).add(&spring(3)).unwrap();
         let right = s.mul(&v(1)).unwrap().add(&spring(4)).unwrap();
         let q = series(&left, &right);
-        assert_eq!(
-            q.num.display(&names()),
-            "b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2"
-        );
+        assert_eq!(q.num.display(&names()), "b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2");
         assert_eq!(q.den.display(&names()), "b*s^3 + c*s^2 + (k1+k2)*s");
     }
 

@@ -67,20 +67,14 @@ impl ZPoly {
 
     /// Divides by `s^k`, which must divide the polynomial.
     pub fn shift_down(&self, k: usize) -> ZPoly {
-        ZPoly {
-            coeffs: self.coeffs[k.min(self.coeffs.len())..].to_vec(),
-        }
+        ZPoly { coeffs: self.coeffs[k.min(self.coeffs.len())..].to_vec() }
     }
 
     /// `self + other`.
     pub fn add(&self, other: &ZPoly) -> ZPoly {
         let n = self.coeffs.len().max(other.coeffs.len());
         let zero = BigInt::zero();
-        ZPoly::new(
-            (0..n)
-                .map(|i| self.coeffs.get(i).unwrap_or(&zero) + other.coeffs.get(i).unwrap_or(&zero))
-                .collect(),
-        )
+        ZPoly::new((0..n).map(|i| self.coeffs.get(i).unwrap_or(&zero) + other.coeffs.get(i).unwrap_or(&zero)).collect())
     }
 
     /// `self - other`.
@@ -112,21 +106,17 @@ impl ZPoly {
 
     /// Divides every coefficient by `c`, which must divide them all.
     pub fn div_exact_integer(&self, c: &BigInt) -> ZPoly {
-        ZPoly {
-            coeffs: self.coeffs.iter().map(|x| x / c).collect(),
-        }
+        ZPoly { coeffs: self.coeffs.iter().map(|x| x / c).collect() }
     }
 
     /// The gcd of the coefficients (positive; zero for the zero polynomial).
     pub fn content(&self) -> BigInt {
-        let mut g = BigInt::zero();
-        for c in &self.coeffs {
-            g = g.gcd(c);
-            if g.is_one() {
-                break;
-            }
-        }
-        g
+        content_of(self.coeffs.iter(), BigInt::zero())
+    }
+
+    /// The gcd of the coefficients of `self` and `other` together.
+    pub fn joint_content(&self, other: &ZPoly) -> BigInt {
+        content_of(other.coeffs.iter(), self.content())
     }
 
     /// The primitive part with a positive leading coefficient.
@@ -180,6 +170,32 @@ impl ZPoly {
         a
     }
 
+    /// The gcd, like [`ZPoly::gcd`], taking shortcuts first: powers of `s` are split off,
+    /// a constant operand gives a constant gcd, and coprimality modulo a large prime proves
+    /// coprimality over the rationals (a common factor would survive reduction mod p when
+    /// both leading coefficients do), so the exact remainder sequence runs only when a
+    /// common factor is likely.
+    pub fn gcd_fast(&self, other: &ZPoly) -> ZPoly {
+        if self.is_zero() {
+            return other.primitive();
+        }
+        if other.is_zero() {
+            return self.primitive();
+        }
+        let (va, vb) = (self.s_valuation(), other.s_valuation());
+        let s_part = ZPoly::monomial(BigInt::one(), va.min(vb));
+        let (a, b) = (self.shift_down(va), other.shift_down(vb));
+        if a.degree() == Some(0) || b.degree() == Some(0) || coprime_mod_p(&a, &b) {
+            return s_part;
+        }
+        s_part.mul(&a.gcd(&b))
+    }
+
+    /// Whether the constant polynomial 1.
+    pub fn is_one(&self) -> bool {
+        self.coeffs.len() == 1 && self.coeffs[0].is_one()
+    }
+
     /// `self / d` when `d` divides `self` exactly over the integers, else `None`.
     pub fn exact_div(&self, d: &ZPoly) -> Option<ZPoly> {
         let dd = d.degree()?;
@@ -208,24 +224,12 @@ impl ZPoly {
 
     /// Exact evaluation at a rational point.
     pub fn eval_exact(&self, s: &BigRational) -> BigRational {
-        self.coeffs
-            .iter()
-            .rev()
-            .fold(BigRational::zero(), |acc, c| {
-                acc * s + BigRational::from_integer(c.clone())
-            })
+        self.coeffs.iter().rev().fold(BigRational::zero(), |acc, c| acc * s + BigRational::from_integer(c.clone()))
     }
 
     /// The coefficients divided by `scale`, each rounded to the nearest f64.
     pub fn to_f64_scaled(&self, scale: &BigInt) -> Vec<f64> {
-        self.coeffs
-            .iter()
-            .map(|c| {
-                BigRational::new(c.clone(), scale.clone())
-                    .to_f64()
-                    .unwrap_or(f64::NAN)
-            })
-            .collect()
+        self.coeffs.iter().map(|c| BigRational::new(c.clone(), scale.clone()).to_f64().unwrap_or(f64::NAN)).collect()
     }
 
     /// Renders with descending powers, e.g. `480000*s^3 + 28800*s + 7`.
@@ -261,12 +265,87 @@ impl ZPoly {
     }
 }
 
+/// The gcd of `start` and all of `coeffs`. Each coefficient is first reduced modulo the
+/// running gcd, which is started from the smallest coefficient, so the cost stays linear in
+/// the coefficients' size however large they are.
+fn content_of<'a>(coeffs: impl Iterator<Item = &'a BigInt> + Clone, start: BigInt) -> BigInt {
+    let mut g = start.abs();
+    if g.is_zero() {
+        match coeffs.clone().filter(|c| !c.is_zero()).min_by_key(|c| c.bits()) {
+            Some(c) => g = c.abs(),
+            None => return g,
+        }
+    }
+    for c in coeffs {
+        if g.is_one() {
+            break;
+        }
+        if !c.is_zero() {
+            let r = c % &g;
+            g = g.gcd(&r);
+        }
+    }
+    g
+}
+
+/// The Mersenne prime 2⁶¹ − 1.
+const P: u64 = (1 << 61) - 1;
+
+fn mulmod(a: u64, b: u64) -> u64 {
+    ((a as u128 * b as u128) % P as u128) as u64
+}
+
+fn powmod(mut a: u64, mut e: u64) -> u64 {
+    let mut r = 1;
+    while e > 0 {
+        if e & 1 == 1 {
+            r = mulmod(r, a);
+        }
+        a = mulmod(a, a);
+        e >>= 1;
+    }
+    r
+}
+
+fn reduce_mod_p(p: &ZPoly) -> Vec<u64> {
+    let modulus = BigInt::from(P);
+    p.coeffs.iter().map(|c| c.mod_floor(&modulus).to_u64().expect("reduced below p")).collect()
+}
+
+/// True when `a` and `b` are certainly coprime over the rationals: their images mod p keep
+/// their degrees and have a constant gcd. False means "maybe not".
+fn coprime_mod_p(a: &ZPoly, b: &ZPoly) -> bool {
+    let (mut x, mut y) = (reduce_mod_p(a), reduce_mod_p(b));
+    if x.last() == Some(&0) || y.last() == Some(&0) {
+        return false;
+    }
+    if x.len() < y.len() {
+        std::mem::swap(&mut x, &mut y);
+    }
+    // Euclid over GF(p); `y` is kept trimmed and nonzero.
+    while y.len() > 1 {
+        let inv = powmod(*y.last().expect("nonzero"), P - 2);
+        while x.len() >= y.len() {
+            let f = mulmod(*x.last().expect("nonzero"), inv);
+            let shift = x.len() - y.len();
+            for (i, &yc) in y.iter().enumerate() {
+                x[shift + i] = (x[shift + i] + P - mulmod(f, yc)) % P;
+            }
+            while x.last() == Some(&0) {
+                x.pop();
+            }
+            if x.is_empty() {
+                return false; // y divides x: a common factor of positive degree mod p
+            }
+        }
+        std::mem::swap(&mut x, &mut y);
+    }
+    true
+}
+
 /// Evaluates the polynomial with coefficients `coeffs` (ascending) at `s` by Horner's rule.
 pub fn horner(coeffs: &[f64], s: Complex64) -> Complex64 {
-    coeffs
-        .iter()
-        .rev()
-        .fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
+    coeffs.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
 }
 
 #[cfg(test)]
@@ -286,6 +365,16 @@ mod tests {
         assert_eq!(p(&[6, 12]).gcd(&p(&[0, 4])), p(&[1]));
         assert_eq!(p(&[0, 0, 3]).gcd(&p(&[0, 5])), p(&[0, 1]));
         assert_eq!(p(&[]).gcd(&p(&[2, 4])), p(&[1, 2]));
+        for (a, b) in [
+            (p(&[2, 3, 1]), p(&[3, 5, 2])),
+            (p(&[0, 0, 3]), p(&[0, 5])),
+            (p(&[6, 12]), p(&[0, 4])),
+            (p(&[1, 0, 1]), p(&[2, 1])),
+        ] {
+            assert_eq!(a.gcd_fast(&b), a.gcd(&b).primitive().mul(&ZPoly::constant(1.into())), "{a:?} {b:?}");
+        }
+        assert!(coprime_mod_p(&p(&[1, 0, 1]), &p(&[2, 1])));
+        assert!(!coprime_mod_p(&p(&[2, 3, 1]), &p(&[3, 5, 2])));
     }
 
     #[test]

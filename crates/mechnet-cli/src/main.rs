@@ -41,13 +41,8 @@ struct CompileArgs {
 }
 
 fn parse_override(text: &str) -> Result<Override, String> {
-    let (name, value) = text
-        .split_once('=')
-        .ok_or_else(|| format!("expected NAME=VALUE, got `{text}`"))?;
-    Ok(Override {
-        name: name.trim().to_owned(),
-        value: value.trim().to_owned(),
-    })
+    let (name, value) = text.split_once('=').ok_or_else(|| format!("expected NAME=VALUE, got `{text}`"))?;
+    Ok(Override { name: name.trim().to_owned(), value: value.trim().to_owned() })
 }
 
 /// How a run ends.
@@ -86,13 +81,10 @@ fn read_source(path: &PathBuf) -> Result<String, Failure> {
         }
         Ok(_) => {}
         Err(e) => {
-            return Err(Failure::BadInput(format!(
-                "error: cannot read {shown}: {e}\n"
-            )));
+            return Err(Failure::BadInput(format!("error: cannot read {shown}: {e}\n")));
         }
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| Failure::BadInput(format!("error: cannot read {shown}: {e}\n")))?;
+    let bytes = std::fs::read(path).map_err(|e| Failure::BadInput(format!("error: cannot read {shown}: {e}\n")))?;
     String::from_utf8(bytes).map_err(|e| {
         Failure::BadInput(format!(
             "error[syntax]: {shown} is not UTF-8 text (invalid byte at offset {})\n  = help: mechnet reads UTF-8 text files; check that this is a network file\n",
@@ -103,28 +95,16 @@ fn read_source(path: &PathBuf) -> Result<String, Failure> {
 
 fn load(file: &PathBuf, options: &CompileOptions) -> Result<Module, Failure> {
     let source = read_source(file)?;
-    mechnet::compile(&source, options).map_err(|diags| {
-        Failure::BadInput(mechnet::render_diagnostics(
-            &diags,
-            &file.display().to_string(),
-            &source,
-        ))
-    })
+    mechnet::compile(&source, options)
+        .map_err(|diags| Failure::BadInput(mechnet::render_diagnostics(&diags, &file.display().to_string(), &source)))
 }
 
 fn compile(args: &CompileArgs) -> Result<String, Failure> {
-    let options = CompileOptions {
-        overrides: args.overrides.clone(),
-        numeric_only: args.numeric_only,
-    };
+    let options = CompileOptions { overrides: args.overrides.clone(), numeric_only: args.numeric_only };
     let module = load(&args.file, &options)?;
     for wanted in &args.networks {
         if module.network(wanted).is_none() {
-            let names: Vec<String> = module
-                .networks
-                .iter()
-                .map(|n| format!("`{}`", n.network.name))
-                .collect();
+            let names: Vec<String> = module.networks.iter().map(|n| format!("`{}`", n.network.name)).collect();
             return Err(Failure::BadInput(format!(
                 "error: no network named `{wanted}` in {}\n  = help: its networks are {}\n",
                 args.file.display(),
@@ -137,11 +117,7 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
     }
     let mut out = String::new();
-    for n in module
-        .networks
-        .iter()
-        .filter(|n| args.networks.is_empty() || args.networks.contains(&n.network.name))
-    {
+    for n in module.networks.iter().filter(|n| args.networks.is_empty() || args.networks.contains(&n.network.name)) {
         out.push_str(&network_text(n));
     }
     Ok(out)
@@ -158,15 +134,10 @@ fn network_text(n: &CompiledNetwork) -> String {
         if elements == 1 { "" } else { "s" }
     );
     match &a.symbolic {
-        Some(Ok(s)) => out.push_str(&format!(
-            "  Q(s) = {}\n       = {}\n",
-            s.display(),
-            numeric_text(a)
-        )),
-        Some(Err(limit)) => out.push_str(&format!(
-            "  Q(s) = {}\n  (symbolic form given up: {limit})\n",
-            numeric_text(a)
-        )),
+        Some(Ok(s)) => out.push_str(&format!("  Q(s) = {}\n       = {}\n", s.display(), numeric_text(a))),
+        Some(Err(limit)) => {
+            out.push_str(&format!("  Q(s) = {}\n  (symbolic form given up: {limit})\n", numeric_text(a)))
+        }
         None => out.push_str(&format!("  Q(s) = {}\n", numeric_text(a))),
     }
     out
@@ -177,11 +148,7 @@ fn numeric_text(a: &mechnet::Admittance) -> String {
     let (num, den) = a.exact.coefficients_f64();
     let (n, d) = (poly_text(&num), poly_text(&den));
     let n = if n.contains(' ') { format!("({n})") } else { n };
-    let d = if d.contains([' ', '*']) {
-        format!("({d})")
-    } else {
-        d
-    };
+    let d = if d.contains([' ', '*']) { format!("({d})") } else { d };
     if d == "1" { n } else { format!("{n} / {d}") }
 }
 
@@ -215,9 +182,5 @@ fn poly_text(coeffs: &[f64]) -> String {
 
 /// A coefficient in the shortest form that reads back to the same f64.
 fn number_text(x: f64) -> String {
-    if x != 0.0 && !(1e-4..1e15).contains(&x) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
+    if x != 0.0 && !(1e-4..1e15).contains(&x) { format!("{x:e}") } else { format!("{x}") }
 }

@@ -26,10 +26,7 @@ use num_traits::{ToPrimitive, Zero};
 /// nearest f64.
 pub fn display_rational(v: &BigRational) -> String {
     let mut d = v.denom().clone();
-    let (two, five) = (
-        mechnet_algebra::BigInt::from(2),
-        mechnet_algebra::BigInt::from(5),
-    );
+    let (two, five) = (mechnet_algebra::BigInt::from(2), mechnet_algebra::BigInt::from(5));
     for p in [&two, &five] {
         while (&d % p).is_zero() {
             d /= p;
@@ -45,11 +42,7 @@ pub fn display_rational(v: &BigRational) -> String {
         }
         let int = x.to_integer();
         let neg = int < 0.into();
-        let s = if neg {
-            (-int).to_string()
-        } else {
-            int.to_string()
-        };
+        let s = if neg { (-int).to_string() } else { int.to_string() };
         let s = if digits == 0 {
             s
         } else {

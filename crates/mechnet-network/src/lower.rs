@@ -62,13 +62,7 @@ fn quantity_name(kind: ElementKind) -> &'static str {
 
 /// Resolves a parsed file. Returns what resolved, and a diagnostic for everything that did not.
 pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnostic>) {
-    let mut l = Lowerer {
-        file,
-        names: HashMap::new(),
-        params: Vec::new(),
-        diags: Vec::new(),
-        lowered: HashMap::new(),
-    };
+    let mut l = Lowerer { file, names: HashMap::new(), params: Vec::new(), diags: Vec::new(), lowered: HashMap::new() };
     l.declare();
     l.apply_overrides(overrides);
     let order = l.network_order();
@@ -82,10 +76,7 @@ pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnost
     }
     let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
     networks.sort_by_key(|(i, _)| *i);
-    let lowered = Lowered {
-        parameters: l.params,
-        networks: networks.into_iter().map(|(_, n)| n).collect(),
-    };
+    let lowered = Lowered { parameters: l.params, networks: networks.into_iter().map(|(_, n)| n).collect() };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     (lowered, diags)
@@ -106,9 +97,16 @@ impl<'a> Lowerer<'a> {
             let name = item.name();
             if let Some((_, first)) = self.names.get(name.name.as_str()) {
                 self.diags.push(
-                    Diagnostic::new(Code::DuplicateName, format!("`{}` is declared twice", name.name), name.span, "declared again here")
-                        .with_label(*first, "first declared here")
-                        .with_help("rename one of them: parameters, networks and everything else in a file share one namespace"),
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        format!("`{}` is declared twice", name.name),
+                        name.span,
+                        "declared again here",
+                    )
+                    .with_label(*first, "first declared here")
+                    .with_help(
+                        "rename one of them: parameters, networks and everything else in a file share one namespace",
+                    ),
                 );
                 continue;
             }
@@ -135,10 +133,7 @@ impl<'a> Lowerer<'a> {
         if let Some(b) = &p.bounds {
             let (lower, ldim) = self.resolve(&b.lower)?;
             let (upper, udim) = self.resolve(&b.upper)?;
-            for (q, d, which) in [
-                (&b.lower, ldim, "lower bound"),
-                (&b.upper, udim, "upper bound"),
-            ] {
+            for (q, d, which) in [(&b.lower, ldim, "lower bound"), (&b.upper, udim, "upper bound")] {
                 match (dim, d) {
                     (Some(v), Some(d)) if v != d => {
                         self.diags.push(
@@ -154,9 +149,7 @@ impl<'a> Lowerer<'a> {
                                 "wrong dimension",
                             )
                             .with_label(p.value.span, "the value")
-                            .with_help(
-                                "write the bounds in a unit of the same dimension as the value",
-                            ),
+                            .with_help("write the bounds in a unit of the same dimension as the value"),
                         );
                         return None;
                     }
@@ -197,14 +190,7 @@ impl<'a> Lowerer<'a> {
             }
             bounds = Some((lower, upper));
         }
-        Some(Parameter {
-            name: p.name.name.clone(),
-            value,
-            dimension: dim,
-            bounds,
-            overridden: false,
-            span: p.span,
-        })
+        Some(Parameter { name: p.name.name.clone(), value, dimension: dim, bounds, overridden: false, span: p.span })
     }
 
     fn resolve(&mut self, q: &ast::Quantity) -> Option<(BigRational, Option<Dimension>)> {
@@ -214,9 +200,7 @@ impl<'a> Lowerer<'a> {
     fn apply_overrides(&mut self, overrides: &[Override]) {
         for o in overrides {
             let what = format!("--set {}={}", o.name, o.value);
-            let fail = |message: String| {
-                Diagnostic::unlocated(Code::BadOverride, format!("{what}: {message}"))
-            };
+            let fail = |message: String| Diagnostic::unlocated(Code::BadOverride, format!("{what}: {message}"));
             let index = match self.names.get(o.name.as_str()) {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
@@ -233,41 +217,29 @@ impl<'a> Lowerer<'a> {
                         Some(c) => format!("did you mean `{c}`?"),
                         None => format!(
                             "the parameters are: {}",
-                            self.params
-                                .iter()
-                                .map(|p| format!("`{}`", p.name))
-                                .collect::<Vec<_>>()
-                                .join(", ")
+                            self.params.iter().map(|p| format!("`{}`", p.name)).collect::<Vec<_>>().join(", ")
                         ),
                     };
-                    self.diags
-                        .push(fail(format!("no parameter named `{}`", o.name)).with_help(help));
+                    self.diags.push(fail(format!("no parameter named `{}`", o.name)).with_help(help));
                     continue;
                 }
             };
             let resolved = parse_quantity(&o.value).and_then(|q| resolve_quantity(&q));
-            let (value, dim) =
-                match resolved {
-                    Ok(v) => v,
-                    Err(d) => {
-                        self.diags.push(fail(d.message).with_help(
-                            "write a number with an optional unit, e.g. `--set k=25kN/m`",
-                        ));
-                        continue;
-                    }
-                };
+            let (value, dim) = match resolved {
+                Ok(v) => v,
+                Err(d) => {
+                    self.diags
+                        .push(fail(d.message).with_help("write a number with an optional unit, e.g. `--set k=25kN/m`"));
+                    continue;
+                }
+            };
             let p = &self.params[index];
             if let (Some(pd), Some(d)) = (p.dimension, dim)
                 && pd != d
             {
-                let d = fail(format!(
-                    "`{}` is {}, but the value is {}",
-                    p.name,
-                    pd.describe(),
-                    d.describe()
-                ))
-                .with_label(p.span, "declared here")
-                .with_help(format!("give the value in a unit of {}", pd.describe()));
+                let d = fail(format!("`{}` is {}, but the value is {}", p.name, pd.describe(), d.describe()))
+                    .with_label(p.span, "declared here")
+                    .with_help(format!("give the value in a unit of {}", pd.describe()));
                 self.diags.push(d);
                 continue;
             }
@@ -335,10 +307,7 @@ impl<'a> Lowerer<'a> {
                         stack.push((child, 0));
                     }
                     Some(1) => {
-                        let from = stack
-                            .iter()
-                            .position(|&(n, _)| n == child)
-                            .expect("on the stack");
+                        let from = stack.iter().position(|&(n, _)| n == child).expect("on the stack");
                         let cycle: Vec<usize> = stack[from..].iter().map(|&(n, _)| n).collect();
                         self.report_cycle(&cycle, &deps);
                         in_cycle.extend(cycle);
@@ -353,13 +322,8 @@ impl<'a> Lowerer<'a> {
 
     fn report_cycle(&mut self, cycle: &[usize], deps: &HashMap<usize, Vec<(usize, Span)>>) {
         let name = |i: usize| self.file.items[i].name().name.clone();
-        let reference = |from: usize, to: usize| {
-            deps[&from]
-                .iter()
-                .find(|(c, _)| *c == to)
-                .map(|(_, s)| *s)
-                .expect("edge")
-        };
+        let reference =
+            |from: usize, to: usize| deps[&from].iter().find(|(c, _)| *c == to).map(|(_, s)| *s).expect("edge");
         let first = reference(cycle[cycle.len() - 1], cycle[0]);
         let d = if cycle.len() == 1 {
             Diagnostic::new(
@@ -372,28 +336,17 @@ impl<'a> Lowerer<'a> {
             let names: Vec<String> = cycle.iter().map(|&i| format!("`{}`", name(i))).collect();
             let mut d = Diagnostic::new(
                 Code::ReferenceCycle,
-                format!(
-                    "networks {} refer to each other in a cycle",
-                    names.join(", ")
-                ),
+                format!("networks {} refer to each other in a cycle", names.join(", ")),
                 first,
-                format!(
-                    "`{}` refers to `{}`",
-                    name(cycle[cycle.len() - 1]),
-                    name(cycle[0])
-                ),
+                format!("`{}` refers to `{}`", name(cycle[cycle.len() - 1]), name(cycle[0])),
             );
             for w in cycle.windows(2) {
-                d = d.with_label(
-                    reference(w[0], w[1]),
-                    format!("`{}` refers to `{}`", name(w[0]), name(w[1])),
-                );
+                d = d.with_label(reference(w[0], w[1]), format!("`{}` refers to `{}`", name(w[0]), name(w[1])));
             }
             d
         };
-        self.diags.push(d.with_help(
-            "a network cannot contain itself; break the cycle by writing one of them out in full",
-        ));
+        self.diags
+            .push(d.with_help("a network cannot contain itself; break the cycle by writing one of them out in full"));
     }
 
     /// The networks a declaration names, with where it names them.
@@ -432,14 +385,7 @@ impl<'a> Lowerer<'a> {
                 (top, bottom, Form::Netlist)
             }
         };
-        ok.then(|| Network {
-            name: decl.name.name.clone(),
-            span: decl.span,
-            form,
-            graph,
-            top,
-            bottom,
-        })
+        ok.then(|| Network { name: decl.name.name.clone(), span: decl.span, form, graph, top, bottom })
     }
 
     fn netlist(
@@ -452,8 +398,13 @@ impl<'a> Lowerer<'a> {
         let name = &decl.name.name;
         let Some(t) = &g.terminals else {
             self.diags.push(
-                Diagnostic::new(Code::MissingTerminal, format!("netlist `{name}` has no `terminals` line"), g.span, "no terminals declared")
-                    .with_help("add a line `terminals top, bottom` naming the two nodes the network is measured between"),
+                Diagnostic::new(
+                    Code::MissingTerminal,
+                    format!("netlist `{name}` has no `terminals` line"),
+                    g.span,
+                    "no terminals declared",
+                )
+                .with_help("add a line `terminals top, bottom` naming the two nodes the network is measured between"),
             );
             return None;
         };
@@ -473,14 +424,7 @@ impl<'a> Lowerer<'a> {
         let mut node = |id: &'a ast::Ident, graph: &mut UnGraph<Node, Element>| {
             nodes
                 .entry(id.name.as_str())
-                .or_insert_with(|| {
-                    (
-                        graph.add_node(Node {
-                            name: Some(id.name.clone()),
-                        }),
-                        id.span,
-                    )
-                })
+                .or_insert_with(|| (graph.add_node(Node { name: Some(id.name.clone()) }), id.span))
                 .0
         };
         let top = node(&t.first, graph);
@@ -493,10 +437,7 @@ impl<'a> Lowerer<'a> {
                 self.diags.push(
                     Diagnostic::new(
                         Code::DisconnectedNode,
-                        format!(
-                            "both ends of this element are node `{}`, so it carries no force",
-                            b.from.name
-                        ),
+                        format!("both ends of this element are node `{}`, so it carries no force", b.from.name),
                         b.span,
                         "joins a node to itself",
                     )
@@ -508,8 +449,7 @@ impl<'a> Lowerer<'a> {
             self.expr(&b.element, from, to, graph, ok);
             ends.push((from, to, b));
         }
-        let span_of: HashMap<NodeIndex, (&str, Span)> =
-            nodes.iter().map(|(n, (i, s))| (*i, (*n, *s))).collect();
+        let span_of: HashMap<NodeIndex, (&str, Span)> = nodes.iter().map(|(n, (i, s))| (*i, (*n, *s))).collect();
         let mut neighbours: HashMap<NodeIndex, Vec<NodeIndex>> = HashMap::new();
         for &(a, b, _) in &ends {
             neighbours.entry(a).or_default().push(b);
@@ -529,10 +469,7 @@ impl<'a> Lowerer<'a> {
                         term.span,
                         "nothing connects here",
                     )
-                    .with_help(format!(
-                        "connect an element to `{}`, or name another node as the terminal",
-                        term.name
-                    )),
+                    .with_help(format!("connect an element to `{}`, or name another node as the terminal", term.name)),
                 );
                 *ok = false;
             }
@@ -551,7 +488,10 @@ impl<'a> Lowerer<'a> {
             self.diags.push(
                 Diagnostic::new(
                     Code::DisconnectedNode,
-                    format!("node `{nname}` connects only to `{}`, so the elements between them carry no force", span_of[&only].0),
+                    format!(
+                        "node `{nname}` connects only to `{}`, so the elements between them carry no force",
+                        span_of[&only].0
+                    ),
                     span,
                     "a dead end",
                 )
@@ -573,10 +513,7 @@ impl<'a> Lowerer<'a> {
             self.diags.push(
                 Diagnostic::new(
                     Code::DisconnectedTerminals,
-                    format!(
-                        "the terminals `{}` and `{}` are not connected, so Q(s) = 0",
-                        t.first.name, t.second.name
-                    ),
+                    format!("the terminals `{}` and `{}` are not connected, so Q(s) = 0", t.first.name, t.second.name),
                     t.span,
                     "no path of elements joins these",
                 )
@@ -611,14 +548,7 @@ impl<'a> Lowerer<'a> {
         ok.then_some((top, bottom))
     }
 
-    fn expr(
-        &mut self,
-        e: &Expr,
-        from: NodeIndex,
-        to: NodeIndex,
-        graph: &mut UnGraph<Node, Element>,
-        ok: &mut bool,
-    ) {
+    fn expr(&mut self, e: &Expr, from: NodeIndex, to: NodeIndex, graph: &mut UnGraph<Node, Element>, ok: &mut bool) {
         if !*ok && graph.edge_count() > MAX_ELEMENTS {
             return;
         }
@@ -637,11 +567,7 @@ impl<'a> Lowerer<'a> {
             ExprKind::Series(parts) => {
                 let mut a = from;
                 for (i, p) in parts.iter().enumerate() {
-                    let b = if i + 1 == parts.len() {
-                        to
-                    } else {
-                        graph.add_node(Node::default())
-                    };
+                    let b = if i + 1 == parts.len() { to } else { graph.add_node(Node::default()) };
                     self.expr(p, a, b, graph, ok);
                     a = b;
                 }
@@ -653,8 +579,16 @@ impl<'a> Lowerer<'a> {
                 },
                 Some((Entry::Param(_), _)) => {
                     self.diags.push(
-                        Diagnostic::new(Code::WrongKind, format!("`{}` is a parameter, not a network", id.name), id.span, "a parameter")
-                            .with_help(format!("use it inside an element: `spring({0})`, `damper({0})` or `inerter({0})`", id.name)),
+                        Diagnostic::new(
+                            Code::WrongKind,
+                            format!("`{}` is a parameter, not a network", id.name),
+                            id.span,
+                            "a parameter",
+                        )
+                        .with_help(format!(
+                            "use it inside an element: `spring({0})`, `damper({0})` or `inerter({0})`",
+                            id.name
+                        )),
                     );
                     *ok = false;
                 }
@@ -668,10 +602,9 @@ impl<'a> Lowerer<'a> {
                         .map(|i| i.name().name.as_str());
                     let help = match closest(&id.name, networks) {
                         Some(c) => format!("did you mean `{c}`?"),
-                        None => format!(
-                            "declare it with `network {} = …`, or use an element such as `spring(…)`",
-                            id.name
-                        ),
+                        None => {
+                            format!("declare it with `network {} = …`, or use an element such as `spring(…)`", id.name)
+                        }
                     };
                     self.diags.push(
                         Diagnostic::new(
@@ -710,29 +643,28 @@ impl<'a> Lowerer<'a> {
             Value::Name(id) => match self.names.get(id.name.as_str()) {
                 Some((Entry::Param(i), _)) => {
                     let p = &self.params[*i];
-                    (
-                        ElementValue::Param(*i),
-                        p.value.clone(),
-                        p.dimension,
-                        Some((p.span, p.name.clone())),
-                    )
+                    (ElementValue::Param(*i), p.value.clone(), p.dimension, Some((p.span, p.name.clone())))
                 }
                 Some((Entry::Broken, _)) => return None,
                 Some((Entry::Network(_), _)) => {
                     self.diags.push(
-                        Diagnostic::new(Code::WrongKind, format!("`{}` is a network, not a parameter", id.name), id.span, "a network")
-                            .with_help(format!("an element takes a parameter or a value; to use the network, write `{}` alone", id.name)),
+                        Diagnostic::new(
+                            Code::WrongKind,
+                            format!("`{}` is a network, not a parameter", id.name),
+                            id.span,
+                            "a network",
+                        )
+                        .with_help(format!(
+                            "an element takes a parameter or a value; to use the network, write `{}` alone",
+                            id.name
+                        )),
                     );
                     return None;
                 }
                 None => {
-                    let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str()))
-                    {
+                    let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
                         Some(c) => format!("did you mean `{c}`?"),
-                        None => format!(
-                            "declare it with `param {} = …`, or write a value such as `24 kN/m`",
-                            id.name
-                        ),
+                        None => format!("declare it with `param {} = …`, or write a value such as `24 kN/m`", id.name),
                     };
                     self.diags.push(
                         Diagnostic::new(
@@ -792,11 +724,7 @@ impl<'a> Lowerer<'a> {
             self.diags.push(diag);
             return None;
         }
-        Some(Element {
-            kind,
-            value: element_value,
-            span: value.span(),
-        })
+        Some(Element { kind, value: element_value, span: value.span() })
     }
 }
 
@@ -816,10 +744,6 @@ fn inline(sub: &Network, from: NodeIndex, to: NodeIndex, graph: &mut UnGraph<Nod
         })
         .collect();
     for e in sub.graph.raw_edges() {
-        graph.add_edge(
-            map[e.source().index()],
-            map[e.target().index()],
-            e.weight.clone(),
-        );
+        graph.add_edge(map[e.source().index()], map[e.target().index()], e.weight.clone());
     }
 }

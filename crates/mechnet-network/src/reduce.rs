@@ -103,14 +103,8 @@ impl Default for ReduceOptions {
 ///
 /// Fails only when Q(s) is identically zero for the parameters' values (every path between
 /// the terminals passes through an element whose value is zero).
-pub fn reduce(
-    network: &Network,
-    parameters: &[Parameter],
-    options: ReduceOptions,
-) -> Result<Reduction, Diagnostic> {
-    let (exact, structure) = match eliminate(network, |e| {
-        Ok::<_, Infallible>(exact_weight(e, parameters))
-    }) {
+pub fn reduce(network: &Network, parameters: &[Parameter], options: ReduceOptions) -> Result<Reduction, Diagnostic> {
+    let (exact, structure) = match eliminate(network, |e| Ok::<_, Infallible>(exact_weight(e, parameters))) {
         Ok(r) => r,
         Err(never) => match never {},
     };
@@ -121,23 +115,19 @@ pub fn reduce(
             network.span,
             "no force passes between the terminals",
         )
-        .with_help("every path between the terminals has an element whose value is zero; give those elements nonzero values"));
+        .with_help(
+            "every path between the terminals has an element whose value is zero; give those elements nonzero values",
+        ));
     }
     let symbolic = options.symbolic.then(|| symbolic(network, parameters));
-    Ok(Reduction {
-        structure,
-        admittance: Admittance { exact, symbolic },
-    })
+    Ok(Reduction { structure, admittance: Admittance { exact, symbolic } })
 }
 
 fn exact_weight(e: &Element, parameters: &[Parameter]) -> RationalFn {
     RationalFn::monomial(e.si_value(parameters), e.s_power())
 }
 
-fn symbolic(
-    network: &Network,
-    parameters: &[Parameter],
-) -> Result<SymbolicAdmittance, SymbolicLimit> {
+fn symbolic(network: &Network, parameters: &[Parameter]) -> Result<SymbolicAdmittance, SymbolicLimit> {
     let mut used: Vec<usize> = network
         .graph
         .edge_weights()
@@ -156,14 +146,10 @@ fn symbolic(
     let (function, _) = eliminate(network, |e| {
         // value · s^power with value a symbol or a literal p/q.
         let (mut num, mut den) = match &e.value {
-            ElementValue::Param(i) => (
-                MPoly::term(Mono::var(var_of(*i), 1), BigInt::one()),
-                MPoly::constant(BigInt::one()),
-            ),
-            ElementValue::Literal(v) => (
-                MPoly::constant(v.numer().clone()),
-                MPoly::constant(v.denom().clone()),
-            ),
+            ElementValue::Param(i) => {
+                (MPoly::term(Mono::var(var_of(*i), 1), BigInt::one()), MPoly::constant(BigInt::one()))
+            }
+            ElementValue::Literal(v) => (MPoly::constant(v.numer().clone()), MPoly::constant(v.denom().clone())),
         };
         match e.s_power() {
             1 => num = num.mul_term(&s, &BigInt::one())?,
@@ -172,10 +158,7 @@ fn symbolic(
         }
         Ok(SymbolicFn::new(num, den).expect("nonzero denominator"))
     })?;
-    Ok(SymbolicAdmittance {
-        function,
-        symbols: used.iter().map(|&i| parameters[i].name.clone()).collect(),
-    })
+    Ok(SymbolicAdmittance { function, symbols: used.iter().map(|&i| parameters[i].name.clone()).collect() })
 }
 
 /// Admittances that node elimination can combine.
@@ -186,6 +169,8 @@ trait Weight: Clone {
     fn add(&self, other: &Self) -> Result<Self, Self::Error>;
     /// `a · b / sum`, with `sum` nonzero.
     fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, Self::Error>;
+    /// `a` and `b` in series, both nonzero: 1 / (1/a + 1/b).
+    fn series(a: &Self, b: &Self) -> Result<Self, Self::Error>;
 }
 
 impl Weight for RationalFn {
@@ -201,6 +186,10 @@ impl Weight for RationalFn {
     }
     fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, Infallible> {
         Ok(a.mul(b).div(sum).expect("nonzero sum"))
+    }
+    fn series(a: &Self, b: &Self) -> Result<Self, Infallible> {
+        let inverse = a.recip().expect("nonzero").add(&b.recip().expect("nonzero"));
+        Ok(inverse.recip().expect("a sum of positive-network admittances is nonzero"))
     }
 }
 
@@ -218,6 +207,10 @@ impl Weight for SymbolicFn {
     fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, SymbolicLimit> {
         Ok(a.mul(b)?.div(sum)?.expect("nonzero sum"))
     }
+    fn series(a: &Self, b: &Self) -> Result<Self, SymbolicLimit> {
+        let inverse = a.recip().add(&b.recip())?;
+        Ok(inverse.recip())
+    }
 }
 
 /// Eliminates every internal node; returns the admittance between the terminals and whether
@@ -230,11 +223,7 @@ fn eliminate<W: Weight>(
     // Merged edges: adjacency maps a neighbour to an index into `weights`.
     let mut adjacency: Vec<BTreeMap<usize, usize>> = vec![BTreeMap::new(); n];
     let mut weights: Vec<W> = Vec::new();
-    let connect = |adjacency: &mut Vec<BTreeMap<usize, usize>>,
-                   weights: &mut Vec<W>,
-                   a: usize,
-                   b: usize,
-                   w: W| {
+    let connect = |adjacency: &mut Vec<BTreeMap<usize, usize>>, weights: &mut Vec<W>, a: usize, b: usize, w: W| {
         match adjacency[a].get(&b) {
             Some(&id) => weights[id] = weights[id].add(&w)?,
             None => {
@@ -256,10 +245,8 @@ fn eliminate<W: Weight>(
     let mut structure = Structure::SeriesParallel;
     // Fewest neighbours first (ties: lowest index), from a heap whose stale entries (the
     // degree has changed since) are skipped.
-    let mut queue: BinaryHeap<Reverse<(usize, usize)>> = (0..n)
-        .filter(|&v| v != top && v != bottom)
-        .map(|v| Reverse((adjacency[v].len(), v)))
-        .collect();
+    let mut queue: BinaryHeap<Reverse<(usize, usize)>> =
+        (0..n).filter(|&v| v != top && v != bottom).map(|v| Reverse((adjacency[v].len(), v))).collect();
     while let Some(Reverse((degree, v))) = queue.pop() {
         if !alive[v] || degree != adjacency[v].len() {
             continue;
@@ -272,10 +259,21 @@ fn eliminate<W: Weight>(
         for u in star.keys() {
             adjacency[*u].remove(&v);
         }
-        let arms: Vec<(usize, W)> = star
-            .into_iter()
-            .map(|(u, id)| (u, weights[id].clone()))
-            .collect();
+        let arms: Vec<(usize, W)> = star.into_iter().map(|(u, id)| (u, weights[id].clone())).collect();
+        if let [(u, a), (w, b)] = arms.as_slice()
+            && !a.is_zero()
+            && !b.is_zero()
+        {
+            // A series step.
+            let y = W::series(a, b)?;
+            connect(&mut adjacency, &mut weights, *u, *w, y)?;
+            for x in [*u, *w] {
+                if x != top && x != bottom {
+                    queue.push(Reverse((adjacency[x].len(), x)));
+                }
+            }
+            continue;
+        }
         let mut sum = W::zero();
         for (_, w) in &arms {
             sum = sum.add(w)?;
@@ -295,8 +293,6 @@ fn eliminate<W: Weight>(
             }
         }
     }
-    let q = adjacency[top]
-        .get(&bottom)
-        .map_or_else(W::zero, |&id| weights[id].clone());
+    let q = adjacency[top].get(&bottom).map_or_else(W::zero, |&id| weights[id].clone());
     Ok((q, structure))
 }

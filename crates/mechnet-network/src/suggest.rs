@@ -3,12 +3,7 @@
 /// The candidate closest to `name` by edit distance, if it is close enough to be a typo.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.len() / 3).max(1);
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(name, c), c))
-        .filter(|&(d, _)| d <= limit)
-        .min()
-        .map(|(_, c)| c)
+    candidates.into_iter().map(|c| (edit_distance(name, c), c)).filter(|&(d, _)| d <= limit).min().map(|(_, c)| c)
 }
 
 /// Levenshtein distance.
@@ -32,10 +27,7 @@ mod tests {
     #[test]
     fn typos_are_found() {
         assert_eq!(super::closest("kk", ["k", "c", "b"]), Some("k"));
-        assert_eq!(
-            super::closest("stiffnes", ["stiffness", "c"]),
-            Some("stiffness")
-        );
+        assert_eq!(super::closest("stiffnes", ["stiffness", "c"]), Some("stiffness"));
         assert_eq!(super::closest("xyz", ["k", "c"]), None);
     }
 }

@@ -41,11 +41,7 @@ impl Dimension {
 
     fn pow(self, p: i32) -> Option<Dimension> {
         let f = |x: i8| i8::try_from(x as i32 * p).ok();
-        Some(Dimension::new(
-            f(self.mass)?,
-            f(self.length)?,
-            f(self.time)?,
-        ))
+        Some(Dimension::new(f(self.mass)?, f(self.length)?, f(self.time)?))
     }
 
     fn mul(self, o: Dimension) -> Option<Dimension> {
@@ -82,11 +78,7 @@ impl fmt::Display for Dimension {
         let mut den = Vec::new();
         for (sym, p) in [("kg", self.mass), ("m", self.length), ("s", self.time)] {
             let part = |q: i8| {
-                if q == 1 {
-                    sym.to_owned()
-                } else {
-                    format!("{sym}^{q}")
-                }
+                if q == 1 { sym.to_owned() } else { format!("{sym}^{q}") }
             };
             match p {
                 0 => {}
@@ -94,16 +86,8 @@ impl fmt::Display for Dimension {
                 p => den.push(part(-p)),
             }
         }
-        let num = if num.is_empty() {
-            "1".to_owned()
-        } else {
-            num.join("*")
-        };
-        if den.is_empty() {
-            write!(f, "{num}")
-        } else {
-            write!(f, "{num}/{}", den.join("/"))
-        }
+        let num = if num.is_empty() { "1".to_owned() } else { num.join("*") };
+        if den.is_empty() { write!(f, "{num}") } else { write!(f, "{num}/{}", den.join("/")) }
     }
 }
 
@@ -115,63 +99,19 @@ struct UnitDef {
 }
 
 const UNITS: &[UnitDef] = &[
-    UnitDef {
-        symbol: "m",
-        scale: ("1", Dimension::LENGTH),
-        prefixable: true,
-    },
-    UnitDef {
-        symbol: "g",
-        scale: ("0.001", Dimension::MASS),
-        prefixable: true,
-    },
-    UnitDef {
-        symbol: "s",
-        scale: ("1", Dimension::TIME),
-        prefixable: true,
-    },
-    UnitDef {
-        symbol: "N",
-        scale: ("1", Dimension::FORCE),
-        prefixable: true,
-    },
+    UnitDef { symbol: "m", scale: ("1", Dimension::LENGTH), prefixable: true },
+    UnitDef { symbol: "g", scale: ("0.001", Dimension::MASS), prefixable: true },
+    UnitDef { symbol: "s", scale: ("1", Dimension::TIME), prefixable: true },
+    UnitDef { symbol: "N", scale: ("1", Dimension::FORCE), prefixable: true },
     // N*s written as one symbol, as in `Ns/m`.
-    UnitDef {
-        symbol: "Ns",
-        scale: ("1", Dimension::new(1, 1, -1)),
-        prefixable: true,
-    },
+    UnitDef { symbol: "Ns", scale: ("1", Dimension::new(1, 1, -1)), prefixable: true },
     // The international pound-force and inch, exactly.
-    UnitDef {
-        symbol: "lbf",
-        scale: ("4.4482216152605", Dimension::FORCE),
-        prefixable: false,
-    },
-    UnitDef {
-        symbol: "lb",
-        scale: ("0.45359237", Dimension::MASS),
-        prefixable: false,
-    },
-    UnitDef {
-        symbol: "in",
-        scale: ("0.0254", Dimension::LENGTH),
-        prefixable: false,
-    },
-    UnitDef {
-        symbol: "ft",
-        scale: ("0.3048", Dimension::LENGTH),
-        prefixable: false,
-    },
-    UnitDef {
-        symbol: "rad",
-        scale: ("1", Dimension::NONE),
-        prefixable: true,
-    },
-    UnitDef {
-        symbol: "Hz",
-        scale: ("1", Dimension::new(0, 0, -1)),
-        prefixable: true,
-    },
+    UnitDef { symbol: "lbf", scale: ("4.4482216152605", Dimension::FORCE), prefixable: false },
+    UnitDef { symbol: "lb", scale: ("0.45359237", Dimension::MASS), prefixable: false },
+    UnitDef { symbol: "in", scale: ("0.0254", Dimension::LENGTH), prefixable: false },
+    UnitDef { symbol: "ft", scale: ("0.3048", Dimension::LENGTH), prefixable: false },
+    UnitDef { symbol: "rad", scale: ("1", Dimension::NONE), prefixable: true },
+    UnitDef { symbol: "Hz", scale: ("1", Dimension::new(0, 0, -1)), prefixable: true },
 ];
 
 const PREFIXES: &[(&str, &str)] = &[
@@ -222,22 +162,9 @@ pub fn resolve_unit(unit: &Unit) -> Result<(BigRational, Dimension), Diagnostic>
             )
             .with_help(format!("known units: {KNOWN_UNITS}")));
         };
-        let too_big = || {
-            Diagnostic::new(
-                Code::BadValue,
-                "the unit's powers are too large",
-                unit.span,
-                "here",
-            )
-        };
-        dim = d
-            .pow(f.power)
-            .and_then(|p| dim.mul(p))
-            .ok_or_else(too_big)?;
-        scale *= num_traits::pow::pow(
-            if f.power < 0 { s.recip() } else { s },
-            f.power.unsigned_abs() as usize,
-        );
+        let too_big = || Diagnostic::new(Code::BadValue, "the unit's powers are too large", unit.span, "here");
+        dim = d.pow(f.power).and_then(|p| dim.mul(p)).ok_or_else(too_big)?;
+        scale *= num_traits::pow::pow(if f.power < 0 { s.recip() } else { s }, f.power.unsigned_abs() as usize);
     }
     Ok((scale, dim))
 }
@@ -285,26 +212,14 @@ mod tests {
 
     #[test]
     fn racing_units_convert_exactly() {
-        assert_eq!(
-            si("24 kN/m"),
-            (decimal("24000"), Some(Dimension::STIFFNESS))
-        );
-        assert_eq!(
-            si("24 N/mm"),
-            (decimal("24000"), Some(Dimension::STIFFNESS))
-        );
-        assert_eq!(
-            si("1.2 kN*s/m"),
-            (decimal("1200"), Some(Dimension::DAMPING))
-        );
+        assert_eq!(si("24 kN/m"), (decimal("24000"), Some(Dimension::STIFFNESS)));
+        assert_eq!(si("24 N/mm"), (decimal("24000"), Some(Dimension::STIFFNESS)));
+        assert_eq!(si("1.2 kN*s/m"), (decimal("1200"), Some(Dimension::DAMPING)));
         assert_eq!(si("1200 Ns/m"), (decimal("1200"), Some(Dimension::DAMPING)));
         assert_eq!(si("20 kg").1, Some(Dimension::MASS));
         assert_eq!(si("20000 g").0, decimal("20"));
         // 1 lbf/in = 4.4482216152605 / 0.0254 N/m exactly.
-        assert_eq!(
-            si("1 lbf/in").0,
-            decimal("4.4482216152605") / decimal("0.0254")
-        );
+        assert_eq!(si("1 lbf/in").0, decimal("4.4482216152605") / decimal("0.0254"));
         assert_eq!(si("1 lbf*s/in").1, Some(Dimension::DAMPING));
         assert_eq!(si("15.1 kg*m^2").1, Some(Dimension::MOMENT_OF_INERTIA));
         assert_eq!(si("5 ms").0, decimal("0.005"));

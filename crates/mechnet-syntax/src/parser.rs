@@ -7,9 +7,7 @@
 
 use nom::branch::alt;
 use nom::bytes::complete::take_while;
-use nom::character::complete::{
-    char, digit0, digit1, multispace1, not_line_ending, one_of, satisfy,
-};
+use nom::character::complete::{char, digit0, digit1, multispace1, not_line_ending, one_of, satisfy};
 use nom::combinator::{opt, recognize, value};
 use nom::multi::many0_count;
 use nom::{IResult, Parser as _};
@@ -30,25 +28,11 @@ pub struct Parsed<T> {
 /// Parses a whole `.mnet` source. Never fails: errors come back in [`Parsed::diagnostics`].
 pub fn parse(src: &str) -> Parsed<File> {
     if let Some(d) = check_size(src) {
-        return Parsed {
-            tree: File::default(),
-            diagnostics: vec![d],
-        };
+        return Parsed { tree: File::default(), diagnostics: vec![d] };
     }
-    let mut p = Parser {
-        src,
-        diagnostics: Vec::new(),
-        item_name: None,
-        broken: Vec::new(),
-    };
+    let mut p = Parser { src, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
     let items = p.file();
-    Parsed {
-        tree: File {
-            items,
-            broken: p.broken,
-        },
-        diagnostics: p.diagnostics,
-    }
+    Parsed { tree: File { items, broken: p.broken }, diagnostics: p.diagnostics }
 }
 
 /// Parses a lone quantity such as `25 kN/m` (for command-line overrides); spans are relative to `text`.
@@ -57,21 +41,12 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, Diagnostic> {
         return Err(Diagnostic::unlocated(Code::Limit, "the value is too long")
             .with_help("write a number with an optional unit"));
     }
-    let mut p = Parser {
-        src: text,
-        diagnostics: Vec::new(),
-        item_name: None,
-        broken: Vec::new(),
-    };
+    let mut p = Parser { src: text, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
     let i = ws(text);
-    let (i, q) = p
-        .quantity(i, "a value such as `25 kN/m`")
-        .map_err(Fail::into_diagnostic)?;
+    let (i, q) = p.quantity(i, "a value such as `25 kN/m`").map_err(Fail::into_diagnostic)?;
     let i = ws(i);
     if !i.is_empty() {
-        return Err(p
-            .unexpected(i, "a value such as `25 kN/m`")
-            .into_diagnostic());
+        return Err(p.unexpected(i, "a value such as `25 kN/m`").into_diagnostic());
     }
     Ok(q)
 }
@@ -81,16 +56,15 @@ fn check_size(src: &str) -> Option<Diagnostic> {
         return Some(
             Diagnostic::unlocated(
                 Code::Limit,
-                format!("the file is {} bytes long; mechnet reads files of at most {MAX_SOURCE_BYTES} bytes", src.len()),
+                format!(
+                    "the file is {} bytes long; mechnet reads files of at most {MAX_SOURCE_BYTES} bytes",
+                    src.len()
+                ),
             )
             .with_help("split the networks over several files"),
         );
     }
-    let (line, len) = src
-        .split('\n')
-        .enumerate()
-        .map(|(n, l)| (n + 1, l.len()))
-        .max_by_key(|&(_, l)| l)?;
+    let (line, len) = src.split('\n').enumerate().map(|(n, l)| (n + 1, l.len())).max_by_key(|&(_, l)| l)?;
     (len > MAX_LINE_BYTES).then(|| {
         Diagnostic::unlocated(
             Code::Limit,
@@ -130,21 +104,14 @@ fn nom_ident(i: In) -> IResult<In, In> {
 fn nom_number(i: In) -> IResult<In, In> {
     recognize((
         opt(one_of("+-")),
-        alt((
-            recognize((digit1, opt((char('.'), digit0)))),
-            recognize((char('.'), digit1)),
-        )),
+        alt((recognize((digit1, opt((char('.'), digit0)))), recognize((char('.'), digit1)))),
         opt((one_of("eE"), opt(one_of("+-")), digit1)),
     ))
     .parse(i)
 }
 
 fn nom_ws(i: In) -> IResult<In, ()> {
-    value(
-        (),
-        many0_count(alt((multispace1, recognize((char('#'), not_line_ending))))),
-    )
-    .parse(i)
+    value((), many0_count(alt((multispace1, recognize((char('#'), not_line_ending)))))).parse(i)
 }
 
 /// Skips whitespace, newlines and comments.
@@ -186,10 +153,7 @@ impl<'s> Parser<'s> {
             return (Span::new(start, start), "the end of the file".into());
         };
         if c == '\n' || c == '\r' {
-            return (
-                Span::new(start, start + c.len_utf8()),
-                "the end of the line".into(),
-            );
+            return (Span::new(start, start + c.len_utf8()), "the end of the line".into());
         }
         let len = if let Ok((rest, _)) = nom_ident(i) {
             i.len() - rest.len()
@@ -220,18 +184,13 @@ impl<'s> Parser<'s> {
                 span,
                 format!("expected {expected}"),
             )
-            .with_help(format!(
-                "write {expected} here; the grammar is in grammar/mechnet.ebnf"
-            )),
+            .with_help(format!("write {expected} here; the grammar is in grammar/mechnet.ebnf")),
             resume_at: None,
         }
     }
 
     fn fail(&self, d: Diagnostic) -> Fail {
-        Fail {
-            diagnostic: d,
-            resume_at: None,
-        }
+        Fail { diagnostic: d, resume_at: None }
     }
 
     fn push(&mut self, d: Diagnostic) {
@@ -254,13 +213,7 @@ impl<'s> Parser<'s> {
 
     fn ident(&self, i: In<'s>) -> Option<(In<'s>, Ident)> {
         let (rest, name) = nom_ident(i).ok()?;
-        Some((
-            rest,
-            Ident {
-                name: name.to_owned(),
-                span: self.span(i, rest),
-            },
-        ))
+        Some((rest, Ident { name: name.to_owned(), span: self.span(i, rest) }))
     }
 
     fn expect_ident(&self, i: In<'s>, what: &str) -> PResult<'s, Ident> {
@@ -299,11 +252,8 @@ impl<'s> Parser<'s> {
     /// Requires the rest of the line to be blank or a comment.
     fn end_of_line(&self, i: In<'s>, what: &str) -> PResult<'s, ()> {
         let j = inline_ws(i);
-        let j = if j.starts_with('#') {
-            not_line_ending::<_, nom::error::Error<In>>(j).map_or(j, |(r, _)| r)
-        } else {
-            j
-        };
+        let j =
+            if j.starts_with('#') { not_line_ending::<_, nom::error::Error<In>>(j).map_or(j, |(r, _)| r) } else { j };
         if j.is_empty() || j.starts_with('\n') || j.starts_with("\r\n") {
             Ok((j, ()))
         } else {
@@ -331,10 +281,7 @@ impl<'s> Parser<'s> {
         let own = self.line_start(at);
         if own > item {
             let line = self.src[own..].trim_start_matches([' ', '\t']);
-            if ITEM_KEYWORDS
-                .iter()
-                .any(|kw| self.keyword(line, kw).is_some())
-            {
+            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
                 return own;
             }
         }
@@ -345,10 +292,7 @@ impl<'s> Parser<'s> {
                 Some(nl) => at += nl + 1,
             }
             let line = self.src[at..].trim_start_matches([' ', '\t']);
-            if ITEM_KEYWORDS
-                .iter()
-                .any(|kw| self.keyword(line, kw).is_some())
-            {
+            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
                 return at;
             }
         }
@@ -373,13 +317,8 @@ impl<'s> Parser<'s> {
                 }
                 Err(fail) => {
                     self.broken.extend(self.item_name.take());
-                    let at = fail
-                        .diagnostic
-                        .span()
-                        .map_or(self.pos(i), |s| s.start as usize);
-                    let resume = fail
-                        .resume_at
-                        .unwrap_or_else(|| self.recovery_point(self.pos(i), at));
+                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
+                    let resume = fail.resume_at.unwrap_or_else(|| self.recovery_point(self.pos(i), at));
                     self.push(fail.diagnostic);
                     i = &self.src[resume.max(self.pos(i) + 1).min(self.src.len())..];
                     // Never resume inside a multi-byte character.
@@ -423,15 +362,7 @@ impl<'s> Parser<'s> {
         };
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the parameter declaration")?;
-        Ok((
-            i,
-            Param {
-                name,
-                value,
-                bounds,
-                span,
-            },
-        ))
+        Ok((i, Param { name, value, bounds, span }))
     }
 
     fn network(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Network> {
@@ -445,10 +376,7 @@ impl<'s> Parser<'s> {
             let (rest, g) = self.graph(i, rest)?;
             (rest, NetworkBody::Graph(g))
         } else {
-            return Err(self.unexpected(
-                i,
-                "`=` (an expression) or `{` (a netlist) after the network name",
-            ));
+            return Err(self.unexpected(i, "`=` (an expression) or `{` (a netlist) after the network name"));
         };
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the network declaration")?;
@@ -464,14 +392,7 @@ impl<'s> Parser<'s> {
         loop {
             let i = ws(line);
             if let Some(rest) = i.strip_prefix('}') {
-                return Ok((
-                    rest,
-                    Graph {
-                        terminals,
-                        branches,
-                        span: open_span.to(self.span(i, rest)),
-                    },
-                ));
+                return Ok((rest, Graph { terminals, branches, span: open_span.to(self.span(i, rest)) }));
             }
             let starts_item = ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some());
             if i.is_empty() || starts_item {
@@ -518,10 +439,7 @@ impl<'s> Parser<'s> {
             match result.and_then(|r| self.end_of_line(r, "the netlist line")) {
                 Ok((r, ())) => line = r,
                 Err(fail) => {
-                    let at = fail
-                        .diagnostic
-                        .span()
-                        .map_or(self.pos(i), |s| s.start as usize);
+                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
                     self.push(fail.diagnostic);
                     // Resume on the error's own line when the branch ran onto it (say, onto
                     // the closing `}`), else on the next line.
@@ -541,29 +459,14 @@ impl<'s> Parser<'s> {
         let (i, first) = self.expect_ident(inline_ws(i), "a terminal name after `terminals`")?;
         let (i, _) = self.expect_punct(inline_ws(i), ",", "between the two terminal names")?;
         let (i, second) = self.expect_ident(inline_ws(i), "the second terminal name")?;
-        Ok((
-            i,
-            Terminals {
-                first,
-                second,
-                span: self.span(start, i),
-            },
-        ))
+        Ok((i, Terminals { first, second, span: self.span(start, i) }))
     }
 
     fn branch(&mut self, start: In<'s>) -> PResult<'s, Branch> {
         let (i, element) = self.expr(start)?;
         let (i, from) = self.expect_ident(inline_ws(i), "the first node name after the element")?;
         let (i, to) = self.expect_ident(inline_ws(i), "the second node name")?;
-        Ok((
-            i,
-            Branch {
-                element,
-                from,
-                to,
-                span: self.span(start, i),
-            },
-        ))
+        Ok((i, Branch { element, from, to, span: self.span(start, i) }))
     }
 
     // ---- expressions ----
@@ -581,9 +484,7 @@ impl<'s> Parser<'s> {
                 self.open_group(&mut groups, GroupKind::Paren, self.span(j, rest), j)?;
                 i = rest;
                 continue;
-            } else if let Some((rest, id)) = self
-                .ident(j)
-                .filter(|(_, id)| !ITEM_KEYWORDS.contains(&id.name.as_str()))
+            } else if let Some((rest, id)) = self.ident(j).filter(|(_, id)| !ITEM_KEYWORDS.contains(&id.name.as_str()))
             {
                 let call = inline_ws(rest).strip_prefix('(');
                 let element = match id.name.as_str() {
@@ -594,28 +495,14 @@ impl<'s> Parser<'s> {
                 };
                 match (call, element, id.name.as_str()) {
                     (Some(args), Some(kind), _) => {
-                        let what = format!(
-                            "a parameter name or a value with a unit inside `{}(…)`",
-                            kind.keyword()
-                        );
+                        let what = format!("a parameter name or a value with a unit inside `{}(…)`", kind.keyword());
                         let (args, value) = self.value(ws(args), &what)?;
-                        let (end, _) = self.expect_punct(
-                            ws(args),
-                            ")",
-                            &format!("to close `{}(`", kind.keyword()),
-                        )?;
+                        let (end, _) = self.expect_punct(ws(args), ")", &format!("to close `{}(`", kind.keyword()))?;
                         i = end;
-                        Expr {
-                            kind: ExprKind::Element(kind, value),
-                            span: self.span(j, end),
-                        }
+                        Expr { kind: ExprKind::Element(kind, value), span: self.span(j, end) }
                     }
                     (Some(args), None, name @ ("parallel" | "series")) => {
-                        let kind = if name == "parallel" {
-                            GroupKind::Parallel
-                        } else {
-                            GroupKind::Series
-                        };
+                        let kind = if name == "parallel" { GroupKind::Parallel } else { GroupKind::Series };
                         self.open_group(&mut groups, kind, self.span(j, args), j)?;
                         i = args;
                         continue;
@@ -628,26 +515,20 @@ impl<'s> Parser<'s> {
                     }
                     (None, _, _) => {
                         i = rest;
-                        Expr {
-                            span: id.span,
-                            kind: ExprKind::Ref(id),
-                        }
+                        Expr { span: id.span, kind: ExprKind::Ref(id) }
                     }
                 }
             } else if nom_number(j).is_ok() {
                 let (span, _) = self.next_token(j);
                 return Err(self.fail(
-                    Diagnostic::new(Code::Syntax, "a number is not a network", span, "a bare number")
-                        .with_help("wrap the value in an element: `spring(24 kN/m)`, `damper(1200 N*s/m)` or `inerter(20 kg)`"),
+                    Diagnostic::new(Code::Syntax, "a number is not a network", span, "a bare number").with_help(
+                        "wrap the value in an element: `spring(24 kN/m)`, `damper(1200 N*s/m)` or `inerter(20 kg)`",
+                    ),
                 ));
             } else {
                 return Err(self.unexpected(j, EXPECTED));
             };
-            groups
-                .last_mut()
-                .expect("the top group")
-                .series
-                .push(operand);
+            groups.last_mut().expect("the top group").series.push(operand);
             // An operator, a separator or a closing parenthesis may follow.
             loop {
                 let j = ws(i);
@@ -659,17 +540,14 @@ impl<'s> Parser<'s> {
                 } else if let Some(rest) = j.strip_prefix("--") {
                     i = rest;
                     break;
-                } else if let (Some(rest), GroupKind::Parallel | GroupKind::Series) =
-                    (j.strip_prefix(','), group.kind)
+                } else if let (Some(rest), GroupKind::Parallel | GroupKind::Series) = (j.strip_prefix(','), group.kind)
                 {
                     let arg = group.finish();
                     group.args.push(arg);
                     i = rest;
                     break;
-                } else if let (
-                    Some(rest),
-                    GroupKind::Paren | GroupKind::Parallel | GroupKind::Series,
-                ) = (j.strip_prefix(')'), group.kind)
+                } else if let (Some(rest), GroupKind::Paren | GroupKind::Parallel | GroupKind::Series) =
+                    (j.strip_prefix(')'), group.kind)
                 {
                     let mut g = groups.pop().expect("an open group");
                     let inner = g.finish();
@@ -687,11 +565,7 @@ impl<'s> Parser<'s> {
                         }
                         GroupKind::Top => unreachable!("the top group is never closed"),
                     };
-                    groups
-                        .last_mut()
-                        .expect("the top group")
-                        .series
-                        .push(closed);
+                    groups.last_mut().expect("the top group").series.push(closed);
                     i = rest;
                 } else if group.kind == GroupKind::Top {
                     return Ok((i, group.finish()));
@@ -709,13 +583,7 @@ impl<'s> Parser<'s> {
         }
     }
 
-    fn open_group(
-        &self,
-        groups: &mut Vec<Group>,
-        kind: GroupKind,
-        open: Span,
-        at: In<'s>,
-    ) -> Result<(), Fail> {
+    fn open_group(&self, groups: &mut Vec<Group>, kind: GroupKind, open: Span, at: In<'s>) -> Result<(), Fail> {
         if groups.len() > MAX_NESTING {
             let (span, _) = self.next_token(at);
             return Err(self.fail(
@@ -750,15 +618,7 @@ impl<'s> Parser<'s> {
             Some((r, u)) => (r, Some(u)),
             None => (rest, None),
         };
-        Ok((
-            rest,
-            Quantity {
-                number: number.to_owned(),
-                number_span,
-                unit,
-                span: self.span(i, rest),
-            },
-        ))
+        Ok((rest, Quantity { number: number.to_owned(), number_span, unit, span: self.span(i, rest) }))
     }
 
     /// A unit, if one starts here. `in` cannot start a unit: it introduces bounds
@@ -784,26 +644,13 @@ impl<'s> Parser<'s> {
             factors.push(f);
             rest = r;
         }
-        Ok(Some((
-            rest,
-            Unit {
-                factors,
-                span: self.span(i, rest),
-            },
-        )))
+        Ok(Some((rest, Unit { factors, span: self.span(i, rest) })))
     }
 
     fn unit_factor(&mut self, i: In<'s>, sign: i32) -> PResult<'s, UnitFactor> {
         let (rest, id) = self.expect_ident(i, "a unit symbol such as `N`, `m`, `s` or `kg`")?;
         let Some(exp) = rest.strip_prefix('^') else {
-            return Ok((
-                rest,
-                UnitFactor {
-                    symbol: id.name,
-                    power: sign,
-                    span: id.span,
-                },
-            ));
+            return Ok((rest, UnitFactor { symbol: id.name, power: sign, span: id.span }));
         };
         let (neg, digits) = match exp.strip_prefix('-') {
             Some(d) => (true, d),
@@ -822,14 +669,7 @@ impl<'s> Parser<'s> {
                 ));
             }
         };
-        Ok((
-            after,
-            UnitFactor {
-                symbol: id.name,
-                power: sign * if neg { -power } else { power },
-                span,
-            },
-        ))
+        Ok((after, UnitFactor { symbol: id.name, power: sign * if neg { -power } else { power }, span }))
     }
 }
 
@@ -854,13 +694,7 @@ struct Group {
 
 impl Group {
     fn new(kind: GroupKind, open: Span) -> Group {
-        Group {
-            kind,
-            open,
-            args: Vec::new(),
-            parallel: Vec::new(),
-            series: Vec::new(),
-        }
+        Group { kind, open, args: Vec::new(), parallel: Vec::new(), series: Vec::new() }
     }
 
     fn combine(mut parts: Vec<Expr>, make: fn(Vec<Expr>) -> ExprKind) -> Expr {
@@ -868,10 +702,7 @@ impl Group {
             return parts.pop().expect("one part");
         }
         let span = parts[0].span.to(parts[parts.len() - 1].span);
-        Expr {
-            kind: make(parts),
-            span,
-        }
+        Expr { kind: make(parts), span }
     }
 
     fn end_series(&mut self) {
@@ -895,59 +726,35 @@ mod tests {
         p.tree
     }
     fn errors(src: &str) -> Vec<String> {
-        parse(src)
-            .diagnostics
-            .into_iter()
-            .map(|d| d.message)
-            .collect()
+        parse(src).diagnostics.into_iter().map(|d| d.message).collect()
     }
 
     #[test]
     fn precedence_series_binds_tighter() {
         let f = ok("network n = spring(k) | damper(c) -- inerter(b)\n");
-        let Item::Network(n) = &f.items[0] else {
-            panic!()
-        };
-        let NetworkBody::Expr(e) = &n.body else {
-            panic!()
-        };
-        let ExprKind::Parallel(parts) = &e.kind else {
-            panic!("{e:?}")
-        };
-        assert!(matches!(
-            parts[0].kind,
-            ExprKind::Element(ElementKind::Spring, _)
-        ));
+        let Item::Network(n) = &f.items[0] else { panic!() };
+        let NetworkBody::Expr(e) = &n.body else { panic!() };
+        let ExprKind::Parallel(parts) = &e.kind else { panic!("{e:?}") };
+        assert!(matches!(parts[0].kind, ExprKind::Element(ElementKind::Spring, _)));
         assert!(matches!(&parts[1].kind, ExprKind::Series(s) if s.len() == 2));
     }
 
     #[test]
     fn units_and_bounds() {
-        let f =
-            ok("param c = 1.2 kN*s/m in 1e3 Ns/m .. 1400 N*s/m  # damping\nparam r = 100 lbf/in\n");
-        let Item::Param(p) = &f.items[0] else {
-            panic!()
-        };
+        let f = ok("param c = 1.2 kN*s/m in 1e3 Ns/m .. 1400 N*s/m  # damping\nparam r = 100 lbf/in\n");
+        let Item::Param(p) = &f.items[0] else { panic!() };
         assert_eq!(p.value.number, "1.2");
         let u = p.value.unit.as_ref().unwrap();
-        let syms: Vec<_> = u
-            .factors
-            .iter()
-            .map(|f| (f.symbol.as_str(), f.power))
-            .collect();
+        let syms: Vec<_> = u.factors.iter().map(|f| (f.symbol.as_str(), f.power)).collect();
         assert_eq!(syms, [("kN", 1), ("s", 1), ("m", -1)]);
         assert!(p.bounds.is_some());
-        let Item::Param(r) = &f.items[1] else {
-            panic!()
-        };
+        let Item::Param(r) = &f.items[1] else { panic!() };
         assert_eq!(r.value.unit.as_ref().unwrap().factors[1].symbol, "in");
     }
 
     #[test]
     fn keywords_are_contextual() {
-        ok(
-            "network series = spring(k) -- spring(k)\nnetwork parallel = series | series(series, series)\n",
-        );
+        ok("network series = spring(k) -- spring(k)\nnetwork parallel = series | series(series, series)\n");
     }
 
     #[test]
@@ -965,24 +772,14 @@ mod tests {
         let src = "network g {\n  terminals a, b\n  spring(k) a\n  damper(c) a b\n  inerter(\n}\n";
         let p = parse(src);
         assert_eq!(p.diagnostics.len(), 2, "{:#?}", p.diagnostics);
-        assert!(
-            p.diagnostics[1]
-                .message
-                .contains("inside `inerter(…)`, found `}`")
-        );
+        assert!(p.diagnostics[1].message.contains("inside `inerter(…)`, found `}`"));
         assert!(p.tree.items.is_empty(), "a netlist with errors is left out");
         assert_eq!(p.tree.broken[0].name, "g", "but its name is kept");
     }
 
     #[test]
     fn nesting_limit() {
-        let deep = |n: usize| {
-            format!(
-                "network n = {}spring(k){}\n",
-                "(\n".repeat(n),
-                ")\n".repeat(n)
-            )
-        };
+        let deep = |n: usize| format!("network n = {}spring(k){}\n", "(\n".repeat(n), ")\n".repeat(n));
         ok(&deep(512));
         let errs = errors(&deep(10_000));
         assert_eq!(errs.len(), 1);

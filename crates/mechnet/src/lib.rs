@@ -19,11 +19,24 @@ pub mod report;
 
 pub use mechnet_algebra as algebra;
 pub use mechnet_network::{
-    Admittance, Element, ElementKind, ElementValue, Form, Network, Override, Parameter,
-    ReduceOptions, Reduction, Structure, SymbolicAdmittance, units,
+    Admittance, Element, ElementKind, ElementValue, Form, Lowered, Network, Override, Parameter, ReduceOptions,
+    Reduction, Structure, SymbolicAdmittance, lower, reduce, units,
 };
-pub use mechnet_syntax::{Code, Diagnostic, Label, Span, ast, limits};
+pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
 pub use render::render_diagnostics;
+
+/// The language's keywords: item keywords, and the words that are keywords in context.
+pub fn ast_keywords() -> impl Iterator<Item = &'static str> {
+    mechnet_syntax::ITEM_KEYWORDS.iter().copied().chain([
+        "terminals",
+        "spring",
+        "damper",
+        "inerter",
+        "parallel",
+        "series",
+        "in",
+    ])
+}
 
 /// How to compile.
 #[derive(Clone, Debug, Default)]
@@ -67,9 +80,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides);
     let mut diagnostics = parsed.diagnostics;
     diagnostics.extend(semantic);
-    let reduce_options = ReduceOptions {
-        symbolic: !options.numeric_only,
-    };
+    let reduce_options = ReduceOptions { symbolic: !options.numeric_only };
     let mut networks = Vec::with_capacity(lowered.networks.len());
     for network in lowered.networks {
         match mechnet_network::reduce(&network, &lowered.parameters, reduce_options) {
@@ -78,10 +89,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
         }
     }
     if diagnostics.is_empty() {
-        Ok(Module {
-            parameters: lowered.parameters,
-            networks,
-        })
+        Ok(Module { parameters: lowered.parameters, networks })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
         Err(diagnostics)

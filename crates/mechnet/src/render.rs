@@ -23,17 +23,10 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
             while !source.is_char_boundary(end) {
                 end += 1;
             }
-            let label = if i == 0 {
-                Label::primary((), start..end)
-            } else {
-                Label::secondary((), start..end)
-            };
+            let label = if i == 0 { Label::primary((), start..end) } else { Label::secondary((), start..end) };
             labels.push(label.with_message(&l.message));
         }
-        let mut report = Report::error()
-            .with_code(d.code.as_str())
-            .with_message(&d.message)
-            .with_labels(labels);
+        let mut report = Report::error().with_code(d.code.as_str()).with_message(&d.message).with_labels(labels);
         if d.labels.is_empty() {
             report = report.with_notes(vec![format!("in {name}")]);
         }

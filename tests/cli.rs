@@ -1,0 +1,97 @@
+//! The command line: output formats, exit codes, and the README's commands.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+fn mechnet() -> Command {
+    let mut c = Command::cargo_bin("mechnet").unwrap();
+    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c
+}
+
+fn stdout(args: &[&str]) -> String {
+    let out = mechnet().args(args).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn compile_prints_each_network_symbolically_and_numerically() {
+    let out = stdout(&["compile", "networks/fsae.mnet"]);
+    assert!(out.contains("series: series-parallel, 4 elements\n"));
+    assert!(out.contains("  Q(s) = (b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2) / (b*s^3 + c*s^2 + (k1+k2)*s)\n"));
+    assert!(out.contains("bridge: graph, 5 elements\n"));
+}
+
+#[test]
+fn json_has_the_documented_shape() {
+    let out = stdout(&["compile", "networks/fsae.mnet", "--network", "series", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let nets = v["networks"].as_array().unwrap();
+    assert_eq!(nets.len(), 1);
+    let n = &nets[0];
+    assert_eq!(n["name"], "series");
+    assert_eq!(n["kind"], "series-parallel");
+    assert_eq!(n["elements"], 4);
+    let a = &n["admittance"];
+    // (1200 s³ + 48000 s² + 1440000 s + 57600000) / (s³ + 60 s² + 3600 s), ascending.
+    assert_eq!(a["num"], serde_json::json!([57600000.0, 1440000.0, 48000.0, 1200.0]));
+    assert_eq!(a["den"], serde_json::json!([0.0, 3600.0, 60.0, 1.0]));
+    assert_eq!(a["num_symbolic"], "b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2");
+    assert_eq!(a["den_symbolic"], "b*s^3 + c*s^2 + (k1+k2)*s");
+}
+
+#[test]
+fn set_overrides_a_parameter() {
+    let out =
+        stdout(&["compile", "networks/fsae.mnet", "--network", "base", "--set", "k=25000", "--set", "c=1.3kN*s/m"]);
+    assert!(out.contains("= (1300*s + 25000) / s"), "{out}");
+    let bad = mechnet().args(["compile", "networks/fsae.mnet", "--set", "k=99 kN/m"]).output().unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("outside the bounds"));
+}
+
+#[test]
+fn bad_input_exits_2_with_file_line_column_and_caret() {
+    let out = mechnet().args(["compile", "tests/in/err/wrong-dimension.mnet"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("tests/in/err/wrong-dimension.mnet:3:20"), "{err}");
+    assert!(err.contains("^ expected a stiffness (N/m)"), "{err}");
+}
+
+#[test]
+fn unknown_network_missing_file_binary_and_huge_files_exit_2() {
+    let out = mechnet().args(["compile", "networks/fsae.mnet", "--network", "nope"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("its networks are `base`"));
+    assert_eq!(mechnet().args(["compile", "no/such.mnet"]).output().unwrap().status.code(), Some(2));
+
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let binary = dir.join("binary.mnet");
+    std::fs::write(&binary, [0x7f, b'E', b'L', b'F', 0xff, 0xfe, 0, 1, 2]).unwrap();
+    let out = mechnet().arg("compile").arg(&binary).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not UTF-8"));
+
+    // A sparse 100 MB file: refused from its size, without being read.
+    let huge = dir.join("huge.mnet");
+    std::fs::File::create(&huge).unwrap().set_len(100 * 1024 * 1024).unwrap();
+    let out = mechnet().arg("compile").arg(&huge).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("at most"));
+}
+
+#[test]
+fn readme_starts_with_the_two_commands_and_the_first_one_works() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let commands: Vec<&str> = readme.lines().filter(|l| l.starts_with("cargo ")).take(2).collect();
+    assert_eq!(commands.len(), 2, "README names its two commands");
+    assert_eq!(commands[1], "cargo test --workspace");
+    let args: Vec<&str> =
+        commands[0].split(" -- ").nth(1).expect("cargo run --release -- ARGS").split_whitespace().collect();
+    let out = stdout(&args);
+    assert!(out.contains("Q(s) ="));
+}
