@@ -42,19 +42,19 @@ fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
 #[divan::bench]
 fn sp12_symbolic_and_exact(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: true }).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default()).unwrap());
 }
 
 #[divan::bench]
 fn sp12_exact_only(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: false }).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap());
 }
 
 #[divan::bench]
 fn bridge5_symbolic_and_exact(bencher: divan::Bencher) {
     let (net, params) = lowered(FSAE, "bridge");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: true }).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default()).unwrap());
 }
 
 #[divan::bench]
@@ -65,11 +65,11 @@ fn compile_fsae_file() -> mechnet::Module {
 #[divan::bench(args = [10, 20, 40])]
 fn ladder_symbolic_and_exact(bencher: divan::Bencher, n: usize) {
     let (net, params) = lowered(&ladder(n), "ladder");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: true }).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default()).unwrap());
 }
 
 #[divan::bench(args = [10, 100, 1000])]
 fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
     let (net, params) = lowered(&ladder(n), "ladder");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: false }).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap());
 }

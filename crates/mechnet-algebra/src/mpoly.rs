@@ -39,7 +39,7 @@ impl MPoly {
 
     /// Builds a polynomial from terms in any order, merging equal monomials.
     pub fn from_terms(mut terms: Vec<(Mono, BigInt)>) -> MPoly {
-        terms.sort_unstable_by(|a, b| b.0.cmp(&a.0));
+        terms.sort_unstable_by_key(|t| std::cmp::Reverse(t.0));
         let mut out: Vec<(Mono, BigInt)> = Vec::with_capacity(terms.len());
         for (m, c) in terms {
             match out.last_mut() {

@@ -2,7 +2,6 @@
 
 use num_bigint::BigInt;
 use num_complex::Complex64;
-use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 use mechnet::report::CompileReport;
-use mechnet::{CompileOptions, CompiledNetwork, Module, Override};
+use mechnet::{CompileOptions, CompiledNetwork, Override};
 
 /// Compile mechanical networks of springs, dampers and inerters.
 #[derive(Parser)]
@@ -93,18 +93,14 @@ fn read_source(path: &PathBuf) -> Result<String, Failure> {
     })
 }
 
-fn load(file: &PathBuf, options: &CompileOptions) -> Result<Module, Failure> {
-    let source = read_source(file)?;
-    mechnet::compile(&source, options)
-        .map_err(|diags| Failure::BadInput(mechnet::render_diagnostics(&diags, &file.display().to_string(), &source)))
-}
-
 fn compile(args: &CompileArgs) -> Result<String, Failure> {
-    let options = CompileOptions { overrides: args.overrides.clone(), numeric_only: args.numeric_only };
-    let module = load(&args.file, &options)?;
+    let source = read_source(&args.file)?;
+    let shown = args.file.display().to_string();
+    // Check the names first, so that a typo is reported without reducing anything.
+    let declared = mechnet::network_names(&source);
     for wanted in &args.networks {
-        if module.network(wanted).is_none() {
-            let names: Vec<String> = module.networks.iter().map(|n| format!("`{}`", n.network.name)).collect();
+        if !declared.contains(wanted) {
+            let names: Vec<String> = declared.iter().map(|n| format!("`{n}`")).collect();
             return Err(Failure::BadInput(format!(
                 "error: no network named `{wanted}` in {}\n  = help: its networks are {}\n",
                 args.file.display(),
@@ -112,6 +108,13 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
             )));
         }
     }
+    let options = CompileOptions {
+        overrides: args.overrides.clone(),
+        numeric_only: args.numeric_only,
+        networks: args.networks.clone(),
+    };
+    let module = mechnet::compile(&source, &options)
+        .map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)))?;
     if args.json {
         let report = CompileReport::new(&module, &args.networks);
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
@@ -143,13 +146,21 @@ fn network_text(n: &CompiledNetwork) -> String {
     out
 }
 
-/// `N(s) / D(s)` with f64 coefficients, D monic.
+/// `N(s) / D(s)` with f64 coefficients, D monic; with the exact integer coefficients when
+/// some are beyond the range of f64.
 fn numeric_text(a: &mechnet::Admittance) -> String {
     let (num, den) = a.exact.coefficients_f64();
-    let (n, d) = (poly_text(&num), poly_text(&den));
-    let n = if n.contains(' ') { format!("({n})") } else { n };
-    let d = if d.contains([' ', '*']) { format!("({d})") } else { d };
-    if d == "1" { n } else { format!("{n} / {d}") }
+    let ratio = |n: String, d: String| {
+        let n = if n.contains(' ') { format!("({n})") } else { n };
+        let d = if d.contains([' ', '*']) { format!("({d})") } else { d };
+        if d == "1" { n } else { format!("{n} / {d}") }
+    };
+    if num.iter().chain(&den).all(|c| c.is_finite() && (*c == 0.0 || c.abs() >= f64::MIN_POSITIVE)) {
+        ratio(poly_text(&num), poly_text(&den))
+    } else {
+        ratio(a.exact.num().display(), a.exact.den().display())
+            + "\n         (exact integer coefficients: the monic form exceeds the range of f64)"
+    }
 }
 
 fn poly_text(coeffs: &[f64]) -> String {

@@ -286,7 +286,7 @@ impl<'a> Lowerer<'a> {
         let mut in_cycle = std::collections::HashSet::new();
         let mut order = Vec::new();
         for &root in &keys {
-            if state.get(&root).is_some() {
+            if state.contains_key(&root) {
                 continue;
             }
             let mut stack: Vec<(usize, usize)> = vec![(root, 0)];

@@ -91,11 +91,20 @@ pub struct Reduction {
 pub struct ReduceOptions {
     /// Also compute Q(s) symbolically in the parameters.
     pub symbolic: bool,
+    /// Networks with more elements get no symbolic form (reported as
+    /// [`SymbolicLimit::Elements`]): by then it has thousands of terms and costs far more than
+    /// the exact form, which is always computed. See docs/benchmarks.md.
+    pub symbolic_max_elements: usize,
+}
+
+impl ReduceOptions {
+    /// The default limit on the size of a network that gets a symbolic form.
+    pub const SYMBOLIC_MAX_ELEMENTS: usize = 64;
 }
 
 impl Default for ReduceOptions {
     fn default() -> Self {
-        ReduceOptions { symbolic: true }
+        ReduceOptions { symbolic: true, symbolic_max_elements: Self::SYMBOLIC_MAX_ELEMENTS }
     }
 }
 
@@ -119,7 +128,14 @@ pub fn reduce(network: &Network, parameters: &[Parameter], options: ReduceOption
             "every path between the terminals has an element whose value is zero; give those elements nonzero values",
         ));
     }
-    let symbolic = options.symbolic.then(|| symbolic(network, parameters));
+    let elements = network.element_count();
+    let symbolic = options.symbolic.then(|| {
+        if elements > options.symbolic_max_elements {
+            Err(SymbolicLimit::Elements(elements, options.symbolic_max_elements))
+        } else {
+            symbolic(network, parameters)
+        }
+    });
     Ok(Reduction { structure, admittance: Admittance { exact, symbolic } })
 }
 

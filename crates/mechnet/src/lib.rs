@@ -46,6 +46,8 @@ pub struct CompileOptions {
     /// Leave out the symbolic Q(s) (it grows quickly with network size; the exact numeric
     /// result does not need it).
     pub numeric_only: bool,
+    /// Reduce only these networks (all when empty); the whole file is still checked.
+    pub networks: Vec<String>,
 }
 
 /// A network together with its reduction.
@@ -73,6 +75,17 @@ impl Module {
     }
 }
 
+/// The names of the networks a source declares, in order (without resolving anything).
+pub fn network_names(source: &str) -> Vec<String> {
+    mechnet_syntax::parse(source)
+        .tree
+        .items
+        .iter()
+        .filter(|i| matches!(i, ast::Item::Network(_)))
+        .map(|i| i.name().name.clone())
+        .collect()
+}
+
 /// Parses, resolves and reduces a whole source file. On failure, returns every diagnostic
 /// found (syntax errors and resolution errors alike), in source order.
 pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
@@ -80,9 +93,10 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides);
     let mut diagnostics = parsed.diagnostics;
     diagnostics.extend(semantic);
-    let reduce_options = ReduceOptions { symbolic: !options.numeric_only };
+    let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
-    for network in lowered.networks {
+    let wanted = |n: &Network| options.networks.is_empty() || options.networks.contains(&n.name);
+    for network in lowered.networks.into_iter().filter(wanted) {
         match mechnet_network::reduce(&network, &lowered.parameters, reduce_options) {
             Ok(reduction) => networks.push(CompiledNetwork { network, reduction }),
             Err(d) => diagnostics.push(d),
