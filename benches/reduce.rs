@@ -48,7 +48,9 @@ fn sp12_symbolic_and_exact(bencher: divan::Bencher) {
 #[divan::bench]
 fn sp12_exact_only(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap());
+    bencher.bench(|| {
+        mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap()
+    });
 }
 
 #[divan::bench]
@@ -71,5 +73,7 @@ fn ladder_symbolic_and_exact(bencher: divan::Bencher, n: usize) {
 #[divan::bench(args = [10, 100, 1000])]
 fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
     let (net, params) = lowered(&ladder(n), "ladder");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap());
+    bencher.bench(|| {
+        mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap()
+    });
 }
