@@ -1,12 +1,17 @@
 //! The command line: output formats, exit codes, and the README's commands.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
 
+/// The workspace root, where the README's commands run.
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
 fn mechnet() -> Command {
     let mut c = Command::cargo_bin("mechnet").unwrap();
-    c.current_dir(env!("CARGO_MANIFEST_DIR"));
+    c.current_dir(root());
     c
 }
 
@@ -86,7 +91,7 @@ fn unknown_network_missing_file_binary_and_huge_files_exit_2() {
 
 #[test]
 fn readme_starts_with_the_two_commands_and_the_first_one_works() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
     let commands: Vec<&str> = readme.lines().filter(|l| l.starts_with("cargo ")).take(2).collect();
     assert_eq!(commands.len(), 2, "README names its two commands");
     assert_eq!(commands[1], "cargo test --workspace");
