@@ -8,6 +8,7 @@
 //! Nothing here knows about networks: the types are plain algebra, and every operation is exact.
 
 mod decimal;
+pub mod display;
 mod mono;
 mod mpoly;
 mod ratfn;

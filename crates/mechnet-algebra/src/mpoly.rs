@@ -7,7 +7,7 @@ use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
-use crate::{Mono, SymbolicLimit};
+use crate::{Mono, SymbolicLimit, display};
 
 /// A polynomial in `s` and parameters with integer coefficients.
 ///
@@ -267,45 +267,19 @@ impl MPoly {
     /// Renders the polynomial grouped by descending power of `s`, e.g. `b*s^3 + (k1+k2)*s`.
     /// `names[i-1]` names parameter `i`.
     pub fn display(&self, names: &[String]) -> String {
-        if self.is_zero() {
-            return "0".to_owned();
-        }
         let groups = self.by_s_power();
-        let mut out = String::new();
-        for (power, coef) in groups.iter().enumerate().rev() {
-            if coef.is_zero() {
-                continue;
-            }
-            let s_part = match power {
-                0 => String::new(),
-                1 => "s".to_owned(),
-                p => format!("s^{p}"),
-            };
-            let (negative, body) = if coef.is_monomial() {
+        display::signed_sum(groups.iter().enumerate().rev().filter(|(_, c)| !c.is_zero()).map(|(power, coef)| {
+            if coef.is_monomial() {
                 let (m, c) = &coef.terms[0];
-                let mut factors = Vec::new();
-                if !c.abs().is_one() || (m.is_one() && s_part.is_empty()) {
-                    factors.push(c.abs().to_string());
+                let mut factors = monomial_factors(m, names);
+                if !c.abs().is_one() || factors.is_empty() {
+                    factors.insert(0, c.abs().to_string());
                 }
-                factors.extend(monomial_factors(m, names));
-                if !s_part.is_empty() {
-                    factors.push(s_part);
-                }
-                (c.is_negative(), factors.join("*"))
+                (c.is_negative(), display::term(&factors.join("*"), power))
             } else {
-                let inner = coef.display_flat(names);
-                let body = if s_part.is_empty() { format!("({inner})") } else { format!("({inner})*{s_part}") };
-                (false, body)
-            };
-            match (out.is_empty(), negative) {
-                (true, true) => out.push('-'),
-                (true, false) => {}
-                (false, true) => out.push_str(" - "),
-                (false, false) => out.push_str(" + "),
+                (false, display::term(&format!("({})", coef.display_flat(names)), power))
             }
-            out.push_str(&body);
-        }
-        out
+        }))
     }
 
     /// Renders a polynomial in the parameters alone, without spaces: `k1+k2`, `2*b*c-k`.

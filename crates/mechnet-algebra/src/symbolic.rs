@@ -127,12 +127,7 @@ impl SymbolicFn {
 
     /// Renders as `N / D` with the parentheses the precedence needs, and `N` alone when `D = 1`.
     pub fn display(&self, names: &[String]) -> String {
-        let n = self.num.display(names);
-        let d = self.den.display(names);
-        // A sum needs parentheses on either side; a product only below the bar.
-        let n = if n.contains(' ') { format!("({n})") } else { n };
-        let d = if d.contains([' ', '*']) { format!("({d})") } else { d };
-        if d == "1" { n } else { format!("{n} / {d}") }
+        crate::display::ratio(self.num.display(names), self.den.display(names))
     }
 }
 

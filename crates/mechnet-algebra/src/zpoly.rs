@@ -6,6 +6,8 @@ use num_integer::Integer;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
+use crate::display;
+
 /// A polynomial `c0 + c1·s + c2·s² + …` with integer coefficients.
 ///
 /// Invariant: the highest stored coefficient is nonzero (the zero polynomial stores none).
@@ -234,34 +236,14 @@ impl ZPoly {
 
     /// Renders with descending powers, e.g. `480000*s^3 + 28800*s + 7`.
     pub fn display(&self) -> String {
-        if self.is_zero() {
-            return "0".into();
-        }
-        let mut out = String::new();
-        for (p, c) in self.coeffs.iter().enumerate().rev() {
-            if c.is_zero() {
-                continue;
-            }
-            let s = match p {
-                0 => String::new(),
-                1 => "s".into(),
-                _ => format!("s^{p}"),
-            };
-            let mag = c.abs();
-            let body = match (mag.is_one(), s.is_empty()) {
-                (_, true) => mag.to_string(),
-                (true, false) => s,
-                (false, false) => format!("{mag}*{s}"),
-            };
-            match (out.is_empty(), c.is_negative()) {
-                (true, true) => out.push('-'),
-                (true, false) => {}
-                (false, true) => out.push_str(" - "),
-                (false, false) => out.push_str(" + "),
-            }
-            out.push_str(&body);
-        }
-        out
+        display::signed_sum(
+            self.coeffs
+                .iter()
+                .enumerate()
+                .rev()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(p, c)| (c.is_negative(), display::term(&c.abs().to_string(), p))),
+        )
     }
 }
 

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use mechnet::algebra::display;
 use mechnet::report::CompileReport;
 use mechnet::{CompileOptions, CompiledNetwork, Override};
 
@@ -150,48 +151,10 @@ fn network_text(n: &CompiledNetwork) -> String {
 /// some are beyond the range of f64.
 fn numeric_text(a: &mechnet::Admittance) -> String {
     let (num, den) = a.exact.coefficients_f64();
-    let ratio = |n: String, d: String| {
-        let n = if n.contains(' ') { format!("({n})") } else { n };
-        let d = if d.contains([' ', '*']) { format!("({d})") } else { d };
-        if d == "1" { n } else { format!("{n} / {d}") }
-    };
     if num.iter().chain(&den).all(|c| c.is_finite() && (*c == 0.0 || c.abs() >= f64::MIN_POSITIVE)) {
-        ratio(poly_text(&num), poly_text(&den))
+        display::ratio(display::f64_poly(&num), display::f64_poly(&den))
     } else {
-        ratio(a.exact.num().display(), a.exact.den().display())
+        display::ratio(a.exact.num().display(), a.exact.den().display())
             + "\n         (exact integer coefficients: the monic form exceeds the range of f64)"
     }
-}
-
-fn poly_text(coeffs: &[f64]) -> String {
-    let mut out = String::new();
-    for (p, &c) in coeffs.iter().enumerate().rev() {
-        if c == 0.0 {
-            continue;
-        }
-        let s = match p {
-            0 => String::new(),
-            1 => "s".to_owned(),
-            _ => format!("s^{p}"),
-        };
-        let mag = number_text(c.abs());
-        let body = match (mag.as_str(), s.is_empty()) {
-            (_, true) => mag,
-            ("1", false) => s,
-            (_, false) => format!("{mag}*{s}"),
-        };
-        match (out.is_empty(), c < 0.0) {
-            (true, true) => out.push('-'),
-            (true, false) => {}
-            (false, true) => out.push_str(" - "),
-            (false, false) => out.push_str(" + "),
-        }
-        out.push_str(&body);
-    }
-    if out.is_empty() { "0".to_owned() } else { out }
-}
-
-/// A coefficient in the shortest form that reads back to the same f64.
-fn number_text(x: f64) -> String {
-    if x != 0.0 && !(1e-4..1e15).contains(&x) { format!("{x:e}") } else { format!("{x}") }
 }
