@@ -37,6 +37,9 @@ pub enum SymbolicLimit {
     /// More distinct symbols than a monomial can hold.
     #[error("more than {} parameters", MAX_VARS - 1)]
     Symbols,
+    /// Admittances in series cancel to a short circuit (only non-passive elements can).
+    #[error("the network is singular (admittances in series cancel)")]
+    Singular,
     /// The network is larger than the symbolic form is computed for.
     #[error("the network has {0} elements, more than the {1} a symbolic form is computed for")]
     Elements(usize, usize),

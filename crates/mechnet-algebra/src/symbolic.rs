@@ -105,9 +105,9 @@ impl SymbolicFn {
         Ok(result.cancel_factors(&[&self.den, &other.den]))
     }
 
-    /// `1 / self` (the caller ensures `self` is nonzero).
+    /// `1 / self`; the zero function's reciprocal is taken as zero (callers check first).
     pub fn recip(&self) -> SymbolicFn {
-        SymbolicFn::new(self.den.clone(), self.num.clone()).expect("a nonzero function's reciprocal")
+        SymbolicFn::new(self.den.clone(), self.num.clone()).unwrap_or_else(SymbolicFn::zero)
     }
 
     /// `self · other`.

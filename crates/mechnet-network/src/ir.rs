@@ -2,7 +2,6 @@
 
 use mechnet_algebra::BigRational;
 use mechnet_syntax::Span;
-use mechnet_syntax::ast::ElementKind;
 use petgraph::graph::{NodeIndex, UnGraph};
 
 use crate::units::Dimension;
@@ -24,13 +23,61 @@ pub struct Parameter {
     pub span: Span,
 }
 
-/// An element's value: a parameter or a literal.
+/// The kinds of element.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum ElementKind {
+    /// Admittance k/s.
+    Spring,
+    /// Admittance c.
+    Damper,
+    /// Admittance b·s.
+    Inerter,
+    /// A rational admittance given directly.
+    Admittance,
+}
+
+impl ElementKind {
+    /// The keyword.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            ElementKind::Spring => "spring",
+            ElementKind::Damper => "damper",
+            ElementKind::Inerter => "inerter",
+            ElementKind::Admittance => "admittance",
+        }
+    }
+}
+
+impl From<mechnet_syntax::ast::ElementKind> for ElementKind {
+    fn from(k: mechnet_syntax::ast::ElementKind) -> Self {
+        match k {
+            mechnet_syntax::ast::ElementKind::Spring => ElementKind::Spring,
+            mechnet_syntax::ast::ElementKind::Damper => ElementKind::Damper,
+            mechnet_syntax::ast::ElementKind::Inerter => ElementKind::Inerter,
+        }
+    }
+}
+
+/// One term `coefficient · Π parameters · s^power` of an `admittance(…)` polynomial.
+#[derive(Clone, PartialEq, Debug)]
+pub struct PolyTerm {
+    /// The signed numeric factor.
+    pub coefficient: BigRational,
+    /// Parameter indices, repeated for powers.
+    pub params: Vec<usize>,
+    /// The power of s.
+    pub s_power: u32,
+}
+
+/// An element's value.
 #[derive(Clone, PartialEq, Debug)]
 pub enum ElementValue {
     /// The parameter at this index of the parameter list.
     Param(usize),
     /// A literal, in SI units.
     Literal(BigRational),
+    /// The numerator and denominator terms of `admittance(N / D)`.
+    Rational(Vec<PolyTerm>, Vec<PolyTerm>),
 }
 
 /// A spring, damper or inerter between two nodes.
@@ -45,23 +92,84 @@ pub struct Element {
 }
 
 impl Element {
-    /// The value in SI units.
-    pub fn si_value<'a>(&'a self, parameters: &'a [Parameter]) -> &'a BigRational {
+    /// The value in SI units, for a spring, damper or inerter.
+    pub fn si_value<'a>(&'a self, parameters: &'a [Parameter]) -> Option<&'a BigRational> {
         match &self.value {
-            ElementValue::Param(i) => &parameters[*i].value,
-            ElementValue::Literal(v) => v,
+            ElementValue::Param(i) => Some(&parameters[*i].value),
+            ElementValue::Literal(v) => Some(v),
+            ElementValue::Rational(..) => None,
         }
     }
 
     /// The power of `s` in the element's admittance: −1 for a spring (k/s), 0 for a damper
-    /// (c), +1 for an inerter (b·s).
+    /// (c), +1 for an inerter (b·s); 0 for a given admittance.
     pub fn s_power(&self) -> i32 {
         match self.kind {
             ElementKind::Spring => -1,
-            ElementKind::Damper => 0,
+            ElementKind::Damper | ElementKind::Admittance => 0,
             ElementKind::Inerter => 1,
         }
     }
+
+    /// The parameters the element's value uses.
+    pub fn parameters(&self) -> Vec<usize> {
+        match &self.value {
+            ElementValue::Param(i) => vec![*i],
+            ElementValue::Literal(_) => Vec::new(),
+            ElementValue::Rational(n, d) => n.iter().chain(d).flat_map(|t| t.params.iter().copied()).collect(),
+        }
+    }
+}
+
+/// Which vehicle model.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum VehicleModel {
+    /// Body and one wheel.
+    QuarterCar,
+    /// Roll-plane model: body heave and roll, two wheels.
+    HalfCar,
+}
+
+impl VehicleModel {
+    /// `quarter_car` or `half_car`.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            VehicleModel::QuarterCar => "quarter_car",
+            VehicleModel::HalfCar => "half_car",
+        }
+    }
+}
+
+/// A vehicle: its model, its numbers in SI, and its struts by network name.
+///
+/// For a quarter car `mass` is the sprung mass and `roll_inertia`, `half_track` are unused;
+/// for a half car `mass` is the whole body's. `strut_left == strut_right` for a quarter car.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Vehicle {
+    /// Its name.
+    pub name: String,
+    /// Which model.
+    pub model: VehicleModel,
+    /// The declaration.
+    pub span: Span,
+    /// Sprung (quarter car) or body (half car) mass, kg.
+    pub mass: BigRational,
+    /// Roll moment of inertia, kg·m² (half car).
+    pub roll_inertia: BigRational,
+    /// Half the track width, m (half car).
+    pub half_track: BigRational,
+    /// Each wheel's unsprung mass, kg.
+    pub unsprung_mass: BigRational,
+    /// Tyre stiffness, N/m.
+    pub tyre_stiffness: BigRational,
+    /// Tyre damping, N·s/m.
+    pub tyre_damping: BigRational,
+    /// Strut travel per wheel travel; the strut acts at the wheel scaled by its square.
+    pub motion_ratio: BigRational,
+    /// The left (or only) strut's network.
+    pub strut_left: String,
+    /// The right strut's network.
+    pub strut_right: String,
 }
 
 /// A node of a network: a named netlist node or one made by lowering a series chain.

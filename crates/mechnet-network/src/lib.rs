@@ -14,9 +14,8 @@ mod reduce;
 mod suggest;
 pub mod units;
 
-pub use ir::{Element, ElementValue, Form, Network, Node, Parameter};
+pub use ir::{Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Vehicle, VehicleModel};
 pub use lower::{Lowered, Override, lower};
-pub use mechnet_syntax::ast::ElementKind;
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};
 
 use mechnet_algebra::BigRational;

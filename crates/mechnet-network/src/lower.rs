@@ -4,13 +4,13 @@
 use std::collections::HashMap;
 
 use mechnet_algebra::BigRational;
-use mechnet_syntax::ast::{self, ElementKind, Expr, ExprKind, Item, NetworkBody, Value};
+use mechnet_syntax::ast::{self, ElementKind as AstKind, Expr, ExprKind, Item, NetworkBody, Value};
 use mechnet_syntax::limits::MAX_ELEMENTS;
 use mechnet_syntax::{Code, Diagnostic, Span, parse_quantity};
 use num_traits::Signed;
 use petgraph::graph::{NodeIndex, UnGraph};
 
-use crate::ir::{Element, ElementValue, Form, Network, Node, Parameter};
+use crate::ir::{Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Vehicle, VehicleModel};
 use crate::suggest::closest;
 use crate::units::{Dimension, format_si, resolve_quantity};
 
@@ -30,6 +30,8 @@ pub struct Lowered {
     pub parameters: Vec<Parameter>,
     /// Networks that lowered without error, in source order.
     pub networks: Vec<Network>,
+    /// Vehicles whose fields resolved, in source order.
+    pub vehicles: Vec<Vehicle>,
 }
 
 /// What a name refers to.
@@ -39,24 +41,26 @@ enum Entry {
     Param(usize),
     /// Index into the file's items.
     Network(usize),
+    /// Index into the file's items.
+    Vehicle(usize),
     /// Declared, but unusable because of an earlier error (already reported).
     Broken,
 }
 
 /// The dimension each element's value must have.
-fn required_dimension(kind: ElementKind) -> Dimension {
+fn required_dimension(kind: AstKind) -> Dimension {
     match kind {
-        ElementKind::Spring => Dimension::STIFFNESS,
-        ElementKind::Damper => Dimension::DAMPING,
-        ElementKind::Inerter => Dimension::MASS,
+        AstKind::Spring => Dimension::STIFFNESS,
+        AstKind::Damper => Dimension::DAMPING,
+        AstKind::Inerter => Dimension::MASS,
     }
 }
 
-fn quantity_name(kind: ElementKind) -> &'static str {
+fn quantity_name(kind: AstKind) -> &'static str {
     match kind {
-        ElementKind::Spring => "stiffness",
-        ElementKind::Damper => "damping",
-        ElementKind::Inerter => "inertance",
+        AstKind::Spring => "stiffness",
+        AstKind::Damper => "damping",
+        AstKind::Inerter => "inertance",
     }
 }
 
@@ -74,9 +78,20 @@ pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnost
             l.lowered.insert(item, net);
         }
     }
+    let vehicles: Vec<Vehicle> = file
+        .items
+        .iter()
+        .enumerate()
+        .filter_map(|(i, item)| match item {
+            Item::Vehicle(v) if matches!(l.names.get(v.name.name.as_str()), Some((Entry::Vehicle(j), _)) if *j == i) => {
+                l.vehicle(v)
+            }
+            _ => None,
+        })
+        .collect();
     let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
     networks.sort_by_key(|(i, _)| *i);
-    let lowered = Lowered { parameters: l.params, networks: networks.into_iter().map(|(_, n)| n).collect() };
+    let lowered = Lowered { parameters: l.params, networks: networks.into_iter().map(|(_, n)| n).collect(), vehicles };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     (lowered, diags)
@@ -119,6 +134,7 @@ impl<'a> Lowerer<'a> {
                     None => Entry::Broken,
                 },
                 Item::Network(_) => Entry::Network(index),
+                Item::Vehicle(_) => Entry::Vehicle(index),
             };
             self.names.insert(&name.name, (entry, name.span));
         }
@@ -204,9 +220,10 @@ impl<'a> Lowerer<'a> {
             let index = match self.names.get(o.name.as_str()) {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
-                Some((Entry::Network(_), _)) => {
+                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_)), _)) => {
+                    let what = if matches!(entry, Entry::Vehicle(_)) { "vehicle" } else { "network" };
                     self.diags.push(
-                        fail(format!("`{}` is a network, not a parameter", o.name))
+                        fail(format!("`{}` is a {what}, not a parameter", o.name))
                             .with_help("--set changes parameters only"),
                     );
                     continue;
@@ -364,7 +381,7 @@ impl<'a> Lowerer<'a> {
                         out.push((*i, id.span));
                     }
                 }
-                ExprKind::Element(..) => {}
+                ExprKind::Element(..) | ExprKind::Admittance(_) => {}
             }
         }
         out
@@ -572,6 +589,12 @@ impl<'a> Lowerer<'a> {
                     a = b;
                 }
             }
+            ExprKind::Admittance(r) => match self.admittance(r) {
+                Some(value) => {
+                    graph.add_edge(from, to, Element { kind: ElementKind::Admittance, value, span: e.span });
+                }
+                None => *ok = false,
+            },
             ExprKind::Ref(id) => match self.names.get(id.name.as_str()) {
                 Some((Entry::Network(i), _)) => match self.lowered.get(i) {
                     Some(sub) => inline(sub, from, to, graph),
@@ -593,6 +616,18 @@ impl<'a> Lowerer<'a> {
                     *ok = false;
                 }
                 Some((Entry::Broken, _)) => *ok = false,
+                Some((Entry::Vehicle(_), _)) => {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::WrongKind,
+                            format!("`{}` is a vehicle, not a network", id.name),
+                            id.span,
+                            "a vehicle",
+                        )
+                        .with_help("a network is made of elements and other networks"),
+                    );
+                    *ok = false;
+                }
                 None => {
                     let networks = self
                         .file
@@ -633,7 +668,7 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    fn element(&mut self, kind: ElementKind, value: &Value) -> Option<Element> {
+    fn element(&mut self, kind: AstKind, value: &Value) -> Option<Element> {
         let need = required_dimension(kind);
         let (element_value, si, dim, declared) = match value {
             Value::Literal(q) => {
@@ -646,11 +681,12 @@ impl<'a> Lowerer<'a> {
                     (ElementValue::Param(*i), p.value.clone(), p.dimension, Some((p.span, p.name.clone())))
                 }
                 Some((Entry::Broken, _)) => return None,
-                Some((Entry::Network(_), _)) => {
+                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_)), _)) => {
+                    let what = if matches!(entry, Entry::Vehicle(_)) { "vehicle" } else { "network" };
                     self.diags.push(
                         Diagnostic::new(
                             Code::WrongKind,
-                            format!("`{}` is a network, not a parameter", id.name),
+                            format!("`{}` is a {what}, not a parameter", id.name),
                             id.span,
                             "a network",
                         )
@@ -724,7 +760,376 @@ impl<'a> Lowerer<'a> {
             self.diags.push(diag);
             return None;
         }
-        Some(Element { kind, value: element_value, span: value.span() })
+        Some(Element { kind: kind.into(), value: element_value, span: value.span() })
+    }
+}
+
+/// What a vehicle field holds.
+#[derive(Clone, Copy, PartialEq)]
+enum FieldKind {
+    Quantity(Dimension),
+    Strut,
+}
+
+/// The fields of each model: name, kind, default (`None`: required).
+fn fields_of(model: VehicleModel) -> &'static [(&'static str, FieldKind, Option<&'static str>)] {
+    use FieldKind::*;
+    match model {
+        VehicleModel::QuarterCar => &[
+            ("sprung_mass", Quantity(Dimension::MASS), None),
+            ("unsprung_mass", Quantity(Dimension::MASS), None),
+            ("tyre_stiffness", Quantity(Dimension::STIFFNESS), None),
+            ("tyre_damping", Quantity(Dimension::DAMPING), Some("0")),
+            ("strut", Strut, None),
+            ("motion_ratio", Quantity(Dimension::NONE), Some("1")),
+        ],
+        VehicleModel::HalfCar => &[
+            ("body_mass", Quantity(Dimension::MASS), None),
+            ("roll_inertia", Quantity(Dimension::MOMENT_OF_INERTIA), None),
+            ("half_track", Quantity(Dimension::LENGTH), None),
+            ("unsprung_mass", Quantity(Dimension::MASS), None),
+            ("tyre_stiffness", Quantity(Dimension::STIFFNESS), None),
+            ("tyre_damping", Quantity(Dimension::DAMPING), Some("0")),
+            ("strut", Strut, Some("")),
+            ("strut_left", Strut, Some("")),
+            ("strut_right", Strut, Some("")),
+            ("motion_ratio", Quantity(Dimension::NONE), Some("1")),
+        ],
+    }
+}
+
+impl Lowerer<'_> {
+    fn vehicle(&mut self, v: &ast::Vehicle) -> Option<Vehicle> {
+        let model = match v.model.name.as_str() {
+            "quarter_car" => VehicleModel::QuarterCar,
+            "half_car" => VehicleModel::HalfCar,
+            other => {
+                let help = match closest(other, ["quarter_car", "half_car"]) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None => "the models are `quarter_car` and `half_car`".to_owned(),
+                };
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("no vehicle model named `{other}`"),
+                        v.model.span,
+                        "unknown model",
+                    )
+                    .with_help(help),
+                );
+                return None;
+            }
+        };
+        let table = fields_of(model);
+        let mut ok = true;
+        let mut quantities: HashMap<&str, BigRational> = HashMap::new();
+        let mut struts: HashMap<&str, String> = HashMap::new();
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for f in &v.fields {
+            let key = f.key.name.as_str();
+            let Some(&(name, kind, _)) = table.iter().find(|(n, _, _)| *n == key) else {
+                let help = match closest(key, table.iter().map(|(n, _, _)| *n)) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None => format!(
+                        "a {} has the fields {}",
+                        model.keyword(),
+                        table.iter().map(|(n, _, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                    ),
+                };
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("a {} has no field `{key}`", model.keyword()),
+                        f.key.span,
+                        "unknown field",
+                    )
+                    .with_help(help),
+                );
+                ok = false;
+                continue;
+            };
+            if let Some(first) = seen.insert(name, f.key.span) {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        format!("field `{key}` is given twice"),
+                        f.key.span,
+                        "given again",
+                    )
+                    .with_label(first, "first given here")
+                    .with_help("keep one of them"),
+                );
+                ok = false;
+                continue;
+            }
+            match kind {
+                FieldKind::Strut => match &f.value {
+                    Value::Name(id) => match self.names.get(id.name.as_str()) {
+                        Some((Entry::Network(i), _)) => {
+                            if self.lowered.contains_key(i) {
+                                struts.insert(name, id.name.clone());
+                            } else {
+                                ok = false; // reported where the network is
+                            }
+                        }
+                        Some((Entry::Broken, _)) => ok = false,
+                        _ => {
+                            let networks = self.lowered.values().map(|n| n.name.as_str());
+                            let help = match closest(&id.name, networks) {
+                                Some(c) => format!("did you mean `{c}`?"),
+                                None => "name a network of this file, e.g. `strut = base`".to_owned(),
+                            };
+                            self.diags.push(
+                                Diagnostic::new(
+                                    Code::WrongKind,
+                                    format!("`{}` is not a network", id.name),
+                                    id.span,
+                                    "a strut must be a network",
+                                )
+                                .with_help(help),
+                            );
+                            ok = false;
+                        }
+                    },
+                    Value::Literal(q) => {
+                        self.diags.push(
+                            Diagnostic::new(Code::WrongKind, "a strut is a network, not a value", q.span, "a value")
+                                .with_help("declare the strut with `network NAME = …` and name it here"),
+                        );
+                        ok = false;
+                    }
+                },
+                FieldKind::Quantity(need) => match self.field_quantity(f, need) {
+                    Some(x) => {
+                        quantities.insert(name, x);
+                    }
+                    None => ok = false,
+                },
+            }
+        }
+        // Required fields, defaults, and the strut(s).
+        for &(name, kind, default) in table {
+            match (kind, default) {
+                (FieldKind::Quantity(_), Some(d)) => {
+                    quantities.entry(name).or_insert_with(|| mechnet_algebra::parse_decimal(d).expect("default"));
+                }
+                (FieldKind::Quantity(_), None) | (FieldKind::Strut, None) => {
+                    if !quantities.contains_key(name) && !struts.contains_key(name) && ok {
+                        self.diags.push(
+                            Diagnostic::new(
+                                Code::MissingTerminal,
+                                format!("vehicle `{}` has no `{name}`", v.name.name),
+                                v.name.span,
+                                "incomplete",
+                            )
+                            .with_help(format!("add a line `{name} = …`")),
+                        );
+                        ok = false;
+                    }
+                }
+                (FieldKind::Strut, Some(_)) => {}
+            }
+        }
+        let (left, right) = match model {
+            VehicleModel::QuarterCar => (struts.get("strut").cloned(), struts.get("strut").cloned()),
+            VehicleModel::HalfCar => {
+                let both = struts.get("strut").cloned();
+                (struts.get("strut_left").cloned().or(both.clone()), struts.get("strut_right").cloned().or(both))
+            }
+        };
+        let (Some(strut_left), Some(strut_right)) = (left, right) else {
+            if ok {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::MissingTerminal,
+                        format!("vehicle `{}` has no strut", v.name.name),
+                        v.name.span,
+                        "no strut",
+                    )
+                    .with_help("add `strut = NETWORK` (or `strut_left` and `strut_right` for a half car)"),
+                );
+            }
+            return None;
+        };
+        if !ok {
+            return None;
+        }
+        let zero = BigRational::default();
+        let mut q = |k: &str| quantities.remove(k).unwrap_or_else(|| zero.clone());
+        let (mass, roll_inertia, half_track) = match model {
+            VehicleModel::QuarterCar => (q("sprung_mass"), zero.clone(), zero.clone()),
+            VehicleModel::HalfCar => (q("body_mass"), q("roll_inertia"), q("half_track")),
+        };
+        Some(Vehicle {
+            name: v.name.name.clone(),
+            model,
+            span: v.span,
+            mass,
+            roll_inertia,
+            half_track,
+            unsprung_mass: q("unsprung_mass"),
+            tyre_stiffness: q("tyre_stiffness"),
+            tyre_damping: q("tyre_damping"),
+            motion_ratio: q("motion_ratio"),
+            strut_left,
+            strut_right,
+        })
+    }
+
+    /// A vehicle field's value in SI: checked for dimension, positive (tyre damping may be 0).
+    fn field_quantity(&mut self, f: &ast::Field, need: Dimension) -> Option<BigRational> {
+        let (value, dim, declared) = match &f.value {
+            Value::Literal(q) => {
+                let (v, d) = self.resolve(q)?;
+                (v, d, None)
+            }
+            Value::Name(id) => match self.names.get(id.name.as_str()) {
+                Some((Entry::Param(i), _)) => {
+                    let p = &self.params[*i];
+                    (p.value.clone(), p.dimension, Some(p.span))
+                }
+                Some((Entry::Broken, _)) => return None,
+                Some(_) => {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::WrongKind,
+                            format!("`{}` is not a parameter", id.name),
+                            id.span,
+                            "not a value",
+                        )
+                        .with_help(format!("give `{}` a value such as `63 kg` or a parameter", f.key.name)),
+                    );
+                    return None;
+                }
+                None => {
+                    let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => format!("declare it with `param {} = …`, or write a value", id.name),
+                    };
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::UndefinedName,
+                            format!("no parameter named `{}`", id.name),
+                            id.span,
+                            "not declared",
+                        )
+                        .with_help(help),
+                    );
+                    return None;
+                }
+            },
+        };
+        if let Some(d) = dim
+            && d != need
+            && !(need == Dimension::NONE && d == Dimension::NONE)
+        {
+            let mut diag = Diagnostic::new(
+                Code::WrongDimension,
+                format!("`{}` needs {}, but the value is {}", f.key.name, need.describe(), d.describe()),
+                f.value.span(),
+                format!("expected {}", need.describe()),
+            )
+            .with_help(format!("write `{}` in a unit of {}", f.key.name, need.describe()));
+            if let Some(span) = declared {
+                diag = diag.with_label(span, "declared here");
+            }
+            self.diags.push(diag);
+            return None;
+        }
+        let allowed_zero = f.key.name == "tyre_damping";
+        if value.is_negative() || (!allowed_zero && value == BigRational::default()) {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::BadValue,
+                    format!("`{}` must be {}", f.key.name, if allowed_zero { "zero or positive" } else { "positive" }),
+                    f.value.span(),
+                    "here",
+                )
+                .with_help("masses, stiffnesses, lengths and the motion ratio are positive quantities"),
+            );
+            return None;
+        }
+        Some(value)
+    }
+
+    fn admittance(&mut self, r: &ast::Rational) -> Option<ElementValue> {
+        let num = self.poly_terms(&r.num)?;
+        let den = match &r.den {
+            Some(d) => self.poly_terms(d)?,
+            None => vec![PolyTerm {
+                coefficient: mechnet_algebra::parse_decimal("1").expect("one"),
+                params: vec![],
+                s_power: 0,
+            }],
+        };
+        let value = ElementValue::Rational(num, den);
+        if crate::reduce::rational_element(&value, &self.params).is_none() {
+            let span = r.den.as_ref().and_then(|d| Some(d.first()?.span.to(d.last()?.span))).unwrap_or_default();
+            self.diags.push(
+                Diagnostic::new(
+                    Code::BadValue,
+                    "the denominator of this admittance is zero",
+                    span,
+                    "zero for these values",
+                )
+                .with_help("give the admittance a nonzero denominator"),
+            );
+            return None;
+        }
+        Some(value)
+    }
+
+    fn poly_terms(&mut self, terms: &[ast::Term]) -> Option<Vec<PolyTerm>> {
+        let mut out = Vec::new();
+        for t in terms {
+            let mut coefficient = mechnet_algebra::parse_decimal(if t.negative { "-1" } else { "1" }).expect("one");
+            let mut params = Vec::new();
+            let mut s_power = 0u32;
+            for f in &t.factors {
+                match f {
+                    ast::Factor::Number(text, span) => match mechnet_algebra::parse_decimal(text) {
+                        Ok(v) => coefficient *= v,
+                        Err(e) => {
+                            self.diags.push(
+                                Diagnostic::new(Code::BadValue, e.to_string(), *span, "here")
+                                    .with_help("write numbers like `24`, `0.5` or `1.2e4`"),
+                            );
+                            return None;
+                        }
+                    },
+                    ast::Factor::S(p, _) => s_power += p,
+                    ast::Factor::Param(id) => match self.names.get(id.name.as_str()) {
+                        Some((Entry::Param(i), _)) => params.push(*i),
+                        Some((Entry::Broken, _)) => return None,
+                        _ => {
+                            let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
+                                Some(c) => format!("did you mean `{c}`?"),
+                                None => "the coefficients of an admittance are numbers and parameters".to_owned(),
+                            };
+                            self.diags.push(
+                                Diagnostic::new(
+                                    Code::UndefinedName,
+                                    format!("no parameter named `{}`", id.name),
+                                    id.span,
+                                    "not a parameter",
+                                )
+                                .with_help(help),
+                            );
+                            return None;
+                        }
+                    },
+                }
+            }
+            if s_power > 64 {
+                self.diags.push(
+                    Diagnostic::new(Code::Limit, "powers of s in an admittance go up to 64", t.span, "too high")
+                        .with_help("write a lower-order admittance"),
+                );
+                return None;
+            }
+            out.push(PolyTerm { coefficient, params, s_power });
+        }
+        Some(out)
     }
 }
 

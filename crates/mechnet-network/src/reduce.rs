@@ -12,14 +12,15 @@
 
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
-use std::convert::Infallible;
 
-use mechnet_algebra::{BigInt, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit};
+use mechnet_algebra::{BigInt, BigRational, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit, ZPoly};
 use mechnet_syntax::{Code, Diagnostic};
+use num_integer::Integer;
 use num_traits::One;
+use num_traits::Zero;
 use serde::Serialize;
 
-use crate::ir::{Element, ElementValue, Network, Parameter};
+use crate::ir::{Element, ElementValue, Network, Parameter, PolyTerm};
 
 /// How a network reduced.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize)]
@@ -113,9 +114,14 @@ impl Default for ReduceOptions {
 /// Fails only when Q(s) is identically zero for the parameters' values (every path between
 /// the terminals passes through an element whose value is zero).
 pub fn reduce(network: &Network, parameters: &[Parameter], options: ReduceOptions) -> Result<Reduction, Diagnostic> {
-    let (exact, structure) = match eliminate(network, |e| Ok::<_, Infallible>(exact_weight(e, parameters))) {
-        Ok(r) => r,
-        Err(never) => match never {},
+    let Ok((exact, structure)) = eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters))) else {
+        return Err(Diagnostic::new(
+            Code::DisconnectedTerminals,
+            format!("the admittance of `{}` is undefined: its elements cancel to a short circuit", network.name),
+            network.span,
+            "singular for these values",
+        )
+        .with_help("a sum of admittances in series is zero here; this needs elements that are not passive"));
     };
     if exact.is_zero() {
         return Err(Diagnostic::new(
@@ -140,18 +146,33 @@ pub fn reduce(network: &Network, parameters: &[Parameter], options: ReduceOption
 }
 
 fn exact_weight(e: &Element, parameters: &[Parameter]) -> RationalFn {
-    RationalFn::monomial(e.si_value(parameters), e.s_power())
+    match e.si_value(parameters) {
+        Some(v) => RationalFn::monomial(v, e.s_power()),
+        None => rational_element(&e.value, parameters).expect("checked nonzero when lowered"),
+    }
+}
+
+/// The exact value of an `admittance(N / D)` element, or `None` when D is zero.
+pub(crate) fn rational_element(value: &ElementValue, parameters: &[Parameter]) -> Option<RationalFn> {
+    let ElementValue::Rational(num, den) = value else { return None };
+    let dense = |terms: &[PolyTerm]| {
+        let mut c = vec![BigRational::zero(); terms.iter().map(|t| t.s_power as usize + 1).max().unwrap_or(0)];
+        for t in terms {
+            let v = t.params.iter().fold(t.coefficient.clone(), |acc, &p| acc * &parameters[p].value);
+            c[t.s_power as usize] += v;
+        }
+        c
+    };
+    let (n, d) = (dense(num), dense(den));
+    let lcm = n.iter().chain(&d).fold(BigInt::one(), |l, c| l.lcm(c.denom()));
+    let ints = |c: &[BigRational]| {
+        ZPoly::new(c.iter().map(|x| (x * BigRational::from_integer(lcm.clone())).to_integer()).collect())
+    };
+    RationalFn::new(ints(&n), ints(&d))
 }
 
 fn symbolic(network: &Network, parameters: &[Parameter]) -> Result<SymbolicAdmittance, SymbolicLimit> {
-    let mut used: Vec<usize> = network
-        .graph
-        .edge_weights()
-        .filter_map(|e| match e.value {
-            ElementValue::Param(i) => Some(i),
-            ElementValue::Literal(_) => None,
-        })
-        .collect();
+    let mut used: Vec<usize> = network.graph.edge_weights().flat_map(|e| e.parameters()).collect();
     used.sort_unstable_by(|a, b| parameters[*a].name.cmp(&parameters[*b].name));
     used.dedup();
     if used.len() > MAX_VARS - 1 {
@@ -166,6 +187,23 @@ fn symbolic(network: &Network, parameters: &[Parameter]) -> Result<SymbolicAdmit
                 (MPoly::term(Mono::var(var_of(*i), 1), BigInt::one()), MPoly::constant(BigInt::one()))
             }
             ElementValue::Literal(v) => (MPoly::constant(v.numer().clone()), MPoly::constant(v.denom().clone())),
+            ElementValue::Rational(n, d) => {
+                // Integer coefficients: scale both by the lcm of every coefficient's denominator.
+                let lcm = n.iter().chain(d).fold(BigInt::one(), |l, t| l.lcm(t.coefficient.denom()));
+                let poly = |terms: &[PolyTerm]| -> Result<MPoly, SymbolicLimit> {
+                    let mut out = Vec::new();
+                    for t in terms {
+                        let mut m = Mono::var(0, u8::try_from(t.s_power).map_err(|_| SymbolicLimit::Exponent)?);
+                        for &p in &t.params {
+                            m = m.mul(&Mono::var(var_of(p), 1))?;
+                        }
+                        out.push((m, (&t.coefficient * BigRational::from_integer(lcm.clone())).to_integer()));
+                    }
+                    Ok(MPoly::from_terms(out))
+                };
+                let (n, d) = (poly(n)?, poly(d)?);
+                return SymbolicFn::new(n, d).ok_or(SymbolicLimit::Singular);
+            }
         };
         match e.s_power() {
             1 => num = num.mul_term(&s, &BigInt::one())?,
@@ -189,23 +227,28 @@ trait Weight: Clone {
     fn series(a: &Self, b: &Self) -> Result<Self, Self::Error>;
 }
 
+/// A series step whose two admittances sum (as reciprocals) to zero: a short circuit, which
+/// only non-passive `admittance(…)` elements can make.
+#[derive(Debug)]
+struct Singular;
+
 impl Weight for RationalFn {
-    type Error = Infallible;
+    type Error = Singular;
     fn zero() -> Self {
         RationalFn::zero()
     }
     fn is_zero(&self) -> bool {
         RationalFn::is_zero(self)
     }
-    fn add(&self, other: &Self) -> Result<Self, Infallible> {
+    fn add(&self, other: &Self) -> Result<Self, Singular> {
         Ok(RationalFn::add(self, other))
     }
-    fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, Infallible> {
-        Ok(a.mul(b).div(sum).expect("nonzero sum"))
+    fn mesh(a: &Self, b: &Self, sum: &Self) -> Result<Self, Singular> {
+        a.mul(b).div(sum).ok_or(Singular)
     }
-    fn series(a: &Self, b: &Self) -> Result<Self, Infallible> {
-        let inverse = a.recip().expect("nonzero").add(&b.recip().expect("nonzero"));
-        Ok(inverse.recip().expect("a sum of positive-network admittances is nonzero"))
+    fn series(a: &Self, b: &Self) -> Result<Self, Singular> {
+        let inverse = a.recip().ok_or(Singular)?.add(&b.recip().ok_or(Singular)?);
+        inverse.recip().ok_or(Singular)
     }
 }
 
@@ -225,6 +268,9 @@ impl Weight for SymbolicFn {
     }
     fn series(a: &Self, b: &Self) -> Result<Self, SymbolicLimit> {
         let inverse = a.recip().add(&b.recip())?;
+        if inverse.is_zero() {
+            return Err(SymbolicLimit::Singular);
+        }
         Ok(inverse.recip())
     }
 }

@@ -20,6 +20,8 @@ pub enum Item {
     Param(Param),
     /// `network NAME = EXPR` or `network NAME { … }`
     Network(Network),
+    /// `vehicle NAME = MODEL { key = value … }`
+    Vehicle(Vehicle),
 }
 
 impl Item {
@@ -28,6 +30,7 @@ impl Item {
         match self {
             Item::Param(p) => &p.name,
             Item::Network(n) => &n.name,
+            Item::Vehicle(v) => &v.name,
         }
     }
 
@@ -36,6 +39,7 @@ impl Item {
         match self {
             Item::Param(_) => "parameter",
             Item::Network(_) => "network",
+            Item::Vehicle(_) => "vehicle",
         }
     }
 }
@@ -161,6 +165,30 @@ pub struct Branch {
     pub span: Span,
 }
 
+/// `vehicle NAME = MODEL { key = value … }`: a vehicle model built around struts.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Vehicle {
+    /// The vehicle's name.
+    pub name: Ident,
+    /// `quarter_car` or `half_car`.
+    pub model: Ident,
+    /// `key = value` lines, in order.
+    pub fields: Vec<Field>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `key = value` inside a vehicle.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Field {
+    /// The key, e.g. `sprung_mass`.
+    pub key: Ident,
+    /// A quantity, a parameter or a network.
+    pub value: Value,
+    /// The whole line.
+    pub span: Span,
+}
+
 /// A series-parallel network expression.
 #[derive(Clone, PartialEq, Debug)]
 pub struct Expr {
@@ -181,6 +209,39 @@ pub enum ExprKind {
     Series(Vec<Expr>),
     /// Another network, by name.
     Ref(Ident),
+    /// `admittance(N / D)`: a rational function of s given directly (in N*s/m).
+    Admittance(Rational),
+}
+
+/// `N` or `N / D` with `N` and `D` polynomials in `s`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Rational {
+    /// The numerator's terms.
+    pub num: Vec<Term>,
+    /// The denominator's terms (`1` when absent).
+    pub den: Option<Vec<Term>>,
+}
+
+/// `±factor*factor*…` in a polynomial.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Term {
+    /// Whether the term is subtracted.
+    pub negative: bool,
+    /// Its factors: numbers, parameters and powers of `s`.
+    pub factors: Vec<Factor>,
+    /// Where.
+    pub span: Span,
+}
+
+/// One factor of a [`Term`].
+#[derive(Clone, PartialEq, Debug)]
+pub enum Factor {
+    /// A number, SI.
+    Number(String, Span),
+    /// A parameter.
+    Param(Ident),
+    /// `s^power` (`s` is `s^1`).
+    S(u32, Span),
 }
 
 /// The three ideal mechanical elements.

@@ -333,13 +333,14 @@ impl<'s> Parser<'s> {
     }
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
-        let expected = "a declaration (`param` or `network`)";
+        let expected = "a declaration (`param`, `network` or `vehicle`)";
         let Some((rest, kw)) = self.ident(i) else {
             return Err(self.unexpected(i, expected));
         };
         match kw.name.as_str() {
             "param" => self.param(i, rest).map(|(r, p)| (r, Item::Param(p))),
             "network" => self.network(i, rest).map(|(r, n)| (r, Item::Network(n))),
+            "vehicle" => self.vehicle(i, rest).map(|(r, v)| (r, Item::Vehicle(v))),
             _ => Err(self.unexpected(i, expected)),
         }
     }
@@ -381,6 +382,128 @@ impl<'s> Parser<'s> {
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the network declaration")?;
         Ok((i, Network { name, body, span }))
+    }
+
+    fn vehicle(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Vehicle> {
+        let (i, name) = self.declared_name(ws(i), "a vehicle name after `vehicle`")?;
+        self.item_name = Some(name.clone());
+        let (i, _) = self.expect_punct(ws(i), "=", "after the vehicle name")?;
+        let (i, model) = self.expect_ident(ws(i), "a vehicle model (`quarter_car` or `half_car`)")?;
+        let i = ws(i);
+        let Some(rest) = i.strip_prefix('{') else {
+            return Err(self.unexpected(i, "`{` to start the vehicle's fields"));
+        };
+        let open_span = self.span(i, rest);
+        let (mut line, ()) = self.end_of_line(rest, "`{`")?;
+        let mut fields = Vec::new();
+        loop {
+            let i = ws(line);
+            if let Some(rest) = i.strip_prefix('}') {
+                let span = self.span(start, rest);
+                let (rest, ()) = self.end_of_line(rest, "the vehicle declaration")?;
+                return Ok((rest, Vehicle { name, model, fields, span }));
+            }
+            if i.is_empty() || ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some()) {
+                let (span, found) = self.next_token(i);
+                return Err(Fail {
+                    diagnostic: Diagnostic::new(
+                        Code::Syntax,
+                        format!("expected `}}` to close the vehicle, found {found}"),
+                        span,
+                        "expected `}`",
+                    )
+                    .with_label(open_span, "the vehicle opened here")
+                    .with_help("end the vehicle with `}` on a line of its own"),
+                    resume_at: Some(self.pos(i)),
+                });
+            }
+            let (rest, key) = self.expect_ident(i, "a field name such as `sprung_mass`")?;
+            let (rest, _) = self.expect_punct(ws(rest), "=", "after the field name")?;
+            let (rest, value) = self.value(ws(rest), "a value such as `63 kg`, a parameter or a network")?;
+            fields.push(Field { key, value, span: self.span(i, rest) });
+            let (rest, ()) = self.end_of_line(rest, "the field")?;
+            line = rest;
+        }
+    }
+
+    /// `N` or `N / D` inside `admittance(…)`; each side is a parenthesised sum or one term.
+    fn rational(&mut self, i: In<'s>) -> PResult<'s, Rational> {
+        let (i, num) = self.polynomial(ws(i))?;
+        let j = ws(i);
+        if let Some(rest) = j.strip_prefix('/') {
+            let (rest, den) = self.polynomial(ws(rest))?;
+            return Ok((rest, Rational { num, den: Some(den) }));
+        }
+        Ok((i, Rational { num, den: None }))
+    }
+
+    fn polynomial(&mut self, i: In<'s>) -> PResult<'s, Vec<Term>> {
+        let Some(rest) = i.strip_prefix('(') else {
+            let (negative, j) = match i.strip_prefix('-') {
+                Some(r) => (true, ws(r)),
+                None => (false, i),
+            };
+            let (rest, t) = self.term(j, negative)?;
+            return Ok((rest, vec![t]));
+        };
+        let mut terms = Vec::new();
+        let mut j = ws(rest);
+        let mut negative = false;
+        if let Some(r) = j.strip_prefix('-') {
+            negative = true;
+            j = ws(r);
+        } else if let Some(r) = j.strip_prefix('+') {
+            j = ws(r);
+        }
+        loop {
+            let (r, t) = self.term(j, negative)?;
+            terms.push(t);
+            let r = ws(r);
+            if let Some(r) = r.strip_prefix('+') {
+                negative = false;
+                j = ws(r);
+            } else if let Some(r) = r.strip_prefix('-') {
+                negative = true;
+                j = ws(r);
+            } else if let Some(r) = r.strip_prefix(')') {
+                return Ok((r, terms));
+            } else {
+                return Err(self.unexpected(r, "`+`, `-` or `)` in the polynomial"));
+            }
+        }
+    }
+
+    fn term(&mut self, i: In<'s>, negative: bool) -> PResult<'s, Term> {
+        let mut factors = Vec::new();
+        let mut j = i;
+        loop {
+            let what = "a number, a parameter or `s`";
+            let (rest, f) = if let Some((rest, id)) = self.ident(j) {
+                if id.name == "s" {
+                    match rest.strip_prefix('^') {
+                        Some(p) => match digit1::<_, nom::error::Error<In>>(p) {
+                            Ok((after, d)) if d.len() <= 2 => {
+                                (after, Factor::S(d.parse().expect("digits"), self.span(j, after)))
+                            }
+                            _ => return Err(self.unexpected(p, "a power of `s` from 0 to 99")),
+                        },
+                        None => (rest, Factor::S(1, id.span)),
+                    }
+                } else {
+                    (rest, Factor::Param(id))
+                }
+            } else if j.starts_with(|c: char| c.is_ascii_digit() || c == '.') {
+                let (rest, n) = nom_number(j).map_err(|_| self.unexpected(j, what))?;
+                (rest, Factor::Number(n.to_owned(), self.span(j, rest)))
+            } else {
+                return Err(self.unexpected(j, what));
+            };
+            factors.push(f);
+            match rest.strip_prefix('*') {
+                Some(r) => j = r,
+                None => return Ok((rest, Term { negative, factors, span: self.span(i, rest) })),
+            }
+        }
     }
 
     fn graph(&mut self, open: In<'s>, i: In<'s>) -> PResult<'s, Graph> {
@@ -494,6 +617,12 @@ impl<'s> Parser<'s> {
                     _ => None,
                 };
                 match (call, element, id.name.as_str()) {
+                    (Some(args), None, "admittance") => {
+                        let (args, r) = self.rational(ws(args))?;
+                        let (end, _) = self.expect_punct(ws(args), ")", "to close `admittance(`")?;
+                        i = end;
+                        Expr { kind: ExprKind::Admittance(r), span: self.span(j, end) }
+                    }
                     (Some(args), Some(kind), _) => {
                         let what = format!("a parameter name or a value with a unit inside `{}(…)`", kind.keyword());
                         let (args, value) = self.value(ws(args), &what)?;
@@ -510,7 +639,7 @@ impl<'s> Parser<'s> {
                     (Some(_), None, _) => {
                         return Err(self.fail(
                             Diagnostic::new(Code::Syntax, format!("`{}` is not an element or a combinator", id.name), id.span, "unknown")
-                                .with_help("the elements are `spring(…)`, `damper(…)` and `inerter(…)`; combine them with `parallel(…)`, `series(…)`, `|` and `--`"),
+                                .with_help("the elements are `spring(…)`, `damper(…)`, `inerter(…)` and `admittance(…)`; combine them with `parallel(…)`, `series(…)`, `|` and `--`"),
                         ));
                     }
                     (None, _, _) => {
