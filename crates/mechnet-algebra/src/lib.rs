@@ -11,13 +11,16 @@ mod decimal;
 pub mod display;
 mod mono;
 mod mpoly;
+mod qmat;
 mod ratfn;
+mod roots;
 mod symbolic;
 mod zpoly;
 
 pub use decimal::{DecimalError, parse_decimal};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
+pub use qmat::QMat;
 pub use ratfn::RationalFn;
 pub use symbolic::SymbolicFn;
 pub use zpoly::ZPoly;

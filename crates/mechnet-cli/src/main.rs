@@ -1,6 +1,8 @@
 //! The `mechnet` command line. The only place that reads files, prints, and sets exit codes:
 //! 0 when all is well, 1 when a check failed, 2 when the input is bad.
 
+mod plot;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -21,6 +23,38 @@ struct Cli {
 enum Command {
     /// Reduce every network of a file to its admittance Q(s), symbolic and exact.
     Compile(CompileArgs),
+    /// Positive-realness of every network; poles, stability and frequency responses of vehicles.
+    Analyze(AnalyzeArgs),
+}
+
+#[derive(Args)]
+struct AnalyzeArgs {
+    /// The `.mnet` file.
+    file: PathBuf,
+    /// A vehicle to analyse (repeatable).
+    #[arg(long = "vehicle", value_name = "NAME")]
+    vehicles: Vec<String>,
+    /// A response INPUT:OUTPUT, e.g. `zr:zs_acc` (repeatable; default: each model's usual ones).
+    #[arg(long = "response", value_name = "INPUT:OUTPUT")]
+    responses: Vec<String>,
+    /// Frequencies in Hz: a list `1,2,5,10` or a range `1:20:200` (200 points, ends included).
+    #[arg(long, conflicts_with = "hz_log")]
+    hz: Option<String>,
+    /// A log-spaced range, e.g. `0.1:100:400` (default `0.5:50:200`).
+    #[arg(long = "hz-log")]
+    hz_log: Option<String>,
+    /// Override a parameter's value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+    /// Print one JSON object instead of tables.
+    #[arg(long)]
+    json: bool,
+    /// Write the responses as an SVG Bode plot.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+    /// Also print each vehicle's state-space matrices.
+    #[arg(long)]
+    state_space: bool,
 }
 
 #[derive(Args)]
@@ -56,6 +90,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
+        Command::Analyze(args) => analyze(&args),
     };
     match result {
         Ok(out) => {
@@ -125,6 +160,114 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
         out.push_str(&network_text(n));
     }
     Ok(out)
+}
+
+fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
+    let source = read_source(&args.file)?;
+    let shown = args.file.display().to_string();
+    let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
+    let module = mechnet::compile(&source, &options)
+        .map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)))?;
+    let grid = match (&args.hz, &args.hz_log) {
+        (Some(h), _) => mechnet::FrequencyGrid::parse(h, false),
+        (_, Some(h)) => mechnet::FrequencyGrid::parse(h, true),
+        _ => Ok(mechnet::FrequencyGrid::default()),
+    }
+    .map_err(|e| Failure::BadInput(format!("error: --hz: {e}\n")))?;
+    let mut responses = Vec::new();
+    for r in &args.responses {
+        let (i, o) = r
+            .split_once(':')
+            .ok_or_else(|| Failure::BadInput(format!("error: --response {r}: write INPUT:OUTPUT, e.g. zr:zs_acc\n")))?;
+        responses.push((i.to_owned(), o.to_owned()));
+    }
+    let report =
+        mechnet::analyze(&module, &mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid })
+            .map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
+    if let Some(path) = &args.plot {
+        let svg = plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
+        std::fs::write(path, svg)
+            .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
+    }
+    if args.json {
+        return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
+    }
+    let mut out = String::from("networks\n");
+    let width = report.networks.iter().map(|n| n.name.len()).max().unwrap_or(0);
+    for n in &report.networks {
+        out.push_str(&format!("  {:width$}  {}\n", n.name, verdict_text(&n.verdict)));
+    }
+    for v in &report.vehicles {
+        out.push_str(&format!("\nvehicle {}: {}, {} states, {}\n", v.name, v.model, v.states, v.stability));
+        out.push_str(&format!("  {}\n", v.stability_detail.cause));
+        for s in &v.struts {
+            out.push_str(&format!("  strut {}: {}\n", s.name, verdict_text(&s.verdict)));
+        }
+        out.push_str("  poles (1/s)                       frequency   damping ratio\n");
+        for p in v.poles.iter().filter(|p| p.im >= 0.0) {
+            let w = p.re.hypot(p.im);
+            let pole = if p.im > 0.0 { format!("{:.4} ± {:.4}j", p.re, p.im) } else { format!("{:.4}", p.re) };
+            let zeta = if w > 0.0 { format!("{:.4}", -p.re / w) } else { "—".into() };
+            out.push_str(&format!("    {pole:<32}  {:>7.3} Hz   {zeta}\n", w / (2.0 * std::f64::consts::PI)));
+        }
+        if args.state_space {
+            let m = &module.vehicle(&v.name).expect("analysed").model;
+            out.push_str(&state_space_text(m));
+        }
+        for r in &v.responses {
+            out.push_str(&format!(
+                "  response {} → {}\n      Hz        |H|           dB    phase (deg)\n",
+                r.input, r.output
+            ));
+            for i in 0..r.hz.len() {
+                out.push_str(&format!(
+                    "    {:>8.4}  {:>12.6e}  {:>8.3}  {:>8.2}\n",
+                    r.hz[i], r.magnitude[i], r.db[i], r.phase_deg[i]
+                ));
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn verdict_text(v: &mechnet::eval::PositiveReal) -> String {
+    use mechnet::eval::Witness;
+    match &v.witness {
+        None => "positive-real".into(),
+        Some(Witness::NegativeRealPart { omega, real_part }) => format!(
+            "NOT positive-real: Re Q(jω) = {real_part:.6e} < 0 at ω = {omega:.6} rad/s ({:.4} Hz)",
+            omega / (2.0 * std::f64::consts::PI)
+        ),
+        Some(Witness::RightHalfPlanePole { re, im }) => {
+            format!("NOT positive-real: a pole in the right half-plane at {re:.6} {im:+.6}j")
+        }
+        Some(Witness::ImaginaryAxisPole { omega }) => {
+            format!(
+                "NOT positive-real: a repeated or negative-residue pole on the imaginary axis at ω = {omega:.6} rad/s"
+            )
+        }
+        Some(Witness::PoleAtInfinity) => "NOT positive-real: it grows faster than s, or like −s, at infinity".into(),
+    }
+}
+
+fn state_space_text(m: &mechnet::StateSpace) -> String {
+    let matrix = |name: &str, x: &mechnet::Matrix, rows: &[String], cols: &[String]| {
+        let mut out = format!("  {name} (rows: {}; columns: {})\n", rows.join(", "), cols.join(", "));
+        for i in 0..x.nrows() {
+            let cells: Vec<String> = (0..x.ncols()).map(|j| format!("{:>12.5e}", x[(i, j)])).collect();
+            out.push_str(&format!("    {}\n", cells.join(" ")));
+        }
+        out
+    };
+    let mut out = String::new();
+    out.push_str(&matrix("A", &m.a, &m.states, &m.states));
+    out.push_str(&matrix("B", &m.b, &m.states, &m.inputs));
+    out.push_str(&matrix("C", &m.c, &m.outputs, &m.states));
+    out.push_str(&matrix("D", &m.d, &m.outputs, &m.inputs));
+    if m.d_dot.iter().any(|x| *x != 0.0) {
+        out.push_str(&matrix("D1 (input rates)", &m.d_dot, &m.outputs, &m.inputs));
+    }
+    out
 }
 
 fn network_text(n: &CompiledNetwork) -> String {

@@ -14,15 +14,24 @@
 //! API boundary: this crate does no I/O. The command line (`mechnet-cli`) reads files, prints,
 //! and chooses exit codes.
 
+mod analysis;
 mod render;
 pub mod report;
 
+pub use analysis::{
+    AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, VehicleReport, analyze, default_responses,
+};
 pub use mechnet_algebra as algebra;
+pub use mechnet_eval as eval;
 pub use mechnet_network::{
     Admittance, Element, ElementKind, ElementValue, Form, Lowered, Network, Override, Parameter, ReduceOptions,
-    Reduction, Structure, SymbolicAdmittance, lower, reduce, units,
+    Reduction, Structure, SymbolicAdmittance, Vehicle, VehicleModel, lower, reduce, units,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
+pub use mechnet_vehicle::StateSpace;
+
+/// The f64 matrix type of state-space models.
+pub type Matrix = mechnet_vehicle::Matrix;
 pub use render::render_diagnostics;
 
 /// The language's keywords: item keywords, and the words that are keywords in context.
@@ -59,6 +68,15 @@ pub struct CompiledNetwork {
     pub reduction: Reduction,
 }
 
+/// A vehicle with its generated state-space model.
+#[derive(Clone, Debug)]
+pub struct CompiledVehicle {
+    /// The resolved vehicle.
+    pub vehicle: Vehicle,
+    /// Its model.
+    pub model: StateSpace,
+}
+
 /// Everything a file defines, resolved and reduced.
 #[derive(Clone, Debug)]
 pub struct Module {
@@ -66,12 +84,19 @@ pub struct Module {
     pub parameters: Vec<Parameter>,
     /// Every network, in source order.
     pub networks: Vec<CompiledNetwork>,
+    /// Every vehicle, in source order.
+    pub vehicles: Vec<CompiledVehicle>,
 }
 
 impl Module {
     /// The network with this name.
     pub fn network(&self, name: &str) -> Option<&CompiledNetwork> {
         self.networks.iter().find(|n| n.network.name == name)
+    }
+
+    /// The vehicle with this name.
+    pub fn vehicle(&self, name: &str) -> Option<&CompiledVehicle> {
+        self.vehicles.iter().find(|v| v.vehicle.name == name)
     }
 }
 
@@ -95,15 +120,35 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     diagnostics.extend(semantic);
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
-    let wanted = |n: &Network| options.networks.is_empty() || options.networks.contains(&n.name);
+    // Networks asked for, and the struts of every vehicle.
+    let struts: Vec<&str> =
+        lowered.vehicles.iter().flat_map(|v| [v.strut_left.as_str(), v.strut_right.as_str()]).collect();
+    let wanted = |n: &Network| {
+        options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
+    };
     for network in lowered.networks.into_iter().filter(wanted) {
         match mechnet_network::reduce(&network, &lowered.parameters, reduce_options) {
             Ok(reduction) => networks.push(CompiledNetwork { network, reduction }),
             Err(d) => diagnostics.push(d),
         }
     }
+    let mut vehicles = Vec::new();
+    for vehicle in &lowered.vehicles {
+        let strut = |name: &str| networks.iter().find(|n: &&CompiledNetwork| n.network.name == name);
+        if strut(&vehicle.strut_left).is_none() || strut(&vehicle.strut_right).is_none() {
+            continue; // the strut failed to reduce: reported there
+        }
+        let q = |name: &str| strut(name).expect("checked").reduction.admittance.exact.clone();
+        match mechnet_vehicle::build(vehicle, q) {
+            Ok(model) => vehicles.push(CompiledVehicle { vehicle: vehicle.clone(), model }),
+            Err(e) => diagnostics.push(
+                Diagnostic::new(Code::BadValue, e.to_string(), vehicle.span, "no model for this vehicle")
+                    .with_help("a strut must be a passive network or an admittance that grows at most like b·s"),
+            ),
+        }
+    }
     if diagnostics.is_empty() {
-        Ok(Module { parameters: lowered.parameters, networks })
+        Ok(Module { parameters: lowered.parameters, networks, vehicles })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
         Err(diagnostics)

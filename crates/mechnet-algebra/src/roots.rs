@@ -1,0 +1,228 @@
+//! Exact questions about the roots of integer polynomials: Hurwitz tests, Sturm counts of
+//! real roots, square-free decomposition. No floating point decides anything here.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use crate::ZPoly;
+
+impl ZPoly {
+    /// The derivative.
+    pub fn derivative(&self) -> ZPoly {
+        ZPoly::new(self.coeffs().iter().enumerate().skip(1).map(|(k, c)| c * BigInt::from(k)).collect())
+    }
+
+    /// `p(−s)`.
+    pub fn reflect(&self) -> ZPoly {
+        ZPoly::new(self.coeffs().iter().enumerate().map(|(k, c)| if k % 2 == 1 { -c } else { c.clone() }).collect())
+    }
+
+    /// The real and imaginary parts of `p(jω)` as polynomials in ω.
+    pub fn on_imaginary_axis(&self) -> (ZPoly, ZPoly) {
+        let mut re = vec![BigInt::zero(); self.coeffs().len()];
+        let mut im = vec![BigInt::zero(); self.coeffs().len()];
+        for (k, c) in self.coeffs().iter().enumerate() {
+            // j^k = 1, j, −1, −j
+            match k % 4 {
+                0 => re[k] = c.clone(),
+                1 => im[k] = c.clone(),
+                2 => re[k] = -c,
+                _ => im[k] = -c,
+            }
+        }
+        (ZPoly::new(re), ZPoly::new(im))
+    }
+
+    /// For an even polynomial `p(s) = P(s²)`, the polynomial `P`.
+    pub fn even_part_in_square(&self) -> ZPoly {
+        ZPoly::new(self.coeffs().iter().step_by(2).cloned().collect())
+    }
+
+    /// Whether every root lies in the open left half-plane: the Routh array, computed exactly,
+    /// has a first column of one sign with no zero (Routh–Hurwitz criterion).
+    pub fn is_strictly_hurwitz(&self) -> bool {
+        let Some(n) = self.degree() else { return false };
+        if n == 0 {
+            return true;
+        }
+        let c: Vec<BigRational> = self.coeffs().iter().rev().map(|x| BigRational::from_integer(x.clone())).collect();
+        let mut prev: Vec<BigRational> = c.iter().step_by(2).cloned().collect();
+        let mut cur: Vec<BigRational> = c.iter().skip(1).step_by(2).cloned().collect();
+        let positive = c[0].is_positive();
+        for _ in 0..n {
+            let Some(lead) = cur.first().cloned() else { return false };
+            if lead.is_zero() || lead.is_positive() != positive {
+                return false;
+            }
+            let next: Vec<BigRational> = (0..prev.len().saturating_sub(1))
+                .map(|i| {
+                    let a = prev.get(i + 1).cloned().unwrap_or_default();
+                    let b = cur.get(i + 1).cloned().unwrap_or_default();
+                    (&lead * a - &prev[0] * b) / &lead
+                })
+                .collect();
+            prev = cur;
+            cur = next;
+        }
+        true
+    }
+
+    /// The sign (−1, 0, 1) at a rational point.
+    pub fn sign_at(&self, x: &BigRational) -> i32 {
+        let v = self.eval_exact(x);
+        if v.is_zero() {
+            0
+        } else if v.is_positive() {
+            1
+        } else {
+            -1
+        }
+    }
+
+    fn sign_at_infinity(&self, positive: bool) -> i32 {
+        let Some(d) = self.degree() else { return 0 };
+        let s = if self.leading().is_positive() { 1 } else { -1 };
+        if positive || d % 2 == 0 { s } else { -s }
+    }
+
+    /// The Sturm sequence p, p′, −rem(p, p′), … (each made primitive with a positive factor,
+    /// which keeps the signs).
+    pub fn sturm_sequence(&self) -> Vec<ZPoly> {
+        let mut seq = vec![self.clone(), self.derivative()];
+        loop {
+            let n = seq.len();
+            if seq[n - 1].is_zero() {
+                seq.pop();
+                break;
+            }
+            if seq[n - 1].degree() == Some(0) {
+                break;
+            }
+            let r = seq[n - 2].positive_pseudo_rem(&seq[n - 1]);
+            let r = ZPoly::new(r.coeffs().iter().map(|c| -c).collect());
+            let g = r.content();
+            seq.push(if g.is_zero() { r } else { r.div_exact_integer(&g) });
+        }
+        seq
+    }
+
+    /// `|lc(d)|^k · self mod d` with k large enough for an integer result; positive factor.
+    fn positive_pseudo_rem(&self, d: &ZPoly) -> ZPoly {
+        let lc = d.leading().abs();
+        let dd = d.degree().expect("nonzero");
+        let mut r = self.clone();
+        while let Some(rd) = r.degree() {
+            if rd < dd {
+                break;
+            }
+            let t = r.leading();
+            // r ← |lc|·r − sign(lc)·t·s^(rd−dd)·d
+            let sign = if d.leading().is_negative() { -BigInt::one() } else { BigInt::one() };
+            let shifted = ZPoly::monomial(t * sign, rd - dd).mul(d);
+            r = r.scale(&lc).sub(&shifted);
+        }
+        r
+    }
+
+    /// How many distinct real roots lie in the open interval `(lo, hi)`; `None` stands for ∓∞.
+    /// Endpoints must not be roots.
+    pub fn count_real_roots(&self, lo: Option<&BigRational>, hi: Option<&BigRational>) -> usize {
+        let seq = self.sturm_sequence();
+        let changes = |at: Option<&BigRational>, positive: bool| {
+            let signs: Vec<i32> = seq
+                .iter()
+                .map(|p| match at {
+                    Some(x) => p.sign_at(x),
+                    None => p.sign_at_infinity(positive),
+                })
+                .filter(|&s| s != 0)
+                .collect();
+            signs.windows(2).filter(|w| w[0] != w[1]).count()
+        };
+        changes(lo, false).saturating_sub(changes(hi, true))
+    }
+
+    /// The square-free decomposition: `[f1, f2, …]` with `self = c · f1 · f2² · f3³ …`, each
+    /// fᵢ square-free and coprime to the others (fᵢ = 1 when no root has multiplicity i).
+    /// With R₁ = self and Rₖ₊₁ = gcd(Rₖ, Rₖ′), Sₖ = Rₖ/Rₖ₊₁ holds the roots of multiplicity ≥ k,
+    /// and fₖ = Sₖ/Sₖ₊₁.
+    pub fn square_free_factors(&self) -> Vec<ZPoly> {
+        let mut r = vec![self.primitive()];
+        while r.last().is_some_and(|p| p.degree() > Some(0)) {
+            let p = r.last().expect("nonempty");
+            r.push(p.gcd(&p.derivative()));
+        }
+        let s: Vec<ZPoly> = r.windows(2).map(|w| exact_div_rational(&w[0], &w[1])).collect();
+        let one = ZPoly::constant(BigInt::one());
+        (0..s.len())
+            .map(|k| if k + 1 < s.len() { exact_div_rational(&s[k], &s[k + 1]) } else { s[k].clone() })
+            .map(|f| if f.degree() == Some(0) { one.clone() } else { f })
+            .collect()
+    }
+}
+
+/// `n / d` for an exact divisor over the rationals, scaled to integers (primitive).
+fn exact_div_rational(n: &ZPoly, d: &ZPoly) -> ZPoly {
+    // Scale n so that the integer division is exact: by lc(d)^(deg n − deg d + 1).
+    let Some(nd) = n.degree() else { return ZPoly::zero() };
+    let dd = d.degree().expect("nonzero divisor");
+    if nd < dd {
+        return ZPoly::zero();
+    }
+    let scale = num_traits::pow(d.leading().abs(), nd - dd + 1);
+    let q = n.scale(&scale).exact_div(d).expect("an exact divisor over the rationals");
+    let g = q.content();
+    if g.is_zero() { q } else { q.div_exact_integer(&g) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(c: &[i64]) -> ZPoly {
+        ZPoly::new(c.iter().map(|&x| BigInt::from(x)).collect())
+    }
+    fn q(n: i64, d: i64) -> BigRational {
+        BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn routh_hurwitz() {
+        assert!(p(&[2, 3, 1]).is_strictly_hurwitz()); // (s+1)(s+2)
+        assert!(!p(&[-2, 1, 1]).is_strictly_hurwitz()); // (s−1)(s+2)
+        assert!(!p(&[1, 0, 1]).is_strictly_hurwitz()); // s² + 1: on the axis
+        assert!(!p(&[3, 2, 2, 1, 1]).is_strictly_hurwitz()); // s⁴+s³+2s²+2s+3: a zero in the first column
+        assert!(p(&[1, 3, 3, 1]).is_strictly_hurwitz()); // (s+1)³
+        assert!(!p(&[0, 1, 1]).is_strictly_hurwitz()); // root at 0
+    }
+
+    #[test]
+    fn sturm_counts() {
+        // (x−1)(x−2)(x+3) = x³ − 7x + 6
+        let f = p(&[6, -7, 0, 1]);
+        assert_eq!(f.count_real_roots(None, None), 3);
+        assert_eq!(f.count_real_roots(Some(&q(0, 1)), None), 2);
+        assert_eq!(f.count_real_roots(None, Some(&q(0, 1))), 1);
+        assert_eq!(f.count_real_roots(Some(&q(3, 2)), Some(&q(5, 2))), 1);
+        assert_eq!(p(&[1, 0, 1]).count_real_roots(None, None), 0);
+    }
+
+    #[test]
+    fn square_free() {
+        // (x+1)(x−2)²(x+3)³
+        let f = p(&[1, 1]).mul(&p(&[-2, 1])).mul(&p(&[-2, 1])).mul(&p(&[3, 1])).mul(&p(&[3, 1])).mul(&p(&[3, 1]));
+        let parts = f.square_free_factors();
+        assert_eq!(parts, vec![p(&[1, 1]), p(&[-2, 1]), p(&[3, 1])]);
+        assert_eq!(p(&[2, 3, 1]).square_free_factors(), vec![p(&[2, 3, 1])]);
+    }
+
+    #[test]
+    fn imaginary_axis_parts() {
+        // p(s) = s² + 2s + 5: p(jω) = (5 − ω²) + j·2ω
+        let (re, im) = p(&[5, 2, 1]).on_imaginary_axis();
+        assert_eq!(re, p(&[5, 0, -1]));
+        assert_eq!(im, p(&[0, 2]));
+        assert_eq!(p(&[1, 2, 3]).reflect(), p(&[1, -2, 3]));
+    }
+}

@@ -1,0 +1,92 @@
+//! Bode-magnitude plots as SVG: a panel per response, every vehicle overlaid.
+
+use mechnet::VehicleReport;
+use plotters::prelude::*;
+
+/// The unit of a signal, for axis labels.
+fn unit(signal: &str) -> &'static str {
+    match signal {
+        s if s.ends_with("_acc") && s.starts_with("roll") => "rad/s²",
+        s if s.ends_with("_acc") => "m/s²",
+        "roll" => "rad",
+        "fs" => "N",
+        "ms" => "N·m",
+        s if s.starts_with("strut_force") => "N",
+        _ => "m",
+    }
+}
+
+/// An SVG with one panel per distinct response among the vehicles.
+pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    for v in vehicles {
+        for r in &v.responses {
+            let p = (r.input.clone(), r.output.clone());
+            if !pairs.contains(&p) {
+                pairs.push(p);
+            }
+        }
+    }
+    if pairs.is_empty() {
+        return Err("there is no response to plot; choose a vehicle with --vehicle".into());
+    }
+    let mut svg = String::new();
+    {
+        let height = 320 * pairs.len() as u32;
+        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((pairs.len(), 1));
+        for (panel, (input, output)) in panels.iter().zip(&pairs) {
+            let series: Vec<(&str, Vec<(f64, f64)>)> = vehicles
+                .iter()
+                .filter_map(|v| {
+                    let r = v.responses.iter().find(|r| &r.input == input && &r.output == output)?;
+                    let pts = r.hz.iter().zip(&r.db).filter(|(f, d)| **f > 0.0 && d.is_finite()).map(|(f, d)| (*f, *d));
+                    Some((v.name.as_str(), pts.collect()))
+                })
+                .collect();
+            let all = series.iter().flat_map(|(_, p)| p.iter());
+            let (mut lo, mut hi, mut ymin, mut ymax) = (f64::INFINITY, 0.0f64, f64::INFINITY, f64::NEG_INFINITY);
+            for &(f, d) in all {
+                lo = lo.min(f);
+                hi = hi.max(f);
+                ymin = ymin.min(d);
+                ymax = ymax.max(d);
+            }
+            if !(lo < hi) {
+                hi = lo * 10.0;
+            }
+            let pad = ((ymax - ymin) * 0.08).max(1.0);
+            let title = format!("{input} → {output}");
+            let mut chart = ChartBuilder::on(panel)
+                .caption(&title, ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d((lo..hi).log_scale(), (ymin - pad)..(ymax + pad))
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc("frequency (Hz)")
+                .y_desc(format!("|{output}/{input}| (dB re 1 {}/{})", unit(output), unit(input)))
+                .draw()
+                .map_err(|e| e.to_string())?;
+            for (i, (name, pts)) in series.iter().enumerate() {
+                let color = Palette99::pick(i).to_rgba();
+                chart
+                    .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?
+                    .label(*name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .border_style(BLACK)
+                .background_style(WHITE.mix(0.85))
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}

@@ -1,0 +1,13 @@
+//! Evaluation of admittances and vehicle models.
+//!
+//! Verdicts are exact: positive-realness and stability are decided on integer polynomials by
+//! Routh–Hurwitz, Sturm sequences and gcds; floating point only locates poles and witnesses
+//! for display, and every witness of a negative verdict is checked exactly.
+
+mod positive_real;
+mod response;
+mod stability;
+
+pub use positive_real::{PositiveReal, Witness, positive_real};
+pub use response::{Response, frequency_response};
+pub use stability::{Pole, Stability, StabilityReport, poles, stability};

@@ -1,0 +1,165 @@
+//! Analysis of a compiled module: positive-realness of networks, and for vehicles their
+//! poles, stability and frequency responses.
+
+use mechnet_eval::{PositiveReal, Response, StabilityReport, frequency_response, poles, positive_real, stability};
+use serde::Serialize;
+
+use crate::{CompiledVehicle, Module};
+
+/// Frequencies to evaluate responses at, in Hz.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrequencyGrid(pub Vec<f64>);
+
+impl FrequencyGrid {
+    /// `1,2,5,10` (a list) or `1:20:200` (200 points from 1 to 20 Hz, both included);
+    /// `log` spaces a range logarithmically.
+    pub fn parse(text: &str, log: bool) -> Result<FrequencyGrid, String> {
+        let num = |t: &str| -> Result<f64, String> {
+            let v: f64 = t.trim().parse().map_err(|_| format!("`{t}` is not a frequency in Hz"))?;
+            if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(format!("`{t}` is not a frequency in Hz")) }
+        };
+        let parts: Vec<&str> = text.split(':').collect();
+        let grid = match parts.as_slice() {
+            [lo, hi, count] => {
+                let (lo, hi) = (num(lo)?, num(hi)?);
+                let count: usize = count.trim().parse().map_err(|_| format!("`{count}` is not a number of points"))?;
+                if !(2..=100_000).contains(&count) || hi <= lo {
+                    return Err("a range is LOW:HIGH:COUNT with LOW < HIGH and 2 to 100000 points".into());
+                }
+                if log && lo <= 0.0 {
+                    return Err("a logarithmic range starts above 0 Hz".into());
+                }
+                (0..count)
+                    .map(|i| {
+                        let t = i as f64 / (count - 1) as f64;
+                        if log { lo * (hi / lo).powf(t) } else { lo + (hi - lo) * t }
+                    })
+                    .collect()
+            }
+            [_] if !log => text.split(',').map(num).collect::<Result<Vec<_>, _>>()?,
+            _ => return Err(format!("`{text}` is not a frequency list (1,2,5) or range (1:20:200)")),
+        };
+        Ok(FrequencyGrid(grid))
+    }
+}
+
+impl Default for FrequencyGrid {
+    /// 200 points from 0.5 to 50 Hz, log-spaced.
+    fn default() -> Self {
+        FrequencyGrid::parse("0.5:50:200", true).expect("valid")
+    }
+}
+
+/// What to analyse.
+#[derive(Clone, Debug, Default)]
+pub struct AnalyzeOptions {
+    /// Vehicles to analyse (none: networks only).
+    pub vehicles: Vec<String>,
+    /// `(input, output)` pairs; empty means each model's defaults.
+    pub responses: Vec<(String, String)>,
+    /// Frequencies.
+    pub grid: FrequencyGrid,
+}
+
+/// `{"networks": [...], "vehicles": [...]}`, the output of `mechnet analyze --json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct AnalyzeReport {
+    /// Every network's positive-realness.
+    pub networks: Vec<NetworkVerdict>,
+    /// The chosen vehicles.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub vehicles: Vec<VehicleReport>,
+}
+
+/// A network's positive-realness.
+#[derive(Clone, Debug, Serialize)]
+pub struct NetworkVerdict {
+    /// Its name.
+    pub name: String,
+    /// The verdict and witness.
+    #[serde(flatten)]
+    pub verdict: PositiveReal,
+}
+
+/// A vehicle's analysis.
+#[derive(Clone, Debug, Serialize)]
+pub struct VehicleReport {
+    /// Its name.
+    pub name: String,
+    /// `quarter_car` or `half_car`.
+    pub model: &'static str,
+    /// Number of states.
+    pub states: usize,
+    /// The struts' networks and their positive-realness.
+    pub struts: Vec<NetworkVerdict>,
+    /// Poles of the balanced state matrix (empty if the eigenvalue iteration failed).
+    pub poles: Vec<mechnet_eval::Pole>,
+    /// `stable`, `marginally stable` or `unstable` (exact).
+    pub stability: &'static str,
+    /// The exact analysis behind it.
+    pub stability_detail: StabilityReport,
+    /// The chosen responses.
+    pub responses: Vec<Response>,
+}
+
+/// The default responses of a model.
+pub fn default_responses(v: &CompiledVehicle) -> Vec<(String, String)> {
+    let pairs: &[(&str, &str)] = match v.vehicle.model {
+        crate::VehicleModel::QuarterCar => &[("zr", "zs"), ("zr", "zs_acc"), ("zr", "travel"), ("zr", "tyre")],
+        crate::VehicleModel::HalfCar => &[("zr_right", "roll"), ("zr_right", "z")],
+    };
+    pairs.iter().map(|(a, b)| ((*a).to_owned(), (*b).to_owned())).collect()
+}
+
+/// Analyses a module. Fails with a message when a vehicle or a response does not exist.
+pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, String> {
+    let verdict = |name: &str| -> NetworkVerdict {
+        let n = module.network(name).expect("a strut of a compiled vehicle is compiled");
+        NetworkVerdict { name: name.to_owned(), verdict: positive_real(&n.reduction.admittance.exact) }
+    };
+    let networks = module.networks.iter().map(|n| verdict(&n.network.name)).collect();
+    let mut vehicles = Vec::new();
+    for name in &options.vehicles {
+        let Some(v) = module.vehicle(name) else {
+            let names: Vec<String> = module.vehicles.iter().map(|v| format!("`{}`", v.vehicle.name)).collect();
+            return Err(format!(
+                "no vehicle named `{name}`; {}",
+                if names.is_empty() {
+                    "the file declares none".to_owned()
+                } else {
+                    format!("its vehicles are {}", names.join(", "))
+                }
+            ));
+        };
+        let ss = &v.model;
+        let pairs = if options.responses.is_empty() { default_responses(v) } else { options.responses.clone() };
+        let mut responses = Vec::new();
+        for (input, output) in &pairs {
+            let (Some(u), Some(y)) = (ss.input(input), ss.output(output)) else {
+                return Err(format!(
+                    "vehicle `{name}` ({}) has no response {input}:{output}; its inputs are {} and its outputs are {}",
+                    v.vehicle.model.keyword(),
+                    ss.inputs.join(", "),
+                    ss.outputs.join(", ")
+                ));
+            };
+            responses.push(frequency_response(ss, u, y, &options.grid.0));
+        }
+        let mut struts = vec![verdict(&v.vehicle.strut_left)];
+        if v.vehicle.strut_right != v.vehicle.strut_left {
+            struts.push(verdict(&v.vehicle.strut_right));
+        }
+        let detail = stability(ss);
+        vehicles.push(VehicleReport {
+            name: name.clone(),
+            model: v.vehicle.model.keyword(),
+            states: ss.a.nrows(),
+            struts,
+            poles: poles(ss).unwrap_or_default(),
+            stability: detail.stability.as_str(),
+            stability_detail: detail,
+            responses,
+        });
+    }
+    Ok(AnalyzeReport { networks, vehicles })
+}
