@@ -77,3 +77,45 @@ fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
         mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap()
     });
 }
+
+const QUARTER: &str = "param kt = 70000 N/m\nnetwork parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(20 kg)\n\
+vehicle q = quarter_car {\n sprung_mass = 63 kg\n unsprung_mass = 12 kg\n tyre_stiffness = kt\n strut = parallel\n}\n\
+vehicle h = half_car {\n body_mass = 126 kg\n roll_inertia = 15.1 kg*m^2\n half_track = 0.6 m\n unsprung_mass = 12 kg\n tyre_stiffness = kt\n strut = parallel\n}\n";
+
+fn vehicle_end_to_end(bencher: divan::Bencher, name: &str, input: &str, output: &str) {
+    let src = QUARTER;
+    let m = mechnet::compile(src, &CompileOptions::default()).unwrap();
+    let v = m.vehicle(name).unwrap().vehicle.clone();
+    let q = m.network("parallel").unwrap().reduction.admittance.exact.clone();
+    let grid = mechnet::FrequencyGrid::default().0;
+    bencher.bench(|| {
+        let ss = mechnet_vehicle_build(&v, &q);
+        let p = mechnet::eval::poles(&ss).unwrap();
+        let r = mechnet::eval::frequency_response(&ss, ss.input(input).unwrap(), ss.output(output).unwrap(), &grid);
+        (p, r)
+    });
+}
+
+fn mechnet_vehicle_build(v: &mechnet::Vehicle, q: &mechnet::algebra::RationalFn) -> mechnet::StateSpace {
+    mechnet::build_vehicle(v, |_| q.clone()).unwrap()
+}
+
+/// Codegen, poles and a 200-point response of the quarter car.
+#[divan::bench]
+fn quarter_car_end_to_end(bencher: divan::Bencher) {
+    vehicle_end_to_end(bencher, "q", "zr", "zs_acc");
+}
+
+/// Codegen, poles and a 200-point response of the half car.
+#[divan::bench]
+fn half_car_end_to_end(bencher: divan::Bencher) {
+    vehicle_end_to_end(bencher, "h", "zr_right", "roll");
+}
+
+/// The exact stability verdict of the quarter car.
+#[divan::bench]
+fn quarter_car_exact_stability(bencher: divan::Bencher) {
+    let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
+    let ss = m.vehicle("q").unwrap().model.clone();
+    bencher.bench(|| mechnet::eval::stability(&ss));
+}

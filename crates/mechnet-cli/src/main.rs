@@ -214,12 +214,19 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
             let m = &module.vehicle(&v.name).expect("analysed").model;
             out.push_str(&state_space_text(m));
         }
+        let every_point = args.hz.is_some() || args.hz_log.is_some();
         for r in &v.responses {
-            out.push_str(&format!(
-                "  response {} → {}\n      Hz        |H|           dB    phase (deg)\n",
-                r.input, r.output
-            ));
-            for i in 0..r.hz.len() {
+            let finite = (0..r.hz.len()).filter(|&i| r.magnitude[i].is_finite());
+            if let Some(i) = finite.max_by(|&a, &b| r.magnitude[a].total_cmp(&r.magnitude[b])) {
+                out.push_str(&format!(
+                    "  response {} → {}: peak {:.6e} ({:.2} dB) at {:.4} Hz\n",
+                    r.input, r.output, r.magnitude[i], r.db[i], r.hz[i]
+                ));
+            }
+            out.push_str("      Hz        |H|           dB    phase (deg)\n");
+            // Without an explicit grid, a dozen rows of the default 200 points.
+            let step = if every_point { 1 } else { (r.hz.len() / 12).max(1) };
+            for i in (0..r.hz.len()).step_by(step) {
                 out.push_str(&format!(
                     "    {:>8.4}  {:>12.6e}  {:>8.3}  {:>8.2}\n",
                     r.hz[i], r.magnitude[i], r.db[i], r.phase_deg[i]

@@ -98,5 +98,100 @@ fn readme_starts_with_the_two_commands_and_the_first_one_works() {
     let args: Vec<&str> =
         commands[0].split(" -- ").nth(1).expect("cargo run --release -- ARGS").split_whitespace().collect();
     let out = stdout(&args);
-    assert!(out.contains("Q(s) ="));
+    assert!(out.contains("vehicle series_quarter: quarter_car, 6 states, stable"), "{out}");
+}
+
+#[test]
+fn analyze_reports_verdicts_poles_and_responses() {
+    let out = stdout(&[
+        "analyze",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "series_quarter",
+        "--response",
+        "zr:zs_acc",
+        "--hz",
+        "1,2,5",
+    ]);
+    assert!(out.contains("  series    positive-real\n"), "{out}");
+    assert!(out.contains("-0.4869 ± 13.7976j"), "{out}");
+    assert!(out.contains("response zr → zs_acc"), "{out}");
+    let json = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_roll", "--json", "--hz-log", "1:20:50"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["networks"].as_array().unwrap().len(), 5);
+    assert_eq!(v["networks"][0]["positive_real"], true);
+    let car = &v["vehicles"][0];
+    assert_eq!(
+        (car["model"].as_str(), car["states"].as_u64(), car["stability"].as_str()),
+        (Some("half_car"), Some(8), Some("stable"))
+    );
+    assert_eq!(car["poles"].as_array().unwrap().len(), 8);
+    let r = &car["responses"][0];
+    assert_eq!((r["input"].as_str(), r["output"].as_str()), (Some("zr_right"), Some("roll")));
+    assert_eq!(r["hz"].as_array().unwrap().len(), 50);
+    for key in ["magnitude", "db", "phase_deg"] {
+        assert_eq!(r[key].as_array().unwrap().len(), 50);
+    }
+}
+
+#[test]
+fn analyze_witnesses_and_errors() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let file = dir.join("nonpr.mnet");
+    std::fs::write(&file, "network odd = admittance((1000*s^2 + 5000*s + 100000) / (s^2 + 5*s + 400))\n").unwrap();
+    let out = mechnet().arg("analyze").arg(&file).arg("--json").output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["networks"][0]["positive_real"], false);
+    assert_eq!(v["networks"][0]["witness"]["kind"], "negative_real_part");
+    assert!(v["networks"][0]["witness"]["omega"].as_f64().unwrap() > 0.0);
+    let bad = mechnet()
+        .args(["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--response", "zr:roll"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("vehicle `base_quarter` (quarter_car) has no response zr:roll")
+    );
+    let none = mechnet().args(["analyze", "networks/fsae.mnet", "--vehicle", "nope"]).output().unwrap();
+    assert_eq!(none.status.code(), Some(2));
+}
+
+#[test]
+fn plot_writes_a_well_formed_svg_with_series_and_axis_labels() {
+    let svg = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fig8.svg");
+    let _ = std::fs::remove_file(&svg);
+    stdout(&[
+        "analyze",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_quarter",
+        "--vehicle",
+        "series_quarter",
+        "--response",
+        "zr:zs_acc",
+        "--response",
+        "zr:zs",
+        "--hz-log",
+        "1:20:100",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.trim_start().starts_with("<svg") && text.trim_end().ends_with("</svg>"));
+    // Well-formed XML: a full parse with matching end tags.
+    let mut reader = quick_xml::Reader::from_str(&text);
+    reader.config_mut().check_end_names = true;
+    let mut elements = 0;
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(quick_xml::events::Event::Start(_) | quick_xml::events::Event::Empty(_)) => elements += 1,
+            Ok(_) => {}
+            Err(e) => panic!("malformed SVG at {}: {e}", reader.buffer_position()),
+        }
+    }
+    assert!(elements > 100, "a plot has axes, ticks, lines and labels");
+    for label in ["base_quarter", "series_quarter", "frequency (Hz)", "zr → zs_acc", "zr → zs", "dB"] {
+        assert!(text.contains(label), "missing {label}");
+    }
 }

@@ -917,7 +917,7 @@ impl Lowerer<'_> {
                     if !quantities.contains_key(name) && !struts.contains_key(name) && ok {
                         self.diags.push(
                             Diagnostic::new(
-                                Code::MissingTerminal,
+                                Code::MissingField,
                                 format!("vehicle `{}` has no `{name}`", v.name.name),
                                 v.name.span,
                                 "incomplete",
@@ -941,7 +941,7 @@ impl Lowerer<'_> {
             if ok {
                 self.diags.push(
                     Diagnostic::new(
-                        Code::MissingTerminal,
+                        Code::MissingField,
                         format!("vehicle `{}` has no strut", v.name.name),
                         v.name.span,
                         "no strut",

@@ -26,6 +26,8 @@ pub enum Code {
     OutOfBounds,
     /// A graph network without two distinct declared terminals, or a terminal no element touches.
     MissingTerminal,
+    /// A vehicle without a required field (a mass, a stiffness, a strut).
+    MissingField,
     /// A node or element that cannot carry force: dangling, a self-loop, or cut off from the terminals.
     DisconnectedNode,
     /// The two terminals are not connected, so the admittance is zero.
@@ -51,6 +53,7 @@ impl Code {
             Code::BadValue => "bad-value",
             Code::OutOfBounds => "out-of-bounds",
             Code::MissingTerminal => "missing-terminal",
+            Code::MissingField => "missing-field",
             Code::DisconnectedNode => "disconnected-node",
             Code::DisconnectedTerminals => "disconnected-terminals",
             Code::ReferenceCycle => "reference-cycle",

@@ -28,7 +28,7 @@ pub use mechnet_network::{
     Reduction, Structure, SymbolicAdmittance, Vehicle, VehicleModel, lower, reduce, units,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
-pub use mechnet_vehicle::StateSpace;
+pub use mechnet_vehicle::{StateSpace, build as build_vehicle};
 
 /// The f64 matrix type of state-space models.
 pub type Matrix = mechnet_vehicle::Matrix;

@@ -1,0 +1,266 @@
+//! Vehicle models against independent truth: the paper's closed forms (eq. 7, 8), the
+//! half car's split into heave and roll quarter cars, and the physics of passive struts.
+
+mod support;
+
+use mechnet::eval::{Stability, Witness, frequency_response, poles, positive_real, stability};
+use mechnet::{AnalyzeOptions, FrequencyGrid};
+use num_complex::Complex64;
+use proptest::prelude::*;
+use support::{compile, rel_err};
+
+const PI2: f64 = 2.0 * std::f64::consts::PI;
+
+fn quarter(strut: &str, extra: &str) -> String {
+    format!(
+        "param k = 24 kN/m\nparam c = 1200 N*s/m\nparam b = 20 kg\nparam k1 = 48 kN/m\nparam k2 = 24 kN/m\n{extra}\n\
+         network base = spring(k) | damper(c)\nnetwork parallel = spring(k) | damper(c) | inerter(b)\n\
+         network series = (damper(c) | spring(k1)) -- (inerter(b) | spring(k2))\nnetwork strut = {strut}\n\
+         vehicle q = quarter_car {{\n  sprung_mass = 63 kg\n  unsprung_mass = 12 kg\n  tyre_stiffness = 70000 N/m\n  strut = strut\n}}\n"
+    )
+}
+
+/// The paper's eq. 7: zs/zr = kt Q / (Ms s (Mu s² + kt) + ((Mu + Ms) s² + kt) Q).
+fn eq7(q: Complex64, s: Complex64, ms: f64, mu: f64, kt: f64) -> Complex64 {
+    kt * q / (ms * s * (mu * s * s + kt) + ((mu + ms) * s * s + kt) * q)
+}
+
+fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    (0..n).map(|i| lo * (hi / lo).powf(i as f64 / (n - 1) as f64)).collect()
+}
+
+fn check_eq7_eq8(src: &str) {
+    let m = compile(src);
+    let v = m.vehicle("q").unwrap();
+    let q = &m.network("strut").unwrap().reduction.admittance.exact;
+    let hz = log_grid(0.1, 100.0, 60);
+    let ss = &v.model;
+    let zs = frequency_response(ss, ss.input("zr").unwrap(), ss.output("zs").unwrap(), &hz);
+    let acc = frequency_response(ss, ss.input("zr").unwrap(), ss.output("zs_acc").unwrap(), &hz);
+    for (i, f) in hz.iter().enumerate() {
+        let s = Complex64::new(0.0, PI2 * f);
+        let t = eq7(q.eval(s), s, 63.0, 12.0, 70000.0);
+        let h = Complex64::from_polar(zs.magnitude[i], zs.phase_deg[i].to_radians());
+        assert!(rel_err(h, t) < 1e-9, "eq. 7 at {f} Hz: {h} vs {t}\n{src}");
+        let h8 = Complex64::from_polar(acc.magnitude[i], acc.phase_deg[i].to_radians());
+        assert!(rel_err(h8, s * s * t) < 1e-9, "eq. 8 at {f} Hz");
+    }
+}
+
+#[test]
+fn quarter_car_matches_eq7_and_eq8_for_the_papers_struts() {
+    for strut in ["base", "parallel", "series", "spring(k) | (damper(c) -- inerter(b))"] {
+        check_eq7_eq8(&quarter(strut, ""));
+    }
+}
+
+#[test]
+fn minimal_state_counts() {
+    for (strut, states) in [("base", 4), ("parallel", 4), ("series", 6), ("damper(c)", 4), ("inerter(b)", 4)] {
+        let m = compile(&quarter(strut, ""));
+        let ss = &m.vehicle("q").unwrap().model;
+        assert_eq!(ss.a.nrows(), states, "{strut}");
+        // The degree of Ms s (Mu s² + kt) D + ((Ms + Mu) s² + kt) N, plus one without static stiffness.
+        let q = &m.network("strut").unwrap().reduction.admittance.exact;
+        let (dn, dd) = (q.num().degree().unwrap(), q.den().degree().unwrap());
+        let degree = (dd + 3).max(dn + 2);
+        let static_stiffness = q.den().s_valuation() > 0;
+        assert_eq!(states, degree + usize::from(!static_stiffness), "{strut}");
+    }
+}
+
+#[test]
+fn the_papers_series_layout_is_stable() {
+    let m = compile(&quarter("series", ""));
+    let ss = &m.vehicle("q").unwrap().model;
+    assert_eq!(stability(ss).stability, Stability::Stable);
+    let p = poles(ss).unwrap();
+    assert_eq!(p.len(), 6);
+    assert!(p.iter().all(|p| p.re < 0.0));
+    // The slowest mode: −0.4869 ± 13.7976j (computed independently with numpy roots).
+    assert!(p.iter().any(|p| (p.re + 0.48692).abs() < 1e-4 && (p.im.abs() - 13.7976).abs() < 1e-3), "{p:?}");
+}
+
+#[test]
+fn struts_without_static_stiffness() {
+    // A damper alone: the body may sit at any height (simple pole at 0).
+    let m = compile(&quarter("damper(c)", ""));
+    let r = stability(&m.vehicle("q").unwrap().model);
+    assert_eq!(r.stability, Stability::Marginal);
+    assert_eq!(r.zero_poles, 1);
+    assert!(r.cause.contains("no static stiffness"));
+    // An inerter alone: a double pole at 0.
+    let m = compile(&quarter("inerter(b)", ""));
+    let r = stability(&m.vehicle("q").unwrap().model);
+    assert_eq!(r.stability, Stability::Unstable);
+    assert_eq!(r.zero_poles, 2);
+    // Lossless: spring | inerter with no tyre damping is marginally stable, and PR.
+    let m = compile(&quarter("spring(k) | inerter(b)", ""));
+    assert!(positive_real(&m.network("strut").unwrap().reduction.admittance.exact).positive_real);
+    let r = stability(&m.vehicle("q").unwrap().model);
+    assert_eq!(r.stability, Stability::Marginal, "{}", r.cause);
+    assert_eq!(r.axis_poles, 4);
+}
+
+#[test]
+fn non_positive_real_admittances_are_rejected_with_witnesses() {
+    let src = "network resonant = admittance((1000*s^2 + 5000*s + 100000) / (s^2 + 5*s + 400))\n\
+               network negative = admittance(-s*20)\nnetwork rhp = admittance(1 / (s - 3))\n\
+               network good = admittance((20*s^2 + 1200*s + 24000) / s)\n";
+    let m = compile(src);
+    let pr = |n: &str| positive_real(&m.network(n).unwrap().reduction.admittance.exact);
+    assert!(pr("good").positive_real);
+    match pr("resonant").witness {
+        Some(Witness::NegativeRealPart { omega, real_part }) => {
+            assert!(real_part < 0.0);
+            // The witness is real: evaluate Q(jω) directly.
+            let s = Complex64::new(0.0, omega);
+            let q = (1000.0 * s * s + 5000.0 * s + 100000.0) / (s * s + 5.0 * s + 400.0);
+            assert!(q.re < 0.0, "{omega}: {q}");
+        }
+        w => panic!("{w:?}"),
+    }
+    assert_eq!(pr("negative").witness, Some(Witness::PoleAtInfinity));
+    assert!(!pr("rhp").positive_real);
+}
+
+/// The heave and roll quarter cars of a symmetric half car (DOMAIN: M/2 and I/(2a²)).
+#[test]
+fn half_car_splits_into_heave_and_roll_quarter_cars() {
+    let src = "param kt = 70000 N/m\nnetwork strut = spring(24 kN/m) | damper(1200 N*s/m) | inerter(20 kg)\n\
+               vehicle h = half_car {\n body_mass = 126 kg\n roll_inertia = 15.1 kg*m^2\n half_track = 0.6 m\n\
+               unsprung_mass = 12 kg\n tyre_stiffness = kt\n strut = strut\n}\n";
+    let m = compile(src);
+    let ss = &m.vehicle("h").unwrap().model;
+    let q = &m.network("strut").unwrap().reduction.admittance.exact;
+    let hz = log_grid(0.1, 100.0, 40);
+    let resp = |i: &str, o: &str| {
+        let r = frequency_response(ss, ss.input(i).unwrap(), ss.output(o).unwrap(), &hz);
+        r.magnitude.iter().zip(&r.phase_deg).map(|(m, p)| Complex64::from_polar(*m, p.to_radians())).collect::<Vec<_>>()
+    };
+    let (zl, zr) = (resp("zr_left", "z"), resp("zr_right", "z"));
+    let (rl, rr) = (resp("zr_left", "roll"), resp("zr_right", "roll"));
+    let a = 0.6;
+    for (i, f) in hz.iter().enumerate() {
+        let s = Complex64::new(0.0, PI2 * f);
+        let heave = eq7(q.eval(s), s, 63.0, 12.0, 70000.0);
+        let roll = eq7(q.eval(s), s, 15.1 / (2.0 * a * a), 12.0, 70000.0);
+        // Symmetric road: pure heave, equal to the quarter car of half the body mass; no roll.
+        assert!(rel_err(zl[i] + zr[i], heave) < 1e-9, "heave at {f} Hz");
+        assert!((rl[i] + rr[i]).norm() < 1e-9 * rr[i].norm().max(1e-12), "roll under a symmetric road at {f} Hz");
+        // Antisymmetric road (right up, left down): pure roll, a·φ equal to the roll quarter car.
+        assert!((zr[i] - zl[i]).norm() < 1e-9 * zr[i].norm().max(1e-12), "heave under an antisymmetric road");
+        assert!(rel_err(a * (rr[i] - rl[i]), roll) < 1e-9, "roll at {f} Hz");
+    }
+    // Static gain zr_right → roll is 1/(2a): the right wheel lifted by 1 m tilts the body by 1/(2a) rad.
+    let r0 = frequency_response(ss, ss.input("zr_right").unwrap(), ss.output("roll").unwrap(), &[0.0]);
+    assert!((r0.magnitude[0] - 1.0 / (2.0 * a)).abs() < 1e-9);
+    assert_eq!(stability(ss).stability, Stability::Stable);
+}
+
+#[test]
+fn motion_ratio_scales_the_strut_by_its_square() {
+    let a = compile(&quarter("parallel", "").replace("strut = strut\n}", "strut = strut\n  motion_ratio = 0.5\n}"));
+    let b = compile(&quarter("spring(6 kN/m) | damper(300 N*s/m) | inerter(5 kg)", ""));
+    let hz = log_grid(0.5, 50.0, 20);
+    let r = |m: &mechnet::Module| {
+        let ss = &m.vehicle("q").unwrap().model;
+        frequency_response(ss, 0, ss.output("zs").unwrap(), &hz).magnitude
+    };
+    for (x, y) in r(&a).iter().zip(r(&b)) {
+        assert!((x - y).abs() < 1e-9 * y);
+    }
+}
+
+#[test]
+fn unknown_responses_name_the_vehicle_and_its_signals() {
+    let m = compile(&quarter("base", ""));
+    let o = AnalyzeOptions {
+        vehicles: vec!["q".into()],
+        responses: vec![("zr".into(), "roll".into())],
+        grid: FrequencyGrid::default(),
+    };
+    let e = mechnet::analyze(&m, &o).unwrap_err();
+    assert!(e.contains("vehicle `q` (quarter_car) has no response zr:roll"), "{e}");
+    assert!(e.contains("zs_acc") && e.contains("fs"), "{e}");
+}
+
+#[test]
+fn frequency_grids() {
+    assert_eq!(FrequencyGrid::parse("1,2,5,10", false).unwrap().0, vec![1.0, 2.0, 5.0, 10.0]);
+    let g = FrequencyGrid::parse("1:20:200", false).unwrap().0;
+    assert_eq!((g.len(), g[0], g[199]), (200, 1.0, 20.0));
+    let g = FrequencyGrid::parse("0.1:100:400", true).unwrap().0;
+    assert_eq!(g.len(), 400);
+    assert!((g[0] - 0.1).abs() < 1e-15 && (g[399] - 100.0).abs() < 1e-9);
+    assert!(FrequencyGrid::parse("20:1:10", false).is_err());
+    assert!(FrequencyGrid::parse("0:10:5", true).is_err());
+}
+
+// ---- random passive struts ----
+
+const KINDS: [&str; 3] = ["spring", "damper", "inerter"];
+
+#[derive(Clone, Debug)]
+enum Tree {
+    Leaf(usize, u32),
+    Par(Vec<Tree>),
+    Ser(Vec<Tree>),
+}
+
+fn tree() -> impl Strategy<Value = Tree> {
+    let leaf = (0..3usize, 1u32..60).prop_map(|(k, v)| Tree::Leaf(k, v));
+    leaf.prop_recursive(3, 8, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 2..4).prop_map(Tree::Par),
+            prop::collection::vec(inner, 2..4).prop_map(Tree::Ser),
+        ]
+    })
+}
+
+fn text(t: &Tree) -> String {
+    match t {
+        // Values scaled to the quarter car: springs in 1000 N/m, dampers in 100 N*s/m, inerters in kg.
+        Tree::Leaf(k, v) => {
+            let scale = [1000, 100, 1][*k];
+            format!("{}({})", KINDS[*k], v * scale)
+        }
+        Tree::Par(p) => format!("({})", p.iter().map(text).collect::<Vec<_>>().join(" | ")),
+        Tree::Ser(p) => format!("({})", p.iter().map(text).collect::<Vec<_>>().join(" -- ")),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Passive struts are positive-real, never give a right-half-plane pole, are unstable only
+    /// through a repeated pole at 0 when they lack static stiffness, and the eigenvalues agree
+    /// with the exact verdict; eq. 7 and 8 hold.
+    #[test]
+    fn random_passive_struts(t in tree(), tyre_damping in prop::sample::select(vec![0u32, 150])) {
+        let extra = "";
+        let src = quarter(&text(&t), extra)
+            .replace("strut = strut\n}", &format!("strut = strut\n  tyre_damping = {tyre_damping} N*s/m\n}}"));
+        let m = compile(&src);
+        let q = &m.network("strut").unwrap().reduction.admittance.exact;
+        prop_assert!(positive_real(q).positive_real, "{}", text(&t));
+        let ss = &m.vehicle("q").unwrap().model;
+        let verdict = stability(ss);
+        let p = poles(ss).unwrap();
+        let scale = p.iter().map(|p| p.re.hypot(p.im)).fold(1.0, f64::max);
+        let tol = 1e-7 * scale;
+        prop_assert!(p.iter().all(|p| p.re < tol), "{}: {:?}", text(&t), p);
+        let static_stiffness = q.den().s_valuation() > 0;
+        if verdict.stability == Stability::Unstable {
+            prop_assert!(!static_stiffness && verdict.zero_poles >= 2, "{}: {}", text(&t), verdict.cause);
+        }
+        // Eigenvalues agree with the exact verdict.
+        let near_axis = p.iter().filter(|p| p.re.abs() <= tol).count();
+        prop_assert_eq!(near_axis, verdict.zero_poles + verdict.axis_poles, "{}: {:?} vs {:?}", text(&t), p, verdict);
+        let expect = if near_axis == 0 { Stability::Stable } else { verdict.stability };
+        prop_assert_eq!(verdict.stability, expect);
+        if tyre_damping == 0 {
+            check_eq7_eq8(&src);
+        }
+    }
+}
