@@ -116,6 +116,37 @@ fn half_car_end_to_end(bencher: divan::Bencher) {
 #[divan::bench]
 fn quarter_car_exact_stability(bencher: divan::Bencher) {
     let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
-    let ss = m.vehicle("q").unwrap().model.clone();
-    bencher.bench(|| mechnet::eval::stability(&ss));
+    let v = m.vehicle("q").unwrap().clone();
+    bencher.bench(|| mechnet::eval::stability(&v.exact_state_matrix()));
+}
+
+/// The parts of the quarter car's end-to-end figure.
+#[divan::bench_group]
+mod quarter_car_parts {
+    use super::*;
+
+    fn setup() -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
+        let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
+        let v = m.vehicle("q").unwrap();
+        (v.vehicle.clone(), v.struts.0.clone(), v.model.clone())
+    }
+
+    #[divan::bench]
+    fn codegen(bencher: divan::Bencher) {
+        let (v, q, _) = setup();
+        bencher.bench(|| mechnet_vehicle_build(&v, &q));
+    }
+
+    #[divan::bench]
+    fn poles(bencher: divan::Bencher) {
+        let (_, _, ss) = setup();
+        bencher.bench(|| mechnet::eval::poles(&ss));
+    }
+
+    #[divan::bench]
+    fn response_200(bencher: divan::Bencher) {
+        let (_, _, ss) = setup();
+        let grid = mechnet::FrequencyGrid::default().0;
+        bencher.bench(|| mechnet::eval::frequency_response(&ss, 0, 1, &grid));
+    }
 }

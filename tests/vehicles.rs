@@ -49,7 +49,8 @@ fn check_eq7_eq8(src: &str) {
 
 #[test]
 fn quarter_car_matches_eq7_and_eq8_for_the_papers_struts() {
-    for strut in ["base", "parallel", "series", "spring(k) | (damper(c) -- inerter(b))"] {
+    // The last: no static stiffness, a pole at 0 that cancels in zs/zr (found by the property test).
+    for strut in ["base", "parallel", "series", "spring(k) | (damper(c) -- inerter(b))", "inerter(7) -- damper(4900)"] {
         check_eq7_eq8(&quarter(strut, ""));
     }
 }
@@ -73,7 +74,7 @@ fn minimal_state_counts() {
 fn the_papers_series_layout_is_stable() {
     let m = compile(&quarter("series", ""));
     let ss = &m.vehicle("q").unwrap().model;
-    assert_eq!(stability(ss).stability, Stability::Stable);
+    assert_eq!(stability(&m.vehicle("q").unwrap().exact_state_matrix()).stability, Stability::Stable);
     let p = poles(ss).unwrap();
     assert_eq!(p.len(), 6);
     assert!(p.iter().all(|p| p.re < 0.0));
@@ -85,19 +86,19 @@ fn the_papers_series_layout_is_stable() {
 fn struts_without_static_stiffness() {
     // A damper alone: the body may sit at any height (simple pole at 0).
     let m = compile(&quarter("damper(c)", ""));
-    let r = stability(&m.vehicle("q").unwrap().model);
+    let r = stability(&m.vehicle("q").unwrap().exact_state_matrix());
     assert_eq!(r.stability, Stability::Marginal);
     assert_eq!(r.zero_poles, 1);
     assert!(r.cause.contains("no static stiffness"));
     // An inerter alone: a double pole at 0.
     let m = compile(&quarter("inerter(b)", ""));
-    let r = stability(&m.vehicle("q").unwrap().model);
+    let r = stability(&m.vehicle("q").unwrap().exact_state_matrix());
     assert_eq!(r.stability, Stability::Unstable);
     assert_eq!(r.zero_poles, 2);
     // Lossless: spring | inerter with no tyre damping is marginally stable, and PR.
     let m = compile(&quarter("spring(k) | inerter(b)", ""));
     assert!(positive_real(&m.network("strut").unwrap().reduction.admittance.exact).positive_real);
-    let r = stability(&m.vehicle("q").unwrap().model);
+    let r = stability(&m.vehicle("q").unwrap().exact_state_matrix());
     assert_eq!(r.stability, Stability::Marginal, "{}", r.cause);
     assert_eq!(r.axis_poles, 4);
 }
@@ -155,7 +156,7 @@ fn half_car_splits_into_heave_and_roll_quarter_cars() {
     // Static gain zr_right → roll is 1/(2a): the right wheel lifted by 1 m tilts the body by 1/(2a) rad.
     let r0 = frequency_response(ss, ss.input("zr_right").unwrap(), ss.output("roll").unwrap(), &[0.0]);
     assert!((r0.magnitude[0] - 1.0 / (2.0 * a)).abs() < 1e-9);
-    assert_eq!(stability(ss).stability, Stability::Stable);
+    assert_eq!(stability(&m.vehicle("h").unwrap().exact_state_matrix()).stability, Stability::Stable);
 }
 
 #[test]
@@ -245,7 +246,7 @@ proptest! {
         let q = &m.network("strut").unwrap().reduction.admittance.exact;
         prop_assert!(positive_real(q).positive_real, "{}", text(&t));
         let ss = &m.vehicle("q").unwrap().model;
-        let verdict = stability(ss);
+        let verdict = stability(&m.vehicle("q").unwrap().exact_state_matrix());
         let p = poles(ss).unwrap();
         let scale = p.iter().map(|p| p.re.hypot(p.im)).fold(1.0, f64::max);
         let tol = 1e-7 * scale;
@@ -261,6 +262,43 @@ proptest! {
         prop_assert_eq!(verdict.stability, expect);
         if tyre_damping == 0 {
             check_eq7_eq8(&src);
+        }
+    }
+}
+
+/// The state-space matrices and the second-order form are the same model:
+/// C (sI − A)⁻¹ B + D + s D₁ equals the direct solve, for every input and output.
+#[test]
+fn state_space_matrices_equal_the_second_order_model() {
+    let half = "vehicle h = half_car {\n body_mass = 126 kg\n roll_inertia = 15.1 kg*m^2\n half_track = 0.6 m\n\
+                unsprung_mass = 12 kg\n tyre_stiffness = 70000 N/m\n tyre_damping = 300 N*s/m\n strut_left = series\n strut_right = parallel\n}\n";
+    for strut in ["base", "parallel", "series"] {
+        let src = quarter(strut, "")
+            .replace("strut = strut\n}", "strut = strut\n  tyre_damping = 250 N*s/m\n  motion_ratio = 0.8\n}")
+            + half;
+        let m = compile(&src);
+        for name in ["q", "h"] {
+            let ss = &m.vehicle(name).unwrap().model;
+            let n = ss.a.nrows();
+            for s in [Complex64::new(0.5, 3.0), Complex64::new(0.0, 40.0), Complex64::new(-1.0, 150.0)] {
+                let mut sia = ss.a.map(|x| Complex64::new(-x, 0.0));
+                for i in 0..n {
+                    sia[(i, i)] += s;
+                }
+                let lu = sia.lu();
+                for u in 0..ss.inputs.len() {
+                    let b = ss.b.column(u).map(|x| Complex64::new(x, 0.0));
+                    let x = lu.solve(&b).unwrap();
+                    let direct = ss.dynamics.transfer(s, u).unwrap();
+                    for (y, want) in direct.iter().enumerate() {
+                        let h: Complex64 = (0..n).map(|j| x[j] * ss.c[(y, j)]).sum::<Complex64>()
+                            + ss.d[(y, u)]
+                            + s * ss.d_dot[(y, u)];
+                        let (i, o) = (&ss.inputs[u], &ss.outputs[y]);
+                        assert!(rel_err(h, *want) < 1e-8, "{name}/{strut} {i}→{o} at {s}: {h} vs {want}");
+                    }
+                }
+            }
         }
     }
 }

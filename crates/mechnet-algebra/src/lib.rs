@@ -20,7 +20,7 @@ mod zpoly;
 pub use decimal::{DecimalError, parse_decimal};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
-pub use qmat::QMat;
+pub use qmat::{Mat, QMat, Scalar};
 pub use ratfn::RationalFn;
 pub use symbolic::SymbolicFn;
 pub use zpoly::ZPoly;

@@ -53,7 +53,9 @@ pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
                 ymin = ymin.min(d);
                 ymax = ymax.max(d);
             }
-            if !(lo < hi) {
+            if !lo.is_finite() {
+                (lo, hi) = (1.0, 10.0);
+            } else if hi <= lo {
                 hi = lo * 10.0;
             }
             let pad = ((ymax - ymin) * 0.08).max(1.0);

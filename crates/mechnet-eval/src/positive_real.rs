@@ -6,9 +6,9 @@
 //! polynomial P(ω) = R(ω²); R ≥ 0 on [0, ∞) iff R's leading coefficient is positive (or R = 0)
 //! and no root of odd multiplicity lies in (0, ∞) — counted by a Sturm sequence.
 
-use mechnet_algebra::{BigInt, BigRational, RationalFn, ZPoly};
+use mechnet_algebra::{BigRational, RationalFn, ZPoly};
 use num_complex::Complex64;
-use num_traits::{Signed, ToPrimitive, Zero};
+use num_traits::{Signed, Zero};
 use serde::Serialize;
 
 use crate::stability::polynomial_roots;
@@ -122,17 +122,12 @@ fn pole_witness(n: &ZPoly, d: &ZPoly) -> Witness {
     Witness::ImaginaryAxisPole { omega: p.im.abs() }
 }
 
-#[allow(dead_code)]
-fn to_f64(x: &BigInt) -> f64 {
-    x.to_f64().unwrap_or(f64::NAN)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn rf(num: &[i64], den: &[i64]) -> RationalFn {
-        let p = |c: &[i64]| ZPoly::new(c.iter().map(|&x| BigInt::from(x)).collect());
+        let p = |c: &[i64]| ZPoly::new(c.iter().map(|&x| mechnet_algebra::BigInt::from(x)).collect());
         RationalFn::new(p(num), p(den)).unwrap()
     }
 

@@ -1,7 +1,6 @@
 //! Frequency responses of a state-space model: H(jω) = C (jωI − A)⁻¹ B + D + jω D₁.
 
 use mechnet_vehicle::StateSpace;
-use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
 
@@ -23,32 +22,21 @@ pub struct Response {
 }
 
 /// H(j·2πf) for each f in `hz`, for input `u` and output `y` (indices).
+///
+/// Evaluated from the model's second-order form ([`mechnet_vehicle::Dynamics`]): one small
+/// dense solve per frequency with the struts' dynamic stiffness evaluated directly. It equals
+/// C (sI − A)⁻¹ B + D + s·D₁ (a test checks this) but stays accurate where that resolvent is
+/// ill-conditioned, near a pole at 0 that cancels or with stiff strut modes.
 pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Response {
-    let n = ss.a.nrows();
-    let a = ss.a.map(|x| Complex64::new(x, 0.0));
-    let b = DVector::from_iterator(n, ss.b.column(u).iter().map(|&x| Complex64::new(x, 0.0)));
-    let c: Vec<Complex64> = ss.c.row(y).iter().map(|&x| Complex64::new(x, 0.0)).collect();
-    let (d, d1) = (ss.d[(y, u)], ss.d_dot[(y, u)]);
-    let mut values = Vec::with_capacity(hz.len());
+    let (mut magnitude, mut db, mut phase_deg) =
+        (Vec::with_capacity(hz.len()), Vec::with_capacity(hz.len()), Vec::with_capacity(hz.len()));
     for &f in hz {
         let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
-        let mut m: DMatrix<Complex64> = -a.clone();
-        for i in 0..n {
-            m[(i, i)] += s;
-        }
-        let x = if n == 0 { Some(DVector::zeros(0)) } else { m.lu().solve(&b) };
-        let h = match x {
-            Some(x) => c.iter().zip(x.iter()).map(|(ci, xi)| ci * xi).sum::<Complex64>() + d + s * d1,
-            None => Complex64::new(f64::INFINITY, 0.0), // exactly at a pole on the axis
-        };
-        values.push(h);
+        let h = ss.dynamics.transfer(s, u).map_or(Complex64::new(f64::INFINITY, 0.0), |all| all[y]);
+        let norm = h.norm();
+        magnitude.push(norm);
+        db.push(20.0 * norm.log10());
+        phase_deg.push(h.im.atan2(h.re).to_degrees());
     }
-    Response {
-        input: ss.inputs[u].clone(),
-        output: ss.outputs[y].clone(),
-        hz: hz.to_vec(),
-        magnitude: values.iter().map(|h| h.norm()).collect(),
-        db: values.iter().map(|h| 20.0 * h.norm().log10()).collect(),
-        phase_deg: values.iter().map(|h| h.arg().to_degrees()).collect(),
-    }
+    Response { input: ss.inputs[u].clone(), output: ss.outputs[y].clone(), hz: hz.to_vec(), magnitude, db, phase_deg }
 }

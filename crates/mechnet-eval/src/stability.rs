@@ -1,7 +1,7 @@
 //! Poles and stability of a vehicle model: an exact verdict from the characteristic
 //! polynomial, and the poles from the balanced state matrix.
 
-use mechnet_algebra::{BigInt, BigRational, ZPoly};
+use mechnet_algebra::{BigInt, BigRational, QMat, ZPoly};
 use mechnet_vehicle::StateSpace;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -57,13 +57,14 @@ pub struct StabilityReport {
     pub characteristic: Vec<String>,
 }
 
-/// Decides stability exactly from det(sI − A) of the exact state matrix.
+/// Decides stability exactly from det(sI − A) of the exact state matrix
+/// ([`mechnet_vehicle::exact_state_matrix`]).
 ///
 /// With χ = s^m·q, q(0) ≠ 0: h = gcd(q(s), q(−s)) holds the roots symmetric about the axis
 /// (all axis roots among them) and r = q/h has none, so Routh–Hurwitz decides r. h = H(s²)
 /// has its roots on the axis, all simple, iff H's roots are real, negative and simple (Sturm).
-pub fn stability(ss: &StateSpace) -> StabilityReport {
-    let chi = ss.exact_a.characteristic_polynomial();
+pub fn stability(exact_a: &QMat) -> StabilityReport {
+    let chi = exact_a.characteristic_polynomial();
     let m = chi.s_valuation();
     let q = chi.shift_down(m);
     let h = q.gcd(&q.reflect());

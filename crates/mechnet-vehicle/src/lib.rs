@@ -6,13 +6,14 @@
 //! controllable canonical form with deg Dz internal strut states. The vehicle is then
 //! M ẍ + C ẋ + K x = G ξ + E₀ u + E₁ u̇ (u̇ from tyre damping on the road input), made first
 //! order with the state (x, ẋ − M⁻¹E₁u, ξ), so no input derivative enters the state equation.
-//! Everything is built in exact rationals first: [`StateSpace::exact_a`] gives the exact
-//! characteristic polynomial, and the f64 matrices are its rounding. The equations and sign
+//! The assembly is written once, generic over the field: [`build`] runs it in f64 for
+//! numerics, [`exact_state_matrix`] in exact rationals for exact verdicts. The equations and sign
 //! conventions are in `docs/models.md`.
 
-use mechnet_algebra::{BigRational, QMat, RationalFn};
+use mechnet_algebra::{BigRational, Mat, QMat, RationalFn, Scalar};
 use mechnet_network::{Vehicle, VehicleModel};
 use nalgebra::DMatrix;
+use num_complex::Complex64;
 use num_traits::{One, Zero};
 
 /// The f64 matrix type of the models.
@@ -48,14 +49,100 @@ pub struct StateSpace {
     pub d: DMatrix<f64>,
     /// Feedthrough of input rates, p × m.
     pub d_dot: DMatrix<f64>,
-    /// The state matrix in exact rationals.
-    pub exact_a: QMat,
     /// State names.
     pub states: Vec<String>,
     /// Input names.
     pub inputs: Vec<String>,
     /// Output names.
     pub outputs: Vec<String>,
+    /// The same model in second-order form, for well-conditioned frequency responses.
+    pub dynamics: Dynamics,
+}
+
+/// The model as M ẍ + C ẋ + K x + Σ Lᵢᵀ Fᵢ_rest = E₀ u + E₁ u̇ with each strut's strictly
+/// proper rest R/Dz kept as polynomials, so that H(s) is a small dense solve per frequency with
+/// the struts' dynamic stiffness evaluated directly — no realisation scaling, and no
+/// amplification near a pole at 0 that cancels (a strut without static stiffness).
+#[derive(Clone, Debug)]
+pub struct Dynamics {
+    mass: Mat<f64>,
+    damping: Mat<f64>,
+    stiffness: Mat<f64>,
+    e0: Mat<f64>,
+    e1: Mat<f64>,
+    /// Per strut: travel vector L and dynamic stiffness Z = MR²·s·Q (numerator, denominator).
+    struts: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+    /// Per output: coefficients of x, ẋ, ẍ and u, or the strut whose force it is.
+    outputs: Vec<([Vec<f64>; 4], Option<usize>)>,
+}
+
+impl Dynamics {
+    /// Every output's response to a unit of input `u` at complex frequency `s`, or `None`
+    /// exactly at a pole.
+    pub fn transfer(&self, s: Complex64, u: usize) -> Option<Vec<Complex64>> {
+        let n = self.mass.rows;
+        let at = |m: &Mat<f64>, i: usize, j: usize| *m.get(i, j);
+        let horner = |c: &[f64]| c.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &x| acc * s + x);
+        let z: Vec<Complex64> = self.struts.iter().map(|(_, num, den)| horner(num) / horner(den)).collect();
+        let mut k = vec![Complex64::new(0.0, 0.0); n * n];
+        for i in 0..n {
+            for j in 0..n {
+                let mut v = s * s * at(&self.mass, i, j) + s * at(&self.damping, i, j) + at(&self.stiffness, i, j);
+                for ((l, _, _), zi) in self.struts.iter().zip(&z) {
+                    v += zi * l[i] * l[j];
+                }
+                k[i * n + j] = v;
+            }
+        }
+        let mut x: Vec<Complex64> = (0..n).map(|i| at(&self.e0, i, u) + s * at(&self.e1, i, u)).collect();
+        solve_dense(&mut k, &mut x, n)?;
+        let dot = |c: &[f64], v: &[Complex64]| c.iter().zip(v).map(|(a, b)| b * a).sum::<Complex64>();
+        Some(
+            self.outputs
+                .iter()
+                .map(|([px, pv, pa, pu], strut)| match strut {
+                    Some(i) => z[*i] * dot(&self.struts[*i].0, &x),
+                    None => {
+                        let direct = pu.get(u).copied().unwrap_or(0.0);
+                        dot(px, &x) + dot(pv, &x) * s + dot(pa, &x) * s * s + direct
+                    }
+                })
+                .collect(),
+        )
+    }
+}
+
+/// Gaussian elimination with partial pivoting, in place; `None` when singular.
+fn solve_dense(a: &mut [Complex64], b: &mut [Complex64], n: usize) -> Option<()> {
+    for k in 0..n {
+        let p = (k..n).max_by(|&i, &j| a[i * n + k].norm_sqr().total_cmp(&a[j * n + k].norm_sqr()))?;
+        if a[p * n + k].norm_sqr() == 0.0 {
+            return None;
+        }
+        if p != k {
+            for j in 0..n {
+                a.swap(k * n + j, p * n + j);
+            }
+            b.swap(k, p);
+        }
+        for i in k + 1..n {
+            let f = a[i * n + k] / a[k * n + k];
+            for j in k..n {
+                let t = a[k * n + j];
+                a[i * n + j] -= f * t;
+            }
+            let t = b[k];
+            b[i] -= f * t;
+        }
+    }
+    for i in (0..n).rev() {
+        let mut acc = b[i];
+        for j in i + 1..n {
+            acc -= a[i * n + j] * b[j];
+        }
+        b[i] = acc / a[i * n + i];
+    }
+    Some(())
 }
 
 impl StateSpace {
@@ -78,6 +165,8 @@ struct StrutModel {
     a: QMat,
     /// Output row of the rest, 1 × m (input row is e_m).
     c: Vec<BigRational>,
+    /// The whole dynamic stiffness Z(s), as f64 coefficients (numerator, denominator; ascending).
+    z: (Vec<f64>, Vec<f64>),
 }
 
 impl StrutModel {
@@ -117,7 +206,7 @@ impl StrutModel {
         }
         let mut c = n;
         c.resize(dd, BigRational::zero());
-        Ok(StrutModel { poly: [get(0), get(1), get(2)], a, c })
+        Ok(StrutModel { poly: [get(0), get(1), get(2)], a, c, z: z.coefficients_f64() })
     }
 }
 
@@ -136,6 +225,8 @@ struct OutputDef {
     acc: Vec<BigRational>,
     xi: Vec<BigRational>,
     u: Vec<BigRational>,
+    /// For a strut's force: which strut (evaluated as Z(s)·δ in frequency responses).
+    strut: Option<usize>,
 }
 
 /// The vehicle's second-order description before it is made first order.
@@ -154,8 +245,11 @@ fn q(x: i64) -> BigRational {
     BigRational::from_integer(x.into())
 }
 
-/// Builds the state-space model of a vehicle; `strut` gives each strut network's exact Q(s).
-pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
+/// The vehicle's second-order description and its outputs, in exact rationals.
+fn mechanics(
+    vehicle: &Vehicle,
+    strut: impl Fn(&str) -> RationalFn,
+) -> Result<(Mechanics, Vec<OutputDef>), CodegenError> {
     let mr = &vehicle.motion_ratio;
     let (kt, ct, mu) = (&vehicle.tyre_stiffness, &vehicle.tyre_damping, &vehicle.unsprung_mass);
     match vehicle.model {
@@ -183,9 +277,17 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
                 v
             };
             let outputs = vec![
-                OutputDef { name: "zs", x: unit(0), v: zero(), acc: zero(), xi: vec![], u: vec![q(0); 2] },
-                OutputDef { name: "zs_acc", x: zero(), v: zero(), acc: unit(0), xi: vec![], u: vec![q(0); 2] },
-                OutputDef { name: "zu", x: unit(1), v: zero(), acc: zero(), xi: vec![], u: vec![q(0); 2] },
+                OutputDef { name: "zs", x: unit(0), v: zero(), acc: zero(), xi: vec![], u: vec![q(0); 2], strut: None },
+                OutputDef {
+                    name: "zs_acc",
+                    x: zero(),
+                    v: zero(),
+                    acc: unit(0),
+                    xi: vec![],
+                    u: vec![q(0); 2],
+                    strut: None,
+                },
+                OutputDef { name: "zu", x: unit(1), v: zero(), acc: zero(), xi: vec![], u: vec![q(0); 2], strut: None },
                 OutputDef {
                     name: "travel",
                     x: vec![q(1), q(-1)],
@@ -193,11 +295,20 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
                     acc: zero(),
                     xi: vec![],
                     u: vec![q(0); 2],
+                    strut: None,
                 },
-                OutputDef { name: "tyre", x: unit(1), v: zero(), acc: zero(), xi: vec![], u: vec![q(-1), q(0)] },
+                OutputDef {
+                    name: "tyre",
+                    x: unit(1),
+                    v: zero(),
+                    acc: zero(),
+                    xi: vec![],
+                    u: vec![q(-1), q(0)],
+                    strut: None,
+                },
                 strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force"),
             ];
-            assemble(&mech, outputs)
+            Ok((mech, outputs))
         }
         VehicleModel::HalfCar => {
             // x = (z, roll, zu_left, zu_right); body points z ∓ a·roll (roll > 0 lifts the right).
@@ -240,10 +351,10 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
             };
             let none = || vec![q(0); 4];
             let outputs = vec![
-                OutputDef { name: "z", x: unit(0), v: zero(), acc: zero(), xi: vec![], u: none() },
-                OutputDef { name: "z_acc", x: zero(), v: zero(), acc: unit(0), xi: vec![], u: none() },
-                OutputDef { name: "roll", x: unit(1), v: zero(), acc: zero(), xi: vec![], u: none() },
-                OutputDef { name: "roll_acc", x: zero(), v: zero(), acc: unit(1), xi: vec![], u: none() },
+                OutputDef { name: "z", x: unit(0), v: zero(), acc: zero(), xi: vec![], u: none(), strut: None },
+                OutputDef { name: "z_acc", x: zero(), v: zero(), acc: unit(0), xi: vec![], u: none(), strut: None },
+                OutputDef { name: "roll", x: unit(1), v: zero(), acc: zero(), xi: vec![], u: none(), strut: None },
+                OutputDef { name: "roll_acc", x: zero(), v: zero(), acc: unit(1), xi: vec![], u: none(), strut: None },
                 OutputDef {
                     name: "travel_left",
                     x: vec![q(1), -a.clone(), q(-1), q(0)],
@@ -251,6 +362,7 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
                     acc: zero(),
                     xi: vec![],
                     u: none(),
+                    strut: None,
                 },
                 OutputDef {
                     name: "travel_right",
@@ -259,6 +371,7 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
                     acc: zero(),
                     xi: vec![],
                     u: none(),
+                    strut: None,
                 },
                 OutputDef {
                     name: "tyre_left",
@@ -267,6 +380,7 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
                     acc: zero(),
                     xi: vec![],
                     u: vec![q(-1), q(0), q(0), q(0)],
+                    strut: None,
                 },
                 OutputDef {
                     name: "tyre_right",
@@ -275,11 +389,12 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
                     acc: zero(),
                     xi: vec![],
                     u: vec![q(0), q(-1), q(0), q(0)],
+                    strut: None,
                 },
                 strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force_left"),
                 strut_force(&mech.mounts[1], 1, &mech.mounts, "strut_force_right"),
             ];
-            assemble(&mech, outputs)
+            Ok((mech, outputs))
         }
     }
 }
@@ -303,6 +418,7 @@ fn strut_force(m: &Mount, index: usize, all: &[Mount], name: &'static str) -> Ou
         acc: scale(&m.model.poly[2]),
         xi,
         u: vec![q(0); inputs],
+        strut: Some(index),
     }
 }
 
@@ -328,83 +444,87 @@ fn row(v: &[BigRational]) -> QMat {
     from_rows(&[v.to_vec()])
 }
 
-fn to_dmatrix(m: &QMat) -> DMatrix<f64> {
-    DMatrix::from_row_slice(m.rows, m.cols, &m.to_f64())
+/// The four matrices and names of a model, in field `T`.
+struct Assembled<T> {
+    a: Mat<T>,
+    b: Mat<T>,
+    c: Mat<T>,
+    d: Mat<T>,
+    d_dot: Mat<T>,
+    states: Vec<String>,
 }
 
-fn assemble(mech: &Mechanics, outputs: Vec<OutputDef>) -> Result<StateSpace, CodegenError> {
+fn assemble<T: Scalar>(mech: &Mechanics, outputs: &[OutputDef]) -> Result<Assembled<T>, CodegenError> {
+    let cv = |x: &BigRational| T::from_rational(x);
+    let cm = |m: &QMat| m.convert(T::from_rational);
+    let cr = |v: &[BigRational]| row(v).convert(T::from_rational);
     let n = mech.coords.len();
     let nu = mech.inputs.len();
-    let (mut mass, mut damping, mut stiffness) = (mech.mass.clone(), mech.damping.clone(), mech.stiffness.clone());
+    let (mut mass, mut damping, mut stiffness) = (cm(&mech.mass), cm(&mech.damping), cm(&mech.stiffness));
     let sizes: Vec<usize> = mech.mounts.iter().map(|m| m.model.c.len()).collect();
     let m_total: usize = sizes.iter().sum();
-    let mut g = QMat::zeros(n, m_total);
+    let mut g: Mat<T> = Mat::zeros(n, m_total);
     let mut offset = 0;
     for (mount, &size) in mech.mounts.iter().zip(&sizes) {
-        let l = row(&mount.l);
-        let mut llt = QMat::zeros(n, n);
+        let mut llt: Mat<T> = Mat::zeros(n, n);
         for i in 0..n {
             for j in 0..n {
-                llt.set(i, j, &mount.l[i] * &mount.l[j]);
+                llt.set(i, j, cv(&(&mount.l[i] * &mount.l[j])));
             }
         }
-        stiffness = stiffness.add_scaled(&llt, &mount.model.poly[0]);
-        damping = damping.add_scaled(&llt, &mount.model.poly[1]);
-        mass = mass.add_scaled(&llt, &mount.model.poly[2]);
+        stiffness = stiffness.add_scaled(&llt, &cv(&mount.model.poly[0]));
+        damping = damping.add_scaled(&llt, &cv(&mount.model.poly[1]));
+        mass = mass.add_scaled(&llt, &cv(&mount.model.poly[2]));
         // Generalized force −Lᵀ·(C ξ).
         for i in 0..n {
             for (k, ck) in mount.model.c.iter().enumerate() {
-                g.set(i, offset + k, -(&mount.l[i] * ck));
+                g.set(i, offset + k, cv(&-(&mount.l[i] * ck)));
             }
         }
-        let _ = l;
         offset += size;
     }
     let minv = mass.inverse().ok_or_else(|| CodegenError::SingularMass(mech.mounts[0].label.clone()))?;
-    let w = minv.mul(&mech.e1);
-    let neg = |m: &QMat| m.scale(&q(-1));
-    let e_eff = mech.e0.add_scaled(&damping.mul(&w), &q(-1));
+    let w = minv.mul(&cm(&mech.e1));
+    let minus = -T::one();
+    let e_eff = cm(&mech.e0).add_scaled(&damping.mul(&w), &minus);
     let ns = 2 * n + m_total;
-    let mut a = QMat::zeros(ns, ns);
-    a.set_block(0, n, &QMat::identity(n));
-    a.set_block(n, 0, &neg(&minv.mul(&stiffness)));
-    a.set_block(n, n, &neg(&minv.mul(&damping)));
+    let mut a: Mat<T> = Mat::zeros(ns, ns);
+    a.set_block(0, n, &Mat::identity(n));
+    a.set_block(n, 0, &minv.mul(&stiffness).scale(&minus));
+    a.set_block(n, n, &minv.mul(&damping).scale(&minus));
     a.set_block(n, 2 * n, &minv.mul(&g));
     let mut offset = 0;
     for (mount, &size) in mech.mounts.iter().zip(&sizes) {
         // ξ̇ = A ξ + e_m δ, δ = L x.
-        a.set_block(2 * n + offset, 2 * n + offset, &mount.model.a);
+        a.set_block(2 * n + offset, 2 * n + offset, &cm(&mount.model.a));
         if size > 0 {
             for (j, lj) in mount.l.iter().enumerate() {
-                a.set(2 * n + offset + size - 1, j, lj.clone());
+                a.set(2 * n + offset + size - 1, j, cv(lj));
             }
         }
         offset += size;
     }
-    let mut b = QMat::zeros(ns, nu);
+    let mut b: Mat<T> = Mat::zeros(ns, nu);
     b.set_block(0, 0, &w);
     b.set_block(n, 0, &minv.mul(&e_eff));
     let p = outputs.len();
-    let (mut c, mut d, mut d_dot) = (QMat::zeros(p, ns), QMat::zeros(p, nu), QMat::zeros(p, nu));
+    let (mut c, mut d, mut d_dot): (Mat<T>, Mat<T>, Mat<T>) = (Mat::zeros(p, ns), Mat::zeros(p, nu), Mat::zeros(p, nu));
     let mk = minv.mul(&stiffness);
     let mc = minv.mul(&damping);
     let mg = minv.mul(&g);
     let me = minv.mul(&e_eff);
     for (r, o) in outputs.iter().enumerate() {
-        let acc = row(&o.acc);
-        let x = row(&o.x).add_scaled(&acc.mul(&mk), &q(-1));
-        let v = row(&o.v).add_scaled(&acc.mul(&mc), &q(-1));
-        let mut xi_row = QMat::zeros(1, m_total);
-        if !o.xi.is_empty() {
-            xi_row = row(&o.xi);
-        }
-        let xi = xi_row.add_scaled(&acc.mul(&mg), &q(1));
+        let acc = cr(&o.acc);
+        let x = cr(&o.x).add_scaled(&acc.mul(&mk), &minus);
+        let v = cr(&o.v).add_scaled(&acc.mul(&mc), &minus);
+        let xi_row = if o.xi.is_empty() { Mat::zeros(1, m_total) } else { cr(&o.xi) };
+        let xi = xi_row.add_scaled(&acc.mul(&mg), &T::one());
         c.set_block(r, 0, &x);
         c.set_block(r, n, &v);
         if m_total > 0 {
             c.set_block(r, 2 * n, &xi);
         }
-        let du = row(&o.u).add_scaled(&row(&o.v).mul(&w), &q(1)).add_scaled(&acc.mul(&me), &q(1));
+        let du = cr(&o.u).add_scaled(&cr(&o.v).mul(&w), &T::one()).add_scaled(&acc.mul(&me), &T::one());
         d.set_block(r, 0, &du);
         d_dot.set_block(r, 0, &acc.mul(&w));
     }
@@ -413,15 +533,44 @@ fn assemble(mech: &Mechanics, outputs: Vec<OutputDef>) -> Result<StateSpace, Cod
     for (mount, &size) in mech.mounts.iter().zip(&sizes) {
         states.extend((1..=size).map(|k| format!("{}_{k}", mount.label)));
     }
+    Ok(Assembled { a, b, c, d, d_dot, states })
+}
+
+fn to_dmatrix(m: &Mat<f64>) -> DMatrix<f64> {
+    DMatrix::from_row_slice(m.rows, m.cols, m.entries())
+}
+
+/// Builds the state-space model of a vehicle (in f64); `strut` gives each strut network's
+/// exact Q(s).
+pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
+    let (mech, outputs) = mechanics(vehicle, strut)?;
+    let m = assemble::<f64>(&mech, &outputs)?;
+    let f = |x: &BigRational| f64::from_rational(x);
+    let fv = |v: &[BigRational]| v.iter().map(f).collect::<Vec<f64>>();
+    let dynamics = Dynamics {
+        mass: mech.mass.convert(f64::from_rational),
+        damping: mech.damping.convert(f64::from_rational),
+        stiffness: mech.stiffness.convert(f64::from_rational),
+        e0: mech.e0.convert(f64::from_rational),
+        e1: mech.e1.convert(f64::from_rational),
+        struts: mech.mounts.iter().map(|m| (fv(&m.l), m.model.z.0.clone(), m.model.z.1.clone())).collect(),
+        outputs: outputs.iter().map(|o| ([fv(&o.x), fv(&o.v), fv(&o.acc), fv(&o.u)], o.strut)).collect(),
+    };
     Ok(StateSpace {
-        a: to_dmatrix(&a),
-        b: to_dmatrix(&b),
-        c: to_dmatrix(&c),
-        d: to_dmatrix(&d),
-        d_dot: to_dmatrix(&d_dot),
-        exact_a: a,
-        states,
+        dynamics,
+        a: to_dmatrix(&m.a),
+        b: to_dmatrix(&m.b),
+        c: to_dmatrix(&m.c),
+        d: to_dmatrix(&m.d),
+        d_dot: to_dmatrix(&m.d_dot),
+        states: m.states,
         inputs: mech.inputs.iter().map(|s| (*s).to_owned()).collect(),
         outputs: outputs.iter().map(|o| o.name.to_owned()).collect(),
     })
+}
+
+/// The same model's state matrix in exact rationals, for exact verdicts.
+pub fn exact_state_matrix(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<QMat, CodegenError> {
+    let (mech, outputs) = mechanics(vehicle, strut)?;
+    Ok(assemble::<BigRational>(&mech, &outputs)?.a)
 }

@@ -149,7 +149,7 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
         if v.vehicle.strut_right != v.vehicle.strut_left {
             struts.push(verdict(&v.vehicle.strut_right));
         }
-        let detail = stability(ss);
+        let detail = stability(&v.exact_state_matrix());
         vehicles.push(VehicleReport {
             name: name.clone(),
             model: v.vehicle.model.keyword(),

@@ -73,8 +73,20 @@ pub struct CompiledNetwork {
 pub struct CompiledVehicle {
     /// The resolved vehicle.
     pub vehicle: Vehicle,
-    /// Its model.
+    /// Its model, in f64.
     pub model: StateSpace,
+    /// The exact admittances of its left and right struts.
+    pub struts: (algebra::RationalFn, algebra::RationalFn),
+}
+
+impl CompiledVehicle {
+    /// The model's state matrix in exact rationals (built on demand), for exact verdicts.
+    pub fn exact_state_matrix(&self) -> algebra::QMat {
+        let (left, right) = &self.struts;
+        let v = &self.vehicle;
+        mechnet_vehicle::exact_state_matrix(v, |name| if name == v.strut_left { left.clone() } else { right.clone() })
+            .expect("the f64 model of the same vehicle was built")
+    }
 }
 
 /// Everything a file defines, resolved and reduced.
@@ -140,7 +152,11 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
         }
         let q = |name: &str| strut(name).expect("checked").reduction.admittance.exact.clone();
         match mechnet_vehicle::build(vehicle, q) {
-            Ok(model) => vehicles.push(CompiledVehicle { vehicle: vehicle.clone(), model }),
+            Ok(model) => vehicles.push(CompiledVehicle {
+                vehicle: vehicle.clone(),
+                model,
+                struts: (q(&vehicle.strut_left), q(&vehicle.strut_right)),
+            }),
             Err(e) => diagnostics.push(
                 Diagnostic::new(Code::BadValue, e.to_string(), vehicle.span, "no model for this vehicle")
                     .with_help("a strut must be a passive network or an admittance that grows at most like b·s"),
