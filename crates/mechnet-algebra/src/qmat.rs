@@ -27,17 +27,25 @@ pub trait Scalar:
 {
     /// The value of an exact rational in this field.
     fn from_rational(x: &BigRational) -> Self;
+    /// The nearest f64.
+    fn to_f64(&self) -> f64;
 }
 
 impl Scalar for BigRational {
     fn from_rational(x: &BigRational) -> Self {
         x.clone()
     }
+    fn to_f64(&self) -> f64 {
+        ToPrimitive::to_f64(self).unwrap_or(f64::NAN)
+    }
 }
 
 impl Scalar for f64 {
     fn from_rational(x: &BigRational) -> Self {
-        x.to_f64().unwrap_or(f64::NAN)
+        ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
+    }
+    fn to_f64(&self) -> f64 {
+        *self
     }
 }
 
@@ -178,7 +186,7 @@ impl<T: Scalar> Mat<T> {
 impl QMat {
     /// The entries as f64, row-major.
     pub fn to_f64(&self) -> Vec<f64> {
-        self.data.iter().map(|x| x.to_f64().unwrap_or(f64::NAN)).collect()
+        self.data.iter().map(Scalar::to_f64).collect()
     }
 
     /// The characteristic polynomial det(sI − A) with integer coefficients (scaled to be

@@ -30,12 +30,14 @@ pub struct Response {
 pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Response {
     let (mut magnitude, mut db, mut phase_deg) =
         (Vec::with_capacity(hz.len()), Vec::with_capacity(hz.len()), Vec::with_capacity(hz.len()));
-    for &f in hz {
-        let s = Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
-        let h = ss.dynamics.transfer(s, u).map_or(Complex64::new(f64::INFINITY, 0.0), |all| all[y]);
-        let norm = h.norm();
-        magnitude.push(norm);
-        db.push(20.0 * norm.log10());
+    let points: Vec<Complex64> = hz.iter().map(|f| Complex64::new(0.0, 2.0 * std::f64::consts::PI * f)).collect();
+    for h in ss.dynamics.response(u, y, &points) {
+        let h = h.unwrap_or(Complex64::new(f64::INFINITY, 0.0)); // exactly at a pole on the axis
+        // |h|² directly: hypot's overflow guard is not needed at these magnitudes, and one
+        // logarithm of |h|² gives the decibels.
+        let norm_sqr = h.re * h.re + h.im * h.im;
+        magnitude.push(if h.re.is_finite() { norm_sqr.sqrt() } else { f64::INFINITY });
+        db.push(if h.re.is_finite() { 10.0 * norm_sqr.log10() } else { f64::INFINITY });
         phase_deg.push(h.im.atan2(h.re).to_degrees());
     }
     Response { input: ss.inputs[u].clone(), output: ss.outputs[y].clone(), hz: hz.to_vec(), magnitude, db, phase_deg }

@@ -14,7 +14,6 @@ use mechnet_algebra::{BigRational, Mat, QMat, RationalFn, Scalar};
 use mechnet_network::{Vehicle, VehicleModel};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use num_traits::{One, Zero};
 
 /// The f64 matrix type of the models.
 pub type Matrix = DMatrix<f64>;
@@ -77,6 +76,49 @@ pub struct Dynamics {
 }
 
 impl Dynamics {
+    /// Output `y`'s response to a unit of input `u` at each of `points` (`None` exactly at a
+    /// pole), reusing one workspace for all of them.
+    pub fn response(&self, u: usize, y: usize, points: &[Complex64]) -> Vec<Option<Complex64>> {
+        let n = self.mass.rows;
+        let (m, c, k0) = (self.mass.entries(), self.damping.entries(), self.stiffness.entries());
+        // Each strut's Lᵢ·Lⱼ, once.
+        let outer: Vec<Vec<f64>> =
+            self.struts.iter().map(|(l, _, _)| (0..n * n).map(|ij| l[ij / n] * l[ij % n]).collect()).collect();
+        let e0: Vec<f64> = (0..n).map(|i| *self.e0.get(i, u)).collect();
+        let e1: Vec<f64> = (0..n).map(|i| *self.e1.get(i, u)).collect();
+        let (out, strut) = (&self.outputs[y].0, self.outputs[y].1);
+        let direct = out[3].get(u).copied().unwrap_or(0.0);
+        let mut k = vec![Complex64::new(0.0, 0.0); n * n];
+        let mut x = vec![Complex64::new(0.0, 0.0); n];
+        let mut z = vec![Complex64::new(0.0, 0.0); self.struts.len()];
+        points
+            .iter()
+            .map(|&s| {
+                let s2 = s * s;
+                let horner = |c: &[f64]| c.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &x| acc * s + x);
+                for (zi, (_, num, den)) in z.iter_mut().zip(&self.struts) {
+                    *zi = horner(num) / horner(den);
+                }
+                for ij in 0..n * n {
+                    let mut v = s2 * m[ij] + s * c[ij] + k0[ij];
+                    for (zi, o) in z.iter().zip(&outer) {
+                        v += zi * o[ij];
+                    }
+                    k[ij] = v;
+                }
+                for i in 0..n {
+                    x[i] = e0[i] + s * e1[i];
+                }
+                solve_dense(&mut k, &mut x, n)?;
+                let dot = |c: &[f64]| c.iter().zip(&x).map(|(a, b)| b * a).sum::<Complex64>();
+                Some(match strut {
+                    Some(i) => z[i] * dot(&self.struts[i].0),
+                    None => dot(&out[0]) + dot(&out[1]) * s + dot(&out[2]) * s2 + direct,
+                })
+            })
+            .collect()
+    }
+
     /// Every output's response to a unit of input `u` at complex frequency `s`, or `None`
     /// exactly at a pole.
     pub fn transfer(&self, s: Complex64, u: usize) -> Option<Vec<Complex64>> {
@@ -158,37 +200,48 @@ impl StateSpace {
 }
 
 /// A strut's dynamic stiffness, split: polynomial part and minimal realisation of the rest.
-struct StrutModel {
+struct StrutModel<T> {
     /// k∞, c∞, b∞ (coefficients of s⁰, s¹, s² of the polynomial part).
-    poly: [BigRational; 3],
+    poly: [T; 3],
     /// Companion matrix of the rest, m × m.
-    a: QMat,
+    a: Mat<T>,
     /// Output row of the rest, 1 × m (input row is e_m).
-    c: Vec<BigRational>,
+    c: Vec<T>,
     /// The whole dynamic stiffness Z(s), as f64 coefficients (numerator, denominator; ascending).
     z: (Vec<f64>, Vec<f64>),
 }
 
-impl StrutModel {
-    fn new(name: &str, q: &RationalFn, motion_ratio: &BigRational) -> Result<StrutModel, CodegenError> {
-        let z = q.mul(&RationalFn::monomial(&(motion_ratio * motion_ratio), 1));
-        let to_q = |c: &[mechnet_algebra::BigInt]| -> Vec<BigRational> {
-            c.iter().map(|x| BigRational::from_integer(x.clone())).collect()
+impl<T: Scalar> StrutModel<T> {
+    /// Z = MR²·s·Q with Q = N/D in lowest terms: since gcd(N, D) = 1, s·N/D is in lowest terms
+    /// unless s divides D, and then N/(D/s) is. So no gcd is needed, in any field.
+    fn new(name: &str, q: &RationalFn, motion_ratio: &BigRational) -> Result<StrutModel<T>, CodegenError> {
+        let mr2 = T::from_rational(&(motion_ratio * motion_ratio));
+        let coef = |c: &[mechnet_algebra::BigInt]| -> Vec<T> {
+            c.iter().map(|x| T::from_rational(&BigRational::from_integer(x.clone()))).collect()
         };
-        let (mut n, d) = (to_q(z.num().coeffs()), to_q(z.den().coeffs()));
+        let (mut n, mut d) = (coef(q.num().coeffs()), coef(q.den().coeffs()));
+        if q.den().s_valuation() > 0 {
+            d.remove(0);
+        } else {
+            n.insert(0, T::zero());
+        }
+        for x in n.iter_mut() {
+            *x *= mr2.clone();
+        }
+        let z = (n.iter().map(T::to_f64).collect(), d.iter().map(T::to_f64).collect());
         let dd = d.len() - 1;
         let lead = d[dd].clone();
-        let d: Vec<BigRational> = d.iter().map(|x| x / &lead).collect();
+        let d: Vec<T> = d.iter().map(|x| x.clone() / lead.clone()).collect();
         for x in n.iter_mut() {
-            *x /= &lead;
+            *x = x.clone() / lead.clone();
         }
         // Long division n = quotient·d + rest.
-        let mut quotient = vec![BigRational::zero(); n.len().saturating_sub(dd).max(1)];
+        let mut quotient = vec![T::zero(); n.len().saturating_sub(dd).max(1)];
         while n.len() > dd && !n.is_empty() {
             let k = n.len() - 1 - dd;
             let t = n.last().cloned().expect("nonempty");
             for (i, dc) in d.iter().enumerate() {
-                n[k + i] -= &t * dc;
+                n[k + i] -= t.clone() * dc.clone();
             }
             quotient[k] = t;
             n.pop();
@@ -196,69 +249,71 @@ impl StrutModel {
         if quotient.len() > 3 && quotient[3..].iter().any(|x| !x.is_zero()) {
             return Err(CodegenError::TooImproper(name.to_owned()));
         }
-        let get = |i: usize| quotient.get(i).cloned().unwrap_or_default();
-        let mut a = QMat::zeros(dd, dd);
+        let get = |i: usize| quotient.get(i).cloned().unwrap_or_else(T::zero);
+        let mut a = Mat::zeros(dd, dd);
         for i in 0..dd.saturating_sub(1) {
-            a.set(i, i + 1, BigRational::one());
+            a.set(i, i + 1, T::one());
         }
         for (j, dj) in d.iter().take(dd).enumerate() {
             a.set(dd - 1, j, -dj.clone());
         }
         let mut c = n;
-        c.resize(dd, BigRational::zero());
-        Ok(StrutModel { poly: [get(0), get(1), get(2)], a, c, z: z.coefficients_f64() })
+        c.resize(dd, T::zero());
+        Ok(StrutModel { poly: [get(0), get(1), get(2)], a, c, z })
     }
 }
 
 /// A strut between generalized coordinates: relative displacement δ = L·x.
-struct Mount {
-    l: Vec<BigRational>,
-    model: StrutModel,
+struct Mount<T> {
+    l: Vec<T>,
+    model: StrutModel<T>,
     label: String,
 }
 
 /// An output as a combination of positions, velocities, accelerations, strut states, inputs.
-struct OutputDef {
+struct OutputDef<T> {
     name: &'static str,
-    x: Vec<BigRational>,
-    v: Vec<BigRational>,
-    acc: Vec<BigRational>,
-    xi: Vec<BigRational>,
-    u: Vec<BigRational>,
+    x: Vec<T>,
+    v: Vec<T>,
+    acc: Vec<T>,
+    xi: Vec<T>,
+    u: Vec<T>,
     /// For a strut's force: which strut (evaluated as Z(s)·δ in frequency responses).
     strut: Option<usize>,
 }
 
 /// The vehicle's second-order description before it is made first order.
-struct Mechanics {
+struct Mechanics<T> {
     coords: Vec<&'static str>,
     inputs: Vec<&'static str>,
-    mass: QMat,
-    damping: QMat,
-    stiffness: QMat,
-    e0: QMat,
-    e1: QMat,
-    mounts: Vec<Mount>,
+    mass: Mat<T>,
+    damping: Mat<T>,
+    stiffness: Mat<T>,
+    e0: Mat<T>,
+    e1: Mat<T>,
+    mounts: Vec<Mount<T>>,
 }
 
-fn q(x: i64) -> BigRational {
-    BigRational::from_integer(x.into())
+fn q<T: Scalar>(x: i64) -> T {
+    T::from_rational(&BigRational::from_integer(x.into()))
 }
 
-/// The vehicle's second-order description and its outputs, in exact rationals.
-fn mechanics(
+/// The vehicle's second-order description and its outputs, in field `T`.
+fn mechanics<T: Scalar>(
     vehicle: &Vehicle,
     strut: impl Fn(&str) -> RationalFn,
-) -> Result<(Mechanics, Vec<OutputDef>), CodegenError> {
+) -> Result<(Mechanics<T>, Vec<OutputDef<T>>), CodegenError> {
     let mr = &vehicle.motion_ratio;
-    let (kt, ct, mu) = (&vehicle.tyre_stiffness, &vehicle.tyre_damping, &vehicle.unsprung_mass);
+    let cv = |x: &BigRational| T::from_rational(x);
+    let (kt, ct, mu) = (&cv(&vehicle.tyre_stiffness), &cv(&vehicle.tyre_damping), &cv(&vehicle.unsprung_mass));
+    let (body, inertia, half_track) = (cv(&vehicle.mass), cv(&vehicle.roll_inertia), cv(&vehicle.half_track));
     match vehicle.model {
         VehicleModel::QuarterCar => {
             // x = (zs, zu); u = (zr, fs).
             let mut mech = Mechanics {
                 coords: vec!["zs", "zu"],
                 inputs: vec!["zr", "fs"],
-                mass: diag(&[vehicle.mass.clone(), mu.clone()]),
+                mass: diag(&[body.clone(), mu.clone()]),
                 damping: diag(&[q(0), ct.clone()]),
                 stiffness: diag(&[q(0), kt.clone()]),
                 e0: from_rows(&[vec![q(0), q(1)], vec![kt.clone(), q(0)]]),
@@ -312,11 +367,11 @@ fn mechanics(
         }
         VehicleModel::HalfCar => {
             // x = (z, roll, zu_left, zu_right); body points z ∓ a·roll (roll > 0 lifts the right).
-            let a = &vehicle.half_track;
+            let a = &half_track;
             let mut mech = Mechanics {
                 coords: vec!["z", "roll", "zu_left", "zu_right"],
                 inputs: vec!["zr_left", "zr_right", "fs", "ms"],
-                mass: diag(&[vehicle.mass.clone(), vehicle.roll_inertia.clone(), mu.clone(), mu.clone()]),
+                mass: diag(&[body.clone(), inertia.clone(), mu.clone(), mu.clone()]),
                 damping: diag(&[q(0), q(0), ct.clone(), ct.clone()]),
                 stiffness: diag(&[q(0), q(0), kt.clone(), kt.clone()]),
                 e0: from_rows(&[
@@ -400,8 +455,8 @@ fn mechanics(
 }
 
 /// F = b∞ δ̈ + c∞ δ̇ + k∞ δ + C ξ for mount `index`.
-fn strut_force(m: &Mount, index: usize, all: &[Mount], name: &'static str) -> OutputDef {
-    let scale = |c: &BigRational| m.l.iter().map(|x| x * c).collect::<Vec<_>>();
+fn strut_force<T: Scalar>(m: &Mount<T>, index: usize, all: &[Mount<T>], name: &'static str) -> OutputDef<T> {
+    let scale = |c: &T| m.l.iter().map(|x| x.clone() * c.clone()).collect::<Vec<_>>();
     let mut xi = Vec::new();
     for (i, other) in all.iter().enumerate() {
         if i == index {
@@ -422,16 +477,16 @@ fn strut_force(m: &Mount, index: usize, all: &[Mount], name: &'static str) -> Ou
     }
 }
 
-fn diag(d: &[BigRational]) -> QMat {
-    let mut m = QMat::zeros(d.len(), d.len());
+fn diag<T: Scalar>(d: &[T]) -> Mat<T> {
+    let mut m = Mat::zeros(d.len(), d.len());
     for (i, x) in d.iter().enumerate() {
         m.set(i, i, x.clone());
     }
     m
 }
 
-fn from_rows(rows: &[Vec<BigRational>]) -> QMat {
-    let mut m = QMat::zeros(rows.len(), rows[0].len());
+fn from_rows<T: Scalar>(rows: &[Vec<T>]) -> Mat<T> {
+    let mut m = Mat::zeros(rows.len(), rows[0].len());
     for (i, r) in rows.iter().enumerate() {
         for (j, x) in r.iter().enumerate() {
             m.set(i, j, x.clone());
@@ -440,7 +495,7 @@ fn from_rows(rows: &[Vec<BigRational>]) -> QMat {
     m
 }
 
-fn row(v: &[BigRational]) -> QMat {
+fn row<T: Scalar>(v: &[T]) -> Mat<T> {
     from_rows(&[v.to_vec()])
 }
 
@@ -454,10 +509,10 @@ struct Assembled<T> {
     states: Vec<String>,
 }
 
-fn assemble<T: Scalar>(mech: &Mechanics, outputs: &[OutputDef]) -> Result<Assembled<T>, CodegenError> {
-    let cv = |x: &BigRational| T::from_rational(x);
-    let cm = |m: &QMat| m.convert(T::from_rational);
-    let cr = |v: &[BigRational]| row(v).convert(T::from_rational);
+fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<Assembled<T>, CodegenError> {
+    let cv = |x: &T| x.clone();
+    let cm = |m: &Mat<T>| m.clone();
+    let cr = |v: &[T]| row(v);
     let n = mech.coords.len();
     let nu = mech.inputs.len();
     let (mut mass, mut damping, mut stiffness) = (cm(&mech.mass), cm(&mech.damping), cm(&mech.stiffness));
@@ -469,7 +524,7 @@ fn assemble<T: Scalar>(mech: &Mechanics, outputs: &[OutputDef]) -> Result<Assemb
         let mut llt: Mat<T> = Mat::zeros(n, n);
         for i in 0..n {
             for j in 0..n {
-                llt.set(i, j, cv(&(&mount.l[i] * &mount.l[j])));
+                llt.set(i, j, mount.l[i].clone() * mount.l[j].clone());
             }
         }
         stiffness = stiffness.add_scaled(&llt, &cv(&mount.model.poly[0]));
@@ -478,7 +533,7 @@ fn assemble<T: Scalar>(mech: &Mechanics, outputs: &[OutputDef]) -> Result<Assemb
         // Generalized force −Lᵀ·(C ξ).
         for i in 0..n {
             for (k, ck) in mount.model.c.iter().enumerate() {
-                g.set(i, offset + k, cv(&-(&mount.l[i] * ck)));
+                g.set(i, offset + k, -(mount.l[i].clone() * ck.clone()));
             }
         }
         offset += size;
@@ -543,18 +598,16 @@ fn to_dmatrix(m: &Mat<f64>) -> DMatrix<f64> {
 /// Builds the state-space model of a vehicle (in f64); `strut` gives each strut network's
 /// exact Q(s).
 pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
-    let (mech, outputs) = mechanics(vehicle, strut)?;
-    let m = assemble::<f64>(&mech, &outputs)?;
-    let f = |x: &BigRational| f64::from_rational(x);
-    let fv = |v: &[BigRational]| v.iter().map(f).collect::<Vec<f64>>();
+    let (mech, outputs) = mechanics::<f64>(vehicle, strut)?;
+    let m = assemble(&mech, &outputs)?;
     let dynamics = Dynamics {
-        mass: mech.mass.convert(f64::from_rational),
-        damping: mech.damping.convert(f64::from_rational),
-        stiffness: mech.stiffness.convert(f64::from_rational),
-        e0: mech.e0.convert(f64::from_rational),
-        e1: mech.e1.convert(f64::from_rational),
-        struts: mech.mounts.iter().map(|m| (fv(&m.l), m.model.z.0.clone(), m.model.z.1.clone())).collect(),
-        outputs: outputs.iter().map(|o| ([fv(&o.x), fv(&o.v), fv(&o.acc), fv(&o.u)], o.strut)).collect(),
+        mass: mech.mass.clone(),
+        damping: mech.damping.clone(),
+        stiffness: mech.stiffness.clone(),
+        e0: mech.e0.clone(),
+        e1: mech.e1.clone(),
+        struts: mech.mounts.iter().map(|m| (m.l.clone(), m.model.z.0.clone(), m.model.z.1.clone())).collect(),
+        outputs: outputs.iter().map(|o| ([o.x.clone(), o.v.clone(), o.acc.clone(), o.u.clone()], o.strut)).collect(),
     };
     Ok(StateSpace {
         dynamics,
@@ -571,6 +624,6 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
 
 /// The same model's state matrix in exact rationals, for exact verdicts.
 pub fn exact_state_matrix(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<QMat, CodegenError> {
-    let (mech, outputs) = mechanics(vehicle, strut)?;
-    Ok(assemble::<BigRational>(&mech, &outputs)?.a)
+    let (mech, outputs) = mechanics::<BigRational>(vehicle, strut)?;
+    Ok(assemble(&mech, &outputs)?.a)
 }
