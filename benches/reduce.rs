@@ -150,3 +150,34 @@ mod quarter_car_parts {
         bencher.bench(|| mechnet::eval::frequency_response(&ss, 0, 1, &grid));
     }
 }
+
+/// The parts of the half car's end-to-end figure.
+#[divan::bench_group]
+mod half_car_parts {
+    use super::*;
+
+    fn setup() -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
+        let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
+        let v = m.vehicle("h").unwrap();
+        (v.vehicle.clone(), v.struts.0.clone(), v.model.clone())
+    }
+
+    #[divan::bench]
+    fn codegen(bencher: divan::Bencher) {
+        let (v, q, _) = setup();
+        bencher.bench(|| mechnet_vehicle_build(&v, &q));
+    }
+
+    #[divan::bench]
+    fn poles(bencher: divan::Bencher) {
+        let (_, _, ss) = setup();
+        bencher.bench(|| mechnet::eval::poles(&ss));
+    }
+
+    #[divan::bench]
+    fn response_200(bencher: divan::Bencher) {
+        let (_, _, ss) = setup();
+        let grid = mechnet::FrequencyGrid::default().0;
+        bencher.bench(|| mechnet::eval::frequency_response(&ss, 1, 2, &grid));
+    }
+}

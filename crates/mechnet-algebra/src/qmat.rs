@@ -27,6 +27,10 @@ pub trait Scalar:
 {
     /// The value of an exact rational in this field.
     fn from_rational(x: &BigRational) -> Self;
+    /// The value of an integer in this field.
+    fn from_integer(x: &BigInt) -> Self;
+    /// The value of a small integer in this field.
+    fn from_i64(x: i64) -> Self;
     /// The nearest f64.
     fn to_f64(&self) -> f64;
 }
@@ -34,6 +38,12 @@ pub trait Scalar:
 impl Scalar for BigRational {
     fn from_rational(x: &BigRational) -> Self {
         x.clone()
+    }
+    fn from_integer(x: &BigInt) -> Self {
+        BigRational::from_integer(x.clone())
+    }
+    fn from_i64(x: i64) -> Self {
+        BigRational::from_integer(x.into())
     }
     fn to_f64(&self) -> f64 {
         ToPrimitive::to_f64(self).unwrap_or(f64::NAN)
@@ -43,6 +53,12 @@ impl Scalar for BigRational {
 impl Scalar for f64 {
     fn from_rational(x: &BigRational) -> Self {
         ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
+    }
+    fn from_integer(x: &BigInt) -> Self {
+        ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
+    }
+    fn from_i64(x: i64) -> Self {
+        x as f64
     }
     fn to_f64(&self) -> f64 {
         *self

@@ -14,6 +14,7 @@ use mechnet_algebra::{BigRational, Mat, QMat, RationalFn, Scalar};
 use mechnet_network::{Vehicle, VehicleModel};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
+use num_traits::Zero;
 
 /// The f64 matrix type of the models.
 pub type Matrix = DMatrix<f64>;
@@ -96,8 +97,14 @@ impl Dynamics {
             .map(|&s| {
                 let s2 = s * s;
                 let horner = |c: &[f64]| c.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &x| acc * s + x);
-                for (zi, (_, num, den)) in z.iter_mut().zip(&self.struts) {
-                    *zi = horner(num) / horner(den);
+                for i in 0..z.len() {
+                    // Identical struts (the usual half car) share one evaluation.
+                    let (_, num, den) = &self.struts[i];
+                    let same = (0..i).find(|&j| self.struts[j].1 == *num && self.struts[j].2 == *den);
+                    z[i] = match same {
+                        Some(j) => z[j],
+                        None => horner(num) / horner(den),
+                    };
                 }
                 for ij in 0..n * n {
                     let mut v = s2 * m[ij] + s * c[ij] + k0[ij];
@@ -154,22 +161,51 @@ impl Dynamics {
     }
 }
 
-/// Gaussian elimination with partial pivoting, in place; `None` when singular.
+/// Gaussian elimination with partial pivoting, in place (Cramer's rule for 2 × 2); `None`
+/// when singular.
 fn solve_dense(a: &mut [Complex64], b: &mut [Complex64], n: usize) -> Option<()> {
+    if n == 2 {
+        let det = a[0] * a[3] - a[1] * a[2];
+        if det.norm_sqr() == 0.0 {
+            return None;
+        }
+        let (b0, b1) = (b[0], b[1]);
+        b[0] = (b0 * a[3] - b1 * a[1]) / det;
+        b[1] = (a[0] * b1 - a[2] * b0) / det;
+        return Some(());
+    }
+    // One reciprocal per pivot: complex division costs several multiplications.
+    let mut inverse_pivots = [Complex64::new(0.0, 0.0); 8];
+    let mut inverse_pivots_heap = Vec::new();
+    let inv: &mut [Complex64] = if n <= 8 {
+        &mut inverse_pivots[..n]
+    } else {
+        inverse_pivots_heap.resize(n, Complex64::new(0.0, 0.0));
+        &mut inverse_pivots_heap
+    };
     for k in 0..n {
-        let p = (k..n).max_by(|&i, &j| a[i * n + k].norm_sqr().total_cmp(&a[j * n + k].norm_sqr()))?;
+        let mut p = k;
+        for i in k + 1..n {
+            if a[i * n + k].norm_sqr() > a[p * n + k].norm_sqr() {
+                p = i;
+            }
+        }
         if a[p * n + k].norm_sqr() == 0.0 {
             return None;
         }
         if p != k {
-            for j in 0..n {
+            for j in k..n {
                 a.swap(k * n + j, p * n + j);
             }
             b.swap(k, p);
         }
+        inv[k] = a[k * n + k].inv();
         for i in k + 1..n {
-            let f = a[i * n + k] / a[k * n + k];
-            for j in k..n {
+            let f = a[i * n + k] * inv[k];
+            if f.norm_sqr() == 0.0 {
+                continue;
+            }
+            for j in k + 1..n {
                 let t = a[k * n + j];
                 a[i * n + j] -= f * t;
             }
@@ -182,7 +218,7 @@ fn solve_dense(a: &mut [Complex64], b: &mut [Complex64], n: usize) -> Option<()>
         for j in i + 1..n {
             acc -= a[i * n + j] * b[j];
         }
-        b[i] = acc / a[i * n + i];
+        b[i] = acc * inv[i];
     }
     Some(())
 }
@@ -200,6 +236,7 @@ impl StateSpace {
 }
 
 /// A strut's dynamic stiffness, split: polynomial part and minimal realisation of the rest.
+#[derive(Clone)]
 struct StrutModel<T> {
     /// k∞, c∞, b∞ (coefficients of s⁰, s¹, s² of the polynomial part).
     poly: [T; 3],
@@ -216,9 +253,7 @@ impl<T: Scalar> StrutModel<T> {
     /// unless s divides D, and then N/(D/s) is. So no gcd is needed, in any field.
     fn new(name: &str, q: &RationalFn, motion_ratio: &BigRational) -> Result<StrutModel<T>, CodegenError> {
         let mr2 = T::from_rational(&(motion_ratio * motion_ratio));
-        let coef = |c: &[mechnet_algebra::BigInt]| -> Vec<T> {
-            c.iter().map(|x| T::from_rational(&BigRational::from_integer(x.clone()))).collect()
-        };
+        let coef = |c: &[mechnet_algebra::BigInt]| -> Vec<T> { c.iter().map(T::from_integer).collect() };
         let (mut n, mut d) = (coef(q.num().coeffs()), coef(q.den().coeffs()));
         if q.den().s_valuation() > 0 {
             d.remove(0);
@@ -295,7 +330,7 @@ struct Mechanics<T> {
 }
 
 fn q<T: Scalar>(x: i64) -> T {
-    T::from_rational(&BigRational::from_integer(x.into()))
+    T::from_i64(x)
 }
 
 /// The vehicle's second-order description and its outputs, in field `T`.
@@ -395,7 +430,11 @@ fn mechanics<T: Scalar>(
             });
             mech.mounts.push(Mount {
                 l: vec![q(-1), -a.clone(), q(0), q(1)],
-                model: StrutModel::new(&vehicle.strut_right, &strut(&vehicle.strut_right), mr)?,
+                model: if vehicle.strut_right == vehicle.strut_left {
+                    mech.mounts[0].model.clone()
+                } else {
+                    StrutModel::new(&vehicle.strut_right, &strut(&vehicle.strut_right), mr)?
+                },
                 label: "strut_right".into(),
             });
             let zero = || vec![q(0); 4];
@@ -569,6 +608,19 @@ fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<
     let mg = minv.mul(&g);
     let me = minv.mul(&e_eff);
     for (r, o) in outputs.iter().enumerate() {
+        if o.acc.iter().all(Zero::is_zero) && o.v.iter().all(Zero::is_zero) {
+            // Positions and strut states only: the rows are the output's own coefficients.
+            for (j, x) in o.x.iter().enumerate() {
+                c.set(r, j, x.clone());
+            }
+            for (j, x) in o.xi.iter().enumerate() {
+                c.set(r, 2 * n + j, x.clone());
+            }
+            for (j, x) in o.u.iter().enumerate() {
+                d.set(r, j, x.clone());
+            }
+            continue;
+        }
         let acc = cr(&o.acc);
         let x = cr(&o.x).add_scaled(&acc.mul(&mk), &minus);
         let v = cr(&o.v).add_scaled(&acc.mul(&mc), &minus);
