@@ -120,64 +120,35 @@ fn quarter_car_exact_stability(bencher: divan::Bencher) {
     bencher.bench(|| mechnet::eval::stability(&v.exact_state_matrix()));
 }
 
-/// The parts of the quarter car's end-to-end figure.
+/// The parts of the end-to-end figures: `q` is the quarter car, `h` the half car.
 #[divan::bench_group]
-mod quarter_car_parts {
+mod vehicle_parts {
     use super::*;
 
-    fn setup() -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
+    fn setup(name: &str) -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
         let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
-        let v = m.vehicle("q").unwrap();
+        let v = m.vehicle(name).unwrap();
         (v.vehicle.clone(), v.struts.0.clone(), v.model.clone())
     }
 
-    #[divan::bench]
-    fn codegen(bencher: divan::Bencher) {
-        let (v, q, _) = setup();
+    #[divan::bench(args = ["q", "h"])]
+    fn codegen(bencher: divan::Bencher, name: &str) {
+        let (v, q, _) = setup(name);
         bencher.bench(|| mechnet_vehicle_build(&v, &q));
     }
 
-    #[divan::bench]
-    fn poles(bencher: divan::Bencher) {
-        let (_, _, ss) = setup();
+    #[divan::bench(args = ["q", "h"])]
+    fn poles(bencher: divan::Bencher, name: &str) {
+        let (_, _, ss) = setup(name);
         bencher.bench(|| mechnet::eval::poles(&ss));
     }
 
-    #[divan::bench]
-    fn response_200(bencher: divan::Bencher) {
-        let (_, _, ss) = setup();
+    /// zr → zs_acc for the quarter car, zr_right → roll for the half car.
+    #[divan::bench(args = ["q", "h"])]
+    fn response_200(bencher: divan::Bencher, name: &str) {
+        let (_, _, ss) = setup(name);
         let grid = mechnet::FrequencyGrid::default().0;
-        bencher.bench(|| mechnet::eval::frequency_response(&ss, 0, 1, &grid));
-    }
-}
-
-/// The parts of the half car's end-to-end figure.
-#[divan::bench_group]
-mod half_car_parts {
-    use super::*;
-
-    fn setup() -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
-        let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
-        let v = m.vehicle("h").unwrap();
-        (v.vehicle.clone(), v.struts.0.clone(), v.model.clone())
-    }
-
-    #[divan::bench]
-    fn codegen(bencher: divan::Bencher) {
-        let (v, q, _) = setup();
-        bencher.bench(|| mechnet_vehicle_build(&v, &q));
-    }
-
-    #[divan::bench]
-    fn poles(bencher: divan::Bencher) {
-        let (_, _, ss) = setup();
-        bencher.bench(|| mechnet::eval::poles(&ss));
-    }
-
-    #[divan::bench]
-    fn response_200(bencher: divan::Bencher) {
-        let (_, _, ss) = setup();
-        let grid = mechnet::FrequencyGrid::default().0;
-        bencher.bench(|| mechnet::eval::frequency_response(&ss, 1, 2, &grid));
+        let (u, y) = if name == "q" { (0, 1) } else { (1, 2) };
+        bencher.bench(|| mechnet::eval::frequency_response(&ss, u, y, &grid));
     }
 }

@@ -698,18 +698,9 @@ impl<'a> Lowerer<'a> {
                     return None;
                 }
                 None => {
-                    let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
-                        Some(c) => format!("did you mean `{c}`?"),
-                        None => format!("declare it with `param {} = …`, or write a value such as `24 kN/m`", id.name),
-                    };
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::UndefinedName,
-                            format!("no parameter named `{}`", id.name),
-                            id.span,
-                            "not declared",
-                        )
-                        .with_help(help),
+                    self.undefined_parameter(
+                        id,
+                        format!("declare it with `param {} = …`, or write a value such as `24 kN/m`", id.name),
                     );
                     return None;
                 }
@@ -799,6 +790,18 @@ fn fields_of(model: VehicleModel) -> &'static [(&'static str, FieldKind, Option<
 }
 
 impl Lowerer<'_> {
+    /// Reports a name that should be a parameter but is not declared, suggesting a close one.
+    fn undefined_parameter(&mut self, id: &ast::Ident, otherwise: String) {
+        let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
+            Some(c) => format!("did you mean `{c}`?"),
+            None => otherwise,
+        };
+        self.diags.push(
+            Diagnostic::new(Code::UndefinedName, format!("no parameter named `{}`", id.name), id.span, "not declared")
+                .with_help(help),
+        );
+    }
+
     fn vehicle(&mut self, v: &ast::Vehicle) -> Option<Vehicle> {
         let model = match v.model.name.as_str() {
             "quarter_car" => VehicleModel::QuarterCar,
@@ -1002,19 +1005,7 @@ impl Lowerer<'_> {
                     return None;
                 }
                 None => {
-                    let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
-                        Some(c) => format!("did you mean `{c}`?"),
-                        None => format!("declare it with `param {} = …`, or write a value", id.name),
-                    };
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::UndefinedName,
-                            format!("no parameter named `{}`", id.name),
-                            id.span,
-                            "not declared",
-                        )
-                        .with_help(help),
-                    );
+                    self.undefined_parameter(id, format!("declare it with `param {} = …`, or write a value", id.name));
                     return None;
                 }
             },
@@ -1102,18 +1093,9 @@ impl Lowerer<'_> {
                         Some((Entry::Param(i), _)) => params.push(*i),
                         Some((Entry::Broken, _)) => return None,
                         _ => {
-                            let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
-                                Some(c) => format!("did you mean `{c}`?"),
-                                None => "the coefficients of an admittance are numbers and parameters".to_owned(),
-                            };
-                            self.diags.push(
-                                Diagnostic::new(
-                                    Code::UndefinedName,
-                                    format!("no parameter named `{}`", id.name),
-                                    id.span,
-                                    "not a parameter",
-                                )
-                                .with_help(help),
+                            self.undefined_parameter(
+                                id,
+                                "the coefficients of an admittance are numbers and parameters".into(),
                             );
                             return None;
                         }
