@@ -5,7 +5,7 @@ use std::fmt;
 use mechnet_algebra::{BigRational, parse_decimal};
 use mechnet_syntax::ast::{Quantity, Unit};
 use mechnet_syntax::{Code, Diagnostic};
-use num_traits::{One, Signed};
+use num_traits::One;
 
 /// A physical dimension as powers of mass, length and time.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default)]
@@ -194,11 +194,6 @@ pub fn format_si(value: &BigRational, dim: Option<Dimension>) -> String {
         Some(Dimension::FORCE) => format!("{v} N"),
         Some(d) => format!("{v} {d}"),
     }
-}
-
-/// Whether a value is negative.
-pub fn is_negative(v: &BigRational) -> bool {
-    v.is_negative()
 }
 
 #[cfg(test)]
