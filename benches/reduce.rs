@@ -97,7 +97,7 @@ fn vehicle_end_to_end(bencher: divan::Bencher, name: &str, input: &str, output: 
 }
 
 fn mechnet_vehicle_build(v: &mechnet::Vehicle, q: &mechnet::algebra::RationalFn) -> mechnet::StateSpace {
-    mechnet::build_vehicle(v, |_| q.clone()).unwrap()
+    mechnet::build_vehicle(v, &|_: &str| q.clone()).unwrap()
 }
 
 /// Codegen, poles and a 200-point response of the quarter car.

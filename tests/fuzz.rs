@@ -10,6 +10,19 @@ fn compile_and_render(src: &str) {
 }
 
 const TOKENS: &[&str] = &[
+    "vehicle",
+    "quarter_car",
+    "half_car",
+    "sprung_mass",
+    "unsprung_mass",
+    "tyre_stiffness",
+    "strut",
+    "admittance",
+    "s",
+    "+",
+    "-",
+    "s^2",
+    "body_mass",
     "param",
     "network",
     "terminals",
@@ -53,6 +66,16 @@ const TOKENS: &[&str] = &[
     "/",
 ];
 
+/// Compiles and, when that succeeds, analyses every vehicle: no input makes either panic.
+fn compile_and_analyze(src: &str) {
+    compile_and_render(src);
+    if let Ok(m) = mechnet::compile(src, &mechnet::CompileOptions::default()) {
+        let vehicles = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+        let options = mechnet::AnalyzeOptions { vehicles, ..Default::default() };
+        let _ = mechnet::analyze(&m, &options);
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
 
@@ -63,7 +86,7 @@ proptest! {
 
     #[test]
     fn token_soup_never_panics(tokens in prop::collection::vec(prop::sample::select(TOKENS), 0..80)) {
-        compile_and_render(&tokens.concat());
+        compile_and_analyze(&tokens.concat());
     }
 
     #[test]
@@ -73,6 +96,25 @@ proptest! {
         while !good.is_char_boundary(at) {
             at -= 1;
         }
-        compile_and_render(&format!("{}{}{}", &good[..at], insert, &good[at..]));
+        compile_and_analyze(&format!("{}{}{}", &good[..at], insert, &good[at..]));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    /// Vehicles around random admittances, passive or not: compiling and analysing never panics.
+    #[test]
+    fn vehicles_with_arbitrary_admittances_never_panic(
+        num in prop::collection::vec(-50i32..50, 1..5),
+        den in prop::collection::vec(-50i32..50, 1..4),
+    ) {
+        let poly = |c: &[i32]| c.iter().enumerate().map(|(k, x)| format!("{x}*s^{k}")).collect::<Vec<_>>().join(" + ");
+        let src = format!(
+            "network q = admittance(({}) / ({}))\nvehicle v = quarter_car {{\n sprung_mass = 63 kg\n unsprung_mass = 12 kg\n tyre_stiffness = 70 kN/m\n strut = q\n}}\n",
+            poly(&num).replace("+ -", "- "),
+            poly(&den).replace("+ -", "- ")
+        );
+        compile_and_analyze(&src);
     }
 }

@@ -302,3 +302,22 @@ fn state_space_matrices_equal_the_second_order_model() {
         }
     }
 }
+
+#[test]
+fn struts_that_cannot_make_a_model_are_diagnosed() {
+    let vehicle = |strut: &str| {
+        format!(
+            "network q = {strut}\nvehicle v = quarter_car {{\n sprung_mass = 63 kg\n unsprung_mass = 12 kg\n tyre_stiffness = 70 kN/m\n strut = q\n}}\n"
+        )
+    };
+    // Grows like s²: the force would need the third derivative of the travel.
+    let e = mechnet::compile(&vehicle("admittance(s^2)"), &Default::default()).unwrap_err();
+    assert!(e[0].message.contains("grows faster than b·s"), "{}", e[0].message);
+    // A negative inertance b = −Ms·Mu/(Ms + Mu) = −10.08 kg makes det(M + b·LLᵀ) = Ms·Mu + b(Ms + Mu) zero.
+    let e = mechnet::compile(&vehicle("admittance(-10.08*s)"), &Default::default()).unwrap_err();
+    assert!(e[0].message.contains("mass matrix is singular"), "{}", e[0].message);
+    // A non-passive strut that does build: analysed, with an honest verdict.
+    let m = compile(&vehicle("admittance(-1000)"));
+    let r = stability(&m.vehicle("v").unwrap().exact_state_matrix());
+    assert_eq!(r.stability, Stability::Unstable);
+}

@@ -336,7 +336,7 @@ fn q<T: Scalar>(x: i64) -> T {
 /// The vehicle's second-order description and its outputs, in field `T`.
 fn mechanics<T: Scalar>(
     vehicle: &Vehicle,
-    strut: impl Fn(&str) -> RationalFn,
+    strut: &impl Fn(&str) -> RationalFn,
 ) -> Result<(Mechanics<T>, Vec<OutputDef<T>>), CodegenError> {
     let mr = &vehicle.motion_ratio;
     let cv = |x: &BigRational| T::from_rational(x);
@@ -649,8 +649,24 @@ fn to_dmatrix(m: &Mat<f64>) -> DMatrix<f64> {
 
 /// Builds the state-space model of a vehicle (in f64); `strut` gives each strut network's
 /// exact Q(s).
-pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
-    let (mech, outputs) = mechanics::<f64>(vehicle, strut)?;
+pub fn build(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
+    let (mech, outputs) = mechanics::<f64>(vehicle, &strut)?;
+    // Whether the mass matrix (with the struts' b∞) is singular is an exact question: when
+    // rounding could hide it (a large condition number), decide it in exact rationals.
+    let n = mech.coords.len();
+    let mut mass = mech.mass.clone();
+    for mount in &mech.mounts {
+        for i in 0..n {
+            for j in 0..n {
+                mass.add_at(i, j, &(mount.l[i] * mount.l[j] * mount.model.poly[2]));
+            }
+        }
+    }
+    let norm = |m: &Mat<f64>| m.entries().iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let suspicious = mass.inverse().is_none_or(|inv| !(norm(&mass) * norm(&inv) < 1e10));
+    if suspicious {
+        exact_state_matrix(vehicle, &strut)?;
+    }
     let m = assemble(&mech, &outputs)?;
     let dynamics = Dynamics {
         mass: mech.mass.clone(),
@@ -675,7 +691,7 @@ pub fn build(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<St
 }
 
 /// The same model's state matrix in exact rationals, for exact verdicts.
-pub fn exact_state_matrix(vehicle: &Vehicle, strut: impl Fn(&str) -> RationalFn) -> Result<QMat, CodegenError> {
+pub fn exact_state_matrix(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<QMat, CodegenError> {
     let (mech, outputs) = mechanics::<BigRational>(vehicle, strut)?;
     Ok(assemble(&mech, &outputs)?.a)
 }

@@ -84,8 +84,10 @@ impl CompiledVehicle {
     pub fn exact_state_matrix(&self) -> algebra::QMat {
         let (left, right) = &self.struts;
         let v = &self.vehicle;
-        mechnet_vehicle::exact_state_matrix(v, |name| if name == v.strut_left { left.clone() } else { right.clone() })
-            .expect("the f64 model of the same vehicle was built")
+        mechnet_vehicle::exact_state_matrix(v, &|name: &str| {
+            if name == v.strut_left { left.clone() } else { right.clone() }
+        })
+        .expect("the f64 model of the same vehicle was built")
     }
 }
 
@@ -151,7 +153,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             continue; // the strut failed to reduce: reported there
         }
         let q = |name: &str| strut(name).expect("checked").reduction.admittance.exact.clone();
-        match mechnet_vehicle::build(vehicle, q) {
+        match mechnet_vehicle::build(vehicle, &q) {
             Ok(model) => vehicles.push(CompiledVehicle {
                 vehicle: vehicle.clone(),
                 model,
