@@ -663,7 +663,10 @@ pub fn build(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<S
         }
     }
     let norm = |m: &Mat<f64>| m.entries().iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    let suspicious = mass.inverse().is_none_or(|inv| !(norm(&mass) * norm(&inv) < 1e10));
+    let suspicious = mass.inverse().is_none_or(|inv| {
+        let cond = norm(&mass) * norm(&inv);
+        cond.is_nan() || cond >= 1e10
+    });
     if suspicious {
         exact_state_matrix(vehicle, &strut)?;
     }
