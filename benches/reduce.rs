@@ -152,3 +152,20 @@ mod vehicle_parts {
         bencher.bench(|| mechnet::eval::frequency_response(&ss, u, y, &grid));
     }
 }
+
+/// A 5 s, 1 kHz quarter-car simulation over a held step (one output), in process.
+#[divan::bench]
+fn quarter_car_simulate_5s_1khz(bencher: divan::Bencher) {
+    let src = format!("{}\nroad r = step(height = 0.05 m, at = 1 s)\n", FSAE_WITH_VEHICLES);
+    let m = mechnet::compile(&src, &CompileOptions::default()).unwrap();
+    let options = mechnet::SimulateOptions {
+        vehicles: vec!["base_quarter".into()],
+        road: "r".into(),
+        until: 5.0,
+        dt: 1e-3,
+        outputs: vec!["zs".into()],
+    };
+    bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
+}
+
+const FSAE_WITH_VEHICLES: &str = include_str!("../networks/fsae.mnet");

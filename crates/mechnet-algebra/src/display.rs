@@ -76,3 +76,8 @@ mod tests {
         assert_eq!(ratio("c".into(), "1".into()), "c");
     }
 }
+
+/// The nearest f64 to an exact rational.
+pub fn f64_from_rational(x: &num_rational::BigRational) -> f64 {
+    num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
+}

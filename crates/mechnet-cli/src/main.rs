@@ -25,6 +25,41 @@ enum Command {
     Compile(CompileArgs),
     /// Positive-realness of every network; poles, stability and frequency responses of vehicles.
     Analyze(AnalyzeArgs),
+    /// Time responses of vehicles over a road: peaks, RMS, settling; JSON or CSV histories.
+    Simulate(SimulateArgs),
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// The `.mnet` file.
+    file: PathBuf,
+    /// A vehicle (repeatable).
+    #[arg(long = "vehicle", value_name = "NAME", required = true)]
+    vehicles: Vec<String>,
+    /// The road.
+    #[arg(long)]
+    road: String,
+    /// Horizon, e.g. `5s` or `500ms` (default 5 s).
+    #[arg(long, default_value = "5s")]
+    until: String,
+    /// Sample step, e.g. `1ms` (default 1 ms).
+    #[arg(long, default_value = "1ms")]
+    dt: String,
+    /// An output to report (repeatable; default: each model's usual ones).
+    #[arg(long = "output", value_name = "NAME")]
+    outputs: Vec<String>,
+    /// Override a parameter's value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+    /// Print one JSON object.
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// With --json, include every sample (`t` and `y`).
+    #[arg(long)]
+    histories: bool,
+    /// Write the histories as CSV: a time column, then one column per vehicle and output.
+    #[arg(long, value_name = "FILE.csv")]
+    csv: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -91,6 +126,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
         Command::Analyze(args) => analyze(&args),
+        Command::Simulate(args) => simulate(&args),
     };
     match result {
         Ok(out) => {
@@ -232,6 +268,79 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
                     r.hz[i], r.magnitude[i], r.db[i], r.phase_deg[i]
                 ));
             }
+        }
+    }
+    Ok(out)
+}
+
+/// A duration such as `5s`, `0.1ms` or `2` (seconds).
+fn duration(flag: &str, text: &str) -> Result<f64, Failure> {
+    let bad = |why: String| Failure::BadInput(format!("error: --{flag} {text}: {why}\n"));
+    let q = mechnet::ast_quantity(text).map_err(|d| bad(d.message))?;
+    let (v, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
+    if dim.is_some_and(|d| d != mechnet::units::Dimension::TIME) {
+        return Err(bad("expected a time, e.g. `5s` or `1ms`".into()));
+    }
+    Ok(mechnet::algebra::display::f64_from_rational(&v))
+}
+
+fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
+    let source = read_source(&args.file)?;
+    let shown = args.file.display().to_string();
+    let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
+    let module = mechnet::compile(&source, &options)
+        .map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)))?;
+    let options = mechnet::SimulateOptions {
+        vehicles: args.vehicles.clone(),
+        road: args.road.clone(),
+        until: duration("until", &args.until)?,
+        dt: duration("dt", &args.dt)?,
+        outputs: args.outputs.clone(),
+    };
+    let report = mechnet::simulate(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
+    if let Some(path) = &args.csv {
+        let mut csv = String::from("t");
+        for s in &report.simulations {
+            for o in &s.outputs {
+                csv.push_str(&format!(",{}:{}", s.vehicle, o.name));
+            }
+        }
+        csv.push('\n');
+        for (k, t) in report.t.iter().enumerate() {
+            csv.push_str(&format!("{t}"));
+            for s in &report.simulations {
+                for o in &s.outputs {
+                    csv.push_str(&format!(",{}", o.y[k]));
+                }
+            }
+            csv.push('\n');
+        }
+        std::fs::write(path, csv)
+            .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
+    }
+    if args.json {
+        let mut value = serde_json::to_value(&report).expect("reports serialise");
+        if args.histories {
+            for (sim, json) in report.simulations.iter().zip(value["simulations"].as_array_mut().expect("array")) {
+                for (o, j) in sim.outputs.iter().zip(json["outputs"].as_array_mut().expect("array")) {
+                    j["t"] = serde_json::json!(report.t);
+                    j["y"] = serde_json::json!(o.y);
+                }
+            }
+        }
+        return Ok(serde_json::to_string_pretty(&value).expect("json") + "\n");
+    }
+    let mut out = String::new();
+    for s in &report.simulations {
+        out.push_str(&format!("vehicle {} on road {}\n", s.vehicle, s.road));
+        out.push_str("  output          max     at (s)         min     at (s)        peak     at (s)         rms       final  settles (s)\n");
+        for o in &s.outputs {
+            let m = &o.summary;
+            let settle = m.settling_time.map_or("—".to_owned(), |t| format!("{t:.3}"));
+            out.push_str(&format!(
+                "  {:<10} {:>11.5e} {:>8.3} {:>11.5e} {:>8.3} {:>11.5e} {:>8.3} {:>11.5e} {:>11.5e}  {settle}\n",
+                o.name, m.max, m.max_time, m.min, m.min_time, m.peak, m.peak_time, m.rms, m.final_value
+            ));
         }
     }
     Ok(out)

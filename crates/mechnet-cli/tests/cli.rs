@@ -195,3 +195,64 @@ fn plot_writes_a_well_formed_svg_with_series_and_axis_labels() {
         assert!(text.contains(label), "missing {label}");
     }
 }
+
+#[test]
+fn simulate_reports_json_histories_and_csv() {
+    let json = stdout(&[
+        "simulate",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_quarter",
+        "--vehicle",
+        "parallel_quarter",
+        "--road",
+        "hump",
+        "--until",
+        "2s",
+        "--dt",
+        "2ms",
+        "--output",
+        "zs",
+        "--json",
+        "--histories",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let sims = v["simulations"].as_array().unwrap();
+    assert_eq!(sims.len(), 2);
+    let zs = &sims[0]["outputs"][0];
+    assert_eq!(
+        (sims[0]["vehicle"].as_str(), sims[0]["road"].as_str(), zs["name"].as_str()),
+        (Some("base_quarter"), Some("hump"), Some("zs"))
+    );
+    for key in ["max", "max_time", "min", "min_time", "peak", "peak_time", "rms", "final"] {
+        assert!(zs[key].is_number(), "{key}");
+    }
+    assert_eq!(zs["t"].as_array().unwrap().len(), 1001);
+    assert_eq!(zs["y"].as_array().unwrap().len(), 1001);
+    let csv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("hump.csv");
+    stdout(&[
+        "simulate",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_roll",
+        "--road",
+        "roll_hump",
+        "--until",
+        "1s",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("t,base_roll:roll,base_roll:z,"), "{}", &text[..60]);
+    assert_eq!(text.lines().count(), 1002);
+    let bad = mechnet()
+        .args(["simulate", "networks/fsae.mnet", "--vehicle", "base_quarter", "--road", "nope"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let bad = mechnet()
+        .args(["simulate", "networks/fsae.mnet", "--vehicle", "base_quarter", "--road", "hump", "--dt", "1 kg"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+}

@@ -6,8 +6,10 @@
 
 mod positive_real;
 mod response;
+mod simulate;
 mod stability;
 
 pub use positive_real::{PositiveReal, Witness, positive_real};
 pub use response::{Response, frequency_response};
+pub use simulate::{InputFn, OutputHistory, Simulation, Summary, simulate};
 pub use stability::{Pole, Stability, StabilityReport, poles, stability};

@@ -216,3 +216,106 @@ impl Network {
         self.graph.edge_count()
     }
 }
+
+/// The shape of a bump.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum BumpShape {
+    /// (1 − cos)/2 over its length: smooth at both ends.
+    Cosine,
+    /// sin over its length: a kink at each end.
+    HalfSine,
+    /// Ramps over the first and last quarter, flat in between.
+    Trapezoid,
+}
+
+/// One wheel's road displacement as a function of time, SI.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub enum RoadProfile {
+    /// Zero.
+    Flat,
+    /// Rises to `height` at time `at` and stays (the paper's hump).
+    Step {
+        /// m.
+        height: f64,
+        /// s.
+        at: f64,
+    },
+    /// A bump of `height` and `length` passed at `speed`, starting at `at`.
+    Bump {
+        /// m.
+        height: f64,
+        /// m.
+        length: f64,
+        /// m/s.
+        speed: f64,
+        /// s.
+        at: f64,
+        /// Its shape.
+        shape: BumpShape,
+    },
+}
+
+impl RoadProfile {
+    /// The displacement at time `t`; at a step's time, the value just after it.
+    pub fn height_at(&self, t: f64) -> f64 {
+        match *self {
+            RoadProfile::Flat => 0.0,
+            RoadProfile::Step { height, at } => {
+                if t >= at {
+                    height
+                } else {
+                    0.0
+                }
+            }
+            RoadProfile::Bump { height, length, speed, at, shape } => {
+                let duration = length / speed;
+                let x = (t - at) / duration;
+                if !(0.0..=1.0).contains(&x) {
+                    return 0.0;
+                }
+                let pi = std::f64::consts::PI;
+                height
+                    * match shape {
+                        BumpShape::Cosine => 0.5 * (1.0 - (2.0 * pi * x).cos()),
+                        BumpShape::HalfSine => (pi * x).sin(),
+                        BumpShape::Trapezoid => (4.0 * x).min(1.0).min(4.0 * (1.0 - x)),
+                    }
+            }
+        }
+    }
+
+    /// The displacement just before time `t` (differs from [`RoadProfile::height_at`] only at a step).
+    pub fn height_before(&self, t: f64) -> f64 {
+        match *self {
+            RoadProfile::Step { height, at } => {
+                if t > at {
+                    height
+                } else {
+                    0.0
+                }
+            }
+            _ => self.height_at(t),
+        }
+    }
+
+    /// Times where the profile jumps (a step), for an exact discretisation.
+    pub fn jumps(&self) -> Vec<f64> {
+        match *self {
+            RoadProfile::Step { at, .. } => vec![at],
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// A road: the profile under each side (a single profile drives both).
+#[derive(Clone, PartialEq, Debug)]
+pub struct Road {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+    /// Under the left (or only) wheel.
+    pub left: RoadProfile,
+    /// Under the right wheel.
+    pub right: RoadProfile,
+}

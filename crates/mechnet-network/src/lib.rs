@@ -14,7 +14,10 @@ mod reduce;
 mod suggest;
 pub mod units;
 
-pub use ir::{Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Vehicle, VehicleModel};
+pub use ir::{
+    BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile,
+    Vehicle, VehicleModel,
+};
 pub use lower::{Lowered, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};
 

@@ -10,7 +10,10 @@ use mechnet_syntax::{Code, Diagnostic, Span, parse_quantity};
 use num_traits::Signed;
 use petgraph::graph::{NodeIndex, UnGraph};
 
-use crate::ir::{Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Vehicle, VehicleModel};
+use crate::ir::{
+    BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile,
+    Vehicle, VehicleModel,
+};
 use crate::suggest::closest;
 use crate::units::{Dimension, format_si, resolve_quantity};
 
@@ -32,6 +35,8 @@ pub struct Lowered {
     pub networks: Vec<Network>,
     /// Vehicles whose fields resolved, in source order.
     pub vehicles: Vec<Vehicle>,
+    /// Roads that resolved, in source order.
+    pub roads: Vec<Road>,
 }
 
 /// What a name refers to.
@@ -43,6 +48,8 @@ enum Entry {
     Network(usize),
     /// Index into the file's items.
     Vehicle(usize),
+    /// Index into the file's items.
+    Road(usize),
     /// Declared, but unusable because of an earlier error (already reported).
     Broken,
 }
@@ -89,9 +96,19 @@ pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnost
             _ => None,
         })
         .collect();
+    let mut roads: Vec<Road> = Vec::new();
+    for (i, item) in file.items.iter().enumerate() {
+        if let Item::Road(r) = item
+            && matches!(l.names.get(r.name.name.as_str()), Some((Entry::Road(j), _)) if *j == i)
+            && let Some(road) = l.road(r, &roads)
+        {
+            roads.push(road);
+        }
+    }
     let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
     networks.sort_by_key(|(i, _)| *i);
-    let lowered = Lowered { parameters: l.params, networks: networks.into_iter().map(|(_, n)| n).collect(), vehicles };
+    let lowered =
+        Lowered { parameters: l.params, networks: networks.into_iter().map(|(_, n)| n).collect(), vehicles, roads };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     (lowered, diags)
@@ -135,6 +152,7 @@ impl<'a> Lowerer<'a> {
                 },
                 Item::Network(_) => Entry::Network(index),
                 Item::Vehicle(_) => Entry::Vehicle(index),
+                Item::Road(_) => Entry::Road(index),
             };
             self.names.insert(&name.name, (entry, name.span));
         }
@@ -220,8 +238,12 @@ impl<'a> Lowerer<'a> {
             let index = match self.names.get(o.name.as_str()) {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
-                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_)), _)) => {
-                    let what = if matches!(entry, Entry::Vehicle(_)) { "vehicle" } else { "network" };
+                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_)), _)) => {
+                    let what = match entry {
+                        Entry::Vehicle(_) => "vehicle",
+                        Entry::Road(_) => "road",
+                        _ => "network",
+                    };
                     self.diags.push(
                         fail(format!("`{}` is a {what}, not a parameter", o.name))
                             .with_help("--set changes parameters only"),
@@ -616,7 +638,7 @@ impl<'a> Lowerer<'a> {
                     *ok = false;
                 }
                 Some((Entry::Broken, _)) => *ok = false,
-                Some((Entry::Vehicle(_), _)) => {
+                Some((Entry::Vehicle(_) | Entry::Road(_), _)) => {
                     self.diags.push(
                         Diagnostic::new(
                             Code::WrongKind,
@@ -681,8 +703,12 @@ impl<'a> Lowerer<'a> {
                     (ElementValue::Param(*i), p.value.clone(), p.dimension, Some((p.span, p.name.clone())))
                 }
                 Some((Entry::Broken, _)) => return None,
-                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_)), _)) => {
-                    let what = if matches!(entry, Entry::Vehicle(_)) { "vehicle" } else { "network" };
+                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_)), _)) => {
+                    let what = match entry {
+                        Entry::Vehicle(_) => "vehicle",
+                        Entry::Road(_) => "road",
+                        _ => "network",
+                    };
                     self.diags.push(
                         Diagnostic::new(
                             Code::WrongKind,
@@ -790,6 +816,200 @@ fn fields_of(model: VehicleModel) -> &'static [(&'static str, FieldKind, Option<
 }
 
 impl Lowerer<'_> {
+    /// A road declaration: a profile, or `sides(left = …, right = …)` of earlier roads.
+    fn road(&mut self, r: &ast::Road, earlier: &[Road]) -> Option<Road> {
+        let kinds = "`flat`, `step(height, at)`, `bump(height, length, speed, at, shape)`, `sides(left, right)`, or an earlier road";
+        let mut args: HashMap<&str, &Value> = HashMap::new();
+        for (k, v) in &r.args {
+            if args.insert(k.name.as_str(), v).is_some() {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        format!("argument `{}` is given twice", k.name),
+                        k.span,
+                        "again",
+                    )
+                    .with_help("give each argument once"),
+                );
+                return None;
+            }
+        }
+        let allowed: &[&str] = match r.kind.name.as_str() {
+            "flat" => &[],
+            "step" => &["height", "at"],
+            "bump" => &["height", "length", "speed", "at", "shape"],
+            "sides" => &["left", "right"],
+            _ => &[],
+        };
+        for (k, _) in &r.args {
+            if !allowed.contains(&k.name.as_str()) {
+                let help = match closest(&k.name, allowed.iter().copied()) {
+                    Some(c) => format!("did you mean `{c}`?"),
+                    None => format!(
+                        "`{}` takes {}",
+                        r.kind.name,
+                        if allowed.is_empty() { "no arguments".to_owned() } else { allowed.join(", ") }
+                    ),
+                };
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("`{}` has no argument `{}`", r.kind.name, k.name),
+                        k.span,
+                        "unknown argument",
+                    )
+                    .with_help(help),
+                );
+                return None;
+            }
+        }
+        let road_named = |this: &mut Self, v: &Value| -> Option<(RoadProfile, RoadProfile)> {
+            match v {
+                Value::Name(id) if id.name == "flat" => Some((RoadProfile::Flat, RoadProfile::Flat)),
+                Value::Name(id) => match earlier.iter().find(|e| e.name == id.name) {
+                    Some(e) => Some((e.left, e.right)),
+                    None => {
+                        this.diags.push(
+                            Diagnostic::new(
+                                Code::UndefinedName,
+                                format!("no earlier road named `{}`", id.name),
+                                id.span,
+                                "not a road declared above",
+                            )
+                            .with_help("declare the road before the one that uses it, or write `flat`"),
+                        );
+                        None
+                    }
+                },
+                Value::Literal(q) => {
+                    this.diags.push(
+                        Diagnostic::new(Code::WrongKind, "a side takes a road, not a value", q.span, "a value")
+                            .with_help("name a road declared above, or `flat`"),
+                    );
+                    None
+                }
+            }
+        };
+        let (left, right) = match r.kind.name.as_str() {
+            "flat" => (RoadProfile::Flat, RoadProfile::Flat),
+            "step" => {
+                let height = self.road_quantity(r, &args, "height", Dimension::LENGTH, None)?;
+                let at = self.road_quantity(r, &args, "at", Dimension::TIME, Some(0.0))?;
+                let p = RoadProfile::Step { height, at };
+                (p, p)
+            }
+            "bump" => {
+                let height = self.road_quantity(r, &args, "height", Dimension::LENGTH, None)?;
+                let length = self.road_quantity(r, &args, "length", Dimension::LENGTH, None)?;
+                let speed = self.road_quantity(r, &args, "speed", Dimension::VELOCITY, None)?;
+                let at = self.road_quantity(r, &args, "at", Dimension::TIME, Some(0.0))?;
+                let shape = match args.get("shape") {
+                    None => BumpShape::Cosine,
+                    Some(Value::Name(id)) if id.name == "cosine" => BumpShape::Cosine,
+                    Some(Value::Name(id)) if id.name == "half_sine" => BumpShape::HalfSine,
+                    Some(Value::Name(id)) if id.name == "trapezoid" => BumpShape::Trapezoid,
+                    Some(v) => {
+                        self.diags.push(
+                            Diagnostic::new(Code::UndefinedName, "no such bump shape", v.span(), "unknown shape")
+                                .with_help("the shapes are `cosine`, `half_sine` and `trapezoid`"),
+                        );
+                        return None;
+                    }
+                };
+                if length <= 0.0 || speed <= 0.0 {
+                    self.diags.push(
+                        Diagnostic::new(Code::BadValue, "a bump's length and speed must be positive", r.span, "here")
+                            .with_help("give the bump a positive length and speed"),
+                    );
+                    return None;
+                }
+                let p = RoadProfile::Bump { height, length, speed, at, shape };
+                (p, p)
+            }
+            "sides" => {
+                let side = |this: &mut Self, key: &str| match args.get(key) {
+                    Some(v) => road_named(this, v).map(|(l, _)| l),
+                    None => Some(RoadProfile::Flat),
+                };
+                (side(self, "left")?, side(self, "right")?)
+            }
+            other => match earlier.iter().find(|e| e.name == other) {
+                Some(e) if r.args.is_empty() => (e.left, e.right),
+                _ => {
+                    let help = match closest(other, ["flat", "step", "bump", "sides"]) {
+                        Some(c) => format!("did you mean `{c}`?"),
+                        None => format!("a road is {kinds}"),
+                    };
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::UndefinedName,
+                            format!("no road profile named `{other}`"),
+                            r.kind.span,
+                            "unknown profile",
+                        )
+                        .with_help(help),
+                    );
+                    return None;
+                }
+            },
+        };
+        Some(Road { name: r.name.name.clone(), span: r.span, left, right })
+    }
+
+    /// A road argument's SI value, checked for dimension; `default` when absent (else required).
+    fn road_quantity(
+        &mut self,
+        r: &ast::Road,
+        args: &HashMap<&str, &Value>,
+        key: &str,
+        need: Dimension,
+        default: Option<f64>,
+    ) -> Option<f64> {
+        let Some(v) = args.get(key) else {
+            if default.is_none() {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::MissingField,
+                        format!("`{}` needs `{key}`", r.kind.name),
+                        r.kind.span,
+                        "incomplete",
+                    )
+                    .with_help(format!("add `{key} = …` to the arguments")),
+                );
+            }
+            return default;
+        };
+        let (value, dim) = match v {
+            Value::Literal(q) => self.resolve(q)?,
+            Value::Name(id) => match self.names.get(id.name.as_str()) {
+                Some((Entry::Param(i), _)) => (self.params[*i].value.clone(), self.params[*i].dimension),
+                Some((Entry::Broken, _)) => return None,
+                _ => {
+                    self.undefined_parameter(
+                        id,
+                        format!("write a value such as `{}`", if need == Dimension::TIME { "1 s" } else { "0.05 m" }),
+                    );
+                    return None;
+                }
+            },
+        };
+        if let Some(d) = dim
+            && d != need
+        {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("`{key}` needs {}, but the value is {}", need.describe(), d.describe()),
+                    v.span(),
+                    format!("expected {}", need.describe()),
+                )
+                .with_help(format!("write `{key}` in a unit of {}", need.describe())),
+            );
+            return None;
+        }
+        Some(num_traits::ToPrimitive::to_f64(&value).unwrap_or(f64::NAN))
+    }
+
     /// Reports a name that should be a parameter but is not declared, suggesting a close one.
     fn undefined_parameter(&mut self, id: &ast::Ident, otherwise: String) {
         let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {

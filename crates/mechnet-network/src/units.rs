@@ -36,6 +36,8 @@ impl Dimension {
     pub const LENGTH: Dimension = Dimension::new(0, 1, 0);
     /// Time, s.
     pub const TIME: Dimension = Dimension::new(0, 0, 1);
+    /// Velocity, m/s.
+    pub const VELOCITY: Dimension = Dimension::new(0, 1, -1);
     /// Moment of inertia, kg·m².
     pub const MOMENT_OF_INERTIA: Dimension = Dimension::new(1, 2, 0);
 
@@ -62,6 +64,7 @@ impl Dimension {
             (Dimension::MASS, "a mass or inertance (kg)"),
             (Dimension::LENGTH, "a length (m)"),
             (Dimension::TIME, "a time (s)"),
+            (Dimension::VELOCITY, "a speed (m/s)"),
             (Dimension::MOMENT_OF_INERTIA, "a moment of inertia (kg*m^2)"),
         ];
         match named.iter().find(|(d, _)| *d == self) {

@@ -22,6 +22,8 @@ pub enum Item {
     Network(Network),
     /// `vehicle NAME = MODEL { key = value … }`
     Vehicle(Vehicle),
+    /// `road NAME = KIND(key = value, …)`
+    Road(Road),
 }
 
 impl Item {
@@ -31,6 +33,7 @@ impl Item {
             Item::Param(p) => &p.name,
             Item::Network(n) => &n.name,
             Item::Vehicle(v) => &v.name,
+            Item::Road(r) => &r.name,
         }
     }
 
@@ -40,6 +43,7 @@ impl Item {
             Item::Param(_) => "parameter",
             Item::Network(_) => "network",
             Item::Vehicle(_) => "vehicle",
+            Item::Road(_) => "road",
         }
     }
 }
@@ -174,6 +178,19 @@ pub struct Vehicle {
     pub model: Ident,
     /// `key = value` lines, in order.
     pub fields: Vec<Field>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `road NAME = KIND(key = value, …)` or `road NAME = OTHER`: a road profile.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Road {
+    /// The road's name.
+    pub name: Ident,
+    /// `step`, `bump`, `sides`, `flat`, or another road's name.
+    pub kind: Ident,
+    /// `key = value` arguments, in order (empty without parentheses).
+    pub args: Vec<(Ident, Value)>,
     /// The whole declaration.
     pub span: Span,
 }

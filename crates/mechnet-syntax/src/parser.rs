@@ -333,7 +333,7 @@ impl<'s> Parser<'s> {
     }
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
-        let expected = "a declaration (`param`, `network` or `vehicle`)";
+        let expected = "a declaration (`param`, `network`, `vehicle` or `road`)";
         let Some((rest, kw)) = self.ident(i) else {
             return Err(self.unexpected(i, expected));
         };
@@ -341,6 +341,7 @@ impl<'s> Parser<'s> {
             "param" => self.param(i, rest).map(|(r, p)| (r, Item::Param(p))),
             "network" => self.network(i, rest).map(|(r, n)| (r, Item::Network(n))),
             "vehicle" => self.vehicle(i, rest).map(|(r, v)| (r, Item::Vehicle(v))),
+            "road" => self.road(i, rest).map(|(r, v)| (r, Item::Road(v))),
             _ => Err(self.unexpected(i, expected)),
         }
     }
@@ -382,6 +383,39 @@ impl<'s> Parser<'s> {
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the network declaration")?;
         Ok((i, Network { name, body, span }))
+    }
+
+    fn road(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Road> {
+        let (i, name) = self.declared_name(ws(i), "a road name after `road`")?;
+        self.item_name = Some(name.clone());
+        let (i, _) = self.expect_punct(ws(i), "=", "after the road name")?;
+        let (mut i, kind) = self.expect_ident(ws(i), "a road profile such as `step(…)` or `bump(…)`")?;
+        let mut args = Vec::new();
+        if let Some(rest) = inline_ws(i).strip_prefix('(') {
+            let mut j = ws(rest);
+            if let Some(r) = j.strip_prefix(')') {
+                i = r;
+            } else {
+                loop {
+                    let (r, key) = self.expect_ident(j, "an argument name such as `height`")?;
+                    let (r, _) = self.expect_punct(ws(r), "=", "after the argument name")?;
+                    let (r, value) = self.value(ws(r), "a value such as `0.05 m`, or a name")?;
+                    args.push((key, value));
+                    let r = ws(r);
+                    if let Some(r) = r.strip_prefix(',') {
+                        j = ws(r);
+                    } else if let Some(r) = r.strip_prefix(')') {
+                        i = r;
+                        break;
+                    } else {
+                        return Err(self.unexpected(r, "`,` or `)` in the road's arguments"));
+                    }
+                }
+            }
+        }
+        let span = self.span(start, i);
+        let (i, ()) = self.end_of_line(i, "the road declaration")?;
+        Ok((i, Road { name, kind, args, span }))
     }
 
     fn vehicle(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Vehicle> {

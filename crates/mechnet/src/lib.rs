@@ -17,6 +17,7 @@
 mod analysis;
 mod render;
 pub mod report;
+mod simulation;
 
 pub use analysis::{
     AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, VehicleReport, analyze, default_responses,
@@ -25,14 +26,20 @@ pub use mechnet_algebra as algebra;
 pub use mechnet_eval as eval;
 pub use mechnet_network::{
     Admittance, Element, ElementKind, ElementValue, Form, Lowered, Network, Override, Parameter, ReduceOptions,
-    Reduction, Structure, SymbolicAdmittance, Vehicle, VehicleModel, lower, reduce, units,
+    Reduction, Road, RoadProfile, Structure, SymbolicAdmittance, Vehicle, VehicleModel, lower, reduce, units,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
 pub use mechnet_vehicle::{StateSpace, build as build_vehicle};
+pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
 
 /// The f64 matrix type of state-space models.
 pub type Matrix = mechnet_vehicle::Matrix;
 pub use render::render_diagnostics;
+
+/// Parses a lone quantity such as `5s` or `25 kN/m` (for command-line values).
+pub fn ast_quantity(text: &str) -> Result<ast::Quantity, Diagnostic> {
+    mechnet_syntax::parse_quantity(text)
+}
 
 /// The language's keywords: item keywords, and the words that are keywords in context.
 pub fn ast_keywords() -> impl Iterator<Item = &'static str> {
@@ -100,12 +107,19 @@ pub struct Module {
     pub networks: Vec<CompiledNetwork>,
     /// Every vehicle, in source order.
     pub vehicles: Vec<CompiledVehicle>,
+    /// Every road, in source order.
+    pub roads: Vec<Road>,
 }
 
 impl Module {
     /// The network with this name.
     pub fn network(&self, name: &str) -> Option<&CompiledNetwork> {
         self.networks.iter().find(|n| n.network.name == name)
+    }
+
+    /// The road with this name.
+    pub fn road(&self, name: &str) -> Option<&Road> {
+        self.roads.iter().find(|r| r.name == name)
     }
 
     /// The vehicle with this name.
@@ -166,7 +180,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
         }
     }
     if diagnostics.is_empty() {
-        Ok(Module { parameters: lowered.parameters, networks, vehicles })
+        Ok(Module { parameters: lowered.parameters, networks, vehicles, roads: lowered.roads })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
         Err(diagnostics)

@@ -1,0 +1,171 @@
+//! Time responses: exact discretisation of the LTI model for inputs that are linear between
+//! samples (a held step is one), and summaries of each output.
+//!
+//! Over a step h the augmented system d/dt (x, u, v) = ([A B 0; 0 0 I; 0 0 0]) (x, u, v), with
+//! v the input's slope, is exact for piecewise-linear inputs, so one matrix exponential gives
+//! x(t + h) = Φ x + Γ₀ u(t⁺) + Γ₁ (u((t + h)⁻) − u(t⁺)) with no approximation. A jump between
+//! two samples (a step at a time off the grid) splits that interval at the jump.
+
+use mechnet_vehicle::StateSpace;
+use nalgebra::{DMatrix, DVector};
+
+use serde::Serialize;
+
+/// How one output behaved.
+#[derive(Clone, Debug, Serialize)]
+pub struct Summary {
+    /// Largest value.
+    pub max: f64,
+    /// When.
+    pub max_time: f64,
+    /// Smallest (signed) value.
+    pub min: f64,
+    /// When.
+    pub min_time: f64,
+    /// Largest |y|.
+    pub peak: f64,
+    /// When.
+    pub peak_time: f64,
+    /// Root mean square over the samples.
+    pub rms: f64,
+    /// The value at the horizon.
+    #[serde(rename = "final")]
+    pub final_value: f64,
+    /// From when on |y − final| stays within 2 % of max(|final|, peak); `None` if it never does.
+    pub settling_time: Option<f64>,
+}
+
+/// One output's history and summary.
+#[derive(Clone, Debug, Serialize)]
+pub struct OutputHistory {
+    /// The output's name.
+    pub name: String,
+    /// Its summary.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// Samples, at the simulation's times.
+    #[serde(skip)]
+    pub y: Vec<f64>,
+}
+
+/// A simulation's sample times and the chosen outputs.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// Sample times, s: 0, dt, 2 dt, … up to the horizon.
+    pub t: Vec<f64>,
+    /// The outputs asked for.
+    pub outputs: Vec<OutputHistory>,
+}
+
+/// Writes the input vector just after (`right`) or just before time `t` into the slice.
+pub type InputFn<'a> = &'a dyn Fn(f64, bool, &mut [f64]);
+
+/// Discrete transition for step `h`: (Φ, Γ₀, Γ₁).
+fn discretise(ss: &StateSpace, h: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let (n, m) = (ss.a.nrows(), ss.b.ncols());
+    let mut f = DMatrix::<f64>::zeros(n + 2 * m, n + 2 * m);
+    f.view_mut((0, 0), (n, n)).copy_from(&(&ss.a * h));
+    f.view_mut((0, n), (n, m)).copy_from(&(&ss.b * h));
+    for i in 0..m {
+        f[(n + i, n + m + i)] = 1.0; // u̇ = v, with v scaled by h below
+    }
+    let e = f.exp();
+    let phi = e.view((0, 0), (n, n)).into_owned();
+    let g0 = e.view((0, n), (n, m)).into_owned();
+    let g1 = e.view((0, n + m), (n, m)).into_owned();
+    (phi, g0, g1)
+}
+
+/// Simulates from rest for `until` seconds with sample step `dt`. `input(t, right)` gives the
+/// inputs just after (`right`) or just before t; `jumps` are the times where they jump.
+pub fn simulate(ss: &StateSpace, input: InputFn, jumps: &[f64], until: f64, dt: f64, outputs: &[usize]) -> Simulation {
+    let steps = (until / dt).round().max(1.0) as usize;
+    let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
+    let (phi, g0, g1) = discretise(ss, dt);
+    let (n, m) = (ss.a.nrows(), ss.b.ncols());
+    // Buffers reused for every step.
+    let (mut x, mut next) = (DVector::<f64>::zeros(n), DVector::<f64>::zeros(n));
+    let (mut u, mut u_end, mut du) = (DVector::<f64>::zeros(m), DVector::<f64>::zeros(m), DVector::<f64>::zeros(m));
+    let rows: Vec<(DVector<f64>, DVector<f64>, DVector<f64>)> = outputs
+        .iter()
+        .map(|&o| (ss.c.row(o).transpose(), ss.d.row(o).transpose(), ss.d_dot.row(o).transpose()))
+        .collect();
+    let mut y: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); outputs.len()];
+    for k in 0..=steps {
+        let tk = t[k];
+        input(tk, true, u.as_mut_slice());
+        if k < steps {
+            input(t[k + 1], false, u_end.as_mut_slice());
+        } else {
+            u_end.copy_from(&u);
+        }
+        du.copy_from(&u_end);
+        du -= &u;
+        for (hist, (c, d, d1)) in y.iter_mut().zip(&rows) {
+            hist.push(c.dot(&x) + d.dot(&u) + d1.dot(&du) / dt);
+        }
+        if k == steps {
+            break;
+        }
+        let inside = jumps.iter().any(|&j| j > tk + 1e-12 * dt && j < t[k + 1] - 1e-12 * dt);
+        if !inside {
+            next.gemv(1.0, &phi, &x, 0.0);
+            next.gemv(1.0, &g0, &u, 1.0);
+            next.gemv(1.0, &g1, &du, 1.0);
+            std::mem::swap(&mut x, &mut next);
+        } else {
+            // Split at each jump: exact on each piece.
+            let cuts: Vec<f64> =
+                jumps.iter().copied().filter(|&j| j > tk + 1e-12 * dt && j < t[k + 1] - 1e-12 * dt).collect();
+            let mut from = tk;
+            for &cut in cuts.iter().chain(std::iter::once(&t[k + 1])) {
+                let (p, a0, a1) = discretise(ss, cut - from);
+                input(from, true, u.as_mut_slice());
+                input(cut, false, u_end.as_mut_slice());
+                du.copy_from(&u_end);
+                du -= &u;
+                x = &p * &x + &a0 * &u + &a1 * &du;
+                from = cut;
+            }
+        }
+    }
+    let outputs = outputs
+        .iter()
+        .zip(y)
+        .map(|(&o, y)| OutputHistory { name: ss.outputs[o].clone(), summary: summarise(&t, &y), y })
+        .collect();
+    Simulation { t, outputs }
+}
+
+fn summarise(t: &[f64], y: &[f64]) -> Summary {
+    let arg = |better: fn(f64, f64) -> bool| {
+        let mut best = 0;
+        for i in 1..y.len() {
+            if better(y[i], y[best]) {
+                best = i;
+            }
+        }
+        best
+    };
+    let (imax, imin) = (arg(|a, b| a > b), arg(|a, b| a < b));
+    let ipeak = if y[imax].abs() >= y[imin].abs() { imax } else { imin };
+    let final_value = *y.last().expect("samples");
+    let band = 0.02 * final_value.abs().max(y[ipeak].abs());
+    let last_out = y.iter().rposition(|v| (v - final_value).abs() > band);
+    let settling_time = match last_out {
+        None => Some(0.0),
+        Some(i) if i + 1 < y.len() - 1 => Some(t[i + 1]),
+        Some(_) => None,
+    };
+    Summary {
+        max: y[imax],
+        max_time: t[imax],
+        min: y[imin],
+        min_time: t[imin],
+        peak: y[ipeak].abs(),
+        peak_time: t[ipeak],
+        rms: (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt(),
+        final_value,
+        settling_time,
+    }
+}

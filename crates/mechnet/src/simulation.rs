@@ -1,0 +1,104 @@
+//! Time simulation of vehicles over roads.
+
+use mechnet_eval::OutputHistory;
+use serde::Serialize;
+
+use crate::{CompiledVehicle, Module, Road, VehicleModel};
+
+/// What to simulate.
+#[derive(Clone, Debug)]
+pub struct SimulateOptions {
+    /// Vehicles.
+    pub vehicles: Vec<String>,
+    /// The road.
+    pub road: String,
+    /// Horizon, s.
+    pub until: f64,
+    /// Sample step, s.
+    pub dt: f64,
+    /// Outputs (empty: each model's defaults).
+    pub outputs: Vec<String>,
+}
+
+/// `{"simulations": [...]}`, the output of `mechnet simulate --json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct SimulationReport {
+    /// One per vehicle.
+    pub simulations: Vec<VehicleSimulation>,
+    /// Sample times, s (shared by every simulation).
+    #[serde(skip)]
+    pub t: Vec<f64>,
+}
+
+/// One vehicle over the road.
+#[derive(Clone, Debug, Serialize)]
+pub struct VehicleSimulation {
+    /// The vehicle.
+    pub vehicle: String,
+    /// The road.
+    pub road: String,
+    /// The chosen outputs.
+    pub outputs: Vec<OutputHistory>,
+}
+
+fn default_outputs(v: &CompiledVehicle) -> Vec<String> {
+    let names: &[&str] = match v.vehicle.model {
+        VehicleModel::QuarterCar => &["zs", "zs_acc", "zu", "travel", "tyre"],
+        VehicleModel::HalfCar => &["roll", "z", "travel_left", "travel_right"],
+    };
+    names.iter().map(|s| (*s).to_owned()).collect()
+}
+
+/// The model's inputs from the road: the left profile under a quarter car's wheel; each side
+/// under a half car's; no force or moment on the body.
+fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out: &mut [f64]) {
+    let at = |p: &crate::RoadProfile| if right { p.height_at(t) } else { p.height_before(t) };
+    out.fill(0.0);
+    out[0] = at(&road.left);
+    if v.vehicle.model == VehicleModel::HalfCar {
+        out[1] = at(&road.right);
+    }
+}
+
+/// Simulates each vehicle over the road from rest. Fails with a message naming what is missing.
+pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<SimulationReport, String> {
+    let road = module.road(&options.road).ok_or_else(|| {
+        let names: Vec<String> = module.roads.iter().map(|r| format!("`{}`", r.name)).collect();
+        format!(
+            "no road named `{}`; {}",
+            options.road,
+            if names.is_empty() {
+                "the file declares none".into()
+            } else {
+                format!("its roads are {}", names.join(", "))
+            }
+        )
+    })?;
+    if !(options.dt > 0.0 && options.until > 0.0 && options.until / options.dt <= 10_000_000.0) {
+        return Err("choose a positive step and horizon, with at most 10 000 000 steps".into());
+    }
+    let mut jumps: Vec<f64> = road.left.jumps().into_iter().chain(road.right.jumps()).collect();
+    jumps.sort_by(f64::total_cmp);
+    let mut simulations = Vec::new();
+    let mut t = Vec::new();
+    for name in &options.vehicles {
+        let v = module.vehicle(name).ok_or_else(|| format!("no vehicle named `{name}`"))?;
+        let ss = &v.model;
+        let wanted = if options.outputs.is_empty() { default_outputs(v) } else { options.outputs.clone() };
+        let mut idx = Vec::new();
+        for o in &wanted {
+            idx.push(ss.output(o).ok_or_else(|| {
+                format!(
+                    "vehicle `{name}` ({}) has no output `{o}`; its outputs are {}",
+                    v.vehicle.model.keyword(),
+                    ss.outputs.join(", ")
+                )
+            })?);
+        }
+        let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
+        let sim = mechnet_eval::simulate(ss, &input, &jumps, options.until, options.dt, &idx);
+        t = sim.t;
+        simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
+    }
+    Ok(SimulationReport { simulations, t })
+}
