@@ -61,6 +61,11 @@ pub fn f64_number(x: f64) -> String {
     if x != 0.0 && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
 }
 
+/// The nearest f64 to an exact rational.
+pub fn f64_from_rational(x: &num_rational::BigRational) -> f64 {
+    num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,9 +80,4 @@ mod tests {
         assert_eq!(ratio("c*s + k".into(), "s".into()), "(c*s + k) / s");
         assert_eq!(ratio("c".into(), "1".into()), "c");
     }
-}
-
-/// The nearest f64 to an exact rational.
-pub fn f64_from_rational(x: &num_rational::BigRational) -> f64 {
-    num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
 }
