@@ -60,6 +60,9 @@ struct SimulateArgs {
     /// Write the histories as CSV: a time column, then one column per vehicle and output.
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
+    /// Write the histories as an SVG plot, a panel per output, the vehicles overlaid.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -298,6 +301,11 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         outputs: args.outputs.clone(),
     };
     let report = mechnet::simulate(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
+    if let Some(path) = &args.plot {
+        let svg = plot::time_svg(&report).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
+        std::fs::write(path, svg)
+            .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
+    }
     if let Some(path) = &args.csv {
         let mut csv = String::from("t");
         for s in &report.simulations {

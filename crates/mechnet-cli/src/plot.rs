@@ -1,4 +1,5 @@
-//! Bode-magnitude plots as SVG: a panel per response, every vehicle overlaid.
+//! Plots as SVG: Bode magnitudes (a panel per response) and time histories (a panel per
+//! output), every vehicle overlaid.
 
 use mechnet::VehicleReport;
 use plotters::prelude::*;
@@ -79,6 +80,78 @@ pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
                     .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
                     .map_err(|e| e.to_string())?
                     .label(*name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .border_style(BLACK)
+                .background_style(WHITE.mix(0.85))
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}
+
+/// An SVG with one panel per output of a simulation, every vehicle overlaid.
+pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
+    let mut names: Vec<String> = Vec::new();
+    for s in &report.simulations {
+        for o in &s.outputs {
+            if !names.contains(&o.name) {
+                names.push(o.name.clone());
+            }
+        }
+    }
+    if names.is_empty() || report.t.is_empty() {
+        return Err("there is nothing to plot".into());
+    }
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 300 * names.len() as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let panels = root.split_evenly((names.len(), 1));
+        let (t0, t1) = (report.t[0], *report.t.last().expect("samples"));
+        for (panel, name) in panels.iter().zip(&names) {
+            let series: Vec<(&str, &[f64])> = report
+                .simulations
+                .iter()
+                .filter_map(|s| Some((s.vehicle.as_str(), s.outputs.iter().find(|o| &o.name == name)?.y.as_slice())))
+                .collect();
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (_, y) in &series {
+                for v in y.iter().filter(|v| v.is_finite()) {
+                    lo = lo.min(*v);
+                    hi = hi.max(*v);
+                }
+            }
+            if !lo.is_finite() {
+                (lo, hi) = (-1.0, 1.0);
+            }
+            let pad = ((hi - lo) * 0.08).max(1e-12);
+            let mut chart = ChartBuilder::on(panel)
+                .caption(format!("{name} over road {}", report.simulations[0].road), ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(80)
+                .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc("time (s)")
+                .y_desc(format!("{name} ({})", unit(name)))
+                .draw()
+                .map_err(|e| e.to_string())?;
+            for (i, (vehicle, y)) in series.iter().enumerate() {
+                let color = Palette99::pick(i).to_rgba();
+                chart
+                    .draw_series(LineSeries::new(
+                        report.t.iter().copied().zip(y.iter().copied()),
+                        color.stroke_width(2),
+                    ))
+                    .map_err(|e| e.to_string())?
+                    .label(*vehicle)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
             }
             chart

@@ -256,3 +256,40 @@ fn simulate_reports_json_histories_and_csv() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn simulate_plot_is_a_well_formed_svg() {
+    let svg = Path::new(env!("CARGO_TARGET_TMPDIR")).join("fig14.svg");
+    let _ = std::fs::remove_file(&svg);
+    stdout(&[
+        "simulate",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_quarter",
+        "--vehicle",
+        "series_quarter",
+        "--road",
+        "hump",
+        "--until",
+        "3s",
+        "--output",
+        "zs",
+        "--output",
+        "zs_acc",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let mut reader = quick_xml::Reader::from_str(&text);
+    reader.config_mut().check_end_names = true;
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(_) => {}
+            Err(e) => panic!("malformed SVG: {e}"),
+        }
+    }
+    for label in ["base_quarter", "series_quarter", "time (s)", "zs (m)", "zs_acc (m/s²)", "over road hump"] {
+        assert!(text.contains(label), "missing {label}");
+    }
+}
