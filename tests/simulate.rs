@@ -99,7 +99,7 @@ fn smooth_bumps_follow_the_continuous_response() {
         },
     )
     .unwrap();
-    let road = m.road("r").unwrap().left;
+    let road = m.road("r").unwrap().left.clone();
     let ss = &m.vehicle("base_quarter").unwrap().model;
     let truth = rk4(ss, &|t| vec![road.height_at(t), 0.0], 1e-3, 3000, 20, 0);
     let got = &r.simulations[0].outputs[0];
@@ -153,4 +153,60 @@ fn bad_requests_are_named() {
     };
     assert!(simulate(&m, &opts("nope", "zs")).unwrap_err().contains("no road named `nope`"));
     assert!(simulate(&m, &opts("hump", "roll")).unwrap_err().contains("has no output `roll`"));
+}
+
+#[test]
+fn iso8608_roads_have_the_class_variance_and_are_reproducible() {
+    let src = "road c = iso8608(class = C, speed = 20 m/s, duration = 10 s, seed = 7)\n\
+               road c_again = iso8608(class = C, speed = 20 m/s, duration = 10 s, seed = 7)\n\
+               road c_other = iso8608(class = C, speed = 20 m/s, duration = 10 s, seed = 8)\n\
+               road d = iso8608(class = D, speed = 20 m/s, duration = 10 s, seed = 7)\n";
+    let m = compile(src);
+    let p = |name: &str| m.road(name).unwrap().left.clone();
+    let sample = |r: &mechnet::RoadProfile| (0..200_000).map(|k| r.height_at(k as f64 * 5e-5)).collect::<Vec<_>>();
+    let (c, again, other, d) = (sample(&p("c")), sample(&p("c_again")), sample(&p("c_other")), sample(&p("d")));
+    assert_eq!(c, again, "the same seed gives the same road");
+    assert_ne!(c, other, "another seed gives another road");
+    let var = |y: &[f64]| y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64;
+    // The profile is periodic over its 10 s, so its variance over that span is Σ aᵢ²/2 …
+    let mechnet::RoadProfile::Random { harmonics, .. } = p("c") else { panic!() };
+    let sum: f64 = harmonics.iter().map(|(_, a, _)| a * a / 2.0).sum();
+    assert!((var(&c) - sum).abs() < 1e-3 * sum, "{} vs {sum}", var(&c));
+    // The spectrum: the Fourier amplitude of the sampled road at n = 0.1, 0.5 and 2 cycles/m
+    // is √(2·Gd(n)·Δn) with Gd(n) = Gd(n₀)·(n/n₀)⁻², Gd(n₀) = 256e-6 m³ for class C, n₀ = 0.1.
+    let (speed, dn) = (20.0, 1.0 / 200.0);
+    for n in [0.1f64, 0.5, 2.0] {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (k, z) in c.iter().enumerate() {
+            let x = speed * k as f64 * 5e-5;
+            re += z * (2.0 * std::f64::consts::PI * n * x).cos();
+            im += z * (2.0 * std::f64::consts::PI * n * x).sin();
+        }
+        let amplitude = 2.0 * re.hypot(im) / c.len() as f64;
+        let want = (2.0 * 256e-6 * (n / 0.1).powi(-2) * dn).sqrt();
+        assert!((amplitude - want).abs() < 1e-6 * want, "at {n} cycles/m: {amplitude} vs {want}");
+    }
+    // Each class has 4× the previous one's Gd: twice the RMS.
+    assert!((var(&d) / var(&c) - 4.0).abs() < 1e-9);
+}
+
+#[test]
+fn vehicles_run_over_random_roads() {
+    let src = format!("{FILE}\nroad r = iso8608(class = C, speed = 20 m/s, duration = 10 s, seed = 7)\n");
+    let m = compile(&src);
+    let r = simulate(
+        &m,
+        &SimulateOptions {
+            vehicles: vec!["base_quarter".into(), "parallel_quarter".into()],
+            road: "r".into(),
+            until: 10.0,
+            dt: 1e-3,
+            outputs: vec!["zs_acc".into()],
+        },
+    )
+    .unwrap();
+    for s in &r.simulations {
+        let o = &s.outputs[0];
+        assert!(o.summary.rms > 0.1 && o.summary.rms < 100.0, "{}: {}", s.vehicle, o.summary.rms);
+    }
 }

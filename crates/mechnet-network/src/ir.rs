@@ -229,7 +229,7 @@ pub enum BumpShape {
 }
 
 /// One wheel's road displacement as a function of time, SI.
-#[derive(Clone, Copy, PartialEq, Debug)]
+#[derive(Clone, PartialEq, Debug)]
 pub enum RoadProfile {
     /// Zero.
     Flat,
@@ -253,12 +253,23 @@ pub enum RoadProfile {
         /// Its shape.
         shape: BumpShape,
     },
+    /// A random road (ISO 8608) at constant speed: Σ aᵢ cos(2π nᵢ V t + φᵢ).
+    Random {
+        /// (spatial frequency nᵢ in cycles/m, amplitude aᵢ in m, phase φᵢ).
+        harmonics: Vec<(f64, f64, f64)>,
+        /// m/s.
+        speed: f64,
+    },
 }
 
 impl RoadProfile {
     /// The displacement at time `t`; at a step's time, the value just after it.
     pub fn height_at(&self, t: f64) -> f64 {
         match *self {
+            RoadProfile::Random { ref harmonics, speed } => {
+                let x = speed * t;
+                harmonics.iter().map(|&(n, a, phase)| a * (2.0 * std::f64::consts::PI * n * x + phase).cos()).sum()
+            }
             RoadProfile::Flat => 0.0,
             RoadProfile::Step { height, at } => {
                 if t >= at {
@@ -304,6 +315,48 @@ impl RoadProfile {
             RoadProfile::Step { at, .. } => vec![at],
             _ => Vec::new(),
         }
+    }
+}
+
+/// The ISO 8608 classes A–H: the degree of roughness Gd(n₀) at n₀ = 0.1 cycles/m, in m³
+/// (geometric mean of each class; ISO 8608:2016, Table 1).
+pub const ISO_8608_GD: [(char, f64); 8] = [
+    ('A', 16e-6),
+    ('B', 64e-6),
+    ('C', 256e-6),
+    ('D', 1024e-6),
+    ('E', 4096e-6),
+    ('F', 16384e-6),
+    ('G', 65536e-6),
+    ('H', 262144e-6),
+];
+
+impl RoadProfile {
+    /// An ISO 8608 road of class `gd` (Gd(n₀) in m³) driven at `speed` for `duration`, by
+    /// harmonic superposition: Gd(n) = Gd(n₀)·(n/n₀)⁻² at the multiples of Δn = 1/(V·duration)
+    /// in 0.011 … 2.83 cycles/m (so the road repeats after `duration`), aᵢ = √(2·Gd(nᵢ)·Δn), phases uniform from a seeded generator,
+    /// so that the profile's variance is Σ aᵢ²/2 ≈ ∫ Gd(n) dn.
+    pub fn iso8608(gd: f64, speed: f64, duration: f64, seed: u64) -> RoadProfile {
+        let dn = 1.0 / (speed * duration);
+        let (n_min, n_max) = (0.011f64.max(dn), 2.83);
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut uniform = move || {
+            // xorshift64*: a small, well-distributed generator, reproducible from the seed.
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        // Whole multiples of Δn, so the profile repeats exactly over the duration.
+        let (first, last) = ((n_min / dn).ceil() as usize, (n_max / dn).floor() as usize);
+        let harmonics = (first..=last.max(first))
+            .map(|k| {
+                let n = k as f64 * dn;
+                let g = gd * (n / 0.1).powi(-2);
+                (n, (2.0 * g * dn).sqrt(), 2.0 * std::f64::consts::PI * uniform())
+            })
+            .collect();
+        RoadProfile::Random { harmonics, speed }
     }
 }
 

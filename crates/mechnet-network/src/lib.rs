@@ -15,8 +15,8 @@ mod suggest;
 pub mod units;
 
 pub use ir::{
-    BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile,
-    Vehicle, VehicleModel,
+    BumpShape, Element, ElementKind, ElementValue, Form, ISO_8608_GD, Network, Node, Parameter, PolyTerm, Road,
+    RoadProfile, Vehicle, VehicleModel,
 };
 pub use lower::{Lowered, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};

@@ -839,6 +839,7 @@ impl Lowerer<'_> {
             "step" => &["height", "at"],
             "bump" => &["height", "length", "speed", "at", "shape"],
             "sides" => &["left", "right"],
+            "iso8608" => &["class", "speed", "duration", "seed"],
             _ => &[],
         };
         for (k, _) in &r.args {
@@ -867,7 +868,7 @@ impl Lowerer<'_> {
             match v {
                 Value::Name(id) if id.name == "flat" => Some((RoadProfile::Flat, RoadProfile::Flat)),
                 Value::Name(id) => match earlier.iter().find(|e| e.name == id.name) {
-                    Some(e) => Some((e.left, e.right)),
+                    Some(e) => Some((e.left.clone(), e.right.clone())),
                     None => {
                         this.diags.push(
                             Diagnostic::new(
@@ -896,7 +897,7 @@ impl Lowerer<'_> {
                 let height = self.road_quantity(r, &args, "height", Dimension::LENGTH, None)?;
                 let at = self.road_quantity(r, &args, "at", Dimension::TIME, Some(0.0))?;
                 let p = RoadProfile::Step { height, at };
-                (p, p)
+                (p.clone(), p)
             }
             "bump" => {
                 let height = self.road_quantity(r, &args, "height", Dimension::LENGTH, None)?;
@@ -924,7 +925,41 @@ impl Lowerer<'_> {
                     return None;
                 }
                 let p = RoadProfile::Bump { height, length, speed, at, shape };
-                (p, p)
+                (p.clone(), p)
+            }
+            "iso8608" => {
+                let gd = match args.get("class") {
+                    Some(Value::Name(id)) => crate::ISO_8608_GD
+                        .iter()
+                        .find(|(c, _)| id.name.len() == 1 && id.name.starts_with(*c))
+                        .map(|(_, g)| *g),
+                    _ => None,
+                };
+                let Some(gd) = gd else {
+                    let span = args.get("class").map_or(r.kind.span, |v| v.span());
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::BadValue,
+                            "an ISO 8608 road needs a class from A to H",
+                            span,
+                            "no such class",
+                        )
+                        .with_help("write `class = C` (A is the smoothest, H the roughest)"),
+                    );
+                    return None;
+                };
+                let speed = self.road_quantity(r, &args, "speed", Dimension::VELOCITY, None)?;
+                let duration = self.road_quantity(r, &args, "duration", Dimension::TIME, None)?;
+                let seed = self.road_quantity(r, &args, "seed", Dimension::NONE, Some(1.0))?;
+                if speed <= 0.0 || duration <= 0.0 || seed < 0.0 || seed.fract() != 0.0 || speed * duration > 1e6 {
+                    self.diags.push(
+                        Diagnostic::new(Code::BadValue, "an ISO 8608 road needs a positive speed and duration and a whole seed", r.span, "here")
+                            .with_help("e.g. `iso8608(class = C, speed = 20 m/s, duration = 10 s, seed = 7)`; the road may be at most 1000 km"),
+                    );
+                    return None;
+                }
+                let p = RoadProfile::iso8608(gd, speed, duration, seed as u64);
+                (p.clone(), p)
             }
             "sides" => {
                 let side = |this: &mut Self, key: &str| match args.get(key) {
@@ -934,7 +969,7 @@ impl Lowerer<'_> {
                 (side(self, "left")?, side(self, "right")?)
             }
             other => match earlier.iter().find(|e| e.name == other) {
-                Some(e) if r.args.is_empty() => (e.left, e.right),
+                Some(e) if r.args.is_empty() => (e.left.clone(), e.right.clone()),
                 _ => {
                     let help = match closest(other, ["flat", "step", "bump", "sides"]) {
                         Some(c) => format!("did you mean `{c}`?"),
