@@ -169,3 +169,12 @@ fn quarter_car_simulate_5s_1khz(bencher: divan::Bencher) {
 }
 
 const FSAE_WITH_VEHICLES: &str = include_str!("../networks/fsae.mnet");
+
+/// The ride-comfort index J1 of the quarter car (Lyapunov), in process.
+#[divan::bench]
+fn quarter_car_j1_index(bencher: divan::Bencher) {
+    let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
+    let ss = m.vehicle("q").unwrap().model.clone();
+    let y = ss.output("zs_acc").unwrap();
+    bencher.bench(|| mechnet::eval::white_road_rms(&ss, y, &[0], 5e-7, 25.0).unwrap());
+}

@@ -180,6 +180,7 @@ fn unknown_responses_name_the_vehicle_and_its_signals() {
         vehicles: vec!["q".into()],
         responses: vec![("zr".into(), "roll".into())],
         grid: FrequencyGrid::default(),
+        white_road: None,
     };
     let e = mechnet::analyze(&m, &o).unwrap_err();
     assert!(e.contains("vehicle `q` (quarter_car) has no response zr:roll"), "{e}");

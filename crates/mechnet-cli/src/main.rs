@@ -93,6 +93,13 @@ struct AnalyzeArgs {
     /// Also print each vehicle's state-space matrices.
     #[arg(long)]
     state_space: bool,
+    /// Road roughness κ in m³/cycle (e.g. 5e-7): report the indices J1 (RMS body acceleration)
+    /// and J3 (RMS dynamic tyre load) under a white-noise road velocity; needs --speed.
+    #[arg(long, requires = "speed")]
+    roughness: Option<f64>,
+    /// Speed for the white-road indices, e.g. `25` or `25 m/s`.
+    #[arg(long, requires = "roughness")]
+    speed: Option<String>,
 }
 
 #[derive(Args)]
@@ -220,9 +227,24 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
             .ok_or_else(|| Failure::BadInput(format!("error: --response {r}: write INPUT:OUTPUT, e.g. zr:zs_acc\n")))?;
         responses.push((i.to_owned(), o.to_owned()));
     }
-    let report =
-        mechnet::analyze(&module, &mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid })
-            .map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
+    let white_road = match (args.roughness, &args.speed) {
+        (Some(kappa), Some(v)) => {
+            let bad = |why: String| Failure::BadInput(format!("error: --speed {v}: {why}\n"));
+            let q = mechnet::ast_quantity(v).map_err(|d| bad(d.message))?;
+            let (value, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
+            if dim.is_some_and(|d| d != mechnet::units::Dimension::VELOCITY) {
+                return Err(bad("expected a speed, e.g. `25 m/s`".into()));
+            }
+            let speed = mechnet::algebra::display::f64_from_rational(&value);
+            if !(kappa > 0.0 && speed > 0.0) {
+                return Err(Failure::BadInput("error: --roughness and --speed must be positive\n".into()));
+            }
+            Some((kappa, speed))
+        }
+        _ => None,
+    };
+    let options = mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid, white_road };
+    let report = mechnet::analyze(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
     if let Some(path) = &args.plot {
         let svg = plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
         std::fs::write(path, svg)
@@ -241,6 +263,12 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         out.push_str(&format!("  {}\n", v.stability_detail.cause));
         for s in &v.struts {
             out.push_str(&format!("  strut {}: {}\n", s.name, verdict_text(&s.verdict)));
+        }
+        if let Some(ix) = &v.indices {
+            out.push_str(&format!(
+                "  white road (κ = {:e} m³/cycle, V = {} m/s): J1 = {:.6e} m/s² (RMS body acceleration), J3 = {:.6e} N (RMS dynamic tyre load)\n",
+                ix.kappa, ix.speed, ix.j1, ix.j3
+            ));
         }
         out.push_str("  poles (1/s)                       frequency   damping ratio\n");
         for p in v.poles.iter().filter(|p| p.im >= 0.0) {

@@ -293,3 +293,29 @@ fn simulate_plot_is_a_well_formed_svg() {
         assert!(text.contains(label), "missing {label}");
     }
 }
+
+#[test]
+fn analyze_reports_white_road_indices() {
+    let json = stdout(&[
+        "analyze",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_quarter",
+        "--roughness",
+        "5e-7",
+        "--speed",
+        "25 m/s",
+        "--json",
+        "--hz",
+        "1",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let ix = &v["vehicles"][0]["indices"];
+    assert_eq!((ix["kappa"].as_f64(), ix["speed"].as_f64()), (Some(5e-7), Some(25.0)));
+    assert!(ix["J1"].as_f64().unwrap() > 0.0 && ix["J3"].as_f64().unwrap() > 0.0);
+    let bad = mechnet()
+        .args(["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--roughness", "5e-7"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2), "--roughness needs --speed");
+}

@@ -4,11 +4,13 @@
 //! Routh–Hurwitz, Sturm sequences and gcds; floating point only locates poles and witnesses
 //! for display, and every witness of a negative verdict is checked exactly.
 
+mod indices;
 mod positive_real;
 mod response;
 mod simulate;
 mod stability;
 
+pub use indices::white_road_rms;
 pub use positive_real::{PositiveReal, Witness, positive_real};
 pub use response::{Response, frequency_response};
 pub use simulate::{InputFn, OutputHistory, Simulation, Summary, simulate};

@@ -59,6 +59,24 @@ pub struct AnalyzeOptions {
     pub responses: Vec<(String, String)>,
     /// Frequencies.
     pub grid: FrequencyGrid,
+    /// `(κ, V)`: compute the white-road indices for roughness κ (m³/cycle) at speed V (m/s).
+    pub white_road: Option<(f64, f64)>,
+}
+
+/// Performance indices under a white-noise road velocity (Smith & Wang 2004 scaling; see
+/// `mechnet_eval::white_road_rms`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Indices {
+    /// Road roughness κ, m³/cycle (two-sided).
+    pub kappa: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Ride comfort: RMS body acceleration, m/s².
+    #[serde(rename = "J1")]
+    pub j1: f64,
+    /// Tyre grip: RMS dynamic tyre load kt·(zu − zr), N (the left wheel of a half car).
+    #[serde(rename = "J3")]
+    pub j3: f64,
 }
 
 /// `{"networks": [...], "vehicles": [...]}`, the output of `mechnet analyze --json`.
@@ -100,6 +118,9 @@ pub struct VehicleReport {
     pub stability_detail: StabilityReport,
     /// The chosen responses.
     pub responses: Vec<Response>,
+    /// White-road indices, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub indices: Option<Indices>,
 }
 
 /// The default responses of a model.
@@ -150,6 +171,21 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
             struts.push(verdict(&v.vehicle.strut_right));
         }
         let detail = stability(&v.exact_state_matrix());
+        let indices = match options.white_road {
+            None => None,
+            Some((kappa, speed)) => {
+                let (acc, tyre, roads): (&str, &str, &[usize]) = match v.vehicle.model {
+                    crate::VehicleModel::QuarterCar => ("zs_acc", "tyre", &[0]),
+                    crate::VehicleModel::HalfCar => ("z_acc", "tyre_left", &[0, 1]),
+                };
+                let rms = |o: &str| {
+                    mechnet_eval::white_road_rms(ss, ss.output(o).expect("a model output"), roads, kappa, speed)
+                        .map_err(|e| format!("vehicle `{name}`: {e}"))
+                };
+                let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
+                Some(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
+            }
+        };
         vehicles.push(VehicleReport {
             name: name.clone(),
             model: v.vehicle.model.keyword(),
@@ -159,6 +195,7 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
             stability: detail.stability.as_str(),
             stability_detail: detail,
             responses,
+            indices,
         });
     }
     Ok(AnalyzeReport { networks, vehicles })
