@@ -14,7 +14,7 @@ use crate::ir::{
     BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile,
     Vehicle, VehicleModel,
 };
-use crate::suggest::closest;
+use crate::suggest::suggest;
 use crate::units::{Dimension, format_si, resolve_quantity};
 
 /// A `--set NAME=VALUE` override of a parameter's value; `value` may carry a unit.
@@ -52,6 +52,19 @@ enum Entry {
     Road(usize),
     /// Declared, but unusable because of an earlier error (already reported).
     Broken,
+}
+
+impl Entry {
+    /// What kind of declaration, in words.
+    fn word(self) -> &'static str {
+        match self {
+            Entry::Param(_) => "parameter",
+            Entry::Network(_) => "network",
+            Entry::Vehicle(_) => "vehicle",
+            Entry::Road(_) => "road",
+            Entry::Broken => "declaration",
+        }
+    }
 }
 
 /// The dimension each element's value must have.
@@ -239,11 +252,7 @@ impl<'a> Lowerer<'a> {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
                 Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_)), _)) => {
-                    let what = match entry {
-                        Entry::Vehicle(_) => "vehicle",
-                        Entry::Road(_) => "road",
-                        _ => "network",
-                    };
+                    let what = entry.word();
                     self.diags.push(
                         fail(format!("`{}` is a {what}, not a parameter", o.name))
                             .with_help("--set changes parameters only"),
@@ -252,13 +261,12 @@ impl<'a> Lowerer<'a> {
                 }
                 None => {
                     let names = self.params.iter().map(|p| p.name.as_str());
-                    let help = match closest(&o.name, names) {
-                        Some(c) => format!("did you mean `{c}`?"),
-                        None => format!(
+                    let help = suggest(&o.name, names, || {
+                        format!(
                             "the parameters are: {}",
                             self.params.iter().map(|p| format!("`{}`", p.name)).collect::<Vec<_>>().join(", ")
-                        ),
-                    };
+                        )
+                    });
                     self.diags.push(fail(format!("no parameter named `{}`", o.name)).with_help(help));
                     continue;
                 }
@@ -657,12 +665,9 @@ impl<'a> Lowerer<'a> {
                         .iter()
                         .filter(|i| matches!(i, Item::Network(_)))
                         .map(|i| i.name().name.as_str());
-                    let help = match closest(&id.name, networks) {
-                        Some(c) => format!("did you mean `{c}`?"),
-                        None => {
-                            format!("declare it with `network {} = …`, or use an element such as `spring(…)`", id.name)
-                        }
-                    };
+                    let help = suggest(&id.name, networks, || {
+                        format!("declare it with `network {} = …`, or use an element such as `spring(…)`", id.name)
+                    });
                     self.diags.push(
                         Diagnostic::new(
                             Code::UndefinedName,
@@ -704,11 +709,7 @@ impl<'a> Lowerer<'a> {
                 }
                 Some((Entry::Broken, _)) => return None,
                 Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_)), _)) => {
-                    let what = match entry {
-                        Entry::Vehicle(_) => "vehicle",
-                        Entry::Road(_) => "road",
-                        _ => "network",
-                    };
+                    let what = entry.word();
                     self.diags.push(
                         Diagnostic::new(
                             Code::WrongKind,
@@ -844,14 +845,13 @@ impl Lowerer<'_> {
         };
         for (k, _) in &r.args {
             if !allowed.contains(&k.name.as_str()) {
-                let help = match closest(&k.name, allowed.iter().copied()) {
-                    Some(c) => format!("did you mean `{c}`?"),
-                    None => format!(
+                let help = suggest(&k.name, allowed.iter().copied(), || {
+                    format!(
                         "`{}` takes {}",
                         r.kind.name,
                         if allowed.is_empty() { "no arguments".to_owned() } else { allowed.join(", ") }
-                    ),
-                };
+                    )
+                });
                 self.diags.push(
                     Diagnostic::new(
                         Code::UndefinedName,
@@ -971,10 +971,7 @@ impl Lowerer<'_> {
             other => match earlier.iter().find(|e| e.name == other) {
                 Some(e) if r.args.is_empty() => (e.left.clone(), e.right.clone()),
                 _ => {
-                    let help = match closest(other, ["flat", "step", "bump", "sides"]) {
-                        Some(c) => format!("did you mean `{c}`?"),
-                        None => format!("a road is {kinds}"),
-                    };
+                    let help = suggest(other, ["flat", "step", "bump", "sides"], || format!("a road is {kinds}"));
                     self.diags.push(
                         Diagnostic::new(
                             Code::UndefinedName,
@@ -1047,10 +1044,7 @@ impl Lowerer<'_> {
 
     /// Reports a name that should be a parameter but is not declared, suggesting a close one.
     fn undefined_parameter(&mut self, id: &ast::Ident, otherwise: String) {
-        let help = match closest(&id.name, self.params.iter().map(|p| p.name.as_str())) {
-            Some(c) => format!("did you mean `{c}`?"),
-            None => otherwise,
-        };
+        let help = suggest(&id.name, self.params.iter().map(|p| p.name.as_str()), || otherwise);
         self.diags.push(
             Diagnostic::new(Code::UndefinedName, format!("no parameter named `{}`", id.name), id.span, "not declared")
                 .with_help(help),
@@ -1062,10 +1056,9 @@ impl Lowerer<'_> {
             "quarter_car" => VehicleModel::QuarterCar,
             "half_car" => VehicleModel::HalfCar,
             other => {
-                let help = match closest(other, ["quarter_car", "half_car"]) {
-                    Some(c) => format!("did you mean `{c}`?"),
-                    None => "the models are `quarter_car` and `half_car`".to_owned(),
-                };
+                let help = suggest(other, ["quarter_car", "half_car"], || {
+                    "the models are `quarter_car` and `half_car`".to_owned()
+                });
                 self.diags.push(
                     Diagnostic::new(
                         Code::UndefinedName,
@@ -1086,14 +1079,13 @@ impl Lowerer<'_> {
         for f in &v.fields {
             let key = f.key.name.as_str();
             let Some(&(name, kind, _)) = table.iter().find(|(n, _, _)| *n == key) else {
-                let help = match closest(key, table.iter().map(|(n, _, _)| *n)) {
-                    Some(c) => format!("did you mean `{c}`?"),
-                    None => format!(
+                let help = suggest(key, table.iter().map(|(n, _, _)| *n), || {
+                    format!(
                         "a {} has the fields {}",
                         model.keyword(),
                         table.iter().map(|(n, _, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
-                    ),
-                };
+                    )
+                });
                 self.diags.push(
                     Diagnostic::new(
                         Code::UndefinedName,
@@ -1133,10 +1125,9 @@ impl Lowerer<'_> {
                         Some((Entry::Broken, _)) => ok = false,
                         _ => {
                             let networks = self.lowered.values().map(|n| n.name.as_str());
-                            let help = match closest(&id.name, networks) {
-                                Some(c) => format!("did you mean `{c}`?"),
-                                None => "name a network of this file, e.g. `strut = base`".to_owned(),
-                            };
+                            let help = suggest(&id.name, networks, || {
+                                "name a network of this file, e.g. `strut = base`".to_owned()
+                            });
                             self.diags.push(
                                 Diagnostic::new(
                                     Code::WrongKind,
