@@ -17,6 +17,33 @@ fn unit(signal: &str) -> &'static str {
     }
 }
 
+/// Draws one labelled line per series, in the palette's order, and the legend.
+fn overlay<'a, 'b, DB, X, Y, P>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    series: impl Iterator<Item = (&'b str, P)>,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+    P: Iterator<Item = (f64, f64)>,
+{
+    for (i, (name, points)) in series.enumerate() {
+        let color = Palette99::pick(i).to_rgba();
+        chart
+            .draw_series(LineSeries::new(points, color.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.85))
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
 /// An SVG with one panel per distinct response among the vehicles.
 pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
     let mut pairs: Vec<(String, String)> = Vec::new();
@@ -74,20 +101,7 @@ pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
                 .y_desc(format!("|{output}/{input}| (dB re 1 {}/{})", unit(output), unit(input)))
                 .draw()
                 .map_err(|e| e.to_string())?;
-            for (i, (name, pts)) in series.iter().enumerate() {
-                let color = Palette99::pick(i).to_rgba();
-                chart
-                    .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
-                    .map_err(|e| e.to_string())?
-                    .label(*name)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            }
-            chart
-                .configure_series_labels()
-                .border_style(BLACK)
-                .background_style(WHITE.mix(0.85))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            overlay(&mut chart, series.iter().map(|(name, pts)| (*name, pts.iter().copied())))?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
@@ -143,23 +157,10 @@ pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
                 .y_desc(format!("{name} ({})", unit(name)))
                 .draw()
                 .map_err(|e| e.to_string())?;
-            for (i, (vehicle, y)) in series.iter().enumerate() {
-                let color = Palette99::pick(i).to_rgba();
-                chart
-                    .draw_series(LineSeries::new(
-                        report.t.iter().copied().zip(y.iter().copied()),
-                        color.stroke_width(2),
-                    ))
-                    .map_err(|e| e.to_string())?
-                    .label(*vehicle)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            }
-            chart
-                .configure_series_labels()
-                .border_style(BLACK)
-                .background_style(WHITE.mix(0.85))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            overlay(
+                &mut chart,
+                series.iter().map(|(vehicle, y)| (*vehicle, report.t.iter().copied().zip(y.iter().copied()))),
+            )?;
         }
         root.present().map_err(|e| e.to_string())?;
     }
