@@ -15,6 +15,22 @@ fn mechnet() -> Command {
     c
 }
 
+/// The number of elements of a well-formed XML document (a full parse with matching end tags);
+/// panics on malformed XML.
+fn xml_elements(text: &str) -> usize {
+    let mut reader = quick_xml::Reader::from_str(text);
+    reader.config_mut().check_end_names = true;
+    let mut elements = 0;
+    loop {
+        match reader.read_event() {
+            Ok(quick_xml::events::Event::Eof) => return elements,
+            Ok(quick_xml::events::Event::Start(_) | quick_xml::events::Event::Empty(_)) => elements += 1,
+            Ok(_) => {}
+            Err(e) => panic!("malformed XML at {}: {e}", reader.buffer_position()),
+        }
+    }
+}
+
 fn stdout(args: &[&str]) -> String {
     let out = mechnet().args(args).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
@@ -178,19 +194,7 @@ fn plot_writes_a_well_formed_svg_with_series_and_axis_labels() {
     ]);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.trim_start().starts_with("<svg") && text.trim_end().ends_with("</svg>"));
-    // Well-formed XML: a full parse with matching end tags.
-    let mut reader = quick_xml::Reader::from_str(&text);
-    reader.config_mut().check_end_names = true;
-    let mut elements = 0;
-    loop {
-        match reader.read_event() {
-            Ok(quick_xml::events::Event::Eof) => break,
-            Ok(quick_xml::events::Event::Start(_) | quick_xml::events::Event::Empty(_)) => elements += 1,
-            Ok(_) => {}
-            Err(e) => panic!("malformed SVG at {}: {e}", reader.buffer_position()),
-        }
-    }
-    assert!(elements > 100, "a plot has axes, ticks, lines and labels");
+    assert!(xml_elements(&text) > 100, "a plot has axes, ticks, lines and labels");
     for label in ["base_quarter", "series_quarter", "frequency (Hz)", "zr → zs_acc", "zr → zs", "dB"] {
         assert!(text.contains(label), "missing {label}");
     }
@@ -280,15 +284,7 @@ fn simulate_plot_is_a_well_formed_svg() {
         svg.to_str().unwrap(),
     ]);
     let text = std::fs::read_to_string(&svg).unwrap();
-    let mut reader = quick_xml::Reader::from_str(&text);
-    reader.config_mut().check_end_names = true;
-    loop {
-        match reader.read_event() {
-            Ok(quick_xml::events::Event::Eof) => break,
-            Ok(_) => {}
-            Err(e) => panic!("malformed SVG: {e}"),
-        }
-    }
+    assert!(xml_elements(&text) > 100, "a plot has axes, ticks, lines and labels");
     for label in ["base_quarter", "series_quarter", "time (s)", "zs (m)", "zs_acc (m/s²)", "over road hump"] {
         assert!(text.contains(label), "missing {label}");
     }
