@@ -75,6 +75,17 @@ fn paper_struts_match_their_formulas_at_complex_points() {
     }
 }
 
+/// The bridge's five admittances at `s`: spring k, damper c, inerter b, spring k2, damper c.
+fn bridge_elements(v: &HashMap<&str, f64>, s: Complex64) -> [Complex64; 5] {
+    [
+        element("spring", v["k"], s),
+        element("damper", v["c"], s),
+        element("inerter", v["b"], s),
+        element("spring", v["k2"], s),
+        element("damper", v["c"], s),
+    ]
+}
+
 /// The bridge by hand: with y1 = top–n1, y2 = n1–bottom, y3 = top–n2, y4 = n2–bottom and
 /// y5 = n1–n2, the matrix-tree theorem gives
 /// Q = [y1 y2 (y3 + y4) + y3 y4 (y1 + y2) + y5 (y1 + y3)(y2 + y4)] / [(y1 + y2)(y3 + y4) + y5 (y1 + y2 + y3 + y4)].
@@ -107,13 +118,7 @@ fn bridge_matches_hand_derivation_and_nodal_solve() {
             ("k2", 1e3 + 1e5 * rand()),
         ]);
         let s = Complex64::new(-5.0 + 10.0 * rand(), 200.0 * rand());
-        let y = [
-            element("spring", vals["k"], s),
-            element("damper", vals["c"], s),
-            element("inerter", vals["b"], s),
-            element("spring", vals["k2"], s),
-            element("damper", vals["c"], s),
-        ];
+        let y = bridge_elements(&vals, s);
         let hand = bridge_by_hand(y);
         assert!(rel_err(eval_symbolic(&sym, &vals, s), hand) < 1e-9);
         // Nodes: top 0, bottom 1, n1 2, n2 3.
@@ -124,13 +129,7 @@ fn bridge_matches_hand_derivation_and_nodal_solve() {
     let v = values();
     for w in [0.3, 2.0, 31.4, 150.0, 2000.0] {
         let s = Complex64::new(0.0, w);
-        let y = [
-            element("spring", v["k"], s),
-            element("damper", v["c"], s),
-            element("inerter", v["b"], s),
-            element("spring", v["k2"], s),
-            element("damper", v["c"], s),
-        ];
+        let y = bridge_elements(&v, s);
         let got = bridge.reduction.admittance.exact.eval(s);
         assert!(rel_err(got, bridge_by_hand(y)) < 1e-12, "at {w} rad/s");
     }

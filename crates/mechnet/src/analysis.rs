@@ -138,7 +138,9 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
         let n = module.network(name).expect("a strut of a compiled vehicle is compiled");
         NetworkVerdict { name: name.to_owned(), verdict: positive_real(&n.reduction.admittance.exact) }
     };
-    let networks = module.networks.iter().map(|n| verdict(&n.network.name)).collect();
+    let networks: Vec<NetworkVerdict> = module.networks.iter().map(|n| verdict(&n.network.name)).collect();
+    // A strut's verdict is its network's, computed once above.
+    let strut_verdict = |name: &str| networks.iter().find(|n| n.name == name).cloned().unwrap_or_else(|| verdict(name));
     let mut vehicles = Vec::new();
     for name in &options.vehicles {
         let Some(v) = module.vehicle(name) else {
@@ -166,9 +168,9 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
             };
             responses.push(frequency_response(ss, u, y, &options.grid.0));
         }
-        let mut struts = vec![verdict(&v.vehicle.strut_left)];
+        let mut struts = vec![strut_verdict(&v.vehicle.strut_left)];
         if v.vehicle.strut_right != v.vehicle.strut_left {
-            struts.push(verdict(&v.vehicle.strut_right));
+            struts.push(strut_verdict(&v.vehicle.strut_right));
         }
         let detail = stability(&v.exact_state_matrix());
         let indices = match options.white_road {
