@@ -200,11 +200,6 @@ impl<T: Scalar> Mat<T> {
 }
 
 impl QMat {
-    /// The entries as f64, row-major.
-    pub fn to_f64(&self) -> Vec<f64> {
-        self.data.iter().map(Scalar::to_f64).collect()
-    }
-
     /// The characteristic polynomial det(sI − A) with integer coefficients (scaled to be
     /// primitive with a positive leading coefficient), in O(n³) exact operations: reduction to
     /// upper Hessenberg form by exact similarity transforms, then the Hessenberg recurrence

@@ -39,10 +39,11 @@ pub enum ElementKind {
 impl ElementKind {
     /// The keyword.
     pub fn keyword(self) -> &'static str {
+        use mechnet_syntax::ast::ElementKind as Ast;
         match self {
-            ElementKind::Spring => "spring",
-            ElementKind::Damper => "damper",
-            ElementKind::Inerter => "inerter",
+            ElementKind::Spring => Ast::Spring.keyword(),
+            ElementKind::Damper => Ast::Damper.keyword(),
+            ElementKind::Inerter => Ast::Inerter.keyword(),
             ElementKind::Admittance => "admittance",
         }
     }
