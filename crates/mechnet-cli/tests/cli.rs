@@ -111,6 +111,10 @@ fn readme_starts_with_the_two_commands_and_the_first_one_works() {
     let commands: Vec<&str> = readme.lines().filter(|l| l.starts_with("cargo ")).take(2).collect();
     assert_eq!(commands.len(), 2, "README names its two commands");
     assert_eq!(commands[1], "cargo test --workspace");
+    let ci = std::fs::read_to_string(root().join(".ci/run")).unwrap();
+    for c in &commands {
+        assert!(ci.lines().any(|l| l.trim() == *c), "CI does not run the README's `{c}`");
+    }
     let args: Vec<&str> =
         commands[0].split(" -- ").nth(1).expect("cargo run --release -- ARGS").split_whitespace().collect();
     let out = stdout(&args);
