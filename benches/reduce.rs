@@ -33,7 +33,7 @@ fn ladder(n: usize) -> String {
 
 fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
     let parsed = mechnet::parse(src);
-    let (l, d) = mechnet::lower(&parsed.tree, &[]);
+    let (l, d) = mechnet::lower(&parsed.tree, &[], &mechnet::Files::new());
     assert!(d.is_empty());
     let net = l.networks.into_iter().find(|n| n.name == name).unwrap();
     (net, l.parameters)

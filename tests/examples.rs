@@ -22,7 +22,17 @@ fn files(dir: &Path, ext: &str) -> Vec<PathBuf> {
 }
 
 fn check(what: &str, src: &str) {
-    if let Err(d) = mechnet::compile(src, &mechnet::CompileOptions::default()) {
+    check_in(what, src, root())
+}
+
+/// Compiles `src` with the files it names read from `dir`.
+fn check_in(what: &str, src: &str, dir: &Path) {
+    let mut files = mechnet::Files::new();
+    for (path, _) in mechnet::file_references(src) {
+        let text = std::fs::read_to_string(dir.join(&path)).unwrap_or_else(|e| panic!("{what}: {path}: {e}"));
+        files.insert(path, text);
+    }
+    if let Err(d) = mechnet::compile(src, &mechnet::CompileOptions { files, ..Default::default() }) {
         panic!("{what} does not compile:\n{}", mechnet::render_diagnostics(&d, what, src));
     }
 }
@@ -45,7 +55,7 @@ fn every_network_file_compiles() {
     let all = files(&root().join("networks"), "mnet");
     assert!(all.len() >= 4);
     for path in all {
-        check(&path.display().to_string(), &std::fs::read_to_string(&path).unwrap());
+        check_in(&path.display().to_string(), &std::fs::read_to_string(&path).unwrap(), path.parent().unwrap());
     }
 }
 

@@ -210,3 +210,46 @@ fn vehicles_run_over_random_roads() {
         assert!(o.summary.rms > 0.1 && o.summary.rms < 100.0, "{}: {}", s.vehicle, o.summary.rms);
     }
 }
+
+#[test]
+fn logged_tables_are_linear_between_samples_and_integrated_exactly() {
+    // Kinks at 1.00025 s and 1.05025 s lie between the 1 ms samples (on the RK4 grid), so the
+    // simulation splits those intervals; the table is held at its ends.
+    let csv = "time,displacement\n0,0\n1.00025,0\n1.05025,0.05\n2,0.05\n2.5,0.02\n";
+    let ramp = |t: f64| {
+        let pts = [(0.0, 0.0), (1.00025, 0.0), (1.05025, 0.05), (2.0, 0.05), (2.5, 0.02)];
+        if t >= 2.5 {
+            return 0.02;
+        }
+        let i = pts.iter().rposition(|p| p.0 <= t).unwrap();
+        let ((t0, z0), (t1, z1)) = (pts[i], pts[i + 1]);
+        z0 + (z1 - z0) * (t - t0) / (t1 - t0)
+    };
+    let src = format!("{FILE}\nroad r = table(\"logged.csv\")\n");
+    let mut files = support::files_for(&src);
+    files.insert("logged.csv".into(), csv.into());
+    let m = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap();
+    let (dt, until) = (1e-3, 3.0);
+    for v in ["base_quarter", "series_quarter"] {
+        let options =
+            SimulateOptions { vehicles: vec![v.into()], road: "r".into(), until, dt, outputs: vec!["zs".into()] };
+        let got = &simulate(&m, &options).unwrap().simulations[0].outputs[0];
+        let ss = &m.vehicle(v).unwrap().model;
+        let truth = rk4(ss, &|t| vec![ramp(t), 0.0], dt, 3000, 20, ss.output("zs").unwrap());
+        for (k, (a, b)) in got.y.iter().zip(&truth).enumerate() {
+            assert!((a - b).abs() <= 1e-6 * got.summary.peak, "{v} at {} s: {a} vs {b}", k as f64 * dt);
+        }
+        if v == "base_quarter" {
+            // Held at the last sample: settling towards 0.02 m (the series layout still rings).
+            assert!((got.summary.final_value - 0.02).abs() < 1e-3, "{v}: {}", got.summary.final_value);
+        }
+    }
+    // Without the file's text, or with a bad row, compiling fails and names the file.
+    let files = support::files_for(&src);
+    let err = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap_err();
+    assert!(err[0].message.contains("`logged.csv` was not read"), "{}", err[0].message);
+    let mut files = support::files_for(&src);
+    files.insert("logged.csv".into(), "0,0\n0.5,oops\n".into());
+    let err = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap_err();
+    assert_eq!(err[0].message, "logged.csv: line 2: expected two numbers (time, displacement), found `0.5,oops`");
+}

@@ -37,6 +37,19 @@ pub fn nodal_admittance(nodes: usize, top: usize, bottom: usize, branches: &[(us
     Complex64::new(1.0, 0.0) / v[t]
 }
 
+/// The files a source names (logged roads), read from networks/ where the examples are; a
+/// name that is not there is left out.
+pub fn files_for(src: &str) -> mechnet::Files {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("networks");
+    let mut files = mechnet::Files::new();
+    for (path, _) in mechnet::file_references(src) {
+        if let Ok(text) = std::fs::read_to_string(dir.join(&path)) {
+            files.insert(path, text);
+        }
+    }
+    files
+}
+
 /// Evaluates a symbolic admittance at parameter values and `s`, in f64.
 pub fn eval_symbolic(sym: &SymbolicAdmittance, values: &HashMap<&str, f64>, s: Complex64) -> Complex64 {
     let eval = |p: &mechnet::algebra::MPoly| {
@@ -62,7 +75,8 @@ pub fn rel_err(a: Complex64, b: Complex64) -> f64 {
 
 /// Compiles source that must be valid.
 pub fn compile(src: &str) -> mechnet::Module {
-    match mechnet::compile(src, &mechnet::CompileOptions::default()) {
+    let files = files_for(src);
+    match mechnet::compile(src, &mechnet::CompileOptions { files, ..Default::default() }) {
         Ok(m) => m,
         Err(d) => panic!("{}\n{}", mechnet::render_diagnostics(&d, "test.mnet", src), src),
     }

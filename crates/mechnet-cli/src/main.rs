@@ -3,7 +3,7 @@
 
 mod plot;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
@@ -175,9 +175,53 @@ fn read_source(path: &PathBuf) -> Result<String, Failure> {
     })
 }
 
+/// Compiles a source read from `path`, first reading the files it names (relative paths are
+/// relative to the source's directory).
+fn compile_source(path: &Path, source: &str, mut options: CompileOptions) -> Result<mechnet::Module, Failure> {
+    let shown = path.display().to_string();
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut unreadable = Vec::new();
+    for (name, span) in mechnet::file_references(source) {
+        if options.files.contains_key(&name) {
+            continue;
+        }
+        match read_text(&dir.join(&name)) {
+            Ok(text) => {
+                options.files.insert(name, text);
+            }
+            Err(why) => unreadable.push(
+                mechnet::Diagnostic::new(mechnet::Code::Io, format!("cannot read `{name}`: {why}"), span, "this file")
+                    .with_help(format!(
+                        "a relative path is relative to {}",
+                        if dir.as_os_str().is_empty() {
+                            "the current directory".to_owned()
+                        } else {
+                            dir.display().to_string()
+                        }
+                    )),
+            ),
+        }
+    }
+    if !unreadable.is_empty() {
+        return Err(Failure::BadInput(mechnet::render_diagnostics(&unreadable, &shown, source)));
+    }
+    mechnet::compile(source, &options).map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, source)))
+}
+
+/// A file's text, within the source size limit.
+fn read_text(path: &Path) -> Result<String, String> {
+    let limit = mechnet::limits::MAX_SOURCE_BYTES as u64;
+    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
+    if meta.len() > limit {
+        return Err(format!("it is {} bytes long; mechnet reads files of at most {limit} bytes", meta.len()));
+    }
+    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    String::from_utf8(bytes)
+        .map_err(|e| format!("it is not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()))
+}
+
 fn compile(args: &CompileArgs) -> Result<String, Failure> {
     let source = read_source(&args.file)?;
-    let shown = args.file.display().to_string();
     // Check the names first, so that a typo is reported without reducing anything.
     let declared = mechnet::network_names(&source);
     for wanted in &args.networks {
@@ -194,9 +238,9 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
         overrides: args.overrides.clone(),
         numeric_only: args.numeric_only,
         networks: args.networks.clone(),
+        ..Default::default()
     };
-    let module = mechnet::compile(&source, &options)
-        .map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)))?;
+    let module = compile_source(&args.file, &source, options)?;
     if args.json {
         let report = CompileReport::new(&module, &args.networks);
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
@@ -210,10 +254,8 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
 
 fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     let source = read_source(&args.file)?;
-    let shown = args.file.display().to_string();
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
-    let module = mechnet::compile(&source, &options)
-        .map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)))?;
+    let module = compile_source(&args.file, &source, options)?;
     let grid = match (&args.hz, &args.hz_log) {
         (Some(h), _) => mechnet::FrequencyGrid::parse(h, false),
         (_, Some(h)) => mechnet::FrequencyGrid::parse(h, true),
@@ -317,10 +359,8 @@ fn duration(flag: &str, text: &str) -> Result<f64, Failure> {
 
 fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     let source = read_source(&args.file)?;
-    let shown = args.file.display().to_string();
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
-    let module = mechnet::compile(&source, &options)
-        .map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)))?;
+    let module = compile_source(&args.file, &source, options)?;
     let options = mechnet::SimulateOptions {
         vehicles: args.vehicles.clone(),
         road: args.road.clone(),

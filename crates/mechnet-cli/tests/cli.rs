@@ -319,3 +319,53 @@ fn analyze_reports_white_road_indices() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(2), "--roughness needs --speed");
 }
+
+#[test]
+fn table_roads_are_read_relative_to_the_network_file() {
+    // Run from elsewhere: `table("kerb.csv")` is found next to networks/fsae.mnet.
+    let file = root().join("networks/fsae.mnet");
+    let elsewhere = std::env::temp_dir();
+    let out = Command::cargo_bin("mechnet")
+        .unwrap()
+        .current_dir(&elsewhere)
+        .args(["simulate", file.to_str().unwrap(), "--vehicle", "base_quarter", "--road", "kerb", "--json"])
+        .args(["--output", "zs", "--until", "2s"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let zs = &v["simulations"][0]["outputs"][0];
+    // A 40 mm kerb: the body overshoots it, after the climb at 0.5 s.
+    let peak = zs["peak"].as_f64().unwrap();
+    assert!(peak > 0.04 && peak < 0.08, "{peak}");
+    assert!(zs["peak_time"].as_f64().unwrap() > 0.525);
+
+    // A missing table is bad input, shown at the path with the directory it was looked for in.
+    let dir = tempfile_dir("table");
+    let mnet = dir.join("t.mnet");
+    std::fs::write(&mnet, std::fs::read_to_string(&file).unwrap().replace("kerb.csv", "gone.csv")).unwrap();
+    let out = mechnet()
+        .args(["simulate", mnet.to_str().unwrap(), "--vehicle", "base_quarter", "--road", "kerb"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("error[io]: cannot read `gone.csv`"), "{err}");
+    assert!(err.contains("^^^^^^^^^^ this file"), "{err}");
+    // A malformed row names the file and line.
+    std::fs::write(dir.join("gone.csv"), "0,0\n0.1,0\n0.1,0.01\n").unwrap();
+    let out = mechnet()
+        .args(["simulate", mnet.to_str().unwrap(), "--vehicle", "base_quarter", "--road", "kerb"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("gone.csv: line 3: time 0.1 s does not increase"), "{err}");
+}
+
+/// A fresh directory under the system's temporary directory.
+fn tempfile_dir(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("mechnet-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}

@@ -77,8 +77,10 @@ fn discretise(ss: &StateSpace, h: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f
 }
 
 /// Simulates from rest for `until` seconds with sample step `dt`. `input(t, right)` gives the
-/// inputs just after (`right`) or just before t; `jumps` are the times where they jump.
-pub fn simulate(ss: &StateSpace, input: InputFn, jumps: &[f64], until: f64, dt: f64, outputs: &[usize]) -> Simulation {
+/// inputs just after (`right`) or just before t; `breaks` (sorted) are the times where they
+/// jump or change slope. An interval with a break inside is split there, so that every piece
+/// is exact; breaks on the sample grid cost nothing.
+pub fn simulate(ss: &StateSpace, input: InputFn, breaks: &[f64], until: f64, dt: f64, outputs: &[usize]) -> Simulation {
     let steps = (until / dt).round().max(1.0) as usize;
     let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
     let (phi, g0, g1) = discretise(ss, dt);
@@ -91,6 +93,7 @@ pub fn simulate(ss: &StateSpace, input: InputFn, jumps: &[f64], until: f64, dt: 
         .map(|&o| (ss.c.row(o).transpose(), ss.d.row(o).transpose(), ss.d_dot.row(o).transpose()))
         .collect();
     let mut y: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); outputs.len()];
+    let mut next_break = 0;
     for k in 0..=steps {
         let tk = t[k];
         input(tk, true, u.as_mut_slice());
@@ -107,16 +110,23 @@ pub fn simulate(ss: &StateSpace, input: InputFn, jumps: &[f64], until: f64, dt: 
         if k == steps {
             break;
         }
-        let inside = jumps.iter().any(|&j| j > tk + 1e-12 * dt && j < t[k + 1] - 1e-12 * dt);
-        if !inside {
+        // Breaks strictly inside (tk, tk+1), to within a billionth of a step.
+        let (lo, hi) = (tk + 1e-9 * dt, t[k + 1] - 1e-9 * dt);
+        while next_break < breaks.len() && breaks[next_break] <= lo {
+            next_break += 1;
+        }
+        let first_inside = next_break;
+        while next_break < breaks.len() && breaks[next_break] < hi {
+            next_break += 1;
+        }
+        let cuts = &breaks[first_inside..next_break];
+        if cuts.is_empty() {
             next.gemv(1.0, &phi, &x, 0.0);
             next.gemv(1.0, &g0, &u, 1.0);
             next.gemv(1.0, &g1, &du, 1.0);
             std::mem::swap(&mut x, &mut next);
         } else {
-            // Split at each jump: exact on each piece.
-            let cuts: Vec<f64> =
-                jumps.iter().copied().filter(|&j| j > tk + 1e-12 * dt && j < t[k + 1] - 1e-12 * dt).collect();
+            // Split at each break: exact on each piece.
             let mut from = tk;
             for &cut in cuts.iter().chain(std::iter::once(&t[k + 1])) {
                 let (p, a0, a1) = discretise(ss, cut - from);

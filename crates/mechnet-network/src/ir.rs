@@ -254,6 +254,12 @@ pub enum RoadProfile {
         /// Its shape.
         shape: BumpShape,
     },
+    /// A logged profile: (time s, displacement m) samples in increasing time, linear between
+    /// them, held at the first value before the first sample and at the last after the last.
+    Table {
+        /// The samples.
+        samples: Vec<(f64, f64)>,
+    },
     /// A random road (ISO 8608) at constant speed: Σ aᵢ cos(2π nᵢ V t + φᵢ).
     Random {
         /// (spatial frequency nᵢ in cycles/m, amplitude aᵢ in m, phase φᵢ).
@@ -272,6 +278,14 @@ impl RoadProfile {
                 harmonics.iter().map(|&(n, a, phase)| a * (2.0 * std::f64::consts::PI * n * x + phase).cos()).sum()
             }
             RoadProfile::Flat => 0.0,
+            RoadProfile::Table { ref samples } => {
+                let after = samples.partition_point(|&(ts, _)| ts <= t);
+                match (after.checked_sub(1).map(|i| samples[i]), samples.get(after)) {
+                    (None, Some(&(_, z))) | (Some((_, z)), None) => z,
+                    (Some((t0, z0)), Some(&(t1, z1))) => z0 + (z1 - z0) * (t - t0) / (t1 - t0),
+                    (None, None) => 0.0,
+                }
+            }
             RoadProfile::Step { height, at } => {
                 if t >= at {
                     height
@@ -310,10 +324,12 @@ impl RoadProfile {
         }
     }
 
-    /// Times where the profile jumps (a step), for an exact discretisation.
-    pub fn jumps(&self) -> Vec<f64> {
-        match *self {
-            RoadProfile::Step { at, .. } => vec![at],
+    /// Times where the profile jumps (a step) or changes slope (a table's samples), in
+    /// order: between them it is linear or smooth, so splitting the simulation there is exact.
+    pub fn breaks(&self) -> Vec<f64> {
+        match self {
+            RoadProfile::Step { at, .. } => vec![*at],
+            RoadProfile::Table { samples } => samples.iter().map(|&(t, _)| t).collect(),
             _ => Vec::new(),
         }
     }

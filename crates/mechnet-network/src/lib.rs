@@ -12,14 +12,16 @@ mod ir;
 mod lower;
 mod reduce;
 mod suggest;
+mod table;
 pub mod units;
 
 pub use ir::{
     BumpShape, Element, ElementKind, ElementValue, Form, ISO_8608_GD, Network, Node, Parameter, PolyTerm, Road,
     RoadProfile, Vehicle, VehicleModel,
 };
-pub use lower::{Lowered, Override, lower};
+pub use lower::{Files, Lowered, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};
+pub use table::{MAX_TABLE_ROWS, parse_table};
 
 use mechnet_algebra::BigRational;
 use num_traits::{ToPrimitive, Zero};

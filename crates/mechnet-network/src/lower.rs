@@ -85,8 +85,11 @@ fn quantity_name(kind: AstKind) -> &'static str {
 }
 
 /// Resolves a parsed file. Returns what resolved, and a diagnostic for everything that did not.
-pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnostic>) {
-    let mut l = Lowerer { file, names: HashMap::new(), params: Vec::new(), diags: Vec::new(), lowered: HashMap::new() };
+/// `files` holds the text of each file the source names (a road's `table("…")`), keyed by the
+/// path as written; reading them is the caller's job.
+pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowered, Vec<Diagnostic>) {
+    let mut l =
+        Lowerer { file, files, names: HashMap::new(), params: Vec::new(), diags: Vec::new(), lowered: HashMap::new() };
     l.declare();
     l.apply_overrides(overrides);
     let order = l.network_order();
@@ -127,8 +130,12 @@ pub fn lower(file: &ast::File, overrides: &[Override]) -> (Lowered, Vec<Diagnost
     (lowered, diags)
 }
 
+/// The text of files a source refers to, keyed by the path as written in the source.
+pub type Files = std::collections::BTreeMap<String, String>;
+
 struct Lowerer<'a> {
     file: &'a ast::File,
+    files: &'a Files,
     names: HashMap<&'a str, (Entry, Span)>,
     params: Vec<Parameter>,
     diags: Vec<Diagnostic>,
@@ -819,7 +826,7 @@ fn fields_of(model: VehicleModel) -> &'static [(&'static str, FieldKind, Option<
 impl Lowerer<'_> {
     /// A road declaration: a profile, or `sides(left = …, right = …)` of earlier roads.
     fn road(&mut self, r: &ast::Road, earlier: &[Road]) -> Option<Road> {
-        let kinds = "`flat`, `step(height, at)`, `bump(height, length, speed, at, shape)`, `sides(left, right)`, or an earlier road";
+        let kinds = "`flat`, `step(height, at)`, `bump(height, length, speed, at, shape)`, `iso8608(class, speed, duration, seed)`, `table(\"FILE.csv\")`, `sides(left, right)`, or an earlier road";
         let mut args: HashMap<&str, &Value> = HashMap::new();
         for (k, v) in &r.args {
             if args.insert(k.name.as_str(), v).is_some() {
@@ -843,6 +850,15 @@ impl Lowerer<'_> {
             "iso8608" => &["class", "speed", "duration", "seed"],
             _ => &[],
         };
+        if let Some((_, span)) = &r.path
+            && r.kind.name != "table"
+        {
+            self.diags.push(
+                Diagnostic::new(Code::WrongKind, format!("`{}` does not read a file", r.kind.name), *span, "a path")
+                    .with_help("only `table(\"FILE.csv\")` takes a file"),
+            );
+            return None;
+        }
         for (k, _) in &r.args {
             if !allowed.contains(&k.name.as_str()) {
                 let help = suggest(&k.name, allowed.iter().copied(), || {
@@ -961,6 +977,35 @@ impl Lowerer<'_> {
                 let p = RoadProfile::iso8608(gd, speed, duration, seed as u64);
                 (p.clone(), p)
             }
+            "table" => {
+                let Some((path, span)) = &r.path else {
+                    self.diags.push(
+                        Diagnostic::new(Code::MissingField, "`table` needs a file", r.kind.span, "no file")
+                            .with_help("write `table(\"logged.csv\")`: time and displacement columns, in s and m"),
+                    );
+                    return None;
+                };
+                let Some(text) = self.files.get(path) else {
+                    self.diags.push(
+                        Diagnostic::new(Code::Io, format!("the file `{path}` was not read"), *span, "not read")
+                            .with_help("the command line reads it relative to the .mnet file; a library caller passes its text in `CompileOptions::files`"),
+                    );
+                    return None;
+                };
+                match crate::table::parse_table(text) {
+                    Ok(samples) => {
+                        let p = RoadProfile::Table { samples };
+                        (p.clone(), p)
+                    }
+                    Err(why) => {
+                        self.diags.push(
+                            Diagnostic::new(Code::BadValue, format!("{path}: {why}"), *span, "in this file")
+                                .with_help("a table has a time column (s, increasing) and a displacement column (m)"),
+                        );
+                        return None;
+                    }
+                }
+            }
             "sides" => {
                 let side = |this: &mut Self, key: &str| match args.get(key) {
                     Some(v) => road_named(this, v).map(|(l, _)| l),
@@ -971,7 +1016,9 @@ impl Lowerer<'_> {
             other => match earlier.iter().find(|e| e.name == other) {
                 Some(e) if r.args.is_empty() => (e.left.clone(), e.right.clone()),
                 _ => {
-                    let help = suggest(other, ["flat", "step", "bump", "sides"], || format!("a road is {kinds}"));
+                    let help = suggest(other, ["flat", "step", "bump", "iso8608", "table", "sides"], || {
+                        format!("a road is {kinds}")
+                    });
                     self.diags.push(
                         Diagnostic::new(
                             Code::UndefinedName,

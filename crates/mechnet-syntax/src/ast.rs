@@ -189,6 +189,8 @@ pub struct Road {
     pub name: Ident,
     /// `step`, `bump`, `sides`, `flat`, or another road's name.
     pub kind: Ident,
+    /// A quoted file path given first, as in `table("logged.csv")`, without the quotes.
+    pub path: Option<(String, Span)>,
     /// `key = value` arguments, in order (empty without parentheses).
     pub args: Vec<(Ident, Value)>,
     /// The whole declaration.

@@ -38,6 +38,8 @@ pub enum Code {
     Limit,
     /// A `--set` override that names no parameter or cannot be applied.
     BadOverride,
+    /// A file the source names (a logged road) that cannot be read.
+    Io,
 }
 
 impl Code {
@@ -59,6 +61,7 @@ impl Code {
             Code::ReferenceCycle => "reference-cycle",
             Code::Limit => "limit",
             Code::BadOverride => "bad-override",
+            Code::Io => "io",
         }
     }
 }

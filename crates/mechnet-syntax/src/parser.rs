@@ -391,8 +391,18 @@ impl<'s> Parser<'s> {
         let (i, _) = self.expect_punct(ws(i), "=", "after the road name")?;
         let (mut i, kind) = self.expect_ident(ws(i), "a road profile such as `step(…)` or `bump(…)`")?;
         let mut args = Vec::new();
+        let mut path = None;
         if let Some(rest) = inline_ws(i).strip_prefix('(') {
             let mut j = ws(rest);
+            if j.starts_with('"') {
+                let (r, lit) = self.string(j)?;
+                path = Some(lit);
+                let r = ws(r);
+                j = match r.strip_prefix(',') {
+                    Some(r) => ws(r),
+                    None => r,
+                };
+            }
             if let Some(r) = j.strip_prefix(')') {
                 i = r;
             } else {
@@ -415,7 +425,7 @@ impl<'s> Parser<'s> {
         }
         let span = self.span(start, i);
         let (i, ()) = self.end_of_line(i, "the road declaration")?;
-        Ok((i, Road { name, kind, args, span }))
+        Ok((i, Road { name, kind, path, args, span }))
     }
 
     fn vehicle(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Vehicle> {
@@ -761,6 +771,22 @@ impl<'s> Parser<'s> {
         }
         groups.push(Group::new(kind, open));
         Ok(())
+    }
+
+    /// A `"…"` string on one line, without escapes; returns its text and span (quotes included).
+    fn string(&mut self, i: In<'s>) -> PResult<'s, (String, Span)> {
+        let body = &i[1..];
+        let end = body.find(['"', '\n']).filter(|&e| body.as_bytes()[e] == b'"');
+        let Some(end) = end else {
+            let span = self.span(i, &i[1..]);
+            return Err(Fail {
+                diagnostic: Diagnostic::new(Code::Syntax, "this string is not closed", span, "opened here")
+                    .with_help("close the path with `\"` on the same line"),
+                resume_at: None,
+            });
+        };
+        let rest = &body[end + 1..];
+        Ok((rest, (body[..end].to_owned(), self.span(i, rest))))
     }
 
     fn value(&mut self, i: In<'s>, what: &str) -> PResult<'s, Value> {

@@ -25,7 +25,7 @@ pub use analysis::{
 pub use mechnet_algebra as algebra;
 pub use mechnet_eval as eval;
 pub use mechnet_network::{
-    Admittance, Element, ElementKind, ElementValue, Form, Lowered, Network, Override, Parameter, ReduceOptions,
+    Admittance, Element, ElementKind, ElementValue, Files, Form, Lowered, Network, Override, Parameter, ReduceOptions,
     Reduction, Road, RoadProfile, Structure, SymbolicAdmittance, Vehicle, VehicleModel, lower, reduce, units,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
@@ -64,6 +64,9 @@ pub struct CompileOptions {
     pub numeric_only: bool,
     /// Reduce only these networks (all when empty); the whole file is still checked.
     pub networks: Vec<String>,
+    /// The text of each file the source names (`table("…")`), keyed by the path as written
+    /// (see [`file_references`]); this crate does no I/O.
+    pub files: Files,
 }
 
 /// A network together with its reduction.
@@ -128,6 +131,20 @@ impl Module {
     }
 }
 
+/// The files a source names (each road's `table("…")`), with the span of each path, in order:
+/// what a caller must read and pass in [`CompileOptions::files`].
+pub fn file_references(source: &str) -> Vec<(String, Span)> {
+    mechnet_syntax::parse(source)
+        .tree
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            ast::Item::Road(r) => r.path.clone(),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The names of the networks a source declares, in order (without resolving anything).
 pub fn network_names(source: &str) -> Vec<String> {
     mechnet_syntax::parse(source)
@@ -143,7 +160,7 @@ pub fn network_names(source: &str) -> Vec<String> {
 /// found (syntax errors and resolution errors alike), in source order.
 pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
     let parsed = mechnet_syntax::parse(source);
-    let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides);
+    let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides, &options.files);
     let mut diagnostics = parsed.diagnostics;
     diagnostics.extend(semantic);
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };

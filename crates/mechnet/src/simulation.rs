@@ -77,8 +77,8 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
     if !(options.dt > 0.0 && options.until > 0.0 && options.until / options.dt <= 10_000_000.0) {
         return Err("choose a positive step and horizon, with at most 10 000 000 steps".into());
     }
-    let mut jumps: Vec<f64> = road.left.jumps().into_iter().chain(road.right.jumps()).collect();
-    jumps.sort_by(f64::total_cmp);
+    let mut breaks: Vec<f64> = road.left.breaks().into_iter().chain(road.right.breaks()).collect();
+    breaks.sort_by(f64::total_cmp);
     let mut simulations = Vec::new();
     let mut t = Vec::new();
     for name in &options.vehicles {
@@ -96,7 +96,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
             })?);
         }
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &jumps, options.until, options.dt, &idx);
+        let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx);
         t = sim.t;
         simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
     }
