@@ -27,6 +27,27 @@ enum Command {
     Analyze(AnalyzeArgs),
     /// Time responses of vehicles over a road: peaks, RMS, settling; JSON or CSV histories.
     Simulate(SimulateArgs),
+    /// Run a file's `optimize` studies: the optimum parameters, the objective there, the
+    /// improvement over the declared values. Exits 1 when an optimum breaks a constraint.
+    Optimize(OptimizeArgs),
+}
+
+#[derive(Args)]
+struct OptimizeArgs {
+    /// The `.mnet` file.
+    file: PathBuf,
+    /// A study to run (repeatable; default: all of them).
+    #[arg(long = "study", value_name = "NAME")]
+    studies: Vec<String>,
+    /// Use this method instead of each study's own.
+    #[arg(long, value_parser = ["rsm", "direct"])]
+    method: Option<String>,
+    /// Override a parameter's value (repeatable); a varied parameter starts from it.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -129,6 +150,8 @@ fn parse_override(text: &str) -> Result<Override, String> {
 enum Failure {
     /// Bad input: the message is already rendered.
     BadInput(String),
+    /// The run worked but a check failed: the report to print.
+    CheckFailed(String),
 }
 
 fn main() -> ExitCode {
@@ -137,6 +160,7 @@ fn main() -> ExitCode {
         Command::Compile(args) => compile(&args),
         Command::Analyze(args) => analyze(&args),
         Command::Simulate(args) => simulate(&args),
+        Command::Optimize(args) => optimize(&args),
     };
     match result {
         Ok(out) => {
@@ -146,6 +170,10 @@ fn main() -> ExitCode {
         Err(Failure::BadInput(message)) => {
             eprint!("{message}");
             ExitCode::from(2)
+        }
+        Err(Failure::CheckFailed(out)) => {
+            print!("{out}");
+            ExitCode::from(1)
         }
     }
 }
@@ -177,7 +205,14 @@ fn read_source(path: &PathBuf) -> Result<String, Failure> {
 
 /// Compiles a source read from `path`, first reading the files it names (relative paths are
 /// relative to the source's directory).
-fn compile_source(path: &Path, source: &str, mut options: CompileOptions) -> Result<mechnet::Module, Failure> {
+fn compile_source(path: &Path, source: &str, options: CompileOptions) -> Result<mechnet::Module, Failure> {
+    let options = with_files(path, source, options)?;
+    let shown = path.display().to_string();
+    mechnet::compile(source, &options).map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, source)))
+}
+
+/// `options` with the text of every file the source names, read relative to its directory.
+fn with_files(path: &Path, source: &str, mut options: CompileOptions) -> Result<CompileOptions, Failure> {
     let shown = path.display().to_string();
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut unreadable = Vec::new();
@@ -205,7 +240,7 @@ fn compile_source(path: &Path, source: &str, mut options: CompileOptions) -> Res
     if !unreadable.is_empty() {
         return Err(Failure::BadInput(mechnet::render_diagnostics(&unreadable, &shown, source)));
     }
-    mechnet::compile(source, &options).map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, source)))
+    Ok(options)
 }
 
 /// A file's text, within the source size limit.
@@ -491,5 +526,97 @@ fn numeric_text(a: &mechnet::Admittance) -> String {
     } else {
         display::ratio(a.exact.num().display(), a.exact.den().display())
             + "\n         (exact integer coefficients: the monic form exceeds the range of f64)"
+    }
+}
+
+fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
+    let source = read_source(&args.file)?;
+    let shown = args.file.display().to_string();
+    let options =
+        with_files(&args.file, &source, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+    let request = mechnet::OptimizeOptions {
+        studies: args.studies.clone(),
+        method: args.method.as_deref().map(|m| if m == "rsm" { mechnet::Method::Rsm } else { mechnet::Method::Direct }),
+    };
+    let report = mechnet::optimize(&source, &options, &request).map_err(|e| match e {
+        mechnet::OptimizeError::Diagnostics(d) => Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)),
+        mechnet::OptimizeError::Request(m) => Failure::BadInput(format!("error: {m}\n")),
+    })?;
+    let out = if args.json {
+        serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
+    } else {
+        optimize_text(&report)
+    };
+    if report.studies.iter().all(|s| s.feasible) { Ok(out) } else { Err(Failure::CheckFailed(out)) }
+}
+
+fn optimize_text(report: &mechnet::OptimizeReport) -> String {
+    let g = six_digits;
+    let mut out = String::new();
+    for s in &report.studies {
+        out.push_str(&format!(
+            "study {} (vehicle {}, method {}): {} evaluations in {:.1} ms\n",
+            s.study,
+            s.vehicle,
+            s.method,
+            s.evaluations,
+            s.seconds * 1e3
+        ));
+        let width = s.variables.iter().map(|v| v.name.len()).max().unwrap_or(0).max(8);
+        out.push_str(&format!(
+            "  {:width$}  {:>12}  {:>12}  {:>12}  {:>12}\n",
+            "variable", "lower", "upper", "start", "optimum"
+        ));
+        for v in &s.variables {
+            out.push_str(&format!(
+                "  {:width$}  {:>12}  {:>12}  {:>12}  {:>12}\n",
+                v.name,
+                g(v.lower),
+                g(v.upper),
+                g(v.start),
+                g(v.optimum)
+            ));
+        }
+        let o = &s.objective;
+        out.push_str(&format!("  minimize {}: start {}, optimum {}", o.measure, g(o.start), g(o.optimum)));
+        if let Some(p) = o.predicted {
+            out.push_str(&format!(" (surface predicts {})", g(p)));
+        }
+        out.push_str(&format!(", improvement {:.2} %\n", o.improvement_percent.unwrap_or(0.0)));
+        for c in &s.constraints {
+            let limits = match (c.lower, c.upper) {
+                (Some(l), Some(u)) => format!("in {} .. {}", g(l), g(u)),
+                (Some(l), None) => format!(">= {}", g(l)),
+                (None, Some(u)) => format!("<= {}", g(u)),
+                (None, None) => String::new(),
+            };
+            out.push_str(&format!(
+                "  subject to {} {limits}: start {}, optimum {}",
+                c.measure,
+                g(c.start),
+                g(c.optimum)
+            ));
+            if let Some(p) = c.predicted {
+                out.push_str(&format!(" (surface predicts {})", g(p)));
+            }
+            out.push_str(if c.satisfied == Some(true) { ", satisfied\n" } else { ", VIOLATED\n" });
+        }
+        if !s.feasible {
+            out.push_str("  the optimum breaks a constraint: no point found satisfies them all\n");
+        }
+    }
+    out
+}
+
+/// Six significant digits: plain between 0.001 and 10⁶, in exponent form outside.
+fn six_digits(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if (1e-3..1e6).contains(&v.abs()) {
+        let decimals = (5 - v.abs().log10().floor() as i32).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.5e}")
     }
 }

@@ -389,3 +389,163 @@ pub struct Road {
     /// Under the right wheel.
     pub right: RoadProfile,
 }
+
+/// An optimisation study: vary some parameters of a vehicle within bounds to minimise one
+/// measure, keeping others within limits.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Study {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+    /// The vehicle whose parameters are varied.
+    pub vehicle: String,
+    /// The design variables.
+    pub vary: Vec<Variable>,
+    /// What to minimise.
+    pub objective: Measure,
+    /// What to keep within limits.
+    pub constraints: Vec<Constraint>,
+    /// How to search.
+    pub method: Method,
+    /// Simulation horizon for time-domain measures, s.
+    pub until: f64,
+    /// Simulation step, s.
+    pub dt: f64,
+    /// Road roughness κ for `J1`, `J3` and `white_rms`, m³/cycle (two-sided, Smith & Wang).
+    pub roughness: f64,
+    /// Speed for the white-road measures, m/s.
+    pub speed: f64,
+    /// Seed of the direct method's random starts.
+    pub seed: u64,
+    /// Number of starts of the direct method (the declared values first).
+    pub starts: usize,
+}
+
+/// A design variable: a parameter and the interval it may take.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Variable {
+    /// Index into the module's parameters.
+    pub parameter: usize,
+    /// Lower end, SI.
+    pub lower: BigRational,
+    /// Upper end, SI.
+    pub upper: BigRational,
+    /// Where it is named.
+    pub span: Span,
+}
+
+/// A measure bounded by limits, SI; either end may be open.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Constraint {
+    /// The measure.
+    pub measure: Measure,
+    /// Lower limit.
+    pub lower: Option<f64>,
+    /// Upper limit.
+    pub upper: Option<f64>,
+    /// The dimension the limits were written in, if they had units.
+    pub dimension: Option<Dimension>,
+}
+
+/// Something measured on a vehicle model.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Measure {
+    /// What.
+    pub kind: MeasureKind,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// The kinds of [`Measure`].
+#[derive(Clone, PartialEq, Debug)]
+pub enum MeasureKind {
+    /// A statistic of an output's time response over a road.
+    Time {
+        /// Which statistic.
+        statistic: Statistic,
+        /// The output.
+        output: String,
+        /// The road.
+        road: String,
+    },
+    /// Ride comfort: RMS body acceleration under a white road velocity.
+    J1,
+    /// Tyre grip: RMS dynamic tyre load under a white road velocity.
+    J3,
+    /// RMS of any output under a white road velocity.
+    WhiteRms {
+        /// The output.
+        output: String,
+    },
+    /// The largest gain |T(j2πf)| of a transfer path over a band of frequencies.
+    BandPeak {
+        /// The input.
+        input: String,
+        /// The output.
+        output: String,
+        /// Lower end, Hz.
+        from_hz: f64,
+        /// Upper end, Hz.
+        to_hz: f64,
+    },
+}
+
+/// A statistic of a time history (as `mechnet simulate` reports it).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Statistic {
+    /// Largest |y|.
+    Peak,
+    /// Largest y.
+    Max,
+    /// Smallest y.
+    Min,
+    /// Root mean square over the samples.
+    Rms,
+}
+
+impl Statistic {
+    /// The word used in the language.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Statistic::Peak => "peak",
+            Statistic::Max => "max",
+            Statistic::Min => "min",
+            Statistic::Rms => "rms",
+        }
+    }
+}
+
+impl std::fmt::Display for Measure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.kind {
+            MeasureKind::Time { statistic, output, road } => write!(f, "{}({output}, {road})", statistic.keyword()),
+            MeasureKind::J1 => write!(f, "J1"),
+            MeasureKind::J3 => write!(f, "J3"),
+            MeasureKind::WhiteRms { output } => write!(f, "white_rms({output})"),
+            MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
+                write!(f, "band_peak({input}:{output}, {from_hz} Hz .. {to_hz} Hz)")
+            }
+        }
+    }
+}
+
+/// How a study searches.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Method {
+    /// The paper's: an L27 design of experiments, quadratic response surfaces, SQP on them,
+    /// and the true model checked at the surfaces' optimum.
+    Rsm,
+    /// The true model, by multi-start COBYLA within the bounds.
+    Direct,
+}
+
+impl Method {
+    /// The word used in the language.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Method::Rsm => "rsm",
+            Method::Direct => "direct",
+        }
+    }
+}

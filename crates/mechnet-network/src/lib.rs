@@ -16,8 +16,8 @@ mod table;
 pub mod units;
 
 pub use ir::{
-    BumpShape, Element, ElementKind, ElementValue, Form, ISO_8608_GD, Network, Node, Parameter, PolyTerm, Road,
-    RoadProfile, Vehicle, VehicleModel,
+    BumpShape, Constraint, Element, ElementKind, ElementValue, Form, ISO_8608_GD, Measure, MeasureKind, Method,
+    Network, Node, Parameter, PolyTerm, Road, RoadProfile, Statistic, Study, Variable, Vehicle, VehicleModel,
 };
 pub use lower::{Files, Lowered, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};

@@ -1,6 +1,8 @@
 //! Lowering: names resolved in one namespace, parameters evaluated (with overrides), every
 //! network expanded into a validated two-terminal multigraph.
 
+mod study;
+
 use std::collections::HashMap;
 
 use mechnet_algebra::BigRational;
@@ -11,7 +13,7 @@ use num_traits::Signed;
 use petgraph::graph::{NodeIndex, UnGraph};
 
 use crate::ir::{
-    BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile,
+    BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile, Study,
     Vehicle, VehicleModel,
 };
 use crate::suggest::suggest;
@@ -37,6 +39,8 @@ pub struct Lowered {
     pub vehicles: Vec<Vehicle>,
     /// Roads that resolved, in source order.
     pub roads: Vec<Road>,
+    /// Optimisation studies that resolved, in source order.
+    pub studies: Vec<Study>,
 }
 
 /// What a name refers to.
@@ -50,6 +54,8 @@ enum Entry {
     Vehicle(usize),
     /// Index into the file's items.
     Road(usize),
+    /// Index into the file's items.
+    Study(usize),
     /// Declared, but unusable because of an earlier error (already reported).
     Broken,
 }
@@ -62,6 +68,7 @@ impl Entry {
             Entry::Network(_) => "network",
             Entry::Vehicle(_) => "vehicle",
             Entry::Road(_) => "road",
+            Entry::Study(_) => "study",
             Entry::Broken => "declaration",
         }
     }
@@ -121,10 +128,24 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
             roads.push(road);
         }
     }
+    let mut studies = Vec::new();
+    for (i, item) in file.items.iter().enumerate() {
+        if let Item::Optimize(s) = item
+            && matches!(l.names.get(s.name.name.as_str()), Some((Entry::Study(j), _)) if *j == i)
+            && let Some(study) = l.study(s, &vehicles, &roads)
+        {
+            studies.push(study);
+        }
+    }
     let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
     networks.sort_by_key(|(i, _)| *i);
-    let lowered =
-        Lowered { parameters: l.params, networks: networks.into_iter().map(|(_, n)| n).collect(), vehicles, roads };
+    let lowered = Lowered {
+        parameters: l.params,
+        networks: networks.into_iter().map(|(_, n)| n).collect(),
+        vehicles,
+        roads,
+        studies,
+    };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     (lowered, diags)
@@ -173,6 +194,7 @@ impl<'a> Lowerer<'a> {
                 Item::Network(_) => Entry::Network(index),
                 Item::Vehicle(_) => Entry::Vehicle(index),
                 Item::Road(_) => Entry::Road(index),
+                Item::Optimize(_) => Entry::Study(index),
             };
             self.names.insert(&name.name, (entry, name.span));
         }
@@ -258,7 +280,7 @@ impl<'a> Lowerer<'a> {
             let index = match self.names.get(o.name.as_str()) {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
-                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_)), _)) => {
+                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_)), _)) => {
                     let what = entry.word();
                     self.diags.push(
                         fail(format!("`{}` is a {what}, not a parameter", o.name))
@@ -653,7 +675,7 @@ impl<'a> Lowerer<'a> {
                     *ok = false;
                 }
                 Some((Entry::Broken, _)) => *ok = false,
-                Some((Entry::Vehicle(_) | Entry::Road(_), _)) => {
+                Some((Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_), _)) => {
                     self.diags.push(
                         Diagnostic::new(
                             Code::WrongKind,
@@ -715,7 +737,7 @@ impl<'a> Lowerer<'a> {
                     (ElementValue::Param(*i), p.value.clone(), p.dimension, Some((p.span, p.name.clone())))
                 }
                 Some((Entry::Broken, _)) => return None,
-                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_)), _)) => {
+                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_)), _)) => {
                     let what = entry.word();
                     self.diags.push(
                         Diagnostic::new(

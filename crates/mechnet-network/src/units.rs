@@ -19,7 +19,8 @@ pub struct Dimension {
 }
 
 impl Dimension {
-    const fn new(mass: i8, length: i8, time: i8) -> Dimension {
+    /// kg^mass · m^length · s^time.
+    pub const fn new(mass: i8, length: i8, time: i8) -> Dimension {
         Dimension { mass, length, time }
     }
     /// A pure number.

@@ -24,6 +24,8 @@ pub enum Item {
     Vehicle(Vehicle),
     /// `road NAME = KIND(key = value, …)`
     Road(Road),
+    /// `optimize NAME { key = term, … }`
+    Optimize(Study),
 }
 
 impl Item {
@@ -34,6 +36,7 @@ impl Item {
             Item::Network(n) => &n.name,
             Item::Vehicle(v) => &v.name,
             Item::Road(r) => &r.name,
+            Item::Optimize(o) => &o.name,
         }
     }
 
@@ -44,6 +47,7 @@ impl Item {
             Item::Network(_) => "network",
             Item::Vehicle(_) => "vehicle",
             Item::Road(_) => "road",
+            Item::Optimize(_) => "study",
         }
     }
 }
@@ -195,6 +199,75 @@ pub struct Road {
     pub args: Vec<(Ident, Value)>,
     /// The whole declaration.
     pub span: Span,
+}
+
+/// `optimize NAME { key = term, … }`: an optimisation study over a vehicle's parameters.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Study {
+    /// The study's name.
+    pub name: Ident,
+    /// `key = term, term, …` lines, in order.
+    pub fields: Vec<StudyField>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// `key = term, term, …` inside a study, e.g. `vary = k, c` or `minimize = peak(zs, hump)`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct StudyField {
+    /// The key, e.g. `vary`.
+    pub key: Ident,
+    /// The comma-separated terms.
+    pub terms: Vec<StudyTerm>,
+    /// The whole line.
+    pub span: Span,
+}
+
+/// One term of a study field: a name, a quantity or a call such as `peak(zs, hump)`, with an
+/// optional limit (`in LO .. HI`, `<= HI`, `>= LO`).
+#[derive(Clone, PartialEq, Debug)]
+pub struct StudyTerm {
+    /// What the term is.
+    pub head: TermHead,
+    /// Its limit, if any.
+    pub limit: Option<Limit>,
+    /// The whole term.
+    pub span: Span,
+}
+
+/// The body of a [`StudyTerm`].
+#[derive(Clone, PartialEq, Debug)]
+pub enum TermHead {
+    /// A name: a parameter, a vehicle, a method, or a measure without arguments (`J1`).
+    Name(Ident),
+    /// A quantity such as `5 s`.
+    Quantity(Quantity),
+    /// `NAME(arg, …)`, e.g. `peak(zs, hump)` or `band_peak(zr:zs_acc, 1 Hz .. 20 Hz)`.
+    Call(Ident, Vec<CallArg>),
+}
+
+/// An argument of a call in a study.
+#[derive(Clone, PartialEq, Debug)]
+pub enum CallArg {
+    /// A name, e.g. an output or a road.
+    Name(Ident),
+    /// `INPUT:OUTPUT`, a transfer path.
+    Path(Ident, Ident),
+    /// `LO .. HI`, e.g. a frequency band.
+    Range(Quantity, Quantity),
+    /// A quantity.
+    Quantity(Quantity),
+}
+
+/// A limit on a study term.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Limit {
+    /// `in LO .. HI`.
+    Within(Quantity, Quantity),
+    /// `<= HI`.
+    AtMost(Quantity),
+    /// `>= LO`.
+    AtLeast(Quantity),
 }
 
 /// `key = value` inside a vehicle.

@@ -237,6 +237,12 @@ impl<'s> Parser<'s> {
         Ok((rest, id))
     }
 
+    /// Whether an item starts here: an item keyword not followed by `=` (inside a study,
+    /// `vehicle = …` is a field).
+    fn starts_item(&self, i: In<'s>) -> bool {
+        ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some_and(|rest| !inline_ws(rest).starts_with('=')))
+    }
+
     fn keyword(&self, i: In<'s>, kw: &str) -> Option<In<'s>> {
         let rest = i.strip_prefix(kw)?;
         (!rest.starts_with(is_ident_char)).then_some(rest)
@@ -281,7 +287,7 @@ impl<'s> Parser<'s> {
         let own = self.line_start(at);
         if own > item {
             let line = self.src[own..].trim_start_matches([' ', '\t']);
-            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
+            if self.starts_item(line) {
                 return own;
             }
         }
@@ -292,7 +298,7 @@ impl<'s> Parser<'s> {
                 Some(nl) => at += nl + 1,
             }
             let line = self.src[at..].trim_start_matches([' ', '\t']);
-            if ITEM_KEYWORDS.iter().any(|kw| self.keyword(line, kw).is_some()) {
+            if self.starts_item(line) {
                 return at;
             }
         }
@@ -333,7 +339,7 @@ impl<'s> Parser<'s> {
     }
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
-        let expected = "a declaration (`param`, `network`, `vehicle` or `road`)";
+        let expected = "a declaration (`param`, `network`, `vehicle`, `road` or `optimize`)";
         let Some((rest, kw)) = self.ident(i) else {
             return Err(self.unexpected(i, expected));
         };
@@ -342,6 +348,7 @@ impl<'s> Parser<'s> {
             "network" => self.network(i, rest).map(|(r, n)| (r, Item::Network(n))),
             "vehicle" => self.vehicle(i, rest).map(|(r, v)| (r, Item::Vehicle(v))),
             "road" => self.road(i, rest).map(|(r, v)| (r, Item::Road(v))),
+            "optimize" => self.study(i, rest).map(|(r, v)| (r, Item::Optimize(v))),
             _ => Err(self.unexpected(i, expected)),
         }
     }
@@ -433,40 +440,151 @@ impl<'s> Parser<'s> {
         self.item_name = Some(name.clone());
         let (i, _) = self.expect_punct(ws(i), "=", "after the vehicle name")?;
         let (i, model) = self.expect_ident(ws(i), "a vehicle model (`quarter_car` or `half_car`)")?;
-        let i = ws(i);
+        let (rest, (fields, span)) = self.block(start, ws(i), "vehicle", |this, line| {
+            let (rest, key) = this.expect_ident(line, "a field name such as `sprung_mass`")?;
+            let (rest, _) = this.expect_punct(ws(rest), "=", "after the field name")?;
+            let (rest, value) = this.value(ws(rest), "a value such as `63 kg`, a parameter or a network")?;
+            Ok((rest, Field { key, value, span: this.span(line, rest) }))
+        })?;
+        Ok((rest, Vehicle { name, model, fields, span }))
+    }
+
+    fn study(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Study> {
+        let (i, name) = self.declared_name(ws(i), "a study name after `optimize`")?;
+        self.item_name = Some(name.clone());
+        let (rest, (fields, span)) = self.block(start, ws(i), "study", |this, line| {
+            let (mut rest, key) = this.expect_ident(line, "a field name such as `vary` or `minimize`")?;
+            (rest, _) = this.expect_punct(ws(rest), "=", "after the field name")?;
+            let mut terms = Vec::new();
+            loop {
+                let (r, term) = this.study_term(inline_ws(rest))?;
+                terms.push(term);
+                match inline_ws(r).strip_prefix(',') {
+                    Some(r) => rest = r,
+                    None => {
+                        rest = r;
+                        break;
+                    }
+                }
+            }
+            Ok((rest, StudyField { key, terms, span: this.span(line, rest) }))
+        })?;
+        Ok((rest, Study { name, fields, span }))
+    }
+
+    /// `{`, then lines parsed by `line` until a `}` on its own line; returns them and the span
+    /// from `start` to the `}`.
+    fn block<T>(
+        &mut self,
+        start: In<'s>,
+        i: In<'s>,
+        what: &str,
+        mut line: impl FnMut(&mut Self, In<'s>) -> PResult<'s, T>,
+    ) -> PResult<'s, (Vec<T>, Span)> {
         let Some(rest) = i.strip_prefix('{') else {
-            return Err(self.unexpected(i, "`{` to start the vehicle's fields"));
+            return Err(self.unexpected(i, &format!("`{{` to start the {what}'s fields")));
         };
         let open_span = self.span(i, rest);
-        let (mut line, ()) = self.end_of_line(rest, "`{`")?;
-        let mut fields = Vec::new();
+        let (mut next, ()) = self.end_of_line(rest, "`{`")?;
+        let mut lines = Vec::new();
         loop {
-            let i = ws(line);
+            let i = ws(next);
             if let Some(rest) = i.strip_prefix('}') {
                 let span = self.span(start, rest);
-                let (rest, ()) = self.end_of_line(rest, "the vehicle declaration")?;
-                return Ok((rest, Vehicle { name, model, fields, span }));
+                let (rest, ()) = self.end_of_line(rest, &format!("the {what} declaration"))?;
+                return Ok((rest, (lines, span)));
             }
-            if i.is_empty() || ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some()) {
+            if i.is_empty() || self.starts_item(i) {
                 let (span, found) = self.next_token(i);
                 return Err(Fail {
                     diagnostic: Diagnostic::new(
                         Code::Syntax,
-                        format!("expected `}}` to close the vehicle, found {found}"),
+                        format!("expected `}}` to close the {what}, found {found}"),
                         span,
                         "expected `}`",
                     )
-                    .with_label(open_span, "the vehicle opened here")
-                    .with_help("end the vehicle with `}` on a line of its own"),
+                    .with_label(open_span, format!("the {what} opened here"))
+                    .with_help(format!("end the {what} with `}}` on a line of its own")),
                     resume_at: Some(self.pos(i)),
                 });
             }
-            let (rest, key) = self.expect_ident(i, "a field name such as `sprung_mass`")?;
-            let (rest, _) = self.expect_punct(ws(rest), "=", "after the field name")?;
-            let (rest, value) = self.value(ws(rest), "a value such as `63 kg`, a parameter or a network")?;
-            fields.push(Field { key, value, span: self.span(i, rest) });
+            let (rest, item) = line(self, i)?;
+            lines.push(item);
             let (rest, ()) = self.end_of_line(rest, "the field")?;
-            line = rest;
+            next = rest;
+        }
+    }
+
+    /// A study term: `NAME`, `QUANTITY` or `NAME(arg, …)`, then optionally `in LO .. HI`,
+    /// `<= HI` or `>= LO`.
+    fn study_term(&mut self, i: In<'s>) -> PResult<'s, StudyTerm> {
+        let what = "a name, a value such as `5 s`, or a measure such as `peak(zs, hump)`";
+        let (rest, head) = if let Some((rest, id)) = self.ident(i) {
+            match inline_ws(rest).strip_prefix('(') {
+                Some(args) => {
+                    let (rest, args) = self.call_args(ws(args))?;
+                    (rest, TermHead::Call(id, args))
+                }
+                None => (rest, TermHead::Name(id)),
+            }
+        } else if nom_number(i).is_ok() {
+            let (rest, q) = self.quantity(i, what)?;
+            (rest, TermHead::Quantity(q))
+        } else {
+            return Err(self.unexpected(i, what));
+        };
+        let j = inline_ws(rest);
+        let (rest, limit) = if let Some(after) = self.keyword(j, "in") {
+            let (k, lo) = self.quantity(inline_ws(after), "a lower limit after `in`")?;
+            let (k, _) = self.expect_punct(inline_ws(k), "..", "between the lower and upper limit")?;
+            let (k, hi) = self.quantity(inline_ws(k), "an upper limit after `..`")?;
+            (k, Some(Limit::Within(lo, hi)))
+        } else if let Some(after) = j.strip_prefix("<=") {
+            let (k, hi) = self.quantity(inline_ws(after), "an upper limit after `<=`")?;
+            (k, Some(Limit::AtMost(hi)))
+        } else if let Some(after) = j.strip_prefix(">=") {
+            let (k, lo) = self.quantity(inline_ws(after), "a lower limit after `>=`")?;
+            (k, Some(Limit::AtLeast(lo)))
+        } else {
+            (rest, None)
+        };
+        Ok((rest, StudyTerm { head, limit, span: self.span(i, rest) }))
+    }
+
+    /// A call's arguments after `(`, through the closing `)`.
+    fn call_args(&mut self, mut i: In<'s>) -> PResult<'s, Vec<CallArg>> {
+        let mut args = Vec::new();
+        if let Some(rest) = i.strip_prefix(')') {
+            return Ok((rest, args));
+        }
+        loop {
+            let (rest, arg) = if let Some((rest, id)) = self.ident(i) {
+                match inline_ws(rest).strip_prefix(':') {
+                    Some(r) => {
+                        let (r, out) = self.expect_ident(inline_ws(r), "an output name after `:`")?;
+                        (r, CallArg::Path(id, out))
+                    }
+                    None => (rest, CallArg::Name(id)),
+                }
+            } else {
+                let (rest, lo) = self.quantity(i, "an output, a road, `INPUT:OUTPUT` or a value")?;
+                match inline_ws(rest).strip_prefix("..") {
+                    Some(r) => {
+                        let (r, hi) = self.quantity(inline_ws(r), "an upper end after `..`")?;
+                        (r, CallArg::Range(lo, hi))
+                    }
+                    None => (rest, CallArg::Quantity(lo)),
+                }
+            };
+            args.push(arg);
+            let r = inline_ws(rest);
+            if let Some(r) = r.strip_prefix(',') {
+                i = inline_ws(r);
+            } else if let Some(r) = r.strip_prefix(')') {
+                return Ok((r, args));
+            } else {
+                return Err(self.unexpected(r, "`,` or `)` in the arguments"));
+            }
         }
     }
 
@@ -561,7 +679,7 @@ impl<'s> Parser<'s> {
             if let Some(rest) = i.strip_prefix('}') {
                 return Ok((rest, Graph { terminals, branches, span: open_span.to(self.span(i, rest)) }));
             }
-            let starts_item = ITEM_KEYWORDS.iter().any(|kw| self.keyword(i, kw).is_some());
+            let starts_item = self.starts_item(i);
             if i.is_empty() || starts_item {
                 let (span, found) = self.next_token(i);
                 return Err(Fail {

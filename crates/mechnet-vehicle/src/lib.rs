@@ -698,3 +698,18 @@ pub fn exact_state_matrix(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn
     let (mech, outputs) = mechanics::<BigRational>(vehicle, strut)?;
     Ok(assemble(&mech, &outputs)?.a)
 }
+
+/// The physical dimension of a model output, by name (`None` for a name no model has).
+pub fn output_dimension(name: &str) -> Option<mechnet_network::units::Dimension> {
+    use mechnet_network::units::Dimension;
+    match name {
+        "zs" | "zu" | "travel" | "tyre" | "z" | "travel_left" | "travel_right" | "tyre_left" | "tyre_right" => {
+            Some(Dimension::LENGTH)
+        }
+        "roll" => Some(Dimension::NONE),
+        "zs_acc" | "z_acc" => Some(Dimension::new(0, 1, -2)),
+        "roll_acc" => Some(Dimension::new(0, 0, -2)),
+        "strut_force" | "strut_force_left" | "strut_force_right" => Some(Dimension::FORCE),
+        _ => None,
+    }
+}

@@ -79,6 +79,31 @@ pub struct Indices {
     pub j3: f64,
 }
 
+/// The road inputs of a vehicle's model: one wheel, or both (taken as independent roads).
+pub(crate) fn road_inputs(v: &CompiledVehicle) -> &'static [usize] {
+    match v.vehicle.model {
+        crate::VehicleModel::QuarterCar => &[0],
+        crate::VehicleModel::HalfCar => &[0, 1],
+    }
+}
+
+/// RMS of output `output` under a white road velocity of roughness `kappa` at `speed` on
+/// every wheel.
+pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, String> {
+    mechnet_eval::white_road_rms(&v.model, output, road_inputs(v), kappa, speed)
+}
+
+/// J1 (RMS body acceleration) and J3 (RMS dynamic tyre load of the left, or only, wheel).
+pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, String> {
+    let (acc, tyre) = match v.vehicle.model {
+        crate::VehicleModel::QuarterCar => ("zs_acc", "tyre"),
+        crate::VehicleModel::HalfCar => ("z_acc", "tyre_left"),
+    };
+    let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
+    let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
+    Ok(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
+}
+
 /// `{"networks": [...], "vehicles": [...]}`, the output of `mechnet analyze --json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct AnalyzeReport {
@@ -175,18 +200,7 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
         let detail = stability(&v.exact_state_matrix());
         let indices = match options.white_road {
             None => None,
-            Some((kappa, speed)) => {
-                let (acc, tyre, roads): (&str, &str, &[usize]) = match v.vehicle.model {
-                    crate::VehicleModel::QuarterCar => ("zs_acc", "tyre", &[0]),
-                    crate::VehicleModel::HalfCar => ("z_acc", "tyre_left", &[0, 1]),
-                };
-                let rms = |o: &str| {
-                    mechnet_eval::white_road_rms(ss, ss.output(o).expect("a model output"), roads, kappa, speed)
-                        .map_err(|e| format!("vehicle `{name}`: {e}"))
-                };
-                let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
-                Some(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
-            }
+            Some((kappa, speed)) => Some(white_indices(v, kappa, speed).map_err(|e| format!("vehicle `{name}`: {e}"))?),
         };
         vehicles.push(VehicleReport {
             name: name.clone(),

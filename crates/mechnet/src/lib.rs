@@ -15,6 +15,7 @@
 //! and chooses exit codes.
 
 mod analysis;
+mod optimization;
 mod render;
 pub mod report;
 mod simulation;
@@ -25,11 +26,16 @@ pub use analysis::{
 pub use mechnet_algebra as algebra;
 pub use mechnet_eval as eval;
 pub use mechnet_network::{
-    Admittance, Element, ElementKind, ElementValue, Files, Form, Lowered, Network, Override, Parameter, ReduceOptions,
-    Reduction, Road, RoadProfile, Structure, SymbolicAdmittance, Vehicle, VehicleModel, lower, reduce, units,
+    Admittance, Constraint, Element, ElementKind, ElementValue, Files, Form, Lowered, Measure, MeasureKind, Method,
+    Network, Override, Parameter, ReduceOptions, Reduction, Road, RoadProfile, Statistic, Structure, Study,
+    SymbolicAdmittance, Variable, Vehicle, VehicleModel, lower, reduce, units,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
 pub use mechnet_vehicle::{StateSpace, build as build_vehicle};
+pub use optimization::{
+    DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
+    VariableReport, optimize,
+};
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
 
 /// The f64 matrix type of state-space models.
@@ -112,6 +118,8 @@ pub struct Module {
     pub vehicles: Vec<CompiledVehicle>,
     /// Every road, in source order.
     pub roads: Vec<Road>,
+    /// Every optimisation study, in source order.
+    pub studies: Vec<Study>,
 }
 
 impl Module {
@@ -128,6 +136,11 @@ impl Module {
     /// The vehicle with this name.
     pub fn vehicle(&self, name: &str) -> Option<&CompiledVehicle> {
         self.vehicles.iter().find(|v| v.vehicle.name == name)
+    }
+
+    /// The study with this name.
+    pub fn study(&self, name: &str) -> Option<&Study> {
+        self.studies.iter().find(|s| s.name == name)
     }
 }
 
@@ -196,8 +209,19 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             ),
         }
     }
+    for study in &lowered.studies {
+        if let Some(v) = vehicles.iter().find(|v| v.vehicle.name == study.vehicle) {
+            diagnostics.extend(optimization::check_study(study, v));
+        }
+    }
     if diagnostics.is_empty() {
-        Ok(Module { parameters: lowered.parameters, networks, vehicles, roads: lowered.roads })
+        Ok(Module {
+            parameters: lowered.parameters,
+            networks,
+            vehicles,
+            roads: lowered.roads,
+            studies: lowered.studies,
+        })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
         Err(diagnostics)

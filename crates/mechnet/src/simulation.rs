@@ -51,13 +51,20 @@ fn default_outputs(v: &CompiledVehicle) -> Vec<String> {
 
 /// The model's inputs from the road: the left profile under a quarter car's wheel; each side
 /// under a half car's; no force or moment on the body.
-fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out: &mut [f64]) {
+pub(crate) fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out: &mut [f64]) {
     let at = |p: &crate::RoadProfile| if right { p.height_at(t) } else { p.height_before(t) };
     out.fill(0.0);
     out[0] = at(&road.left);
     if v.vehicle.model == VehicleModel::HalfCar {
         out[1] = at(&road.right);
     }
+}
+
+/// The times where either side of the road jumps or changes slope, in order.
+pub(crate) fn breaks(road: &Road) -> Vec<f64> {
+    let mut breaks: Vec<f64> = road.left.breaks().into_iter().chain(road.right.breaks()).collect();
+    breaks.sort_by(f64::total_cmp);
+    breaks
 }
 
 /// Simulates each vehicle over the road from rest. Fails with a message naming what is missing.
@@ -77,8 +84,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
     if !(options.dt > 0.0 && options.until > 0.0 && options.until / options.dt <= 10_000_000.0) {
         return Err("choose a positive step and horizon, with at most 10 000 000 steps".into());
     }
-    let mut breaks: Vec<f64> = road.left.breaks().into_iter().chain(road.right.breaks()).collect();
-    breaks.sort_by(f64::total_cmp);
+    let breaks = breaks(road);
     let mut simulations = Vec::new();
     let mut t = Vec::new();
     for name in &options.vehicles {

@@ -1,0 +1,500 @@
+//! Lowering of `optimize` studies: variables with their bounds, measures, limits, settings.
+
+use std::collections::HashMap;
+
+use mechnet_algebra::BigRational;
+use mechnet_syntax::ast::{self, CallArg, Limit, StudyTerm, TermHead};
+use mechnet_syntax::{Code, Diagnostic, Span};
+use num_traits::ToPrimitive;
+
+use super::{Entry, Lowerer};
+use crate::ir::{Constraint, Measure, MeasureKind, Method, Road, Statistic, Study, Variable, Vehicle};
+use crate::suggest::suggest;
+use crate::units::Dimension;
+
+/// The fields a study takes.
+const FIELDS: [&str; 11] =
+    ["vehicle", "vary", "minimize", "subject_to", "method", "until", "dt", "roughness", "speed", "seed", "starts"];
+
+/// The measures, for suggestions.
+const MEASURES: [&str; 8] = ["peak", "max", "min", "rms", "J1", "J3", "white_rms", "band_peak"];
+
+/// Most design variables the L27(3^13) array can take.
+pub const MAX_RSM_VARIABLES: usize = 13;
+
+/// Frequency, 1/s (what `Hz` resolves to).
+const FREQUENCY: Dimension = Dimension::new(0, 0, -1);
+
+impl Lowerer<'_> {
+    /// A study, checked against the vehicles and roads that resolved.
+    pub(super) fn study(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Study> {
+        let mut fields: HashMap<&str, &ast::StudyField> = HashMap::new();
+        for f in &s.fields {
+            if !FIELDS.contains(&f.key.name.as_str()) {
+                let help = suggest(&f.key.name, FIELDS, || format!("a study's fields are {}", FIELDS.join(", ")));
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("a study has no field `{}`", f.key.name),
+                        f.key.span,
+                        "unknown field",
+                    )
+                    .with_help(help),
+                );
+                return None;
+            }
+            if fields.insert(f.key.name.as_str(), f).is_some() {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        format!("field `{}` is given twice", f.key.name),
+                        f.key.span,
+                        "again",
+                    )
+                    .with_help("give each field once; list several terms on one line, separated by commas"),
+                );
+                return None;
+            }
+        }
+        let required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
+            let field = fields.get(key).copied();
+            if field.is_none() {
+                this.diags.push(
+                    Diagnostic::new(Code::MissingField, format!("the study needs `{key}`"), s.name.span, "incomplete")
+                        .with_help(format!("add `{key} = {example}`")),
+                );
+            }
+            field
+        };
+        let vehicle_field = required(self, "vehicle", "NAME")?;
+        let vary_field = required(self, "vary", "k, c")?;
+        let objective_field = required(self, "minimize", "peak(zs, hump)")?;
+
+        let vehicle = self.single_name(vehicle_field)?;
+        if !vehicles.iter().any(|v| v.name == vehicle.name) {
+            if !matches!(self.names.get(vehicle.name.as_str()), Some((Entry::Vehicle(_) | Entry::Broken, _))) {
+                let help = suggest(&vehicle.name, vehicles.iter().map(|v| v.name.as_str()), || {
+                    "name a vehicle declared in this file".to_owned()
+                });
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("no vehicle named `{}`", vehicle.name),
+                        vehicle.span,
+                        "not a vehicle",
+                    )
+                    .with_help(help),
+                );
+            }
+            return None; // a vehicle that failed to resolve was reported there
+        }
+
+        let method = match fields.get("method") {
+            None => Method::Direct,
+            Some(f) => {
+                let id = self.single_name(f)?;
+                match id.name.as_str() {
+                    "rsm" => Method::Rsm,
+                    "direct" => Method::Direct,
+                    _ => {
+                        self.diags.push(
+                            Diagnostic::new(
+                                Code::UndefinedName,
+                                format!("no method `{}`", id.name),
+                                id.span,
+                                "unknown",
+                            )
+                            .with_help("the methods are `rsm` (the paper's response surfaces) and `direct`"),
+                        );
+                        return None;
+                    }
+                }
+            }
+        };
+
+        let mut vary = Vec::new();
+        for term in &vary_field.terms {
+            let v = self.variable(term)?;
+            if vary.iter().any(|w: &Variable| w.parameter == v.parameter) {
+                self.diags.push(
+                    Diagnostic::new(Code::DuplicateName, "this parameter is varied twice", term.span, "again")
+                        .with_help("name each parameter once"),
+                );
+                return None;
+            }
+            vary.push(v);
+        }
+        if method == Method::Rsm && vary.len() > MAX_RSM_VARIABLES {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::Limit,
+                    format!("`rsm` takes at most {MAX_RSM_VARIABLES} variables (the L27 array's columns)"),
+                    vary_field.span,
+                    "too many",
+                )
+                .with_help("vary fewer parameters, or use `method = direct`"),
+            );
+            return None;
+        }
+
+        let [objective_term] = &objective_field.terms[..] else {
+            self.diags.push(
+                Diagnostic::new(Code::Syntax, "a study minimises one measure", objective_field.span, "several")
+                    .with_help("keep one measure in `minimize`; put the others in `subject_to` with limits"),
+            );
+            return None;
+        };
+        if objective_term.limit.is_some() {
+            self.diags.push(
+                Diagnostic::new(Code::Syntax, "the objective takes no limit", objective_term.span, "limited")
+                    .with_help("move the limit to `subject_to = …`"),
+            );
+            return None;
+        }
+        let objective = self.measure(objective_term, roads)?;
+
+        let mut constraints = Vec::new();
+        if let Some(f) = fields.get("subject_to") {
+            for term in &f.terms {
+                let measure = self.measure(term, roads)?;
+                let Some(limit) = &term.limit else {
+                    self.diags.push(
+                        Diagnostic::new(Code::MissingField, "a constraint needs a limit", term.span, "no limit")
+                            .with_help("write `… in LO .. HI`, `… <= HI` or `… >= LO`"),
+                    );
+                    return None;
+                };
+                let (lower, upper) = match limit {
+                    Limit::Within(lo, hi) => (Some(lo), Some(hi)),
+                    Limit::AtMost(hi) => (None, Some(hi)),
+                    Limit::AtLeast(lo) => (Some(lo), None),
+                };
+                let mut dimension = None;
+                let mut value = |this: &mut Self, q: Option<&ast::Quantity>| -> Option<Option<f64>> {
+                    let Some(q) = q else { return Some(None) };
+                    let (v, d) = this.resolve(q)?;
+                    if let (Some(a), Some(b)) = (dimension, d)
+                        && a != b
+                    {
+                        this.diags.push(
+                            Diagnostic::new(
+                                Code::WrongDimension,
+                                "the limits have different dimensions",
+                                q.span,
+                                "here",
+                            )
+                            .with_help("write both limits in units of the same quantity"),
+                        );
+                        return None;
+                    }
+                    dimension = dimension.or(d);
+                    Some(Some(v.to_f64().unwrap_or(f64::NAN)))
+                };
+                let (lower, upper) = (value(self, lower)?, value(self, upper)?);
+                if let (Some(lo), Some(hi)) = (lower, upper)
+                    && lo > hi
+                {
+                    self.diags.push(
+                        Diagnostic::new(Code::OutOfBounds, "the lower limit exceeds the upper", term.span, "empty")
+                            .with_help("write the smaller limit first"),
+                    );
+                    return None;
+                }
+                constraints.push(Constraint { measure, lower, upper, dimension });
+            }
+        }
+
+        let until = self.setting(&fields, "until", Dimension::TIME, 5.0, "5 s")?;
+        let dt = self.setting(&fields, "dt", Dimension::TIME, 1e-3, "1 ms")?;
+        let roughness = self.setting(&fields, "roughness", Dimension::new(0, 3, 0), 5e-7, "5e-7 m^3")?;
+        let speed = self.setting(&fields, "speed", Dimension::VELOCITY, 25.0, "25 m/s")?;
+        let seed = self.setting(&fields, "seed", Dimension::NONE, 1.0, "1")?;
+        let starts = self.setting(&fields, "starts", Dimension::NONE, 8.0, "8")?;
+        let bad = |this: &mut Self, span: Span, what: &str| {
+            this.diags.push(Diagnostic::new(Code::BadValue, what.to_owned(), span, "here").with_help(
+                "a study needs a positive horizon and step (at most 10 000 000 steps), positive roughness and speed, a whole seed and 1 to 1000 starts",
+            ));
+            None
+        };
+        let span_of = |key: &str| fields.get(key).map_or(s.name.span, |f| f.span);
+        if !(until > 0.0 && dt > 0.0 && until / dt <= 1e7) {
+            return bad(self, span_of("dt"), "the horizon and step must be positive, with at most 10 000 000 steps");
+        }
+        if !(roughness > 0.0 && speed > 0.0) {
+            return bad(self, span_of("roughness"), "roughness and speed must be positive");
+        }
+        if !(seed >= 0.0 && seed.fract() == 0.0 && seed < 2f64.powi(63)) {
+            return bad(self, span_of("seed"), "the seed must be a whole number");
+        }
+        if !((1.0..=1000.0).contains(&starts) && starts.fract() == 0.0) {
+            return bad(self, span_of("starts"), "the number of starts must be a whole number from 1 to 1000");
+        }
+        Some(Study {
+            name: s.name.name.clone(),
+            span: s.span,
+            vehicle: vehicle.name,
+            vary,
+            objective,
+            constraints,
+            method,
+            until,
+            dt,
+            roughness,
+            speed,
+            seed: seed as u64,
+            starts: starts as usize,
+        })
+    }
+
+    /// A field that must be one bare name.
+    fn single_name(&mut self, f: &ast::StudyField) -> Option<ast::Ident> {
+        match &f.terms[..] {
+            [StudyTerm { head: TermHead::Name(id), limit: None, .. }] => Some(id.clone()),
+            _ => {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::Syntax,
+                        format!("`{}` takes one name", f.key.name),
+                        f.span,
+                        "expected a name",
+                    )
+                    .with_help(format!("write `{} = NAME`", f.key.name)),
+                );
+                None
+            }
+        }
+    }
+
+    /// `NAME` or `NAME in LO .. HI`: a parameter with bounds (its declared ones by default).
+    fn variable(&mut self, term: &StudyTerm) -> Option<Variable> {
+        let TermHead::Name(id) = &term.head else {
+            self.diags.push(
+                Diagnostic::new(Code::Syntax, "expected a parameter to vary", term.span, "not a parameter")
+                    .with_help("write `vary = k, c` or `vary = k in 20 kN/m .. 28 kN/m`"),
+            );
+            return None;
+        };
+        let index = match self.names.get(id.name.as_str()) {
+            Some((Entry::Param(i), _)) => *i,
+            Some((Entry::Broken, _)) => return None,
+            _ => {
+                self.undefined_parameter(id, "vary parameters declared with `param`".into());
+                return None;
+            }
+        };
+        let declared = self.params[index].bounds.clone();
+        let dimension = self.params[index].dimension;
+        let (lower, upper) = match &term.limit {
+            None => match declared {
+                Some(b) => b,
+                None => {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::MissingField,
+                            format!("`{}` has no bounds to vary within", id.name),
+                            id.span,
+                            "unbounded",
+                        )
+                        .with_label(self.params[index].span, "declared here")
+                        .with_help(format!(
+                            "declare bounds (`param {} = … in LO .. HI`) or give them here (`{} in LO .. HI`)",
+                            id.name, id.name
+                        )),
+                    );
+                    return None;
+                }
+            },
+            Some(Limit::Within(lo, hi)) => {
+                let (lo_v, lo_d) = self.resolve(lo)?;
+                let (hi_v, hi_d) = self.resolve(hi)?;
+                for (q, d) in [(lo, lo_d), (hi, hi_d)] {
+                    if let (Some(d), Some(want)) = (d, dimension)
+                        && d != want
+                    {
+                        self.diags.push(
+                            Diagnostic::new(
+                                Code::WrongDimension,
+                                format!("`{}` is {}, but this bound is {}", id.name, want.describe(), d.describe()),
+                                q.span,
+                                format!("expected {}", want.describe()),
+                            )
+                            .with_help("write the bound in the parameter's units"),
+                        );
+                        return None;
+                    }
+                }
+                let outside = declared.as_ref().is_some_and(|(l, u)| lo_v < *l || hi_v > *u);
+                if lo_v >= hi_v || outside {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::OutOfBounds,
+                            format!("these bounds on `{}` are empty or outside its declared bounds", id.name),
+                            term.span,
+                            "here",
+                        )
+                        .with_label(self.params[index].span, "declared here")
+                        .with_help("write LO < HI, within the bounds declared on the parameter"),
+                    );
+                    return None;
+                }
+                (lo_v, hi_v)
+            }
+            Some(_) => {
+                self.diags.push(
+                    Diagnostic::new(Code::Syntax, "a variable needs both bounds", term.span, "one-sided")
+                        .with_help(format!("write `{} in LO .. HI`", id.name)),
+                );
+                return None;
+            }
+        };
+        Some(Variable { parameter: index, lower, upper, span: term.span })
+    }
+
+    /// A measure: `peak|max|min|rms(OUTPUT, ROAD)`, `J1`, `J3`, `white_rms(OUTPUT)` or
+    /// `band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)`.
+    fn measure(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Measure> {
+        let unknown = |this: &mut Self, id: &ast::Ident| {
+            let help = suggest(&id.name, MEASURES, || {
+                "the measures are peak, max, min and rms (OUTPUT, ROAD), J1, J3, white_rms(OUTPUT) and band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)".to_owned()
+            });
+            this.diags.push(
+                Diagnostic::new(Code::UndefinedName, format!("no measure `{}`", id.name), id.span, "unknown")
+                    .with_help(help),
+            );
+            None
+        };
+        let misuse = |this: &mut Self, example: &str| {
+            this.diags.push(
+                Diagnostic::new(Code::Syntax, "these are not the measure's arguments", term.span, "here")
+                    .with_help(format!("write e.g. `{example}`")),
+            );
+            None
+        };
+        let kind = match &term.head {
+            TermHead::Name(id) if id.name == "J1" => MeasureKind::J1,
+            TermHead::Name(id) if id.name == "J3" => MeasureKind::J3,
+            TermHead::Name(id) => return unknown(self, id),
+            TermHead::Quantity(q) => {
+                self.diags.push(
+                    Diagnostic::new(Code::WrongKind, "expected a measure, found a value", q.span, "a value")
+                        .with_help("write a measure such as `peak(zs, hump)` or `J1`"),
+                );
+                return None;
+            }
+            TermHead::Call(id, args) => match id.name.as_str() {
+                "peak" | "max" | "min" | "rms" => {
+                    let statistic = match id.name.as_str() {
+                        "peak" => Statistic::Peak,
+                        "max" => Statistic::Max,
+                        "min" => Statistic::Min,
+                        _ => Statistic::Rms,
+                    };
+                    let [CallArg::Name(output), CallArg::Name(road)] = &args[..] else {
+                        return misuse(self, &format!("{}(zs, hump)", id.name));
+                    };
+                    if !roads.iter().any(|r| r.name == road.name) {
+                        if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_) | Entry::Broken, _))) {
+                            let help = suggest(&road.name, roads.iter().map(|r| r.name.as_str()), || {
+                                "name a road declared in this file".to_owned()
+                            });
+                            self.diags.push(
+                                Diagnostic::new(
+                                    Code::UndefinedName,
+                                    format!("no road named `{}`", road.name),
+                                    road.span,
+                                    "not a road",
+                                )
+                                .with_help(help),
+                            );
+                        }
+                        return None;
+                    }
+                    MeasureKind::Time { statistic, output: output.name.clone(), road: road.name.clone() }
+                }
+                "white_rms" => {
+                    let [CallArg::Name(output)] = &args[..] else {
+                        return misuse(self, "white_rms(travel)");
+                    };
+                    MeasureKind::WhiteRms { output: output.name.clone() }
+                }
+                "band_peak" => {
+                    let [CallArg::Path(input, output), CallArg::Range(lo, hi)] = &args[..] else {
+                        return misuse(self, "band_peak(zr:zs_acc, 1 Hz .. 20 Hz)");
+                    };
+                    let mut ends = [0.0; 2];
+                    for (end, q) in ends.iter_mut().zip([lo, hi]) {
+                        let (v, d) = self.resolve(q)?;
+                        if d.is_some_and(|d| d != FREQUENCY) {
+                            self.diags.push(
+                                Diagnostic::new(
+                                    Code::WrongDimension,
+                                    "a band is in frequencies",
+                                    q.span,
+                                    "not a frequency",
+                                )
+                                .with_help("write the band in Hz, e.g. `1 Hz .. 20 Hz`"),
+                            );
+                            return None;
+                        }
+                        *end = v.to_f64().unwrap_or(f64::NAN);
+                    }
+                    if !(ends[0] > 0.0 && ends[0] < ends[1] && ends[1].is_finite()) {
+                        self.diags.push(
+                            Diagnostic::new(
+                                Code::BadValue,
+                                "the band must run from a positive frequency upwards",
+                                term.span,
+                                "here",
+                            )
+                            .with_help("write e.g. `1 Hz .. 20 Hz`"),
+                        );
+                        return None;
+                    }
+                    MeasureKind::BandPeak {
+                        input: input.name.clone(),
+                        output: output.name.clone(),
+                        from_hz: ends[0],
+                        to_hz: ends[1],
+                    }
+                }
+                _ => return unknown(self, id),
+            },
+        };
+        Some(Measure { kind, span: term.span })
+    }
+
+    /// A setting given as one quantity of dimension `need` (or a plain number), else `default`.
+    fn setting(
+        &mut self,
+        fields: &HashMap<&str, &ast::StudyField>,
+        key: &str,
+        need: Dimension,
+        default: f64,
+        example: &str,
+    ) -> Option<f64> {
+        let Some(f) = fields.get(key) else { return Some(default) };
+        let [StudyTerm { head: TermHead::Quantity(q), limit: None, .. }] = &f.terms[..] else {
+            self.diags.push(
+                Diagnostic::new(Code::Syntax, format!("`{key}` takes one value"), f.span, "expected a value")
+                    .with_help(format!("write `{key} = {example}`")),
+            );
+            return None;
+        };
+        let (v, d): (BigRational, _) = self.resolve(q)?;
+        if let Some(d) = d
+            && d != need
+        {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("`{key}` needs {}, but the value is {}", need.describe(), d.describe()),
+                    q.span,
+                    format!("expected {}", need.describe()),
+                )
+                .with_help(format!("write `{key} = {example}`")),
+            );
+            return None;
+        }
+        Some(v.to_f64().unwrap_or(f64::NAN))
+    }
+}

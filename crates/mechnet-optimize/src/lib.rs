@@ -1,0 +1,212 @@
+//! Bounded, constrained minimisation of a model evaluated as a black box: one call returns
+//! the objective and every constrained measure at a point.
+//!
+//! * [`rsm`]: the paper's method — an L27(3^13) orthogonal-array design of experiments over
+//!   the bounds, a quadratic response surface per measure fitted by least squares, SQP on the
+//!   surfaces, and the true model evaluated at the surfaces' optimum.
+//! * [`direct`]: the true model, by COBYLA (linear approximations in a trust region; bounds
+//!   and inequality constraints) from several starts — the given one, then a seeded Latin
+//!   hypercube — so that the result is reproducible.
+//!
+//! Both work in coded variables ξ ∈ [−1, 1]ⁿ, ξ = (2x − (lo + hi)) / (hi − lo), so that every
+//! variable has the same scale whatever its unit.
+
+mod direct;
+mod doe;
+mod sqp;
+mod surface;
+
+pub use direct::{DirectOptions, DirectOutcome, Start, direct};
+pub use doe::{L27_ASSIGNMENT, l27, l27_design};
+pub use sqp::{Constrained, SqpOutcome, sqp};
+pub use surface::{Surface, Term};
+
+use serde::Serialize;
+
+/// Violations below this, relative to the size of each limit, count as feasible.
+pub const FEASIBILITY_TOLERANCE: f64 = 1e-6;
+
+/// The design space and the limits on the constrained measures.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// Lower bound of each variable.
+    pub lower: Vec<f64>,
+    /// Upper bound of each variable.
+    pub upper: Vec<f64>,
+    /// `(lower, upper)` limits of each constrained measure; either may be open.
+    pub limits: Vec<(Option<f64>, Option<f64>)>,
+}
+
+/// The model: at a point, the objective followed by each constrained measure, or why it
+/// cannot be evaluated there.
+pub type Evaluate<'a> = dyn FnMut(&[f64]) -> Result<Vec<f64>, String> + 'a;
+
+/// A point of the design space and the model's values there (objective first).
+#[derive(Clone, Debug, Serialize)]
+pub struct Point {
+    /// The variables.
+    pub x: Vec<f64>,
+    /// The objective, then each constrained measure.
+    pub values: Vec<f64>,
+}
+
+impl Problem {
+    /// Number of variables.
+    pub fn dimension(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// Checks that the bounds are finite and ordered.
+    pub fn check(&self) -> Result<(), String> {
+        if self.lower.is_empty() || self.lower.len() != self.upper.len() {
+            return Err("an optimisation needs at least one variable, each with two bounds".into());
+        }
+        for (l, u) in self.lower.iter().zip(&self.upper) {
+            if !(l.is_finite() && u.is_finite() && l < u) {
+                return Err(format!("the bounds {l} .. {u} are not a finite interval"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Coded variables of `x`.
+    pub fn to_coded(&self, x: &[f64]) -> Vec<f64> {
+        x.iter().zip(self.lower.iter().zip(&self.upper)).map(|(x, (l, u))| (2.0 * x - (l + u)) / (u - l)).collect()
+    }
+
+    /// The point with coded variables `xi`, clamped into the bounds.
+    pub fn from_coded(&self, xi: &[f64]) -> Vec<f64> {
+        xi.iter()
+            .zip(self.lower.iter().zip(&self.upper))
+            .map(|(xi, (l, u))| (0.5 * (l + u) + 0.5 * (u - l) * xi).clamp(*l, *u))
+            .collect()
+    }
+
+    /// The scale a limit's violation is measured against.
+    fn limit_scale(&self, j: usize) -> f64 {
+        let (lo, hi) = self.limits[j];
+        let s = lo.map_or(0.0, f64::abs).max(hi.map_or(0.0, f64::abs)).max(match (lo, hi) {
+            (Some(l), Some(h)) => h - l,
+            _ => 0.0,
+        });
+        if s > 0.0 { s } else { 1.0 }
+    }
+
+    /// The constraints as margins cⱼ ≥ 0 (each limit's distance inside, relative to its scale),
+    /// from the constrained measures `measures` (the values after the objective).
+    pub fn margins(&self, measures: &[f64]) -> Vec<f64> {
+        let mut out = Vec::new();
+        for (j, &g) in measures.iter().enumerate().take(self.limits.len()) {
+            let s = self.limit_scale(j);
+            let (lo, hi) = self.limits[j];
+            if let Some(lo) = lo {
+                out.push((g - lo) / s);
+            }
+            if let Some(hi) = hi {
+                out.push((hi - g) / s);
+            }
+        }
+        out
+    }
+
+    /// Largest relative violation of the limits by these values (objective first); 0 when
+    /// every limit holds.
+    pub fn violation(&self, values: &[f64]) -> f64 {
+        self.margins(&values[1..]).iter().fold(0.0f64, |v, &c| if c.is_nan() { f64::INFINITY } else { v.max(-c) })
+    }
+
+    /// Whether the values satisfy every limit (within [`FEASIBILITY_TOLERANCE`]).
+    pub fn feasible(&self, values: &[f64]) -> bool {
+        self.violation(values) <= FEASIBILITY_TOLERANCE
+    }
+
+    /// Whether `a` is better than `b`: feasible before infeasible, then the lower objective
+    /// (or, both infeasible, the smaller violation).
+    pub fn better(&self, a: &[f64], b: &[f64]) -> bool {
+        match (self.feasible(a), self.feasible(b)) {
+            (true, false) => true,
+            (false, true) => false,
+            (true, true) => a[0] < b[0],
+            (false, false) => self.violation(a) < self.violation(b),
+        }
+    }
+}
+
+/// What [`rsm`] found.
+#[derive(Clone, Debug, Serialize)]
+pub struct RsmOutcome {
+    /// The L27 columns (1-based) the variables were assigned to, in order.
+    pub columns: Vec<usize>,
+    /// The 27 runs of the design and the model's values at each.
+    pub design: Vec<Point>,
+    /// The fitted surfaces: the objective's, then each constrained measure's.
+    pub surfaces: Vec<Surface>,
+    /// The surfaces' optimum and the surfaces' values there.
+    pub predicted: Point,
+    /// The true model at the surfaces' optimum.
+    pub actual: Point,
+    /// SQP iterations of the run that gave the optimum.
+    pub sqp_iterations: usize,
+    /// Whether that SQP run converged.
+    pub sqp_converged: bool,
+    /// Model evaluations (the design and the check at the optimum).
+    pub evaluations: usize,
+}
+
+/// The paper's method: an L27 design over the bounds, a quadratic surface per measure (with
+/// all two-factor interactions when the design can estimate them, i.e. up to four variables;
+/// pure quadratic otherwise), SQP on the surfaces from the centre and from the best run, and
+/// the true model at the surfaces' optimum.
+pub fn rsm(problem: &Problem, evaluate: &mut Evaluate) -> Result<RsmOutcome, String> {
+    problem.check()?;
+    let n = problem.dimension();
+    let (columns, coded) = l27_design(n)?;
+    let mut design = Vec::with_capacity(coded.len());
+    for xi in &coded {
+        let x = problem.from_coded(xi);
+        let values = evaluate(&x).map_err(|e| format!("at the design point {x:?}: {e}"))?;
+        design.push(Point { x, values });
+    }
+    let interactions = n <= 4;
+    let measures = problem.limits.len() + 1;
+    let mut surfaces = Vec::with_capacity(measures);
+    for m in 0..measures {
+        let y: Vec<f64> = design.iter().map(|p| p.values[m]).collect();
+        surfaces.push(Surface::fit(&coded, &y, interactions)?);
+    }
+    let constraints: Vec<Constrained> = surfaces[1..]
+        .iter()
+        .zip(&problem.limits)
+        .map(|(s, &(lower, upper))| Constrained { surface: s.clone(), lower, upper })
+        .collect();
+    // From the centre, and from the run the surfaces rate best.
+    let predicted_at = |xi: &[f64]| -> Vec<f64> { surfaces.iter().map(|s| s.value(xi)).collect() };
+    let best_run = (0..coded.len())
+        .reduce(|a, b| if problem.better(&predicted_at(&coded[b]), &predicted_at(&coded[a])) { b } else { a })
+        .expect("27 runs");
+    let mut best: Option<SqpOutcome> = None;
+    for x0 in [vec![0.0; n], coded[best_run].clone()] {
+        let run = sqp(&surfaces[0], &constraints, &x0);
+        let better = match &best {
+            None => true,
+            Some(b) => problem.better(&predicted_at(&run.x), &predicted_at(&b.x)),
+        };
+        if better {
+            best = Some(run);
+        }
+    }
+    let run = best.expect("two runs");
+    let x = problem.from_coded(&run.x);
+    let predicted = Point { x: x.clone(), values: predicted_at(&run.x) };
+    let values = evaluate(&x).map_err(|e| format!("at the surfaces' optimum {x:?}: {e}"))?;
+    Ok(RsmOutcome {
+        columns,
+        evaluations: design.len() + 1,
+        design,
+        surfaces,
+        predicted,
+        actual: Point { x, values },
+        sqp_iterations: run.iterations,
+        sqp_converged: run.converged,
+    })
+}

@@ -1,0 +1,509 @@
+//! `optimize` studies: the model re-generated at each point of the design space, its measures
+//! evaluated, and the search done by `mechnet_optimize`.
+
+use std::time::Instant;
+
+use mechnet_network::{Measure, MeasureKind, Method, Statistic, Study};
+use mechnet_optimize::{DirectOptions, Point, Problem, Start};
+use mechnet_syntax::{Code, Diagnostic, ast};
+use num_complex::Complex64;
+use serde::Serialize;
+
+use crate::analysis::{white_indices, white_rms};
+use crate::simulation::{breaks, inputs};
+use crate::{CompileOptions, CompiledVehicle, Module, Override, ReduceOptions};
+
+/// Which studies to run, and how.
+#[derive(Clone, Debug, Default)]
+pub struct OptimizeOptions {
+    /// The studies to run (all when empty).
+    pub studies: Vec<String>,
+    /// Use this method instead of each study's own.
+    pub method: Option<Method>,
+}
+
+/// `{"studies": [...]}`, the output of `mechnet optimize --json`.
+#[derive(Clone, Debug, Serialize)]
+pub struct OptimizeReport {
+    /// One per study run.
+    pub studies: Vec<StudyReport>,
+}
+
+/// What one study found.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyReport {
+    /// The study.
+    pub study: String,
+    /// Its vehicle.
+    pub vehicle: String,
+    /// `rsm` or `direct`.
+    pub method: &'static str,
+    /// Each design variable: bounds, start and optimum, SI.
+    pub variables: Vec<VariableReport>,
+    /// The objective at the start and at the optimum.
+    pub objective: MeasureReport,
+    /// Each constraint at the start and at the optimum.
+    pub constraints: Vec<MeasureReport>,
+    /// Whether the optimum satisfies every constraint.
+    pub feasible: bool,
+    /// Model evaluations, the start's included.
+    pub evaluations: usize,
+    /// Wall-clock time, s.
+    pub seconds: f64,
+    /// The response-surface method's design, surfaces and SQP run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rsm: Option<RsmReport>,
+    /// The direct method's starts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub direct: Option<DirectReport>,
+}
+
+/// A design variable.
+#[derive(Clone, Debug, Serialize)]
+pub struct VariableReport {
+    /// The parameter.
+    pub name: String,
+    /// Lower bound, SI.
+    pub lower: f64,
+    /// Upper bound, SI.
+    pub upper: f64,
+    /// The declared value (with overrides).
+    pub start: f64,
+    /// The optimum.
+    pub optimum: f64,
+}
+
+/// A measure at the start and at the optimum.
+#[derive(Clone, Debug, Serialize)]
+pub struct MeasureReport {
+    /// The measure, as written.
+    pub measure: String,
+    /// Lower limit (constraints only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lower: Option<f64>,
+    /// Upper limit (constraints only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upper: Option<f64>,
+    /// At the start.
+    pub start: f64,
+    /// At the optimum, by the true model.
+    pub optimum: f64,
+    /// At the optimum, by the response surface (rsm only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicted: Option<f64>,
+    /// (start − optimum) / |start|, in percent (the objective only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub improvement_percent: Option<f64>,
+    /// Whether the limits hold at the optimum (constraints only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub satisfied: Option<bool>,
+}
+
+/// The response-surface method's workings.
+#[derive(Clone, Debug, Serialize)]
+pub struct RsmReport {
+    /// L27 columns (1-based) given to the variables, in order.
+    pub columns: Vec<usize>,
+    /// The 27 runs: variables (SI) and measured values, objective first.
+    pub design: Vec<Point>,
+    /// One surface per measure, in coded variables ξ ∈ [−1, 1].
+    pub surfaces: Vec<SurfaceReport>,
+    /// SQP iterations on the surfaces.
+    pub sqp_iterations: usize,
+    /// Whether SQP converged.
+    pub sqp_converged: bool,
+}
+
+/// A fitted response surface.
+#[derive(Clone, Debug, Serialize)]
+pub struct SurfaceReport {
+    /// The measure.
+    pub measure: String,
+    /// Coefficient of determination over the design.
+    pub r_squared: f64,
+    /// `(term, coefficient)` in coded variables, e.g. `("k*c", 1.2e-4)`.
+    pub terms: Vec<(String, f64)>,
+}
+
+/// The direct method's workings.
+#[derive(Clone, Debug, Serialize)]
+pub struct DirectReport {
+    /// Seed of the random starts.
+    pub seed: u64,
+    /// Each start and where it got to.
+    pub starts: Vec<Start>,
+}
+
+/// Checks a study against its vehicle's model: every output and input it names exists, and
+/// each limit is written in the dimension of its measure.
+pub(crate) fn check_study(study: &Study, v: &CompiledVehicle) -> Vec<Diagnostic> {
+    let ss = &v.model;
+    let mut out = Vec::new();
+    let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
+    for m in measures {
+        let (outputs, input): (Vec<&str>, Option<&str>) = match &m.kind {
+            MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => (vec![output], None),
+            MeasureKind::BandPeak { input, output, .. } => (vec![output], Some(input)),
+            MeasureKind::J1 | MeasureKind::J3 => (vec![], None),
+        };
+        for o in outputs {
+            if ss.output(o).is_none() {
+                out.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("vehicle `{}` ({}) has no output `{o}`", study.vehicle, v.vehicle.model.keyword()),
+                        m.span,
+                        "unknown output",
+                    )
+                    .with_help(format!("its outputs are {}", ss.outputs.join(", "))),
+                );
+            }
+        }
+        if let Some(i) = input
+            && ss.input(i).is_none()
+        {
+            out.push(
+                Diagnostic::new(
+                    Code::UndefinedName,
+                    format!("vehicle `{}` has no input `{i}`", study.vehicle),
+                    m.span,
+                    "unknown input",
+                )
+                .with_help(format!("its inputs are {}", ss.inputs.join(", "))),
+            );
+        }
+    }
+    for c in &study.constraints {
+        let want = measure_dimension(&c.measure.kind);
+        if let (Some(want), Some(got)) = (want, c.dimension)
+            && want != got
+        {
+            out.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("`{}` is {}, but its limits are {}", c.measure, want.describe(), got.describe()),
+                    c.measure.span,
+                    format!("limits should be {}", want.describe()),
+                )
+                .with_help("write the limits in units of the measured quantity"),
+            );
+        }
+    }
+    out
+}
+
+/// The dimension of a measure's value, where known.
+fn measure_dimension(kind: &MeasureKind) -> Option<crate::units::Dimension> {
+    use crate::units::Dimension;
+    match kind {
+        MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => {
+            mechnet_vehicle::output_dimension(output)
+        }
+        MeasureKind::J1 => Some(Dimension::new(0, 1, -2)),
+        MeasureKind::J3 => Some(Dimension::FORCE),
+        MeasureKind::BandPeak { .. } => None,
+    }
+}
+
+/// The study's measures on one model: the objective, then each constraint's.
+fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f64>, String> {
+    let ss = &v.model;
+    let measures: Vec<&Measure> =
+        std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
+    let mut values = vec![f64::NAN; measures.len()];
+    // Time measures: one simulation per road, with every output that road needs.
+    let mut roads: Vec<&str> = Vec::new();
+    for m in &measures {
+        if let MeasureKind::Time { road, .. } = &m.kind
+            && !roads.contains(&road.as_str())
+        {
+            roads.push(road);
+        }
+    }
+    for name in roads {
+        let road = module.road(name).ok_or_else(|| format!("no road named `{name}`"))?;
+        let wanted: Vec<(usize, Statistic, usize)> = measures
+            .iter()
+            .enumerate()
+            .filter_map(|(k, m)| match &m.kind {
+                MeasureKind::Time { statistic, output, road } if road == name => {
+                    Some((k, *statistic, ss.output(output).expect("checked at compile time")))
+                }
+                _ => None,
+            })
+            .collect();
+        let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
+        let input = |t: f64, right: bool, out: &mut [f64]| inputs(v, road, t, right, out);
+        let sim = mechnet_eval::simulate(ss, &input, &breaks(road), study.until, study.dt, &outputs);
+        for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {
+            let s = &history.summary;
+            values[*k] = match statistic {
+                Statistic::Peak => s.peak,
+                Statistic::Max => s.max,
+                Statistic::Min => s.min,
+                Statistic::Rms => s.rms,
+            };
+        }
+    }
+    for (k, m) in measures.iter().enumerate() {
+        values[k] = match &m.kind {
+            MeasureKind::Time { .. } => continue,
+            MeasureKind::J1 => white_indices(v, study.roughness, study.speed)?.j1,
+            MeasureKind::J3 => white_indices(v, study.roughness, study.speed)?.j3,
+            MeasureKind::WhiteRms { output } => {
+                white_rms(v, ss.output(output).expect("checked"), study.roughness, study.speed)?
+            }
+            MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
+                band_peak(v, ss.input(input).expect("checked"), ss.output(output).expect("checked"), *from_hz, *to_hz)
+            }
+        };
+        if !values[k].is_finite() {
+            return Err(format!("`{m}` is not finite here"));
+        }
+    }
+    Ok(values)
+}
+
+/// max |T(j2πf)| over f in [from, to]: 256 log-spaced points, then a golden-section search
+/// between the neighbours of the largest.
+fn band_peak(v: &CompiledVehicle, u: usize, y: usize, from: f64, to: f64) -> f64 {
+    let gain = |log_f: &[f64]| -> Vec<f64> {
+        let points: Vec<Complex64> =
+            log_f.iter().map(|lf| Complex64::new(0.0, 2.0 * std::f64::consts::PI * lf.exp())).collect();
+        v.model.dynamics.response(u, y, &points).into_iter().map(|h| h.map_or(f64::INFINITY, |h| h.norm())).collect()
+    };
+    let (a, b) = (from.ln(), to.ln());
+    let count = 256;
+    let grid: Vec<f64> = (0..count).map(|i| a + (b - a) * i as f64 / (count - 1) as f64).collect();
+    let values = gain(&grid);
+    let best = (0..count).max_by(|&i, &j| values[i].total_cmp(&values[j])).expect("points");
+    let (mut lo, mut hi) = (grid[best.saturating_sub(1)], grid[(best + 1).min(count - 1)]);
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let mut peak = values[best];
+    for _ in 0..40 {
+        let (p, q) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+        let g = gain(&[p, q]);
+        peak = peak.max(g[0]).max(g[1]);
+        if g[0] >= g[1] {
+            hi = q;
+        } else {
+            lo = p;
+        }
+    }
+    peak
+}
+
+/// Regenerates the study's vehicle at parameter values: the file lowered again with the
+/// values as overrides (only its parameters, networks and this vehicle, and its roads when a
+/// road uses a varied parameter), its struts reduced and the model built.
+struct Model<'a> {
+    tree: ast::File,
+    options: &'a CompileOptions,
+    study: &'a Study,
+    names: Vec<String>,
+    /// The module's roads, when no road depends on a varied parameter.
+    module: &'a Module,
+    roads_vary: bool,
+}
+
+impl<'a> Model<'a> {
+    fn new(full: &ast::File, options: &'a CompileOptions, study: &'a Study, module: &'a Module) -> Model<'a> {
+        let names: Vec<String> = study.vary.iter().map(|v| module.parameters[v.parameter].name.clone()).collect();
+        let uses_varied =
+            |r: &ast::Road| r.args.iter().any(|(_, v)| matches!(v, ast::Value::Name(id) if names.contains(&id.name)));
+        let roads_vary = full.items.iter().any(|i| matches!(i, ast::Item::Road(r) if uses_varied(r)));
+        let items = full
+            .items
+            .iter()
+            .filter(|i| match i {
+                ast::Item::Param(_) | ast::Item::Network(_) => true,
+                ast::Item::Vehicle(v) => v.name.name == study.vehicle,
+                ast::Item::Road(_) => roads_vary,
+                ast::Item::Optimize(_) => false,
+            })
+            .cloned()
+            .collect();
+        Model { tree: ast::File { items, broken: full.broken.clone() }, options, study, names, module, roads_vary }
+    }
+
+    /// The measures at `x` (SI values of the varied parameters).
+    fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, String> {
+        let mut overrides = self.options.overrides.clone();
+        overrides.extend(self.names.iter().zip(x).map(|(n, v)| Override { name: n.clone(), value: format!("{v}") }));
+        let (lowered, diagnostics) = mechnet_network::lower(&self.tree, &overrides, &self.options.files);
+        if let Some(d) = diagnostics.first() {
+            return Err(d.message.clone());
+        }
+        let vehicle = lowered.vehicles.iter().find(|v| v.name == self.study.vehicle).ok_or("the vehicle is gone")?;
+        let reduce = |name: &str| -> Result<crate::algebra::RationalFn, String> {
+            let network = lowered.networks.iter().find(|n| n.name == name).ok_or("the strut is gone")?;
+            let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
+            Ok(mechnet_network::reduce(network, &lowered.parameters, options).map_err(|d| d.message)?.admittance.exact)
+        };
+        let left = reduce(&vehicle.strut_left)?;
+        let right =
+            if vehicle.strut_right == vehicle.strut_left { left.clone() } else { reduce(&vehicle.strut_right)? };
+        let q = |name: &str| if name == vehicle.strut_left { left.clone() } else { right.clone() };
+        let model = mechnet_vehicle::build(vehicle, &q).map_err(|e| e.to_string())?;
+        let compiled = CompiledVehicle { vehicle: vehicle.clone(), model, struts: (left.clone(), right.clone()) };
+        if self.roads_vary {
+            let module = Module { roads: lowered.roads.clone(), ..self.module.clone() };
+            measure(self.study, &module, &compiled)
+        } else {
+            measure(self.study, self.module, &compiled)
+        }
+    }
+}
+
+/// Runs the file's studies (or those asked for). `options` must be the ones the file was
+/// compiled with (overrides and files); the file is compiled first, so a bad file fails with
+/// its diagnostics before anything is optimised.
+pub fn optimize(
+    source: &str,
+    options: &CompileOptions,
+    request: &OptimizeOptions,
+) -> Result<OptimizeReport, OptimizeError> {
+    let module = crate::compile(source, options).map_err(OptimizeError::Diagnostics)?;
+    for wanted in &request.studies {
+        if !module.studies.iter().any(|s| &s.name == wanted) {
+            let names: Vec<String> = module.studies.iter().map(|s| format!("`{}`", s.name)).collect();
+            return Err(OptimizeError::Request(format!(
+                "no study named `{wanted}`; {}",
+                if names.is_empty() {
+                    "the file declares none".into()
+                } else {
+                    format!("its studies are {}", names.join(", "))
+                }
+            )));
+        }
+    }
+    if module.studies.is_empty() {
+        return Err(OptimizeError::Request("the file declares no `optimize` study".into()));
+    }
+    let tree = mechnet_syntax::parse(source).tree;
+    let mut studies = Vec::new();
+    for study in module.studies.iter().filter(|s| request.studies.is_empty() || request.studies.contains(&s.name)) {
+        studies.push(run(&tree, options, &module, study, request.method.unwrap_or(study.method))?);
+    }
+    Ok(OptimizeReport { studies })
+}
+
+/// Why optimisation could not run.
+#[derive(Clone, Debug)]
+pub enum OptimizeError {
+    /// The file does not compile.
+    Diagnostics(Vec<Diagnostic>),
+    /// The request or a model evaluation failed, with the reason.
+    Request(String),
+}
+
+fn run(
+    tree: &ast::File,
+    options: &CompileOptions,
+    module: &Module,
+    study: &Study,
+    method: Method,
+) -> Result<StudyReport, OptimizeError> {
+    let clock = Instant::now();
+    let fail = |e: String| OptimizeError::Request(format!("study `{}`: {e}", study.name));
+    let to_f64 = crate::algebra::display::f64_from_rational;
+    let model = Model::new(tree, options, study, module);
+    let problem = Problem {
+        lower: study.vary.iter().map(|v| to_f64(&v.lower)).collect(),
+        upper: study.vary.iter().map(|v| to_f64(&v.upper)).collect(),
+        limits: study.constraints.iter().map(|c| (c.lower, c.upper)).collect(),
+    };
+    let start: Vec<f64> = study.vary.iter().map(|v| to_f64(&module.parameters[v.parameter].value)).collect();
+    let mut evaluations = 0usize;
+    let mut evaluate = |x: &[f64]| {
+        evaluations += 1;
+        model.evaluate(x)
+    };
+    let at_start = evaluate(&start).map_err(|e| fail(format!("at the declared values: {e}")))?;
+    let (optimum, predicted, rsm, direct) = match method {
+        Method::Rsm => {
+            let r = mechnet_optimize::rsm(&problem, &mut evaluate).map_err(fail)?;
+            let names: Vec<String> = model.names.clone();
+            let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
+            let surfaces = r
+                .surfaces
+                .iter()
+                .zip(measures)
+                .map(|(s, m)| SurfaceReport {
+                    measure: m.to_string(),
+                    r_squared: s.r_squared,
+                    terms: s.terms.iter().zip(&s.coefficients).map(|(t, c)| (t.display(&names), *c)).collect(),
+                })
+                .collect();
+            let report = RsmReport {
+                columns: r.columns.clone(),
+                design: r.design.clone(),
+                surfaces,
+                sqp_iterations: r.sqp_iterations,
+                sqp_converged: r.sqp_converged,
+            };
+            (r.actual, Some(r.predicted.values), Some(report), None)
+        }
+        Method::Direct => {
+            let o = DirectOptions { starts: study.starts, seed: study.seed, ..DirectOptions::default() };
+            let r = mechnet_optimize::direct(&problem, &start, &mut evaluate, &o).map_err(fail)?;
+            // The start itself competes: a start that cannot be improved is the answer.
+            let start_point = Point { x: start.clone(), values: at_start.clone() };
+            let best = if problem.better(&r.best.values, &start_point.values) { r.best } else { start_point };
+            (best, None, None, Some(DirectReport { seed: study.seed, starts: r.starts }))
+        }
+    };
+    let variables = (0..study.vary.len())
+        .map(|i| VariableReport {
+            name: model.names[i].clone(),
+            lower: problem.lower[i],
+            upper: problem.upper[i],
+            start: start[i],
+            optimum: optimum.x[i],
+        })
+        .collect();
+    let predicted_at = |k: usize| predicted.as_ref().map(|p| p[k]);
+    let objective = MeasureReport {
+        measure: study.objective.to_string(),
+        lower: None,
+        upper: None,
+        start: at_start[0],
+        optimum: optimum.values[0],
+        predicted: predicted_at(0),
+        improvement_percent: Some(100.0 * (at_start[0] - optimum.values[0]) / at_start[0].abs()),
+        satisfied: None,
+    };
+    let constraints = study
+        .constraints
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let value = optimum.values[j + 1];
+            let single = Problem { lower: vec![], upper: vec![], limits: vec![(c.lower, c.upper)] };
+            MeasureReport {
+                measure: c.measure.to_string(),
+                lower: c.lower,
+                upper: c.upper,
+                start: at_start[j + 1],
+                optimum: value,
+                predicted: predicted_at(j + 1),
+                improvement_percent: None,
+                satisfied: Some(single.feasible(&[0.0, value])),
+            }
+        })
+        .collect();
+    let feasible = problem.feasible(&optimum.values);
+    Ok(StudyReport {
+        study: study.name.clone(),
+        vehicle: study.vehicle.clone(),
+        method: method.keyword(),
+        variables,
+        objective,
+        constraints,
+        feasible,
+        evaluations,
+        seconds: clock.elapsed().as_secs_f64(),
+        rsm,
+        direct,
+    })
+}
