@@ -159,6 +159,17 @@ fn overrides_change_the_exact_value_only() {
 }
 
 #[test]
+fn bare_decimal_overrides_keep_their_fraction() {
+    // A unitless override ends its text: every digit must survive the tokenizer.
+    let src = "param k = 24 kN/m\nparam b = 20 kg\nnetwork n = spring(k) | inerter(b)\n";
+    let o = |name: &str, value: &str| mechnet::Override { name: name.into(), value: value.into() };
+    let options =
+        mechnet::CompileOptions { overrides: vec![o("k", "24000.5"), o("b", "23.6688")], ..Default::default() };
+    let m = mechnet::compile(src, &options).unwrap();
+    assert_eq!(exact(&m, "n"), (vec![24000.5, 0.0, 23.6688], vec![0.0, 1.0]));
+}
+
+#[test]
 fn literal_values_and_units_enter_exactly() {
     // 137.1 lbf/in is 24009.6… N/m; 0.5 is kept exact as 1/2.
     let m = compile("network n = spring(137.1 lbf/in) | damper(6.852 lbf*s/in) | inerter(0.5)\n");

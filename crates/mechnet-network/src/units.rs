@@ -237,3 +237,18 @@ mod tests {
         assert_eq!(Dimension::new(0, 2, 1).describe(), "a quantity in m^2*s");
     }
 }
+
+#[cfg(test)]
+mod bare_number_tests {
+    use super::*;
+    use mechnet_syntax::parse_quantity;
+
+    #[test]
+    fn bare_decimals_keep_their_fraction() {
+        for (text, want) in [("1.5", "1.5"), ("0.5", "0.5"), (".25", "0.25"), ("23.6688", "23.6688"), ("2e-3", "0.002")]
+        {
+            let (v, d) = resolve_quantity(&parse_quantity(text).unwrap()).unwrap();
+            assert_eq!((v, d), (decimal(want), None), "{text}");
+        }
+    }
+}

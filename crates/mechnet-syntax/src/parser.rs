@@ -101,13 +101,18 @@ fn nom_ident(i: In) -> IResult<In, In> {
     .parse(i)
 }
 
+/// A decimal number such as `24`, `-0.5`, `.25` or `1.2e4`.
+///
+/// The matched text is sliced off by hand: nom 8's `recognize` drops the last
+/// digit of `1.5` when the number ends the input.
 fn nom_number(i: In) -> IResult<In, In> {
-    recognize((
+    let (rest, _) = (
         opt(one_of("+-")),
         alt((recognize((digit1, opt((char('.'), digit0)))), recognize((char('.'), digit1)))),
         opt((one_of("eE"), opt(one_of("+-")), digit1)),
-    ))
-    .parse(i)
+    )
+        .parse(i)?;
+    Ok((rest, &i[..i.len() - rest.len()]))
 }
 
 fn nom_ws(i: In) -> IResult<In, ()> {
@@ -1105,5 +1110,9 @@ mod tests {
         assert_eq!(q.number, "25");
         assert!(parse_quantity("25 kN/m x").is_err());
         assert!(parse_quantity("").is_err());
+        // A number that ends the text keeps every digit.
+        for text in ["1.5", "-0.25", ".5", "2.", "1.5e-3", "7"] {
+            assert_eq!(parse_quantity(text).unwrap().number, text);
+        }
     }
 }
