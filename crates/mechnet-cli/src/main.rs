@@ -602,7 +602,13 @@ fn optimize_text(report: &mechnet::OptimizeReport) -> String {
             out.push_str(if c.satisfied == Some(true) { ", satisfied\n" } else { ", VIOLATED\n" });
         }
         if !s.feasible {
-            out.push_str("  the optimum breaks a constraint: no point found satisfies them all\n");
+            out.push_str(if s.rsm.is_some() {
+                "  the surface's optimum breaks a constraint of the true model: the quadratic surfaces are \
+                 too coarse here; try `--method direct`\n"
+            } else {
+                "  the optimum breaks a constraint: no point found satisfies them all; widen the bounds or \
+                 the limits\n"
+            });
         }
     }
     out
