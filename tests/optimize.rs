@@ -1,0 +1,168 @@
+//! `optimize` studies checked against the true model: the direct optimum is feasible and at
+//! least as good as a grid search and as the paper's optima; the response-surface method
+//! reports the true model at its optimum; runs are reproducible.
+
+use std::path::Path;
+
+use mechnet::{CompileOptions, Module, OptimizeOptions, Override, SimulateOptions, StudyReport};
+
+fn paper(file: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("networks/paper").join(file);
+    std::fs::read_to_string(path).unwrap()
+}
+
+fn compile(src: &str, overrides: &[(&str, f64)]) -> Module {
+    let overrides = overrides.iter().map(|(n, v)| Override { name: (*n).into(), value: format!("{v}") }).collect();
+    mechnet::compile(src, &CompileOptions { overrides, ..Default::default() }).unwrap()
+}
+
+fn study(src: &str, name: &str) -> StudyReport {
+    let request = OptimizeOptions { studies: vec![name.into()], method: None };
+    let report = mechnet::optimize(src, &CompileOptions::default(), &request).unwrap();
+    report.studies.into_iter().next().unwrap()
+}
+
+/// Peaks of `outputs` of `vehicle` over `road` (5 s at 1 ms, the studies' defaults).
+fn peaks(module: &Module, vehicle: &str, road: &str, outputs: &[&str]) -> Vec<f64> {
+    let options = SimulateOptions {
+        vehicles: vec![vehicle.into()],
+        road: road.into(),
+        until: 5.0,
+        dt: 1e-3,
+        outputs: outputs.iter().map(|s| (*s).to_owned()).collect(),
+    };
+    let report = mechnet::simulate(module, &options).unwrap();
+    report.simulations[0].outputs.iter().map(|o| o.summary.peak).collect()
+}
+
+/// The variables of a study's optimum, by name.
+fn optimum(s: &StudyReport) -> Vec<(&str, f64)> {
+    s.variables.iter().map(|v| (v.name.as_str(), v.optimum)).collect()
+}
+
+#[test]
+fn quarter_car_direct_optimum_is_feasible_and_beats_a_grid_and_the_paper() {
+    let src = paper("quarter.mnet");
+    let s = study(&src, "qc_direct");
+    assert!(s.feasible);
+    let (lo, hi) = (s.constraints[0].lower.unwrap(), s.constraints[0].upper.unwrap());
+    // The reported values are the true model's at the reported point.
+    let at = peaks(&compile(&src, &optimum(&s)), "new", "hump", &["zs", "zu"]);
+    assert_eq!(at, vec![s.objective.optimum, s.constraints[0].optimum]);
+    assert!(lo - 1e-6 <= at[1] && at[1] <= hi + 1e-6, "{at:?}");
+    for v in &s.variables {
+        assert!(v.lower <= v.optimum && v.optimum <= v.upper, "{v:?}");
+    }
+
+    // A 4 × 4 × 4 × 4 grid over the bounds: its best feasible point is no better.
+    let mut best_grid = f64::INFINITY;
+    let level = |v: &mechnet::VariableReport, i: usize| v.lower + (v.upper - v.lower) * i as f64 / 3.0;
+    for code in 0..256usize {
+        let x: Vec<(&str, f64)> =
+            s.variables.iter().enumerate().map(|(j, v)| (v.name.as_str(), level(v, (code >> (2 * j)) & 3))).collect();
+        let p = peaks(&compile(&src, &x), "new", "hump", &["zs", "zu"]);
+        if lo <= p[1] && p[1] <= hi {
+            best_grid = best_grid.min(p[0]);
+        }
+    }
+    assert!(best_grid.is_finite());
+    assert!(s.objective.optimum <= best_grid + 1e-9, "direct {} vs grid {best_grid}", s.objective.optimum);
+
+    // Table 3's opt_model evaluated in mechnet's model.
+    let paper_opt = peaks(&compile(&src, &[]), "opt", "hump", &["zs"])[0];
+    assert!(s.objective.optimum <= paper_opt, "direct {} vs paper {paper_opt}", s.objective.optimum);
+    // Against the old (spring–damper) car, as the paper's Table 4 reports it: at least its 16.36 %.
+    let old = peaks(&compile(&src, &[]), "old", "hump", &["zs"])[0];
+    assert!((old - s.objective.optimum) / old >= 0.1636, "old {old} opt {}", s.objective.optimum);
+}
+
+#[test]
+fn half_car_direct_optimum_beats_the_papers_table_7() {
+    let src = paper("half.mnet");
+    let s = study(&src, "hc_direct");
+    assert!(s.feasible);
+    let at = peaks(&compile(&src, &optimum(&s)), "new", "hump", &["roll", "z"]);
+    assert_eq!(at, vec![s.objective.optimum, s.constraints[0].optimum]);
+    let paper_opt = peaks(&compile(&src, &[]), "opt", "hump", &["roll", "z"]);
+    assert!(s.objective.optimum <= paper_opt[0], "direct {} vs paper {paper_opt:?}", s.objective.optimum);
+    // No start, seeded or not, ends below the reported optimum.
+    let direct = s.direct.as_ref().unwrap();
+    assert_eq!(direct.starts.len(), 8);
+    for start in direct.starts.iter().filter(|st| st.feasible) {
+        assert!(start.reached.values[0] >= s.objective.optimum);
+    }
+}
+
+#[test]
+fn rsm_runs_the_l27_design_and_reports_the_true_model_at_the_surface_optimum() {
+    let src = paper("half.mnet");
+    let s = study(&src, "hc_rsm");
+    let rsm = s.rsm.as_ref().unwrap();
+    // 27 runs, three levels per variable, each level 9 times (an orthogonal array's balance),
+    // and every pair of columns holding each of the 9 level pairs 3 times.
+    assert_eq!(rsm.design.len(), 27);
+    let levels: Vec<Vec<usize>> = rsm
+        .design
+        .iter()
+        .map(|p| {
+            p.x.iter()
+                .zip(&s.variables)
+                .map(|(x, v)| (2.0 * (x - v.lower) / (v.upper - v.lower)).round() as usize)
+                .collect()
+        })
+        .collect();
+    for j in 0..4 {
+        for l in 0..3 {
+            assert_eq!(levels.iter().filter(|r| r[j] == l).count(), 9);
+        }
+        for k in j + 1..4 {
+            for pair in 0..9 {
+                assert_eq!(levels.iter().filter(|r| r[j] * 3 + r[k] == pair).count(), 3);
+            }
+        }
+    }
+    // Each run is the true model at its point.
+    for p in rsm.design.iter().step_by(9) {
+        let x: Vec<(&str, f64)> = s.variables.iter().zip(&p.x).map(|(v, x)| (v.name.as_str(), *x)).collect();
+        assert_eq!(peaks(&compile(&src, &x), "new", "hump", &["roll", "z"]), p.values);
+    }
+    // The optimum: the true model there, and a surface prediction within 1 % of it.
+    let at = peaks(&compile(&src, &optimum(&s)), "new", "hump", &["roll", "z"]);
+    assert_eq!(at[0], s.objective.optimum);
+    let predicted = s.objective.predicted.unwrap();
+    assert!((predicted - at[0]).abs() < 0.01 * at[0], "predicted {predicted}, true {}", at[0]);
+    assert!(s.objective.optimum < s.objective.start);
+    assert_eq!(s.evaluations, 29, "the start, 27 runs and the optimum");
+}
+
+#[test]
+fn studies_are_reproducible_and_a_method_can_be_overridden() {
+    let src = paper("half.mnet");
+    let run = |method| {
+        let request = OptimizeOptions { studies: vec!["hc_rsm".into()], method };
+        mechnet::optimize(&src, &CompileOptions::default(), &request).unwrap().studies.remove(0)
+    };
+    let (a, b) = (run(None), run(None));
+    assert_eq!(optimum(&a), optimum(&b));
+    assert_eq!(a.evaluations, b.evaluations);
+    let direct = run(Some(mechnet::Method::Direct));
+    assert_eq!(direct.method, "direct");
+    assert!(direct.objective.optimum <= a.objective.optimum + 1e-9);
+}
+
+#[test]
+fn unknown_studies_and_files_without_studies_are_request_errors() {
+    let src = paper("half.mnet");
+    let request = OptimizeOptions { studies: vec!["nope".into()], method: None };
+    match mechnet::optimize(&src, &CompileOptions::default(), &request) {
+        Err(mechnet::OptimizeError::Request(m)) => {
+            assert_eq!(m, "no study named `nope`; its studies are `hc_rsm`, `hc_direct`")
+        }
+        other => panic!("{other:?}"),
+    }
+    let bare = "param k = 24 kN/m\nnetwork n = spring(k)\n";
+    match mechnet::optimize(bare, &CompileOptions::default(), &OptimizeOptions::default()) {
+        Err(mechnet::OptimizeError::Request(m)) => assert_eq!(m, "the file declares no `optimize` study"),
+        other => panic!("{other:?}"),
+    }
+}
