@@ -363,6 +363,54 @@ fn table_roads_are_read_relative_to_the_network_file() {
     assert!(err.contains("gone.csv: line 3: time 0.1 s does not increase"), "{err}");
 }
 
+#[test]
+fn optimize_reports_json_and_exits_1_when_an_optimum_breaks_a_constraint() {
+    let out = stdout(&["optimize", "networks/paper/half.mnet", "--study", "hc_rsm", "--set", "b=25", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &v["studies"][0];
+    assert_eq!(v["studies"].as_array().unwrap().len(), 1);
+    assert_eq!((&s["study"], &s["vehicle"], &s["method"]), (&"hc_rsm".into(), &"new".into(), &"rsm".into()));
+    let b = &s["variables"][2];
+    assert_eq!(
+        (&b["name"], &b["lower"], &b["upper"], &b["start"]),
+        (&"b".into(), &10.0.into(), &30.0.into(), &25.0.into())
+    );
+    assert_eq!(s["objective"]["measure"], "peak(roll, hump)");
+    for key in ["start", "optimum", "predicted", "improvement_percent"] {
+        assert!(s["objective"][key].is_f64(), "{key}");
+    }
+    assert_eq!(s["constraints"][0]["lower"], 0.0641);
+    assert_eq!(s["constraints"][0]["satisfied"], true);
+    assert_eq!(s["feasible"], true);
+    assert_eq!(s["evaluations"], 29);
+    assert_eq!(s["rsm"]["design"].as_array().unwrap().len(), 27);
+    assert!(s["seconds"].as_f64().unwrap() > 0.0);
+
+    // The paper's own method lands just outside the wheel-travel limit of the quarter car: the
+    // run reports it and exits 1, as a CI job needs.
+    let out = mechnet().args(["optimize", "networks/paper/quarter.mnet", "--study", "qc_rsm"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("VIOLATED") && text.contains("try `--method direct`"), "{text}");
+    let out = mechnet()
+        .args(["optimize", "networks/paper/quarter.mnet", "--study", "qc_rsm", "--method", "direct"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stdout));
+}
+
+#[test]
+fn optimize_bad_requests_exit_2() {
+    let out = mechnet().args(["optimize", "networks/paper/half.mnet", "--study", "nope"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("no study named `nope`; its studies are `hc_rsm`, `hc_direct`"), "{err}");
+    let out = mechnet().args(["optimize", "networks/fsae.mnet"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = mechnet().args(["optimize", "networks/paper/half.mnet", "--method", "newton"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
 /// A fresh directory under the system's temporary directory.
 fn tempfile_dir(tag: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("mechnet-cli-{tag}-{}", std::process::id()));

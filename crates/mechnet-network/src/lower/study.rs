@@ -27,7 +27,9 @@ const FREQUENCY: Dimension = Dimension::new(0, 0, -1);
 
 impl Lowerer<'_> {
     /// A study, checked against the vehicles and roads that resolved.
+    /// Every error in the study is reported, not only the first.
     pub(super) fn study(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Study> {
+        let mut ok = true;
         let mut fields: HashMap<&str, &ast::StudyField> = HashMap::new();
         for f in &s.fields {
             if !FIELDS.contains(&f.key.name.as_str()) {
@@ -41,7 +43,8 @@ impl Lowerer<'_> {
                     )
                     .with_help(help),
                 );
-                return None;
+                ok = false;
+                continue;
             }
             if fields.insert(f.key.name.as_str(), f).is_some() {
                 self.diags.push(
@@ -53,7 +56,7 @@ impl Lowerer<'_> {
                     )
                     .with_help("give each field once; list several terms on one line, separated by commas"),
                 );
-                return None;
+                ok = false;
             }
         }
         let required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
@@ -66,12 +69,14 @@ impl Lowerer<'_> {
             }
             field
         };
-        let vehicle_field = required(self, "vehicle", "NAME")?;
-        let vary_field = required(self, "vary", "k, c")?;
-        let objective_field = required(self, "minimize", "peak(zs, hump)")?;
+        let vehicle_field = required(self, "vehicle", "NAME");
+        let vary_field = required(self, "vary", "k, c");
+        let objective_field = required(self, "minimize", "peak(zs, hump)");
 
-        let vehicle = self.single_name(vehicle_field)?;
-        if !vehicles.iter().any(|v| v.name == vehicle.name) {
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f));
+        if let Some(vehicle) = &vehicle
+            && !vehicles.iter().any(|v| v.name == vehicle.name)
+        {
             if !matches!(self.names.get(vehicle.name.as_str()), Some((Entry::Vehicle(_) | Entry::Broken, _))) {
                 let help = suggest(&vehicle.name, vehicles.iter().map(|v| v.name.as_str()), || {
                     "name a vehicle declared in this file".to_owned()
@@ -86,45 +91,49 @@ impl Lowerer<'_> {
                     .with_help(help),
                 );
             }
-            return None; // a vehicle that failed to resolve was reported there
+            ok = false; // a vehicle that failed to resolve was reported there
         }
 
-        let method = match fields.get("method") {
+        let method = match fields.get("method").map(|f| self.single_name(f)) {
             None => Method::Direct,
-            Some(f) => {
-                let id = self.single_name(f)?;
-                match id.name.as_str() {
-                    "rsm" => Method::Rsm,
-                    "direct" => Method::Direct,
-                    _ => {
-                        self.diags.push(
-                            Diagnostic::new(
-                                Code::UndefinedName,
-                                format!("no method `{}`", id.name),
-                                id.span,
-                                "unknown",
-                            )
-                            .with_help("the methods are `rsm` (the paper's response surfaces) and `direct`"),
-                        );
-                        return None;
-                    }
-                }
+            Some(None) => {
+                ok = false;
+                Method::Direct
             }
+            Some(Some(id)) => match id.name.as_str() {
+                "rsm" => Method::Rsm,
+                "direct" => Method::Direct,
+                _ => {
+                    self.diags.push(
+                        Diagnostic::new(Code::UndefinedName, format!("no method `{}`", id.name), id.span, "unknown")
+                            .with_help("the methods are `rsm` (the paper's response surfaces) and `direct`"),
+                    );
+                    ok = false;
+                    Method::Direct
+                }
+            },
         };
 
         let mut vary = Vec::new();
-        for term in &vary_field.terms {
-            let v = self.variable(term)?;
+        for term in vary_field.map_or(&[][..], |f| &f.terms[..]) {
+            let Some(v) = self.variable(term) else {
+                ok = false;
+                continue;
+            };
             if vary.iter().any(|w: &Variable| w.parameter == v.parameter) {
                 self.diags.push(
                     Diagnostic::new(Code::DuplicateName, "this parameter is varied twice", term.span, "again")
                         .with_help("name each parameter once"),
                 );
-                return None;
+                ok = false;
+                continue;
             }
             vary.push(v);
         }
-        if method == Method::Rsm && vary.len() > MAX_RSM_VARIABLES {
+        if let Some(vary_field) = vary_field
+            && method == Method::Rsm
+            && vary.len() > MAX_RSM_VARIABLES
+        {
             self.diags.push(
                 Diagnostic::new(
                     Code::Limit,
@@ -134,101 +143,70 @@ impl Lowerer<'_> {
                 )
                 .with_help("vary fewer parameters, or use `method = direct`"),
             );
-            return None;
+            ok = false;
         }
 
-        let [objective_term] = &objective_field.terms[..] else {
-            self.diags.push(
-                Diagnostic::new(Code::Syntax, "a study minimises one measure", objective_field.span, "several")
-                    .with_help("keep one measure in `minimize`; put the others in `subject_to` with limits"),
-            );
-            return None;
-        };
-        if objective_term.limit.is_some() {
-            self.diags.push(
-                Diagnostic::new(Code::Syntax, "the objective takes no limit", objective_term.span, "limited")
-                    .with_help("move the limit to `subject_to = …`"),
-            );
-            return None;
-        }
-        let objective = self.measure(objective_term, roads)?;
+        let objective = objective_field.and_then(|objective_field| {
+            let [objective_term] = &objective_field.terms[..] else {
+                self.diags.push(
+                    Diagnostic::new(Code::Syntax, "a study minimises one measure", objective_field.span, "several")
+                        .with_help("keep one measure in `minimize`; put the others in `subject_to` with limits"),
+                );
+                return None;
+            };
+            if objective_term.limit.is_some() {
+                self.diags.push(
+                    Diagnostic::new(Code::Syntax, "the objective takes no limit", objective_term.span, "limited")
+                        .with_help("move the limit to `subject_to = …`"),
+                );
+                return None;
+            }
+            self.measure(objective_term, roads)
+        });
 
         let mut constraints = Vec::new();
-        if let Some(f) = fields.get("subject_to") {
-            for term in &f.terms {
-                let measure = self.measure(term, roads)?;
-                let Some(limit) = &term.limit else {
-                    self.diags.push(
-                        Diagnostic::new(Code::MissingField, "a constraint needs a limit", term.span, "no limit")
-                            .with_help("write `… in LO .. HI`, `… <= HI` or `… >= LO`"),
-                    );
-                    return None;
-                };
-                let (lower, upper) = match limit {
-                    Limit::Within(lo, hi) => (Some(lo), Some(hi)),
-                    Limit::AtMost(hi) => (None, Some(hi)),
-                    Limit::AtLeast(lo) => (Some(lo), None),
-                };
-                let mut dimension = None;
-                let mut value = |this: &mut Self, q: Option<&ast::Quantity>| -> Option<Option<f64>> {
-                    let Some(q) = q else { return Some(None) };
-                    let (v, d) = this.resolve(q)?;
-                    if let (Some(a), Some(b)) = (dimension, d)
-                        && a != b
-                    {
-                        this.diags.push(
-                            Diagnostic::new(
-                                Code::WrongDimension,
-                                "the limits have different dimensions",
-                                q.span,
-                                "here",
-                            )
-                            .with_help("write both limits in units of the same quantity"),
-                        );
-                        return None;
-                    }
-                    dimension = dimension.or(d);
-                    Some(Some(v.to_f64().unwrap_or(f64::NAN)))
-                };
-                let (lower, upper) = (value(self, lower)?, value(self, upper)?);
-                if let (Some(lo), Some(hi)) = (lower, upper)
-                    && lo > hi
-                {
-                    self.diags.push(
-                        Diagnostic::new(Code::OutOfBounds, "the lower limit exceeds the upper", term.span, "empty")
-                            .with_help("write the smaller limit first"),
-                    );
-                    return None;
-                }
-                constraints.push(Constraint { measure, lower, upper, dimension });
+        for term in fields.get("subject_to").map_or(&[][..], |f| &f.terms[..]) {
+            if let Some(c) = self.constraint(term, roads) {
+                constraints.push(c);
+            } else {
+                ok = false;
             }
         }
 
-        let until = self.setting(&fields, "until", Dimension::TIME, 5.0, "5 s")?;
-        let dt = self.setting(&fields, "dt", Dimension::TIME, 1e-3, "1 ms")?;
-        let roughness = self.setting(&fields, "roughness", Dimension::new(0, 3, 0), 5e-7, "5e-7 m^3")?;
-        let speed = self.setting(&fields, "speed", Dimension::VELOCITY, 25.0, "25 m/s")?;
-        let seed = self.setting(&fields, "seed", Dimension::NONE, 1.0, "1")?;
-        let starts = self.setting(&fields, "starts", Dimension::NONE, 8.0, "8")?;
-        let bad = |this: &mut Self, span: Span, what: &str| {
+        let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
+            this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
+                ok = false;
+                default
+            })
+        };
+        let until = setting(self, "until", Dimension::TIME, 5.0, "5 s");
+        let dt = setting(self, "dt", Dimension::TIME, 1e-3, "1 ms");
+        let roughness = setting(self, "roughness", Dimension::new(0, 3, 0), 5e-7, "5e-7 m^3");
+        let speed = setting(self, "speed", Dimension::VELOCITY, 25.0, "25 m/s");
+        let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");
+        let starts = setting(self, "starts", Dimension::NONE, 8.0, "8");
+        let mut bad = |this: &mut Self, span: Span, what: &str| {
             this.diags.push(Diagnostic::new(Code::BadValue, what.to_owned(), span, "here").with_help(
                 "a study needs a positive horizon and step (at most 10 000 000 steps), positive roughness and speed, a whole seed and 1 to 1000 starts",
             ));
-            None
+            ok = false;
         };
         let span_of = |key: &str| fields.get(key).map_or(s.name.span, |f| f.span);
         if !(until > 0.0 && dt > 0.0 && until / dt <= 1e7) {
-            return bad(self, span_of("dt"), "the horizon and step must be positive, with at most 10 000 000 steps");
+            bad(self, span_of("dt"), "the horizon and step must be positive, with at most 10 000 000 steps");
         }
         if !(roughness > 0.0 && speed > 0.0) {
-            return bad(self, span_of("roughness"), "roughness and speed must be positive");
+            bad(self, span_of("roughness"), "roughness and speed must be positive");
         }
         if !(seed >= 0.0 && seed.fract() == 0.0 && seed < 2f64.powi(63)) {
-            return bad(self, span_of("seed"), "the seed must be a whole number");
+            bad(self, span_of("seed"), "the seed must be a whole number");
         }
         if !((1.0..=1000.0).contains(&starts) && starts.fract() == 0.0) {
-            return bad(self, span_of("starts"), "the number of starts must be a whole number from 1 to 1000");
+            bad(self, span_of("starts"), "the number of starts must be a whole number from 1 to 1000");
         }
+        let (Some(vehicle), Some(objective), true) = (vehicle, objective, ok) else {
+            return None;
+        };
         Some(Study {
             name: s.name.name.clone(),
             span: s.span,
@@ -244,6 +222,50 @@ impl Lowerer<'_> {
             seed: seed as u64,
             starts: starts as usize,
         })
+    }
+
+    /// A constraint: a measure with its limits.
+    fn constraint(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Constraint> {
+        let measure = self.measure(term, roads);
+        let Some(limit) = &term.limit else {
+            self.diags.push(
+                Diagnostic::new(Code::MissingField, "a constraint needs a limit", term.span, "no limit")
+                    .with_help("write `… in LO .. HI`, `… <= HI` or `… >= LO`"),
+            );
+            return None;
+        };
+        let (lower, upper) = match limit {
+            Limit::Within(lo, hi) => (Some(lo), Some(hi)),
+            Limit::AtMost(hi) => (None, Some(hi)),
+            Limit::AtLeast(lo) => (Some(lo), None),
+        };
+        let mut dimension = None;
+        let mut value = |this: &mut Self, q: Option<&ast::Quantity>| -> Option<Option<f64>> {
+            let Some(q) = q else { return Some(None) };
+            let (v, d) = this.resolve(q)?;
+            if let (Some(a), Some(b)) = (dimension, d)
+                && a != b
+            {
+                this.diags.push(
+                    Diagnostic::new(Code::WrongDimension, "the limits have different dimensions", q.span, "here")
+                        .with_help("write both limits in units of the same quantity"),
+                );
+                return None;
+            }
+            dimension = dimension.or(d);
+            Some(Some(v.to_f64().unwrap_or(f64::NAN)))
+        };
+        let (lower, upper) = (value(self, lower)?, value(self, upper)?);
+        if let (Some(lo), Some(hi)) = (lower, upper)
+            && lo > hi
+        {
+            self.diags.push(
+                Diagnostic::new(Code::OutOfBounds, "the lower limit exceeds the upper", term.span, "empty")
+                    .with_help("write the smaller limit first"),
+            );
+            return None;
+        }
+        Some(Constraint { measure: measure?, lower, upper, dimension })
     }
 
     /// A field that must be one bare name.
