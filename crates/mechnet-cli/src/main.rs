@@ -1,8 +1,6 @@
 //! The `mechnet` command line. The only place that reads files, prints, and sets exit codes:
 //! 0 when all is well, 1 when a check failed, 2 when the input is bad.
 
-mod plot;
-
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -323,7 +321,8 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     let options = mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid, white_road };
     let report = mechnet::analyze(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
     if let Some(path) = &args.plot {
-        let svg = plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
+        let svg =
+            mechnet_plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
         std::fs::write(path, svg)
             .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
     }
@@ -405,7 +404,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     };
     let report = mechnet::simulate(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
     if let Some(path) = &args.plot {
-        let svg = plot::time_svg(&report).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
+        let svg = mechnet_plot::time_svg(&report).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
         std::fs::write(path, svg)
             .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
     }

@@ -1,4 +1,4 @@
-//! Plots as SVG: Bode magnitudes (a panel per response) and time histories (a panel per
+//! SVG plots: Bode magnitudes (a panel per response) and time histories (a panel per
 //! output), every vehicle overlaid.
 
 use mechnet::VehicleReport;
