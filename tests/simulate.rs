@@ -1,10 +1,13 @@
-//! Time responses against an independent method: classical RK4 on the continuous model with
-//! a step 20 times finer, and exact final values.
+//! Time responses against independent methods: the inverse Laplace transform of the step
+//! response by partial fractions (transfer functions derived by hand), an adaptive
+//! Dormand–Prince integrator at tight tolerance, classical RK4 with a step 20 times finer, and
+//! exact final values.
 
 mod support;
 
 use mechnet::{SimulateOptions, simulate};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
 use support::compile;
 
 const FILE: &str = include_str!("../networks/fsae.mnet");
@@ -252,4 +255,186 @@ fn logged_tables_are_linear_between_samples_and_integrated_exactly() {
     files.insert("logged.csv".into(), "0,0\n0.5,oops\n".into());
     let err = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap_err();
     assert_eq!(err[0].message, "logged.csv: line 2: expected two numbers (time, displacement), found `0.5,oops`");
+}
+
+/// Polynomials with ascending coefficients.
+fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+fn poly_add(a: &[f64], b: &[f64]) -> Vec<f64> {
+    (0..a.len().max(b.len())).map(|i| a.get(i).unwrap_or(&0.0) + b.get(i).unwrap_or(&0.0)).collect()
+}
+
+fn poly_eval(p: &[f64], s: Complex64) -> Complex64 {
+    p.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &c| acc * s + c)
+}
+
+/// The unit-step response of num/den at time t, by partial fractions over den's (simple) roots:
+/// y(t) = G(0) + Σ N(pᵢ) / (pᵢ D'(pᵢ)) e^{pᵢ t}. The roots are the companion matrix's eigenvalues.
+fn step_by_partial_fractions(num: &[f64], den: &[f64], t: f64) -> f64 {
+    let n = den.len() - 1;
+    let lead = den[n];
+    let companion = DMatrix::from_fn(n, n, |i, j| {
+        if i == 0 {
+            -den[n - 1 - j] / lead
+        } else if i == j + 1 {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    let roots = companion.complex_eigenvalues();
+    let derivative: Vec<f64> = den.iter().enumerate().skip(1).map(|(i, c)| i as f64 * c).collect();
+    let mut y = Complex64::new(num[0] / den[0], 0.0);
+    for p in roots.iter() {
+        y += poly_eval(num, *p) / (p * poly_eval(&derivative, *p)) * (p * t).exp();
+    }
+    y.re
+}
+
+/// zr → zs of a quarter car with strut Q = nq/dq, derived by hand from
+/// Ms s² Zs = s Q (Zu − Zs) and Mu s² Zu = −s Q (Zu − Zs) + kt (Zr − Zu):
+/// Zs/Zr = kt nq / (Ms s (Mu s² + kt) dq + ((Ms + Mu) s² + kt) nq).
+fn quarter_car_zs(nq: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let (ms, mu, kt) = (63.0, 12.0, 70000.0);
+    let num: Vec<f64> = nq.iter().map(|c| kt * c).collect();
+    let den = poly_add(&poly_mul(&[0.0, ms * kt, 0.0, ms * mu], dq), &poly_mul(&[kt, 0.0, ms + mu], nq));
+    (num, den)
+}
+
+/// The vehicle's zs over a 0.05 m step at t = 1 s, 1 ms samples to 4 s.
+fn simulated_step(vehicle: &str, output: &str) -> Vec<f64> {
+    let m = compile(&format!("{FILE}\nroad r = step(height = 0.05 m, at = 1 s)\n"));
+    let options = SimulateOptions {
+        vehicles: vec![vehicle.into()],
+        road: "r".into(),
+        until: 4.0,
+        dt: 1e-3,
+        outputs: vec![output.into()],
+    };
+    simulate(&m, &options).unwrap().simulations[0].outputs[0].y.clone()
+}
+
+#[test]
+fn step_responses_match_the_inverse_laplace_transform() {
+    let (k, c, b, k1, k2) = (24000.0, 1200.0, 20.0, 48000.0, 24000.0);
+    let struts: [(&str, Vec<f64>, Vec<f64>); 3] = [
+        ("base_quarter", vec![k, c], vec![0.0, 1.0]),
+        ("parallel_quarter", vec![k, c, b], vec![0.0, 1.0]),
+        // ((c + k1/s)⁻¹ + (b s + k2/s)⁻¹)⁻¹, eq. 11.
+        ("series_quarter", vec![k1 * k2, c * k2, b * k1, b * c], vec![0.0, k1 + k2, c, b]),
+    ];
+    for (vehicle, nq, dq) in struts {
+        let (num, den) = quarter_car_zs(&nq, &dq);
+        let got = simulated_step(vehicle, "zs");
+        assert_eq!(got.len(), 4001);
+        let mut worst = 0.0f64;
+        for (i, y) in got.iter().enumerate() {
+            let t = i as f64 * 1e-3;
+            let truth = if t < 1.0 { 0.0 } else { 0.05 * step_by_partial_fractions(&num, &den, t - 1.0) };
+            worst = worst.max((y - truth).abs());
+        }
+        // Agreement to rounding (measured: about 1e-14 m): the discretisation is exact for a held step.
+        assert!(worst < 1e-10 * 0.05, "{vehicle}: worst difference {worst:e} m");
+    }
+}
+
+/// Dormand–Prince 5(4) with error control, integrating ẋ = A x + B u from rest and returning
+/// y at each sample time; `u` is constant between the given break times, which the integrator
+/// steps to exactly.
+fn dopri45(ss: &mechnet::StateSpace, u: &dyn Fn(f64) -> Vec<f64>, dt: f64, steps: usize, out: usize) -> Vec<f64> {
+    // Autonomous between samples, so the stage times (c = 0, 1/5, 3/10, 4/5, 8/9, 1, 1) are unused.
+    const A: [[f64; 6]; 7] = [
+        [0.0; 6],
+        [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+        [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+        [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
+        [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
+        [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    ];
+    const B5: [f64; 7] = [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0, 0.0];
+    const B4: [f64; 7] =
+        [5179.0 / 57600.0, 0.0, 7571.0 / 16695.0, 393.0 / 640.0, -92097.0 / 339200.0, 187.0 / 2100.0, 1.0 / 40.0];
+    let (rtol, atol) = (1e-12, 1e-15);
+    let n = ss.a.nrows();
+    let mut x = DVector::<f64>::zeros(n);
+    let mut h: f64 = 1e-4;
+    let mut y = Vec::with_capacity(steps + 1);
+    for k in 0..=steps {
+        let t0 = k as f64 * dt;
+        let uk = DVector::from_vec(u(t0 + 0.5 * dt));
+        y.push((&ss.c * &x + &ss.d * DVector::from_vec(u(t0)))[out]);
+        // Over [t0, t0 + dt) the input is constant (steps fall on samples here).
+        let f = |x: &DVector<f64>| &ss.a * x + &ss.b * &uk;
+        let mut t: f64 = 0.0;
+        while t < dt {
+            let step = h.min(dt - t);
+            let mut k_stages: Vec<DVector<f64>> = Vec::with_capacity(7);
+            for i in 0..7 {
+                let mut xi = x.clone();
+                for (j, kj) in k_stages.iter().enumerate() {
+                    xi += kj * (step * A[i][j]);
+                }
+                k_stages.push(f(&xi));
+            }
+            let mut x5 = x.clone();
+            let mut x4 = x.clone();
+            for i in 0..7 {
+                x5 += &k_stages[i] * (step * B5[i]);
+                x4 += &k_stages[i] * (step * B4[i]);
+            }
+            let err = (0..n)
+                .map(|i| ((x5[i] - x4[i]) / (atol + rtol * x5[i].abs().max(x[i].abs()))).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                / (n as f64).sqrt();
+            if err <= 1.0 {
+                t += step;
+                x = x5;
+            }
+            h = step * (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        }
+    }
+    y
+}
+
+#[test]
+fn step_responses_match_an_adaptive_integrator_at_tight_tolerance() {
+    let m = compile(&format!(
+        "{FILE}\nroad q = step(height = 0.05 m, at = 1 s)\nroad s = step(height = 0.1 m, at = 1 s)\nroad h = sides(left = flat, right = s)\n"
+    ));
+    let cases: [(&str, &str, &str, Vec<f64>); 4] = [
+        ("series_quarter", "q", "zs", vec![0.05, 0.0]),
+        ("parallel_quarter", "q", "tyre", vec![0.05, 0.0]),
+        ("parallel_roll", "h", "roll", vec![0.0, 0.1, 0.0, 0.0]),
+        ("base_roll", "h", "travel_right", vec![0.0, 0.1, 0.0, 0.0]),
+    ];
+    for (vehicle, road, output, height) in cases {
+        let options = SimulateOptions {
+            vehicles: vec![vehicle.into()],
+            road: road.into(),
+            until: 3.0,
+            dt: 1e-3,
+            outputs: vec![output.into()],
+        };
+        let got = simulate(&m, &options).unwrap().simulations[0].outputs[0].clone();
+        let ss = &m.vehicle(vehicle).unwrap().model;
+        let u = |t: f64| if t >= 1.0 { height.clone() } else { vec![0.0; height.len()] };
+        let truth = dopri45(ss, &u, 1e-3, 3000, ss.output(output).unwrap());
+        assert_eq!((got.y.len(), truth.len()), (3001, 3001));
+        let worst = got.y.iter().zip(&truth).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(
+            worst < 1e-8 * got.summary.peak,
+            "{vehicle} {output}: worst {worst:e} against peak {}",
+            got.summary.peak
+        );
+    }
 }
