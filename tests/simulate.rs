@@ -378,18 +378,18 @@ fn dopri45(ss: &mechnet::StateSpace, u: &dyn Fn(f64) -> Vec<f64>, dt: f64, steps
         while t < dt {
             let step = h.min(dt - t);
             let mut k_stages: Vec<DVector<f64>> = Vec::with_capacity(7);
-            for i in 0..7 {
+            for row in &A {
                 let mut xi = x.clone();
-                for (j, kj) in k_stages.iter().enumerate() {
-                    xi += kj * (step * A[i][j]);
+                for (kj, a) in k_stages.iter().zip(row) {
+                    xi += kj * (step * a);
                 }
                 k_stages.push(f(&xi));
             }
             let mut x5 = x.clone();
             let mut x4 = x.clone();
-            for i in 0..7 {
-                x5 += &k_stages[i] * (step * B5[i]);
-                x4 += &k_stages[i] * (step * B4[i]);
+            for ((ki, b5), b4) in k_stages.iter().zip(B5).zip(B4) {
+                x5 += ki * (step * b5);
+                x4 += ki * (step * b4);
             }
             let err = (0..n)
                 .map(|i| ((x5[i] - x4[i]) / (atol + rtol * x5[i].abs().max(x[i].abs()))).powi(2))
