@@ -1,5 +1,6 @@
-//! Reduction and whole-compile benchmarks: `cargo bench -p mechnet-tests --bench reduce`.
-//! Results and targets are in docs/benchmarks.md.
+//! Benchmarks of every stage, from reduction to optimisation studies:
+//! `cargo bench -p mechnet-tests --bench reduce`. Results and targets are in
+//! docs/benchmarks.md. `cargo test` runs each benchmark once, so they cannot rot.
 
 use mechnet::{CompileOptions, Network, Parameter, ReduceOptions};
 
@@ -17,6 +18,12 @@ network sp12 = spring(k) | (damper(c1) -- (inerter(b1) | spring(k1))) | ((damper
 
 const FSAE: &str = include_str!("../networks/fsae.mnet");
 
+/// The options that compile `networks/fsae.mnet`: the logged road it reads.
+fn fsae_options() -> CompileOptions {
+    let kerb = ("kerb.csv".to_owned(), include_str!("../networks/kerb.csv").to_owned());
+    CompileOptions { files: mechnet::Files::from([kerb]), ..CompileOptions::default() }
+}
+
 /// A ladder of `n` elements: ((((e1 | e2) -- e3) | e4) -- e5)…, cycling spring, damper,
 /// inerter over parameters k, c, b. Its degree in s grows with n, the worst case for
 /// series-parallel reduction. Each rung is a named network, as a user would write a deep one.
@@ -33,7 +40,7 @@ fn ladder(n: usize) -> String {
 
 fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
     let parsed = mechnet::parse(src);
-    let (l, d) = mechnet::lower(&parsed.tree, &[], &mechnet::Files::new());
+    let (l, d) = mechnet::lower(&parsed.tree, &[], &fsae_options().files);
     assert!(d.is_empty());
     let net = l.networks.into_iter().find(|n| n.name == name).unwrap();
     (net, l.parameters)
@@ -61,7 +68,7 @@ fn bridge5_symbolic_and_exact(bencher: divan::Bencher) {
 
 #[divan::bench]
 fn compile_fsae_file() -> mechnet::Module {
-    mechnet::compile(divan::black_box(FSAE), &CompileOptions::default()).unwrap()
+    mechnet::compile(divan::black_box(FSAE), &fsae_options()).unwrap()
 }
 
 #[divan::bench(args = [10, 20, 40])]
@@ -156,8 +163,8 @@ mod vehicle_parts {
 /// A 5 s, 1 kHz quarter-car simulation over a held step (one output), in process.
 #[divan::bench]
 fn quarter_car_simulate_5s_1khz(bencher: divan::Bencher) {
-    let src = format!("{}\nroad r = step(height = 0.05 m, at = 1 s)\n", FSAE_WITH_VEHICLES);
-    let m = mechnet::compile(&src, &CompileOptions::default()).unwrap();
+    let src = format!("{FSAE}\nroad r = step(height = 0.05 m, at = 1 s)\n");
+    let m = mechnet::compile(&src, &fsae_options()).unwrap();
     let options = mechnet::SimulateOptions {
         vehicles: vec!["base_quarter".into()],
         road: "r".into(),
@@ -168,8 +175,6 @@ fn quarter_car_simulate_5s_1khz(bencher: divan::Bencher) {
     bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
 }
 
-const FSAE_WITH_VEHICLES: &str = include_str!("../networks/fsae.mnet");
-
 /// The ride-comfort index J1 of the quarter car (Lyapunov), in process.
 #[divan::bench]
 fn quarter_car_j1_index(bencher: divan::Bencher) {
@@ -177,4 +182,37 @@ fn quarter_car_j1_index(bencher: divan::Bencher) {
     let ss = m.vehicle("q").unwrap().model.clone();
     let y = ss.output("zs_acc").unwrap();
     bencher.bench(|| mechnet::eval::white_road_rms(&ss, y, &[0], 5e-7, 25.0).unwrap());
+}
+
+const PAPER_QUARTER: &str = include_str!("../networks/paper/quarter.mnet");
+const PAPER_HALF: &str = include_str!("../networks/paper/half.mnet");
+
+/// One `optimize` study of the paper's files, in process (compilation included).
+fn study(src: &str, name: &str) -> mechnet::OptimizeReport {
+    let request = mechnet::OptimizeOptions { studies: vec![name.into()], method: None };
+    mechnet::optimize(divan::black_box(src), &CompileOptions::default(), &request).unwrap()
+}
+
+/// The paper's quarter-car study by its own method: L27 design, surfaces, SQP, verification.
+#[divan::bench(sample_count = 20)]
+fn quarter_car_rsm_study() -> mechnet::OptimizeReport {
+    study(PAPER_QUARTER, "qc_rsm")
+}
+
+/// The four-parameter quarter-car study on the true model (multi-start COBYLA).
+#[divan::bench(sample_count = 10)]
+fn quarter_car_direct_study() -> mechnet::OptimizeReport {
+    study(PAPER_QUARTER, "qc_direct")
+}
+
+/// The half-car roll study by response surfaces.
+#[divan::bench(sample_count = 20)]
+fn half_car_rsm_study() -> mechnet::OptimizeReport {
+    study(PAPER_HALF, "hc_rsm")
+}
+
+/// The half-car roll study on the true model.
+#[divan::bench(sample_count = 10)]
+fn half_car_direct_study() -> mechnet::OptimizeReport {
+    study(PAPER_HALF, "hc_direct")
 }

@@ -85,27 +85,49 @@ pub fn simulate(ss: &StateSpace, input: InputFn, breaks: &[f64], until: f64, dt:
     let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
     let (phi, g0, g1) = discretise(ss, dt);
     let (n, m) = (ss.a.nrows(), ss.b.ncols());
-    // Buffers reused for every step.
-    let (mut x, mut next) = (DVector::<f64>::zeros(n), DVector::<f64>::zeros(n));
-    let (mut u, mut u_end, mut du) = (DVector::<f64>::zeros(m), DVector::<f64>::zeros(m), DVector::<f64>::zeros(m));
-    let rows: Vec<(DVector<f64>, DVector<f64>, DVector<f64>)> = outputs
+    // One step is x⁺ = Φ x + Γ₀ u + Γ₁ Δu: a single product of [Φ Γ₀ Γ₁] with the stacked
+    // w = [x; u; Δu], and each output a single dot product of [c d d₁/dt] with w.
+    let width = n + 2 * m;
+    let mut step = DMatrix::<f64>::zeros(n, width);
+    step.columns_mut(0, n).copy_from(&phi);
+    step.columns_mut(n, m).copy_from(&g0);
+    step.columns_mut(n + m, m).copy_from(&g1);
+    let rows: Vec<DVector<f64>> = outputs
         .iter()
-        .map(|&o| (ss.c.row(o).transpose(), ss.d.row(o).transpose(), ss.d_dot.row(o).transpose()))
+        .map(|&o| {
+            let mut r = DVector::<f64>::zeros(width);
+            r.rows_mut(0, n).copy_from(&ss.c.row(o).transpose());
+            r.rows_mut(n, m).copy_from(&ss.d.row(o).transpose());
+            r.rows_mut(n + m, m).copy_from(&(ss.d_dot.row(o).transpose() / dt));
+            r
+        })
         .collect();
+    // Buffers reused for every step.
+    let mut w = DVector::<f64>::zeros(width);
+    let mut next = DVector::<f64>::zeros(n);
+    let mut u_end = vec![0.0; m];
     let mut y: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); outputs.len()];
     let mut next_break = 0;
+    // Whether the input just after this sample equals the one just before it (no break
+    // here), which the previous step has already evaluated.
+    let mut continuous = false;
     for k in 0..=steps {
         let tk = t[k];
-        input(tk, true, u.as_mut_slice());
-        if k < steps {
-            input(t[k + 1], false, u_end.as_mut_slice());
+        if continuous {
+            w.as_mut_slice()[n..n + m].copy_from_slice(&u_end);
         } else {
-            u_end.copy_from(&u);
+            input(tk, true, &mut w.as_mut_slice()[n..n + m]);
         }
-        du.copy_from(&u_end);
-        du -= &u;
-        for (hist, (c, d, d1)) in y.iter_mut().zip(&rows) {
-            hist.push(c.dot(&x) + d.dot(&u) + d1.dot(&du) / dt);
+        if k < steps {
+            input(t[k + 1], false, &mut u_end);
+        } else {
+            u_end.copy_from_slice(&w.as_slice()[n..n + m]);
+        }
+        for i in 0..m {
+            w[n + m + i] = u_end[i] - w[n + i];
+        }
+        for (hist, r) in y.iter_mut().zip(&rows) {
+            hist.push(r.dot(&w));
         }
         if k == steps {
             break;
@@ -120,24 +142,24 @@ pub fn simulate(ss: &StateSpace, input: InputFn, breaks: &[f64], until: f64, dt:
             next_break += 1;
         }
         let cuts = &breaks[first_inside..next_break];
+        continuous = breaks.get(next_break).is_none_or(|&b| b > t[k + 1] + 1e-9 * dt);
         if cuts.is_empty() {
-            next.gemv(1.0, &phi, &x, 0.0);
-            next.gemv(1.0, &g0, &u, 1.0);
-            next.gemv(1.0, &g1, &du, 1.0);
-            std::mem::swap(&mut x, &mut next);
+            next.gemv(1.0, &step, &w, 0.0);
         } else {
             // Split at each break: exact on each piece.
+            let (mut u, mut du) = (DVector::<f64>::zeros(m), DVector::<f64>::zeros(m));
+            next.copy_from(&w.rows(0, n));
             let mut from = tk;
             for &cut in cuts.iter().chain(std::iter::once(&t[k + 1])) {
                 let (p, a0, a1) = discretise(ss, cut - from);
                 input(from, true, u.as_mut_slice());
-                input(cut, false, u_end.as_mut_slice());
-                du.copy_from(&u_end);
+                input(cut, false, du.as_mut_slice());
                 du -= &u;
-                x = &p * &x + &a0 * &u + &a1 * &du;
+                next = &p * &next + &a0 * &u + &a1 * &du;
                 from = cut;
             }
         }
+        w.rows_mut(0, n).copy_from(&next);
     }
     let outputs = outputs
         .iter()
