@@ -344,22 +344,20 @@ fn table_roads_are_read_relative_to_the_network_file() {
     let dir = tempfile_dir("table");
     let mnet = dir.join("t.mnet");
     std::fs::write(&mnet, std::fs::read_to_string(&file).unwrap().replace("kerb.csv", "gone.csv")).unwrap();
-    let out = mechnet()
-        .args(["simulate", mnet.to_str().unwrap(), "--vehicle", "base_quarter", "--road", "kerb"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    let bad_input = || {
+        let out = mechnet()
+            .args(["simulate", mnet.to_str().unwrap(), "--vehicle", "base_quarter", "--road", "kerb"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        String::from_utf8(out.stderr).unwrap()
+    };
+    let err = bad_input();
     assert!(err.contains("error[io]: cannot read `gone.csv`"), "{err}");
     assert!(err.contains("^^^^^^^^^^ this file"), "{err}");
     // A malformed row names the file and line.
     std::fs::write(dir.join("gone.csv"), "0,0\n0.1,0\n0.1,0.01\n").unwrap();
-    let out = mechnet()
-        .args(["simulate", mnet.to_str().unwrap(), "--vehicle", "base_quarter", "--road", "kerb"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
+    let err = bad_input();
     assert!(err.contains("gone.csv: line 3: time 0.1 s does not increase"), "{err}");
 }
 
