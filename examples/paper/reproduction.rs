@@ -43,6 +43,37 @@ fn simulate(module: &Module, vehicles: &[&str], road: &str, outputs: &[&str]) ->
     mechnet::simulate(module, &options).expect("the paper's vehicles simulate")
 }
 
+/// The file with a road `ramp` added: from 0 at 1 s up to `height` at 1 s + `rise`, then held
+/// (a logged table of three samples), under the right wheel only when `right`.
+fn with_ramp(src: &str, height: f64, rise: f64, right: bool) -> Module {
+    let table = format!("0,0\n1,0\n{},{height}\n", 1.0 + rise);
+    let road = if right {
+        "road ramp_right = table(\"ramp.csv\")\nroad ramp = sides(left = flat, right = ramp_right)\n"
+    } else {
+        "road ramp = table(\"ramp.csv\")\n"
+    };
+    let files = mechnet::Files::from([("ramp.csv".to_owned(), table)]);
+    mechnet::compile(&format!("{src}\n{road}"), &CompileOptions { files, ..Default::default() })
+        .expect("the paper's files compile with a ramp")
+}
+
+/// The rise time of a ramp under which the old car's peak `output` is `target`, by bisection
+/// (the peak falls as the rise lengthens).
+fn fitted_rise(src: &str, height: f64, right: bool, output: &str, target: f64) -> f64 {
+    let at = |rise: f64| peak(&with_ramp(src, height, rise, right), "old", "ramp", output);
+    let (mut lo, mut hi) = (1e-4, 0.5);
+    assert!(at(lo) > target && at(hi) < target, "no ramp gives the paper's {target}");
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if at(mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// Peak |output| of one vehicle over a road.
 fn peak(module: &Module, vehicle: &str, road: &str, output: &str) -> f64 {
     simulate(module, &[vehicle], road, &[output]).simulations[0].outputs[0].summary.peak
@@ -234,7 +265,10 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
 
     // Hump shapes.
     md.push_str("### How the hump's shape changes the peaks\n\n");
-    md.push_str("The same 0.05 m crossed at 10 m/s over 1 m (0.1 s), against the held step:\n\n");
+    md.push_str(
+        "Bumps of the same 0.05 m crossed at 10 m/s over 1 m (0.1 s), and a ramp up to a held 0.05 m, \
+         against the held step:\n\n",
+    );
     md.push_str(
         "| road | old max zs (m) | new max zs (m) | opt (paper) max zs (m) | new vs old |\n|---|---|---|---|---|\n",
     );
@@ -254,9 +288,32 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
             percent(p[0], p[1])
         );
     }
-    md.push_str(
+    let rise = fitted_rise(src, 0.05, false, "zs", 0.0752);
+    let ramp = with_ramp(src, 0.05, rise, false);
+    let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(&ramp, v, "ramp", "zs")).collect();
+    let _ = writeln!(
+        md,
+        "| a ramp to 0.05 m over {:.1} ms, then held | {} | {} | {} | {} |",
+        1e3 * rise,
+        sig(p[0]),
+        sig(p[1]),
+        sig(p[2]),
+        percent(p[0], p[1])
+    );
+    let _ = write!(
+        md,
         "\nA bump that returns to the road's level excites the body less than a held step, and the \
-         inerter's gain shrinks with it: the paper's improvements belong to a step-like input.\n\n",
+         inerter's gain shrinks with it: the paper's improvements belong to a step-like input. The \
+         last row's rise time is fitted (bisection) so that the old car peaks at the paper's \
+         0.0752 m: reached over {:.0} ms, the held step reproduces Table 4's old value, and the \
+         paper's optimum then peaks at {} m (Table 4: 0.0629 m), an improvement of {} (Table 4: \
+         16.36 %). Table 4 is thus close to what the correct quarter-car equations give for a hump \
+         that rises over about {:.0} ms, which the paper does not state; mechnet keeps the held \
+         step, the reading that needs no invented number.\n\n",
+        1e3 * rise,
+        sig(p[2]),
+        percent(p[0], p[2]),
+        1e3 * rise,
     );
 
     // Figures 13–16.
@@ -414,8 +471,7 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
     );
     let _ = writeln!(md, "| the paper, Table 8 | 0.114 | 0.098 | 0.090 | 14.03 % | 21.05 % |");
     let mut gains: Vec<f64> = Vec::new();
-    let mut row = |label: &str, src: &str, road: &str| {
-        let m = compile(src, &[]);
+    let mut row = |label: &str, m: &Module, road: &str| {
         let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(&m, v, road, "roll")).collect();
         let _ = writeln!(
             md,
@@ -428,23 +484,29 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
         );
         gains.extend([100.0 * (p[0] - p[1]) / p[0], 100.0 * (p[0] - p[2]) / p[0]]);
     };
-    row("mechnet: I = 15.1 kg·m², held step", src, "hump");
+    row("mechnet: I = 15.1 kg·m², held step", &m, "hump");
     let heavy = src.replace("roll_inertia   = 15.1 kg*m^2", "roll_inertia   = 45.36 kg*m^2");
     assert_ne!(&heavy, src, "half.mnet declares I = 15.1 kg*m^2");
-    row("I = M a² = 45.36 kg·m² (eq. 17 without its /3)", &heavy, "hump");
+    row("I = M a² = 45.36 kg·m² (eq. 17 without its /3)", &compile(&heavy, &[]), "hump");
     for (road, label) in [
         ("hump_cosine", "cosine bump, 1 m at 10 m/s"),
         ("hump_sine", "half-sine bump, 1 m at 10 m/s"),
         ("hump_flat", "trapezoid bump, 1 m at 10 m/s"),
     ] {
-        row(label, src, road);
+        row(label, &m, road);
     }
     let long = src.replace("length = 1 m", "length = 2 m");
     assert_ne!(&long, src, "half.mnet's bumps are 1 m long");
     for (road, label) in [("hump_cosine", "cosine bump, 2 m at 10 m/s"), ("hump_sine", "half-sine bump, 2 m at 10 m/s")]
     {
-        row(label, &long, road);
+        row(label, &compile(&long, &[]), road);
     }
+    let rise = fitted_rise(src, 0.1, true, "roll", 0.114);
+    row(
+        &format!("a ramp to 0.1 m over {:.1} ms (rise fitted to the old car's 0.114 rad)", 1e3 * rise),
+        &with_ramp(src, 0.1, rise, true),
+        "ramp",
+    );
     let (least, most) = gains.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &g| (a.min(g), b.max(g)));
     let _ = write!(
         md,
