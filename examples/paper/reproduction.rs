@@ -472,7 +472,7 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
     let _ = writeln!(md, "| the paper, Table 8 | 0.114 | 0.098 | 0.090 | 14.03 % | 21.05 % |");
     let mut gains: Vec<f64> = Vec::new();
     let mut row = |label: &str, m: &Module, road: &str| {
-        let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(&m, v, road, "roll")).collect();
+        let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(m, v, road, "roll")).collect();
         let _ = writeln!(
             md,
             "| {label} | {} | {} | {} | {} | {} |",
