@@ -398,6 +398,32 @@ fn optimize_reports_json_and_exits_1_when_an_optimum_breaks_a_constraint() {
 }
 
 #[test]
+fn durations_and_values_keep_their_decimals() {
+    // A bare decimal at the end of an argument once lost its last digit (2.5 read as 2.).
+    let v: serde_json::Value = serde_json::from_str(&stdout(&[
+        "simulate",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_quarter",
+        "--road",
+        "hump",
+        "--until",
+        "2.5",
+        "--dt",
+        "0.5ms",
+        "--output",
+        "zs",
+        "--json",
+        "--histories",
+    ]))
+    .unwrap();
+    let t = v["simulations"][0]["outputs"][0]["t"].as_array().unwrap();
+    assert_eq!((t.len(), &t[5000]), (5001, &serde_json::json!(2.5)), "2.5 s at 0.5 ms");
+    let out = stdout(&["compile", "networks/fsae.mnet", "--network", "parallel", "--set", "b=23.5"]);
+    assert!(out.contains("= (23.5*s^2 + 1200*s + 24000) / s"), "{out}");
+}
+
+#[test]
 fn optimize_bad_requests_exit_2() {
     let out = mechnet().args(["optimize", "networks/paper/half.mnet", "--study", "nope"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
