@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use mechnet::optimizer::Problem;
 use mechnet::{
     AnalyzeOptions, CompileOptions, FrequencyGrid, Module, OptimizeOptions, Override, SimulateOptions,
     SimulationReport, StudyReport,
@@ -161,20 +162,120 @@ fn header(md: &mut String) {
     );
 }
 
+/// A car's two studies run, and its models at their optima.
+struct Studied {
+    /// The file as written: the old, new and opt cars at the paper's values.
+    base: Module,
+    rsm: StudyReport,
+    direct: StudyReport,
+    at_rsm: Module,
+    at_direct: Module,
+    /// The constraint's limits, judged as the optimiser judges them.
+    limits: Problem,
+}
+
+impl Studied {
+    fn new(src: &str, rsm: &str, direct: &str) -> Studied {
+        let (rsm, direct) = (run_study(src, rsm), run_study(src, direct));
+        let c = &rsm.constraints[0];
+        let limits = Problem { lower: vec![], upper: vec![], limits: vec![(c.lower, c.upper)] };
+        Studied {
+            base: compile(src, &[]),
+            at_rsm: compile(src, &optimum(&rsm)),
+            at_direct: compile(src, &optimum(&direct)),
+            rsm,
+            direct,
+            limits,
+        }
+    }
+
+    fn lower(&self) -> f64 {
+        self.limits.limits[0].0.expect("a range")
+    }
+
+    fn upper(&self) -> f64 {
+        self.limits.limits[0].1.expect("a range")
+    }
+
+    /// Whether a value of the constrained measure meets its limits.
+    fn within(&self, value: f64) -> bool {
+        self.limits.feasible(&[0.0, value])
+    }
+}
+
+/// A model in Table 4 or 8: its label, the paper's value and improvement for it ("—" where the
+/// paper has none), and the vehicle of a module that builds it.
+struct TableModel<'a> {
+    label: &'a str,
+    paper: &'a str,
+    paper_gain: &'a str,
+    module: &'a Module,
+    vehicle: &'a str,
+}
+
+/// Table 4 or 8: each model's peak `objective` over the hump (labelled `label`), its improvement
+/// over the first model, and its peak `constraint` against the study's limits. Returns the
+/// objective peaks.
+fn peak_table(
+    md: &mut String,
+    s: &Studied,
+    objective: (&str, &str),
+    constraint: &str,
+    models: &[TableModel],
+) -> Vec<f64> {
+    let (output, label) = objective;
+    let _ = writeln!(
+        md,
+        "| model | paper {label} | mechnet {label} | paper improvement | mechnet improvement | mechnet max {constraint} (m) | {constraint} within limits |\n|---|---|---|---|---|---|---|"
+    );
+    let peaks: Vec<f64> = models.iter().map(|r| peak(r.module, r.vehicle, "hump", output)).collect();
+    for (r, &p) in models.iter().zip(&peaks) {
+        let c = peak(r.module, r.vehicle, "hump", constraint);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            r.label,
+            r.paper,
+            sig(p),
+            r.paper_gain,
+            percent(peaks[0], p),
+            sig(c),
+            if s.within(c) { "yes" } else { "**no**" }
+        );
+    }
+    md.push('\n');
+    peaks
+}
+
+/// The header of a table of [`gains_row`]s, for an output shown as `symbol`.
+fn gains_header(md: &mut String, symbol: &str) {
+    let _ = writeln!(
+        md,
+        "| reading | old max {symbol} | new max {symbol} | opt max {symbol} | new vs old | opt vs old |\n|---|---|---|---|---|---|"
+    );
+}
+
+/// A row of the old, new and opt cars' peak `output` over `road`, with their improvements over
+/// the old car; returns the peaks.
+fn gains_row(md: &mut String, label: &str, m: &Module, road: &str, output: &str) -> [f64; 3] {
+    let p = ["old", "new", "opt"].map(|v| peak(m, v, road, output));
+    let _ = writeln!(
+        md,
+        "| {label} | {} | {} | {} | {} | {} |",
+        sig(p[0]),
+        sig(p[1]),
+        sig(p[2]),
+        percent(p[0], p[1]),
+        percent(p[0], p[2])
+    );
+    p
+}
+
 fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>) {
     let src = &paper.quarter;
-    let m = compile(src, &[]);
-    let rsm = run_study(src, "qc_rsm");
-    let direct = run_study(src, "qc_direct");
-    let at_rsm = compile(src, &optimum(&rsm));
-    let at_direct = compile(src, &optimum(&direct));
-    let zs = |m: &Module, v: &str| peak(m, v, "hump", "zs");
-    let zu = |m: &Module, v: &str| peak(m, v, "hump", "zu");
-    let (old, new, opt) = (zs(&m, "old"), zs(&m, "new"), zs(&m, "opt"));
-    let (rsm_zs, direct_zs) = (zs(&at_rsm, "new"), zs(&at_direct, "new"));
-    let (lo, hi) = (rsm.constraints[0].lower.expect("range"), rsm.constraints[0].upper.expect("range"));
-    // Within the limits as the optimiser counts it (a violation under 1e-6 of the limit's scale).
-    let within = |z: f64| if (lo - 1e-6 * hi..=hi + 1e-6 * hi).contains(&z) { "yes" } else { "**no**" };
+    let studied = Studied::new(src, "qc_rsm", "qc_direct");
+    let Studied { base: m, rsm, direct, at_rsm, at_direct, .. } = &studied;
+    let (lo, hi) = (studied.lower(), studied.upper());
 
     md.push_str("## Quarter car (section 4)\n\n");
     let _ = write!(
@@ -186,47 +287,22 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         sig(hi)
     );
     md.push_str("### Table 4: peak body displacement\n\n");
-    md.push_str("| model | paper max zs (m) | mechnet max zs (m) | paper improvement | mechnet improvement | mechnet max zu (m) | zu within limits |\n|---|---|---|---|---|---|---|\n");
-    let _ = writeln!(
+    let row = |label, paper, paper_gain, module, vehicle| TableModel { label, paper, paper_gain, module, vehicle };
+    let peaks = peak_table(
         md,
-        "| old (spring ∥ damper) | 0.0752 | {} | 0 % | 0 % | {} | {} |",
-        sig(old),
-        sig(zu(&m, "old")),
-        within(zu(&m, "old"))
+        &studied,
+        ("zs", "max zs (m)"),
+        "zu",
+        &[
+            row("old (spring ∥ damper)", "0.0752", "0 %", m, "old"),
+            row("new (b = 20 kg in parallel)", "—", "—", m, "new"),
+            row("opt, the paper's Table 3 values", "0.0629", "16.36 %", m, "opt"),
+            row("opt, mechnet rsm", "—", "—", at_rsm, "new"),
+            row("opt, mechnet direct", "—", "—", at_direct, "new"),
+        ],
     );
-    let _ = writeln!(
-        md,
-        "| new (b = 20 kg in parallel) | — | {} | — | {} | {} | {} |",
-        sig(new),
-        percent(old, new),
-        sig(zu(&m, "new")),
-        within(zu(&m, "new"))
-    );
-    let _ = writeln!(
-        md,
-        "| opt, the paper's Table 3 values | 0.0629 | {} | 16.36 % | {} | {} | {} |",
-        sig(opt),
-        percent(old, opt),
-        sig(zu(&m, "opt")),
-        within(zu(&m, "opt"))
-    );
-    let _ = writeln!(
-        md,
-        "| opt, mechnet rsm | — | {} | — | {} | {} | {} |",
-        sig(rsm_zs),
-        percent(old, rsm_zs),
-        sig(zu(&at_rsm, "new")),
-        within(zu(&at_rsm, "new"))
-    );
-    let _ = writeln!(
-        md,
-        "| opt, mechnet direct | — | {} | — | {} | {} | {} |\n",
-        sig(direct_zs),
-        percent(old, direct_zs),
-        sig(zu(&at_direct, "new")),
-        within(zu(&at_direct, "new"))
-    );
-    let paper_opt_zu = zu(&m, "opt");
+    let (old, opt, direct_zs) = (peaks[0], peaks[2], peaks[4]);
+    let paper_opt_zu = peak(m, "opt", "hump", "zu");
     let _ = write!(
         md,
         "mechnet's old car peaks {:.1} % above the paper's 0.0752 m. Its direct optimum ({} m) is {} \
@@ -239,7 +315,7 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         sig(opt),
         if direct.feasible { "within" } else { "**outside**" },
         sig(paper_opt_zu),
-        if within(paper_opt_zu) == "yes" { "within" } else { "outside" },
+        if studied.within(paper_opt_zu) { "within" } else { "outside" },
         percent(old, direct_zs),
     );
     let _ = write!(
@@ -261,7 +337,7 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
             )
         }
     );
-    table_3_or_7(md, "Table 3", [20727.0, 1363.0, 28.0, 78182.0], &rsm, &direct);
+    table_3_or_7(md, "Table 3", [20727.0, 1363.0, 28.0, 78182.0], rsm, direct);
 
     // Hump shapes.
     md.push_str("### How the hump's shape changes the peaks\n\n");
@@ -269,36 +345,22 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         "Bumps of the same 0.05 m crossed at 10 m/s over 1 m (0.1 s), and a ramp up to a held 0.05 m, \
          against the held step:\n\n",
     );
-    md.push_str(
-        "| road | old max zs (m) | new max zs (m) | opt (paper) max zs (m) | new vs old |\n|---|---|---|---|---|\n",
-    );
+    gains_header(md, "zs (m)");
     for (road, label) in [
         ("hump", "step (held)"),
         ("hump_cosine", "cosine bump"),
         ("hump_sine", "half-sine bump"),
         ("hump_flat", "trapezoid bump"),
     ] {
-        let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(&m, v, road, "zs")).collect();
-        let _ = writeln!(
-            md,
-            "| {label} (`{road}`) | {} | {} | {} | {} |",
-            sig(p[0]),
-            sig(p[1]),
-            sig(p[2]),
-            percent(p[0], p[1])
-        );
+        gains_row(md, &format!("{label} (`{road}`)"), m, road, "zs");
     }
     let rise = fitted_rise(src, 0.05, false, "zs", 0.0752);
-    let ramp = with_ramp(src, 0.05, rise, false);
-    let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(&ramp, v, "ramp", "zs")).collect();
-    let _ = writeln!(
+    let p = gains_row(
         md,
-        "| a ramp to 0.05 m over {:.1} ms, then held | {} | {} | {} | {} |",
-        1e3 * rise,
-        sig(p[0]),
-        sig(p[1]),
-        sig(p[2]),
-        percent(p[0], p[1])
+        &format!("a ramp to 0.05 m over {:.1} ms, then held", 1e3 * rise),
+        &with_ramp(src, 0.05, rise, false),
+        "ramp",
+        "zs",
     );
     let _ = write!(
         md,
@@ -324,10 +386,10 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         }
         (format!("{name}.svg"), mechnet_plot::time_svg(&report).expect("plot"))
     };
-    let three = || simulate(&m, &["old", "new", "series_car"], "hump", &["zs_acc", "zs"]);
+    let three = || simulate(m, &["old", "new", "series_car"], "hump", &["zs_acc", "zs"]);
     figures.push(fig("fig13-zs-acc", &["zs_acc"], vec![three()]));
     figures.push(fig("fig14-zs", &["zs"], vec![three()]));
-    let mut by_b = vec![renamed(&m, "old", "hump", &["zs"], "old")];
+    let mut by_b = vec![renamed(m, "old", "hump", &["zs"], "old")];
     for b in [10.0, 20.0, 30.0] {
         by_b.push(renamed(&compile(src, &[("b", b)]), "new", "hump", &["zs"], &format!("new, b = {b} kg")));
     }
@@ -336,9 +398,9 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         "fig16-zs-opt",
         &["zs"],
         vec![
-            simulate(&m, &["old", "new"], "hump", &["zs"]),
-            renamed(&m, "opt", "hump", &["zs"], "opt (paper's Table 3)"),
-            renamed(&at_direct, "new", "hump", &["zs"], "opt (mechnet direct)"),
+            simulate(m, &["old", "new"], "hump", &["zs"]),
+            renamed(m, "opt", "hump", &["zs"], "opt (paper's Table 3)"),
+            renamed(at_direct, "new", "hump", &["zs"], "opt (mechnet direct)"),
         ],
     ));
     // Figure 8: frequency responses zr → zs_acc.
@@ -349,7 +411,7 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         grid,
         white_road: None,
     };
-    let report = mechnet::analyze(&m, &options).expect("analysis");
+    let report = mechnet::analyze(m, &options).expect("analysis");
     figures.push(("fig08-zr-zs-acc.svg".into(), mechnet_plot::bode_svg(&report.vehicles).expect("plot")));
     md.push_str(
         "Figures: [13](figures/fig13-zs-acc.svg) body acceleration and [14](figures/fig14-zs.svg) \
@@ -380,18 +442,8 @@ fn table_3_or_7(md: &mut String, table: &str, paper: [f64; 4], rsm: &StudyReport
 
 fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>) {
     let src = &paper.half;
-    let m = compile(src, &[]);
-    let rsm = run_study(src, "hc_rsm");
-    let direct = run_study(src, "hc_direct");
-    let at_rsm = compile(src, &optimum(&rsm));
-    let at_direct = compile(src, &optimum(&direct));
-    let roll = |m: &Module, v: &str| peak(m, v, "hump", "roll");
-    let z = |m: &Module, v: &str| peak(m, v, "hump", "z");
-    let (old, new, opt) = (roll(&m, "old"), roll(&m, "new"), roll(&m, "opt"));
-    let (rsm_roll, direct_roll) = (roll(&at_rsm, "new"), roll(&at_direct, "new"));
-    let (lo, hi) = (rsm.constraints[0].lower.expect("range"), rsm.constraints[0].upper.expect("range"));
-    // Within the limits as the optimiser counts it (a violation under 1e-6 of the limit's scale).
-    let within = |z: f64| if (lo - 1e-6 * hi..=hi + 1e-6 * hi).contains(&z) { "yes" } else { "**no**" };
+    let studied = Studied::new(src, "hc_rsm", "hc_direct");
+    let Studied { base: m, rsm, direct, at_rsm, at_direct, .. } = &studied;
 
     md.push_str("## Half car (section 5)\n\n");
     let _ = write!(
@@ -399,45 +451,25 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
         "Table 5's roll-plane car (M = 126 kg, I = 15.1 kg·m², a = 0.6 m) with a 0.1 m step under \
          the right wheel. The studies minimise the peak roll angle subject to the peak body heave \
          max|z| in {} m .. {} m (eq. 24).\n\n",
-        sig(lo),
-        sig(hi)
+        sig(studied.lower()),
+        sig(studied.upper())
     );
     md.push_str("### Table 8: peak roll angle\n\n");
-    md.push_str("| model | paper max φ (rad) | mechnet max φ (rad) | paper improvement | mechnet improvement | mechnet max z (m) | z within limits |\n|---|---|---|---|---|---|---|\n");
-    let _ =
-        writeln!(md, "| old | 0.114 | {} | 0 % | 0 % | {} | {} |", sig(old), sig(z(&m, "old")), within(z(&m, "old")));
-    let _ = writeln!(
+    let row = |label, paper, paper_gain, module, vehicle| TableModel { label, paper, paper_gain, module, vehicle };
+    let peaks = peak_table(
         md,
-        "| new (b = 20 kg) | 0.098 | {} | 14.03 % | {} | {} | {} |",
-        sig(new),
-        percent(old, new),
-        sig(z(&m, "new")),
-        within(z(&m, "new"))
+        &studied,
+        ("roll", "max φ (rad)"),
+        "z",
+        &[
+            row("old", "0.114", "0 %", m, "old"),
+            row("new (b = 20 kg)", "0.098", "14.03 %", m, "new"),
+            row("opt, the paper's Table 7 values", "0.090", "21.05 %", m, "opt"),
+            row("opt, mechnet rsm", "—", "—", at_rsm, "new"),
+            row("opt, mechnet direct", "—", "—", at_direct, "new"),
+        ],
     );
-    let _ = writeln!(
-        md,
-        "| opt, the paper's Table 7 values | 0.090 | {} | 21.05 % | {} | {} | {} |",
-        sig(opt),
-        percent(old, opt),
-        sig(z(&m, "opt")),
-        within(z(&m, "opt"))
-    );
-    let _ = writeln!(
-        md,
-        "| opt, mechnet rsm | — | {} | — | {} | {} | {} |",
-        sig(rsm_roll),
-        percent(old, rsm_roll),
-        sig(z(&at_rsm, "new")),
-        within(z(&at_rsm, "new"))
-    );
-    let _ = writeln!(
-        md,
-        "| opt, mechnet direct | — | {} | — | {} | {} | {} |\n",
-        sig(direct_roll),
-        percent(old, direct_roll),
-        sig(z(&at_direct, "new")),
-        within(z(&at_direct, "new"))
-    );
+    let (old, new, opt, direct_roll) = (peaks[0], peaks[1], peaks[2], peaks[4]);
     let _ = write!(
         md,
         "mechnet's direct optimum ({} rad) is {} than the paper's optimal parameters in the same \
@@ -452,7 +484,7 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
             "as large as"
         },
     );
-    table_3_or_7(md, "Table 7", [20727.0, 1036.0, 16.63, 78182.0], &rsm, &direct);
+    table_3_or_7(md, "Table 7", [20727.0, 1036.0, 16.63, 78182.0], rsm, direct);
 
     // Why Table 8 differs.
     md.push_str("### Why mechnet's roll angles differ from Table 8\n\n");
@@ -466,43 +498,33 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
         sig(15.1 / (2.0 * 0.36)),
         sig(old)
     );
-    md.push_str(
-        "| reading | old max φ | new max φ | opt max φ | new vs old | opt vs old |\n|---|---|---|---|---|---|\n",
-    );
+    gains_header(md, "φ");
     let _ = writeln!(md, "| the paper, Table 8 | 0.114 | 0.098 | 0.090 | 14.03 % | 21.05 % |");
     let mut gains: Vec<f64> = Vec::new();
-    let mut row = |label: &str, m: &Module, road: &str| {
-        let p: Vec<f64> = ["old", "new", "opt"].iter().map(|v| peak(m, v, road, "roll")).collect();
-        let _ = writeln!(
-            md,
-            "| {label} | {} | {} | {} | {} | {} |",
-            sig(p[0]),
-            sig(p[1]),
-            sig(p[2]),
-            percent(p[0], p[1]),
-            percent(p[0], p[2])
-        );
+    let mut row = |md: &mut String, label: &str, m: &Module, road: &str| {
+        let p = gains_row(md, label, m, road, "roll");
         gains.extend([100.0 * (p[0] - p[1]) / p[0], 100.0 * (p[0] - p[2]) / p[0]]);
     };
-    row("mechnet: I = 15.1 kg·m², held step", &m, "hump");
+    row(md, "mechnet: I = 15.1 kg·m², held step", m, "hump");
     let heavy = src.replace("roll_inertia   = 15.1 kg*m^2", "roll_inertia   = 45.36 kg*m^2");
     assert_ne!(&heavy, src, "half.mnet declares I = 15.1 kg*m^2");
-    row("I = M a² = 45.36 kg·m² (eq. 17 without its /3)", &compile(&heavy, &[]), "hump");
+    row(md, "I = M a² = 45.36 kg·m² (eq. 17 without its /3)", &compile(&heavy, &[]), "hump");
     for (road, label) in [
         ("hump_cosine", "cosine bump, 1 m at 10 m/s"),
         ("hump_sine", "half-sine bump, 1 m at 10 m/s"),
         ("hump_flat", "trapezoid bump, 1 m at 10 m/s"),
     ] {
-        row(label, &m, road);
+        row(md, label, m, road);
     }
     let long = src.replace("length = 1 m", "length = 2 m");
     assert_ne!(&long, src, "half.mnet's bumps are 1 m long");
     for (road, label) in [("hump_cosine", "cosine bump, 2 m at 10 m/s"), ("hump_sine", "half-sine bump, 2 m at 10 m/s")]
     {
-        row(label, &compile(&long, &[]), road);
+        row(md, label, &compile(&long, &[]), road);
     }
     let rise = fitted_rise(src, 0.1, true, "roll", 0.114);
     row(
+        md,
         &format!("a ramp to 0.1 m over {:.1} ms (rise fitted to the old car's 0.114 rad)", 1e3 * rise),
         &with_ramp(src, 0.1, rise, true),
         "ramp",
@@ -531,9 +553,9 @@ fn half_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String)>)
 
     // Figure 19.
     let mut report = merge(vec![
-        simulate(&m, &["old", "new"], "hump", &["roll"]),
-        renamed(&m, "opt", "hump", &["roll"], "opt (paper's Table 7)"),
-        renamed(&at_direct, "new", "hump", &["roll"], "opt (mechnet direct)"),
+        simulate(m, &["old", "new"], "hump", &["roll"]),
+        renamed(m, "opt", "hump", &["roll"], "opt (paper's Table 7)"),
+        renamed(at_direct, "new", "hump", &["roll"], "opt (mechnet direct)"),
     ]);
     report.simulations.iter_mut().for_each(|s| s.road = "hump (right wheel)".into());
     figures.push(("fig19-roll.svg".into(), mechnet_plot::time_svg(&report).expect("plot")));

@@ -30,6 +30,7 @@ pub use mechnet_network::{
     Network, Override, Parameter, ReduceOptions, Reduction, Road, RoadProfile, Statistic, Structure, Study,
     SymbolicAdmittance, Variable, Vehicle, VehicleModel, lower, reduce, units,
 };
+pub use mechnet_optimize as optimizer;
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
 pub use mechnet_vehicle::{StateSpace, build as build_vehicle};
 pub use optimization::{
