@@ -187,32 +187,12 @@ fn quarter_car_j1_index(bencher: divan::Bencher) {
 const PAPER_QUARTER: &str = include_str!("../networks/paper/quarter.mnet");
 const PAPER_HALF: &str = include_str!("../networks/paper/half.mnet");
 
-/// One `optimize` study of the paper's files, in process (compilation included).
-fn study(src: &str, name: &str) -> mechnet::OptimizeReport {
+/// One `optimize` study of the paper's files, in process (compilation included): the quarter
+/// car's and the half car's, each by response surfaces (L27 design, surfaces, SQP,
+/// verification) and directly on the true model (multi-start COBYLA).
+#[divan::bench(args = ["qc_rsm", "qc_direct", "hc_rsm", "hc_direct"], sample_count = 10)]
+fn paper_study(name: &str) -> mechnet::OptimizeReport {
+    let src = if name.starts_with("qc") { PAPER_QUARTER } else { PAPER_HALF };
     let request = mechnet::OptimizeOptions { studies: vec![name.into()], method: None };
     mechnet::optimize(divan::black_box(src), &CompileOptions::default(), &request).unwrap()
-}
-
-/// The paper's quarter-car study by its own method: L27 design, surfaces, SQP, verification.
-#[divan::bench(sample_count = 20)]
-fn quarter_car_rsm_study() -> mechnet::OptimizeReport {
-    study(PAPER_QUARTER, "qc_rsm")
-}
-
-/// The four-parameter quarter-car study on the true model (multi-start COBYLA).
-#[divan::bench(sample_count = 10)]
-fn quarter_car_direct_study() -> mechnet::OptimizeReport {
-    study(PAPER_QUARTER, "qc_direct")
-}
-
-/// The half-car roll study by response surfaces.
-#[divan::bench(sample_count = 20)]
-fn half_car_rsm_study() -> mechnet::OptimizeReport {
-    study(PAPER_HALF, "hc_rsm")
-}
-
-/// The half-car roll study on the true model.
-#[divan::bench(sample_count = 10)]
-fn half_car_direct_study() -> mechnet::OptimizeReport {
-    study(PAPER_HALF, "hc_direct")
 }
