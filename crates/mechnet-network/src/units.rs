@@ -226,6 +226,14 @@ mod tests {
     }
 
     #[test]
+    fn bare_decimals_keep_their_fraction() {
+        for (text, want) in [("1.5", "1.5"), ("0.5", "0.5"), (".25", "0.25"), ("23.6688", "23.6688"), ("2e-3", "0.002")]
+        {
+            assert_eq!(si(text), (decimal(want), None), "{text}");
+        }
+    }
+
+    #[test]
     fn unknown_units_are_named() {
         let err = resolve_quantity(&parse_quantity("3 kNm/furlong").unwrap()).unwrap_err();
         assert_eq!(err.message, "unknown unit `kNm`");
@@ -235,20 +243,5 @@ mod tests {
     fn dimension_display() {
         assert_eq!(Dimension::FORCE.to_string(), "kg*m/s^2");
         assert_eq!(Dimension::new(0, 2, 1).describe(), "a quantity in m^2*s");
-    }
-}
-
-#[cfg(test)]
-mod bare_number_tests {
-    use super::*;
-    use mechnet_syntax::parse_quantity;
-
-    #[test]
-    fn bare_decimals_keep_their_fraction() {
-        for (text, want) in [("1.5", "1.5"), ("0.5", "0.5"), (".25", "0.25"), ("23.6688", "23.6688"), ("2e-3", "0.002")]
-        {
-            let (v, d) = resolve_quantity(&parse_quantity(text).unwrap()).unwrap();
-            assert_eq!((v, d), (decimal(want), None), "{text}");
-        }
     }
 }
