@@ -1,6 +1,8 @@
 //! The `mechnet` command line. The only place that reads files, prints, and sets exit codes:
 //! 0 when all is well, 1 when a check failed, 2 when the input is bad.
 
+mod io;
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -160,43 +162,30 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate(&args),
         Command::Optimize(args) => optimize(&args),
     };
-    match result {
-        Ok(out) => {
-            print!("{out}");
-            ExitCode::SUCCESS
-        }
+    let (out, code) = match result {
+        Ok(out) => (out, ExitCode::SUCCESS),
         Err(Failure::BadInput(message)) => {
-            eprint!("{message}");
-            ExitCode::from(2)
+            io::write_stderr(&message);
+            return ExitCode::from(2);
         }
-        Err(Failure::CheckFailed(out)) => {
-            print!("{out}");
-            ExitCode::from(1)
+        Err(Failure::CheckFailed(out)) => (out, ExitCode::from(1)),
+    };
+    match io::write_stdout(&out) {
+        io::Written::Done | io::Written::Closed => code,
+        io::Written::Failed(message) => {
+            io::write_stderr(&message);
+            ExitCode::from(2)
         }
     }
 }
 
 /// Reads a source file, refusing what is too large or not UTF-8 text.
-fn read_source(path: &PathBuf) -> Result<String, Failure> {
-    let shown = path.display();
-    let limit = mechnet::limits::MAX_SOURCE_BYTES as u64;
-    match std::fs::metadata(path) {
-        Ok(m) if m.len() > limit => {
-            return Err(Failure::BadInput(format!(
-                "error[limit]: {shown} is {} bytes long; mechnet reads files of at most {limit} bytes\n",
-                m.len()
-            )));
-        }
-        Ok(_) => {}
-        Err(e) => {
-            return Err(Failure::BadInput(format!("error: cannot read {shown}: {e}\n")));
-        }
-    }
-    let bytes = std::fs::read(path).map_err(|e| Failure::BadInput(format!("error: cannot read {shown}: {e}\n")))?;
-    String::from_utf8(bytes).map_err(|e| {
+fn read_source(path: &Path) -> Result<String, Failure> {
+    read_text(path).map_err(|why| {
         Failure::BadInput(format!(
-            "error[syntax]: {shown} is not UTF-8 text (invalid byte at offset {})\n  = help: mechnet reads UTF-8 text files; check that this is a network file\n",
-            e.utf8_error().valid_up_to()
+            "error[io]: cannot read {}: {why}\n  = help: mechnet reads UTF-8 network files of at most {} bytes\n",
+            path.display(),
+            mechnet::limits::MAX_SOURCE_BYTES
         ))
     })
 }
@@ -243,14 +232,23 @@ fn with_files(path: &Path, source: &str, mut options: CompileOptions) -> Result<
 
 /// A file's text, within the source size limit.
 fn read_text(path: &Path) -> Result<String, String> {
-    let limit = mechnet::limits::MAX_SOURCE_BYTES as u64;
-    let meta = std::fs::metadata(path).map_err(|e| e.to_string())?;
-    if meta.len() > limit {
-        return Err(format!("it is {} bytes long; mechnet reads files of at most {limit} bytes", meta.len()));
-    }
-    let bytes = std::fs::read(path).map_err(|e| e.to_string())?;
+    let bytes = io::read_capped(path, mechnet::limits::MAX_SOURCE_BYTES)?;
     String::from_utf8(bytes)
         .map_err(|e| format!("it is not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()))
+}
+
+/// The files a run reads: the source and the files it names, which no output may replace.
+fn inputs(path: &Path, source: &str) -> Vec<PathBuf> {
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut all = vec![path.to_owned()];
+    all.extend(mechnet::file_references(source).into_iter().map(|(name, _)| dir.join(name)));
+    all
+}
+
+/// Writes an output file a flag names, never over one of `inputs`.
+fn write_file(flag: &str, path: &Path, contents: &str, inputs: &[PathBuf]) -> Result<(), Failure> {
+    io::write_output(path, contents.as_bytes(), inputs)
+        .map_err(|why| Failure::BadInput(format!("error[io]: --{flag}: {why}\n")))
 }
 
 fn compile(args: &CompileArgs) -> Result<String, Failure> {
@@ -323,8 +321,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     if let Some(path) = &args.plot {
         let svg =
             mechnet_plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
-        std::fs::write(path, svg)
-            .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
+        write_file("plot", path, &svg, &inputs(&args.file, &source))?;
     }
     if args.json {
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
@@ -405,8 +402,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     let report = mechnet::simulate(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
     if let Some(path) = &args.plot {
         let svg = mechnet_plot::time_svg(&report).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
-        std::fs::write(path, svg)
-            .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
+        write_file("plot", path, &svg, &inputs(&args.file, &source))?;
     }
     if let Some(path) = &args.csv {
         let mut csv = String::from("t");
@@ -425,8 +421,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
             }
             csv.push('\n');
         }
-        std::fs::write(path, csv)
-            .map_err(|e| Failure::BadInput(format!("error: cannot write {}: {e}\n", path.display())))?;
+        write_file("csv", path, &csv, &inputs(&args.file, &source))?;
     }
     if args.json {
         let mut value = serde_json::to_value(&report).expect("reports serialise");

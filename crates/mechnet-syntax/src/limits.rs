@@ -11,3 +11,23 @@ pub const MAX_NESTING: usize = 512;
 pub const MAX_DIAGNOSTICS: usize = 100;
 /// Most elements a network may have once the networks it names are expanded.
 pub const MAX_ELEMENTS: usize = 100_000;
+
+/// Keeps the first [`MAX_DIAGNOSTICS`] of `diagnostics` and, when some were dropped, ends them
+/// with one `limit` diagnostic saying so: the cap every stage's diagnostics share.
+pub fn cap_diagnostics(diagnostics: &mut Vec<crate::Diagnostic>) {
+    if diagnostics.len() > MAX_DIAGNOSTICS {
+        let dropped = diagnostics.len() - MAX_DIAGNOSTICS;
+        diagnostics.truncate(MAX_DIAGNOSTICS);
+        diagnostics.push(too_many_diagnostics(Some(dropped)));
+    }
+}
+
+/// The diagnostic that ends a capped list: `dropped` of them left out, when known.
+pub(crate) fn too_many_diagnostics(dropped: Option<usize>) -> crate::Diagnostic {
+    let more = dropped.map_or(String::new(), |n| format!(" ({n} more not shown)"));
+    crate::Diagnostic::unlocated(
+        crate::Code::Limit,
+        format!("too many errors; stopped after the first {MAX_DIAGNOSTICS}{more}"),
+    )
+    .with_help("fix the errors above and run again; is this a network file?")
+}

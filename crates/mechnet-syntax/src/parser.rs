@@ -202,13 +202,7 @@ impl<'s> Parser<'s> {
         if self.diagnostics.len() < MAX_DIAGNOSTICS {
             self.diagnostics.push(d);
         } else if self.diagnostics.len() == MAX_DIAGNOSTICS {
-            self.diagnostics.push(
-                Diagnostic::unlocated(
-                    Code::Limit,
-                    format!("too many errors; stopped after the first {MAX_DIAGNOSTICS}"),
-                )
-                .with_help("fix the errors above and run again; is this a network file?"),
-            );
+            self.diagnostics.push(crate::limits::too_many_diagnostics(None));
         }
     }
 

@@ -225,6 +225,8 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
         })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
+        // A parse that hit the cap already ends with the `limit` diagnostic; sorting kept it last.
+        limits::cap_diagnostics(&mut diagnostics);
         Err(diagnostics)
     }
 }

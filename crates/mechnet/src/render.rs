@@ -2,13 +2,20 @@
 //! line and a caret under the span, then what to do.
 
 use codespan_reporting::diagnostic::{Diagnostic as Report, Label};
-use codespan_reporting::files::SimpleFile;
+use std::ops::Range;
+
+use codespan_reporting::files::{self, Files, SimpleFile};
 use codespan_reporting::term::{self, Config};
 use mechnet_syntax::Diagnostic;
 
 /// Renders diagnostics for the file `name` with contents `source` as plain text.
+///
+/// Control characters in the source and in messages are shown escaped (`\u{1b}`), so an
+/// echoed line can neither drive the terminal nor hide the caret.
 pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) -> String {
-    let file = SimpleFile::new(name, source);
+    let shown = Printable::new(source);
+    let name = escape_controls(name);
+    let file = Escaped { file: SimpleFile::new(name.as_str(), shown.text.as_str()), source, shown: &shown };
     let config = Config::default();
     let mut out = String::new();
     for d in diagnostics {
@@ -23,20 +30,151 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
             while !source.is_char_boundary(end) {
                 end += 1;
             }
-            let label = if i == 0 { Label::primary((), start..end) } else { Label::secondary((), start..end) };
-            labels.push(label.with_message(&l.message));
+            let range = shown.offset(start)..shown.offset(end);
+            let label = if i == 0 { Label::primary((), range) } else { Label::secondary((), range) };
+            labels.push(label.with_message(escape_controls(&l.message)));
         }
-        let mut report = Report::error().with_code(d.code.as_str()).with_message(&d.message).with_labels(labels);
+        let mut report =
+            Report::error().with_code(d.code.as_str()).with_message(escape_controls(&d.message)).with_labels(labels);
         if d.labels.is_empty() {
             report = report.with_notes(vec![format!("in {name}")]);
         }
         if let Some(help) = &d.help {
-            report = report.with_notes(vec![format!("help: {help}")]);
+            report = report.with_notes(vec![format!("help: {}", escape_controls(help))]);
         }
         match term::emit_into_string(&config, &file, &report) {
             Ok(text) => out.push_str(&text),
-            Err(_) => out.push_str(&format!("error[{}]: {}\n", d.code.as_str(), d.message)),
+            Err(_) => out.push_str(&format!("error[{}]: {}\n", d.code.as_str(), escape_controls(&d.message))),
         }
     }
     out
+}
+
+/// Whether `c` would be echoed as something other than itself: a C0 or C1 control character
+/// other than a tab or a line break (a CR is one only when it does not end a line).
+fn is_hidden(c: char, next: Option<char>) -> bool {
+    match c {
+        '\t' | '\n' => false,
+        '\r' => next != Some('\n'),
+        _ => c.is_control(),
+    }
+}
+
+/// The source with each hidden character written as its escape, and where the escapes are.
+struct Printable {
+    text: String,
+    /// (offset in the source just past an escaped character, bytes added up to there).
+    shifts: Vec<(usize, usize)>,
+}
+
+impl Printable {
+    fn new(source: &str) -> Printable {
+        let mut text = String::with_capacity(source.len());
+        let mut shifts = Vec::new();
+        let mut chars = source.char_indices().peekable();
+        while let Some((at, c)) = chars.next() {
+            if is_hidden(c, chars.peek().map(|&(_, n)| n)) {
+                let escaped = c.escape_unicode().to_string();
+                let added = shifts.last().map_or(0, |&(_, a)| a) + escaped.len() - c.len_utf8();
+                text.push_str(&escaped);
+                shifts.push((at + c.len_utf8(), added));
+            } else {
+                text.push(c);
+            }
+        }
+        Printable { text, shifts }
+    }
+
+    /// Where a source offset (on a character boundary) lies in the escaped text.
+    fn offset(&self, at: usize) -> usize {
+        let before = self.shifts.partition_point(|&(end, _)| end <= at);
+        at + before.checked_sub(1).map_or(0, |i| self.shifts[i].1)
+    }
+
+    /// Where an offset in the escaped text lies in the source (an offset inside an escape
+    /// maps to the escaped character).
+    fn source_offset(&self, at: usize) -> usize {
+        let mut lo = 0;
+        let mut hi = at;
+        // The escaped offset grows with the source offset: bisect for the last one not past `at`.
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            if self.offset(mid) <= at { lo = mid } else { hi = mid - 1 }
+        }
+        lo
+    }
+}
+
+/// The escaped text as codespan sees it, with locations (`file:line:column`) counted in the
+/// source as written.
+struct Escaped<'a> {
+    file: SimpleFile<&'a str, &'a str>,
+    source: &'a str,
+    shown: &'a Printable,
+}
+
+impl<'a> Files<'a> for Escaped<'a> {
+    type FileId = ();
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, id: ()) -> Result<&'a str, files::Error> {
+        Files::name(&self.file, id)
+    }
+
+    fn source(&'a self, id: ()) -> Result<&'a str, files::Error> {
+        Files::source(&self.file, id)
+    }
+
+    fn line_index(&'a self, id: (), byte_index: usize) -> Result<usize, files::Error> {
+        self.file.line_index(id, byte_index)
+    }
+
+    fn line_range(&'a self, id: (), line_index: usize) -> Result<Range<usize>, files::Error> {
+        self.file.line_range(id, line_index)
+    }
+
+    fn column_number(&'a self, id: (), line_index: usize, byte_index: usize) -> Result<usize, files::Error> {
+        let line = self.file.line_range(id, line_index)?;
+        let (start, at) = (self.shown.source_offset(line.start), self.shown.source_offset(byte_index));
+        let line_text = self.source.get(start..at.max(start)).unwrap_or("");
+        Ok(line_text.chars().count() + 1)
+    }
+}
+
+/// `text` with hidden characters escaped.
+fn escape_controls(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if is_hidden(c, chars.peek().copied()) {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mechnet_syntax::{Code, Span};
+
+    #[test]
+    fn control_characters_are_escaped_and_the_caret_stays_under_its_text() {
+        let source = "network a = spring(\u{1b}]0;owned\u{7}\u{1b}[31mk)\r\nnetwork b = spring(\u{0}q)\n";
+        let q = source.find('q').unwrap() as u32;
+        let d = Diagnostic::new(Code::UndefinedName, "no `q`\u{1b}[2J", Span { start: q, end: q + 1 }, "here");
+        let text = render_diagnostics(&[d], "in\u{7}.mnet", source);
+        assert!(!text.chars().any(|c| is_hidden(c, None) && c != '\r'), "{text:?}");
+        assert!(text.contains("no `q`\\u{1b}[2J"), "{text}");
+        // Columns count characters as written: `q` is the 21st of its line.
+        assert!(text.contains("in\\u{7}.mnet:2:21"), "{text}");
+        // The caret sits under `q`, past the escaped NUL.
+        let lines: Vec<&str> = text.lines().collect();
+        let echoed = lines.iter().position(|l| l.contains("spring(\\u{0}q)")).expect("line echoed");
+        let column = lines[echoed].find('q').unwrap();
+        assert_eq!(lines[echoed + 1].find('^'), Some(column), "{text}");
+    }
 }

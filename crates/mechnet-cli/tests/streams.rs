@@ -1,0 +1,143 @@
+//! Files and streams at their edges: failed and closed standard output, devices and FIFOs as
+//! input, output files replaced atomically and never over an input, the diagnostics cap.
+
+use std::path::{Path, PathBuf};
+use std::process::Stdio;
+
+use assert_cmd::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn mechnet() -> Command {
+    let mut c = Command::cargo_bin("mechnet").unwrap();
+    c.current_dir(root());
+    c
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("streams-{tag}"));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_full_disk_on_stdout_is_an_io_error_with_exit_2() {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = std::process::Command::new(assert_cmd::cargo::cargo_bin("mechnet"))
+        .current_dir(root())
+        .args(["compile", "networks/fsae.mnet"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("error[io]: cannot write to standard output"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn a_closed_pipe_ends_the_run_quietly() {
+    let bin = assert_cmd::cargo::cargo_bin("mechnet");
+    let mut child = std::process::Command::new(bin)
+        .current_dir(root())
+        .args(["simulate", "networks/fsae.mnet", "--vehicle", "series_quarter", "--road", "hump"])
+        .args(["--json", "--histories"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The reader goes away before anything is written, as `| head -c 0` would.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
+
+#[test]
+fn endless_devices_are_refused_at_the_size_cap() {
+    for device in ["/dev/zero", "/dev/urandom"] {
+        let out = mechnet().args(["compile", device]).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{device}: {err}");
+        assert!(err.contains("longer than"), "{device}: {err}");
+    }
+    // As a logged road's table too.
+    let dir = scratch("device-table");
+    let file = dir.join("road.mnet");
+    std::fs::write(&file, "road r = table(\"/dev/zero\")\n").unwrap();
+    let out = mechnet().arg("compile").arg(&file).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot read `/dev/zero`") && err.contains("longer than"), "{err}");
+}
+
+#[test]
+fn a_fifo_without_a_writer_times_out_instead_of_blocking() {
+    let dir = scratch("fifo");
+    let fifo = dir.join("nobody-writes.mnet");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let out = mechnet().arg("compile").arg(&fifo).timeout(std::time::Duration::from_secs(60)).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("did not finish within"), "{err}");
+}
+
+#[test]
+fn output_files_never_replace_an_input_and_are_written_whole() {
+    let dir = scratch("outputs");
+    let source = dir.join("car.mnet");
+    let text = std::fs::read_to_string(root().join("networks/fsae.mnet")).unwrap();
+    std::fs::write(&source, &text).unwrap();
+    std::fs::copy(root().join("networks/kerb.csv"), dir.join("kerb.csv")).unwrap();
+    let run = |csv: &Path| {
+        mechnet()
+            .arg("simulate")
+            .arg(&source)
+            .args(["--vehicle", "base_quarter", "--road", "hump", "--until", "0.1s", "--csv"])
+            .arg(csv)
+            .output()
+            .unwrap()
+    };
+    for input in [source.clone(), dir.join("kerb.csv"), dir.join(".").join("car.mnet")] {
+        let out = run(&input);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("is an input of this run"), "{err}");
+    }
+    assert_eq!(std::fs::read_to_string(&source).unwrap(), text, "the input is untouched");
+
+    // A good write replaces the old file whole and leaves no temporary file behind.
+    let csv = dir.join("out.csv");
+    std::fs::write(&csv, "old").unwrap();
+    assert_eq!(run(&csv).status.code(), Some(0));
+    let written = std::fs::read_to_string(&csv).unwrap();
+    assert!(written.starts_with("t,base_quarter:zs"), "{written}");
+    assert_eq!(written.lines().count(), 102);
+    let names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+
+    // A write that fails keeps the old file.
+    let missing = dir.join("no-such-folder").join("out.csv");
+    let out = run(&missing);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot write"));
+}
+
+#[test]
+fn every_diagnostic_counts_towards_the_cap() {
+    let dir = scratch("cap");
+    let file = dir.join("undefined.mnet");
+    let text: String = (0..20_000).map(|i| format!("network n{i} = spring(undefined{i})\n")).collect();
+    std::fs::write(&file, text).unwrap();
+    let out = mechnet().arg("compile").arg(&file).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(err.matches("error[undefined-name]").count(), 100, "{}", &err[..2000]);
+    assert!(err.contains("error[limit]: too many errors; stopped after the first 100 (19900 more not shown)"));
+    assert!(err.len() < 100_000, "{} bytes of diagnostics", err.len());
+}
