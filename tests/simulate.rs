@@ -154,8 +154,8 @@ fn bad_requests_are_named() {
         dt: 1e-3,
         outputs: vec![o.into()],
     };
-    assert!(simulate(&m, &opts("nope", "zs")).unwrap_err().contains("no road named `nope`"));
-    assert!(simulate(&m, &opts("hump", "roll")).unwrap_err().contains("has no output `roll`"));
+    assert!(simulate(&m, &opts("nope", "zs")).unwrap_err().to_string().contains("no road named `nope`"));
+    assert!(simulate(&m, &opts("hump", "roll")).unwrap_err().to_string().contains("has no output `roll`"));
 }
 
 #[test]

@@ -182,7 +182,7 @@ fn unknown_responses_name_the_vehicle_and_its_signals() {
         grid: FrequencyGrid::default(),
         white_road: None,
     };
-    let e = mechnet::analyze(&m, &o).unwrap_err();
+    let e = mechnet::analyze(&m, &o).unwrap_err().to_string();
     assert!(e.contains("vehicle `q` (quarter_car) has no response zr:roll"), "{e}");
     assert!(e.contains("zs_acc") && e.contains("fs"), "{e}");
 }

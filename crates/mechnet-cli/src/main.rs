@@ -190,6 +190,11 @@ fn read_source(path: &Path) -> Result<String, Failure> {
     })
 }
 
+/// A diagnostic about `source`, rendered as bad input.
+fn rendered(d: mechnet::Diagnostic, path: &Path, source: &str) -> Failure {
+    Failure::BadInput(mechnet::render_diagnostics(&[d], &path.display().to_string(), source))
+}
+
 /// Compiles a source read from `path`, first reading the files it names (relative paths are
 /// relative to the source's directory).
 fn compile_source(path: &Path, source: &str, options: CompileOptions) -> Result<mechnet::Module, Failure> {
@@ -317,7 +322,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         _ => None,
     };
     let options = mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid, white_road };
-    let report = mechnet::analyze(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
+    let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {
         let svg =
             mechnet_plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
@@ -399,7 +404,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         dt: duration("dt", &args.dt)?,
         outputs: args.outputs.clone(),
     };
-    let report = mechnet::simulate(&module, &options).map_err(|e| Failure::BadInput(format!("error: {e}\n")))?;
+    let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {
         let svg = mechnet_plot::time_svg(&report).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
         write_file("plot", path, &svg, &inputs(&args.file, &source))?;

@@ -4,14 +4,18 @@
 //! Routh–Hurwitz, Sturm sequences and gcds; floating point only locates poles and witnesses
 //! for display, and every witness of a negative verdict is checked exactly.
 
+mod certify;
 mod indices;
+mod numeric;
 mod positive_real;
 mod response;
 mod simulate;
 mod stability;
 
+pub use certify::{POLE_TOLERANCE, inclusion_radii};
 pub use indices::white_road_rms;
+pub use numeric::{MAX_STEP_NORM, NumericError};
 pub use positive_real::{PositiveReal, Witness, positive_real};
 pub use response::{Response, frequency_response};
 pub use simulate::{InputFn, OutputHistory, Simulation, Summary, simulate};
-pub use stability::{Pole, Stability, StabilityReport, poles, stability};
+pub use stability::{Pole, Stability, StabilityReport, certified_poles, poles, stability};

@@ -9,6 +9,8 @@
 use mechnet_vehicle::StateSpace;
 use nalgebra::{DMatrix, DVector};
 
+use crate::numeric::{NumericError, exponential};
+
 use serde::Serialize;
 
 /// How one output behaved.
@@ -61,7 +63,7 @@ pub struct Simulation {
 pub type InputFn<'a> = &'a dyn Fn(f64, bool, &mut [f64]);
 
 /// Discrete transition for step `h`: (Φ, Γ₀, Γ₁).
-fn discretise(ss: &StateSpace, h: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+fn discretise(ss: &StateSpace, h: f64) -> Result<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>), NumericError> {
     let (n, m) = (ss.a.nrows(), ss.b.ncols());
     let mut f = DMatrix::<f64>::zeros(n + 2 * m, n + 2 * m);
     f.view_mut((0, 0), (n, n)).copy_from(&(&ss.a * h));
@@ -69,21 +71,29 @@ fn discretise(ss: &StateSpace, h: f64) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f
     for i in 0..m {
         f[(n + i, n + m + i)] = 1.0; // u̇ = v, with v scaled by h below
     }
-    let e = f.exp();
+    let e = exponential(&f)?;
     let phi = e.view((0, 0), (n, n)).into_owned();
     let g0 = e.view((0, n), (n, m)).into_owned();
     let g1 = e.view((0, n + m), (n, m)).into_owned();
-    (phi, g0, g1)
+    Ok((phi, g0, g1))
 }
 
 /// Simulates from rest for `until` seconds with sample step `dt`. `input(t, right)` gives the
 /// inputs just after (`right`) or just before t; `breaks` (sorted) are the times where they
 /// jump or change slope. An interval with a break inside is split there, so that every piece
-/// is exact; breaks on the sample grid cost nothing.
-pub fn simulate(ss: &StateSpace, input: InputFn, breaks: &[f64], until: f64, dt: f64, outputs: &[usize]) -> Simulation {
+/// is exact; breaks on the sample grid cost nothing. Fails when f64 cannot discretise the
+/// model faithfully (see [`NumericError`]) or a sample is not finite.
+pub fn simulate(
+    ss: &StateSpace,
+    input: InputFn,
+    breaks: &[f64],
+    until: f64,
+    dt: f64,
+    outputs: &[usize],
+) -> Result<Simulation, NumericError> {
     let steps = (until / dt).round().max(1.0) as usize;
     let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
-    let (phi, g0, g1) = discretise(ss, dt);
+    let (phi, g0, g1) = discretise(ss, dt)?;
     let (n, m) = (ss.a.nrows(), ss.b.ncols());
     // One step is x⁺ = Φ x + Γ₀ u + Γ₁ Δu: a single product of [Φ Γ₀ Γ₁] with the stacked
     // w = [x; u; Δu], and each output a single dot product of [c d d₁/dt] with w.
@@ -151,7 +161,7 @@ pub fn simulate(ss: &StateSpace, input: InputFn, breaks: &[f64], until: f64, dt:
             next.copy_from(&w.rows(0, n));
             let mut from = tk;
             for &cut in cuts.iter().chain(std::iter::once(&t[k + 1])) {
-                let (p, a0, a1) = discretise(ss, cut - from);
+                let (p, a0, a1) = discretise(ss, cut - from)?;
                 input(from, true, u.as_mut_slice());
                 input(cut, false, du.as_mut_slice());
                 du -= &u;
@@ -161,12 +171,15 @@ pub fn simulate(ss: &StateSpace, input: InputFn, breaks: &[f64], until: f64, dt:
         }
         w.rows_mut(0, n).copy_from(&next);
     }
+    if y.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(NumericError::OutOfRange);
+    }
     let outputs = outputs
         .iter()
         .zip(y)
         .map(|(&o, y)| OutputHistory { name: ss.outputs[o].clone(), summary: summarise(&t, &y), y })
         .collect();
-    Simulation { t, outputs }
+    Ok(Simulation { t, outputs })
 }
 
 fn summarise(t: &[f64], y: &[f64]) -> Summary {

@@ -4,6 +4,9 @@
 use mechnet_algebra::{BigInt, BigRational, QMat, ZPoly};
 use mechnet_vehicle::StateSpace;
 use nalgebra::DMatrix;
+
+use crate::certify::{self, POLE_TOLERANCE};
+use crate::numeric::{NumericError, eigenvalues};
 use num_complex::Complex64;
 use num_traits::ToPrimitive;
 use serde::Serialize;
@@ -55,6 +58,9 @@ pub struct StabilityReport {
     pub axis_poles: usize,
     /// The characteristic polynomial's coefficients, ascending, as exact integers.
     pub characteristic: Vec<String>,
+    /// The characteristic polynomial itself.
+    #[serde(skip)]
+    pub chi: ZPoly,
 }
 
 /// Decides stability exactly from det(sI − A) of the exact state matrix
@@ -105,41 +111,80 @@ pub fn stability(exact_a: &QMat) -> StabilityReport {
         zero_poles: m,
         axis_poles: 2 * hd,
         characteristic: chi.coeffs().iter().map(ToString::to_string).collect(),
+        chi,
     }
+}
+
+/// The poles of `ss`, each certified against the exact characteristic polynomial of the same
+/// model (`exact`, from [`stability`]) to [`POLE_TOLERANCE`]: the exact pole count at s = 0 is
+/// placed there exactly, poles the exact analysis puts on the imaginary axis are placed on it
+/// (where their inclusion disk reaches it), and a pole f64 cannot place to six digits is an
+/// error rather than a number.
+pub fn certified_poles(ss: &StateSpace, exact: &StabilityReport) -> Result<Vec<Pole>, NumericError> {
+    let mut z = eigenvalues(&ss.a)?;
+    if z.len() != exact.chi.degree().unwrap_or(0) {
+        return Err(NumericError::OutOfRange);
+    }
+    // The exact number of poles at the origin: the computed ones nearest it.
+    z.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    let m = exact.zero_poles;
+    let rest: Vec<Complex64> = z[m..].to_vec();
+    let q = exact.chi.shift_down(m);
+    let radii = certify::inclusion_radii(&q, &rest);
+    if let Some((i, &r)) =
+        radii.iter().enumerate().filter(|(_, r)| **r > POLE_TOLERANCE).max_by(|a, b| a.1.total_cmp(b.1))
+    {
+        return Err(NumericError::UncertifiedPole { re: rest[i].re, im: rest[i].im, radius: r });
+    }
+    let mut poles: Vec<Pole> = vec![Pole { re: 0.0, im: 0.0 }; m];
+    // Poles on the axis: the exact count, nearest it relative to their size, whose disks reach it.
+    let mut by_axis: Vec<usize> = (0..rest.len()).collect();
+    by_axis.sort_by(|&a, &b| (rest[a].re.abs() / rest[a].norm()).total_cmp(&(rest[b].re.abs() / rest[b].norm())));
+    let on_axis: Vec<usize> =
+        by_axis.into_iter().take(exact.axis_poles).filter(|&i| rest[i].re.abs() <= radii[i] * rest[i].norm()).collect();
+    for (i, p) in rest.iter().enumerate() {
+        let re = if on_axis.contains(&i) { 0.0 } else { p.re };
+        poles.push(Pole { re, im: p.im });
+    }
+    poles.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    Ok(poles)
 }
 
 /// The eigenvalues of the balanced state matrix (real Schur form with an iteration cap),
 /// sorted by real part then imaginary part.
-pub fn poles(ss: &StateSpace) -> Option<Vec<Pole>> {
-    eigenvalues(ss.a.clone()).map(|e| e.into_iter().map(|z| Pole { re: z.re, im: z.im }).collect())
+pub fn poles(ss: &StateSpace) -> Result<Vec<Pole>, NumericError> {
+    eigenvalues(&ss.a).map(|e| e.into_iter().map(|z| Pole { re: z.re, im: z.im }).collect())
 }
 
-fn eigenvalues(mut a: DMatrix<f64>) -> Option<Vec<Complex64>> {
-    if a.nrows() == 0 {
-        return Some(Vec::new());
-    }
-    nalgebra::linalg::balancing::balance_parlett_reinsch(&mut a);
-    let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000)?;
-    let mut e: Vec<Complex64> = schur.complex_eigenvalues().iter().copied().collect();
-    e.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
-    Some(e)
-}
-
-/// Numeric roots of an integer polynomial, from its companion matrix.
+/// Numeric roots of an integer polynomial, from its companion matrix after the substitution
+/// s = σ·t (σ a power of two near the geometric mean of the roots' sizes), made exactly, so
+/// that coefficients of any size reach f64 without overflow. Empty if they cannot.
 pub(crate) fn polynomial_roots(p: &ZPoly) -> Vec<Complex64> {
     let Some(n) = p.degree() else { return Vec::new() };
-    if n == 0 {
-        return Vec::new();
+    let v = p.s_valuation();
+    if n == v {
+        return vec![Complex64::new(0.0, 0.0); n];
     }
-    let lead = p.leading();
-    let c: Vec<f64> =
-        p.coeffs().iter().map(|x| (BigRational::new(x.clone(), lead.clone())).to_f64().unwrap_or(0.0)).collect();
+    let c = p.coeffs();
+    // log2 |c_v / c_n| / (n − v): the roots' geometric mean size, as a power of two.
+    let bits = |x: &BigInt| x.bits() as i64;
+    let k = (bits(&c[v]) - bits(&c[n])).div_euclid((n - v) as i64);
+    let sigma = |j: usize| -> BigRational {
+        let two = BigRational::from_integer(BigInt::from(2));
+        num_traits::pow(if k >= 0 { two } else { two.recip() }, (k.unsigned_abs() as usize) * j)
+    };
+    // t-coefficients c_j σ^j / (c_n σ^n), monic.
+    let lead = BigRational::from_integer(c[n].clone()) * sigma(n);
+    let t: Vec<f64> = (0..n)
+        .map(|j| (BigRational::from_integer(c[j].clone()) * sigma(j) / &lead).to_f64().unwrap_or(f64::NAN))
+        .collect();
     let mut m = DMatrix::<f64>::zeros(n, n);
     for i in 1..n {
         m[(i, i - 1)] = 1.0;
     }
     for i in 0..n {
-        m[(i, n - 1)] = -c[i];
+        m[(i, n - 1)] = -t[i];
     }
-    eigenvalues(m).unwrap_or_default()
+    let scale = 2f64.powi(k as i32);
+    eigenvalues(&m).map(|e| e.into_iter().map(|z| z * scale).collect()).unwrap_or_default()
 }

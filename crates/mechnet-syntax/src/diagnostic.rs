@@ -38,8 +38,18 @@ pub enum Code {
     Limit,
     /// A `--set` override that names no parameter or cannot be applied.
     BadOverride,
-    /// A file the source names (a logged road) that cannot be read.
+    /// A file the source names (a logged road) that cannot be read, or an output that cannot
+    /// be written.
     Io,
+    /// A run's request names something the file does not declare, or asks for what cannot be
+    /// run (a command-line choice of vehicle, road, response, step or horizon).
+    BadRequest,
+    /// f64 cannot evaluate a model faithfully (values so large or small, or so far apart,
+    /// that the result would be wrong): refused rather than printed.
+    Numeric,
+    /// A stationary measure (J1, J3, a white-road RMS) of a vehicle that is not
+    /// asymptotically stable, so the measure is unbounded.
+    NotStable,
 }
 
 impl Code {
@@ -62,7 +72,21 @@ impl Code {
             Code::Limit => "limit",
             Code::BadOverride => "bad-override",
             Code::Io => "io",
+            Code::BadRequest => "bad-request",
+            Code::Numeric => "numeric",
+            Code::NotStable => "not-stable",
         }
+    }
+}
+
+/// `error[code]: message`, then the help on its own line: the diagnostic without its source.
+impl std::fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "error[{}]: {}", self.code.as_str(), self.message)?;
+        if let Some(help) = &self.help {
+            write!(f, "\n  = help: {help}")?;
+        }
+        Ok(())
     }
 }
 

@@ -1,7 +1,11 @@
 //! Analysis of a compiled module: positive-realness of networks, and for vehicles their
 //! poles, stability and frequency responses.
 
-use mechnet_eval::{PositiveReal, Response, StabilityReport, frequency_response, poles, positive_real, stability};
+use mechnet_eval::{
+    Pole, PositiveReal, Response, Stability, StabilityReport, certified_poles, frequency_response, poles,
+    positive_real, stability,
+};
+use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
 use crate::{CompiledVehicle, Module};
@@ -87,18 +91,73 @@ pub(crate) fn road_inputs(v: &CompiledVehicle) -> &'static [usize] {
     }
 }
 
+/// A located error about vehicle `v`.
+pub(crate) fn at_vehicle(v: &CompiledVehicle, code: Code, message: String, help: &str) -> Diagnostic {
+    Diagnostic::new(code, format!("vehicle `{}`: {message}", v.vehicle.name), v.vehicle.span, "this vehicle")
+        .with_help(help)
+}
+
+/// Refuses a model f64 cannot evaluate, located at the vehicle.
+pub(crate) fn numeric_error(v: &CompiledVehicle, e: &mechnet_eval::NumericError) -> Diagnostic {
+    at_vehicle(
+        v,
+        Code::Numeric,
+        e.to_string(),
+        "check the masses, stiffnesses, motion ratio and strut values for a wrong exponent or unit; \
+         mechnet refuses results that f64 cannot compute faithfully",
+    )
+}
+
+/// The exact stability verdict of `v` and its poles certified against it: the check every
+/// printed number of a model rests on (a model f64 cannot evaluate is refused here, located).
+pub(crate) fn certify(v: &CompiledVehicle) -> Result<(StabilityReport, Vec<Pole>), Diagnostic> {
+    let exact = stability(&v.exact_state_matrix());
+    let poles = certified_poles(&v.model, &exact).map_err(|e| numeric_error(v, &e))?;
+    Ok((exact, poles))
+}
+
+/// `Ok` when every pole of `v` is in the open left half-plane. Poles clearly inside it (by a
+/// relative margin far above f64's error) settle it; otherwise the exact verdict decides, and
+/// its cause is the error.
+pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> Result<(), Diagnostic> {
+    let clear = poles(&v.model).is_ok_and(|p| p.iter().all(|z| z.re < -1e-6 * z.re.hypot(z.im)));
+    if clear {
+        return Ok(());
+    }
+    let exact = stability(&v.exact_state_matrix());
+    if exact.stability == Stability::Stable {
+        return Ok(());
+    }
+    Err(at_vehicle(
+        v,
+        Code::NotStable,
+        format!("{what} is unbounded: the model is {} ({})", exact.stability.as_str(), exact.cause),
+        "a stationary RMS needs every pole in the open left half-plane: give the strut or the tyre damping",
+    ))
+}
+
 /// RMS of output `output` under a white road velocity of roughness `kappa` at `speed` on
 /// every wheel.
-pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, String> {
-    mechnet_eval::white_road_rms(&v.model, output, road_inputs(v), kappa, speed)
+pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
+    let name = &v.model.outputs[output];
+    require_asymptotically_stable(v, &format!("the white-road RMS of `{name}`"))?;
+    mechnet_eval::white_road_rms(&v.model, output, road_inputs(v), kappa, speed).map_err(|e| {
+        at_vehicle(
+            v,
+            Code::NotStable,
+            e,
+            "ask for an output that returns to zero at rest (an acceleration, a travel, a tyre load)",
+        )
+    })
 }
 
 /// J1 (RMS body acceleration) and J3 (RMS dynamic tyre load of the left, or only, wheel).
-pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, String> {
+pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
     let (acc, tyre) = match v.vehicle.model {
         crate::VehicleModel::QuarterCar => ("zs_acc", "tyre"),
         crate::VehicleModel::HalfCar => ("z_acc", "tyre_left"),
     };
+    require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road)")?;
     let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
     let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
     Ok(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
@@ -135,7 +194,7 @@ pub struct VehicleReport {
     pub states: usize,
     /// The struts' networks and their positive-realness.
     pub struts: Vec<NetworkVerdict>,
-    /// Poles of the balanced state matrix (empty if the eigenvalue iteration failed).
+    /// Poles of the balanced state matrix.
     pub poles: Vec<mechnet_eval::Pole>,
     /// `stable`, `marginally stable` or `unstable` (exact).
     pub stability: &'static str,
@@ -157,8 +216,9 @@ pub fn default_responses(v: &CompiledVehicle) -> Vec<(String, String)> {
     pairs.iter().map(|(a, b)| ((*a).to_owned(), (*b).to_owned())).collect()
 }
 
-/// Analyses a module. Fails with a message when a vehicle or a response does not exist.
-pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, String> {
+/// Analyses a module. Fails when a vehicle or a response does not exist (`bad-request`), or
+/// when f64 cannot evaluate a vehicle faithfully (`numeric`, located at the vehicle).
+pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, Diagnostic> {
     let verdict = |name: &str| -> NetworkVerdict {
         let n = module.network(name).expect("a strut of a compiled vehicle is compiled");
         NetworkVerdict { name: name.to_owned(), verdict: positive_real(&n.reduction.admittance.exact) }
@@ -170,44 +230,55 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
     for name in &options.vehicles {
         let Some(v) = module.vehicle(name) else {
             let names: Vec<String> = module.vehicles.iter().map(|v| format!("`{}`", v.vehicle.name)).collect();
-            return Err(format!(
-                "no vehicle named `{name}`; {}",
+            return Err(Diagnostic::unlocated(Code::BadRequest, format!("no vehicle named `{name}`")).with_help(
                 if names.is_empty() {
                     "the file declares none".to_owned()
                 } else {
                     format!("its vehicles are {}", names.join(", "))
-                }
+                },
             ));
         };
         let ss = &v.model;
+        let (detail, poles) = certify(v)?;
         let pairs = if options.responses.is_empty() { default_responses(v) } else { options.responses.clone() };
         let mut responses = Vec::new();
         for (input, output) in &pairs {
             let (Some(u), Some(y)) = (ss.input(input), ss.output(output)) else {
-                return Err(format!(
-                    "vehicle `{name}` ({}) has no response {input}:{output}; its inputs are {} and its outputs are {}",
-                    v.vehicle.model.keyword(),
+                return Err(Diagnostic::unlocated(
+                    Code::BadRequest,
+                    format!("vehicle `{name}` ({}) has no response {input}:{output}", v.vehicle.model.keyword()),
+                )
+                .with_help(format!(
+                    "its inputs are {} and its outputs are {}",
                     ss.inputs.join(", "),
                     ss.outputs.join(", ")
-                ));
+                )));
             };
-            responses.push(frequency_response(ss, u, y, &options.grid.0));
+            let response = frequency_response(ss, u, y, &options.grid.0);
+            if let Some(i) = response.magnitude.iter().position(|m| m.is_nan()) {
+                let e = mechnet_eval::NumericError::Response {
+                    input: input.clone(),
+                    output: output.clone(),
+                    hz: options.grid.0[i],
+                };
+                return Err(numeric_error(v, &e));
+            }
+            responses.push(response);
         }
         let mut struts = vec![strut_verdict(&v.vehicle.strut_left)];
         if v.vehicle.strut_right != v.vehicle.strut_left {
             struts.push(strut_verdict(&v.vehicle.strut_right));
         }
-        let detail = stability(&v.exact_state_matrix());
         let indices = match options.white_road {
             None => None,
-            Some((kappa, speed)) => Some(white_indices(v, kappa, speed).map_err(|e| format!("vehicle `{name}`: {e}"))?),
+            Some((kappa, speed)) => Some(white_indices(v, kappa, speed)?),
         };
         vehicles.push(VehicleReport {
             name: name.clone(),
             model: v.vehicle.model.keyword(),
             states: ss.a.nrows(),
             struts,
-            poles: poles(ss).unwrap_or_default(),
+            poles,
             stability: detail.stability.as_str(),
             stability_detail: detail,
             responses,

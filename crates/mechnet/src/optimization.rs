@@ -234,7 +234,8 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
             .collect();
         let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
         let input = |t: f64, right: bool, out: &mut [f64]| inputs(v, road, t, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &breaks(road), study.until, study.dt, &outputs);
+        let sim = mechnet_eval::simulate(ss, &input, &breaks(road), study.until, study.dt, &outputs)
+            .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
         for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {
             let s = &history.summary;
             values[*k] = match statistic {
@@ -248,10 +249,11 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
     for (k, m) in measures.iter().enumerate() {
         values[k] = match &m.kind {
             MeasureKind::Time { .. } => continue,
-            MeasureKind::J1 => white_indices(v, study.roughness, study.speed)?.j1,
-            MeasureKind::J3 => white_indices(v, study.roughness, study.speed)?.j3,
+            MeasureKind::J1 => white_indices(v, study.roughness, study.speed).map_err(|d| d.message)?.j1,
+            MeasureKind::J3 => white_indices(v, study.roughness, study.speed).map_err(|d| d.message)?.j3,
             MeasureKind::WhiteRms { output } => {
-                white_rms(v, ss.output(output).expect("checked"), study.roughness, study.speed)?
+                white_rms(v, ss.output(output).expect("checked"), study.roughness, study.speed)
+                    .map_err(|d| d.message)?
             }
             MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
                 band_peak(v, ss.input(input).expect("checked"), ss.output(output).expect("checked"), *from_hz, *to_hz)

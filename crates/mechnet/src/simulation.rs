@@ -1,6 +1,7 @@
 //! Time simulation of vehicles over roads.
 
 use mechnet_eval::OutputHistory;
+use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
 use crate::{CompiledVehicle, Module, Road, VehicleModel};
@@ -67,42 +68,55 @@ pub(crate) fn breaks(road: &Road) -> Vec<f64> {
     breaks
 }
 
-/// Simulates each vehicle over the road from rest. Fails with a message naming what is missing.
-pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<SimulationReport, String> {
+/// Simulates each vehicle over the road from rest. Fails when the request names what the
+/// module lacks (`bad-request`) or f64 cannot simulate a vehicle faithfully (`numeric`).
+pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<SimulationReport, Diagnostic> {
+    let request = |message: String, help: String| Diagnostic::unlocated(Code::BadRequest, message).with_help(help);
     let road = module.road(&options.road).ok_or_else(|| {
         let names: Vec<String> = module.roads.iter().map(|r| format!("`{}`", r.name)).collect();
-        format!(
-            "no road named `{}`; {}",
-            options.road,
+        request(
+            format!("no road named `{}`", options.road),
             if names.is_empty() {
                 "the file declares none".into()
             } else {
                 format!("its roads are {}", names.join(", "))
-            }
+            },
         )
     })?;
     if !(options.dt > 0.0 && options.until > 0.0 && options.until / options.dt <= 10_000_000.0) {
-        return Err("choose a positive step and horizon, with at most 10 000 000 steps".into());
+        return Err(request(
+            format!("cannot simulate {} s in steps of {} s", options.until, options.dt),
+            "choose a positive step and horizon, with at most 10 000 000 steps".into(),
+        ));
+    }
+    if options.dt > options.until {
+        return Err(request(
+            format!("the step {} s is longer than the horizon {} s", options.dt, options.until),
+            "choose a step shorter than the horizon, e.g. `--dt 1ms`".into(),
+        ));
     }
     let breaks = breaks(road);
     let mut simulations = Vec::new();
     let mut t = Vec::new();
     for name in &options.vehicles {
-        let v = module.vehicle(name).ok_or_else(|| format!("no vehicle named `{name}`"))?;
+        let v = module.vehicle(name).ok_or_else(|| {
+            let names: Vec<String> = module.vehicles.iter().map(|v| format!("`{}`", v.vehicle.name)).collect();
+            request(format!("no vehicle named `{name}`"), format!("its vehicles are {}", names.join(", ")))
+        })?;
         let ss = &v.model;
         let wanted = if options.outputs.is_empty() { default_outputs(v) } else { options.outputs.clone() };
         let mut idx = Vec::new();
         for o in &wanted {
             idx.push(ss.output(o).ok_or_else(|| {
-                format!(
-                    "vehicle `{name}` ({}) has no output `{o}`; its outputs are {}",
-                    v.vehicle.model.keyword(),
-                    ss.outputs.join(", ")
+                request(
+                    format!("vehicle `{name}` ({}) has no output `{o}`", v.vehicle.model.keyword()),
+                    format!("its outputs are {}", ss.outputs.join(", ")),
                 )
             })?);
         }
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx);
+        let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx)
+            .map_err(|e| crate::analysis::numeric_error(v, &e))?;
         t = sim.t;
         simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
     }
