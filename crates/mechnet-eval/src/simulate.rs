@@ -62,8 +62,11 @@ pub struct Simulation {
 /// Writes the input vector just after (`right`) or just before time `t` into the slice.
 pub type InputFn<'a> = &'a dyn Fn(f64, bool, &mut [f64]);
 
-/// Discrete transition for step `h`: (Φ, Γ₀, Γ₁).
-fn discretise(ss: &StateSpace, h: f64) -> Result<(DMatrix<f64>, DMatrix<f64>, DMatrix<f64>), NumericError> {
+/// The discrete transition of one step: (Φ, Γ₀, Γ₁).
+type Transition = (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>);
+
+/// Discrete transition for step `h`.
+fn discretise(ss: &StateSpace, h: f64) -> Result<Transition, NumericError> {
     let (n, m) = (ss.a.nrows(), ss.b.ncols());
     let mut f = DMatrix::<f64>::zeros(n + 2 * m, n + 2 * m);
     f.view_mut((0, 0), (n, n)).copy_from(&(&ss.a * h));
