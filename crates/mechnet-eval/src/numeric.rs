@@ -4,6 +4,8 @@
 //! every result is checked finite before it is used.
 
 use nalgebra::{DMatrix, DVector};
+
+use crate::simulate::MAX_CANCELLATION;
 use num_complex::Complex64;
 
 /// Why a floating-point computation was refused.
@@ -40,7 +42,7 @@ pub enum NumericError {
     },
     /// An output's value is lost to cancellation between terms far larger than it.
     #[error(
-        "f64 loses the output `{output}`: its terms are {ratio:.1e} times larger than its value, so no digit of it is certain"
+        "f64 loses the output `{output}`: its terms are {ratio:.1e} times larger than its value, beyond the {MAX_CANCELLATION:e} at which f64 still holds eight digits of it"
     )]
     Cancellation {
         /// The output.

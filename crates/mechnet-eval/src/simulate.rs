@@ -59,6 +59,10 @@ pub struct Simulation {
     pub outputs: Vec<OutputHistory>,
 }
 
+/// Largest ratio of an output's terms to its value that is accepted: rounding in f64 costs
+/// about ε·ratio of the value, so this keeps about eight digits.
+pub const MAX_CANCELLATION: f64 = 1e7;
+
 /// Writes the input vector just after (`right`) or just before time `t` into the slice.
 pub type InputFn<'a> = &'a dyn Fn(f64, bool, &mut [f64]);
 
@@ -115,6 +119,10 @@ pub fn simulate(
             r
         })
         .collect();
+    let magnitudes: Vec<DVector<f64>> = rows.iter().map(|r| r.abs()).collect();
+    // Per output, the largest Σ|term| over the run: against the largest |y| it measures how
+    // much of each value cancellation has taken.
+    let mut terms = vec![0.0f64; outputs.len()];
     // Buffers reused for every step.
     let mut w = DVector::<f64>::zeros(width);
     let mut next = DVector::<f64>::zeros(n);
@@ -141,6 +149,10 @@ pub fn simulate(
         }
         for (hist, r) in y.iter_mut().zip(&rows) {
             hist.push(r.dot(&w));
+        }
+        let w_abs = w.abs();
+        for (largest, r) in terms.iter_mut().zip(&magnitudes) {
+            *largest = largest.max(r.dot(&w_abs));
         }
         if k == steps {
             break;
@@ -176,6 +188,12 @@ pub fn simulate(
     }
     if y.iter().flatten().any(|v| !v.is_finite()) {
         return Err(NumericError::OutOfRange);
+    }
+    for ((&o, history), &largest) in outputs.iter().zip(&y).zip(&terms) {
+        let value = history.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if largest > MAX_CANCELLATION * value {
+            return Err(NumericError::Cancellation { output: ss.outputs[o].clone(), ratio: largest / value });
+        }
     }
     let outputs = outputs
         .iter()

@@ -114,6 +114,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
                 )
             })?);
         }
+        crate::analysis::certify(v)?;
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
         let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx)
             .map_err(|e| crate::analysis::numeric_error(v, &e))?;

@@ -1,0 +1,147 @@
+//! Values at the edges of f64: every run answers within a time limit, never panics, and either
+//! gives a number checked against an independent truth or refuses with a located diagnostic.
+
+use std::sync::mpsc;
+use std::time::Duration;
+
+use mechnet::{AnalyzeOptions, Code, CompileOptions, Diagnostic, Module, SimulateOptions};
+
+/// Runs `f` on a watchdog thread; fails the test if it takes longer than `seconds`.
+fn within<T: Send + 'static>(seconds: u64, what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (send, receive) = mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = send.send(f());
+    });
+    match receive.recv_timeout(Duration::from_secs(seconds)) {
+        Ok(value) => value,
+        Err(mpsc::RecvTimeoutError::Timeout) => panic!("{what}: no answer in {seconds} s"),
+        Err(mpsc::RecvTimeoutError::Disconnected) => panic!("{what}: panicked"),
+    }
+}
+
+fn compile(src: &str) -> Module {
+    mechnet::compile(src, &CompileOptions::default()).unwrap_or_else(|d| panic!("{d:?}"))
+}
+
+fn quarter(strut: &str, fields: &str) -> String {
+    format!(
+        "network st = {strut}\n\
+         vehicle q = quarter_car {{\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = st\n{fields}}}\n\
+         road hump = step(height = 0.05 m, at = 1 s)\n"
+    )
+}
+
+fn half(fields: &str) -> String {
+    format!(
+        "network st = spring(24 kN/m) | damper(1200 N*s/m)\n\
+         vehicle h = half_car {{\n  body_mass = 126 kg\n  roll_inertia = 15.1 kg*m^2\n  unsprung_mass = 12 kg\n  tyre_stiffness = 70 kN/m\n  strut = st\n{fields}}}\n\
+         road up = step(height = 0.1 m, at = 1 s)\n\
+         road bump = sides(left = flat, right = up)\n"
+    )
+}
+
+fn analyze(src: String, white_road: bool) -> Result<mechnet::AnalyzeReport, Diagnostic> {
+    within(20, &src.clone(), move || {
+        let m = compile(&src);
+        let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+        let options =
+            AnalyzeOptions { vehicles, white_road: white_road.then_some((5e-7, 25.0)), ..AnalyzeOptions::default() };
+        mechnet::analyze(&m, &options)
+    })
+}
+
+fn simulate(src: String, road: &str) -> Result<mechnet::SimulationReport, Diagnostic> {
+    let road = road.to_owned();
+    within(20, &src.clone(), move || {
+        let m = compile(&src);
+        let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+        let options = SimulateOptions { vehicles, road, until: 5.0, dt: 1e-3, outputs: Vec::new() };
+        mechnet::simulate(&m, &options)
+    })
+}
+
+/// A refusal located at the vehicle, with this code.
+fn refused(result: Result<impl std::fmt::Debug, Diagnostic>, code: Code, what: &str) -> Diagnostic {
+    let d = result.expect_err(what);
+    assert_eq!(d.code, code, "{what}: {d}");
+    assert!(d.span().is_some(), "{what}: not located: {d}");
+    d
+}
+
+#[test]
+fn models_beyond_f64_are_refused_not_looped_on_or_printed_wrong() {
+    let cases = [
+        quarter("spring(1e160 N/m) | damper(1000 N*s/m)", ""),
+        quarter("spring(24 kN/m) | damper(1000 N*s/m)", "  motion_ratio = 1e100\n"),
+        quarter("spring(24 kN/m) | damper(1000 N*s/m)", "")
+            .replace("250 kg", "1e-150 kg")
+            .replace("35 kg", "1e-150 kg"),
+        quarter("spring(24 kN/m) | damper(1000 N*s/m)", "").replace("150 kN/m", "1e399 N/m"),
+        // f64 places these poles wrongly (a rigid strut's body-and-wheel mode at 6.5 rad/s
+        // instead of 22.9; a pole at +7.97e9 beside an exact "stable").
+        quarter("spring(1e21 N/m) | damper(1000 N*s/m)", ""),
+        quarter("spring(1e22 N/m) | damper(1000 N*s/m)", ""),
+        quarter("spring(1e38 N/m) | damper(1000 N*s/m) | inerter(20 kg)", ""),
+        half("  half_track = 1e155 m\n"),
+        half("  half_track = 1e300 m\n"),
+    ];
+    for src in cases {
+        refused(analyze(src.clone(), false), Code::Numeric, &src);
+        refused(analyze(src.clone(), true), Code::Numeric, &src);
+        let road = if src.contains("half_car") { "bump" } else { "hump" };
+        refused(simulate(src.clone(), road), Code::Numeric, &src);
+    }
+    // An admittance with a coefficient whose square overflows f64 is decided, not looped on.
+    let report = analyze("network r = admittance((1000*s^2 + 5000*s + 1e155) / (s^2 + 5*s + 400))\n".into(), false)
+        .expect("networks alone analyse");
+    assert!(!report.networks[0].verdict.positive_real);
+}
+
+#[test]
+fn a_stiff_model_simulates_while_f64_holds_it_and_is_refused_past_that() {
+    // A 1e9 N/m strut: the car moves as one mass of 285 kg on the tyre, whose undamped step
+    // response peaks at twice the step.
+    let ok = simulate(quarter("spring(1e9 N/m) | damper(1000 N*s/m)", ""), "hump").unwrap();
+    let zs = &ok.simulations[0].outputs[0];
+    assert!((zs.summary.peak - 0.1).abs() < 1e-4, "{}", zs.summary.peak);
+    // At 1e12 N/m the body acceleration is a difference of terms 1e7 times its size.
+    let d = refused(simulate(quarter("spring(1e12 N/m) | damper(1000 N*s/m)", ""), "hump"), Code::Numeric, "1e12");
+    assert!(d.message.contains("zs_acc"), "{d}");
+    // At 1e100 N/m the step matrix is beyond the exponential.
+    refused(simulate(quarter("spring(1e100 N/m) | damper(1000 N*s/m)", ""), "hump"), Code::Numeric, "1e100");
+    // A half car 2·10²⁰ m wide.
+    refused(simulate(half("  half_track = 1e20 m\n"), "bump"), Code::Numeric, "1e20 m");
+}
+
+#[test]
+fn indices_of_a_car_that_is_not_asymptotically_stable_are_errors_naming_the_cause() {
+    for k in ["5 kN/m", "24000 N/m"] {
+        let d = refused(analyze(quarter(&format!("spring({k})"), ""), true), Code::NotStable, k);
+        assert!(d.message.contains("J1") && d.message.contains("imaginary axis"), "{d}");
+    }
+    // The same cars without the indices analyse: their verdict is exact.
+    let report = analyze(quarter("spring(5 kN/m)", ""), false).unwrap();
+    assert_eq!(report.vehicles[0].stability, "marginally stable");
+}
+
+#[test]
+fn poles_the_exact_analysis_places_on_the_axis_are_printed_there() {
+    // A damper alone: no static stiffness, a simple pole at s = 0 exactly.
+    let report = analyze(quarter("damper(1500 N*s/m)", ""), false).unwrap();
+    let v = &report.vehicles[0];
+    assert_eq!(v.stability_detail.zero_poles, 1);
+    assert_eq!(v.poles.iter().filter(|p| p.re == 0.0 && p.im == 0.0).count(), 1, "{:?}", v.poles);
+    // An undamped car: every pole exactly on the axis.
+    let report = analyze(quarter("spring(5 kN/m)", ""), false).unwrap();
+    assert!(report.vehicles[0].poles.iter().all(|p| p.re == 0.0), "{:?}", report.vehicles[0].poles);
+    // The certified poles of the undamped car are the closed form's: det(K − ω²M) = 0 with
+    // M = diag(250, 35), K = [[5000, −5000], [−5000, 155000]].
+    let (m1, m2, k, kt) = (250.0f64, 35.0, 5000.0, 150000.0);
+    let (b, c) = (k / m1 + (k + kt) / m2, k * kt / (m1 * m2));
+    let roots = [((b - (b * b - 4.0 * c).sqrt()) / 2.0).sqrt(), ((b + (b * b - 4.0 * c).sqrt()) / 2.0).sqrt()];
+    let mut got: Vec<f64> = report.vehicles[0].poles.iter().filter(|p| p.im > 0.0).map(|p| p.im).collect();
+    got.sort_by(f64::total_cmp);
+    for (g, want) in got.iter().zip(roots) {
+        assert!((g / want - 1.0).abs() < 1e-12, "{g} vs {want}");
+    }
+}
