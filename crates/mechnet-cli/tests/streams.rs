@@ -141,3 +141,33 @@ fn every_diagnostic_counts_towards_the_cap() {
     assert!(err.contains("error[limit]: too many errors; stopped after the first 100 (19900 more not shown)"));
     assert!(err.len() < 100_000, "{} bytes of diagnostics", err.len());
 }
+
+#[test]
+fn plots_of_empty_or_degenerate_ranges_are_refused_in_time() {
+    let dir = scratch("plots");
+    let svg = dir.join("p.svg");
+    let grids: [&[&str]; 6] = [
+        &["--hz", "0"],
+        &["--hz", "0,0"],
+        &["--hz", "1e-10"],
+        &["--hz", "1e40"],
+        &["--hz-log", "1e-300:1e-299:3"],
+        &["--hz", "3"],
+    ];
+    for grid in grids {
+        let out = mechnet()
+            .args(["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--plot"])
+            .arg(&svg)
+            .args(grid)
+            .timeout(std::time::Duration::from_secs(30))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        // One frequency (3 Hz) plots; the others have nothing a log axis can show.
+        let expected = if grid[1] == "3" { 0 } else { 2 };
+        assert_eq!(out.status.code(), Some(expected), "{grid:?}: {err}");
+        if expected == 2 {
+            assert!(err.contains("--plot"), "{grid:?}: {err}");
+        }
+    }
+}

@@ -44,6 +44,36 @@ where
         .map_err(|e| e.to_string())
 }
 
+/// Frequencies a log axis can show: at most this many decades, between these bounds (Hz).
+const LOG_AXIS_DECADES: f64 = 24.0;
+const LOG_AXIS_HZ: (f64, f64) = (1e-12, 1e12);
+
+/// A log axis from the decade at or below `lo` to the one at or above `hi` (at least one
+/// decade), or why the points cannot be drawn on one.
+fn log_axis(lo: f64, hi: f64) -> Result<(f64, f64), String> {
+    let (a, b) = (lo.log10().floor(), hi.log10().ceil().max(lo.log10().floor() + 1.0));
+    let (from, to) = (10f64.powf(a), 10f64.powf(b));
+    if !(from >= LOG_AXIS_HZ.0 && to <= LOG_AXIS_HZ.1 && b - a <= LOG_AXIS_DECADES) {
+        return Err(format!(
+            "frequencies from {lo:e} to {hi:e} Hz cannot be drawn on a log axis; plot between {:e} and {:e} Hz",
+            LOG_AXIS_HZ.0, LOG_AXIS_HZ.1
+        ));
+    }
+    Ok((from, to))
+}
+
+/// A linear axis around [lo, hi] with a margin, never empty: a flat series gets a margin of
+/// its own size (or `floor`).
+fn linear_axis(lo: f64, hi: f64, floor: f64) -> Result<(f64, f64), String> {
+    let pad = ((hi - lo) * 0.08).max(0.05 * lo.abs().max(hi.abs())).max(floor);
+    let (from, to) = (lo - pad, hi + pad);
+    if from.is_finite() && to.is_finite() && from < to {
+        Ok((from, to))
+    } else {
+        Err(format!("values from {lo:e} to {hi:e} cannot be drawn on one axis"))
+    }
+}
+
 /// An SVG with one panel per distinct response among the vehicles.
 pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
     let mut pairs: Vec<(String, String)> = Vec::new();
@@ -81,19 +111,20 @@ pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
                 ymin = ymin.min(d);
                 ymax = ymax.max(d);
             }
-            if !lo.is_finite() {
-                (lo, hi) = (1.0, 10.0);
-            } else if hi <= lo {
-                hi = lo * 10.0;
-            }
-            let pad = ((ymax - ymin) * 0.08).max(1.0);
             let title = format!("{input} → {output}");
+            if !lo.is_finite() {
+                return Err(format!(
+                    "the response {title} has no point to draw on a dB axis above 0 Hz (its gain is 0 or unbounded at every frequency asked for)"
+                ));
+            }
+            let (lo, hi) = log_axis(lo, hi)?;
+            let (ymin, ymax) = linear_axis(ymin, ymax, 1.0).map_err(|e| format!("{title}: {e}"))?;
             let mut chart = ChartBuilder::on(panel)
                 .caption(&title, ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(70)
-                .build_cartesian_2d((lo..hi).log_scale(), (ymin - pad)..(ymax + pad))
+                .build_cartesian_2d((lo..hi).log_scale(), ymin..ymax)
                 .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
@@ -143,13 +174,13 @@ pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
             if !lo.is_finite() {
                 (lo, hi) = (-1.0, 1.0);
             }
-            let pad = ((hi - lo) * 0.08).max(1e-12);
+            let (lo, hi) = linear_axis(lo, hi, 1e-12).map_err(|e| format!("{name}: {e}"))?;
             let mut chart = ChartBuilder::on(panel)
                 .caption(format!("{name} over road {}", report.simulations[0].road), ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(80)
-                .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
+                .build_cartesian_2d(t0..t1, lo..hi)
                 .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
