@@ -145,3 +145,27 @@ fn poles_the_exact_analysis_places_on_the_axis_are_printed_there() {
         assert!((g / want - 1.0).abs() < 1e-12, "{g} vs {want}");
     }
 }
+
+#[test]
+fn ambiguous_roads_and_struts_are_errors_with_help() {
+    // A quarter car has one wheel: a road with two sides is refused, in a run and in a study.
+    let src = quarter("spring(24 kN/m) | damper(1200 N*s/m)", "")
+        + "road up = step(height = 0.05 m, at = 1 s)\nroad two = sides(left = flat, right = up)\n";
+    let d = simulate(src.clone(), "two").expect_err("two sides");
+    assert_eq!(d.code, Code::BadRequest, "{d}");
+    assert!(d.message.contains("two different sides") && d.help.is_some(), "{d}");
+    let study = src
+        + "param c = 1200 N*s/m in 1000 N*s/m .. 1400 N*s/m\n\
+                       optimize o {\n  vehicle = q\n  vary = c\n  minimize = peak(zs, two)\n}\n";
+    let d = mechnet::compile(&study, &CompileOptions::default()).expect_err("two sides in a study");
+    assert!(d.iter().any(|d| d.message.contains("two different sides")), "{d:?}");
+    // A half car given `strut` and `strut_left`: which one holds is not guessed.
+    let src = half("  strut_left = st\n");
+    let d = mechnet::compile(&src, &CompileOptions::default()).expect_err("both struts");
+    assert!(d.iter().any(|d| d.message.contains("both `strut` and `strut_left`") && d.labels.len() == 2), "{d:?}");
+    // A step longer than the horizon.
+    let m = compile(&quarter("spring(24 kN/m) | damper(1200 N*s/m)", ""));
+    let options =
+        SimulateOptions { vehicles: vec!["q".into()], road: "hump".into(), until: 5.0, dt: 10.0, outputs: vec![] };
+    assert_eq!(mechnet::simulate(&m, &options).expect_err("dt > until").code, Code::BadRequest);
+}

@@ -170,7 +170,11 @@ fn iso8608_roads_have_the_class_variance_and_are_reproducible() {
     let (c, again, other, d) = (sample(&p("c")), sample(&p("c_again")), sample(&p("c_other")), sample(&p("d")));
     assert_eq!(c, again, "the same seed gives the same road");
     assert_ne!(c, other, "another seed gives another road");
-    let var = |y: &[f64]| y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64;
+    // A simulation from rest starts on the road: the profile is 0 at t = 0.
+    assert_eq!(c[0], 0.0);
+    assert_eq!(d[0], 0.0);
+    let mean = |y: &[f64]| y.iter().sum::<f64>() / y.len() as f64;
+    let var = |y: &[f64]| y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64 - mean(y).powi(2);
     // The profile is periodic over its 10 s, so its variance over that span is Σ aᵢ²/2 …
     let mechnet::RoadProfile::Random { harmonics, .. } = p("c") else { panic!() };
     let sum: f64 = harmonics.iter().map(|(_, a, _)| a * a / 2.0).sum();

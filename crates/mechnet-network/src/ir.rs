@@ -260,12 +260,15 @@ pub enum RoadProfile {
         /// The samples.
         samples: Vec<(f64, f64)>,
     },
-    /// A random road (ISO 8608) at constant speed: Σ aᵢ cos(2π nᵢ V t + φᵢ).
+    /// A random road (ISO 8608) at constant speed: Σ aᵢ cos(2π nᵢ V t + φᵢ) − Σ aᵢ cos φᵢ, so
+    /// that a simulation from rest starts on the road's level rather than with a step.
     Random {
         /// (spatial frequency nᵢ in cycles/m, amplitude aᵢ in m, phase φᵢ).
         harmonics: Vec<(f64, f64, f64)>,
         /// m/s.
         speed: f64,
+        /// Σ aᵢ cos φᵢ, the sum's value at t = 0, taken off.
+        start: f64,
     },
 }
 
@@ -273,9 +276,11 @@ impl RoadProfile {
     /// The displacement at time `t`; at a step's time, the value just after it.
     pub fn height_at(&self, t: f64) -> f64 {
         match *self {
-            RoadProfile::Random { ref harmonics, speed } => {
+            RoadProfile::Random { ref harmonics, speed, start } => {
                 let x = speed * t;
-                harmonics.iter().map(|&(n, a, phase)| a * (2.0 * std::f64::consts::PI * n * x + phase).cos()).sum()
+                let sum: f64 =
+                    harmonics.iter().map(|&(n, a, phase)| a * (2.0 * std::f64::consts::PI * n * x + phase).cos()).sum();
+                sum - start
             }
             RoadProfile::Flat => 0.0,
             RoadProfile::Table { ref samples } => {
@@ -372,8 +377,9 @@ impl RoadProfile {
                 let g = gd * (n / 0.1).powi(-2);
                 (n, (2.0 * g * dn).sqrt(), 2.0 * std::f64::consts::PI * uniform())
             })
-            .collect();
-        RoadProfile::Random { harmonics, speed }
+            .collect::<Vec<_>>();
+        let start = harmonics.iter().map(|&(_, a, phase)| a * f64::cos(phase)).sum();
+        RoadProfile::Random { harmonics, speed, start }
     }
 }
 

@@ -1225,6 +1225,24 @@ impl Lowerer<'_> {
                 },
             }
         }
+        // `strut` sets both sides; a side given as well would silently win or lose.
+        if let Some(&both) = seen.get("strut") {
+            for side in ["strut_left", "strut_right"] {
+                if let Some(&span) = seen.get(side) {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::DuplicateName,
+                            format!("vehicle `{}` gives both `strut` and `{side}`", v.name.name),
+                            span,
+                            "this side",
+                        )
+                        .with_label(both, "already set by `strut`")
+                        .with_help("give `strut` for both sides, or `strut_left` and `strut_right`"),
+                    );
+                    ok = false;
+                }
+            }
+        }
         // Required fields, defaults, and the strut(s).
         for &(name, kind, default) in table {
             match (kind, default) {

@@ -212,7 +212,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     }
     for study in &lowered.studies {
         if let Some(v) = vehicles.iter().find(|v| v.vehicle.name == study.vehicle) {
-            diagnostics.extend(optimization::check_study(study, v));
+            diagnostics.extend(optimization::check_study(study, v, &lowered.roads));
         }
     }
     if diagnostics.is_empty() {

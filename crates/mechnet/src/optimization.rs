@@ -136,11 +136,17 @@ pub struct DirectReport {
 
 /// Checks a study against its vehicle's model: every output and input it names exists, and
 /// each limit is written in the dimension of its measure.
-pub(crate) fn check_study(study: &Study, v: &CompiledVehicle) -> Vec<Diagnostic> {
+pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Road]) -> Vec<Diagnostic> {
     let ss = &v.model;
     let mut out = Vec::new();
     let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
     for m in measures {
+        if let MeasureKind::Time { road, .. } = &m.kind
+            && let Some(road) = roads.iter().find(|r| &r.name == road)
+            && let Err(d) = crate::simulation::road_fits(v, road)
+        {
+            out.push(d.with_label(m.span, "in this measure"));
+        }
         let (outputs, input): (Vec<&str>, Option<&str>) = match &m.kind {
             MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => (vec![output], None),
             MeasureKind::BandPeak { input, output, .. } => (vec![output], Some(input)),

@@ -61,6 +61,22 @@ pub(crate) fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out:
     }
 }
 
+/// `Ok` when the road's sides can drive the vehicle: a quarter car has one wheel, so a road
+/// with two different sides is refused rather than read as its left side.
+pub(crate) fn road_fits(v: &CompiledVehicle, road: &Road) -> Result<(), Diagnostic> {
+    if v.vehicle.model == VehicleModel::QuarterCar && road.left != road.right {
+        return Err(Diagnostic::new(
+            Code::BadRequest,
+            format!("road `{}` has two different sides, and quarter car `{}` has one wheel", road.name, v.vehicle.name),
+            road.span,
+            "two sides",
+        )
+        .with_label(v.vehicle.span, "one wheel")
+        .with_help("drive a quarter car over a road with one profile, e.g. the side it should feel"));
+    }
+    Ok(())
+}
+
 /// The times where either side of the road jumps or changes slope, in order.
 pub(crate) fn breaks(road: &Road) -> Vec<f64> {
     let mut breaks: Vec<f64> = road.left.breaks().into_iter().chain(road.right.breaks()).collect();
@@ -114,6 +130,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
                 )
             })?);
         }
+        road_fits(v, road)?;
         crate::analysis::certify(v)?;
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
         let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx)
