@@ -169,3 +169,24 @@ fn ambiguous_roads_and_struts_are_errors_with_help() {
         SimulateOptions { vehicles: vec!["q".into()], road: "hump".into(), until: 5.0, dt: 10.0, outputs: vec![] };
     assert_eq!(mechnet::simulate(&m, &options).expect_err("dt > until").code, Code::BadRequest);
 }
+
+#[test]
+fn a_resonance_between_grid_points_is_reported_at_its_peak() {
+    let src = "network st = spring(22 kN/m) | (spring(37 kN/m) -- ((damper(1.3 kN*s/m) -- spring(11 kN/m)) | inerter(17 kg)))\n\
+               vehicle q = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = st\n}\n";
+    let report = analyze(src.into(), false).unwrap();
+    let v = &report.vehicles[0];
+    let r = v.responses.iter().find(|r| r.output == "zs_acc").unwrap();
+    let peak = r.peak.expect("a peak");
+    // The default grid's largest point is 15 dB below the resonance.
+    let grid_best = r.db.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    assert!(grid_best < peak.db - 10.0, "{grid_best} vs {}", peak.db);
+    // A scan 1000 times finer than the grid, around the resonance, finds nothing higher.
+    let m = compile(src);
+    let ss = &m.vehicle("q").unwrap().model;
+    let fine: Vec<f64> = (0..=20_000).map(|i| 12.9 + 0.2 * i as f64 / 20_000.0).collect();
+    let scan = mechnet::eval::frequency_response(ss, 0, ss.output("zs_acc").unwrap(), &fine);
+    let best = scan.magnitude.iter().copied().fold(0.0, f64::max);
+    assert!(peak.magnitude >= best * (1.0 - 1e-9), "{} < {best}", peak.magnitude);
+    assert!((peak.hz - 13.0091).abs() < 1e-3 && (peak.db - 102.12).abs() < 0.01, "{peak:?}");
+}

@@ -361,12 +361,12 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         }
         let every_point = args.hz.is_some() || args.hz_log.is_some();
         for r in &v.responses {
-            let finite = (0..r.hz.len()).filter(|&i| r.magnitude[i].is_finite());
-            if let Some(i) = finite.max_by(|&a, &b| r.magnitude[a].total_cmp(&r.magnitude[b])) {
-                out.push_str(&format!(
+            match &r.peak {
+                Some(p) => out.push_str(&format!(
                     "  response {} → {}: peak {:.6e} ({:.2} dB) at {:.4} Hz\n",
-                    r.input, r.output, r.magnitude[i], r.db[i], r.hz[i]
-                ));
+                    r.input, r.output, p.magnitude, p.db, p.hz
+                )),
+                None => out.push_str(&format!("  response {} → {}\n", r.input, r.output)),
             }
             out.push_str("      Hz        |H|           dB    phase (deg)\n");
             // Without an explicit grid, a dozen rows of the default 200 points.

@@ -16,6 +16,6 @@ pub use certify::{POLE_TOLERANCE, inclusion_radii};
 pub use indices::white_road_rms;
 pub use numeric::{MAX_STEP_NORM, NumericError};
 pub use positive_real::{PositiveReal, Witness, positive_real};
-pub use response::{Response, frequency_response};
+pub use response::{Peak, Response, frequency_response, peak_gain};
 pub use simulate::{InputFn, OutputHistory, Simulation, Summary, simulate};
 pub use stability::{Pole, Stability, StabilityReport, certified_poles, poles, stability};

@@ -19,6 +19,53 @@ pub struct Response {
     pub db: Vec<f64>,
     /// arg H in degrees, in (−180, 180].
     pub phase_deg: Vec<f64>,
+    /// The largest gain between the grid's lowest and highest frequency above 0 Hz, located
+    /// between the grid points ([`peak_gain`]); `None` for a grid without such a range.
+    pub peak: Option<Peak>,
+}
+
+/// Where a response's gain is largest.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Peak {
+    /// Frequency, Hz.
+    pub hz: f64,
+    /// |H| there.
+    pub magnitude: f64,
+    /// 20·log10 |H| there.
+    pub db: f64,
+}
+
+/// max |H(j2πf)| over f in [from, to] Hz: 256 log-spaced points, then a golden-section search
+/// between the neighbours of the largest, so a resonance narrower than the grid is found.
+pub fn peak_gain(ss: &StateSpace, u: usize, y: usize, from: f64, to: f64) -> Peak {
+    let gain = |log_f: &[f64]| -> Vec<f64> {
+        let points: Vec<Complex64> =
+            log_f.iter().map(|lf| Complex64::new(0.0, 2.0 * std::f64::consts::PI * lf.exp())).collect();
+        ss.dynamics.response(u, y, &points).into_iter().map(|h| h.map_or(f64::INFINITY, |h| h.norm())).collect()
+    };
+    let (a, b) = (from.ln(), to.ln());
+    let count = 256;
+    let grid: Vec<f64> = (0..count).map(|i| a + (b - a) * i as f64 / (count - 1) as f64).collect();
+    let values = gain(&grid);
+    let best = (0..count).max_by(|&i, &j| values[i].total_cmp(&values[j])).expect("points");
+    let (mut lo, mut hi) = (grid[best.saturating_sub(1)], grid[(best + 1).min(count - 1)]);
+    let ratio = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut at, mut peak) = (grid[best], values[best]);
+    for _ in 0..40 {
+        let (p, q) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
+        let g = gain(&[p, q]);
+        for (x, v) in [(p, g[0]), (q, g[1])] {
+            if v > peak {
+                (at, peak) = (x, v);
+            }
+        }
+        if g[0] >= g[1] {
+            hi = q;
+        } else {
+            lo = p;
+        }
+    }
+    Peak { hz: at.exp(), magnitude: peak, db: 20.0 * peak.log10() }
 }
 
 /// H(j·2πf) for each f in `hz`, for input `u` and output `y` (indices).
@@ -40,5 +87,16 @@ pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Re
         db.push(if h.re.is_finite() { 10.0 * norm_sqr.log10() } else { f64::INFINITY });
         phase_deg.push(h.im.atan2(h.re).to_degrees());
     }
-    Response { input: ss.inputs[u].clone(), output: ss.outputs[y].clone(), hz: hz.to_vec(), magnitude, db, phase_deg }
+    let positive = hz.iter().copied().filter(|f| *f > 0.0 && f.is_finite());
+    let (from, to) = positive.fold((f64::INFINITY, 0.0f64), |(lo, hi), f| (lo.min(f), hi.max(f)));
+    let peak = (from < to).then(|| peak_gain(ss, u, y, from, to));
+    Response {
+        input: ss.inputs[u].clone(),
+        output: ss.outputs[y].clone(),
+        hz: hz.to_vec(),
+        magnitude,
+        db,
+        phase_deg,
+        peak,
+    }
 }

@@ -6,7 +6,6 @@ use std::time::Instant;
 use mechnet_network::{Measure, MeasureKind, Method, Statistic, Study};
 use mechnet_optimize::{DirectOptions, Point, Problem, Start};
 use mechnet_syntax::{Code, Diagnostic, ast};
-use num_complex::Complex64;
 use serde::Serialize;
 
 use crate::analysis::{white_indices, white_rms};
@@ -272,33 +271,9 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
     Ok(values)
 }
 
-/// max |T(j2πf)| over f in [from, to]: 256 log-spaced points, then a golden-section search
-/// between the neighbours of the largest.
+/// max |T(j2πf)| over f in [from, to]: the one peak finder `analyze` uses too.
 fn band_peak(v: &CompiledVehicle, u: usize, y: usize, from: f64, to: f64) -> f64 {
-    let gain = |log_f: &[f64]| -> Vec<f64> {
-        let points: Vec<Complex64> =
-            log_f.iter().map(|lf| Complex64::new(0.0, 2.0 * std::f64::consts::PI * lf.exp())).collect();
-        v.model.dynamics.response(u, y, &points).into_iter().map(|h| h.map_or(f64::INFINITY, |h| h.norm())).collect()
-    };
-    let (a, b) = (from.ln(), to.ln());
-    let count = 256;
-    let grid: Vec<f64> = (0..count).map(|i| a + (b - a) * i as f64 / (count - 1) as f64).collect();
-    let values = gain(&grid);
-    let best = (0..count).max_by(|&i, &j| values[i].total_cmp(&values[j])).expect("points");
-    let (mut lo, mut hi) = (grid[best.saturating_sub(1)], grid[(best + 1).min(count - 1)]);
-    let ratio = (5f64.sqrt() - 1.0) / 2.0;
-    let mut peak = values[best];
-    for _ in 0..40 {
-        let (p, q) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
-        let g = gain(&[p, q]);
-        peak = peak.max(g[0]).max(g[1]);
-        if g[0] >= g[1] {
-            hi = q;
-        } else {
-            lo = p;
-        }
-    }
-    peak
+    mechnet_eval::peak_gain(&v.model, u, y, from, to).magnitude
 }
 
 /// Regenerates the study's vehicle at parameter values: the file lowered again with the
