@@ -98,6 +98,14 @@ fn models_beyond_f64_are_refused_not_looped_on_or_printed_wrong() {
 }
 
 #[test]
+fn a_huge_inertance_is_not_called_negative() {
+    let src = quarter("spring(24 kN/m) | damper(1000 N*s/m) | inerter(1e300 kg)", "");
+    let d = mechnet::compile(&src, &CompileOptions::default()).expect_err("refused");
+    assert_eq!(d[0].code, Code::Numeric, "{}", d[0]);
+    assert!(d[0].message.contains("regular") && !d[0].message.contains("negative"), "{}", d[0]);
+}
+
+#[test]
 fn a_stiff_model_simulates_while_f64_holds_it_and_is_refused_past_that() {
     // A 1e9 N/m strut: the car moves as one mass of 285 kg on the tyre, whose undamped step
     // response peaks at twice the step.

@@ -372,9 +372,15 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
             // Without an explicit grid, a dozen rows of the default 200 points.
             let step = if every_point { 1 } else { (r.hz.len() / 12).max(1) };
             for i in (0..r.hz.len()).step_by(step) {
+                // A gain of exactly 0 is −∞ dB; a pole on the axis is an unbounded gain.
+                let db = match r.db[i] {
+                    d if d == f64::NEG_INFINITY => "−∞".to_owned(),
+                    d if d == f64::INFINITY => "∞".to_owned(),
+                    d => format!("{d:.3}"),
+                };
                 out.push_str(&format!(
-                    "    {:>8.4}  {:>12.6e}  {:>8.3}  {:>8.2}\n",
-                    r.hz[i], r.magnitude[i], r.db[i], r.phase_deg[i]
+                    "    {:>8.4}  {:>12.6e}  {db:>8}  {:>8.2}\n",
+                    r.hz[i], r.magnitude[i], r.phase_deg[i]
                 ));
             }
         }

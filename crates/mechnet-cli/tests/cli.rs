@@ -441,3 +441,17 @@ fn tempfile_dir(tag: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+#[test]
+fn a_gain_of_zero_is_printed_as_minus_infinity_decibels_and_the_json_says_why_it_is_null() {
+    let out = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "0,1"]);
+    assert!(out.contains("0.0000    0.000000e0        −∞"), "{out}");
+    assert!(!out.contains("inf"), "{out}");
+    let json = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "0,1", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for r in v["vehicles"][0]["responses"].as_array().unwrap() {
+        let nulls = r["db"].as_array().unwrap().iter().filter(|d| d.is_null()).count();
+        let noted = r["notes"].as_array().is_some_and(|n| n.iter().any(|t| t.as_str().unwrap().contains("exactly 0")));
+        assert_eq!(nulls > 0, noted, "{r}");
+    }
+}

@@ -15,13 +15,18 @@ pub struct Response {
     pub hz: Vec<f64>,
     /// |H|.
     pub magnitude: Vec<f64>,
-    /// 20·log10 |H|.
+    /// 20·log10 |H|: −∞ (null in JSON) where |H| is exactly 0, as at 0 Hz for an
+    /// acceleration; `notes` says so when it happens.
     pub db: Vec<f64>,
     /// arg H in degrees, in (−180, 180].
     pub phase_deg: Vec<f64>,
     /// The largest gain between the grid's lowest and highest frequency above 0 Hz, located
     /// between the grid points ([`peak_gain`]); `None` for a grid without such a range.
     pub peak: Option<Peak>,
+    /// What the JSON's nulls mean, when there are any: a gain of exactly 0 (−∞ dB) or a
+    /// frequency that is a pole on the imaginary axis (unbounded gain).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// Where a response's gain is largest.
@@ -90,6 +95,15 @@ pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Re
     let positive = hz.iter().copied().filter(|f| *f > 0.0 && f.is_finite());
     let (from, to) = positive.fold((f64::INFINITY, 0.0f64), |(lo, hi), f| (lo.min(f), hi.max(f)));
     let peak = (from < to).then(|| peak_gain(ss, u, y, from, to));
+    let mut notes = Vec::new();
+    if magnitude.contains(&0.0) {
+        notes.push("db is null where the gain is exactly 0 (−∞ dB)".to_owned());
+    }
+    if magnitude.contains(&f64::INFINITY) {
+        notes.push(
+            "magnitude and db are null where the frequency is a pole on the imaginary axis (unbounded gain)".to_owned(),
+        );
+    }
     Response {
         input: ss.inputs[u].clone(),
         output: ss.outputs[y].clone(),
@@ -98,5 +112,6 @@ pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Re
         db,
         phase_deg,
         peak,
+        notes,
     }
 }

@@ -20,7 +20,7 @@ use num_traits::Zero;
 pub type Matrix = DMatrix<f64>;
 
 /// Why a model could not be built.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CodegenError {
     /// The strut's admittance grows faster than an inerter's (degree of N > degree of D + 1).
     #[error(
@@ -30,6 +30,14 @@ pub enum CodegenError {
     /// The mass matrix is singular (possible only with non-passive struts).
     #[error("the mass matrix is singular: strut `{0}` cancels a mass (a negative inertance?)")]
     SingularMass(String),
+    /// The mass matrix is regular (decided exactly) but too ill-conditioned to invert in f64.
+    #[error(
+        "the mass matrix is regular but its condition number ({condition:.1e}) is beyond what f64 inverts faithfully: the masses and inertances differ by too many orders of magnitude"
+    )]
+    IllConditionedMass {
+        /// max|M|·max|M⁻¹| in f64 (infinite when f64 finds M singular).
+        condition: f64,
+    },
 }
 
 /// A linear model ẋ = A x + B u, y = C x + D u + D₁ u̇, with named signals.
@@ -647,6 +655,10 @@ fn to_dmatrix(m: &Mat<f64>) -> DMatrix<f64> {
     DMatrix::from_row_slice(m.rows, m.cols, m.entries())
 }
 
+/// The largest condition number of the mass matrix accepted for an f64 model: its inverse then
+/// keeps about four digits, and the pole certificate checks the rest.
+pub const MAX_MASS_CONDITION: f64 = 1e12;
+
 /// Builds the state-space model of a vehicle (in f64); `strut` gives each strut network's
 /// exact Q(s).
 pub fn build(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
@@ -663,12 +675,13 @@ pub fn build(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<S
         }
     }
     let norm = |m: &Mat<f64>| m.entries().iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    let suspicious = mass.inverse().is_none_or(|inv| {
-        let cond = norm(&mass) * norm(&inv);
-        cond.is_nan() || cond >= 1e10
-    });
-    if suspicious {
+    let condition = mass.inverse().map_or(f64::INFINITY, |inv| norm(&mass) * norm(&inv));
+    if condition.is_nan() || condition >= 1e10 {
         exact_state_matrix(vehicle, &strut)?;
+        // Regular, exactly: whether f64 can still use it is a question of its conditioning.
+        if !(condition < MAX_MASS_CONDITION) {
+            return Err(CodegenError::IllConditionedMass { condition });
+        }
     }
     let m = assemble(&mech, &outputs)?;
     let dynamics = Dynamics {
