@@ -679,7 +679,7 @@ pub fn build(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<S
     if condition.is_nan() || condition >= 1e10 {
         exact_state_matrix(vehicle, &strut)?;
         // Regular, exactly: whether f64 can still use it is a question of its conditioning.
-        if !(condition < MAX_MASS_CONDITION) {
+        if condition.is_nan() || condition >= MAX_MASS_CONDITION {
             return Err(CodegenError::IllConditionedMass { condition });
         }
     }
