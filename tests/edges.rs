@@ -198,3 +198,49 @@ fn a_resonance_between_grid_points_is_reported_at_its_peak() {
     assert!(peak.magnitude >= best * (1.0 - 1e-9), "{} < {best}", peak.magnitude);
     assert!((peak.hz - 13.0091).abs() < 1e-3 && (peak.db - 102.12).abs() < 0.01, "{peak:?}");
 }
+
+#[test]
+fn settling_is_measured_against_the_predicted_steady_state_whatever_the_horizon() {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
+    let m = mechnet::compile(&src, &CompileOptions { files: m_files(), ..CompileOptions::default() }).unwrap();
+    let settle = |vehicle: &str, until: f64| {
+        let options = SimulateOptions {
+            vehicles: vec![vehicle.into()],
+            road: "hump".into(),
+            until,
+            dt: 1e-3,
+            outputs: vec!["zs".into()],
+        };
+        let s = mechnet::simulate(&m, &options).unwrap().simulations[0].outputs[0].summary.clone();
+        // The body settles at the step's height, 0.05 m.
+        assert!((s.steady_state.unwrap() - 0.05).abs() < 1e-12, "{s:?}");
+        s.settling_time
+    };
+    let base: Vec<Option<f64>> = [2.0, 5.0, 20.0].iter().map(|&u| settle("base_quarter", u)).collect();
+    assert!(base.iter().all(|t| *t == base[0] && t.is_some_and(|t| t > 1.0 && t < 2.0)), "{base:?}");
+    // The series layout rings for longer: inside the band at 5 s but not for good, so it has
+    // not settled by then; from 10 s on the answer no longer moves.
+    assert_eq!(settle("series_quarter", 5.0), None);
+    let (ten, twenty) = (settle("series_quarter", 10.0), settle("series_quarter", 20.0));
+    assert!(ten.is_some() && ten == twenty, "{ten:?} {twenty:?}");
+    // A random road has no steady state to settle to.
+    let src = format!("{src}\nroad rough = iso8608(class = C, speed = 20 m/s, duration = 5 s, seed = 1)\n");
+    let m = mechnet::compile(&src, &CompileOptions { files: m_files(), ..CompileOptions::default() }).unwrap();
+    let options = SimulateOptions {
+        vehicles: vec!["base_quarter".into()],
+        road: "rough".into(),
+        until: 5.0,
+        dt: 1e-3,
+        outputs: vec![],
+    };
+    let s = &mechnet::simulate(&m, &options).unwrap().simulations[0].outputs[0].summary;
+    assert_eq!((s.steady_state, s.settling_time), (None, None));
+}
+
+/// The files fsae.mnet names.
+fn m_files() -> mechnet::Files {
+    mechnet::Files::from([(
+        "kerb.csv".to_owned(),
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/kerb.csv")).unwrap(),
+    )])
+}

@@ -447,17 +447,38 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         return Ok(serde_json::to_string_pretty(&value).expect("json") + "\n");
     }
     let mut out = String::new();
+    let (mut unsettled, mut no_steady) = (false, false);
     for s in &report.simulations {
         out.push_str(&format!("vehicle {} on road {}\n", s.vehicle, s.road));
         out.push_str("  output          max     at (s)         min     at (s)        peak     at (s)         rms       final  settles (s)\n");
         for o in &s.outputs {
             let m = &o.summary;
-            let settle = m.settling_time.map_or("—".to_owned(), |t| format!("{t:.3}"));
+            let settle = match (m.steady_state, m.settling_time) {
+                (Some(_), Some(t)) => format!("{t:.3}"),
+                (Some(_), None) => {
+                    unsettled = true;
+                    format!("> {:.3}", report.t.last().copied().unwrap_or(0.0))
+                }
+                (None, _) => {
+                    no_steady = true;
+                    "—".to_owned()
+                }
+            };
             out.push_str(&format!(
                 "  {:<10} {:>11.5e} {:>8.3} {:>11.5e} {:>8.3} {:>11.5e} {:>8.3} {:>11.5e} {:>11.5e}  {settle}\n",
                 o.name, m.max, m.max_time, m.min, m.min_time, m.peak, m.peak_time, m.rms, m.final_value
             ));
         }
+    }
+    if unsettled {
+        out.push_str(
+            "settles > T: still outside 2 % of its steady state when the run ends; simulate longer with --until\n",
+        );
+    }
+    if no_steady {
+        out.push_str(
+            "settles —: no steady state to settle to (the road still changes at the end of the run, or the car is not asymptotically stable)\n",
+        );
     }
     Ok(out)
 }

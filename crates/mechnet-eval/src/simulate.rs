@@ -33,7 +33,12 @@ pub struct Summary {
     /// The value at the horizon.
     #[serde(rename = "final")]
     pub final_value: f64,
-    /// From when on |y − final| stays within 2 % of max(|final|, peak); `None` if it never does.
+    /// The value the model settles to once the road keeps one height, (D − C A⁻¹ B)·u∞;
+    /// `None` when there is none (a road that keeps changing, a model that is not
+    /// asymptotically stable).
+    pub steady_state: Option<f64>,
+    /// From when on |y − steady_state| stays within 2 % of max(|steady_state|, peak); `None`
+    /// when there is no steady state or the run ends before the output settles.
     pub settling_time: Option<f64>,
 }
 
@@ -88,8 +93,10 @@ fn discretise(ss: &StateSpace, h: f64) -> Result<Transition, NumericError> {
 /// Simulates from rest for `until` seconds with sample step `dt`. `input(t, right)` gives the
 /// inputs just after (`right`) or just before t; `breaks` (sorted) are the times where they
 /// jump or change slope. An interval with a break inside is split there, so that every piece
-/// is exact; breaks on the sample grid cost nothing. Fails when f64 cannot discretise the
-/// model faithfully (see [`NumericError`]) or a sample is not finite.
+/// is exact; breaks on the sample grid cost nothing. `settles_to` is the input the road keeps
+/// from some time within the run on, if it does (and the model is asymptotically stable): the
+/// outputs' steady states follow from it. Fails when f64 cannot discretise the model
+/// faithfully (see [`NumericError`]) or a sample is not finite.
 pub fn simulate(
     ss: &StateSpace,
     input: InputFn,
@@ -97,6 +104,7 @@ pub fn simulate(
     until: f64,
     dt: f64,
     outputs: &[usize],
+    settles_to: Option<&[f64]>,
 ) -> Result<Simulation, NumericError> {
     let steps = (until / dt).round().max(1.0) as usize;
     let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
@@ -195,15 +203,69 @@ pub fn simulate(
             return Err(NumericError::Cancellation { output: ss.outputs[o].clone(), ratio: largest / value });
         }
     }
-    let outputs = outputs
+    // y∞ = D u∞ + C x∞ with A x∞ + B u∞ = 0.
+    let settled = settles_to.and_then(|u| {
+        let u = DVector::from_column_slice(u);
+        let x = ss.a.clone().lu().solve(&(-(&ss.b * &u)))?;
+        x.iter().all(|v| v.is_finite()).then_some((u, x))
+    });
+    let steady_states: Vec<Option<f64>> = outputs
         .iter()
+        .map(|&o| settled.as_ref().map(|(u, x)| ss.c.row(o).dot(&x.transpose()) + ss.d.row(o).dot(&u.transpose())))
+        .collect();
+    let bands: Vec<f64> = y
+        .iter()
+        .zip(&steady_states)
+        .map(|(h, s)| s.map_or(0.0, |s| SETTLING_BAND * h.iter().fold(s.abs(), |m, v| m.max(v.abs()))))
+        .collect();
+    // An output inside its band at the end of the run may still leave it: the run goes on with
+    // the settled input until every output's deviation bound Σ|cⱼ|·|xⱼ − x∞ⱼ| is well inside
+    // its band, and an output that leaves the band meanwhile has not settled within the run.
+    let mut stays = vec![settled.is_some(); outputs.len()];
+    if let Some((u, x_inf)) = &settled {
+        w.rows_mut(n, m).copy_from(u);
+        w.rows_mut(n + m, m).fill(0.0);
+        let c_abs: Vec<DVector<f64>> = outputs.iter().map(|&o| ss.c.row(o).transpose().abs()).collect();
+        let mut resolved = false;
+        for _ in 0..MAX_SETTLING_STEPS {
+            let deviation = (w.rows(0, n) - x_inf).abs();
+            resolved = true;
+            for (i, r) in rows.iter().enumerate() {
+                let steady = steady_states[i].expect("settled");
+                if (r.dot(&w) - steady).abs() > bands[i] {
+                    stays[i] = false;
+                }
+                resolved &= c_abs[i].dot(&deviation) <= 0.5 * bands[i];
+            }
+            if resolved {
+                break;
+            }
+            next.gemv(1.0, &step, &w, 0.0);
+            w.rows_mut(0, n).copy_from(&next);
+        }
+        if !resolved {
+            stays.fill(false);
+        }
+    }
+    let outputs = (0..outputs.len())
         .zip(y)
-        .map(|(&o, y)| OutputHistory { name: ss.outputs[o].clone(), summary: summarise(&t, &y), y })
+        .map(|(i, y)| OutputHistory {
+            name: ss.outputs[outputs[i]].clone(),
+            summary: summarise(&t, &y, steady_states[i], stays[i], bands[i]),
+            y,
+        })
         .collect();
     Ok(Simulation { t, outputs })
 }
 
-fn summarise(t: &[f64], y: &[f64]) -> Summary {
+/// The settling band: this fraction of max(|steady state|, peak).
+pub const SETTLING_BAND: f64 = 0.02;
+
+/// Most steps the run is continued past its horizon to see whether an output stays settled.
+const MAX_SETTLING_STEPS: usize = 1_000_000;
+
+/// `stays`: whether the output stays in its `band` after the run (see [`simulate`]).
+fn summarise(t: &[f64], y: &[f64], steady_state: Option<f64>, stays: bool, band: f64) -> Summary {
     let arg = |better: fn(f64, f64) -> bool| {
         let mut best = 0;
         for i in 1..y.len() {
@@ -216,13 +278,13 @@ fn summarise(t: &[f64], y: &[f64]) -> Summary {
     let (imax, imin) = (arg(|a, b| a > b), arg(|a, b| a < b));
     let ipeak = if y[imax].abs() >= y[imin].abs() { imax } else { imin };
     let final_value = *y.last().expect("samples");
-    let band = 0.02 * final_value.abs().max(y[ipeak].abs());
-    let last_out = y.iter().rposition(|v| (v - final_value).abs() > band);
-    let settling_time = match last_out {
-        None => Some(0.0),
-        Some(i) if i + 1 < y.len() - 1 => Some(t[i + 1]),
-        Some(_) => None,
-    };
+    let settling_time = steady_state.filter(|_| stays).and_then(|steady| {
+        match y.iter().rposition(|v| (v - steady).abs() > band) {
+            None => Some(0.0),
+            Some(i) if i + 1 < y.len() => Some(t[i + 1]),
+            Some(_) => None, // still outside the band at the last sample
+        }
+    });
     Summary {
         max: y[imax],
         max_time: t[imax],
@@ -232,6 +294,7 @@ fn summarise(t: &[f64], y: &[f64]) -> Summary {
         peak_time: t[ipeak],
         rms: (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt(),
         final_value,
+        steady_state,
         settling_time,
     }
 }

@@ -338,6 +338,18 @@ impl RoadProfile {
             _ => Vec::new(),
         }
     }
+
+    /// `(from, height)`: the time from which the profile keeps one height, and that height;
+    /// `None` for a profile that never stops changing (a random road).
+    pub fn settles(&self) -> Option<(f64, f64)> {
+        match *self {
+            RoadProfile::Flat => Some((0.0, 0.0)),
+            RoadProfile::Step { height, at } => Some((at, height)),
+            RoadProfile::Bump { length, speed, at, .. } => Some((at + length / speed, 0.0)),
+            RoadProfile::Table { ref samples } => samples.last().map(|&(t, z)| (t, z)).or(Some((0.0, 0.0))),
+            RoadProfile::Random { .. } => None,
+        }
+    }
 }
 
 /// The ISO 8608 classes A–H: the degree of roughness Gd(n₀) at n₀ = 0.1 cycles/m, in m³

@@ -77,6 +77,18 @@ pub(crate) fn road_fits(v: &CompiledVehicle, road: &Road) -> Result<(), Diagnost
     Ok(())
 }
 
+/// The input the road keeps once every side has settled, if that happens by `until`.
+pub(crate) fn settles_to(v: &CompiledVehicle, road: &Road, until: f64) -> Option<Vec<f64>> {
+    let (left_from, _) = road.left.settles()?;
+    let (right_from, _) = road.right.settles()?;
+    if left_from.max(right_from) > until {
+        return None;
+    }
+    let mut u = vec![0.0; v.model.inputs.len()];
+    inputs(v, road, left_from.max(right_from), true, &mut u);
+    Some(u)
+}
+
 /// The times where either side of the road jumps or changes slope, in order.
 pub(crate) fn breaks(road: &Road) -> Vec<f64> {
     let mut breaks: Vec<f64> = road.left.breaks().into_iter().chain(road.right.breaks()).collect();
@@ -131,9 +143,11 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
             })?);
         }
         road_fits(v, road)?;
-        crate::analysis::certify(v)?;
+        let (exact, _) = crate::analysis::certify(v)?;
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx)
+        let settles =
+            (exact.stability == mechnet_eval::Stability::Stable).then(|| settles_to(v, road, options.until)).flatten();
+        let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx, settles.as_deref())
             .map_err(|e| crate::analysis::numeric_error(v, &e))?;
         t = sim.t;
         simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
