@@ -166,3 +166,85 @@ fn unknown_studies_and_files_without_studies_are_request_errors() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A quarter car with a bounded strut, for the study edge cases.
+const SMALL: &str = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\n\
+                     param c = 1200 N*s/m in 1000 N*s/m .. 1400 N*s/m\n\
+                     param kl = 137 lbf/in in 130 lbf/in .. 140 lbf/in\n\
+                     param fixed = 5 kg in 5 kg .. 5 kg\n\
+                     network st = spring(k) | damper(c)\n\
+                     network bare = spring(kl)\n\
+                     vehicle q = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = st\n}\n\
+                     vehicle undamped = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = bare\n}\n\
+                     road hump = step(height = 0.05 m, at = 1 s)\n";
+
+fn run(src: &str, method: Option<mechnet::Method>) -> mechnet::OptimizeReport {
+    mechnet::optimize(src, &CompileOptions::default(), &OptimizeOptions { studies: vec![], method }).unwrap()
+}
+
+#[test]
+fn a_study_that_fails_is_located_and_the_others_are_still_reported() {
+    let src = format!(
+        "{SMALL}optimize good {{\n  vehicle = q\n  vary = c\n  minimize = peak(zs, hump)\n}}\n\
+         optimize bad {{\n  vehicle = undamped\n  vary = kl\n  minimize = J1\n}}\n"
+    );
+    let report = run(&src, None);
+    assert_eq!(report.studies.len(), 1);
+    assert_eq!(report.studies[0].study, "good");
+    assert_eq!(report.errors.len(), 1);
+    let e = &report.errors[0];
+    let bad = src.find("optimize bad").unwrap() as u32;
+    assert_eq!(e.span().map(|s| s.start), Some(bad), "{e}");
+    assert!(e.message.contains("unbounded") && e.message.contains("imaginary axis"), "{e}");
+}
+
+#[test]
+fn what_a_study_cannot_run_is_an_error_at_compile_time_where_it_can_be() {
+    let compile_errors =
+        |study: &str| mechnet::compile(&format!("{SMALL}{study}"), &CompileOptions::default()).expect_err(study);
+    // The white-road RMS of the body's height, which follows the road at rest.
+    let d = compile_errors("optimize o {\n  vehicle = q\n  vary = c\n  minimize = white_rms(zs)\n}\n");
+    assert!(d.iter().any(|d| d.message.contains("follows the road's height at rest")), "{d:?}");
+    // Bounds that leave nothing to vary.
+    let d = compile_errors("optimize o {\n  vehicle = q\n  vary = fixed\n  minimize = J1\n}\n");
+    assert!(d.iter().any(|d| d.message.contains("cannot vary")), "{d:?}");
+}
+
+#[test]
+fn rsm_asked_for_on_the_command_line_is_checked_like_rsm_in_the_file() {
+    let params: String = (0..14).map(|i| format!("param d{i} = 100 N*s/m in 50 N*s/m .. 150 N*s/m\n")).collect();
+    let parallel: Vec<String> = (0..14).map(|i| format!("damper(d{i})")).collect();
+    let src = format!(
+        "{params}network many = spring(24 kN/m) | {}\n\
+         vehicle m = quarter_car {{\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = many\n}}\n\
+         road hump = step(height = 0.05 m, at = 1 s)\n\
+         optimize o {{\n  vehicle = m\n  vary = {}\n  minimize = peak(zs, hump)\n  method = direct\n  starts = 1\n}}\n",
+        parallel.join(" | "),
+        (0..14).map(|i| format!("d{i}")).collect::<Vec<_>>().join(", ")
+    );
+    let report = run(&src, Some(mechnet::Method::Rsm));
+    assert_eq!(report.errors.len(), 1);
+    assert!(
+        report.errors[0].span().is_some() && report.errors[0].message.contains("at most 13"),
+        "{}",
+        report.errors[0]
+    );
+}
+
+#[test]
+fn the_optimum_lies_in_the_box_and_bounds_in_racing_units_are_reachable() {
+    // The declared k = 24 kN/m lies outside this study's box: it is the baseline, never the optimum.
+    let src = format!(
+        "{SMALL}optimize o {{\n  vehicle = q\n  vary = k in 20 kN/m .. 21 kN/m\n  minimize = peak(travel, hump)\n  method = direct\n}}\n"
+    );
+    let s = &run(&src, None).studies[0];
+    assert!(s.variables[0].optimum <= 21_000.0 && s.variables[0].optimum >= 20_000.0, "{:?}", s.variables[0]);
+    // lbf/in bounds are not terminating decimals in SI: the optimiser may reach them.
+    let src = format!(
+        "{SMALL}network racing = spring(kl) | damper(c)\n\
+         vehicle r = quarter_car {{\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = racing\n}}\n\
+         optimize o {{\n  vehicle = r\n  vary = kl, c\n  minimize = peak(zs, hump)\n  method = rsm\n}}\n"
+    );
+    let report = run(&src, None);
+    assert!(report.errors.is_empty(), "{:?}", report.errors);
+}

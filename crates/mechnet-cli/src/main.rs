@@ -152,6 +152,8 @@ enum Failure {
     BadInput(String),
     /// The run worked but a check failed: the report to print.
     CheckFailed(String),
+    /// Part of the run failed on bad input: the report of the rest, then the rendered errors.
+    BadInputAfter(String, String),
 }
 
 fn main() -> ExitCode {
@@ -169,6 +171,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
         Err(Failure::CheckFailed(out)) => (out, ExitCode::from(1)),
+        Err(Failure::BadInputAfter(out, message)) => {
+            io::write_stderr(&message);
+            (out, ExitCode::from(2))
+        }
     };
     match io::write_stdout(&out) {
         io::Written::Done | io::Written::Closed => code,
@@ -573,6 +579,10 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     } else {
         optimize_text(&report)
     };
+    if !report.errors.is_empty() {
+        // The studies that ran are reported all the same; the run is still bad input.
+        return Err(Failure::BadInputAfter(out, mechnet::render_diagnostics(&report.errors, &shown, &source)));
+    }
     if report.studies.iter().all(|s| s.feasible) { Ok(out) } else { Err(Failure::CheckFailed(out)) }
 }
 

@@ -15,6 +15,16 @@
 use mechnet_vehicle::StateSpace;
 use nalgebra::{DMatrix, DVector};
 
+/// The gain at 0 Hz from input `u` to output `y`, D − C A⁻¹ B, with what rounding makes of an
+/// exact zero (below 1e-9 of the terms' size) returned as 0; `None` when A is singular.
+pub fn static_gain(ss: &StateSpace, u: usize, y: usize) -> Option<f64> {
+    let b = ss.a.clone().lu().solve(&ss.b.column(u).into_owned())?;
+    let c = ss.c.row(y).transpose();
+    let dc = ss.d[(y, u)] - c.dot(&b);
+    let scale = ss.d[(y, u)].abs() + c.norm() * b.norm();
+    Some(if dc.abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) { dc } else { 0.0 })
+}
+
 /// RMS of output `y` under white road velocity on each of `inputs`, roughness `kappa`
 /// (m³/cycle, two-sided) at `speed` (m/s). Fails when the RMS is unbounded.
 pub fn white_road_rms(ss: &StateSpace, y: usize, inputs: &[usize], kappa: f64, speed: f64) -> Result<f64, String> {
@@ -33,10 +43,7 @@ pub fn white_road_rms(ss: &StateSpace, y: usize, inputs: &[usize], kappa: f64, s
         }
         let b = a_inv.clone() * ss.b.column(u);
         // T(0) = D − C A⁻¹ B must vanish for T(s)/s to be proper.
-        let dc = ss.d[(y, u)] - c.dot(&b);
-        // Rounding relative to the sizes involved (an exact zero can come out as ~1e-16).
-        let scale = ss.d[(y, u)].abs() + c.norm() * b.norm();
-        if dc.abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) {
+        if static_gain(ss, u, y).is_some_and(|g| g != 0.0) {
             return Err(format!(
                 "`{name}` follows the road's height at rest, so its RMS under white road velocity is unbounded"
             ));

@@ -19,7 +19,7 @@ pub use ir::{
     BumpShape, Constraint, Element, ElementKind, ElementValue, Form, ISO_8608_GD, Measure, MeasureKind, Method,
     Network, Node, Parameter, PolyTerm, Road, RoadProfile, Statistic, Study, Variable, Vehicle, VehicleModel,
 };
-pub use lower::{Files, Lowered, Override, lower};
+pub use lower::{Files, Lowered, MAX_RSM_VARIABLES, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};
 pub use table::{MAX_TABLE_ROWS, parse_table};
 

@@ -3,6 +3,8 @@
 
 mod study;
 
+pub use study::MAX_RSM_VARIABLES;
+
 use std::collections::HashMap;
 
 use mechnet_algebra::BigRational;

@@ -136,6 +136,12 @@ pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> 
     ))
 }
 
+/// Whether output `y` of `v` follows the road's height at rest (a nonzero gain at 0 Hz from a
+/// road input), so that its white-road RMS is unbounded.
+pub(crate) fn follows_road_at_rest(v: &CompiledVehicle, y: usize) -> bool {
+    road_inputs(v).iter().any(|&u| mechnet_eval::static_gain(&v.model, u, y).is_some_and(|g| g != 0.0))
+}
+
 /// RMS of output `output` under a white road velocity of roughness `kappa` at `speed` on
 /// every wheel.
 pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {

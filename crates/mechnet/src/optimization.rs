@@ -21,11 +21,14 @@ pub struct OptimizeOptions {
     pub method: Option<Method>,
 }
 
-/// `{"studies": [...]}`, the output of `mechnet optimize --json`.
+/// `{"studies": [...], "errors": [...]}`, the output of `mechnet optimize --json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct OptimizeReport {
-    /// One per study run.
+    /// One per study that ran.
     pub studies: Vec<StudyReport>,
+    /// Why each study that could not run failed, located at the study; the others still ran.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub errors: Vec<Diagnostic>,
 }
 
 /// What one study found.
@@ -145,6 +148,20 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
             && let Err(d) = crate::simulation::road_fits(v, road)
         {
             out.push(d.with_label(m.span, "in this measure"));
+        }
+        if let MeasureKind::WhiteRms { output } = &m.kind
+            && let Some(y) = ss.output(output)
+            && crate::analysis::follows_road_at_rest(v, y)
+        {
+            out.push(
+                Diagnostic::new(
+                    Code::NotStable,
+                    format!("`{output}` follows the road's height at rest, so its RMS under a white road velocity is unbounded"),
+                    m.span,
+                    "unbounded",
+                )
+                .with_help("take the white-road RMS of an output that returns to 0 at rest: an acceleration, a travel, a tyre load"),
+            );
         }
         let (outputs, input): (Vec<&str>, Option<&str>) = match &m.kind {
             MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => (vec![output], None),
@@ -305,6 +322,16 @@ impl<'a> Model<'a> {
                 ast::Item::Optimize(_) => false,
             })
             .cloned()
+            .map(|mut item| {
+                // The optimiser keeps each point within the study's box; a value that f64 puts
+                // an ulp past a bound that is not a terminating decimal must not be refused.
+                if let ast::Item::Param(p) = &mut item
+                    && names.contains(&p.name.name)
+                {
+                    p.bounds = None;
+                }
+                item
+            })
             .collect();
         Model { tree: ast::File { items, broken: full.broken.clone() }, options, study, names, module, roads_vary }
     }
@@ -364,11 +391,14 @@ pub fn optimize(
         return Err(OptimizeError::Request("the file declares no `optimize` study".into()));
     }
     let tree = mechnet_syntax::parse(source).tree;
-    let mut studies = Vec::new();
+    let (mut studies, mut errors) = (Vec::new(), Vec::new());
     for study in module.studies.iter().filter(|s| request.studies.is_empty() || request.studies.contains(&s.name)) {
-        studies.push(run(&tree, options, &module, study, request.method.unwrap_or(study.method))?);
+        match run(&tree, options, &module, study, request.method.unwrap_or(study.method)) {
+            Ok(report) => studies.push(report),
+            Err(d) => errors.push(d),
+        }
     }
-    Ok(OptimizeReport { studies })
+    Ok(OptimizeReport { studies, errors })
 }
 
 /// Why optimisation could not run.
@@ -380,15 +410,35 @@ pub enum OptimizeError {
     Request(String),
 }
 
+/// Runs one study; a failure is located at the study.
 fn run(
     tree: &ast::File,
     options: &CompileOptions,
     module: &Module,
     study: &Study,
     method: Method,
-) -> Result<StudyReport, OptimizeError> {
+) -> Result<StudyReport, Diagnostic> {
     let clock = Instant::now();
-    let fail = |e: String| OptimizeError::Request(format!("study `{}`: {e}", study.name));
+    let fail = |e: String| {
+        Diagnostic::new(Code::BadValue, format!("study `{}`: {e}", study.name), study.span, "this study").with_help(
+            "every point within the bounds must give a model: narrow the bounds of the varied parameters, \
+             or use `method = direct`, which steps around points without one",
+        )
+    };
+    if method == Method::Rsm && study.vary.len() > mechnet_network::MAX_RSM_VARIABLES {
+        return Err(Diagnostic::new(
+            Code::Limit,
+            format!(
+                "study `{}` varies {} parameters; `rsm` takes at most {} (the L27 array's columns)",
+                study.name,
+                study.vary.len(),
+                mechnet_network::MAX_RSM_VARIABLES
+            ),
+            study.span,
+            "too many for rsm",
+        )
+        .with_help("vary fewer parameters, or use `--method direct`"));
+    }
     let to_f64 = crate::algebra::display::f64_from_rational;
     let model = Model::new(tree, options, study, module);
     let problem = Problem {
@@ -430,9 +480,12 @@ fn run(
         Method::Direct => {
             let o = DirectOptions { starts: study.starts, seed: study.seed, ..DirectOptions::default() };
             let r = mechnet_optimize::direct(&problem, &start, &mut evaluate, &o).map_err(fail)?;
-            // The start itself competes: a start that cannot be improved is the answer.
+            // The start itself competes when it lies in the box: a start that cannot be improved
+            // is the answer.
+            let inside = start.iter().zip(problem.lower.iter().zip(&problem.upper)).all(|(x, (l, u))| l <= x && x <= u);
             let start_point = Point { x: start.clone(), values: at_start.clone() };
-            let best = if problem.better(&r.best.values, &start_point.values) { r.best } else { start_point };
+            let best =
+                if !inside || problem.better(&r.best.values, &start_point.values) { r.best } else { start_point };
             (best, None, None, Some(DirectReport { seed: study.seed, starts: r.starts }))
         }
     };

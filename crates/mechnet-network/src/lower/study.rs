@@ -308,6 +308,19 @@ impl Lowerer<'_> {
         let dimension = self.params[index].dimension;
         let (lower, upper) = match &term.limit {
             None => match declared {
+                Some((lo, hi)) if lo == hi => {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::OutOfBounds,
+                            format!("`{}` cannot vary: its bounds are one value", id.name),
+                            term.span,
+                            "nothing to vary",
+                        )
+                        .with_label(self.params[index].span, "declared here")
+                        .with_help("widen the declared bounds, or stop varying it"),
+                    );
+                    return None;
+                }
                 Some(b) => b,
                 None => {
                     self.diags.push(
