@@ -3,6 +3,7 @@
 
 mod support;
 
+use mechnet::algebra::{BigInt, ZPoly};
 use mechnet::eval::{Stability, Witness, frequency_response, poles, positive_real, stability};
 use mechnet::{AnalyzeOptions, FrequencyGrid};
 use num_complex::Complex64;
@@ -259,8 +260,19 @@ proptest! {
         // Eigenvalues agree with the exact verdict.
         let near_axis = p.iter().filter(|p| p.re.abs() <= tol).count();
         prop_assert_eq!(near_axis, verdict.zero_poles + verdict.axis_poles, "{}: {:?} vs {:?}", text(&t), p, verdict);
-        let expect = if near_axis == 0 { Stability::Stable } else { verdict.stability };
-        prop_assert_eq!(verdict.stability, expect);
+        // And the verdict agrees with an independent one: eq. 7's denominator times D,
+        // P(s) = Ms·s·(Mu s² + ct s + kt)·D + ((Ms + Mu) s² + ct s + kt)·N, derived by hand from
+        // the two masses' equations, with one more factor s when the strut has no static
+        // stiffness (D(0) ≠ 0: the body's height is then a free integrator), is strictly
+        // Hurwitz exactly when the model is stable, and its power of s is the model's pole
+        // count at 0.
+        let z = |c: &[i64]| ZPoly::new(c.iter().map(|&x| BigInt::from(x)).collect());
+        let ct = i64::from(tyre_damping);
+        let wheel = z(&[0, 63]).mul(&z(&[70000, ct, 12]));
+        let p = wheel.mul(q.den()).add(&z(&[70000, ct, 75]).mul(q.num()));
+        let chi = if q.den().s_valuation() == 0 { p.mul(&z(&[0, 1])) } else { p };
+        prop_assert_eq!(verdict.stability == Stability::Stable, chi.is_strictly_hurwitz(), "{}: {}", text(&t), verdict.cause);
+        prop_assert_eq!(verdict.zero_poles, chi.s_valuation(), "{}", text(&t));
         if tyre_damping == 0 {
             check_eq7_eq8(&src);
         }

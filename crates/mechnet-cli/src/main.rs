@@ -506,6 +506,10 @@ fn verdict_text(v: &mechnet::eval::PositiveReal) -> String {
             )
         }
         Some(Witness::PoleAtInfinity) => "NOT positive-real: it grows faster than s, or like −s, at infinity".into(),
+        Some(Witness::NegativeRealPartSomewhere) => "NOT positive-real: Re Q(jω) < 0 for some ω".into(),
+        Some(Witness::NotHurwitz) => {
+            "NOT positive-real: N + D is not strictly Hurwitz (a pole in the closed right half-plane)".into()
+        }
     }
 }
 

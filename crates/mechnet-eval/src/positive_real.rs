@@ -11,13 +11,15 @@ use num_complex::Complex64;
 use num_traits::{Signed, Zero};
 use serde::Serialize;
 
+use crate::certify::inclusion_radii;
 use crate::stability::polynomial_roots;
 
 /// Evidence that an admittance is not positive-real.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Witness {
-    /// Re Q(jω) < 0 at this ω (rad/s), checked exactly at a rational ω².
+    /// Re Q(jω) < 0 at this ω (rad/s), checked exactly at a rational ω², chosen well inside an
+    /// interval where Re Q is negative.
     NegativeRealPart {
         /// Angular frequency, rad/s.
         omega: f64,
@@ -38,6 +40,10 @@ pub enum Witness {
     },
     /// Q grows faster than s at infinity, or like −s.
     PoleAtInfinity,
+    /// Re Q(jω) < 0 for some ω (decided exactly), but no point of it could be shown.
+    NegativeRealPartSomewhere,
+    /// N + D is not strictly Hurwitz (decided exactly), and no single pole could be certified.
+    NotHurwitz,
 }
 
 /// The verdict, with a witness when negative.
@@ -84,42 +90,67 @@ fn nonnegative_on_half_line(r: &ZPoly) -> bool {
     })
 }
 
-/// A rational x = ω² ≥ 0 with R(x) < 0, from numeric roots checked exactly.
+/// A point well inside an interval where Re Q(jω) < 0, checked exactly: R's positive real roots
+/// (numerically) bound the intervals where it may be negative; in each, 32 log-spaced points
+/// are tried and the one where Re Q(jω) is most negative is kept if R < 0 there exactly. A
+/// dense exact scan backs this up; failing both, the verdict still stands (it is exact) and the
+/// witness says only that R is negative somewhere.
 fn negative_real_part_witness(q: &RationalFn, r: &ZPoly) -> Witness {
-    let mut candidates: Vec<f64> = vec![0.0, 1e-6, 1.0, 1e6, 1e12];
-    for root in polynomial_roots(r) {
-        if root.im.abs() <= 1e-9 * root.re.abs().max(1.0) && root.re > 0.0 {
-            for f in [1.0 - 1e-6, 1.0 + 1e-6, 1.0 - 1e-3, 1.0 + 1e-3, 0.5, 2.0] {
-                candidates.push(root.re * f);
-            }
-        }
+    let mut roots: Vec<f64> =
+        polynomial_roots(r).into_iter().filter(|z| z.re > 0.0 && z.im.abs() <= 1e-6 * z.re).map(|z| z.re).collect();
+    roots.sort_by(f64::total_cmp);
+    // The intervals between consecutive roots, and beyond the first and the last.
+    let mut edges = vec![roots.first().map_or(1e-6, |x| x * 1e-3)];
+    edges.extend(&roots);
+    edges.push(roots.last().map_or(1e6, |x| x * 1e3));
+    let mut candidates = Vec::new();
+    for pair in edges.windows(2) {
+        let (lo, hi) = (pair[0].ln(), pair[1].ln());
+        // Interior points only: the edges are roots, where Re Q = 0.
+        candidates.extend((1..32).map(|i| (lo + (hi - lo) * i as f64 / 32.0).exp()));
     }
+    let negative = |x: f64| BigRational::from_float(x).is_some_and(|xr| r.eval_exact(&xr).is_negative());
+    let real_part = |x: f64| q.eval(Complex64::new(0.0, x.sqrt())).re;
     let best = candidates
         .iter()
-        .filter_map(|&x| {
-            let xr = BigRational::from_float(x)?;
-            let v = r.eval_exact(&xr);
-            v.is_negative().then_some(x)
-        })
-        .next();
-    let x = best.unwrap_or(1.0);
-    let omega = x.sqrt();
-    let real_part = q.eval(Complex64::new(0.0, omega)).re;
-    Witness::NegativeRealPart { omega, real_part }
+        .copied()
+        .filter(|&x| real_part(x) < 0.0)
+        .min_by(|&a, &b| real_part(a).total_cmp(&real_part(b)))
+        .filter(|&x| negative(x))
+        .or_else(|| (-1200..1200).map(|k| (k as f64 / 16.0).exp2()).find(|&x| negative(x)));
+    match best {
+        Some(x) => Witness::NegativeRealPart { omega: x.sqrt(), real_part: real_part(x) },
+        None => Witness::NegativeRealPartSomewhere,
+    }
 }
 
+/// A pole of Q in the closed right half-plane, certified by its inclusion disk against D's
+/// exact coefficients; without a certificate, only that N + D is not strictly Hurwitz.
 fn pole_witness(n: &ZPoly, d: &ZPoly) -> Witness {
     let (dn, dd) = (n.degree().unwrap_or(0), d.degree().unwrap_or(0));
     if dn > dd + 1 || (dn == dd + 1 && (n.leading().is_negative() != d.leading().is_negative())) {
         return Witness::PoleAtInfinity;
     }
     let roots = polynomial_roots(d);
-    if let Some(p) = roots.iter().filter(|z| z.re > 0.0).max_by(|a, b| a.re.total_cmp(&b.re)) {
-        return Witness::RightHalfPlanePole { re: p.re, im: p.im };
+    if roots.len() == dd && dd > 0 {
+        let radii = inclusion_radii(d, &roots);
+        // A disk wholly in Re s > 0 holds a root there.
+        let rhp = (0..dd).filter(|&i| roots[i].re > radii[i] * roots[i].norm().max(1.0) && radii[i] < 1e-3);
+        if let Some(i) = rhp.max_by(|&a, &b| roots[a].re.total_cmp(&roots[b].re)) {
+            return Witness::RightHalfPlanePole { re: roots[i].re, im: roots[i].im };
+        }
+        // D has roots on the axis exactly when it shares a factor with D(−s) there.
+        let axis = d.gcd(&d.reflect());
+        if axis.degree().unwrap_or(0) > 0 {
+            let near = (0..dd)
+                .filter(|&i| radii[i] < 1e-3 && roots[i].re.abs() <= radii[i] * roots[i].norm().max(1.0))
+                .min_by(|&a, &b| roots[a].re.abs().total_cmp(&roots[b].re.abs()));
+            if let Some(i) = near {
+                return Witness::ImaginaryAxisPole { omega: roots[i].im.abs() };
+            }
+        }
     }
-    // Otherwise a pole on the axis: the root of D nearest to it.
-    let p = roots.iter().min_by(|a, b| a.re.abs().total_cmp(&b.re.abs())).copied().unwrap_or_default();
-    Witness::ImaginaryAxisPole { omega: p.im.abs() }
+    Witness::NotHurwitz
 }
 
 #[cfg(test)]
@@ -151,5 +182,20 @@ mod tests {
         assert!(!positive_real(&rf(&[1], &[-1, 1])).positive_real);
         // 1/s²: a double pole at 0.
         assert!(!positive_real(&rf(&[1], &[0, 0, 1])).positive_real);
+    }
+
+    #[test]
+    fn witnesses_lie_well_inside_and_are_checked() {
+        // (s² + 1)/(s² + 0.1 s + 4): Re Q(jω) = ((1 − ω²)(4 − ω²) + 0.1ω²·0)/… < 0 on 1 < ω < 2,
+        // down to about −7.2 near ω = 1.95; the witness is there, not at the edge ω = 1.
+        let q = rf(&[10, 0, 10], &[40, 1, 10]);
+        let Some(Witness::NegativeRealPart { omega, real_part }) = positive_real(&q).witness else { panic!() };
+        assert!((1.9..2.0).contains(&omega) && real_part < -7.0, "{omega} {real_part}");
+        let exact = q.eval(Complex64::new(0.0, omega)).re;
+        assert_eq!(exact, real_part);
+        // −s/(s² + 1): Re Q = 0 on the axis, but the pole at ±j has a negative residue.
+        let w = positive_real(&rf(&[0, -1], &[1, 0, 1])).witness;
+        let Some(Witness::ImaginaryAxisPole { omega }) = w else { panic!("{w:?}") };
+        assert!((omega - 1.0).abs() < 1e-12, "{omega}");
     }
 }
