@@ -171,6 +171,7 @@ fn quarter_car_simulate_5s_1khz(bencher: divan::Bencher) {
         until: 5.0,
         dt: 1e-3,
         outputs: vec!["zs".into()],
+        histories: true,
     };
     bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
 }

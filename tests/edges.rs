@@ -55,7 +55,7 @@ fn simulate(src: String, road: &str) -> Result<mechnet::SimulationReport, Diagno
     within(20, &src.clone(), move || {
         let m = compile(&src);
         let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
-        let options = SimulateOptions { vehicles, road, until: 5.0, dt: 1e-3, outputs: Vec::new() };
+        let options = SimulateOptions { vehicles, road, until: 5.0, dt: 1e-3, outputs: Vec::new(), histories: true };
         mechnet::simulate(&m, &options)
     })
 }
@@ -173,8 +173,14 @@ fn ambiguous_roads_and_struts_are_errors_with_help() {
     assert!(d.iter().any(|d| d.message.contains("both `strut` and `strut_left`") && d.labels.len() == 2), "{d:?}");
     // A step longer than the horizon.
     let m = compile(&quarter("spring(24 kN/m) | damper(1200 N*s/m)", ""));
-    let options =
-        SimulateOptions { vehicles: vec!["q".into()], road: "hump".into(), until: 5.0, dt: 10.0, outputs: vec![] };
+    let options = SimulateOptions {
+        vehicles: vec!["q".into()],
+        road: "hump".into(),
+        until: 5.0,
+        dt: 10.0,
+        outputs: vec![],
+        histories: true,
+    };
     assert_eq!(mechnet::simulate(&m, &options).expect_err("dt > until").code, Code::BadRequest);
 }
 
@@ -210,6 +216,7 @@ fn settling_is_measured_against_the_predicted_steady_state_whatever_the_horizon(
             until,
             dt: 1e-3,
             outputs: vec!["zs".into()],
+            histories: true,
         };
         let s = mechnet::simulate(&m, &options).unwrap().simulations[0].outputs[0].summary.clone();
         // The body settles at the step's height, 0.05 m.
@@ -232,6 +239,7 @@ fn settling_is_measured_against_the_predicted_steady_state_whatever_the_horizon(
         until: 5.0,
         dt: 1e-3,
         outputs: vec![],
+        histories: true,
     };
     let s = &mechnet::simulate(&m, &options).unwrap().simulations[0].outputs[0].summary;
     assert_eq!((s.steady_state, s.settling_time), (None, None));
@@ -243,4 +251,27 @@ fn m_files() -> mechnet::Files {
         "kerb.csv".to_owned(),
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/kerb.csv")).unwrap(),
     )])
+}
+
+#[test]
+fn summaries_stream_and_histories_are_kept_only_when_asked_for() {
+    let m = compile(&quarter("spring(24 kN/m) | damper(1200 N*s/m)", ""));
+    let run = |histories: bool| {
+        let options = SimulateOptions {
+            vehicles: vec!["q".into()],
+            road: "hump".into(),
+            until: 20.0,
+            dt: 1e-3,
+            outputs: vec![],
+            histories,
+        };
+        mechnet::simulate(&m, &options).unwrap()
+    };
+    let (kept, streamed) = (run(true), run(false));
+    assert_eq!(kept.t.len(), 20_001);
+    assert!(streamed.t.is_empty() && streamed.simulations[0].outputs.iter().all(|o| o.y.is_empty()));
+    for (a, b) in kept.simulations[0].outputs.iter().zip(&streamed.simulations[0].outputs) {
+        assert_eq!(format!("{:?}", a.summary), format!("{:?}", b.summary), "{}", a.name);
+        assert_eq!(a.y.len(), 20_001);
+    }
 }

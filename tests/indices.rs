@@ -56,6 +56,7 @@ fn lyapunov_matches_a_long_simulation_over_an_iso_road() {
                 until: period + 5.0,
                 dt,
                 outputs: vec![out.into()],
+                histories: true,
             },
         )
         .unwrap();

@@ -30,6 +30,7 @@ fn peaks(module: &Module, vehicle: &str, road: &str, outputs: &[&str]) -> Vec<f6
         until: 5.0,
         dt: 1e-3,
         outputs: outputs.iter().map(|s| (*s).to_owned()).collect(),
+        histories: true,
     };
     let report = mechnet::simulate(module, &options).unwrap();
     report.simulations[0].outputs.iter().map(|o| o.summary.peak).collect()

@@ -48,7 +48,14 @@ fn check(vehicle: &str, road_src: &str, output: &str, input: &dyn Fn(f64) -> Vec
     let (dt, until) = (1e-3, 3.0);
     let r = simulate(
         &m,
-        &SimulateOptions { vehicles: vec![vehicle.into()], road: "r".into(), until, dt, outputs: vec![output.into()] },
+        &SimulateOptions {
+            vehicles: vec![vehicle.into()],
+            road: "r".into(),
+            until,
+            dt,
+            outputs: vec![output.into()],
+            histories: true,
+        },
     )
     .unwrap();
     let got = &r.simulations[0].outputs[0];
@@ -99,6 +106,7 @@ fn smooth_bumps_follow_the_continuous_response() {
             until: 3.0,
             dt: 1e-3,
             outputs: vec!["zs".into()],
+            histories: true,
         },
     )
     .unwrap();
@@ -125,6 +133,7 @@ fn final_values_and_summaries() {
                 until: 6.0,
                 dt: 1e-3,
                 outputs: vec![o.into()],
+                histories: true,
             },
         )
         .unwrap();
@@ -153,6 +162,7 @@ fn bad_requests_are_named() {
         until: 1.0,
         dt: 1e-3,
         outputs: vec![o.into()],
+        histories: true,
     };
     assert!(simulate(&m, &opts("nope", "zs")).unwrap_err().to_string().contains("no road named `nope`"));
     assert!(simulate(&m, &opts("hump", "roll")).unwrap_err().to_string().contains("has no output `roll`"));
@@ -209,6 +219,7 @@ fn vehicles_run_over_random_roads() {
             until: 10.0,
             dt: 1e-3,
             outputs: vec!["zs_acc".into()],
+            histories: true,
         },
     )
     .unwrap();
@@ -238,8 +249,14 @@ fn logged_tables_are_linear_between_samples_and_integrated_exactly() {
     let m = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap();
     let (dt, until) = (1e-3, 3.0);
     for v in ["base_quarter", "series_quarter"] {
-        let options =
-            SimulateOptions { vehicles: vec![v.into()], road: "r".into(), until, dt, outputs: vec!["zs".into()] };
+        let options = SimulateOptions {
+            vehicles: vec![v.into()],
+            road: "r".into(),
+            until,
+            dt,
+            outputs: vec!["zs".into()],
+            histories: true,
+        };
         let got = &simulate(&m, &options).unwrap().simulations[0].outputs[0];
         let ss = &m.vehicle(v).unwrap().model;
         let truth = rk4(ss, &|t| vec![ramp(t), 0.0], dt, 3000, 20, ss.output("zs").unwrap());
@@ -322,6 +339,7 @@ fn simulated_step(vehicle: &str, output: &str) -> Vec<f64> {
         until: 4.0,
         dt: 1e-3,
         outputs: vec![output.into()],
+        histories: true,
     };
     simulate(&m, &options).unwrap().simulations[0].outputs[0].y.clone()
 }
@@ -428,6 +446,7 @@ fn step_responses_match_an_adaptive_integrator_at_tight_tolerance() {
             until: 3.0,
             dt: 1e-3,
             outputs: vec![output.into()],
+            histories: true,
         };
         let got = simulate(&m, &options).unwrap().simulations[0].outputs[0].clone();
         let ss = &m.vehicle(vehicle).unwrap().model;

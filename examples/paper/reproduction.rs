@@ -40,6 +40,7 @@ fn simulate(module: &Module, vehicles: &[&str], road: &str, outputs: &[&str]) ->
         until: 5.0,
         dt: 1e-3,
         outputs: outputs.iter().map(|s| (*s).to_owned()).collect(),
+        histories: true,
     };
     mechnet::simulate(module, &options).expect("the paper's vehicles simulate")
 }

@@ -415,6 +415,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         until: duration("until", &args.until)?,
         dt: duration("dt", &args.dt)?,
         outputs: args.outputs.clone(),
+        histories: args.histories || args.csv.is_some() || args.plot.is_some(),
     };
     let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {

@@ -50,7 +50,7 @@ pub struct OutputHistory {
     /// Its summary.
     #[serde(flatten)]
     pub summary: Summary,
-    /// Samples, at the simulation's times.
+    /// Samples, at the simulation's times (empty unless histories were asked for).
     #[serde(skip)]
     pub y: Vec<f64>,
 }
@@ -58,7 +58,7 @@ pub struct OutputHistory {
 /// A simulation's sample times and the chosen outputs.
 #[derive(Clone, Debug)]
 pub struct Simulation {
-    /// Sample times, s: 0, dt, 2 dt, … up to the horizon.
+    /// Sample times, s: 0, dt, 2 dt, … up to the horizon (empty unless histories were asked for).
     pub t: Vec<f64>,
     /// The outputs asked for.
     pub outputs: Vec<OutputHistory>,
@@ -95,8 +95,10 @@ fn discretise(ss: &StateSpace, h: f64) -> Result<Transition, NumericError> {
 /// jump or change slope. An interval with a break inside is split there, so that every piece
 /// is exact; breaks on the sample grid cost nothing. `settles_to` is the input the road keeps
 /// from some time within the run on, if it does (and the model is asymptotically stable): the
-/// outputs' steady states follow from it. Fails when f64 cannot discretise the model
-/// faithfully (see [`NumericError`]) or a sample is not finite.
+/// outputs' steady states follow from it. Summaries are kept as the run goes; the samples
+/// only when `histories` asks for them, so a long run costs no memory. Fails when f64 cannot
+/// discretise the model faithfully (see [`NumericError`]) or a sample is not finite.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate(
     ss: &StateSpace,
     input: InputFn,
@@ -105,9 +107,9 @@ pub fn simulate(
     dt: f64,
     outputs: &[usize],
     settles_to: Option<&[f64]>,
+    histories: bool,
 ) -> Result<Simulation, NumericError> {
     let steps = (until / dt).round().max(1.0) as usize;
-    let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
     let (phi, g0, g1) = discretise(ss, dt)?;
     let (n, m) = (ss.a.nrows(), ss.b.ncols());
     // One step is x⁺ = Φ x + Γ₀ u + Γ₁ Δu: a single product of [Φ Γ₀ Γ₁] with the stacked
@@ -127,82 +129,96 @@ pub fn simulate(
             r
         })
         .collect();
+    let time = |k: usize| k as f64 * dt;
+    // One pass over the run, handing `visit` each sample's w = [x; u; Δu]; returns the last w.
+    let run = |visit: &mut dyn FnMut(usize, &DVector<f64>)| -> Result<DVector<f64>, NumericError> {
+        let mut w = DVector::<f64>::zeros(width);
+        let mut next = DVector::<f64>::zeros(n);
+        let mut u_end = vec![0.0; m];
+        let mut next_break = 0;
+        // Whether the input just after this sample equals the one just before it (no break
+        // here), which the previous step has already evaluated.
+        let mut continuous = false;
+        for k in 0..=steps {
+            let tk = time(k);
+            if continuous {
+                w.as_mut_slice()[n..n + m].copy_from_slice(&u_end);
+            } else {
+                input(tk, true, &mut w.as_mut_slice()[n..n + m]);
+            }
+            if k < steps {
+                input(time(k + 1), false, &mut u_end);
+            } else {
+                u_end.copy_from_slice(&w.as_slice()[n..n + m]);
+            }
+            for i in 0..m {
+                w[n + m + i] = u_end[i] - w[n + i];
+            }
+            visit(k, &w);
+            if k == steps {
+                break;
+            }
+            // Breaks strictly inside (tk, tk+1), to within a billionth of a step.
+            let (lo, hi) = (tk + 1e-9 * dt, time(k + 1) - 1e-9 * dt);
+            while next_break < breaks.len() && breaks[next_break] <= lo {
+                next_break += 1;
+            }
+            let first_inside = next_break;
+            while next_break < breaks.len() && breaks[next_break] < hi {
+                next_break += 1;
+            }
+            let cuts = &breaks[first_inside..next_break];
+            continuous = breaks.get(next_break).is_none_or(|&b| b > time(k + 1) + 1e-9 * dt);
+            if cuts.is_empty() {
+                next.gemv(1.0, &step, &w, 0.0);
+            } else {
+                // Split at each break: exact on each piece.
+                let (mut u, mut du) = (DVector::<f64>::zeros(m), DVector::<f64>::zeros(m));
+                next.copy_from(&w.rows(0, n));
+                let mut from = tk;
+                for &cut in cuts.iter().chain(std::iter::once(&time(k + 1))) {
+                    let (p, a0, a1) = discretise(ss, cut - from)?;
+                    input(from, true, u.as_mut_slice());
+                    input(cut, false, du.as_mut_slice());
+                    du -= &u;
+                    next = &p * &next + &a0 * &u + &a1 * &du;
+                    from = cut;
+                }
+            }
+            w.rows_mut(0, n).copy_from(&next);
+        }
+        Ok(w)
+    };
+
+    // The first pass: streaming statistics, the histories if asked for, and per output the
+    // largest Σ|term|, which against the largest |y| measures what cancellation has taken.
     let magnitudes: Vec<DVector<f64>> = rows.iter().map(|r| r.abs()).collect();
-    // Per output, the largest Σ|term| over the run: against the largest |y| it measures how
-    // much of each value cancellation has taken.
+    let mut stats = vec![Running::default(); outputs.len()];
     let mut terms = vec![0.0f64; outputs.len()];
-    // Buffers reused for every step.
-    let mut w = DVector::<f64>::zeros(width);
-    let mut next = DVector::<f64>::zeros(n);
-    let mut u_end = vec![0.0; m];
-    let mut y: Vec<Vec<f64>> = vec![Vec::with_capacity(t.len()); outputs.len()];
-    let mut next_break = 0;
-    // Whether the input just after this sample equals the one just before it (no break
-    // here), which the previous step has already evaluated.
-    let mut continuous = false;
-    for k in 0..=steps {
-        let tk = t[k];
-        if continuous {
-            w.as_mut_slice()[n..n + m].copy_from_slice(&u_end);
-        } else {
-            input(tk, true, &mut w.as_mut_slice()[n..n + m]);
-        }
-        if k < steps {
-            input(t[k + 1], false, &mut u_end);
-        } else {
-            u_end.copy_from_slice(&w.as_slice()[n..n + m]);
-        }
-        for i in 0..m {
-            w[n + m + i] = u_end[i] - w[n + i];
-        }
-        for (hist, r) in y.iter_mut().zip(&rows) {
-            hist.push(r.dot(&w));
-        }
+    let mut y: Vec<Vec<f64>> = vec![Vec::with_capacity(if histories { steps + 1 } else { 0 }); outputs.len()];
+    let mut finite = true;
+    let mut w = run(&mut |k, w| {
         let w_abs = w.abs();
-        for (largest, r) in terms.iter_mut().zip(&magnitudes) {
-            *largest = largest.max(r.dot(&w_abs));
-        }
-        if k == steps {
-            break;
-        }
-        // Breaks strictly inside (tk, tk+1), to within a billionth of a step.
-        let (lo, hi) = (tk + 1e-9 * dt, t[k + 1] - 1e-9 * dt);
-        while next_break < breaks.len() && breaks[next_break] <= lo {
-            next_break += 1;
-        }
-        let first_inside = next_break;
-        while next_break < breaks.len() && breaks[next_break] < hi {
-            next_break += 1;
-        }
-        let cuts = &breaks[first_inside..next_break];
-        continuous = breaks.get(next_break).is_none_or(|&b| b > t[k + 1] + 1e-9 * dt);
-        if cuts.is_empty() {
-            next.gemv(1.0, &step, &w, 0.0);
-        } else {
-            // Split at each break: exact on each piece.
-            let (mut u, mut du) = (DVector::<f64>::zeros(m), DVector::<f64>::zeros(m));
-            next.copy_from(&w.rows(0, n));
-            let mut from = tk;
-            for &cut in cuts.iter().chain(std::iter::once(&t[k + 1])) {
-                let (p, a0, a1) = discretise(ss, cut - from)?;
-                input(from, true, u.as_mut_slice());
-                input(cut, false, du.as_mut_slice());
-                du -= &u;
-                next = &p * &next + &a0 * &u + &a1 * &du;
-                from = cut;
+        for i in 0..rows.len() {
+            let v = rows[i].dot(w);
+            finite &= v.is_finite();
+            stats[i].add(time(k), v);
+            terms[i] = terms[i].max(magnitudes[i].dot(&w_abs));
+            if histories {
+                y[i].push(v);
             }
         }
-        w.rows_mut(0, n).copy_from(&next);
-    }
-    if y.iter().flatten().any(|v| !v.is_finite()) {
+    })?;
+    if !finite {
         return Err(NumericError::OutOfRange);
     }
-    for ((&o, history), &largest) in outputs.iter().zip(&y).zip(&terms) {
-        let value = history.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for ((&o, s), &largest) in outputs.iter().zip(&stats).zip(&terms) {
+        let value = s.max.abs().max(s.min.abs());
         if largest > MAX_CANCELLATION * value {
             return Err(NumericError::Cancellation { output: ss.outputs[o].clone(), ratio: largest / value });
         }
     }
+
     // y∞ = D u∞ + C x∞ with A x∞ + B u∞ = 0.
     let settled = settles_to.and_then(|u| {
         let u = DVector::from_column_slice(u);
@@ -213,11 +229,33 @@ pub fn simulate(
         .iter()
         .map(|&o| settled.as_ref().map(|(u, x)| ss.c.row(o).dot(&x.transpose()) + ss.d.row(o).dot(&u.transpose())))
         .collect();
-    let bands: Vec<f64> = y
+    let bands: Vec<f64> = stats
         .iter()
         .zip(&steady_states)
-        .map(|(h, s)| s.map_or(0.0, |s| SETTLING_BAND * h.iter().fold(s.abs(), |m, v| m.max(v.abs()))))
+        .map(|(s, steady)| steady.map_or(0.0, |steady| SETTLING_BAND * steady.abs().max(s.max.abs()).max(s.min.abs())))
         .collect();
+    // The last sample outside each band, from the histories or from a second, identical pass.
+    let mut last_out: Vec<Option<usize>> = vec![None; outputs.len()];
+    if settled.is_some() {
+        let mut mark = |k: usize, i: usize, v: f64| {
+            if (v - steady_states[i].expect("settled")).abs() > bands[i] {
+                last_out[i] = Some(k);
+            }
+        };
+        if histories {
+            for (i, h) in y.iter().enumerate() {
+                for (k, &v) in h.iter().enumerate() {
+                    mark(k, i, v);
+                }
+            }
+        } else {
+            run(&mut |k, w| {
+                for (i, r) in rows.iter().enumerate() {
+                    mark(k, i, r.dot(w));
+                }
+            })?;
+        }
+    }
     // An output inside its band at the end of the run may still leave it: the run goes on with
     // the settled input until every output's deviation bound Σ|cⱼ|·|xⱼ − x∞ⱼ| is well inside
     // its band, and an output that leaves the band meanwhile has not settled within the run.
@@ -225,6 +263,7 @@ pub fn simulate(
     if let Some((u, x_inf)) = &settled {
         w.rows_mut(n, m).copy_from(u);
         w.rows_mut(n + m, m).fill(0.0);
+        let mut next = DVector::<f64>::zeros(n);
         let c_abs: Vec<DVector<f64>> = outputs.iter().map(|&o| ss.c.row(o).transpose().abs()).collect();
         let mut resolved = false;
         for _ in 0..MAX_SETTLING_STEPS {
@@ -247,15 +286,85 @@ pub fn simulate(
             stays.fill(false);
         }
     }
+    let t = if histories { (0..=steps).map(time).collect() } else { Vec::new() };
     let outputs = (0..outputs.len())
         .zip(y)
-        .map(|(i, y)| OutputHistory {
-            name: ss.outputs[outputs[i]].clone(),
-            summary: summarise(&t, &y, steady_states[i], stays[i], bands[i]),
-            y,
+        .map(|(i, y)| {
+            let settling_time = match (stays[i], last_out[i]) {
+                (false, _) => None,
+                (true, None) => Some(0.0),
+                (true, Some(k)) if k < steps => Some(time(k + 1)),
+                (true, Some(_)) => None, // still outside the band at the last sample
+            };
+            OutputHistory {
+                name: ss.outputs[outputs[i]].clone(),
+                summary: stats[i].summary(steady_states[i], settling_time),
+                y,
+            }
         })
         .collect();
     Ok(Simulation { t, outputs })
+}
+
+/// An output's statistics, kept sample by sample.
+#[derive(Clone, Debug)]
+struct Running {
+    max: f64,
+    max_time: f64,
+    min: f64,
+    min_time: f64,
+    sum_squares: f64,
+    count: usize,
+    last: f64,
+}
+
+impl Default for Running {
+    fn default() -> Running {
+        Running {
+            max: f64::NEG_INFINITY,
+            max_time: 0.0,
+            min: f64::INFINITY,
+            min_time: 0.0,
+            sum_squares: 0.0,
+            count: 0,
+            last: 0.0,
+        }
+    }
+}
+
+impl Running {
+    fn add(&mut self, t: f64, v: f64) {
+        // The first sample that reaches an extreme keeps it.
+        if v > self.max {
+            (self.max, self.max_time) = (v, t);
+        }
+        if v < self.min {
+            (self.min, self.min_time) = (v, t);
+        }
+        self.sum_squares += v * v;
+        self.count += 1;
+        self.last = v;
+    }
+
+    fn summary(&self, steady_state: Option<f64>, settling_time: Option<f64>) -> Summary {
+        let (peak, peak_time) = if self.max.abs() >= self.min.abs() {
+            (self.max.abs(), self.max_time)
+        } else {
+            (self.min.abs(), self.min_time)
+        };
+        Summary {
+            max: self.max,
+            max_time: self.max_time,
+            min: self.min,
+            min_time: self.min_time,
+            peak,
+            peak_time,
+            rms: (self.sum_squares / self.count as f64).sqrt(),
+            final_value: self.last,
+            steady_state,
+            settling_time,
+        }
+    }
 }
 
 /// The settling band: this fraction of max(|steady state|, peak).
@@ -263,38 +372,3 @@ pub const SETTLING_BAND: f64 = 0.02;
 
 /// Most steps the run is continued past its horizon to see whether an output stays settled.
 const MAX_SETTLING_STEPS: usize = 1_000_000;
-
-/// `stays`: whether the output stays in its `band` after the run (see [`simulate`]).
-fn summarise(t: &[f64], y: &[f64], steady_state: Option<f64>, stays: bool, band: f64) -> Summary {
-    let arg = |better: fn(f64, f64) -> bool| {
-        let mut best = 0;
-        for i in 1..y.len() {
-            if better(y[i], y[best]) {
-                best = i;
-            }
-        }
-        best
-    };
-    let (imax, imin) = (arg(|a, b| a > b), arg(|a, b| a < b));
-    let ipeak = if y[imax].abs() >= y[imin].abs() { imax } else { imin };
-    let final_value = *y.last().expect("samples");
-    let settling_time = steady_state.filter(|_| stays).and_then(|steady| {
-        match y.iter().rposition(|v| (v - steady).abs() > band) {
-            None => Some(0.0),
-            Some(i) if i + 1 < y.len() => Some(t[i + 1]),
-            Some(_) => None, // still outside the band at the last sample
-        }
-    });
-    Summary {
-        max: y[imax],
-        max_time: t[imax],
-        min: y[imin],
-        min_time: t[imin],
-        peak: y[ipeak].abs(),
-        peak_time: t[ipeak],
-        rms: (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt(),
-        final_value,
-        steady_state,
-        settling_time,
-    }
-}

@@ -256,7 +256,7 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
             .collect();
         let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
         let input = |t: f64, right: bool, out: &mut [f64]| inputs(v, road, t, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &breaks(road), study.until, study.dt, &outputs, None)
+        let sim = mechnet_eval::simulate(ss, &input, &breaks(road), study.until, study.dt, &outputs, None, false)
             .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
         for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {
             let s = &history.summary;

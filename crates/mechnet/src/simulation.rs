@@ -19,6 +19,9 @@ pub struct SimulateOptions {
     pub dt: f64,
     /// Outputs (empty: each model's defaults).
     pub outputs: Vec<String>,
+    /// Keep every sample (for `--json --histories`, `--csv`, `--plot`); summaries alone
+    /// otherwise, in constant memory.
+    pub histories: bool,
 }
 
 /// `{"simulations": [...]}`, the output of `mechnet simulate --json`.
@@ -26,7 +29,7 @@ pub struct SimulateOptions {
 pub struct SimulationReport {
     /// One per vehicle.
     pub simulations: Vec<VehicleSimulation>,
-    /// Sample times, s (shared by every simulation).
+    /// Sample times, s (shared by every simulation; empty unless histories were asked for).
     #[serde(skip)]
     pub t: Vec<f64>,
 }
@@ -147,8 +150,17 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
         let settles =
             (exact.stability == mechnet_eval::Stability::Stable).then(|| settles_to(v, road, options.until)).flatten();
-        let sim = mechnet_eval::simulate(ss, &input, &breaks, options.until, options.dt, &idx, settles.as_deref())
-            .map_err(|e| crate::analysis::numeric_error(v, &e))?;
+        let sim = mechnet_eval::simulate(
+            ss,
+            &input,
+            &breaks,
+            options.until,
+            options.dt,
+            &idx,
+            settles.as_deref(),
+            options.histories,
+        )
+        .map_err(|e| crate::analysis::numeric_error(v, &e))?;
         t = sim.t;
         simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
     }
