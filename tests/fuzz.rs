@@ -1,5 +1,7 @@
 //! No input makes the compiler panic: arbitrary bytes, and token soup close to the language.
 
+mod support;
+
 use proptest::prelude::*;
 
 fn compile_and_render(src: &str) {
@@ -116,5 +118,113 @@ proptest! {
             poly(&den).replace("+ -", "- ")
         );
         compile_and_analyze(&src);
+    }
+}
+
+/// The bundled network files, with the tables they name.
+const BUNDLED: &[&str] = &[
+    include_str!("../networks/fsae.mnet"),
+    include_str!("../networks/bridges.mnet"),
+    include_str!("../networks/layouts.mnet"),
+    include_str!("../networks/units.mnet"),
+    include_str!("../networks/paper/quarter.mnet"),
+    include_str!("../networks/paper/half.mnet"),
+];
+
+/// Values at the edges of f64 and of physics, put in place of a file's numbers.
+const EDGE_VALUES: &[&str] = &["0", "-1", "1e-300", "1e-150", "3", "1e21", "1e155", "1e300", "1e399", "0.1"];
+
+/// `src` with its `which`-th number (a run of digits, dots and exponents) replaced by `value`.
+fn with_number_replaced(src: &str, which: usize, value: &str) -> String {
+    let bytes = src.as_bytes();
+    let mut starts = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts_here =
+            bytes[i].is_ascii_digit() && (i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'_'));
+        if starts_here {
+            let mut j = i;
+            while j < bytes.len() && (bytes[j].is_ascii_digit() || bytes[j] == b'.' || bytes[j] == b'e') {
+                j += 1;
+            }
+            starts.push((i, j));
+            i = j;
+        } else {
+            i += 1;
+        }
+    }
+    if starts.is_empty() {
+        return src.to_owned();
+    }
+    let (a, b) = starts[which % starts.len()];
+    format!("{}{value}{}", &src[..a], &src[b..])
+}
+
+/// Every subcommand's library call on `src`: compile, analyze every vehicle (with the
+/// white-road indices), simulate every vehicle over every road, and optionally optimize.
+fn every_subcommand(src: String, optimize: bool) {
+    let files = support::files_for(&src);
+    let options = mechnet::CompileOptions { files, ..Default::default() };
+    let Ok(m) = mechnet::compile(&src, &options) else { return };
+    let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+    let analyze =
+        mechnet::AnalyzeOptions { vehicles: vehicles.clone(), white_road: Some((5e-7, 25.0)), ..Default::default() };
+    let _ = mechnet::analyze(&m, &analyze);
+    for road in &m.roads {
+        let simulate = mechnet::SimulateOptions {
+            vehicles: vehicles.clone(),
+            road: road.name.clone(),
+            until: 1.5,
+            dt: 1e-3,
+            outputs: vec![],
+            histories: false,
+        };
+        let _ = mechnet::simulate(&m, &simulate);
+    }
+    if optimize && !m.studies.is_empty() {
+        let _ = mechnet::optimize(&src, &options, &mechnet::OptimizeOptions::default());
+    }
+}
+
+/// Runs `f` on a watchdog thread: a panic or no answer within `seconds` fails the test.
+fn answers_within(seconds: u64, what: &str, f: impl FnOnce() + Send + 'static) {
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        f();
+        let _ = send.send(());
+    });
+    match receive.recv_timeout(std::time::Duration::from_secs(seconds)) {
+        Ok(()) => {}
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => panic!("no answer within {seconds} s: {what}"),
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => panic!("panicked: {what}"),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+
+    /// Every bundled file with one number put at an edge value, or a token inserted, through
+    /// every subcommand: each answers (a result or a diagnostic) within the watchdog's time.
+    #[test]
+    fn mutated_bundled_files_answer_in_time_through_every_subcommand(
+        file in 0..BUNDLED.len(),
+        which in 0usize..400,
+        value in prop::sample::select(EDGE_VALUES),
+        insert in prop::option::weighted(0.2, prop::sample::select(TOKENS)),
+        optimize in prop::bool::weighted(0.1),
+    ) {
+        let src = match insert {
+            Some(token) => {
+                let good = BUNDLED[file];
+                let mut at = (which * 7).min(good.len());
+                while !good.is_char_boundary(at) {
+                    at -= 1;
+                }
+                format!("{}{token}{}", &good[..at], &good[at..])
+            }
+            None => with_number_replaced(BUNDLED[file], which, value),
+        };
+        let what = format!("file {file}, number {which} = {value}, insert {insert:?}");
+        answers_within(120, &what, move || every_subcommand(src, optimize));
     }
 }
