@@ -49,21 +49,22 @@ fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
 #[divan::bench]
 fn sp12_symbolic_and_exact(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default()).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default(), &|_| None).unwrap());
 }
 
 #[divan::bench]
 fn sp12_exact_only(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
     bencher.bench(|| {
-        mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap()
+        mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }, &|_| None)
+            .unwrap()
     });
 }
 
 #[divan::bench]
 fn bridge5_symbolic_and_exact(bencher: divan::Bencher) {
     let (net, params) = lowered(FSAE, "bridge");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default()).unwrap());
+    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default(), &|_| None).unwrap());
 }
 
 #[divan::bench]
@@ -71,18 +72,21 @@ fn compile_fsae_file() -> mechnet::Module {
     mechnet::compile(divan::black_box(FSAE), &fsae_options()).unwrap()
 }
 
+/// The ladder as its file declares it, a chain of named networks: each reduced once, and its
+/// Q(s) reused by the next.
+fn ladder_compiled(n: usize, numeric_only: bool) -> mechnet::Module {
+    let options = CompileOptions { networks: vec!["ladder".into()], numeric_only, ..CompileOptions::default() };
+    mechnet::compile(&ladder(n), &options).unwrap()
+}
+
 #[divan::bench(args = [10, 20, 40])]
 fn ladder_symbolic_and_exact(bencher: divan::Bencher, n: usize) {
-    let (net, params) = lowered(&ladder(n), "ladder");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default()).unwrap());
+    bencher.bench(|| ladder_compiled(n, false));
 }
 
 #[divan::bench(args = [10, 100, 1000])]
 fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
-    let (net, params) = lowered(&ladder(n), "ladder");
-    bencher.bench(|| {
-        mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }).unwrap()
-    });
+    bencher.bench(|| ladder_compiled(n, true));
 }
 
 const QUARTER: &str = "param kt = 70000 N/m\nnetwork parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(20 kg)\n\

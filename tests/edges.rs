@@ -275,3 +275,33 @@ fn summaries_stream_and_histories_are_kept_only_when_asked_for() {
         assert_eq!(a.y.len(), 20_001);
     }
 }
+
+#[test]
+fn named_networks_are_shared_not_copied() {
+    // A chain of 20 000 named networks: each names the one before. Copying each into its users
+    // made this quadratic (2 000 took 7 s and 273 MB); shared, it is linear.
+    let mut src = String::from("param k = 24 kN/m\nnetwork c0 = spring(k)\n");
+    for i in 1..20_000 {
+        src.push_str(&format!("network c{i} = c{} -- spring(k)\n", i - 1));
+    }
+    let m = within(60, "a chain of 20 000 networks", move || compile(&src));
+    let last = m.network("c19999").unwrap();
+    assert_eq!(last.network.element_count(), 20_000);
+    // 20 000 springs of 24 kN/m in series: 1.2 N/m, Q = 1.2/s.
+    let (num, den) = last.reduction.admittance.exact.coefficients_f64();
+    assert_eq!((num, den), (vec![1.2], vec![0.0, 1.0]));
+    // Each network's symbolic form reuses the one it names.
+    let c3 = m.network("c3").unwrap().reduction.admittance.symbolic.clone().unwrap().unwrap();
+    assert_eq!(c3.display(), "k / (4*s)");
+
+    // What a network stands for, expanded, is still limited: doubling reaches 2¹⁷ elements.
+    let mut src = String::from("param k = 24 kN/m\nnetwork d0 = spring(k)\n");
+    for i in 1..40 {
+        src.push_str(&format!("network d{i} = d{} | d{}\n", i - 1, i - 1));
+    }
+    let d = within(60, "doubling networks", move || mechnet::compile(&src, &CompileOptions::default()))
+        .expect_err("over the limit");
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0].code, Code::Limit);
+    assert!(d[0].message.contains("`d17`"), "{}", d[0]);
+}

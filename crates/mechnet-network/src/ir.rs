@@ -34,6 +34,8 @@ pub enum ElementKind {
     Inerter,
     /// A rational admittance given directly.
     Admittance,
+    /// Another network, named: its reduced Q(s) stands in for it (it is not copied).
+    Network,
 }
 
 impl ElementKind {
@@ -45,6 +47,7 @@ impl ElementKind {
             ElementKind::Damper => Ast::Damper.keyword(),
             ElementKind::Inerter => Ast::Inerter.keyword(),
             ElementKind::Admittance => "admittance",
+            ElementKind::Network => "network",
         }
     }
 }
@@ -79,6 +82,13 @@ pub enum ElementValue {
     Literal(BigRational),
     /// The numerator and denominator terms of `admittance(N / D)`.
     Rational(Vec<PolyTerm>, Vec<PolyTerm>),
+    /// A named network, with how many elements it holds once expanded.
+    Network {
+        /// Its name.
+        name: String,
+        /// Its elements, the networks it names expanded (saturating).
+        elements: usize,
+    },
 }
 
 /// A spring, damper or inerter between two nodes.
@@ -98,26 +108,36 @@ impl Element {
         match &self.value {
             ElementValue::Param(i) => Some(&parameters[*i].value),
             ElementValue::Literal(v) => Some(v),
-            ElementValue::Rational(..) => None,
+            ElementValue::Rational(..) | ElementValue::Network { .. } => None,
         }
     }
 
     /// The power of `s` in the element's admittance: −1 for a spring (k/s), 0 for a damper
-    /// (c), +1 for an inerter (b·s); 0 for a given admittance.
+    /// (c), +1 for an inerter (b·s); 0 for a given admittance or a named network.
     pub fn s_power(&self) -> i32 {
         match self.kind {
             ElementKind::Spring => -1,
-            ElementKind::Damper | ElementKind::Admittance => 0,
+            ElementKind::Damper | ElementKind::Admittance | ElementKind::Network => 0,
             ElementKind::Inerter => 1,
         }
     }
 
-    /// The parameters the element's value uses.
+    /// The parameters the element's value uses (none for a named network: its own reduction
+    /// knows them).
     pub fn parameters(&self) -> Vec<usize> {
         match &self.value {
             ElementValue::Param(i) => vec![*i],
             ElementValue::Literal(_) => Vec::new(),
             ElementValue::Rational(n, d) => n.iter().chain(d).flat_map(|t| t.params.iter().copied()).collect(),
+            ElementValue::Network { .. } => Vec::new(),
+        }
+    }
+
+    /// How many elements this one stands for: a named network's, expanded; 1 otherwise.
+    pub fn expanded_count(&self) -> usize {
+        match &self.value {
+            ElementValue::Network { elements, .. } => *elements,
+            _ => 1,
         }
     }
 }
@@ -212,9 +232,34 @@ pub struct Network {
 }
 
 impl Network {
-    /// How many elements the network has.
+    /// How many elements the network has, the networks it names expanded (saturating at
+    /// `usize::MAX`; lowering refuses more than [`mechnet_syntax::limits::MAX_ELEMENTS`]).
     pub fn element_count(&self) -> usize {
-        self.graph.edge_count()
+        self.graph.edge_weights().fold(0usize, |n, e| n.saturating_add(e.expanded_count()))
+    }
+
+    /// The parameters its own elements use (not through the networks it names), sorted and
+    /// once each.
+    pub fn parameters(&self) -> Vec<usize> {
+        let mut used: Vec<usize> = self.graph.edge_weights().flat_map(Element::parameters).collect();
+        used.sort_unstable();
+        used.dedup();
+        used
+    }
+
+    /// The networks it names directly, once each.
+    pub fn subnetworks(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self
+            .graph
+            .edge_weights()
+            .filter_map(|e| match &e.value {
+                ElementValue::Network { name, .. } => Some(name.as_str()),
+                _ => None,
+            })
+            .collect();
+        names.sort_unstable();
+        names.dedup();
+        names
     }
 }
 

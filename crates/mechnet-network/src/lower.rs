@@ -463,7 +463,22 @@ impl<'a> Lowerer<'a> {
                 (top, bottom, Form::Netlist)
             }
         };
-        ok.then(|| Network { name: decl.name.name.clone(), span: decl.span, form, graph, top, bottom })
+        let network = Network { name: decl.name.name.clone(), span: decl.span, form, graph, top, bottom };
+        // Named networks are shared, not copied, but what a network stands for bounds the
+        // degree of its Q(s): the limit applies to it expanded.
+        if ok && network.element_count() > MAX_ELEMENTS {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::Limit,
+                    format!("`{}` has more than {MAX_ELEMENTS} elements once the networks it names are expanded", network.name),
+                    decl.name.span,
+                    "too many elements",
+                )
+                .with_help("mechnet reduces networks of up to 100000 elements; check for networks that name each other many times over"),
+            );
+            return None;
+        }
+        ok.then_some(network)
     }
 
     fn netlist(
@@ -658,7 +673,11 @@ impl<'a> Lowerer<'a> {
             },
             ExprKind::Ref(id) => match self.names.get(id.name.as_str()) {
                 Some((Entry::Network(i), _)) => match self.lowered.get(i) {
-                    Some(sub) => inline(sub, from, to, graph),
+                    // Named, not copied: its reduced Q(s) stands in for it.
+                    Some(sub) => {
+                        let value = ElementValue::Network { name: sub.name.clone(), elements: sub.element_count() };
+                        graph.add_edge(from, to, Element { kind: ElementKind::Network, value, span: id.span });
+                    }
                     None => *ok = false, // failed or in a cycle: reported already
                 },
                 Some((Entry::Param(_), _)) => {
@@ -1447,25 +1466,5 @@ impl Lowerer<'_> {
             out.push(PolyTerm { coefficient, params, s_power });
         }
         Some(out)
-    }
-}
-
-/// Copies `sub` into `graph` with its terminals placed at `from` and `to`.
-fn inline(sub: &Network, from: NodeIndex, to: NodeIndex, graph: &mut UnGraph<Node, Element>) {
-    let map: Vec<NodeIndex> = sub
-        .graph
-        .node_indices()
-        .map(|n| {
-            if n == sub.top {
-                from
-            } else if n == sub.bottom {
-                to
-            } else {
-                graph.add_node(Node::default())
-            }
-        })
-        .collect();
-    for e in sub.graph.raw_edges() {
-        graph.add_edge(map[e.source().index()], map[e.target().index()], e.weight.clone());
     }
 }

@@ -109,12 +109,37 @@ impl Default for ReduceOptions {
     }
 }
 
-/// Reduces a network to its admittance.
+/// The reductions of the networks a network names, by name: each is reduced once and its
+/// Q(s) stands in wherever it is named.
+pub type Subnetworks<'a> = &'a dyn Fn(&str) -> Option<&'a Reduction>;
+
+/// Reduces a network to its admittance; `subnetworks` has the reduction of every network it
+/// names (see [`Network::subnetworks`]).
 ///
-/// Fails only when Q(s) is identically zero for the parameters' values (every path between
-/// the terminals passes through an element whose value is zero).
-pub fn reduce(network: &Network, parameters: &[Parameter], options: ReduceOptions) -> Result<Reduction, Diagnostic> {
-    let Ok((exact, structure)) = eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters))) else {
+/// Fails when Q(s) is identically zero for the parameters' values (every path between the
+/// terminals passes through an element whose value is zero), or a named network is missing.
+pub fn reduce(
+    network: &Network,
+    parameters: &[Parameter],
+    options: ReduceOptions,
+    subnetworks: Subnetworks,
+) -> Result<Reduction, Diagnostic> {
+    let mut subs = Vec::new();
+    for name in network.subnetworks() {
+        let Some(r) = subnetworks(name) else {
+            return Err(Diagnostic::new(
+                Code::UndefinedName,
+                format!("`{}` names `{name}`, which has no admittance", network.name),
+                network.span,
+                "names a network that did not reduce",
+            )
+            .with_help(format!("fix `{name}` first")));
+        };
+        subs.push((name, r));
+    }
+    let sub = |name: &str| subs.iter().find(|(n, _)| *n == name).map(|(_, r)| *r).expect("collected");
+    let Ok((exact, mut structure)) = eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters, &sub)))
+    else {
         return Err(Diagnostic::new(
             Code::DisconnectedTerminals,
             format!("the admittance of `{}` is undefined: its elements cancel to a short circuit", network.name),
@@ -134,21 +159,26 @@ pub fn reduce(network: &Network, parameters: &[Parameter], options: ReduceOption
             "every path between the terminals has an element whose value is zero; give those elements nonzero values",
         ));
     }
+    // Series-parallel only if every network it names is.
+    if subs.iter().any(|(_, r)| r.structure == Structure::General) {
+        structure = Structure::General;
+    }
     let elements = network.element_count();
     let symbolic = options.symbolic.then(|| {
         if elements > options.symbolic_max_elements {
             Err(SymbolicLimit::Elements(elements, options.symbolic_max_elements))
         } else {
-            symbolic(network, parameters)
+            symbolic(network, parameters, &sub)
         }
     });
     Ok(Reduction { structure, admittance: Admittance { exact, symbolic } })
 }
 
-fn exact_weight(e: &Element, parameters: &[Parameter]) -> RationalFn {
-    match e.si_value(parameters) {
-        Some(v) => RationalFn::monomial(v, e.s_power()),
-        None => rational_element(&e.value, parameters).expect("checked nonzero when lowered"),
+fn exact_weight<'r>(e: &Element, parameters: &[Parameter], sub: &impl Fn(&str) -> &'r Reduction) -> RationalFn {
+    match (&e.value, e.si_value(parameters)) {
+        (ElementValue::Network { name, .. }, _) => sub(name).admittance.exact.clone(),
+        (_, Some(v)) => RationalFn::monomial(v, e.s_power()),
+        (_, None) => rational_element(&e.value, parameters).expect("checked nonzero when lowered"),
     }
 }
 
@@ -171,8 +201,21 @@ pub(crate) fn rational_element(value: &ElementValue, parameters: &[Parameter]) -
     RationalFn::new(ints(&n), ints(&d))
 }
 
-fn symbolic(network: &Network, parameters: &[Parameter]) -> Result<SymbolicAdmittance, SymbolicLimit> {
-    let mut used: Vec<usize> = network.graph.edge_weights().flat_map(|e| e.parameters()).collect();
+fn symbolic<'r>(
+    network: &Network,
+    parameters: &[Parameter],
+    sub: &impl Fn(&str) -> &'r Reduction,
+) -> Result<SymbolicAdmittance, SymbolicLimit> {
+    // Its own elements' parameters, and those the named networks' symbolic forms use.
+    let index_of = |name: &str| parameters.iter().position(|p| p.name == name).expect("a declared parameter");
+    let mut used: Vec<usize> = network.parameters();
+    for name in network.subnetworks() {
+        match &sub(name).admittance.symbolic {
+            Some(Ok(theirs)) => used.extend(theirs.symbols.iter().map(|n| index_of(n))),
+            Some(Err(limit)) => return Err(limit.clone()),
+            None => return Err(SymbolicLimit::Elements(network.element_count(), 0)),
+        }
+    }
     used.sort_unstable_by(|a, b| parameters[*a].name.cmp(&parameters[*b].name));
     used.dedup();
     if used.len() > MAX_VARS - 1 {
@@ -183,6 +226,31 @@ fn symbolic(network: &Network, parameters: &[Parameter]) -> Result<SymbolicAdmit
     let (function, _) = eliminate(network, |e| {
         // value · s^power with value a symbol or a literal p/q.
         let (mut num, mut den) = match &e.value {
+            ElementValue::Network { name, .. } => {
+                // The named network's symbolic Q(s), its variables renumbered into this one's.
+                let theirs = match &sub(name).admittance.symbolic {
+                    Some(Ok(theirs)) => theirs,
+                    Some(Err(limit)) => return Err(limit.clone()),
+                    None => return Err(SymbolicLimit::Elements(e.expanded_count(), 0)),
+                };
+                let ours: Vec<usize> = theirs.symbols.iter().map(|n| var_of(index_of(n))).collect();
+                let renumber = |p: &MPoly| {
+                    MPoly::from_terms(
+                        p.terms()
+                            .iter()
+                            .map(|(m, c)| {
+                                let mut out = Mono::var(0, m.s_power());
+                                for (j, &var) in ours.iter().enumerate() {
+                                    out.0[var] = m.0[j + 1];
+                                }
+                                (out, c.clone())
+                            })
+                            .collect(),
+                    )
+                };
+                let f = &theirs.function;
+                return SymbolicFn::new(renumber(&f.num), renumber(&f.den)).ok_or(SymbolicLimit::Singular);
+            }
             ElementValue::Param(i) => {
                 (MPoly::term(Mono::var(var_of(*i), 1), BigInt::one()), MPoly::constant(BigInt::one()))
             }

@@ -170,6 +170,55 @@ pub fn network_names(source: &str) -> Vec<String> {
         .collect()
 }
 
+/// Reduces the networks `wanted` picks and every network they name, each once and named
+/// networks first (an iterative post-order walk, so a chain of any length costs no stack);
+/// a network that names one that failed is left out, its failure reported once.
+pub(crate) fn reduce_networks(
+    networks: &[Network],
+    parameters: &[Parameter],
+    options: ReduceOptions,
+    wanted: &dyn Fn(&Network) -> bool,
+) -> (std::collections::HashMap<String, Reduction>, Vec<Diagnostic>) {
+    let index: std::collections::HashMap<&str, usize> =
+        networks.iter().enumerate().map(|(i, n)| (n.name.as_str(), i)).collect();
+    let mut done: std::collections::HashMap<String, Reduction> = std::collections::HashMap::new();
+    let mut visited = vec![false; networks.len()];
+    let mut failed = vec![false; networks.len()];
+    let mut diagnostics = Vec::new();
+    for root in (0..networks.len()).filter(|&i| wanted(&networks[i])) {
+        let mut stack = vec![(root, false)];
+        while let Some((i, children_done)) = stack.pop() {
+            if children_done {
+                let subs: Vec<usize> = networks[i].subnetworks().iter().filter_map(|n| index.get(n).copied()).collect();
+                if subs.iter().any(|&j| failed[j]) {
+                    failed[i] = true;
+                    continue;
+                }
+                match mechnet_network::reduce(&networks[i], parameters, options, &|name| done.get(name)) {
+                    Ok(r) => {
+                        done.insert(networks[i].name.clone(), r);
+                    }
+                    Err(d) => {
+                        failed[i] = true;
+                        diagnostics.push(d);
+                    }
+                }
+            } else if !visited[i] {
+                visited[i] = true;
+                stack.push((i, true));
+                for name in networks[i].subnetworks() {
+                    if let Some(&j) = index.get(name)
+                        && !visited[j]
+                    {
+                        stack.push((j, false));
+                    }
+                }
+            }
+        }
+    }
+    (done, diagnostics)
+}
+
 /// Parses, resolves and reduces a whole source file. On failure, returns every diagnostic
 /// found (syntax errors and resolution errors alike), in source order.
 pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
@@ -185,10 +234,11 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let wanted = |n: &Network| {
         options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
     };
+    let (mut reduced, failed) = reduce_networks(&lowered.networks, &lowered.parameters, reduce_options, &wanted);
+    diagnostics.extend(failed);
     for network in lowered.networks.into_iter().filter(wanted) {
-        match mechnet_network::reduce(&network, &lowered.parameters, reduce_options) {
-            Ok(reduction) => networks.push(CompiledNetwork { network, reduction }),
-            Err(d) => diagnostics.push(d),
+        if let Some(reduction) = reduced.remove(&network.name) {
+            networks.push(CompiledNetwork { network, reduction });
         }
     }
     let mut vehicles = Vec::new();

@@ -345,10 +345,14 @@ impl<'a> Model<'a> {
             return Err(d.message.clone());
         }
         let vehicle = lowered.vehicles.iter().find(|v| v.name == self.study.vehicle).ok_or("the vehicle is gone")?;
+        let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
+        let struts = |n: &crate::Network| n.name == vehicle.strut_left || n.name == vehicle.strut_right;
+        let (reduced, failed) = crate::reduce_networks(&lowered.networks, &lowered.parameters, options, &struts);
+        if let Some(d) = failed.first() {
+            return Err(d.message.clone());
+        }
         let reduce = |name: &str| -> Result<crate::algebra::RationalFn, String> {
-            let network = lowered.networks.iter().find(|n| n.name == name).ok_or("the strut is gone")?;
-            let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
-            Ok(mechnet_network::reduce(network, &lowered.parameters, options).map_err(|d| d.message)?.admittance.exact)
+            Ok(reduced.get(name).ok_or("the strut is gone")?.admittance.exact.clone())
         };
         let left = reduce(&vehicle.strut_left)?;
         let right =
