@@ -89,6 +89,15 @@ fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
     bencher.bench(|| ladder_compiled(n, true));
 }
 
+/// Positive-realness of the ladder's exact Q(s), decided exactly (Routh on N + D, Sturm on
+/// the real part's square-free factors).
+#[divan::bench(args = [40, 80, 159])]
+fn ladder_positive_real(bencher: divan::Bencher, n: usize) {
+    let m = ladder_compiled(n, true);
+    let q = m.network("ladder").unwrap().reduction.admittance.exact.clone();
+    bencher.bench(|| mechnet::eval::positive_real(&q));
+}
+
 const QUARTER: &str = "param kt = 70000 N/m\nnetwork parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(20 kg)\n\
 vehicle q = quarter_car {\n sprung_mass = 63 kg\n unsprung_mass = 12 kg\n tyre_stiffness = kt\n strut = parallel\n}\n\
 vehicle h = half_car {\n body_mass = 126 kg\n roll_inertia = 15.1 kg*m^2\n half_track = 0.6 m\n unsprung_mass = 12 kg\n tyre_stiffness = kt\n strut = parallel\n}\n";

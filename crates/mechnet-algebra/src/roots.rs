@@ -46,31 +46,56 @@ impl ZPoly {
         if n == 0 {
             return true;
         }
-        let c: Vec<BigRational> = self.coeffs().iter().rev().map(|x| BigRational::from_integer(x.clone())).collect();
-        let mut prev: Vec<BigRational> = c.iter().step_by(2).cloned().collect();
-        let mut cur: Vec<BigRational> = c.iter().skip(1).step_by(2).cloned().collect();
-        let positive = c[0].is_positive();
+        // Descending coefficients, oriented so that the leading one is positive. The Routh
+        // step (lead·a − prev₀·b)/lead is done without the division, and each new row is
+        // divided by its content: both are positive factors, so every sign in the array is the
+        // same as in the rational one, and the integers stay as small as a primitive
+        // remainder sequence keeps them (no fraction is ever normalised).
+        let flip = self.leading().is_negative();
+        let c: Vec<BigInt> = self.coeffs().iter().rev().map(|x| if flip { -x } else { x.clone() }).collect();
+        let mut prev: Vec<BigInt> = c.iter().step_by(2).cloned().collect();
+        let mut cur: Vec<BigInt> = c.iter().skip(1).step_by(2).cloned().collect();
+        let zero = BigInt::zero();
         for _ in 0..n {
             let Some(lead) = cur.first().cloned() else { return false };
-            if lead.is_zero() || lead.is_positive() != positive {
+            if !lead.is_positive() {
                 return false;
             }
-            let next: Vec<BigRational> = (0..prev.len().saturating_sub(1))
+            let mut next: Vec<BigInt> = (0..prev.len().saturating_sub(1))
                 .map(|i| {
-                    let a = prev.get(i + 1).cloned().unwrap_or_default();
-                    let b = cur.get(i + 1).cloned().unwrap_or_default();
-                    (&lead * a - &prev[0] * b) / &lead
+                    let a = prev.get(i + 1).unwrap_or(&zero);
+                    let b = cur.get(i + 1).unwrap_or(&zero);
+                    &lead * a - &prev[0] * b
                 })
                 .collect();
+            let g = ZPoly::new(next.clone()).content();
+            if !g.is_zero() && !g.is_one() {
+                for x in &mut next {
+                    *x /= &g;
+                }
+            }
             prev = cur;
             cur = next;
         }
         true
     }
 
-    /// The sign (−1, 0, 1) at a rational point.
+    /// Sign changes in the coefficient sequence (of p(−s) when `reflected`), zeros skipped:
+    /// Descartes' bound on the positive (negative) roots.
+    fn sign_changes(&self, reflected: bool) -> usize {
+        let signs: Vec<bool> = self
+            .coeffs()
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| !c.is_zero())
+            .map(|(k, c)| c.is_positive() != (reflected && k % 2 == 1))
+            .collect();
+        signs.windows(2).filter(|w| w[0] != w[1]).count()
+    }
+
+    /// The sign (−1, 0, 1) at a rational point, from the integer b^n·p(a/b) (b > 0).
     pub fn sign_at(&self, x: &BigRational) -> i32 {
-        let v = self.eval_exact(x);
+        let v = self.homogeneous_at(x);
         if v.is_zero() {
             0
         } else if v.is_positive() {
@@ -87,7 +112,8 @@ impl ZPoly {
     }
 
     /// The Sturm sequence p, p′, −rem(p, p′), … (each made primitive with a positive factor,
-    /// which keeps the signs).
+    /// which keeps the signs). A subresultant sequence avoids the contents but keeps
+    /// integers several times longer here: measured slower (docs/benchmarks.md).
     pub fn sturm_sequence(&self) -> Vec<ZPoly> {
         let mut seq = vec![self.clone(), self.derivative()];
         loop {
@@ -99,8 +125,7 @@ impl ZPoly {
             if seq[n - 1].degree() == Some(0) {
                 break;
             }
-            let r = seq[n - 2].positive_pseudo_rem(&seq[n - 1]);
-            let r = ZPoly::new(r.coeffs().iter().map(|c| -c).collect());
+            let r = seq[n - 2].positive_pseudo_rem(&seq[n - 1]).neg();
             let g = r.content();
             seq.push(if g.is_zero() { r } else { r.div_exact_integer(&g) });
         }
@@ -128,6 +153,21 @@ impl ZPoly {
     /// How many distinct real roots lie in the open interval `(lo, hi)`; `None` stands for ∓∞.
     /// Endpoints must not be roots.
     pub fn count_real_roots(&self, lo: Option<&BigRational>, hi: Option<&BigRational>) -> usize {
+        // Descartes' rule of signs settles the half-lines at once when the coefficients change
+        // sign at most once: no sign change, no root; one, exactly one (and it is simple).
+        let zero = BigRational::zero();
+        let half_line = match (lo, hi) {
+            (Some(a), None) if *a == zero => Some((self.sign_changes(false), 0)),
+            (None, Some(b)) if *b == zero => {
+                Some((self.sign_changes(true), usize::from(self.coeffs().first().is_some_and(Zero::is_zero))))
+            }
+            _ => None,
+        };
+        if let Some((changes, at_zero)) = half_line
+            && changes <= 1
+        {
+            return changes + at_zero;
+        }
         let seq = self.sturm_sequence();
         let changes = |at: Option<&BigRational>, positive: bool| {
             let signs: Vec<i32> = seq
@@ -151,7 +191,7 @@ impl ZPoly {
         let mut r = vec![self.primitive()];
         while r.last().is_some_and(|p| p.degree() > Some(0)) {
             let p = r.last().expect("nonempty");
-            r.push(p.gcd(&p.derivative()));
+            r.push(p.gcd_fast(&p.derivative()));
         }
         let s: Vec<ZPoly> = r.windows(2).map(|w| exact_div_rational(&w[0], &w[1])).collect();
         let one = ZPoly::constant(BigInt::one());
@@ -206,6 +246,43 @@ mod tests {
         assert_eq!(f.count_real_roots(None, Some(&q(0, 1))), 1);
         assert_eq!(f.count_real_roots(Some(&q(3, 2)), Some(&q(5, 2))), 1);
         assert_eq!(p(&[1, 0, 1]).count_real_roots(None, None), 0);
+    }
+
+    #[test]
+    fn sturm_counts_match_known_roots_and_descartes_shortcuts_agree() {
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = |m: u64| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 33) % m) as i64
+        };
+        for _ in 0..300 {
+            // Known real roots (some repeated) times a factor without real roots.
+            let count = 1 + next(6) as usize;
+            let roots: Vec<i64> = (0..count).map(|_| next(11) - 5).collect();
+            let mut f = p(&[1 + next(9), 0, 1]);
+            if next(2) == 0 {
+                f = f.mul(&p(&[1 + next(7), 1, 1 + next(3)])); // b² < 4ac: no real root
+            }
+            for &r in &roots {
+                f = f.mul(&p(&[-r, 1]));
+            }
+            let positive = roots.iter().filter(|&&r| r > 0).collect::<std::collections::BTreeSet<_>>().len();
+            let negative = roots.iter().filter(|&&r| r < 0).collect::<std::collections::BTreeSet<_>>().len();
+            if !roots.contains(&0) {
+                assert_eq!(f.count_real_roots(Some(&q(0, 1)), None), positive, "{f:?}");
+                assert_eq!(f.count_real_roots(None, Some(&q(0, 1))), negative, "{f:?}");
+            }
+            // Distinct real roots between half-integers.
+            let mut distinct = roots.clone();
+            distinct.sort_unstable();
+            distinct.dedup();
+            for lo in -6..6 {
+                let hi = lo + 3;
+                let want = distinct.iter().filter(|&&r| 2 * r > 2 * lo + 1 && 2 * r < 2 * hi + 1).count();
+                let got = f.count_real_roots(Some(&q(2 * lo + 1, 2)), Some(&q(2 * hi + 1, 2)));
+                assert_eq!(got, want, "{f:?} on ({lo}.5, {hi}.5)");
+            }
+        }
     }
 
     #[test]

@@ -193,6 +193,11 @@ impl ZPoly {
         s_part.mul(&a.gcd(&b))
     }
 
+    /// −self.
+    pub fn neg(&self) -> ZPoly {
+        ZPoly::new(self.coeffs.iter().map(|c| -c).collect())
+    }
+
     /// Whether the constant polynomial 1.
     pub fn is_one(&self) -> bool {
         self.coeffs.len() == 1 && self.coeffs[0].is_one()
@@ -226,7 +231,27 @@ impl ZPoly {
 
     /// Exact evaluation at a rational point.
     pub fn eval_exact(&self, s: &BigRational) -> BigRational {
-        self.coeffs.iter().rev().fold(BigRational::zero(), |acc, c| acc * s + BigRational::from_integer(c.clone()))
+        let n = self.coeffs.len().saturating_sub(1);
+        BigRational::new(self.homogeneous_at(s), num_traits::pow(s.denom().clone(), n))
+    }
+
+    /// b^n·p(a/b) for s = a/b in lowest terms (b > 0, n the degree), in integers by Horner's
+    /// rule on Σ c_k a^k b^(n−k): no fraction is normalised on the way.
+    pub fn homogeneous_at(&self, s: &BigRational) -> BigInt {
+        let (a, b) = (s.numer(), s.denom());
+        let Some((last, rest)) = self.coeffs.split_last() else { return BigInt::zero() };
+        let mut acc = last.clone();
+        let mut power = BigInt::one();
+        for c in rest.iter().rev() {
+            acc *= a;
+            if b.is_one() {
+                acc += c;
+            } else {
+                power *= b;
+                acc += c * &power;
+            }
+        }
+        acc
     }
 
     /// The coefficients divided by `scale`, each rounded to the nearest f64.
