@@ -4,7 +4,7 @@
 mod support;
 
 use mechnet::algebra::{BigInt, ZPoly};
-use mechnet::eval::{Stability, Witness, frequency_response, poles, positive_real, stability};
+use mechnet::eval::{Stability, Witness, certified_poles, frequency_response, poles, positive_real, stability};
 use mechnet::{AnalyzeOptions, FrequencyGrid};
 use num_complex::Complex64;
 use proptest::prelude::*;
@@ -257,9 +257,12 @@ proptest! {
         if verdict.stability == Stability::Unstable {
             prop_assert!(!static_stiffness && verdict.zero_poles >= 2, "{}: {}", text(&t), verdict.cause);
         }
-        // Eigenvalues agree with the exact verdict.
-        let near_axis = p.iter().filter(|p| p.re.abs() <= tol).count();
-        prop_assert_eq!(near_axis, verdict.zero_poles + verdict.axis_poles, "{}: {:?} vs {:?}", text(&t), p, verdict);
+        // The eigenvalues, certified against the exact characteristic polynomial, put exactly
+        // the exact analysis's count on the axis (a lightly damped mode at −1.6e-7 ± 30j is
+        // near it, not on it).
+        let certified = certified_poles(ss, &verdict).unwrap();
+        let on_axis = certified.iter().filter(|p| p.re == 0.0).count();
+        prop_assert_eq!(on_axis, verdict.zero_poles + verdict.axis_poles, "{}: {:?} vs {:?}", text(&t), certified, verdict);
         // And the verdict agrees with an independent one: eq. 7's denominator times D,
         // P(s) = Ms·s·(Mu s² + ct s + kt)·D + ((Ms + Mu) s² + ct s + kt)·N, derived by hand from
         // the two masses' equations, with one more factor s when the strut has no static
