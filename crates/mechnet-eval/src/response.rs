@@ -21,12 +21,23 @@ pub struct Response {
     /// arg H in degrees, in (−180, 180].
     pub phase_deg: Vec<f64>,
     /// The largest gain between the grid's lowest and highest frequency above 0 Hz, located
-    /// between the grid points ([`peak_gain`]); `None` for a grid without such a range.
+    /// between the grid points ([`Response::with_peak`]); `None` until asked for, or for a
+    /// grid without such a range.
     pub peak: Option<Peak>,
     /// What the JSON's nulls mean, when there are any: a gain of exactly 0 (−∞ dB) or a
     /// frequency that is a pole on the imaginary axis (unbounded gain).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<String>,
+}
+
+impl Response {
+    /// The response with its peak found ([`peak_gain`] over the grid's range above 0 Hz).
+    pub fn with_peak(mut self, ss: &StateSpace, u: usize, y: usize) -> Response {
+        let positive = self.hz.iter().copied().filter(|f| *f > 0.0 && f.is_finite());
+        let (from, to) = positive.fold((f64::INFINITY, 0.0f64), |(lo, hi), f| (lo.min(f), hi.max(f)));
+        self.peak = (from < to).then(|| peak_gain(ss, u, y, from, to));
+        self
+    }
 }
 
 /// Where a response's gain is largest.
@@ -92,9 +103,6 @@ pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Re
         db.push(if h.re.is_finite() { 10.0 * norm_sqr.log10() } else { f64::INFINITY });
         phase_deg.push(h.im.atan2(h.re).to_degrees());
     }
-    let positive = hz.iter().copied().filter(|f| *f > 0.0 && f.is_finite());
-    let (from, to) = positive.fold((f64::INFINITY, 0.0f64), |(lo, hi), f| (lo.min(f), hi.max(f)));
-    let peak = (from < to).then(|| peak_gain(ss, u, y, from, to));
     let mut notes = Vec::new();
     if magnitude.contains(&0.0) {
         notes.push("db is null where the gain is exactly 0 (−∞ dB)".to_owned());
@@ -111,7 +119,7 @@ pub fn frequency_response(ss: &StateSpace, u: usize, y: usize, hz: &[f64]) -> Re
         magnitude,
         db,
         phase_deg,
-        peak,
+        peak: None,
         notes,
     }
 }

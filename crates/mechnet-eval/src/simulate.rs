@@ -190,20 +190,19 @@ pub fn simulate(
         Ok(w)
     };
 
-    // The first pass: streaming statistics, the histories if asked for, and per output the
-    // largest Σ|term|, which against the largest |y| measures what cancellation has taken.
-    let magnitudes: Vec<DVector<f64>> = rows.iter().map(|r| r.abs()).collect();
+    // The first pass: streaming statistics, the histories if asked for, and each entry's
+    // largest |wⱼ|, so that Σⱼ|rⱼ|·max|wⱼ| bounds an output's terms: against its largest |y| it
+    // measures what cancellation has taken.
     let mut stats = vec![Running::default(); outputs.len()];
-    let mut terms = vec![0.0f64; outputs.len()];
+    let mut largest = DVector::<f64>::zeros(width);
     let mut y: Vec<Vec<f64>> = vec![Vec::with_capacity(if histories { steps + 1 } else { 0 }); outputs.len()];
     let mut finite = true;
     let mut w = run(&mut |k, w| {
-        let w_abs = w.abs();
+        largest.zip_apply(w, |l, x| *l = l.max(x.abs()));
         for i in 0..rows.len() {
             let v = rows[i].dot(w);
             finite &= v.is_finite();
             stats[i].add(time(k), v);
-            terms[i] = terms[i].max(magnitudes[i].dot(&w_abs));
             if histories {
                 y[i].push(v);
             }
@@ -212,10 +211,10 @@ pub fn simulate(
     if !finite {
         return Err(NumericError::OutOfRange);
     }
-    for ((&o, s), &largest) in outputs.iter().zip(&stats).zip(&terms) {
-        let value = s.max.abs().max(s.min.abs());
-        if largest > MAX_CANCELLATION * value {
-            return Err(NumericError::Cancellation { output: ss.outputs[o].clone(), ratio: largest / value });
+    for ((&o, s), r) in outputs.iter().zip(&stats).zip(&rows) {
+        let (value, terms) = (s.max.abs().max(s.min.abs()), r.abs().dot(&largest));
+        if terms > MAX_CANCELLATION * value {
+            return Err(NumericError::Cancellation { output: ss.outputs[o].clone(), ratio: terms / value });
         }
     }
 

@@ -111,9 +111,13 @@ pub(crate) fn numeric_error(v: &CompiledVehicle, e: &mechnet_eval::NumericError)
 /// The exact stability verdict of `v` and its poles certified against it: the check every
 /// printed number of a model rests on (a model f64 cannot evaluate is refused here, located).
 pub(crate) fn certify(v: &CompiledVehicle) -> Result<(StabilityReport, Vec<Pole>), Diagnostic> {
-    let exact = stability(&v.exact_state_matrix());
-    let poles = certified_poles(&v.model, &exact).map_err(|e| numeric_error(v, &e))?;
-    Ok((exact, poles))
+    v.certificate
+        .get_or_init(|| {
+            let exact = stability(&v.exact_state_matrix());
+            let poles = certified_poles(&v.model, &exact).map_err(|e| numeric_error(v, &e))?;
+            Ok((exact, poles))
+        })
+        .clone()
 }
 
 /// `Ok` when every pole of `v` is in the open left half-plane. Poles clearly inside it (by a
@@ -260,7 +264,7 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
                     ss.outputs.join(", ")
                 )));
             };
-            let response = frequency_response(ss, u, y, &options.grid.0);
+            let response = frequency_response(ss, u, y, &options.grid.0).with_peak(ss, u, y);
             if let Some(i) = response.magnitude.iter().position(|m| m.is_nan()) {
                 let e = mechnet_eval::NumericError::Response {
                     input: input.clone(),

@@ -94,6 +94,8 @@ pub struct CompiledVehicle {
     pub model: StateSpace,
     /// The exact admittances of its left and right struts.
     pub struts: (algebra::RationalFn, algebra::RationalFn),
+    /// Its exact stability verdict and certified poles, computed once when first needed.
+    pub(crate) certificate: std::sync::OnceLock<Result<(eval::StabilityReport, Vec<eval::Pole>), Diagnostic>>,
 }
 
 impl CompiledVehicle {
@@ -253,6 +255,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
                 vehicle: vehicle.clone(),
                 model,
                 struts: (q(&vehicle.strut_left), q(&vehicle.strut_right)),
+                certificate: std::sync::OnceLock::new(),
             }),
             Err(e @ mechnet_vehicle::CodegenError::IllConditionedMass { .. }) => diagnostics.push(
                 Diagnostic::new(Code::Numeric, e.to_string(), vehicle.span, "no f64 model for this vehicle")

@@ -359,7 +359,12 @@ impl<'a> Model<'a> {
             if vehicle.strut_right == vehicle.strut_left { left.clone() } else { reduce(&vehicle.strut_right)? };
         let q = |name: &str| if name == vehicle.strut_left { left.clone() } else { right.clone() };
         let model = mechnet_vehicle::build(vehicle, &q).map_err(|e| e.to_string())?;
-        let compiled = CompiledVehicle { vehicle: vehicle.clone(), model, struts: (left.clone(), right.clone()) };
+        let compiled = CompiledVehicle {
+            vehicle: vehicle.clone(),
+            model,
+            struts: (left.clone(), right.clone()),
+            certificate: std::sync::OnceLock::new(),
+        };
         if self.roads_vary {
             let module = Module { roads: lowered.roads.clone(), ..self.module.clone() };
             measure(self.study, &module, &compiled)
