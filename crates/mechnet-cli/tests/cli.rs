@@ -1,19 +1,11 @@
 //! The command line: output formats, exit codes, and the README's commands.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
-
-/// The workspace root, where the README's commands run.
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn mechnet() -> Command {
-    let mut c = Command::cargo_bin("mechnet").unwrap();
-    c.current_dir(root());
-    c
-}
+use common::{mechnet, root};
 
 /// The number of elements of a well-formed XML document (a full parse with matching end tags);
 /// panics on malformed XML.

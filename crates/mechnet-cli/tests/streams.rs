@@ -1,20 +1,12 @@
 //! Files and streams at their edges: failed and closed standard output, devices and FIFOs as
 //! input, output files replaced atomically and never over an input, the diagnostics cap.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 
-use assert_cmd::Command;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn mechnet() -> Command {
-    let mut c = Command::cargo_bin("mechnet").unwrap();
-    c.current_dir(root());
-    c
-}
+use common::{mechnet, root};
 
 fn scratch(tag: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("streams-{tag}"));
