@@ -249,3 +249,20 @@ fn the_optimum_lies_in_the_box_and_bounds_in_racing_units_are_reachable() {
     let report = run(&src, None);
     assert!(report.errors.is_empty(), "{:?}", report.errors);
 }
+
+#[test]
+fn an_rsm_bound_where_the_model_does_not_exist_is_named_at_the_variable() {
+    let src = format!(
+        "{SMALL}param kt = 150 kN/m in 0 N/m .. 200 kN/m\n\
+         vehicle t = quarter_car {{\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = kt\n  strut = st\n}}\n\
+         optimize o {{\n  vehicle = t\n  vary = c, kt\n  minimize = peak(zs, hump)\n  method = rsm\n}}\n"
+    );
+    let report = run(&src, None);
+    assert_eq!(report.errors.len(), 1);
+    let e = &report.errors[0];
+    let at = src.rfind("kt\n  minimize").unwrap() as u32;
+    assert_eq!(e.span().map(|s| s.start), Some(at), "{e}");
+    assert!(e.message.contains("`kt` = 0") && e.message.contains("lower bound"), "{e}");
+    // The direct method steps around it.
+    assert!(run(&src, Some(mechnet::Method::Direct)).errors.is_empty());
+}

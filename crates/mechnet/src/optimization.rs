@@ -419,6 +419,34 @@ pub enum OptimizeError {
     Request(String),
 }
 
+/// The first varied parameter with a bound at which (the others at their starts) the model
+/// cannot be built, as a diagnostic at that variable.
+fn bound_without_model(study: &Study, model: &Model, problem: &Problem, start: &[f64]) -> Option<Diagnostic> {
+    for (i, v) in study.vary.iter().enumerate() {
+        for (end, value) in [("lower", problem.lower[i]), ("upper", problem.upper[i])] {
+            let mut x = start.to_vec();
+            x[i] = value;
+            if let Err(e) = model.evaluate(&x) {
+                return Some(
+                    Diagnostic::new(
+                        Code::OutOfBounds,
+                        format!(
+                            "study `{}`: at `{}` = {value} (its {end} bound, SI) there is no model: {e}",
+                            study.name, model.names[i]
+                        ),
+                        v.span,
+                        "this variable's bounds",
+                    )
+                    .with_help(
+                        "`rsm` evaluates every bound: narrow them to where the model exists, or use `method = direct`",
+                    ),
+                );
+            }
+        }
+    }
+    None
+}
+
 /// Runs one study; a failure is located at the study.
 fn run(
     tree: &ast::File,
@@ -464,7 +492,12 @@ fn run(
     let at_start = evaluate(&start).map_err(|e| fail(format!("at the declared values: {e}")))?;
     let (optimum, predicted, rsm, direct) = match method {
         Method::Rsm => {
-            let r = mechnet_optimize::rsm(&problem, &mut evaluate).map_err(fail)?;
+            let r = match mechnet_optimize::rsm(&problem, &mut evaluate) {
+                Ok(r) => r,
+                // The L27 design evaluates every variable at both of its bounds: when it fails,
+                // a bound where the model does not exist is named, at the variable.
+                Err(e) => return Err(bound_without_model(study, &model, &problem, &start).unwrap_or_else(|| fail(e))),
+            };
             let names: Vec<String> = model.names.clone();
             let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
             let surfaces = r
