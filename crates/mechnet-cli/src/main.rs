@@ -495,8 +495,9 @@ fn verdict_text(v: &mechnet::eval::PositiveReal) -> String {
     match &v.witness {
         None => "positive-real".into(),
         Some(Witness::NegativeRealPart { omega, real_part }) => format!(
-            "NOT positive-real: Re Q(jω) = {real_part:.6e} < 0 at ω = {omega:.6} rad/s ({:.4} Hz)",
-            omega / (2.0 * std::f64::consts::PI)
+            "NOT positive-real: Re Q(jω) = {real_part:.6e} < 0 at ω = {} rad/s ({} Hz)",
+            six_digits(*omega),
+            six_digits(omega / (2.0 * std::f64::consts::PI))
         ),
         Some(Witness::RightHalfPlanePole { re, im }) => {
             format!("NOT positive-real: a pole in the right half-plane at {re:.6} {im:+.6}j")

@@ -7,8 +7,7 @@
 //! and no root of odd multiplicity lies in (0, ∞) — counted by a Sturm sequence.
 
 use mechnet_algebra::{BigRational, RationalFn, ZPoly};
-use num_complex::Complex64;
-use num_traits::{Signed, Zero};
+use num_traits::{Signed, ToPrimitive, Zero};
 use serde::Serialize;
 
 use crate::certify::inclusion_radii;
@@ -109,17 +108,27 @@ fn negative_real_part_witness(q: &RationalFn, r: &ZPoly) -> Witness {
         // Interior points only: the edges are roots, where Re Q = 0.
         candidates.extend((1..32).map(|i| (lo + (hi - lo) * i as f64 / 32.0).exp()));
     }
-    let negative = |x: f64| BigRational::from_float(x).is_some_and(|xr| r.eval_exact(&xr).is_negative());
-    let real_part = |x: f64| q.eval(Complex64::new(0.0, x.sqrt())).re;
+    // Re Q(jω) exactly at a rational x = ω²: R(x) / |D(jω)|², |D(jω)|² = M(x). Only a value
+    // that f64 holds (finite, not rounded to 0) is shown.
+    let (ed, od) = q.den().on_imaginary_axis();
+    let m = ed.mul(&ed).add(&od.mul(&od)).even_part_in_square();
+    let real_part = |x: f64| -> Option<f64> {
+        let xr = BigRational::from_float(x)?;
+        let (num, den) = (r.eval_exact(&xr), m.eval_exact(&xr));
+        if !num.is_negative() || den.is_zero() {
+            return None;
+        }
+        let v = (num / den).to_f64()?;
+        (v.is_finite() && v < 0.0).then_some(v)
+    };
+    let shown = |x: f64| real_part(x).map(|v| (x, v));
     let best = candidates
         .iter()
-        .copied()
-        .filter(|&x| real_part(x) < 0.0)
-        .min_by(|&a, &b| real_part(a).total_cmp(&real_part(b)))
-        .filter(|&x| negative(x))
-        .or_else(|| (-1200..1200).map(|k| (k as f64 / 16.0).exp2()).find(|&x| negative(x)));
+        .filter_map(|&x| shown(x))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .or_else(|| (-1200..1200).map(|k| (k as f64 / 16.0).exp2()).find_map(shown));
     match best {
-        Some(x) => Witness::NegativeRealPart { omega: x.sqrt(), real_part: real_part(x) },
+        Some((x, real_part)) => Witness::NegativeRealPart { omega: x.sqrt(), real_part },
         None => Witness::NegativeRealPartSomewhere,
     }
 }
@@ -191,11 +200,19 @@ mod tests {
         let q = rf(&[10, 0, 10], &[40, 1, 10]);
         let Some(Witness::NegativeRealPart { omega, real_part }) = positive_real(&q).witness else { panic!() };
         assert!((1.9..2.0).contains(&omega) && real_part < -7.0, "{omega} {real_part}");
-        let exact = q.eval(Complex64::new(0.0, omega)).re;
-        assert_eq!(exact, real_part);
+        // The value shown is Re Q(jω) itself: the f64 evaluation agrees to rounding.
+        let direct = q.eval(num_complex::Complex64::new(0.0, omega)).re;
+        assert!((direct / real_part - 1.0).abs() < 1e-12, "{direct} vs {real_part}");
         // −s/(s² + 1): Re Q = 0 on the axis, but the pole at ±j has a negative residue.
         let w = positive_real(&rf(&[0, -1], &[1, 0, 1])).witness;
         let Some(Witness::ImaginaryAxisPole { omega }) = w else { panic!("{w:?}") };
         assert!((omega - 1.0).abs() < 1e-12, "{omega}");
+        // The value shown is computed exactly and rounded once: (s² + 1)/(s² + 4·10¹⁸) has
+        // Re Q = (1 − ω²)/(4·10¹⁸ − ω²) < 0 for 1 < ω < 2·10⁹.
+        let q = rf(&[1, 0, 1], &[4_000_000_000_000_000_000, 0, 1]);
+        let Some(Witness::NegativeRealPart { omega, real_part }) = positive_real(&q).witness else { panic!() };
+        let x = omega * omega;
+        let want = (1.0 - x) / (4e18 - x);
+        assert!(real_part < 0.0 && (real_part / want - 1.0).abs() < 1e-9, "{real_part} vs {want} at {omega}");
     }
 }
