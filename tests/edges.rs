@@ -305,3 +305,15 @@ fn named_networks_are_shared_not_copied() {
     assert_eq!(d[0].code, Code::Limit);
     assert!(d[0].message.contains("`d17`"), "{}", d[0]);
 }
+
+#[test]
+fn a_file_holds_at_most_a_million_elements() {
+    let line = "spring(k) | spring(k) | spring(k) | spring(k) | spring(k) | spring(k) | spring(k) | spring(k) | spring(k) | spring(k)";
+    let mut src = String::from("param k = 24 kN/m\n");
+    for i in 0..100_001 {
+        src.push_str(&format!("network n{i} = {line}\n"));
+    }
+    let d = within(120, "a million elements", move || mechnet::compile(&src, &CompileOptions::default()))
+        .expect_err("over the limit");
+    assert!(d.iter().any(|d| d.code == Code::Limit && d.message.contains("`n100000`")), "{:?}", &d[..d.len().min(3)]);
+}

@@ -9,7 +9,7 @@ use std::collections::HashMap;
 
 use mechnet_algebra::BigRational;
 use mechnet_syntax::ast::{self, ElementKind as AstKind, Expr, ExprKind, Item, NetworkBody, Value};
-use mechnet_syntax::limits::MAX_ELEMENTS;
+use mechnet_syntax::limits::{MAX_ELEMENTS, MAX_FILE_ELEMENTS};
 use mechnet_syntax::{Code, Diagnostic, Span, parse_quantity};
 use num_traits::Signed;
 use petgraph::graph::{NodeIndex, UnGraph};
@@ -102,11 +102,26 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
     l.declare();
     l.apply_overrides(overrides);
     let order = l.network_order();
+    // What the file's networks hold, named networks shared: the work of reducing them all.
+    let mut held = 0usize;
     for item in order {
         let Item::Network(decl) = &file.items[item] else {
             continue;
         };
         if let Some(net) = l.network(decl) {
+            held += net.graph.edge_count();
+            if held > MAX_FILE_ELEMENTS {
+                l.diags.push(
+                    Diagnostic::new(
+                        Code::Limit,
+                        format!("the file's networks hold more than {MAX_FILE_ELEMENTS} elements by `{}`", net.name),
+                        decl.name.span,
+                        "over the limit here",
+                    )
+                    .with_help("mechnet reduces up to 1000000 elements per file; split the file"),
+                );
+                break;
+            }
             l.lowered.insert(item, net);
         }
     }

@@ -11,6 +11,9 @@ pub const MAX_NESTING: usize = 512;
 pub const MAX_DIAGNOSTICS: usize = 100;
 /// Most elements a network may have once the networks it names are expanded.
 pub const MAX_ELEMENTS: usize = 100_000;
+/// Most elements all of a file's networks may hold together, named networks counted once
+/// (each is shared, not copied): what reducing them all costs.
+pub const MAX_FILE_ELEMENTS: usize = 1_000_000;
 
 /// Keeps the first [`MAX_DIAGNOSTICS`] of `diagnostics` and, when some were dropped, ends them
 /// with one `limit` diagnostic saying so: the cap every stage's diagnostics share.
