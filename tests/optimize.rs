@@ -156,14 +156,17 @@ fn unknown_studies_and_files_without_studies_are_request_errors() {
     let src = paper("half.mnet");
     let request = OptimizeOptions { studies: vec!["nope".into()], method: None };
     match mechnet::optimize(&src, &CompileOptions::default(), &request) {
-        Err(mechnet::OptimizeError::Request(m)) => {
-            assert_eq!(m, "no study named `nope`; its studies are `hc_rsm`, `hc_direct`")
+        Err(mechnet::OptimizeError::Request(d)) => {
+            assert_eq!(
+                d.to_string(),
+                "error[bad-request]: no study named `nope`\n  = help: its studies are `hc_rsm`, `hc_direct`"
+            )
         }
         other => panic!("{other:?}"),
     }
     let bare = "param k = 24 kN/m\nnetwork n = spring(k)\n";
     match mechnet::optimize(bare, &CompileOptions::default(), &OptimizeOptions::default()) {
-        Err(mechnet::OptimizeError::Request(m)) => assert_eq!(m, "the file declares no `optimize` study"),
+        Err(mechnet::OptimizeError::Request(d)) => assert_eq!(d.message, "the file declares no `optimize` study"),
         other => panic!("{other:?}"),
     }
 }

@@ -578,7 +578,7 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     };
     let report = mechnet::optimize(&source, &options, &request).map_err(|e| match e {
         mechnet::OptimizeError::Diagnostics(d) => Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)),
-        mechnet::OptimizeError::Request(m) => Failure::BadInput(format!("error: {m}\n")),
+        mechnet::OptimizeError::Request(d) => Failure::BadInput(mechnet::render_diagnostics(&[d], &shown, &source)),
     })?;
     let out = if args.json {
         serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"

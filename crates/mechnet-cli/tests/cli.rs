@@ -420,7 +420,8 @@ fn optimize_bad_requests_exit_2() {
     let out = mechnet().args(["optimize", "networks/paper/half.mnet", "--study", "nope"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(err.contains("no study named `nope`; its studies are `hc_rsm`, `hc_direct`"), "{err}");
+    assert!(err.contains("error[bad-request]: no study named `nope`"), "{err}");
+    assert!(err.contains("help: its studies are `hc_rsm`, `hc_direct`"), "{err}");
     let out = mechnet().args(["optimize", "networks/fsae.mnet"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let out = mechnet().args(["optimize", "networks/paper/half.mnet", "--method", "newton"]).output().unwrap();

@@ -386,18 +386,22 @@ pub fn optimize(
     for wanted in &request.studies {
         if !module.studies.iter().any(|s| &s.name == wanted) {
             let names: Vec<String> = module.studies.iter().map(|s| format!("`{}`", s.name)).collect();
-            return Err(OptimizeError::Request(format!(
-                "no study named `{wanted}`; {}",
-                if names.is_empty() {
-                    "the file declares none".into()
-                } else {
-                    format!("its studies are {}", names.join(", "))
-                }
-            )));
+            return Err(OptimizeError::Request(
+                Diagnostic::unlocated(Code::BadRequest, format!("no study named `{wanted}`")).with_help(
+                    if names.is_empty() {
+                        "the file declares none".into()
+                    } else {
+                        format!("its studies are {}", names.join(", "))
+                    },
+                ),
+            ));
         }
     }
     if module.studies.is_empty() {
-        return Err(OptimizeError::Request("the file declares no `optimize` study".into()));
+        return Err(OptimizeError::Request(
+            Diagnostic::unlocated(Code::BadRequest, "the file declares no `optimize` study")
+                .with_help("declare one: `optimize NAME { vehicle = …, vary = …, minimize = … }` (docs/language.md)"),
+        ));
     }
     let tree = mechnet_syntax::parse(source).tree;
     let (mut studies, mut errors) = (Vec::new(), Vec::new());
@@ -415,8 +419,8 @@ pub fn optimize(
 pub enum OptimizeError {
     /// The file does not compile.
     Diagnostics(Vec<Diagnostic>),
-    /// The request or a model evaluation failed, with the reason.
-    Request(String),
+    /// The request names no study of the file, or the file has none.
+    Request(Diagnostic),
 }
 
 /// The first varied parameter with a bound at which (the others at their starts) the model
