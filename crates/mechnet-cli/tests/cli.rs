@@ -448,3 +448,26 @@ fn a_gain_of_zero_is_printed_as_minus_infinity_decibels_and_the_json_says_why_it
         assert_eq!(nulls > 0, noted, "{r}");
     }
 }
+
+#[test]
+fn a_null_settling_time_says_why() {
+    for (until, expect) in [("1.2s", "not settled within the run"), ("5s", "")] {
+        let json = stdout(&[
+            "simulate",
+            "networks/fsae.mnet",
+            "--vehicle",
+            "base_quarter",
+            "--road",
+            "hump",
+            "--until",
+            until,
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        for o in v["simulations"][0]["outputs"].as_array().unwrap() {
+            let note = o["note"].as_str().unwrap_or("");
+            assert_eq!(o["settling_time"].is_null(), !note.is_empty(), "{o}");
+            assert!(note.starts_with(expect), "{until}: {o}");
+        }
+    }
+}

@@ -40,6 +40,9 @@ pub struct Summary {
     /// From when on |y − steady_state| stays within 2 % of max(|steady_state|, peak); `None`
     /// when there is no steady state or the run ends before the output settles.
     pub settling_time: Option<f64>,
+    /// Why `steady_state` or `settling_time` is `None` (JSON `null`), when one is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<&'static str>,
 }
 
 /// One output's history and summary.
@@ -362,6 +365,15 @@ impl Running {
             final_value: self.last,
             steady_state,
             settling_time,
+            note: match (steady_state, settling_time) {
+                (None, _) => Some(
+                    "no steady state: the road still changes at the end of the run, or the car is not asymptotically stable",
+                ),
+                (Some(_), None) => {
+                    Some("not settled within the run: still outside the 2 % band at its end, or after it")
+                }
+                _ => None,
+            },
         }
     }
 }
