@@ -120,9 +120,9 @@ pub(crate) fn certify(v: &CompiledVehicle) -> Result<(StabilityReport, Vec<Pole>
         .clone()
 }
 
-/// `Ok` when every pole of `v` is in the open left half-plane. Poles clearly inside it (by a
-/// relative margin far above f64's error) settle it; otherwise the exact verdict decides, and
-/// its cause is the error.
+/// `Ok` when every pole of `v` is in the open left half-plane; `what` names the measure and
+/// its verb ("J1 and J3 are"). Poles clearly inside it (by a relative margin far above f64's
+/// error) settle it; otherwise the exact verdict decides, and its cause is the error.
 pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> Result<(), Diagnostic> {
     let clear = poles(&v.model).is_ok_and(|p| p.iter().all(|z| z.re < -1e-6 * z.re.hypot(z.im)));
     if clear {
@@ -135,7 +135,7 @@ pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> 
     Err(at_vehicle(
         v,
         Code::NotStable,
-        format!("{what} is unbounded: the model is {} ({})", exact.stability.as_str(), exact.cause),
+        format!("{what} unbounded: the model is {} ({})", exact.stability.as_str(), exact.cause),
         "a stationary RMS needs every pole in the open left half-plane: give the strut or the tyre damping",
     ))
 }
@@ -150,7 +150,7 @@ pub(crate) fn follows_road_at_rest(v: &CompiledVehicle, y: usize) -> bool {
 /// every wheel.
 pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
     let name = &v.model.outputs[output];
-    require_asymptotically_stable(v, &format!("the white-road RMS of `{name}`"))?;
+    require_asymptotically_stable(v, &format!("the white-road RMS of `{name}` is"))?;
     mechnet_eval::white_road_rms(&v.model, output, road_inputs(v), kappa, speed).map_err(|e| {
         at_vehicle(
             v,
@@ -167,7 +167,7 @@ pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Resu
         crate::VehicleModel::QuarterCar => ("zs_acc", "tyre"),
         crate::VehicleModel::HalfCar => ("z_acc", "tyre_left"),
     };
-    require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road)")?;
+    require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
     let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
     let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
     Ok(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
