@@ -56,11 +56,14 @@ pub struct StabilityReport {
     pub zero_poles: usize,
     /// Number of poles on the imaginary axis away from 0 (counted with multiplicity).
     pub axis_poles: usize,
-    /// The characteristic polynomial's coefficients, ascending, as exact integers.
-    pub characteristic: Vec<String>,
-    /// The characteristic polynomial itself.
-    #[serde(skip)]
+    /// The characteristic polynomial det(sI − A); in JSON `characteristic`, its coefficients
+    /// ascending as exact integers (strings).
+    #[serde(rename = "characteristic", serialize_with = "exact_coefficients")]
     pub chi: ZPoly,
+}
+
+fn exact_coefficients<S: serde::Serializer>(chi: &ZPoly, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.collect_seq(chi.coeffs().iter().map(ToString::to_string))
 }
 
 /// Decides stability exactly from det(sI − A) of the exact state matrix
@@ -110,7 +113,6 @@ pub fn stability(exact_a: &QMat) -> StabilityReport {
         cause,
         zero_poles: m,
         axis_poles: 2 * hd,
-        characteristic: chi.coeffs().iter().map(ToString::to_string).collect(),
         chi,
     }
 }

@@ -128,7 +128,7 @@ pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> 
     if clear {
         return Ok(());
     }
-    let exact = stability(&v.exact_state_matrix());
+    let (exact, _) = certify(v)?;
     if exact.stability == Stability::Stable {
         return Ok(());
     }
