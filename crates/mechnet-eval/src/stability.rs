@@ -108,13 +108,7 @@ pub fn stability(exact_a: &QMat) -> StabilityReport {
     } else {
         (Stability::Stable, "every pole is in the open left half-plane".to_owned())
     };
-    StabilityReport {
-        stability,
-        cause,
-        zero_poles: m,
-        axis_poles: 2 * hd,
-        chi,
-    }
+    StabilityReport { stability, cause, zero_poles: m, axis_poles: 2 * hd, chi }
 }
 
 /// The poles of `ss`, each certified against the exact characteristic polynomial of the same

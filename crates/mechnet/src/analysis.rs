@@ -239,13 +239,10 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
     let mut vehicles = Vec::new();
     for name in &options.vehicles {
         let Some(v) = module.vehicle(name) else {
-            let names: Vec<String> = module.vehicles.iter().map(|v| format!("`{}`", v.vehicle.name)).collect();
-            return Err(Diagnostic::unlocated(Code::BadRequest, format!("no vehicle named `{name}`")).with_help(
-                if names.is_empty() {
-                    "the file declares none".to_owned()
-                } else {
-                    format!("its vehicles are {}", names.join(", "))
-                },
+            return Err(crate::not_declared(
+                ("vehicle", "vehicles"),
+                name,
+                module.vehicles.iter().map(|v| v.vehicle.name.as_str()),
             ));
         };
         let ss = &v.model;

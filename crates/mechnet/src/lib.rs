@@ -172,6 +172,22 @@ pub fn network_names(source: &str) -> Vec<String> {
         .collect()
 }
 
+/// `bad-request`: a run asks for the `kind` (`("vehicle", "vehicles")`, …) `name`, which the
+/// file does not declare; the help lists what it does declare.
+pub(crate) fn not_declared<'a>(
+    (kind, kinds): (&str, &str),
+    name: &str,
+    declared: impl Iterator<Item = &'a str>,
+) -> Diagnostic {
+    let names: Vec<String> = declared.map(|n| format!("`{n}`")).collect();
+    let help = if names.is_empty() {
+        format!("the file declares no {kinds}")
+    } else {
+        format!("its {kinds} are {}", names.join(", "))
+    };
+    Diagnostic::unlocated(Code::BadRequest, format!("no {kind} named `{name}`")).with_help(help)
+}
+
 /// Reduces the networks `wanted` picks and every network they name, each once and named
 /// networks first (an iterative post-order walk, so a chain of any length costs no stack);
 /// a network that names one that failed is left out, its failure reported once.

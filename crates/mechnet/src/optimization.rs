@@ -384,17 +384,9 @@ pub fn optimize(
 ) -> Result<OptimizeReport, OptimizeError> {
     let module = crate::compile(source, options).map_err(OptimizeError::Diagnostics)?;
     for wanted in &request.studies {
-        if !module.studies.iter().any(|s| &s.name == wanted) {
-            let names: Vec<String> = module.studies.iter().map(|s| format!("`{}`", s.name)).collect();
-            return Err(OptimizeError::Request(
-                Diagnostic::unlocated(Code::BadRequest, format!("no study named `{wanted}`")).with_help(
-                    if names.is_empty() {
-                        "the file declares none".into()
-                    } else {
-                        format!("its studies are {}", names.join(", "))
-                    },
-                ),
-            ));
+        if module.study(wanted).is_none() {
+            let declared = module.studies.iter().map(|s| s.name.as_str());
+            return Err(OptimizeError::Request(crate::not_declared(("study", "studies"), wanted, declared)));
         }
     }
     if module.studies.is_empty() {

@@ -104,15 +104,7 @@ pub(crate) fn breaks(road: &Road) -> Vec<f64> {
 pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<SimulationReport, Diagnostic> {
     let request = |message: String, help: String| Diagnostic::unlocated(Code::BadRequest, message).with_help(help);
     let road = module.road(&options.road).ok_or_else(|| {
-        let names: Vec<String> = module.roads.iter().map(|r| format!("`{}`", r.name)).collect();
-        request(
-            format!("no road named `{}`", options.road),
-            if names.is_empty() {
-                "the file declares none".into()
-            } else {
-                format!("its roads are {}", names.join(", "))
-            },
-        )
+        crate::not_declared(("road", "roads"), &options.road, module.roads.iter().map(|r| r.name.as_str()))
     })?;
     if !(options.dt > 0.0 && options.until > 0.0 && options.until / options.dt <= 10_000_000.0) {
         return Err(request(
@@ -131,8 +123,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
     let mut t = Vec::new();
     for name in &options.vehicles {
         let v = module.vehicle(name).ok_or_else(|| {
-            let names: Vec<String> = module.vehicles.iter().map(|v| format!("`{}`", v.vehicle.name)).collect();
-            request(format!("no vehicle named `{name}`"), format!("its vehicles are {}", names.join(", ")))
+            crate::not_declared(("vehicle", "vehicles"), name, module.vehicles.iter().map(|v| v.vehicle.name.as_str()))
         })?;
         let ss = &v.model;
         let wanted = if options.outputs.is_empty() { default_outputs(v) } else { options.outputs.clone() };
