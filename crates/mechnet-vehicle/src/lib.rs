@@ -40,6 +40,27 @@ pub enum CodegenError {
     },
 }
 
+impl CodegenError {
+    /// The diagnostic for a vehicle declared at `at` that got no model: its code, label and
+    /// what to do.
+    pub fn diagnostic(&self, at: mechnet_syntax::Span) -> mechnet_syntax::Diagnostic {
+        use mechnet_syntax::{Code, Diagnostic};
+        let (code, label, help) = match self {
+            CodegenError::TooImproper(_) | CodegenError::SingularMass(_) => (
+                Code::BadValue,
+                "no model for this vehicle",
+                "a strut must be a passive network or an admittance that grows at most like b·s",
+            ),
+            CodegenError::IllConditionedMass { .. } => (
+                Code::Numeric,
+                "no f64 model for this vehicle",
+                "check the masses and inertances for a wrong exponent or unit",
+            ),
+        };
+        Diagnostic::new(code, self.to_string(), at, label).with_help(help)
+    }
+}
+
 /// A linear model ẋ = A x + B u, y = C x + D u + D₁ u̇, with named signals.
 ///
 /// `d_dot` (D₁) is nonzero only for outputs that depend on the rate of an input — an

@@ -273,14 +273,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
                 struts: (q(&vehicle.strut_left), q(&vehicle.strut_right)),
                 certificate: std::sync::OnceLock::new(),
             }),
-            Err(e @ mechnet_vehicle::CodegenError::IllConditionedMass { .. }) => diagnostics.push(
-                Diagnostic::new(Code::Numeric, e.to_string(), vehicle.span, "no f64 model for this vehicle")
-                    .with_help("check the masses and inertances for a wrong exponent or unit"),
-            ),
-            Err(e) => diagnostics.push(
-                Diagnostic::new(Code::BadValue, e.to_string(), vehicle.span, "no model for this vehicle")
-                    .with_help("a strut must be a passive network or an admittance that grows at most like b·s"),
-            ),
+            Err(e) => diagnostics.push(e.diagnostic(vehicle.span)),
         }
     }
     for study in &lowered.studies {
