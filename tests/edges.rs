@@ -273,6 +273,21 @@ fn summaries_stream_and_histories_are_kept_only_when_asked_for() {
     for (a, b) in kept.simulations[0].outputs.iter().zip(&streamed.simulations[0].outputs) {
         assert_eq!(format!("{:?}", a.summary), format!("{:?}", b.summary), "{}", a.name);
         assert_eq!(a.y.len(), 20_001);
+        // The streamed statistics are the samples' own, recomputed here from the samples.
+        let (y, t, s) = (&a.y, &kept.t, &b.summary);
+        let max = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let min = y.iter().copied().fold(f64::INFINITY, f64::min);
+        let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+        assert_eq!((s.max, s.min, s.final_value), (max, min, y[y.len() - 1]), "{}", a.name);
+        assert_eq!(s.max_time, t[y.iter().position(|&v| v == max).unwrap()]);
+        assert!((s.rms - rms).abs() <= 1e-12 * rms, "{}: {} vs {rms}", a.name, s.rms);
+        // Settled: inside 2 % of the steady state from the settling time to the end.
+        if let (Some(steady), Some(at)) = (s.steady_state, s.settling_time) {
+            let band = 0.02 * steady.abs().max(max.abs()).max(min.abs());
+            let from = (at / 1e-3).round() as usize;
+            assert!(y[from..].iter().all(|v| (v - steady).abs() <= band), "{}", a.name);
+            assert!(from == 0 || (y[from - 1] - steady).abs() > band, "{}", a.name);
+        }
     }
 }
 

@@ -451,6 +451,7 @@ fn a_gain_of_zero_is_printed_as_minus_infinity_decibels_and_the_json_says_why_it
 
 #[test]
 fn a_null_settling_time_says_why() {
+    // At 1.2 s the car is still moving; at 5 s the base car has settled (no note).
     for (until, expect) in [("1.2s", "not settled within the run"), ("5s", "")] {
         let json = stdout(&[
             "simulate",
@@ -467,7 +468,7 @@ fn a_null_settling_time_says_why() {
         for o in v["simulations"][0]["outputs"].as_array().unwrap() {
             let note = o["note"].as_str().unwrap_or("");
             assert_eq!(o["settling_time"].is_null(), !note.is_empty(), "{o}");
-            assert!(note.starts_with(expect), "{until}: {o}");
+            assert!(note.starts_with(expect) && (expect.is_empty() == note.is_empty()), "{until}: {o}");
         }
     }
 }
