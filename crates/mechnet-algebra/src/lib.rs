@@ -46,4 +46,7 @@ pub enum SymbolicLimit {
     /// The network is larger than the symbolic form is computed for.
     #[error("the network has {0} elements, more than the {1} a symbolic form is computed for")]
     Elements(usize, usize),
+    /// A network it names has no symbolic form (it was reduced without one).
+    #[error("the network `{0}` it names has no symbolic form")]
+    Named(String),
 }

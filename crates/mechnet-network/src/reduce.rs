@@ -213,7 +213,7 @@ fn symbolic<'r>(
         match &sub(name).admittance.symbolic {
             Some(Ok(theirs)) => used.extend(theirs.symbols.iter().map(|n| index_of(n))),
             Some(Err(limit)) => return Err(limit.clone()),
-            None => return Err(SymbolicLimit::Elements(network.element_count(), 0)),
+            None => return Err(SymbolicLimit::Named(name.to_owned())),
         }
     }
     used.sort_unstable_by(|a, b| parameters[*a].name.cmp(&parameters[*b].name));
@@ -231,7 +231,7 @@ fn symbolic<'r>(
                 let theirs = match &sub(name).admittance.symbolic {
                     Some(Ok(theirs)) => theirs,
                     Some(Err(limit)) => return Err(limit.clone()),
-                    None => return Err(SymbolicLimit::Elements(e.expanded_count(), 0)),
+                    None => return Err(SymbolicLimit::Named(name.clone())),
                 };
                 let ours: Vec<usize> = theirs.symbols.iter().map(|n| var_of(index_of(n))).collect();
                 let renumber = |p: &MPoly| {
