@@ -657,9 +657,6 @@ impl<'a> Lowerer<'a> {
     }
 
     fn expr(&mut self, e: &Expr, from: NodeIndex, to: NodeIndex, graph: &mut UnGraph<Node, Element>, ok: &mut bool) {
-        if !*ok && graph.edge_count() > MAX_ELEMENTS {
-            return;
-        }
         match &e.kind {
             ExprKind::Element(kind, value) => match self.element(*kind, value) {
                 Some(el) => {
@@ -745,18 +742,6 @@ impl<'a> Lowerer<'a> {
                     *ok = false;
                 }
             },
-        }
-        if graph.edge_count() > MAX_ELEMENTS && *ok {
-            self.diags.push(
-                Diagnostic::new(
-                    Code::Limit,
-                    format!("this network has more than {MAX_ELEMENTS} elements once the networks it names are expanded"),
-                    e.span,
-                    "too many elements",
-                )
-                .with_help("mechnet reduces networks of up to 100000 elements; check for networks that name each other many times over"),
-            );
-            *ok = false;
         }
     }
 
