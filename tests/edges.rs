@@ -319,6 +319,13 @@ fn named_networks_are_shared_not_copied() {
     assert_eq!(d.len(), 1, "{d:?}");
     assert_eq!(d[0].code, Code::Limit);
     assert!(d[0].message.contains("`d17`"), "{}", d[0]);
+    // And to one network written out: a netlist of 100 001 springs.
+    let mut src = String::from("param k = 24 kN/m\nnetwork big {\n  terminals a, b\n");
+    src.push_str(&"  spring(k) a b\n".repeat(100_001));
+    src.push_str("}\n");
+    let d = within(60, "a netlist of 100 001 springs", move || mechnet::compile(&src, &CompileOptions::default()))
+        .expect_err("over the limit");
+    assert!(d[0].code == Code::Limit && d[0].message.contains("`big`"), "{}", d[0]);
 }
 
 #[test]
