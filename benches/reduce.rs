@@ -38,6 +38,37 @@ fn ladder(n: usize) -> String {
     src
 }
 
+/// An `n × n` grid netlist between opposite corners, each edge an element with its own
+/// value: every kind in turn when `mixed`, else springs only. Not series-parallel, so
+/// reduced by general nodal elimination.
+fn grid(n: usize, mixed: bool) -> String {
+    let kinds = ["spring(%u N/m)", "damper(%u N*s/m)", "inerter(%u kg)"];
+    let values = [[20000, 24000, 31000], [900, 1200, 1500], [5, 10, 15]];
+    let mut src = format!("network grid {{\n  terminals n0_0, n{0}_{0}\n", n - 1);
+    let mut i = 0;
+    for r in 0..n {
+        for c in 0..n {
+            for (rr, cc) in [(r, c + 1), (r + 1, c)] {
+                if rr < n && cc < n {
+                    let kind = if mixed { i % 3 } else { 0 };
+                    let element = kinds[kind].replace("%u", &values[kind][i % 3].to_string());
+                    src.push_str(&format!("  {element} n{r}_{c} n{rr}_{cc}\n"));
+                    i += 1;
+                }
+            }
+        }
+    }
+    src + "}\n"
+}
+
+/// The exact Q(s) of a grid (`--numeric-only`), the whole compilation.
+#[divan::bench(args = [(5, true), (7, true), (10, false), (20, false)], sample_count = 10)]
+fn grid_exact_only(bencher: divan::Bencher, (n, mixed): (usize, bool)) {
+    let src = grid(n, mixed);
+    let options = CompileOptions { numeric_only: true, ..CompileOptions::default() };
+    bencher.bench(|| mechnet::compile(&src, &options).unwrap());
+}
+
 fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
     let parsed = mechnet::parse(src);
     let (l, d) = mechnet::lower(&parsed.tree, &[], &fsae_options().files);

@@ -9,6 +9,8 @@
 
 mod decimal;
 pub mod display;
+mod integer;
+mod modular;
 mod mono;
 mod mpoly;
 mod qmat;

@@ -158,7 +158,7 @@ impl MPoly {
     pub fn integer_content(&self) -> BigInt {
         let mut g = BigInt::zero();
         for (_, c) in &self.terms {
-            g = g.gcd(c);
+            g = crate::integer::gcd(&g, c);
             if g.is_one() {
                 break;
             }

@@ -30,12 +30,11 @@ impl RationalFn {
         }
         let shift = num.s_valuation().min(den.s_valuation());
         let (mut num, mut den) = (num.shift_down(shift), den.shift_down(shift));
-        if num.degree() > Some(0) && den.degree() > Some(0) {
-            let g = num.gcd(&den);
-            if g.degree() > Some(0) {
-                num = num.exact_div(&g).expect("gcd divides the numerator");
-                den = den.exact_div(&g).expect("gcd divides the denominator");
-            }
+        if num.degree() > Some(0)
+            && den.degree() > Some(0)
+            && let Some((_, n, d)) = num.common_factor(&den)
+        {
+            (num, den) = (n, d);
         }
         let mut c = num.joint_content(&den);
         if den.leading().is_negative() {
@@ -97,19 +96,17 @@ impl RationalFn {
         if other.is_zero() {
             return self.clone();
         }
-        let g = self.den.gcd_fast(&other.den);
-        if g.is_one() {
+        let Some((g, b, d)) = self.den.common_factor(&other.den) else {
             let num = self.num.mul(&other.den).add(&other.num.mul(&self.den));
             return RationalFn::from_coprime(num, self.den.mul(&other.den));
-        }
-        let b = self.den.exact_div(&g).expect("gcd divides");
-        let d = other.den.exact_div(&g).expect("gcd divides");
+        };
         let t = self.num.mul(&d).add(&other.num.mul(&b));
-        let g2 = t.gcd_fast(&g);
-        let (t, g) = if g2.is_one() {
-            (t, g)
-        } else {
-            (t.exact_div(&g2).expect("gcd divides"), g.exact_div(&g2).expect("gcd divides"))
+        if t.is_zero() {
+            return RationalFn::zero();
+        }
+        let (t, g) = match t.common_factor(&g) {
+            Some((_, t, g)) => (t, g),
+            None => (t, g),
         };
         RationalFn::from_coprime(t, b.mul(&d).mul(&g))
     }
@@ -119,17 +116,12 @@ impl RationalFn {
         if self.is_zero() || other.is_zero() {
             return RationalFn::zero();
         }
-        let cancel = |n: &ZPoly, d: &ZPoly| {
-            let g = n.gcd_fast(d);
-            if g.is_one() {
-                (n.clone(), d.clone())
-            } else {
-                (n.exact_div(&g).expect("divides"), d.exact_div(&g).expect("divides"))
-            }
-        };
-        let (a, d) = cancel(&self.num, &other.den);
-        let (c, b) = cancel(&other.num, &self.den);
-        RationalFn::from_coprime(a.mul(&c), b.mul(&d))
+        let cancel = |n: &ZPoly, d: &ZPoly| n.common_factor(d).map(|(_, n, d)| (n, d));
+        let first = cancel(&self.num, &other.den);
+        let second = cancel(&other.num, &self.den);
+        let (a, d) = first.as_ref().map_or((&self.num, &other.den), |(n, d)| (n, d));
+        let (c, b) = second.as_ref().map_or((&other.num, &self.den), |(n, d)| (n, d));
+        RationalFn::from_coprime(a.mul(c), b.mul(d))
     }
 
     /// `1 / self`, or `None` when `self` is zero.

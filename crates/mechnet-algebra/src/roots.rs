@@ -191,7 +191,7 @@ impl ZPoly {
         let mut r = vec![self.primitive()];
         while r.last().is_some_and(|p| p.degree() > Some(0)) {
             let p = r.last().expect("nonempty");
-            r.push(p.gcd_fast(&p.derivative()));
+            r.push(p.gcd(&p.derivative()));
         }
         let s: Vec<ZPoly> = r.windows(2).map(|w| exact_div_rational(&w[0], &w[1])).collect();
         let one = ZPoly::constant(BigInt::one());

@@ -1,6 +1,5 @@
 //! Symbolic rational functions: ratios of [`MPoly`] with the cheap common factors cancelled.
 
-use num_integer::Integer;
 use num_traits::{One, Signed};
 
 use crate::{MPoly, SymbolicLimit};
@@ -29,7 +28,7 @@ impl SymbolicFn {
             return Some(SymbolicFn::zero());
         }
         let m = num.monomial_content().gcd(&den.monomial_content());
-        let mut c = num.integer_content().gcd(&den.integer_content());
+        let mut c = crate::integer::gcd(&num.integer_content(), &den.integer_content());
         if den.leading().is_some_and(|(_, lc)| lc.is_negative()) {
             c = -c;
         }

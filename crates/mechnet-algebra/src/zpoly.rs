@@ -72,6 +72,16 @@ impl ZPoly {
         ZPoly { coeffs: self.coeffs[k.min(self.coeffs.len())..].to_vec() }
     }
 
+    /// Multiplies by `s^k`.
+    pub fn shift_up(&self, k: usize) -> ZPoly {
+        if self.is_zero() || k == 0 {
+            return self.clone();
+        }
+        let mut coeffs = vec![BigInt::zero(); k];
+        coeffs.extend_from_slice(&self.coeffs);
+        ZPoly { coeffs }
+    }
+
     /// `self + other`.
     pub fn add(&self, other: &ZPoly) -> ZPoly {
         let n = self.coeffs.len().max(other.coeffs.len());
@@ -133,64 +143,46 @@ impl ZPoly {
         self.div_exact_integer(&g)
     }
 
-    /// The pseudo-remainder `lc(d)^(deg a - deg d + 1) · a mod d`.
-    fn pseudo_rem(&self, d: &ZPoly) -> ZPoly {
-        let dd = d.degree().expect("nonzero divisor");
-        let lc = d.leading();
-        let mut r = self.coeffs.clone();
-        while r.len() > dd && !r.is_empty() {
-            let top = r.len() - 1;
-            let t = r[top].clone();
-            for x in r.iter_mut() {
-                *x *= &lc;
-            }
-            for (i, dc) in d.coeffs.iter().enumerate() {
-                r[top - dd + i] -= &t * dc;
-            }
-            while r.last().is_some_and(Zero::is_zero) {
-                r.pop();
-            }
-        }
-        ZPoly::new(r)
-    }
-
-    /// The greatest common divisor, primitive with a positive leading coefficient
-    /// (primitive polynomial remainder sequence; the integer content is not included).
+    /// The greatest common divisor, primitive with a positive leading coefficient (the
+    /// integer content is not included).
     pub fn gcd(&self, other: &ZPoly) -> ZPoly {
-        let (mut a, mut b) = (self.primitive(), other.primitive());
-        if a.degree() < b.degree() {
-            std::mem::swap(&mut a, &mut b);
+        match self.common_factor(other) {
+            Some((g, _, _)) => g,
+            None if self.is_zero() && other.is_zero() => ZPoly::zero(),
+            None => ZPoly::constant(BigInt::one()),
         }
-        while !b.is_zero() {
-            if b.degree() == Some(0) {
-                return ZPoly::constant(BigInt::one());
-            }
-            let r = a.pseudo_rem(&b).primitive();
-            a = b;
-            b = r;
-        }
-        a
     }
 
-    /// The gcd, like [`ZPoly::gcd`], taking shortcuts first: powers of `s` are split off,
-    /// a constant operand gives a constant gcd, and coprimality modulo a large prime proves
-    /// coprimality over the rationals (a common factor would survive reduction mod p when
-    /// both leading coefficients do), so the exact remainder sequence runs only when a
-    /// common factor is likely.
-    pub fn gcd_fast(&self, other: &ZPoly) -> ZPoly {
-        if self.is_zero() {
-            return other.primitive();
-        }
-        if other.is_zero() {
-            return self.primitive();
+    /// The gcd, as [`ZPoly::gcd`], with the cofactors `self / gcd` and `other / gcd`, or
+    /// `None` when the gcd is 1 (nothing to cancel).
+    ///
+    /// Shortcuts come first: powers of `s` are split off, a constant operand gives a constant
+    /// gcd, and coprimality modulo one prime proves coprimality over the rationals (a common
+    /// factor would survive reduction mod p when both leading coefficients do). Otherwise
+    /// the gcd is found from images modulo primes ([`crate::modular`]) and proved by the
+    /// divisions that give the cofactors.
+    pub fn common_factor(&self, other: &ZPoly) -> Option<(ZPoly, ZPoly, ZPoly)> {
+        if self.is_zero() || other.is_zero() {
+            let g = if self.is_zero() { other.primitive() } else { self.primitive() };
+            if g.is_zero() || g.is_one() {
+                return None;
+            }
+            let cofactor = |p: &ZPoly| p.exact_div(&g).expect("divides");
+            return Some((g.clone(), cofactor(self), cofactor(other)));
         }
         let (va, vb) = (self.s_valuation(), other.s_valuation());
-        let s_part = ZPoly::monomial(BigInt::one(), va.min(vb));
+        let m = va.min(vb);
         let (a, b) = (self.shift_down(va), other.shift_down(vb));
-        if a.degree() == Some(0) || b.degree() == Some(0) || coprime_mod_p(&a, &b) {
-            return s_part;
-        }
-        s_part.mul(&a.gcd(&b))
+        let (g, qa, qb) = if a.degree() == Some(0) || b.degree() == Some(0) || crate::modular::certainly_coprime(&a, &b)
+        {
+            if m == 0 {
+                return None;
+            }
+            (ZPoly::constant(BigInt::one()), a, b)
+        } else {
+            crate::modular::gcd(&a, &b)
+        };
+        Some((g.shift_up(m), qa.shift_up(va - m), qb.shift_up(vb - m)))
     }
 
     /// −self.
@@ -289,65 +281,10 @@ fn content_of<'a>(coeffs: impl Iterator<Item = &'a BigInt> + Clone, start: BigIn
         }
         if !c.is_zero() {
             let r = c % &g;
-            g = g.gcd(&r);
+            g = crate::integer::gcd(&g, &r);
         }
     }
     g
-}
-
-/// The Mersenne prime 2⁶¹ − 1.
-const P: u64 = (1 << 61) - 1;
-
-fn mulmod(a: u64, b: u64) -> u64 {
-    ((a as u128 * b as u128) % P as u128) as u64
-}
-
-fn powmod(mut a: u64, mut e: u64) -> u64 {
-    let mut r = 1;
-    while e > 0 {
-        if e & 1 == 1 {
-            r = mulmod(r, a);
-        }
-        a = mulmod(a, a);
-        e >>= 1;
-    }
-    r
-}
-
-fn reduce_mod_p(p: &ZPoly) -> Vec<u64> {
-    let modulus = BigInt::from(P);
-    p.coeffs.iter().map(|c| c.mod_floor(&modulus).to_u64().expect("reduced below p")).collect()
-}
-
-/// True when `a` and `b` are certainly coprime over the rationals: their images mod p keep
-/// their degrees and have a constant gcd. False means "maybe not".
-fn coprime_mod_p(a: &ZPoly, b: &ZPoly) -> bool {
-    let (mut x, mut y) = (reduce_mod_p(a), reduce_mod_p(b));
-    if x.last() == Some(&0) || y.last() == Some(&0) {
-        return false;
-    }
-    if x.len() < y.len() {
-        std::mem::swap(&mut x, &mut y);
-    }
-    // Euclid over GF(p); `y` is kept trimmed and nonzero.
-    while y.len() > 1 {
-        let inv = powmod(*y.last().expect("nonzero"), P - 2);
-        while x.len() >= y.len() {
-            let f = mulmod(*x.last().expect("nonzero"), inv);
-            let shift = x.len() - y.len();
-            for (i, &yc) in y.iter().enumerate() {
-                x[shift + i] = (x[shift + i] + P - mulmod(f, yc)) % P;
-            }
-            while x.last() == Some(&0) {
-                x.pop();
-            }
-            if x.is_empty() {
-                return false; // y divides x: a common factor of positive degree mod p
-            }
-        }
-        std::mem::swap(&mut x, &mut y);
-    }
-    true
 }
 
 /// Evaluates the polynomial with coefficients `coeffs` (ascending) at `s` by Horner's rule.
@@ -377,11 +314,21 @@ mod tests {
             (p(&[0, 0, 3]), p(&[0, 5])),
             (p(&[6, 12]), p(&[0, 4])),
             (p(&[1, 0, 1]), p(&[2, 1])),
+            (p(&[0, 0, 6, 6]), p(&[0, 0, 0, 4, 4])),
         ] {
-            assert_eq!(a.gcd_fast(&b), a.gcd(&b).primitive().mul(&ZPoly::constant(1.into())), "{a:?} {b:?}");
+            let g = a.gcd(&b);
+            let (qa, qb) = match a.common_factor(&b) {
+                Some((g2, qa, qb)) => {
+                    assert_eq!(g2, g);
+                    (qa, qb)
+                }
+                None => (a.clone(), b.clone()),
+            };
+            assert_eq!((g.mul(&qa), g.mul(&qb)), (a.clone(), b.clone()), "{a:?} {b:?}");
+            assert_eq!(qa.gcd(&qb), p(&[1]), "{a:?} {b:?}");
         }
-        assert!(coprime_mod_p(&p(&[1, 0, 1]), &p(&[2, 1])));
-        assert!(!coprime_mod_p(&p(&[2, 3, 1]), &p(&[3, 5, 2])));
+        assert!(crate::modular::certainly_coprime(&p(&[1, 0, 1]), &p(&[2, 1])));
+        assert!(!crate::modular::certainly_coprime(&p(&[2, 3, 1]), &p(&[3, 5, 2])));
     }
 
     #[test]

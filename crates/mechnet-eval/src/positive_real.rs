@@ -149,7 +149,7 @@ fn pole_witness(n: &ZPoly, d: &ZPoly) -> Witness {
             return Witness::RightHalfPlanePole { re: roots[i].re, im: roots[i].im };
         }
         // D has roots on the axis exactly when it shares a factor with D(−s) there.
-        let axis = d.gcd_fast(&d.reflect());
+        let axis = d.gcd(&d.reflect());
         if axis.degree().unwrap_or(0) > 0 {
             let near = (0..dd)
                 .filter(|&i| radii[i] < 1e-3 && roots[i].re.abs() <= radii[i] * roots[i].norm().max(1.0))

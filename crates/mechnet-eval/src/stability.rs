@@ -76,13 +76,13 @@ pub fn stability(exact_a: &QMat) -> StabilityReport {
     let chi = exact_a.characteristic_polynomial();
     let m = chi.s_valuation();
     let q = chi.shift_down(m);
-    let h = q.gcd_fast(&q.reflect());
+    let h = q.gcd(&q.reflect());
     let r = q.exact_div(&h).or_else(|| q.scale(&num_traits::pow(h.leading(), q.coeffs().len())).exact_div(&h));
     let rest_hurwitz = r.as_ref().is_some_and(|r| r.is_strictly_hurwitz());
     let big_h = h.even_part_in_square();
     let hd = big_h.degree().unwrap_or(0);
     let zero = BigRational::from_integer(BigInt::from(0));
-    let h_simple = big_h.gcd_fast(&big_h.derivative()).degree() == Some(0);
+    let h_simple = big_h.gcd(&big_h.derivative()).degree() == Some(0);
     let h_negative_real = big_h.count_real_roots(None, Some(&zero)) == hd;
     let axis_ok = hd == 0 || (h_simple && h_negative_real);
     let (stability, cause) = if !rest_hurwitz || (hd > 0 && !h_negative_real) {
