@@ -117,3 +117,44 @@ fn overrides_are_checked() {
         assert!(d[0].message.contains(expect), "{}", d[0].message);
     }
 }
+
+#[test]
+fn a_parameter_without_a_unit_has_the_dimension_of_its_first_use() {
+    // One use, or several that agree, compile; the dimension shows in the module.
+    let src = "param x = 1000\nnetwork a = spring(x) | spring(x)\n";
+    let m = compile(src, &CompileOptions::default()).unwrap();
+    assert_eq!(m.parameters[0].dimension, Some(mechnet::units::Dimension::STIFFNESS));
+    // Two dimensions are an error at the second use (the fixture `unitless-parameter`).
+    let two = "param x = 1000\nnetwork a = spring(x) | damper(x)\n";
+    let d = errors_of(two);
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0].code, Code::WrongDimension);
+    assert_eq!(d[0].span().unwrap().start as usize, two.rfind("x)").unwrap());
+    // `--set` must agree with the dimension the use gave it; a plain number is in SI.
+    let set = |value: &str| {
+        let overrides = vec![mechnet::Override { name: "x".into(), value: value.into() }];
+        compile(src, &CompileOptions { overrides, ..CompileOptions::default() })
+    };
+    for wrong in ["5kg", "5 lbf*s/in"] {
+        let d = set(wrong).err().unwrap_or_default();
+        assert!(d.len() == 1 && d[0].code == Code::BadOverride, "{wrong}: {d:?}");
+        assert!(d[0].message.contains("stiffness"), "{}", d[0].message);
+    }
+    assert!(set("5 lbf/in").is_ok());
+    assert!(set("5000").is_ok());
+}
+
+#[test]
+fn an_empty_file_is_an_error_and_a_byte_order_mark_is_skipped() {
+    for src in ["", "\n\n", "# only a comment\n", "\u{feff}", "\u{feff}# a comment\n"] {
+        let d = errors_of(src);
+        assert!(d.len() == 1 && d[0].code == Code::Empty, "{src:?}: {d:?}");
+    }
+    let bom = "\u{feff}param k = 24 kN/m\nnetwork a = spring(k)\n";
+    assert!(compile(bom, &CompileOptions::default()).is_ok());
+    // Spans still count the mark's three bytes, so a caret lands where the error is.
+    let bad = "\u{feff}network a = spring(q)\n";
+    let d = errors_of(bad);
+    assert_eq!(d[0].code, Code::UndefinedName);
+    assert_eq!(d[0].span().unwrap().start as usize, bad.find('q').unwrap());
+}

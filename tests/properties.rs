@@ -33,7 +33,11 @@ fn val(params: usize) -> impl Strategy<Value = Val> {
 }
 
 fn tree(params: usize) -> impl Strategy<Value = Tree> {
-    let leaf = (0..3usize, val(params)).prop_map(|(k, v)| Tree::Leaf(k, v));
+    // A parameter has one dimension: parameter i is always of kind i mod 3.
+    let leaf = (0..3usize, val(params)).prop_map(|(k, v)| match v {
+        Val::Param(i) => Tree::Leaf(i % 3, v),
+        Val::Literal(_) => Tree::Leaf(k, v),
+    });
     leaf.prop_recursive(4, 12, 3, |inner| {
         prop_oneof![
             (prop::collection::vec(inner.clone(), 2..4), any::<bool>()).prop_map(|(v, f)| Tree::Parallel(v, f)),
@@ -137,8 +141,12 @@ fn check_algebra(m: &mechnet::Module, params: &[String]) -> Result<(), TestCaseE
     let sym = a.symbolic.clone().unwrap().unwrap();
     let positive = |p: &MPoly| p.terms().iter().all(|(_, c)| *c > 0.into());
     prop_assert!(positive(&sym.function.num) && positive(&sym.function.den));
-    let values: Vec<BigRational> =
-        sym.symbols.iter().map(|name| parse_decimal(&params[name[1..].parse::<usize>().unwrap()]).unwrap()).collect();
+    let values = sym.symbols.iter().map(|name| {
+        // `p3` in trees, `p3_1` (the value of p3 for one kind of element) in netlists.
+        let index = name[1..].split('_').next().unwrap();
+        parse_decimal(&params[index.parse::<usize>().unwrap()]).unwrap()
+    });
+    let values: Vec<BigRational> = values.collect();
     let (sn, sd) = (sym.function.num.substitute(&values), sym.function.den.substitute(&values));
     prop_assert_eq!(poly_mul(&sn, &to_q(a.exact.den())), poly_mul(&to_q(a.exact.num()), &sd));
     Ok(())
@@ -221,10 +229,17 @@ proptest! {
         let name = |n: usize| match n { 0 => "top".to_owned(), 1 => "bottom".to_owned(), n => format!("n{n}") };
         let mut body = String::from("network g {\n  terminals top, bottom\n");
         for &(a, b, kind, p) in &branches {
-            body.push_str(&format!("  {}(p{}) {} {}\n", KINDS[kind], p, name(a), name(b)));
+            body.push_str(&format!("  {}(p{}_{kind}) {} {}\n", KINDS[kind], p, name(a), name(b)));
         }
         body.push_str("}\n");
-        let src = file(&params, &body);
+        // A parameter has one dimension: one per value and kind.
+        let mut src = String::new();
+        for (i, v) in params.iter().enumerate() {
+            for kind in 0..KINDS.len() {
+                src.push_str(&format!("param p{i}_{kind} = {v}\n"));
+            }
+        }
+        src.push_str(&body);
         let m = compile(&src);
         let q = &m.networks[0].reduction.admittance.exact;
         for (re, im) in points {

@@ -114,11 +114,11 @@ struct AnalyzeArgs {
     /// Also print each vehicle's state-space matrices.
     #[arg(long)]
     state_space: bool,
-    /// Road roughness κ in m³/cycle (e.g. 5e-7): report the indices J1 (RMS body acceleration)
-    /// and J3 (RMS dynamic tyre load) under a white-noise road velocity; needs --speed.
+    /// Road roughness κ in m³/cycle, e.g. `5e-7` or `5e-7 m^3`: report the indices J1 (RMS body
+    /// acceleration) and J3 (RMS dynamic tyre load) under a white-noise road velocity; needs --speed.
     #[arg(long, requires = "speed")]
-    roughness: Option<f64>,
-    /// Speed for the white-road indices, e.g. `25` or `25 m/s`.
+    roughness: Option<String>,
+    /// Speed for the white-road indices, e.g. `25`, `25 m/s` or `90 km/h`.
     #[arg(long, requires = "roughness")]
     speed: Option<String>,
 }
@@ -139,6 +139,17 @@ struct CompileArgs {
     /// Skip the symbolic form (for very large networks).
     #[arg(long)]
     numeric_only: bool,
+}
+
+/// A command-line value with an optional unit, in SI: `25`, `25 m/s`, `90 km/h`.
+fn quantity_arg(flag: &str, text: &str, need: mechnet::units::Dimension, example: &str) -> Result<f64, Failure> {
+    let bad = |why: String| Failure::BadInput(format!("error: {flag} {text}: {why}\n"));
+    let q = mechnet::ast_quantity(text).map_err(|d| bad(d.message))?;
+    let (value, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
+    if dim.is_some_and(|d| d != need) {
+        return Err(bad(format!("expected {}, e.g. `{example}`", need.describe())));
+    }
+    Ok(mechnet::algebra::display::f64_from_rational(&value))
 }
 
 fn parse_override(text: &str) -> Result<Override, String> {
@@ -311,15 +322,10 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
             .ok_or_else(|| Failure::BadInput(format!("error: --response {r}: write INPUT:OUTPUT, e.g. zr:zs_acc\n")))?;
         responses.push((i.to_owned(), o.to_owned()));
     }
-    let white_road = match (args.roughness, &args.speed) {
+    let white_road = match (&args.roughness, &args.speed) {
         (Some(kappa), Some(v)) => {
-            let bad = |why: String| Failure::BadInput(format!("error: --speed {v}: {why}\n"));
-            let q = mechnet::ast_quantity(v).map_err(|d| bad(d.message))?;
-            let (value, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
-            if dim.is_some_and(|d| d != mechnet::units::Dimension::VELOCITY) {
-                return Err(bad("expected a speed, e.g. `25 m/s`".into()));
-            }
-            let speed = mechnet::algebra::display::f64_from_rational(&value);
+            let kappa = quantity_arg("--roughness", kappa, mechnet::units::Dimension::new(0, 3, 0), "5e-7 m^3")?;
+            let speed = quantity_arg("--speed", v, mechnet::units::Dimension::VELOCITY, "25 m/s")?;
             if !(kappa > 0.0 && speed > 0.0) {
                 return Err(Failure::BadInput("error: --roughness and --speed must be positive\n".into()));
             }

@@ -313,6 +313,29 @@ fn analyze_reports_white_road_indices() {
 }
 
 #[test]
+fn white_road_values_take_units() {
+    let indices = |kappa: &str, speed: &str| {
+        let args = ["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "1", "--json"];
+        let json = stdout(&[&args[..], &["--roughness", kappa, "--speed", speed]].concat());
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let ix = &v["vehicles"][0]["indices"];
+        (ix["kappa"].as_f64().unwrap(), ix["speed"].as_f64().unwrap(), ix["J1"].as_f64().unwrap())
+    };
+    let si = indices("5e-7", "25");
+    assert_eq!(indices("5e-7 m^3", "90 km/h"), si);
+    assert_eq!(indices("500 mm^3", "25 m/s"), si);
+    assert_eq!(indices("5e-7", "60 mph").1, 26.8224);
+    for (flag, wrong) in [("--roughness", "5e-7 m"), ("--speed", "25 m")] {
+        let mut args = vec!["analyze", "networks/fsae.mnet", "--roughness", "5e-7", "--speed", "25"];
+        let at = args.iter().position(|a| *a == flag).unwrap() + 1;
+        args[at] = wrong;
+        let out = mechnet().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{flag} {wrong}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("expected a"), "{flag} {wrong}");
+    }
+}
+
+#[test]
 fn table_roads_are_read_relative_to_the_network_file() {
     // Run from elsewhere: `table("kerb.csv")` is found next to networks/fsae.mnet.
     let file = root().join("networks/fsae.mnet");

@@ -97,8 +97,16 @@ fn quantity_name(kind: AstKind) -> &'static str {
 /// `files` holds the text of each file the source names (a road's `table("…")`), keyed by the
 /// path as written; reading them is the caller's job.
 pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowered, Vec<Diagnostic>) {
-    let mut l =
-        Lowerer { file, files, names: HashMap::new(), params: Vec::new(), diags: Vec::new(), lowered: HashMap::new() };
+    let mut l = Lowerer {
+        file,
+        files,
+        names: HashMap::new(),
+        params: Vec::new(),
+        diags: Vec::new(),
+        lowered: HashMap::new(),
+        uses: Vec::new(),
+        unit_overrides: Vec::new(),
+    };
     l.declare();
     l.apply_overrides(overrides);
     let order = l.network_order();
@@ -154,6 +162,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
             studies.push(study);
         }
     }
+    l.settle_dimensions();
     let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
     networks.sort_by_key(|(i, _)| *i);
     let lowered = Lowered {
@@ -179,6 +188,12 @@ struct Lowerer<'a> {
     diags: Vec<Diagnostic>,
     /// Lowered networks by item index.
     lowered: HashMap<usize, Network>,
+    /// Uses of parameters declared without a unit: the parameter, the dimension the use
+    /// needs, where. The first in the file fixes the parameter's dimension.
+    uses: Vec<(usize, Dimension, Span)>,
+    /// `--set` values with a unit for parameters declared without one, checked once the
+    /// parameter's dimension is known.
+    unit_overrides: Vec<(usize, Dimension, String)>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -327,6 +342,9 @@ impl<'a> Lowerer<'a> {
                 }
             };
             let p = &self.params[index];
+            if let (None, Some(d)) = (p.dimension, dim) {
+                self.unit_overrides.push((index, d, what.clone()));
+            }
             if let (Some(pd), Some(d)) = (p.dimension, dim)
                 && pd != d
             {
@@ -754,8 +772,10 @@ impl<'a> Lowerer<'a> {
             }
             Value::Name(id) => match self.names.get(id.name.as_str()) {
                 Some((Entry::Param(i), _)) => {
-                    let p = &self.params[*i];
-                    (ElementValue::Param(*i), p.value.clone(), p.dimension, Some((p.span, p.name.clone())))
+                    let i = *i;
+                    let dim = self.dimension_of_use(i, need, id.span);
+                    let p = &self.params[i];
+                    (ElementValue::Param(i), p.value.clone(), dim, Some((p.span, p.name.clone())))
                 }
                 Some((Entry::Broken, _)) => return None,
                 Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_)), _)) => {
@@ -1104,7 +1124,10 @@ impl Lowerer<'_> {
         let (value, dim) = match v {
             Value::Literal(q) => self.resolve(q)?,
             Value::Name(id) => match self.names.get(id.name.as_str()) {
-                Some((Entry::Param(i), _)) => (self.params[*i].value.clone(), self.params[*i].dimension),
+                Some((Entry::Param(i), _)) => {
+                    let i = *i;
+                    (self.params[i].value.clone(), self.dimension_of_use(i, need, id.span))
+                }
                 Some((Entry::Broken, _)) => return None,
                 _ => {
                     self.undefined_parameter(
@@ -1130,6 +1153,69 @@ impl Lowerer<'_> {
             return None;
         }
         Some(num_traits::ToPrimitive::to_f64(&value).unwrap_or(f64::NAN))
+    }
+
+    /// The dimension of parameter `i` at a use that needs `need`: its declared one, or, for
+    /// a parameter declared without a unit, `need` (the use is recorded, and
+    /// [`Lowerer::settle_dimensions`] checks that every use agrees with the first).
+    fn dimension_of_use(&mut self, i: usize, need: Dimension, at: Span) -> Option<Dimension> {
+        if let Some(d) = self.params[i].dimension {
+            return Some(d);
+        }
+        self.uses.push((i, need, at));
+        Some(need)
+    }
+
+    /// Fixes the dimension of each parameter declared without a unit by its first use in
+    /// the file; a later use or a `--set` value of another dimension is an error.
+    fn settle_dimensions(&mut self) {
+        let mut uses = std::mem::take(&mut self.uses);
+        uses.sort_by_key(|(i, _, at)| (*i, at.start));
+        let mut first: HashMap<usize, (Dimension, Span)> = HashMap::new();
+        for (i, need, at) in uses {
+            let (d, first_at) = *first.entry(i).or_insert((need, at));
+            if d == need {
+                continue;
+            }
+            let p = &self.params[i];
+            self.diags.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("`{}` is used as {} here, but as {} first", p.name, need.describe(), d.describe()),
+                    at,
+                    format!("{} here", need.describe()),
+                )
+                .with_label(first_at, format!("first used as {}", d.describe()))
+                .with_label(p.span, "declared without a unit")
+                .with_help(format!(
+                    "a parameter has one dimension: give `{}` a unit where it is declared, and declare another parameter for the other use",
+                    p.name
+                )),
+            );
+        }
+        for (i, (d, _)) in &first {
+            self.params[*i].dimension = Some(*d);
+        }
+        for (i, d, what) in std::mem::take(&mut self.unit_overrides) {
+            let p = &self.params[i];
+            if let Some(pd) = p.dimension
+                && pd != d
+            {
+                self.diags.push(
+                    Diagnostic::unlocated(
+                        Code::BadOverride,
+                        format!(
+                            "{what}: `{}` is {} (by its use), but the value is {}",
+                            p.name,
+                            pd.describe(),
+                            d.describe()
+                        ),
+                    )
+                    .with_label(p.span, "declared here")
+                    .with_help(format!("give the value in a unit of {}", pd.describe())),
+                );
+            }
+        }
     }
 
     /// Reports a name that should be a parameter but is not declared, suggesting a close one.
@@ -1342,8 +1428,10 @@ impl Lowerer<'_> {
             }
             Value::Name(id) => match self.names.get(id.name.as_str()) {
                 Some((Entry::Param(i), _)) => {
-                    let p = &self.params[*i];
-                    (p.value.clone(), p.dimension, Some(p.span))
+                    let i = *i;
+                    let dim = self.dimension_of_use(i, need, id.span);
+                    let p = &self.params[i];
+                    (p.value.clone(), dim, Some(p.span))
                 }
                 Some((Entry::Broken, _)) => return None,
                 Some(_) => {

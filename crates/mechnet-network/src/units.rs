@@ -114,6 +114,15 @@ const UNITS: &[UnitDef] = &[
     UnitDef { symbol: "lb", scale: ("0.45359237", Dimension::MASS), prefixable: false },
     UnitDef { symbol: "in", scale: ("0.0254", Dimension::LENGTH), prefixable: false },
     UnitDef { symbol: "ft", scale: ("0.3048", Dimension::LENGTH), prefixable: false },
+    UnitDef { symbol: "mi", scale: ("1609.344", Dimension::LENGTH), prefixable: false },
+    // The kilogram-force (standard gravity), as in `kgf/mm` spring rates.
+    UnitDef { symbol: "kgf", scale: ("9.80665", Dimension::FORCE), prefixable: false },
+    // Hours and minutes, for speeds: `km/h`. A unit symbol is looked up before prefixes,
+    // so `h` alone is the hour (hecto- applies to a symbol that follows it, as in `hm`).
+    UnitDef { symbol: "h", scale: ("3600", Dimension::TIME), prefixable: false },
+    UnitDef { symbol: "min", scale: ("60", Dimension::TIME), prefixable: false },
+    // Miles per hour as one symbol: 1609.344 m / 3600 s, exactly.
+    UnitDef { symbol: "mph", scale: ("0.44704", Dimension::VELOCITY), prefixable: false },
     UnitDef { symbol: "rad", scale: ("1", Dimension::NONE), prefixable: true },
     UnitDef { symbol: "Hz", scale: ("1", Dimension::new(0, 0, -1)), prefixable: true },
 ];
@@ -134,7 +143,7 @@ const PREFIXES: &[(&str, &str)] = &[
 ];
 
 /// The units a user may write, for help messages.
-pub const KNOWN_UNITS: &str = "N, N/m, N/mm, kN/m, N*s/m (or Ns/m), lbf/in, lbf*s/in, kg, g, lb, m, mm, in, ft, s, ms, Hz, rad, with SI prefixes T G M k h d c m u n p";
+pub const KNOWN_UNITS: &str = "N, N/m, N/mm, kN/m, N*s/m (or Ns/m), lbf/in, lbf*s/in, kgf/mm, kg, g, lb, m, mm, in, ft, mi, s, ms, min, h, m/s, km/h, mph, Hz, rad; SI prefixes T G M k h d c m u n p go before m, g, s, N, Ns, rad and Hz";
 
 fn decimal(text: &str) -> BigRational {
     parse_decimal(text).expect("unit table entries are valid decimals")
@@ -223,6 +232,20 @@ mod tests {
         assert_eq!(si("15.1 kg*m^2").1, Some(Dimension::MOMENT_OF_INERTIA));
         assert_eq!(si("5 ms").0, decimal("0.005"));
         assert_eq!(si("3").1, None);
+    }
+
+    #[test]
+    fn speeds_and_gravitational_units() {
+        // 90 km/h = 25 m/s; 60 mph = 26.8224 m/s; both exact.
+        assert_eq!(si("90 km/h"), (decimal("25"), Some(Dimension::VELOCITY)));
+        assert_eq!(si("60 mph"), (decimal("26.8224"), Some(Dimension::VELOCITY)));
+        assert_eq!(si("1 mi/h"), si("1 mph"));
+        assert_eq!(si("1.5 m/min").0, decimal("0.025"));
+        // 2.5 kgf/mm = 2.5 · 9.80665 / 0.001 N/m.
+        assert_eq!(si("2.5 kgf/mm"), (decimal("24516.625"), Some(Dimension::STIFFNESS)));
+        // `h` alone is the hour; as a prefix it still makes hectometres.
+        assert_eq!(si("2 h"), (decimal("7200"), Some(Dimension::TIME)));
+        assert_eq!(si("1 hm"), (decimal("100"), Some(Dimension::LENGTH)));
     }
 
     #[test]

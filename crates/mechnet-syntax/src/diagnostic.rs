@@ -50,6 +50,8 @@ pub enum Code {
     /// A stationary measure (J1, J3, a white-road RMS) of a vehicle that is not
     /// asymptotically stable, so the measure is unbounded.
     NotStable,
+    /// A file that declares nothing (empty, or only comments).
+    Empty,
 }
 
 impl Code {
@@ -75,6 +77,7 @@ impl Code {
             Code::BadRequest => "bad-request",
             Code::Numeric => "numeric",
             Code::NotStable => "not-stable",
+            Code::Empty => "empty",
         }
     }
 }

@@ -307,7 +307,9 @@ impl<'s> Parser<'s> {
 
     fn file(&mut self) -> Vec<Item> {
         let mut items = Vec::new();
-        let mut i = ws(self.src);
+        // A UTF-8 byte-order mark, as editors on Windows write one, is skipped; spans stay
+        // byte offsets into the text as given.
+        let mut i = ws(self.src.strip_prefix('\u{feff}').unwrap_or(self.src));
         while !i.is_empty() && !self.too_many() {
             self.item_name = None;
             let errors_before = self.diagnostics.len();

@@ -243,6 +243,13 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let parsed = mechnet_syntax::parse(source);
     let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides, &options.files);
     let mut diagnostics = parsed.diagnostics;
+    if diagnostics.is_empty() && parsed.tree.items.is_empty() && parsed.tree.broken.is_empty() {
+        diagnostics.push(
+            Diagnostic::new(Code::Empty, "the file declares nothing", Span::new(0, 0), "nothing declared").with_help(
+                "declare a network, e.g. `network strut = spring(24 kN/m) | damper(1200 N*s/m)`; see docs/language.md",
+            ),
+        );
+    }
     diagnostics.extend(semantic);
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
