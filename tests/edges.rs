@@ -76,7 +76,7 @@ fn models_beyond_f64_are_refused_not_looped_on_or_printed_wrong() {
         quarter("spring(24 kN/m) | damper(1000 N*s/m)", "")
             .replace("250 kg", "1e-150 kg")
             .replace("35 kg", "1e-150 kg"),
-        quarter("spring(24 kN/m) | damper(1000 N*s/m)", "").replace("150 kN/m", "1e399 N/m"),
+        quarter("spring(24 kN/m) | damper(1000 N*s/m)", "").replace("150 kN/m", "1e299 N/m"),
         // f64 places these poles wrongly (a rigid strut's body-and-wheel mode at 6.5 rad/s
         // instead of 22.9; a pole at +7.97e9 beside an exact "stable").
         quarter("spring(1e21 N/m) | damper(1000 N*s/m)", ""),

@@ -4,8 +4,10 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 
-/// Largest decimal exponent accepted, so that a literal like `1e999999999` cannot exhaust memory.
-pub const MAX_DECIMAL_EXPONENT: i64 = 400;
+/// The one limit on numbers, however written (`1e301`, 302 digits, `0.000…1`): a nonzero
+/// magnitude lies within 10^−300 ..= 10^300, so that every accepted value and its f64
+/// image are finite and nonzero, and no literal can exhaust memory.
+pub const MAX_DECIMAL_EXPONENT: i64 = 300;
 
 /// Why a decimal literal could not be converted.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -13,8 +15,8 @@ pub enum DecimalError {
     /// The text is not a decimal number.
     #[error("`{0}` is not a number")]
     Malformed(String),
-    /// The exponent is out of the supported range.
-    #[error("the exponent of `{0}` is out of range (at most ±{MAX_DECIMAL_EXPONENT})")]
+    /// The magnitude is outside 10^−300 ..= 10^300.
+    #[error("`{0}` is out of range: numbers lie within 1e-{MAX_DECIMAL_EXPONENT} ..= 1e{MAX_DECIMAL_EXPONENT} in size")]
     ExponentRange(String),
 }
 
@@ -52,11 +54,13 @@ pub fn parse_decimal(text: &str) -> Result<BigRational, DecimalError> {
             if e.starts_with('-') { -v } else { v }
         }
     };
-    if exp.abs() > MAX_DECIMAL_EXPONENT {
-        return Err(DecimalError::ExponentRange(text.to_owned()));
-    }
     let digits = format!("{int_part}{frac_part}");
     exp -= frac_part.len() as i64;
+    // The decimal order of the leading significant digit, checked before any power is built.
+    let significant = digits.trim_start_matches('0').len() as i64;
+    if significant > 0 && (exp + significant - 1).abs() > MAX_DECIMAL_EXPONENT {
+        return Err(DecimalError::ExponentRange(text.to_owned()));
+    }
     let mut numer: BigInt = digits.parse().map_err(|_| malformed())?;
     if negative {
         numer = -numer;
@@ -65,11 +69,26 @@ pub fn parse_decimal(text: &str) -> Result<BigRational, DecimalError> {
         return Ok(BigRational::zero());
     }
     let ten_pow = |n: u64| num_traits::pow(BigInt::from(10), n as usize);
-    Ok(if exp >= 0 {
+    let value = if exp >= 0 {
         BigRational::from_integer(numer * ten_pow(exp as u64))
     } else {
         BigRational::new(numer, ten_pow((-exp) as u64) * BigInt::one())
-    })
+    };
+    // `9.99e300` has its leading digit at 10^300 but exceeds it.
+    if !in_range(&value) {
+        return Err(DecimalError::ExponentRange(text.to_owned()));
+    }
+    Ok(value)
+}
+
+/// Whether a value is zero or of a magnitude within 10^−300 ..= 10^300 (see
+/// [`MAX_DECIMAL_EXPONENT`]); applied to literals and again after unit conversion.
+pub fn in_range(value: &BigRational) -> bool {
+    use num_traits::Signed;
+    static LIMIT: std::sync::OnceLock<BigInt> = std::sync::OnceLock::new();
+    let limit = LIMIT.get_or_init(|| num_traits::pow(BigInt::from(10), MAX_DECIMAL_EXPONENT as usize));
+    let (n, d) = (value.numer().abs(), value.denom());
+    n.is_zero() || (&n <= &(limit * d) && &(&n * limit) >= d)
 }
 
 #[cfg(test)]
@@ -97,6 +116,17 @@ mod tests {
             assert!(matches!(parse_decimal(bad), Err(DecimalError::Malformed(_))), "{bad}");
         }
         assert!(matches!(parse_decimal("1e401"), Err(DecimalError::ExponentRange(_))));
+        // One limit however the number is written.
+        let ones = |n: usize| "1".to_owned() + &"0".repeat(n);
+        assert!(parse_decimal(&ones(300)).is_ok());
+        assert!(parse_decimal("1e300").is_ok() && parse_decimal("1e-300").is_ok());
+        for huge in [ones(301), ones(4000), "1e301".into(), "9.99e300".into(), "0.1e302".into(), "1e-301".into()] {
+            assert!(matches!(parse_decimal(&huge), Err(DecimalError::ExponentRange(_))), "{huge:.20}");
+        }
+        let tiny = "0.".to_owned() + &"0".repeat(300) + "1";
+        assert!(matches!(parse_decimal(&tiny), Err(DecimalError::ExponentRange(_))));
+        assert!(parse_decimal(&("0.".to_owned() + &"0".repeat(4000))).unwrap().is_zero());
+        assert!(parse_decimal("10e299").is_ok() && parse_decimal("0.01e302").is_ok());
         assert!(matches!(parse_decimal("1e99999999999"), Err(DecimalError::ExponentRange(_))));
     }
 }

@@ -19,7 +19,7 @@ mod roots;
 mod symbolic;
 mod zpoly;
 
-pub use decimal::{DecimalError, parse_decimal};
+pub use decimal::{DecimalError, MAX_DECIMAL_EXPONENT, in_range, parse_decimal};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
 pub use qmat::{Mat, QMat, Scalar};

@@ -186,13 +186,23 @@ pub fn resolve_unit(unit: &Unit) -> Result<(BigRational, Dimension), Diagnostic>
 pub fn resolve_quantity(q: &Quantity) -> Result<(BigRational, Option<Dimension>), Diagnostic> {
     let number = parse_decimal(&q.number).map_err(|e| {
         Diagnostic::new(Code::BadValue, e.to_string(), q.number_span, "here")
-            .with_help("write numbers like `24`, `0.5` or `1.2e4`, with exponents from -400 to 400")
+            .with_help("write numbers like `24`, `0.5` or `1.2e4`, of a size from 1e-300 to 1e300")
     })?;
     match &q.unit {
         None => Ok((number, None)),
         Some(u) => {
             let (scale, dim) = resolve_unit(u)?;
-            Ok((number * scale, Some(dim)))
+            let value = number * scale;
+            if !mechnet_algebra::in_range(&value) {
+                return Err(Diagnostic::new(
+                    Code::BadValue,
+                    format!("`{}` is out of range in SI units: numbers lie within 1e-300 ..= 1e300 in size", q.number),
+                    q.span,
+                    "here",
+                )
+                .with_help("write the value in a unit that keeps it within 1e-300 ..= 1e300 in SI"));
+            }
+            Ok((value, Some(dim)))
         }
     }
 }
