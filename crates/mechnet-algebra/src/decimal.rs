@@ -88,7 +88,7 @@ pub fn in_range(value: &BigRational) -> bool {
     static LIMIT: std::sync::OnceLock<BigInt> = std::sync::OnceLock::new();
     let limit = LIMIT.get_or_init(|| num_traits::pow(BigInt::from(10), MAX_DECIMAL_EXPONENT as usize));
     let (n, d) = (value.numer().abs(), value.denom());
-    n.is_zero() || (&n <= &(limit * d) && &(&n * limit) >= d)
+    n.is_zero() || (n <= limit * d && &(&n * limit) >= d)
 }
 
 #[cfg(test)]
