@@ -111,3 +111,14 @@ pub fn write_stderr(text: &str) {
     let mut err = std::io::stderr().lock();
     let _ = err.write_all(text.as_bytes()).and_then(|()| err.flush());
 }
+
+/// At most `limit` bytes of standard input (the source file given as `-`). Unlike a file,
+/// standard input is waited on: a terminal or a pipe writes when it is ready.
+pub fn read_stdin_capped(limit: usize) -> Result<Vec<u8>, String> {
+    let mut bytes = Vec::new();
+    std::io::stdin().lock().take(limit as u64 + 1).read_to_end(&mut bytes).map_err(|e| e.to_string())?;
+    if bytes.len() > limit {
+        return Err(format!("it is longer than {limit} bytes, the most mechnet reads"));
+    }
+    Ok(bytes)
+}

@@ -34,7 +34,7 @@ enum Command {
 
 #[derive(Args)]
 struct OptimizeArgs {
-    /// The `.mnet` file.
+    /// The `.mnet` file (`-` reads standard input).
     file: PathBuf,
     /// A study to run (repeatable; default: all of them).
     #[arg(long = "study", value_name = "NAME")]
@@ -52,7 +52,7 @@ struct OptimizeArgs {
 
 #[derive(Args)]
 struct SimulateArgs {
-    /// The `.mnet` file.
+    /// The `.mnet` file (`-` reads standard input).
     file: PathBuf,
     /// A vehicle (repeatable).
     #[arg(long = "vehicle", value_name = "NAME", required = true)]
@@ -78,7 +78,8 @@ struct SimulateArgs {
     /// With --json, include every sample (`t` and `y`).
     #[arg(long)]
     histories: bool,
-    /// Write the histories as CSV: a time column, then one column per vehicle and output.
+    /// Write the histories as CSV (`-` for standard output): a time column, then one column
+    /// per vehicle and output, each header with its unit.
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
     /// Write the histories as an SVG plot, a panel per output, the vehicles overlaid.
@@ -88,7 +89,7 @@ struct SimulateArgs {
 
 #[derive(Args)]
 struct AnalyzeArgs {
-    /// The `.mnet` file.
+    /// The `.mnet` file (`-` reads standard input).
     file: PathBuf,
     /// A vehicle to analyse (repeatable).
     #[arg(long = "vehicle", value_name = "NAME")]
@@ -125,7 +126,7 @@ struct AnalyzeArgs {
 
 #[derive(Args)]
 struct CompileArgs {
-    /// The `.mnet` file.
+    /// The `.mnet` file (`-` reads standard input).
     file: PathBuf,
     /// Only this network (repeatable).
     #[arg(long = "network", value_name = "NAME")]
@@ -143,7 +144,8 @@ struct CompileArgs {
 
 /// A command-line value with an optional unit, in SI: `25`, `25 m/s`, `90 km/h`.
 fn quantity_arg(flag: &str, text: &str, need: mechnet::units::Dimension, example: &str) -> Result<f64, Failure> {
-    let bad = |why: String| Failure::BadInput(format!("error: {flag} {text}: {why}\n"));
+    let bad =
+        |why: String| Failure::request(format!("{flag} {text}: {why}"), format!("write a value such as `{example}`"));
     let q = mechnet::ast_quantity(text).map_err(|d| bad(d.message))?;
     let (value, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
     if dim.is_some_and(|d| d != need) {
@@ -159,16 +161,78 @@ fn parse_override(text: &str) -> Result<Override, String> {
 
 /// How a run ends.
 enum Failure {
-    /// Bad input: the message is already rendered.
-    BadInput(String),
+    /// Bad input.
+    BadInput(Errors),
     /// The run worked but a check failed: the report to print.
     CheckFailed(String),
-    /// Part of the run failed on bad input: the report of the rest, then the rendered errors.
-    BadInputAfter(String, String),
+    /// Part of the run failed on bad input: the report of the rest (which lists the errors
+    /// too), then the errors.
+    BadInputAfter(String, Errors),
+}
+
+impl Failure {
+    /// Bad input of the command line itself (a flag's value), not located in a file.
+    fn request(message: impl Into<String>, help: impl Into<String>) -> Failure {
+        Failure::BadInput(Errors::unlocated(mechnet::Code::BadRequest, message, help))
+    }
+
+    /// A file that cannot be read or written.
+    fn io(message: impl Into<String>, help: impl Into<String>) -> Failure {
+        Failure::BadInput(Errors::unlocated(mechnet::Code::Io, message, help))
+    }
+
+    /// Diagnostics located in `source`, the text of `path`.
+    fn at(diagnostics: Vec<mechnet::Diagnostic>, path: &Path, source: &str) -> Failure {
+        Failure::BadInput(Errors::at(diagnostics, path, source))
+    }
+}
+
+/// How a file is named in messages: standard input (`-`) as `<stdin>`.
+fn shown(path: &Path) -> String {
+    if path == Path::new("-") { "<stdin>".to_owned() } else { path.display().to_string() }
+}
+
+/// The errors of a run, and the source their spans point into when they point anywhere.
+struct Errors {
+    diagnostics: Vec<mechnet::Diagnostic>,
+    file: Option<String>,
+    source: Option<String>,
+}
+
+impl Errors {
+    fn unlocated(code: mechnet::Code, message: impl Into<String>, help: impl Into<String>) -> Errors {
+        let d = mechnet::Diagnostic::unlocated(code, message).with_help(help);
+        Errors { diagnostics: vec![d], file: None, source: None }
+    }
+
+    fn at(diagnostics: Vec<mechnet::Diagnostic>, path: &Path, source: &str) -> Errors {
+        Errors { diagnostics, file: Some(shown(path)), source: Some(source.to_owned()) }
+    }
+
+    /// As a terminal shows them: located ones with the source line and a caret.
+    fn text(&self) -> String {
+        match (&self.file, &self.source) {
+            (Some(file), Some(source)) => mechnet::render_diagnostics(&self.diagnostics, file, source),
+            _ => self.diagnostics.iter().map(|d| format!("{d}\n")).collect(),
+        }
+    }
+
+    /// `{"schema": "mechnet/1", "diagnostics": [...]}`, what `--json` prints on standard
+    /// output when a run fails on bad input.
+    fn json(&self) -> String {
+        let doc = mechnet::DiagnosticsReport::new(&self.diagnostics, self.file.as_deref(), self.source.as_deref());
+        serde_json::to_string_pretty(&doc).expect("diagnostics serialise") + "\n"
+    }
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let json = match &cli.command {
+        Command::Compile(args) => args.json,
+        Command::Analyze(args) => args.json,
+        Command::Simulate(args) => args.json,
+        Command::Optimize(args) => args.json,
+    };
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
         Command::Analyze(args) => analyze(&args),
@@ -177,13 +241,18 @@ fn main() -> ExitCode {
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),
-        Err(Failure::BadInput(message)) => {
-            io::write_stderr(&message);
-            return ExitCode::from(2);
+        // With --json the errors go to standard output as JSON too, so that a program
+        // reading it need not parse text.
+        Err(Failure::BadInput(errors)) => {
+            io::write_stderr(&errors.text());
+            if !json {
+                return ExitCode::from(2);
+            }
+            (errors.json(), ExitCode::from(2))
         }
         Err(Failure::CheckFailed(out)) => (out, ExitCode::from(1)),
-        Err(Failure::BadInputAfter(out, message)) => {
-            io::write_stderr(&message);
+        Err(Failure::BadInputAfter(out, errors)) => {
+            io::write_stderr(&errors.text());
             (out, ExitCode::from(2))
         }
     };
@@ -198,31 +267,49 @@ fn main() -> ExitCode {
 
 /// Reads a source file, refusing what is too large or not UTF-8 text.
 fn read_source(path: &Path) -> Result<String, Failure> {
-    read_text(path).map_err(|why| {
-        Failure::BadInput(format!(
-            "error[io]: cannot read {}: {why}\n  = help: mechnet reads UTF-8 network files of at most {} bytes\n",
-            path.display(),
-            mechnet::limits::MAX_SOURCE_BYTES
-        ))
+    let help = format!("mechnet reads UTF-8 network files of at most {} bytes", mechnet::limits::MAX_SOURCE_BYTES);
+    let bytes = read_source_bytes(path)
+        .map_err(|why| Failure::io(format!("cannot read {}: {why}", shown(path)), help.clone()))?;
+    String::from_utf8(bytes).map_err(|e| {
+        // Shown with the invalid bytes replaced, and located at the first of them (the text
+        // before it is unchanged by the replacement).
+        let at = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
+        let (line, column) = mechnet::line_and_column(&text, at);
+        let d = mechnet::Diagnostic::new(
+            mechnet::Code::Io,
+            format!("{} is not UTF-8 text: an invalid byte at line {line}, column {column}", shown(path)),
+            mechnet::Span::new(at, at + '\u{fffd}'.len_utf8()),
+            "not UTF-8",
+        )
+        .with_help(format!("save the file as UTF-8; {help}"));
+        Failure::at(vec![d], path, &text)
     })
 }
 
-/// A diagnostic about `source`, rendered as bad input.
+/// The bytes of the source file, `-` meaning standard input.
+fn read_source_bytes(path: &Path) -> Result<Vec<u8>, String> {
+    if path == Path::new("-") {
+        io::read_stdin_capped(mechnet::limits::MAX_SOURCE_BYTES)
+    } else {
+        io::read_capped(path, mechnet::limits::MAX_SOURCE_BYTES)
+    }
+}
+
+/// A diagnostic about `source`, as bad input.
 fn rendered(d: mechnet::Diagnostic, path: &Path, source: &str) -> Failure {
-    Failure::BadInput(mechnet::render_diagnostics(&[d], &path.display().to_string(), source))
+    Failure::at(vec![d], path, source)
 }
 
 /// Compiles a source read from `path`, first reading the files it names (relative paths are
 /// relative to the source's directory).
 fn compile_source(path: &Path, source: &str, options: CompileOptions) -> Result<mechnet::Module, Failure> {
     let options = with_files(path, source, options)?;
-    let shown = path.display().to_string();
-    mechnet::compile(source, &options).map_err(|d| Failure::BadInput(mechnet::render_diagnostics(&d, &shown, source)))
+    mechnet::compile(source, &options).map_err(|d| Failure::at(d, path, source))
 }
 
 /// `options` with the text of every file the source names, read relative to its directory.
 fn with_files(path: &Path, source: &str, mut options: CompileOptions) -> Result<CompileOptions, Failure> {
-    let shown = path.display().to_string();
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut unreadable = Vec::new();
     for (name, span) in mechnet::file_references(source) {
@@ -247,7 +334,7 @@ fn with_files(path: &Path, source: &str, mut options: CompileOptions) -> Result<
         }
     }
     if !unreadable.is_empty() {
-        return Err(Failure::BadInput(mechnet::render_diagnostics(&unreadable, &shown, source)));
+        return Err(Failure::at(unreadable, path, source));
     }
     Ok(options)
 }
@@ -255,8 +342,11 @@ fn with_files(path: &Path, source: &str, mut options: CompileOptions) -> Result<
 /// A file's text, within the source size limit.
 fn read_text(path: &Path) -> Result<String, String> {
     let bytes = io::read_capped(path, mechnet::limits::MAX_SOURCE_BYTES)?;
-    String::from_utf8(bytes)
-        .map_err(|e| format!("it is not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()))
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = std::str::from_utf8(&e.as_bytes()[..e.utf8_error().valid_up_to()]).expect("valid up to here");
+        let (line, column) = mechnet::line_and_column(valid, valid.len());
+        format!("it is not UTF-8 text (an invalid byte at line {line}, column {column})")
+    })
 }
 
 /// The files a run reads: the source and the files it names, which no output may replace.
@@ -269,8 +359,9 @@ fn inputs(path: &Path, source: &str) -> Vec<PathBuf> {
 
 /// Writes an output file a flag names, never over one of `inputs`.
 fn write_file(flag: &str, path: &Path, contents: &str, inputs: &[PathBuf]) -> Result<(), Failure> {
-    io::write_output(path, contents.as_bytes(), inputs)
-        .map_err(|why| Failure::BadInput(format!("error[io]: --{flag}: {why}\n")))
+    io::write_output(path, contents.as_bytes(), inputs).map_err(|why| {
+        Failure::io(format!("--{flag}: {why}"), "choose a path in a writable folder that is not an input")
+    })
 }
 
 fn compile(args: &CompileArgs) -> Result<String, Failure> {
@@ -280,11 +371,10 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
     for wanted in &args.networks {
         if !declared.contains(wanted) {
             let names: Vec<String> = declared.iter().map(|n| format!("`{n}`")).collect();
-            return Err(Failure::BadInput(format!(
-                "error: no network named `{wanted}` in {}\n  = help: its networks are {}\n",
-                args.file.display(),
-                names.join(", ")
-            )));
+            return Err(Failure::request(
+                format!("--network {wanted}: no network named `{wanted}` in {}", args.file.display()),
+                format!("its networks are {}", names.join(", ")),
+            ));
         }
     }
     let options = CompileOptions {
@@ -314,12 +404,12 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         (_, Some(h)) => mechnet::FrequencyGrid::parse(h, true),
         _ => Ok(mechnet::FrequencyGrid::default()),
     }
-    .map_err(|e| Failure::BadInput(format!("error: --hz: {e}\n")))?;
+    .map_err(|e| Failure::request(format!("--hz: {e}"), "write a list `1,2,5` or a range `1:20:200` in Hz"))?;
     let mut responses = Vec::new();
     for r in &args.responses {
-        let (i, o) = r
-            .split_once(':')
-            .ok_or_else(|| Failure::BadInput(format!("error: --response {r}: write INPUT:OUTPUT, e.g. zr:zs_acc\n")))?;
+        let (i, o) = r.split_once(':').ok_or_else(|| {
+            Failure::request(format!("--response {r}: not INPUT:OUTPUT"), "write INPUT:OUTPUT, e.g. zr:zs_acc")
+        })?;
         responses.push((i.to_owned(), o.to_owned()));
     }
     let white_road = match (&args.roughness, &args.speed) {
@@ -327,7 +417,10 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
             let kappa = quantity_arg("--roughness", kappa, mechnet::units::Dimension::new(0, 3, 0), "5e-7 m^3")?;
             let speed = quantity_arg("--speed", v, mechnet::units::Dimension::VELOCITY, "25 m/s")?;
             if !(kappa > 0.0 && speed > 0.0) {
-                return Err(Failure::BadInput("error: --roughness and --speed must be positive\n".into()));
+                return Err(Failure::request(
+                    "--roughness and --speed must be positive",
+                    "a typical road has κ = 5e-7 m^3 at 25 m/s",
+                ));
             }
             Some((kappa, speed))
         }
@@ -336,8 +429,9 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     let options = mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid, white_road };
     let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {
-        let svg =
-            mechnet_plot::bode_svg(&report.vehicles).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
+        let svg = mechnet_plot::bode_svg(&report.vehicles).map_err(|e| {
+            Failure::request(format!("--plot: {e}"), "choose frequencies and responses with something to draw")
+        })?;
         write_file("plot", path, &svg, &inputs(&args.file, &source))?;
     }
     if args.json {
@@ -402,13 +496,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
 
 /// A duration such as `5s`, `0.1ms` or `2` (seconds).
 fn duration(flag: &str, text: &str) -> Result<f64, Failure> {
-    let bad = |why: String| Failure::BadInput(format!("error: --{flag} {text}: {why}\n"));
-    let q = mechnet::ast_quantity(text).map_err(|d| bad(d.message))?;
-    let (v, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
-    if dim.is_some_and(|d| d != mechnet::units::Dimension::TIME) {
-        return Err(bad("expected a time, e.g. `5s` or `1ms`".into()));
-    }
-    Ok(mechnet::algebra::display::f64_from_rational(&v))
+    quantity_arg(&format!("--{flag}"), text, mechnet::units::Dimension::TIME, "5s")
 }
 
 fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
@@ -425,14 +513,16 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     };
     let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {
-        let svg = mechnet_plot::time_svg(&report).map_err(|e| Failure::BadInput(format!("error: --plot: {e}\n")))?;
+        let svg = mechnet_plot::time_svg(&report)
+            .map_err(|e| Failure::request(format!("--plot: {e}"), "choose outputs with something to draw"))?;
         write_file("plot", path, &svg, &inputs(&args.file, &source))?;
     }
     if let Some(path) = &args.csv {
-        let mut csv = String::from("t");
+        // The header names each column's unit: `t (s)`, `car:zs (m)`.
+        let mut csv = String::from("t (s)");
         for s in &report.simulations {
             for o in &s.outputs {
-                csv.push_str(&format!(",{}:{}", s.vehicle, o.name));
+                csv.push_str(&format!(",{}:{} ({})", s.vehicle, o.name, mechnet::output_unit(&o.name).unwrap_or("SI")));
             }
         }
         csv.push('\n');
@@ -444,6 +534,10 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
                 }
             }
             csv.push('\n');
+        }
+        // `--csv -` writes the CSV to standard output, and nothing else there.
+        if path == Path::new("-") {
+            return Ok(csv);
         }
         write_file("csv", path, &csv, &inputs(&args.file, &source))?;
     }
@@ -575,7 +669,6 @@ fn numeric_text(a: &mechnet::Admittance) -> String {
 
 fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     let source = read_source(&args.file)?;
-    let shown = args.file.display().to_string();
     let options =
         with_files(&args.file, &source, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
     let request = mechnet::OptimizeOptions {
@@ -583,8 +676,8 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
         method: args.method.as_deref().map(|m| if m == "rsm" { mechnet::Method::Rsm } else { mechnet::Method::Direct }),
     };
     let report = mechnet::optimize(&source, &options, &request).map_err(|e| match e {
-        mechnet::OptimizeError::Diagnostics(d) => Failure::BadInput(mechnet::render_diagnostics(&d, &shown, &source)),
-        mechnet::OptimizeError::Request(d) => Failure::BadInput(mechnet::render_diagnostics(&[d], &shown, &source)),
+        mechnet::OptimizeError::Diagnostics(d) => Failure::at(d, &args.file, &source),
+        mechnet::OptimizeError::Request(d) => Failure::at(vec![d], &args.file, &source),
     })?;
     let out = if args.json {
         serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
@@ -593,7 +686,7 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     };
     if !report.errors.is_empty() {
         // The studies that ran are reported all the same; the run is still bad input.
-        return Err(Failure::BadInputAfter(out, mechnet::render_diagnostics(&report.errors, &shown, &source)));
+        return Err(Failure::BadInputAfter(out, Errors::at(report.errors.clone(), &args.file, &source)));
     }
     if report.studies.iter().all(|s| s.feasible) { Ok(out) } else { Err(Failure::CheckFailed(out)) }
 }

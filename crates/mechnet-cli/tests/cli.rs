@@ -243,7 +243,7 @@ fn simulate_reports_json_histories_and_csv() {
         csv.to_str().unwrap(),
     ]);
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert!(text.starts_with("t,base_roll:roll,base_roll:z,"), "{}", &text[..60]);
+    assert!(text.starts_with("t (s),base_roll:roll (rad),base_roll:z (m),"), "{}", &text[..60]);
     assert_eq!(text.lines().count(), 1002);
     let bad = mechnet()
         .args(["simulate", "networks/fsae.mnet", "--vehicle", "base_quarter", "--road", "nope"])

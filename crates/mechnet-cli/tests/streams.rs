@@ -107,7 +107,7 @@ fn output_files_never_replace_an_input_and_are_written_whole() {
     std::fs::write(&csv, "old").unwrap();
     assert_eq!(run(&csv).status.code(), Some(0));
     let written = std::fs::read_to_string(&csv).unwrap();
-    assert!(written.starts_with("t,base_quarter:zs"), "{written}");
+    assert!(written.starts_with("t (s),base_quarter:zs (m)"), "{written}");
     assert_eq!(written.lines().count(), 102);
     let names: Vec<String> =
         std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
@@ -162,4 +162,75 @@ fn plots_of_empty_or_degenerate_ranges_are_refused_in_time() {
             assert!(err.contains("--plot"), "{grid:?}: {err}");
         }
     }
+}
+
+#[test]
+fn a_dash_reads_standard_input_and_csv_dash_writes_standard_output() {
+    let text = std::fs::read_to_string(common::root().join("networks/fsae.mnet")).unwrap();
+    let out = mechnet().args(["compile", "-", "--network", "parallel"]).write_stdin(text.clone()).output().unwrap();
+    // Tables are relative to the current directory for standard input: run where kerb.csv is.
+    let from_networks = |args: &[&str], stdin: &str| {
+        let mut c = mechnet();
+        c.current_dir(common::root().join("networks"));
+        c.args(args).write_stdin(stdin.to_owned()).output().unwrap()
+    };
+    assert_eq!(out.status.code(), Some(2), "kerb.csv is not in the workspace root");
+    let out = from_networks(&["compile", "-", "--network", "parallel"], &text);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("parallel: series-parallel"));
+    let bad = from_networks(&["compile", "-"], "network a = spring(q)\n");
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("<stdin>:1:20"), "{}", String::from_utf8_lossy(&bad.stderr));
+    // The CSV alone on standard output, its header with units.
+    let args =
+        ["simulate", "fsae.mnet", "--vehicle", "base_quarter", "--road", "hump", "--until", "0.1s", "--csv", "-"];
+    let out = from_networks(&args, "");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert!(csv.starts_with("t (s),base_quarter:zs (m),base_quarter:zs_acc (m/s^2),"), "{csv}");
+    assert_eq!(csv.lines().count(), 102);
+    assert!(!common::root().join("networks/-").exists());
+}
+
+#[test]
+fn errors_with_json_are_also_json_on_standard_output() {
+    let out = mechnet()
+        .args(["compile", "-", "--json"])
+        .write_stdin("param k = 24 kN/m\nnetwork a = spring(µq)\n")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error["), "text stays on stderr");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["schema"], "mechnet/1");
+    let d = &v["diagnostics"][0];
+    assert_eq!(d["severity"], "error");
+    assert_eq!(d["file"], "<stdin>");
+    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(2), Some(20)), "{d}");
+    for key in ["code", "message", "end_line", "end_column", "help"] {
+        assert!(d.get(key).is_some(), "{key} missing from {d}");
+    }
+    // A command-line error has no location, and says so with nulls.
+    let out = mechnet().args(["analyze", "networks/fsae.mnet", "--hz", "x", "--json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["diagnostics"][0]["code"], "bad-request");
+    assert!(v["diagnostics"][0]["line"].is_null());
+    // Without --json, standard output stays empty.
+    let out = mechnet().args(["analyze", "networks/fsae.mnet", "--hz", "x"]).output().unwrap();
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn a_file_that_is_not_utf8_is_located_by_line_and_column() {
+    let dir = std::env::temp_dir().join(format!("mechnet-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("latin1.mnet");
+    std::fs::write(&file, b"param k = 24 kN/m\nnetwork a = spring(k) # r\xe9sum\xe9\n").unwrap();
+    let out = mechnet().args(["compile", file.to_str().unwrap(), "--json"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("line 2, column 26") && err.contains("latin1.mnet:2:26"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((v["diagnostics"][0]["line"].as_u64(), v["diagnostics"][0]["column"].as_u64()), (Some(2), Some(26)));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

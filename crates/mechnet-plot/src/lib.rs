@@ -4,16 +4,16 @@
 use mechnet::VehicleReport;
 use plotters::prelude::*;
 
-/// The unit of a signal, for axis labels.
+/// The unit of a signal, for axis labels: a model output's, or an input's (road
+/// displacements in m, forces in N, moments in N·m).
 fn unit(signal: &str) -> &'static str {
-    match signal {
-        s if s.ends_with("_acc") && s.starts_with("roll") => "rad/s²",
-        s if s.ends_with("_acc") => "m/s²",
-        "roll" => "rad",
-        "fs" => "N",
-        "ms" => "N·m",
-        s if s.starts_with("strut_force") => "N",
-        _ => "m",
+    match mechnet::output_unit(signal) {
+        Some("m/s^2") => "m/s²",
+        Some("rad/s^2") => "rad/s²",
+        Some(u) => u,
+        None if signal == "fs" => "N",
+        None if signal == "ms" => "N·m",
+        None => "m",
     }
 }
 

@@ -733,6 +733,21 @@ pub fn exact_state_matrix(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn
     Ok(assemble(&mech, &outputs)?.a)
 }
 
+/// The SI unit of a model output, by name, for table and CSV headers and plot axes:
+/// `m`, `m/s^2`, `rad`, `rad/s^2`, `N` (`None` for a name no model has).
+pub fn output_unit(name: &str) -> Option<&'static str> {
+    use mechnet_network::units::Dimension;
+    Some(match output_dimension(name)? {
+        Dimension::LENGTH => "m",
+        Dimension::FORCE => "N",
+        // The models' dimensionless outputs are angles, and their second derivatives.
+        Dimension::NONE => "rad",
+        d if d == Dimension::new(0, 0, -2) => "rad/s^2",
+        d if d == Dimension::new(0, 1, -2) => "m/s^2",
+        _ => return None,
+    })
+}
+
 /// The physical dimension of a model output, by name (`None` for a name no model has).
 pub fn output_dimension(name: &str) -> Option<mechnet_network::units::Dimension> {
     use mechnet_network::units::Dimension;

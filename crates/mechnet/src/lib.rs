@@ -32,16 +32,19 @@ pub use mechnet_network::{
 };
 pub use mechnet_optimize as optimizer;
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
-pub use mechnet_vehicle::{StateSpace, build as build_vehicle};
+pub use mechnet_vehicle::{StateSpace, build as build_vehicle, output_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
     VariableReport, optimize,
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
 
+/// The version of the JSON documents mechnet writes, their `"schema"` field.
+pub const JSON_SCHEMA: &str = "mechnet/1";
+
 /// The f64 matrix type of state-space models.
 pub type Matrix = mechnet_vehicle::Matrix;
-pub use render::render_diagnostics;
+pub use render::{DiagnosticsReport, LocatedDiagnostic, line_and_column, render_diagnostics};
 
 /// Parses a lone quantity such as `5s` or `25 kN/m` (for command-line values).
 pub fn ast_quantity(text: &str) -> Result<ast::Quantity, Diagnostic> {

@@ -50,6 +50,81 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
     out
 }
 
+/// A diagnostic as `--json` reports it: where it points as 1-based lines and columns
+/// (columns count characters), so that programs need not parse text or count bytes.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct LocatedDiagnostic {
+    /// `"error"`.
+    pub severity: &'static str,
+    /// The stable kebab-case code (docs/diagnostics.md).
+    pub code: &'static str,
+    /// What is wrong.
+    pub message: String,
+    /// The file it is about, when there is one.
+    pub file: Option<String>,
+    /// Where the primary span starts and ends; `null` for a diagnostic without one.
+    pub line: Option<usize>,
+    /// The column of the primary span's start.
+    pub column: Option<usize>,
+    /// The line of the primary span's end.
+    pub end_line: Option<usize>,
+    /// The column just past the primary span's end.
+    pub end_column: Option<usize>,
+    /// What to do about it.
+    pub help: Option<String>,
+}
+
+impl LocatedDiagnostic {
+    /// `d` located in `source`, the text of `file` (spans are byte offsets into it).
+    pub fn new(d: &Diagnostic, file: Option<&str>, source: Option<&str>) -> LocatedDiagnostic {
+        let at = |offset: u32| source.map(|s| line_and_column(s, offset as usize));
+        let (start, end) = match d.span() {
+            Some(span) => (at(span.start), at(span.end)),
+            None => (None, None),
+        };
+        LocatedDiagnostic {
+            severity: "error",
+            code: d.code.as_str(),
+            message: d.message.clone(),
+            file: file.map(str::to_owned),
+            line: start.map(|p| p.0),
+            column: start.map(|p| p.1),
+            end_line: end.map(|p| p.0),
+            end_column: end.map(|p| p.1),
+            help: d.help.clone(),
+        }
+    }
+}
+
+/// `{"schema": "mechnet/1", "diagnostics": [...]}`: what `--json` prints when a run fails.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct DiagnosticsReport {
+    /// [`crate::JSON_SCHEMA`].
+    pub schema: &'static str,
+    /// Every error, in the order reported.
+    pub diagnostics: Vec<LocatedDiagnostic>,
+}
+
+impl DiagnosticsReport {
+    /// The diagnostics located in `source`, the text of `file`.
+    pub fn new(diagnostics: &[Diagnostic], file: Option<&str>, source: Option<&str>) -> DiagnosticsReport {
+        let diagnostics = diagnostics.iter().map(|d| LocatedDiagnostic::new(d, file, source)).collect();
+        DiagnosticsReport { schema: crate::JSON_SCHEMA, diagnostics }
+    }
+}
+
+/// The 1-based line and column (in characters) of a byte offset, clamped into the text and
+/// back to a character boundary.
+pub fn line_and_column(source: &str, offset: usize) -> (usize, usize) {
+    let mut at = offset.min(source.len());
+    while !source.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &source[..at];
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (before.matches('\n').count() + 1, before[line_start..].chars().count() + 1)
+}
+
 /// Whether `c` would be echoed as something other than itself: a C0 or C1 control character
 /// other than a tab or a line break (a CR is one only when it does not end a line).
 fn is_hidden(c: char, next: Option<char>) -> bool {
@@ -160,6 +235,22 @@ fn escape_controls(text: &str) -> String {
 mod tests {
     use super::*;
     use mechnet_syntax::{Code, Span};
+
+    #[test]
+    fn lines_and_columns_count_characters_from_one() {
+        let source = "ab\nµx\n";
+        assert_eq!(line_and_column(source, 0), (1, 1));
+        assert_eq!(line_and_column(source, 3), (2, 1));
+        // `x` follows a two-byte character: byte 5, column 2; inside `µ` is clamped back.
+        assert_eq!(line_and_column(source, 5), (2, 2));
+        assert_eq!(line_and_column(source, 4), (2, 1));
+        assert_eq!(line_and_column(source, 99), (3, 1));
+        let d =
+            Diagnostic::new(Code::UndefinedName, "no `x`", Span { start: 5, end: 6 }, "here").with_help("declare it");
+        let j = LocatedDiagnostic::new(&d, Some("f.mnet"), Some(source));
+        assert_eq!((j.line, j.column, j.end_line, j.end_column), (Some(2), Some(2), Some(2), Some(3)));
+        assert_eq!((j.code, j.severity, j.help.as_deref()), ("undefined-name", "error", Some("declare it")));
+    }
 
     #[test]
     fn control_characters_are_escaped_and_the_caret_stays_under_its_text() {
