@@ -182,6 +182,7 @@ fn unknown_responses_name_the_vehicle_and_its_signals() {
         responses: vec![("zr".into(), "roll".into())],
         grid: FrequencyGrid::default(),
         white_road: None,
+        state_space: false,
     };
     let e = mechnet::analyze(&m, &o).unwrap_err().to_string();
     assert!(e.contains("vehicle `q` (quarter_car) has no response zr:roll"), "{e}");

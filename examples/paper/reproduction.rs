@@ -411,6 +411,7 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         responses: vec![("zr".into(), "zs_acc".into())],
         grid,
         white_road: None,
+        state_space: false,
     };
     let report = mechnet::analyze(m, &options).expect("analysis");
     figures.push(("fig08-zr-zs-acc.svg".into(), mechnet_plot::bode_svg(&report.vehicles).expect("plot")));

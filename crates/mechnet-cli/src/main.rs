@@ -27,9 +27,24 @@ enum Command {
     Analyze(AnalyzeArgs),
     /// Time responses of vehicles over a road: peaks, RMS, settling; JSON or CSV histories.
     Simulate(SimulateArgs),
+    /// Name what a file declares: parameters (value, unit, bounds), networks, vehicles
+    /// (model), roads and studies, with their kinds.
+    List(ListArgs),
     /// Run a file's `optimize` studies: the optimum parameters, the objective there, the
     /// improvement over the declared values. Exits 1 when an optimum breaks a constraint.
     Optimize(OptimizeArgs),
+}
+
+#[derive(Args)]
+struct ListArgs {
+    /// The `.mnet` file (`-` reads standard input).
+    file: PathBuf,
+    /// Override a parameter's value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -76,7 +91,7 @@ struct SimulateArgs {
     #[arg(long, conflicts_with = "csv")]
     json: bool,
     /// With --json, include every sample (`t` and `y`).
-    #[arg(long)]
+    #[arg(long, requires = "json")]
     histories: bool,
     /// Write the histories as CSV (`-` for standard output): a time column, then one column
     /// per vehicle and output, each header with its unit.
@@ -112,7 +127,8 @@ struct AnalyzeArgs {
     /// Write the responses as an SVG Bode plot.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
-    /// Also print each vehicle's state-space matrices.
+    /// Also print each vehicle's state-space matrices A, B, C, D with the names of states,
+    /// inputs and outputs (in the JSON too, as `state_space`).
     #[arg(long)]
     state_space: bool,
     /// Road roughness κ in m³/cycle, e.g. `5e-7` or `5e-7 m^3`: report the indices J1 (RMS body
@@ -152,6 +168,16 @@ fn quantity_arg(flag: &str, text: &str, need: mechnet::units::Dimension, example
         return Err(bad(format!("expected {}, e.g. `{example}`", need.describe())));
     }
     Ok(mechnet::algebra::display::f64_from_rational(&value))
+}
+
+/// Refuses a name given twice to a repeatable flag (it would be analysed twice).
+fn distinct(flag: &str, names: &[String]) -> Result<(), Failure> {
+    for (i, name) in names.iter().enumerate() {
+        if names[..i].contains(name) {
+            return Err(Failure::request(format!("{flag} {name} is given twice"), format!("give each {flag} once")));
+        }
+    }
+    Ok(())
 }
 
 fn parse_override(text: &str) -> Result<Override, String> {
@@ -232,12 +258,14 @@ fn main() -> ExitCode {
         Command::Analyze(args) => args.json,
         Command::Simulate(args) => args.json,
         Command::Optimize(args) => args.json,
+        Command::List(args) => args.json,
     };
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
         Command::Analyze(args) => analyze(&args),
         Command::Simulate(args) => simulate(&args),
         Command::Optimize(args) => optimize(&args),
+        Command::List(args) => list(&args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),
@@ -395,7 +423,73 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
     Ok(out)
 }
 
+fn list(args: &ListArgs) -> Result<String, Failure> {
+    let source = read_source(&args.file)?;
+    let options =
+        with_files(&args.file, &source, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+    let listing = mechnet::list(&source, &options).map_err(|d| Failure::at(d, &args.file, &source))?;
+    if args.json {
+        return Ok(serde_json::to_string_pretty(&listing).expect("listings serialise") + "\n");
+    }
+    let mut out = String::new();
+    let mut section = |title: &str, rows: Vec<(String, String)>| {
+        if rows.is_empty() {
+            return;
+        }
+        let width = rows.iter().map(|(name, _)| name.chars().count()).max().unwrap_or(0);
+        out.push_str(&format!("{title}\n"));
+        for (name, what) in rows {
+            out.push_str(&format!("  {name:width$}  {what}\n"));
+        }
+    };
+    let with_unit = |v: f64, unit: &Option<String>| match unit.as_deref() {
+        Some(u) if !u.is_empty() => format!("{} {u}", display::f64_number(v)),
+        _ => display::f64_number(v),
+    };
+    section(
+        "parameters",
+        listing
+            .parameters
+            .iter()
+            .map(|p| {
+                let mut what = with_unit(p.value, &p.unit);
+                if p.unit.is_none() {
+                    what.push_str(" (SI; no unit and no use gives it a dimension)");
+                }
+                if let Some([lo, hi]) = p.bounds {
+                    what.push_str(&format!("  in {} .. {}", with_unit(lo, &p.unit), with_unit(hi, &p.unit)));
+                }
+                (p.name.clone(), what)
+            })
+            .collect(),
+    );
+    section(
+        "networks",
+        listing
+            .networks
+            .iter()
+            .map(|n| {
+                let plural = if n.elements == 1 { "" } else { "s" };
+                (n.name.clone(), format!("{}, {} element{plural}", n.form, n.elements))
+            })
+            .collect(),
+    );
+    section(
+        "vehicles",
+        listing
+            .vehicles
+            .iter()
+            .map(|v| (v.name.clone(), format!("{}, strut {}", v.model, v.struts.join(" / "))))
+            .collect(),
+    );
+    section("roads", listing.roads.iter().map(|r| (r.name.clone(), r.kind.to_owned())).collect());
+    section("studies", listing.studies.iter().map(|s| (s.name.clone(), s.kind.to_owned())).collect());
+    Ok(out)
+}
+
 fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
+    distinct("--vehicle", &args.vehicles)?;
+    distinct("--response", &args.responses)?;
     let source = read_source(&args.file)?;
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
     let module = compile_source(&args.file, &source, options)?;
@@ -426,7 +520,13 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         }
         _ => None,
     };
-    let options = mechnet::AnalyzeOptions { vehicles: args.vehicles.clone(), responses, grid, white_road };
+    let options = mechnet::AnalyzeOptions {
+        vehicles: args.vehicles.clone(),
+        responses,
+        grid,
+        white_road,
+        state_space: args.state_space,
+    };
     let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {
         let svg = mechnet_plot::bode_svg(&report.vehicles).map_err(|e| {
@@ -441,6 +541,11 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     let width = report.networks.iter().map(|n| n.name.len()).max().unwrap_or(0);
     for n in &report.networks {
         out.push_str(&format!("  {:width$}  {}\n", n.name, verdict_text(&n.verdict)));
+    }
+    if args.vehicles.is_empty() && !module.vehicles.is_empty() {
+        let names: Vec<String> =
+            module.vehicles.iter().map(|v| format!("{} ({})", v.vehicle.name, v.vehicle.model.keyword())).collect();
+        out.push_str(&format!("\nvehicles: {}\n  analyse one with --vehicle NAME (repeatable)\n", names.join(", ")));
     }
     for v in &report.vehicles {
         out.push_str(&format!("\nvehicle {}: {}, {} states, {}\n", v.name, v.model, v.states, v.stability));
@@ -500,6 +605,8 @@ fn duration(flag: &str, text: &str) -> Result<f64, Failure> {
 }
 
 fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
+    distinct("--vehicle", &args.vehicles)?;
+    distinct("--output", &args.outputs)?;
     let source = read_source(&args.file)?;
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
     let module = compile_source(&args.file, &source, options)?;

@@ -495,3 +495,85 @@ fn a_null_settling_time_says_why() {
         }
     }
 }
+
+#[test]
+fn list_names_what_a_file_declares_by_kind() {
+    let v: serde_json::Value = serde_json::from_str(&stdout(&["list", "networks/fsae.mnet", "--json"])).unwrap();
+    assert_eq!(v["schema"], "mechnet/1");
+    let k = &v["parameters"][0];
+    assert_eq!((k["name"].as_str(), k["value"].as_f64(), k["unit"].as_str()), (Some("k"), Some(24000.0), Some("N/m")));
+    assert_eq!(k["bounds"], serde_json::json!([20000.0, 28000.0]));
+    let names = |key: &str| -> Vec<String> {
+        v[key].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap().to_owned()).collect()
+    };
+    assert_eq!(names("networks"), ["base", "parallel", "series", "layered", "bridge"]);
+    assert_eq!(v["networks"][4]["form"], "netlist");
+    assert_eq!(v["networks"][3]["elements"], 6);
+    assert!(names("vehicles").contains(&"base_roll".to_owned()));
+    let roll = v["vehicles"].as_array().unwrap().iter().find(|e| e["name"] == "base_roll").unwrap();
+    assert_eq!(roll["model"], "half_car");
+    let road = |name: &str| v["roads"].as_array().unwrap().iter().find(|e| e["name"] == name).unwrap()["kind"].clone();
+    assert_eq!((road("hump"), road("roll_hump"), road("kerb")), ("step".into(), "sides".into(), "table".into()));
+    // The same as text, one section a kind; a unitless parameter's dimension comes from its use.
+    let text = stdout(&["list", "networks/fsae.mnet"]);
+    for line in ["parameters", "  k   24000 N/m  in 20000 N/m .. 28000 N/m", "  bridge    netlist, 5 elements", "roads"]
+    {
+        assert!(text.lines().any(|l| l == line), "no line `{line}` in\n{text}");
+    }
+    let studies = stdout(&["list", "networks/paper/quarter.mnet", "--json"]);
+    let studies: serde_json::Value = serde_json::from_str(&studies).unwrap();
+    assert!(studies["studies"].as_array().unwrap().iter().all(|s| s["kind"] == "optimize"));
+    assert!(!studies["studies"].as_array().unwrap().is_empty());
+    // A file with errors is bad input, as for compile.
+    let out = mechnet().args(["list", "-"]).write_stdin("# nothing\n").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error[empty]"));
+}
+
+#[test]
+fn analyze_without_a_vehicle_names_the_vehicles() {
+    let text = stdout(&["analyze", "networks/fsae.mnet"]);
+    assert!(text.contains("vehicles: base_quarter (quarter_car), parallel_quarter (quarter_car),"), "{text}");
+    assert!(text.contains("--vehicle NAME"));
+    let one = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "1"]);
+    assert!(!one.contains("analyse one with"));
+}
+
+#[test]
+fn state_space_is_in_the_json_with_its_names() {
+    let args = ["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "1", "--json"];
+    let v: serde_json::Value = serde_json::from_str(&stdout(&[&args[..], &["--state-space"]].concat())).unwrap();
+    let ss = &v["vehicles"][0]["state_space"];
+    assert_eq!(ss["states"], serde_json::json!(["zs", "zu", "zs_dot", "zu_dot"]));
+    assert_eq!(ss["inputs"], serde_json::json!(["zr", "fs"]));
+    assert_eq!(ss["outputs"][0], "zs");
+    // Hand-derived rows of A: body (63 kg) on k = 24 kN/m, c = 1200 N*s/m; wheel (12 kg) on the
+    // strut and the 70 kN/m tyre.
+    let a = |i: usize, j: usize| ss["a"][i][j].as_f64().unwrap();
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * y.abs();
+    assert!(close(a(2, 0), -24000.0 / 63.0) && close(a(2, 2), -1200.0 / 63.0));
+    assert!(close(a(3, 1), -(24000.0 + 70000.0) / 12.0) && close(a(3, 2), 100.0));
+    for (m, rows, cols) in [("a", 4, 4), ("b", 4, 2), ("c", 6, 4), ("d", 6, 2), ("d_dot", 6, 2)] {
+        let x = ss[m].as_array().unwrap();
+        assert!(x.len() == rows && x.iter().all(|r| r.as_array().unwrap().len() == cols), "{m}");
+    }
+    let without: serde_json::Value = serde_json::from_str(&stdout(&args)).unwrap();
+    assert!(without["vehicles"][0].get("state_space").is_none());
+}
+
+#[test]
+fn flags_that_would_be_ignored_or_repeated_are_refused() {
+    let run = |args: &[&str]| mechnet().args(args).output().unwrap();
+    let histories =
+        run(&["simulate", "networks/fsae.mnet", "--vehicle", "base_quarter", "--road", "hump", "--histories"]);
+    assert_eq!(histories.status.code(), Some(2), "--histories needs --json");
+    assert!(String::from_utf8_lossy(&histories.stderr).contains("--json"));
+    for args in [
+        &["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--vehicle", "base_quarter"][..],
+        &["simulate", "networks/fsae.mnet", "--vehicle", "base_quarter", "--vehicle", "base_quarter", "--road", "hump"],
+    ] {
+        let out = run(args);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--vehicle base_quarter is given twice"));
+    }
+}

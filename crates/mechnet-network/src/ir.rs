@@ -209,6 +209,16 @@ pub enum Form {
     Netlist,
 }
 
+impl Form {
+    /// `expression` or `netlist`, as reports name it.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Form::Expression => "expression",
+            Form::Netlist => "netlist",
+        }
+    }
+}
+
 /// A two-terminal network of elements.
 ///
 /// Invariants after [`crate::lower`]: `top ≠ bottom`; the graph is connected; no element
@@ -318,6 +328,17 @@ pub enum RoadProfile {
 }
 
 impl RoadProfile {
+    /// What kind of profile: `flat`, `step`, `bump`, `table` or `random`.
+    pub fn keyword(&self) -> &'static str {
+        match self {
+            RoadProfile::Flat => "flat",
+            RoadProfile::Step { .. } => "step",
+            RoadProfile::Bump { .. } => "bump",
+            RoadProfile::Table { .. } => "table",
+            RoadProfile::Random { .. } => "random",
+        }
+    }
+
     /// The displacement at time `t`; at a step's time, the value just after it.
     pub fn height_at(&self, t: f64) -> f64 {
         match *self {

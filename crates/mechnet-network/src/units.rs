@@ -207,15 +207,26 @@ pub fn resolve_quantity(q: &Quantity) -> Result<(BigRational, Option<Dimension>)
     }
 }
 
+impl Dimension {
+    /// The SI unit engineers write for it: `N/m`, `N*s/m`, `N`, else the base units
+    /// (`kg*m^2`); empty for a pure number.
+    pub fn si_unit(self) -> String {
+        match self {
+            Dimension::NONE => String::new(),
+            Dimension::STIFFNESS => "N/m".into(),
+            Dimension::DAMPING => "N*s/m".into(),
+            Dimension::FORCE => "N".into(),
+            d => d.to_string(),
+        }
+    }
+}
+
 /// Formats an SI value in a dimension's SI unit, e.g. `24000 N/m`.
 pub fn format_si(value: &BigRational, dim: Option<Dimension>) -> String {
     let v = crate::display_rational(value);
-    match dim {
-        None | Some(Dimension::NONE) => v,
-        Some(Dimension::STIFFNESS) => format!("{v} N/m"),
-        Some(Dimension::DAMPING) => format!("{v} N*s/m"),
-        Some(Dimension::FORCE) => format!("{v} N"),
-        Some(d) => format!("{v} {d}"),
+    match dim.map(Dimension::si_unit) {
+        Some(unit) if !unit.is_empty() => format!("{v} {unit}"),
+        _ => v,
     }
 }
 

@@ -8,7 +8,7 @@ use mechnet_eval::{
 use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
-use crate::{CompiledVehicle, Module};
+use crate::{CompiledVehicle, Module, StateSpace};
 
 /// Frequencies to evaluate responses at, in Hz.
 #[derive(Clone, Debug, PartialEq)]
@@ -65,6 +65,48 @@ pub struct AnalyzeOptions {
     pub grid: FrequencyGrid,
     /// `(κ, V)`: compute the white-road indices for roughness κ (m³/cycle) at speed V (m/s).
     pub white_road: Option<(f64, f64)>,
+    /// Include each vehicle's state-space matrices in its report.
+    pub state_space: bool,
+}
+
+/// A vehicle's minimal state-space model ẋ = A x + B u, y = C x + D u + D₁ u̇, with the
+/// names of its states, inputs and outputs; matrices as rows.
+#[derive(Clone, Debug, Serialize)]
+pub struct StateSpaceReport {
+    /// State names (the rows and columns of A).
+    pub states: Vec<String>,
+    /// Input names (the columns of B, D and D₁).
+    pub inputs: Vec<String>,
+    /// Output names (the rows of C, D and D₁).
+    pub outputs: Vec<String>,
+    /// n × n.
+    pub a: Vec<Vec<f64>>,
+    /// n × m.
+    pub b: Vec<Vec<f64>>,
+    /// p × n.
+    pub c: Vec<Vec<f64>>,
+    /// p × m.
+    pub d: Vec<Vec<f64>>,
+    /// p × m, the feedthrough of input rates: nonzero only when an output follows an
+    /// input's rate (an acceleration, with tyre damping and an inerter-like strut).
+    pub d_dot: Vec<Vec<f64>>,
+}
+
+impl StateSpaceReport {
+    /// The model's matrices and signal names.
+    pub fn new(ss: &StateSpace) -> StateSpaceReport {
+        let rows = |m: &crate::Matrix| (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect();
+        StateSpaceReport {
+            states: ss.states.clone(),
+            inputs: ss.inputs.clone(),
+            outputs: ss.outputs.clone(),
+            a: rows(&ss.a),
+            b: rows(&ss.b),
+            c: rows(&ss.c),
+            d: rows(&ss.d),
+            d_dot: rows(&ss.d_dot),
+        }
+    }
 }
 
 /// Performance indices under a white-noise road velocity (Smith & Wang 2004 scaling; see
@@ -215,6 +257,9 @@ pub struct VehicleReport {
     /// White-road indices, when asked for.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub indices: Option<Indices>,
+    /// The state-space matrices, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub state_space: Option<StateSpaceReport>,
 }
 
 /// The default responses of a model.
@@ -290,6 +335,7 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
             stability_detail: detail,
             responses,
             indices,
+            state_space: options.state_space.then(|| StateSpaceReport::new(ss)),
         });
     }
     Ok(AnalyzeReport { networks, vehicles })

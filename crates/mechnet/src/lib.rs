@@ -15,14 +15,17 @@
 //! and chooses exit codes.
 
 mod analysis;
+mod listing;
 mod optimization;
 mod render;
 pub mod report;
 mod simulation;
 
 pub use analysis::{
-    AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, VehicleReport, analyze, default_responses,
+    AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, StateSpaceReport, VehicleReport, analyze,
+    default_responses,
 };
+pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list};
 pub use mechnet_algebra as algebra;
 pub use mechnet_eval as eval;
 pub use mechnet_network::{
@@ -240,9 +243,8 @@ pub(crate) fn reduce_networks(
     (done, diagnostics)
 }
 
-/// Parses, resolves and reduces a whole source file. On failure, returns every diagnostic
-/// found (syntax errors and resolution errors alike), in source order.
-pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
+/// The file parsed and lowered, with every diagnostic of both stages (an empty file is one).
+pub(crate) fn parse_and_lower(source: &str, options: &CompileOptions) -> (Lowered, Vec<Diagnostic>) {
     let parsed = mechnet_syntax::parse(source);
     let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides, &options.files);
     let mut diagnostics = parsed.diagnostics;
@@ -254,6 +256,13 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
         );
     }
     diagnostics.extend(semantic);
+    (lowered, diagnostics)
+}
+
+/// Parses, resolves and reduces a whole source file. On failure, returns every diagnostic
+/// found (syntax errors and resolution errors alike), in source order.
+pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
+    let (lowered, mut diagnostics) = parse_and_lower(source, options);
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
     // Networks asked for, and the struts of every vehicle.

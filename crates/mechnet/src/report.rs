@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::{CompiledNetwork, Form, Module};
+use crate::{CompiledNetwork, Module};
 
 /// `{"networks": [...]}`, the output of `mechnet compile --json`.
 #[derive(Clone, Debug, Serialize)]
@@ -60,10 +60,7 @@ impl NetworkReport {
         NetworkReport {
             name: n.network.name.clone(),
             kind: n.reduction.structure.as_str(),
-            form: match n.network.form {
-                Form::Expression => "expression",
-                Form::Netlist => "netlist",
-            },
+            form: n.network.form.keyword(),
             elements: n.network.element_count(),
             admittance: AdmittanceReport {
                 num,
