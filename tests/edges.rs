@@ -101,6 +101,8 @@ fn models_beyond_f64_are_refused_not_looped_on_or_printed_wrong() {
 fn a_huge_inertance_is_not_called_negative() {
     let src = quarter("spring(24 kN/m) | damper(1000 N*s/m) | inerter(1e300 kg)", "");
     let d = mechnet::compile(&src, &CompileOptions::default()).expect_err("refused");
+    // Beside the `implausible` warning, the error.
+    let d: Vec<_> = d.into_iter().filter(|d| d.is_error()).collect();
     assert_eq!(d[0].code, Code::Numeric, "{}", d[0]);
     assert!(d[0].message.contains("regular") && !d[0].message.contains("negative"), "{}", d[0]);
 }

@@ -136,7 +136,7 @@ fn a_parameter_without_a_unit_has_the_dimension_of_its_first_use() {
         compile(src, &CompileOptions { overrides, ..CompileOptions::default() })
     };
     for wrong in ["5kg", "5 lbf*s/in"] {
-        let d = set(wrong).err().unwrap_or_default();
+        let d: Vec<_> = set(wrong).err().unwrap_or_default().into_iter().filter(|d| d.is_error()).collect();
         assert!(d.len() == 1 && d[0].code == Code::BadOverride, "{wrong}: {d:?}");
         assert!(d[0].message.contains("stiffness"), "{}", d[0].message);
     }
@@ -157,4 +157,20 @@ fn an_empty_file_is_an_error_and_a_byte_order_mark_is_skipped() {
     let d = errors_of(bad);
     assert_eq!(d[0].code, Code::UndefinedName);
     assert_eq!(d[0].span().unwrap().start as usize, bad.find('q').unwrap());
+}
+
+#[test]
+fn implausible_values_compile_with_warnings() {
+    let m = compile("param k = 24\nnetwork a = spring(k) | spring(k) | inerter(200000)\n", &CompileOptions::default())
+        .unwrap();
+    let codes: Vec<(Code, mechnet::Severity)> = m.warnings.iter().map(|d| (d.code, d.severity)).collect();
+    // One warning for the parameter (not one per use), one for the inerter.
+    assert_eq!(codes, [(Code::Implausible, mechnet::Severity::Warning); 2], "{:?}", m.warnings);
+    for fine in ["spring(1 kN/m)", "spring(1e9 N/m)", "spring(0) | spring(2 kN/m)", "inerter(1 g)", "inerter(100000)"] {
+        let m = compile(&format!("network a = {fine}\n"), &CompileOptions::default()).unwrap();
+        assert!(m.warnings.is_empty(), "{fine}: {:?}", m.warnings);
+    }
+    // With an error as well, warnings are reported alongside it.
+    let d = errors_of("param k = 24\nnetwork a = spring(k) | damper(q)\n");
+    assert_eq!(d.iter().map(|d| d.is_error()).collect::<Vec<_>>(), [false, true]);
 }

@@ -99,7 +99,8 @@ fn renamed(module: &Module, vehicle: &str, road: &str, outputs: &[&str], name: &
 
 fn merge(parts: Vec<SimulationReport>) -> SimulationReport {
     let t = parts[0].t.clone();
-    SimulationReport { simulations: parts.into_iter().flat_map(|p| p.simulations).collect(), t }
+    let warnings = parts.iter().flat_map(|p| p.warnings.clone()).collect();
+    SimulationReport { simulations: parts.into_iter().flat_map(|p| p.simulations).collect(), t, warnings }
 }
 
 /// Four significant digits.

@@ -17,6 +17,9 @@ use mechnet::{CompileOptions, CompiledNetwork, Override};
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// `--deny warnings`: treat warnings (implausible values) as errors, exit 2.
+    #[arg(long, global = true, value_name = "warnings", value_parser = ["warnings"])]
+    deny: Option<String>,
 }
 
 #[derive(Subcommand)]
@@ -251,8 +254,12 @@ impl Errors {
     }
 }
 
+/// Whether `--deny warnings` was given; set once, at start.
+static DENY_WARNINGS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    DENY_WARNINGS.get_or_init(|| cli.deny.is_some());
     let json = match &cli.command {
         Command::Compile(args) => args.json,
         Command::Analyze(args) => args.json,
@@ -333,7 +340,21 @@ fn rendered(d: mechnet::Diagnostic, path: &Path, source: &str) -> Failure {
 /// relative to the source's directory).
 fn compile_source(path: &Path, source: &str, options: CompileOptions) -> Result<mechnet::Module, Failure> {
     let options = with_files(path, source, options)?;
-    mechnet::compile(source, &options).map_err(|d| Failure::at(d, path, source))
+    let module = mechnet::compile(source, &options).map_err(|d| Failure::at(d, path, source))?;
+    warn(&module.warnings, path, source)?;
+    Ok(module)
+}
+
+/// Prints warnings on standard error, or, with `--deny warnings`, fails with them as errors.
+fn warn(warnings: &[mechnet::Diagnostic], path: &Path, source: &str) -> Result<(), Failure> {
+    if warnings.is_empty() {
+        return Ok(());
+    }
+    if DENY_WARNINGS.get().copied().unwrap_or(false) {
+        return Err(Failure::at(warnings.iter().cloned().map(mechnet::Diagnostic::denied).collect(), path, source));
+    }
+    io::write_stderr(&Errors::at(warnings.to_vec(), path, source).text());
+    Ok(())
 }
 
 /// `options` with the text of every file the source names, read relative to its directory.
@@ -619,6 +640,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         histories: args.histories || args.csv.is_some() || args.plot.is_some(),
     };
     let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
+    warn(&report.warnings, &args.file, &source)?;
     if let Some(path) = &args.plot {
         let svg = mechnet_plot::time_svg(&report)
             .map_err(|e| Failure::request(format!("--plot: {e}"), "choose outputs with something to draw"))?;
@@ -786,6 +808,7 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
         mechnet::OptimizeError::Diagnostics(d) => Failure::at(d, &args.file, &source),
         mechnet::OptimizeError::Request(d) => Failure::at(vec![d], &args.file, &source),
     })?;
+    warn(&report.warnings, &args.file, &source)?;
     let out = if args.json {
         serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
     } else {

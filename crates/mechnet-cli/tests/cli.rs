@@ -577,3 +577,34 @@ fn flags_that_would_be_ignored_or_repeated_are_refused() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("--vehicle base_quarter is given twice"));
     }
 }
+
+#[test]
+fn implausible_values_warn_and_deny_warnings_makes_them_errors() {
+    let src = "param k = 24\nnetwork a = spring(k) | damper(1200)\nvehicle q = quarter_car {\n  sprung_mass = 250000\n  \
+               unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = a\n}\n";
+    let run = |args: &[&str]| mechnet().args(args).write_stdin(src).output().unwrap();
+    let out = run(&["compile", "-"]);
+    assert_eq!(out.status.code(), Some(0), "a warning keeps the exit code");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("warning[implausible]: a stiffness of 24 N/m is implausibly small"), "{err}");
+    assert!(err.contains("did you mean `24 kN/m`?"), "{err}");
+    assert!(err.contains("<stdin>:2:20"), "the warning points at the use: {err}");
+    assert!(err.contains("a mass or inertance of 250000 kg is implausibly large"), "{err}");
+    assert!(err.contains("did you mean `250 kg`"), "{err}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("Q(s)"));
+    let denied = run(&["compile", "-", "--deny", "warnings", "--json"]);
+    assert_eq!(denied.status.code(), Some(2));
+    let v: serde_json::Value = serde_json::from_slice(&denied.stdout).unwrap();
+    let d = v["diagnostics"].as_array().unwrap();
+    assert_eq!(d.len(), 2);
+    assert!(d.iter().all(|d| d["severity"] == "error" && d["code"] == "implausible"));
+    // A step too long for the fastest mode warns in simulate.
+    let args = ["simulate", "networks/fsae.mnet", "--vehicle", "base_quarter", "--road", "hump"];
+    let long = mechnet().args([&args[..], &["--dt", "20ms"]].concat()).output().unwrap();
+    assert_eq!(long.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&long.stderr).contains("fastest mode (0.0770 s, 12.994 Hz)"));
+    let fine = mechnet().args(args).output().unwrap();
+    assert!(fine.stderr.is_empty(), "{}", String::from_utf8_lossy(&fine.stderr));
+    let denied = mechnet().args([&args[..], &["--dt", "20ms", "--deny", "warnings"]].concat()).output().unwrap();
+    assert_eq!(denied.status.code(), Some(2));
+}

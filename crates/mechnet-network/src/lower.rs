@@ -106,6 +106,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         lowered: HashMap::new(),
         uses: Vec::new(),
         unit_overrides: Vec::new(),
+        warned: std::collections::HashSet::new(),
     };
     l.declare();
     l.apply_overrides(overrides);
@@ -194,6 +195,8 @@ struct Lowerer<'a> {
     /// `--set` values with a unit for parameters declared without one, checked once the
     /// parameter's dimension is known.
     unit_overrides: Vec<(usize, Dimension, String)>,
+    /// Where an `implausible` warning was given (a parameter's declaration, or a value).
+    warned: std::collections::HashSet<Span>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -848,8 +851,59 @@ impl<'a> Lowerer<'a> {
             self.diags.push(diag);
             return None;
         }
+        self.plausibility(&si, need, value.span(), declared.map(|(span, _)| span));
         Some(Element { kind: kind.into(), value: element_value, span: value.span() })
     }
+
+    /// Warns about a value that is legal but implausible for a vehicle — most often a number
+    /// written without its unit (`spring(24)` is 24 N/m) — once per declared parameter.
+    fn plausibility(&mut self, si: &BigRational, need: Dimension, at: Span, declared: Option<Span>) {
+        let Some(&(_, lo, hi, what)) = PLAUSIBLE.iter().find(|(d, ..)| *d == need) else {
+            return;
+        };
+        let v = num_traits::ToPrimitive::to_f64(si).unwrap_or(0.0);
+        if v == 0.0 || (lo..=hi).contains(&v) || !self.warned.insert(declared.unwrap_or(at)) {
+            return;
+        }
+        let unit = need.si_unit();
+        let number = mechnet_algebra::display::f64_number;
+        let (side, help) = if v < lo {
+            let meant = if need == Dimension::MASS {
+                String::new()
+            } else {
+                format!("; did you mean `{} k{unit}`?", number(v))
+            };
+            ("small", format!("a number without a unit is in SI units ({unit}){meant}"))
+        } else {
+            ("large", format!("check the unit: did you mean `{} {unit}`, a thousandth of it?", number(v / 1000.0)))
+        };
+        let mut d = Diagnostic::new(
+            Code::Implausible,
+            format!(
+                "a {what} of {} is implausibly {side} for a vehicle (expected {} .. {})",
+                display_si(v, &unit),
+                display_si(lo, &unit),
+                display_si(hi, &unit)
+            ),
+            at,
+            "here",
+        )
+        .with_help(help)
+        .warning();
+        if let Some(span) = declared {
+            d = d.with_label(span, "declared here");
+        }
+        self.diags.push(d);
+    }
+}
+
+/// Values plausible for a vehicle, by dimension, in SI: outside, a value is legal but is
+/// warned about (`implausible`).
+const PLAUSIBLE: &[(Dimension, f64, f64, &str)] =
+    &[(Dimension::STIFFNESS, 1e3, 1e9, "stiffness"), (Dimension::MASS, 1e-3, 1e5, "mass or inertance")];
+
+fn display_si(v: f64, unit: &str) -> String {
+    format!("{} {unit}", mechnet_algebra::display::f64_number(v))
 }
 
 /// What a vehicle field holds.
@@ -1482,6 +1536,7 @@ impl Lowerer<'_> {
             );
             return None;
         }
+        self.plausibility(&value, need, f.value.span(), declared);
         Some(value)
     }
 

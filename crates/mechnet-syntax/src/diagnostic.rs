@@ -52,6 +52,30 @@ pub enum Code {
     NotStable,
     /// A file that declares nothing (empty, or only comments).
     Empty,
+    /// A warning: a value that is legal but implausible for a vehicle (a stiffness of
+    /// 24 N/m, a time step longer than the fastest mode allows).
+    Implausible,
+}
+
+/// Whether a diagnostic stops the run.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// The input is wrong: nothing is computed from it.
+    #[default]
+    Error,
+    /// Probably a mistake, but the run goes on (`--deny warnings` makes it an error).
+    Warning,
+}
+
+impl Severity {
+    /// `error` or `warning`, as printed.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        }
+    }
 }
 
 impl Code {
@@ -78,6 +102,7 @@ impl Code {
             Code::Numeric => "numeric",
             Code::NotStable => "not-stable",
             Code::Empty => "empty",
+            Code::Implausible => "implausible",
         }
     }
 }
@@ -85,7 +110,7 @@ impl Code {
 /// `error[code]: message`, then the help on its own line: the diagnostic without its source.
 impl std::fmt::Display for Diagnostic {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "error[{}]: {}", self.code.as_str(), self.message)?;
+        write!(f, "{}[{}]: {}", self.severity.as_str(), self.code.as_str(), self.message)?;
         if let Some(help) = &self.help {
             write!(f, "\n  = help: {help}")?;
         }
@@ -102,9 +127,11 @@ pub struct Label {
     pub message: String,
 }
 
-/// One error, with where it is and what to do about it.
+/// One error or warning, with where it is and what to do about it.
 #[derive(Clone, PartialEq, Eq, Debug, Serialize)]
 pub struct Diagnostic {
+    /// Whether it stops the run.
+    pub severity: Severity,
     /// The kind of problem.
     pub code: Code,
     /// One sentence saying what is wrong.
@@ -119,12 +146,35 @@ pub struct Diagnostic {
 impl Diagnostic {
     /// A diagnostic whose primary label is `span` with `label`.
     pub fn new(code: Code, message: impl Into<String>, span: Span, label: impl Into<String>) -> Diagnostic {
-        Diagnostic { code, message: message.into(), labels: vec![Label { span, message: label.into() }], help: None }
+        Diagnostic {
+            severity: Severity::Error,
+            code,
+            message: message.into(),
+            labels: vec![Label { span, message: label.into() }],
+            help: None,
+        }
     }
 
     /// A diagnostic with no source location.
     pub fn unlocated(code: Code, message: impl Into<String>) -> Diagnostic {
-        Diagnostic { code, message: message.into(), labels: Vec::new(), help: None }
+        Diagnostic { severity: Severity::Error, code, message: message.into(), labels: Vec::new(), help: None }
+    }
+
+    /// The same diagnostic as a warning.
+    pub fn warning(mut self) -> Diagnostic {
+        self.severity = Severity::Warning;
+        self
+    }
+
+    /// The same diagnostic as an error (what `--deny warnings` does to a warning).
+    pub fn denied(mut self) -> Diagnostic {
+        self.severity = Severity::Error;
+        self
+    }
+
+    /// Whether it is an error.
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
     }
 
     /// Adds a related location.

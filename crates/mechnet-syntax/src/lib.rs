@@ -10,7 +10,7 @@ pub mod limits;
 mod parser;
 mod span;
 
-pub use diagnostic::{Code, Diagnostic, Label};
+pub use diagnostic::{Code, Diagnostic, Label, Severity};
 pub use parser::{Parsed, parse, parse_quantity};
 pub use span::Span;
 

@@ -34,7 +34,7 @@ pub use mechnet_network::{
     SymbolicAdmittance, Variable, Vehicle, VehicleModel, lower, reduce, units,
 };
 pub use mechnet_optimize as optimizer;
-pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Span, ast, limits, parse};
+pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Severity, Span, ast, limits, parse};
 pub use mechnet_vehicle::{StateSpace, build as build_vehicle, output_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
@@ -129,6 +129,9 @@ pub struct Module {
     pub roads: Vec<Road>,
     /// Every optimisation study, in source order.
     pub studies: Vec<Study>,
+    /// Warnings (`implausible` values), in source order: the module compiled, but these
+    /// are probably mistakes.
+    pub warnings: Vec<Diagnostic>,
 }
 
 impl Module {
@@ -300,13 +303,15 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             diagnostics.extend(optimization::check_study(study, v, &lowered.roads));
         }
     }
-    if diagnostics.is_empty() {
+    diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
+    if !diagnostics.iter().any(Diagnostic::is_error) {
         Ok(Module {
             parameters: lowered.parameters,
             networks,
             vehicles,
             roads: lowered.roads,
             studies: lowered.studies,
+            warnings: diagnostics,
         })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));

@@ -72,7 +72,7 @@ pub struct ListedKind {
 /// is reduced and no vehicle model built, so listing a large file is quick.
 pub fn list(source: &str, options: &CompileOptions) -> Result<Listing, Vec<Diagnostic>> {
     let (lowered, mut diagnostics) = crate::parse_and_lower(source, options);
-    if !diagnostics.is_empty() {
+    if diagnostics.iter().any(Diagnostic::is_error) {
         mechnet_syntax::limits::cap_diagnostics(&mut diagnostics);
         return Err(diagnostics);
     }

@@ -29,6 +29,9 @@ pub struct OptimizeReport {
     /// Why each study that could not run failed, located at the study; the others still ran.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub errors: Vec<Diagnostic>,
+    /// The file's warnings ([`crate::Module::warnings`]); printed, not in the JSON.
+    #[serde(skip)]
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// What one study found.
@@ -341,7 +344,7 @@ impl<'a> Model<'a> {
         let mut overrides = self.options.overrides.clone();
         overrides.extend(self.names.iter().zip(x).map(|(n, v)| Override { name: n.clone(), value: format!("{v}") }));
         let (lowered, diagnostics) = mechnet_network::lower(&self.tree, &overrides, &self.options.files);
-        if let Some(d) = diagnostics.first() {
+        if let Some(d) = diagnostics.iter().find(|d| d.is_error()) {
             return Err(d.message.clone());
         }
         let vehicle = lowered.vehicles.iter().find(|v| v.name == self.study.vehicle).ok_or("the vehicle is gone")?;
@@ -403,7 +406,7 @@ pub fn optimize(
             Err(d) => errors.push(d),
         }
     }
-    Ok(OptimizeReport { studies, errors })
+    Ok(OptimizeReport { studies, errors, warnings: module.warnings.clone() })
 }
 
 /// Why optimisation could not run.

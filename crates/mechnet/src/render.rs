@@ -34,8 +34,9 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
             let label = if i == 0 { Label::primary((), range) } else { Label::secondary((), range) };
             labels.push(label.with_message(escape_controls(&l.message)));
         }
+        let report = if d.is_error() { Report::error() } else { Report::warning() };
         let mut report =
-            Report::error().with_code(d.code.as_str()).with_message(escape_controls(&d.message)).with_labels(labels);
+            report.with_code(d.code.as_str()).with_message(escape_controls(&d.message)).with_labels(labels);
         if d.labels.is_empty() {
             report = report.with_notes(vec![format!("in {name}")]);
         }
@@ -44,7 +45,12 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
         }
         match term::emit_into_string(&config, &file, &report) {
             Ok(text) => out.push_str(&text),
-            Err(_) => out.push_str(&format!("error[{}]: {}\n", d.code.as_str(), escape_controls(&d.message))),
+            Err(_) => out.push_str(&format!(
+                "{}[{}]: {}\n",
+                d.severity.as_str(),
+                d.code.as_str(),
+                escape_controls(&d.message)
+            )),
         }
     }
     out
@@ -54,7 +60,7 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
 /// (columns count characters), so that programs need not parse text or count bytes.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct LocatedDiagnostic {
-    /// `"error"`.
+    /// `"error"` or `"warning"`.
     pub severity: &'static str,
     /// The stable kebab-case code (docs/diagnostics.md).
     pub code: &'static str,
@@ -83,7 +89,7 @@ impl LocatedDiagnostic {
             None => (None, None),
         };
         LocatedDiagnostic {
-            severity: "error",
+            severity: d.severity.as_str(),
             code: d.code.as_str(),
             message: d.message.clone(),
             file: file.map(str::to_owned),

@@ -32,6 +32,10 @@ pub struct SimulationReport {
     /// Sample times, s (shared by every simulation; empty unless histories were asked for).
     #[serde(skip)]
     pub t: Vec<f64>,
+    /// Warnings: a step too long for a vehicle's fastest mode (the samples are exact, but
+    /// peaks between them are missed). Printed, not in the JSON.
+    #[serde(skip)]
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// One vehicle over the road.
@@ -121,6 +125,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
     let breaks = breaks(road);
     let mut simulations = Vec::new();
     let mut t = Vec::new();
+    let mut warnings = Vec::new();
     for name in &options.vehicles {
         let v = module.vehicle(name).ok_or_else(|| {
             crate::not_declared(("vehicle", "vehicles"), name, module.vehicles.iter().map(|v| v.vehicle.name.as_str()))
@@ -137,7 +142,8 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
             })?);
         }
         road_fits(v, road)?;
-        let (exact, _) = crate::analysis::certify(v)?;
+        let (exact, poles) = crate::analysis::certify(v)?;
+        warnings.extend(step_warning(v, &poles, options.dt));
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
         let settles =
             (exact.stability == mechnet_eval::Stability::Stable).then(|| settles_to(v, road, options.until)).flatten();
@@ -155,5 +161,30 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
         t = sim.t;
         simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
     }
-    Ok(SimulationReport { simulations, t })
+    Ok(SimulationReport { simulations, t, warnings })
+}
+
+/// A warning when `dt` is longer than a tenth of the period of the vehicle's fastest
+/// oscillating mode: the discretisation is exact, but samples that far apart miss peaks.
+fn step_warning(v: &CompiledVehicle, poles: &[mechnet_eval::Pole], dt: f64) -> Option<Diagnostic> {
+    let fastest = poles.iter().filter(|p| p.im != 0.0).map(|p| p.re.hypot(p.im)).fold(0.0, f64::max);
+    let period = 2.0 * std::f64::consts::PI / fastest;
+    (fastest > 0.0 && dt > period / 10.0).then(|| {
+        Diagnostic::new(
+            Code::Implausible,
+            format!(
+                "the step {dt} s is longer than a tenth of the period of vehicle `{}`'s fastest mode ({:.4} s, {:.3} Hz)",
+                v.vehicle.name,
+                period,
+                1.0 / period
+            ),
+            v.vehicle.span,
+            "this vehicle",
+        )
+        .with_help(format!(
+            "the samples are exact, but peaks between them are missed: choose a step of at most {:.2e} s",
+            period / 10.0
+        ))
+        .warning()
+    })
 }
