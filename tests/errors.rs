@@ -174,3 +174,19 @@ fn implausible_values_compile_with_warnings() {
     let d = errors_of("param k = 24\nnetwork a = spring(k) | damper(q)\n");
     assert_eq!(d.iter().map(|d| d.is_error()).collect::<Vec<_>>(), [false, true]);
 }
+
+#[test]
+fn a_bad_set_is_reported_once_and_suggestions_ignore_case_first() {
+    let set = |name: &str, value: &str| CompileOptions {
+        overrides: vec![mechnet::Override { name: name.into(), value: value.into() }],
+        ..CompileOptions::default()
+    };
+    // k2 appears in two networks: one error, naming --set.
+    let src = "param k2 = 24 kN/m\nparam b = 20 kg\nnetwork a = spring(k2)\nnetwork c = spring(k2) | inerter(b)\n";
+    let d = compile(src, &set("k2", "-5")).err().unwrap_or_default();
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!(d[0].labels.iter().any(|l| l.message.contains("--set")), "{d:?}");
+    // `K` means `k`, not `b` (both one edit away).
+    let d = compile("param k = 24 kN/m\nparam b = 20 kg\nnetwork a = spring(k)\n", &set("K", "1")).err().unwrap();
+    assert_eq!(d[0].help.as_deref(), Some("did you mean `k`?"));
+}

@@ -269,3 +269,17 @@ fn an_rsm_bound_where_the_model_does_not_exist_is_named_at_the_variable() {
     // The direct method steps around it.
     assert!(run(&src, Some(mechnet::Method::Direct)).errors.is_empty());
 }
+
+#[test]
+fn contradictory_constraints_under_rsm_are_told_apart_from_coarse_surfaces() {
+    // No point of the box has a wheel peak below 1 mm: the surface's own prediction breaks it.
+    let src = paper("quarter.mnet")
+        .replace("subject_to = peak(zu, hump) in 0.0618 m .. 0.0756 m", "subject_to = peak(zu, hump) <= 0.001 m");
+    let s = study(&src, "qc_rsm");
+    assert!(!s.feasible);
+    assert_eq!(s.constraints[0].predicted_satisfied(), Some(false), "{:?}", s.constraints[0]);
+    // The paper's own study: the surfaces keep the limits where they predict.
+    let s = study(&paper("quarter.mnet"), "qc_rsm");
+    assert_eq!(s.constraints[0].predicted_satisfied(), Some(true));
+    assert_eq!(s.objective.predicted_satisfied(), None, "an objective has no limits");
+}

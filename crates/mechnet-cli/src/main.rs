@@ -873,7 +873,11 @@ fn optimize_text(report: &mechnet::OptimizeReport) -> String {
             out.push_str(if c.satisfied == Some(true) { ", satisfied\n" } else { ", VIOLATED\n" });
         }
         if !s.feasible {
-            out.push_str(if s.rsm.is_some() {
+            let surfaces_infeasible = s.constraints.iter().any(|c| c.predicted_satisfied() == Some(false));
+            out.push_str(if s.rsm.is_some() && surfaces_infeasible {
+                "  even the fitted surfaces find no point within the bounds that satisfies every constraint: \
+                 the constraints may contradict each other there; widen the bounds or the limits\n"
+            } else if s.rsm.is_some() {
                 "  the surface's optimum breaks a constraint of the true model: the quadratic surfaces are \
                  too coarse here; try `--method direct`\n"
             } else {

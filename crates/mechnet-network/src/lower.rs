@@ -63,15 +63,42 @@ enum Entry {
 }
 
 impl Entry {
+    /// What kind of declaration (`None` for one broken by an earlier error).
+    fn kind(self) -> Option<Kind> {
+        match self {
+            Entry::Param(_) => Some(Kind::Parameter),
+            Entry::Network(_) => Some(Kind::Network),
+            Entry::Vehicle(_) => Some(Kind::Vehicle),
+            Entry::Road(_) => Some(Kind::Road),
+            Entry::Study(_) => Some(Kind::Study),
+            Entry::Broken => None,
+        }
+    }
+
     /// What kind of declaration, in words.
     fn word(self) -> &'static str {
+        self.kind().map_or("declaration", Kind::word)
+    }
+}
+
+/// The kinds of declaration a name can have.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Kind {
+    Parameter,
+    Network,
+    Vehicle,
+    Road,
+    Study,
+}
+
+impl Kind {
+    fn word(self) -> &'static str {
         match self {
-            Entry::Param(_) => "parameter",
-            Entry::Network(_) => "network",
-            Entry::Vehicle(_) => "vehicle",
-            Entry::Road(_) => "road",
-            Entry::Study(_) => "study",
-            Entry::Broken => "declaration",
+            Kind::Parameter => "parameter",
+            Kind::Network => "network",
+            Kind::Vehicle => "vehicle",
+            Kind::Road => "road",
+            Kind::Study => "study",
         }
     }
 }
@@ -107,6 +134,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         uses: Vec::new(),
         unit_overrides: Vec::new(),
         warned: std::collections::HashSet::new(),
+        negative: std::collections::HashSet::new(),
     };
     l.declare();
     l.apply_overrides(overrides);
@@ -197,6 +225,8 @@ struct Lowerer<'a> {
     unit_overrides: Vec<(usize, Dimension, String)>,
     /// Where an `implausible` warning was given (a parameter's declaration, or a value).
     warned: std::collections::HashSet<Span>,
+    /// Parameters (by declaration) already reported as negative element values.
+    negative: std::collections::HashSet<Span>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -713,52 +743,18 @@ impl<'a> Lowerer<'a> {
                     }
                     None => *ok = false, // failed or in a cycle: reported already
                 },
-                Some((Entry::Param(_), _)) => {
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::WrongKind,
-                            format!("`{}` is a parameter, not a network", id.name),
-                            id.span,
-                            "a parameter",
-                        )
-                        .with_help(format!(
-                            "use it inside an element: `spring({0})`, `damper({0})` or `inerter({0})`",
-                            id.name
-                        )),
-                    );
-                    *ok = false;
-                }
-                Some((Entry::Broken, _)) => *ok = false,
-                Some((Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_), _)) => {
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::WrongKind,
-                            format!("`{}` is a vehicle, not a network", id.name),
-                            id.span,
-                            "a vehicle",
-                        )
-                        .with_help("a network is made of elements and other networks"),
-                    );
-                    *ok = false;
-                }
-                None => {
-                    let networks = self
-                        .file
-                        .items
-                        .iter()
-                        .filter(|i| matches!(i, Item::Network(_)))
-                        .map(|i| i.name().name.as_str());
-                    let help = suggest(&id.name, networks, || {
-                        format!("declare it with `network {} = …`, or use an element such as `spring(…)`", id.name)
-                    });
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::UndefinedName,
-                            format!("no network named `{}`", id.name),
-                            id.span,
-                            "not declared",
-                        )
-                        .with_help(help),
+                _ => {
+                    self.misnamed(
+                        id,
+                        Kind::Network,
+                        format!("declare it with `network {} = …`, or use an element such as `spring(…)`", id.name),
+                        |kind| match kind {
+                            Kind::Parameter => format!(
+                                "use it inside an element: `spring({0})`, `damper({0})` or `inerter({0})`",
+                                id.name
+                            ),
+                            _ => "a network is made of elements and other networks".into(),
+                        },
                     );
                     *ok = false;
                 }
@@ -780,27 +776,18 @@ impl<'a> Lowerer<'a> {
                     let p = &self.params[i];
                     (ElementValue::Param(i), p.value.clone(), dim, Some((p.span, p.name.clone())))
                 }
-                Some((Entry::Broken, _)) => return None,
-                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_)), _)) => {
-                    let what = entry.word();
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::WrongKind,
-                            format!("`{}` is a {what}, not a parameter", id.name),
-                            id.span,
-                            "a network",
-                        )
-                        .with_help(format!(
-                            "an element takes a parameter or a value; to use the network, write `{}` alone",
-                            id.name
-                        )),
-                    );
-                    return None;
-                }
-                None => {
-                    self.undefined_parameter(
+                _ => {
+                    self.misnamed(
                         id,
+                        Kind::Parameter,
                         format!("declare it with `param {} = …`, or write a value such as `24 kN/m`", id.name),
+                        |kind| match kind {
+                            Kind::Network => format!(
+                                "an element takes a parameter or a value; to use the network, write `{}` alone",
+                                id.name
+                            ),
+                            _ => "an element takes a parameter or a value such as `24 kN/m`".into(),
+                        },
                     );
                     return None;
                 }
@@ -822,22 +809,26 @@ impl<'a> Lowerer<'a> {
             if let Some((span, name)) = &declared {
                 diag = diag.with_label(*span, format!("`{name}` declared here"));
             }
-            self.diags.push(diag.with_help(format!(
-                "a spring takes a stiffness (N/m), a damper a damping (N*s/m), an inerter an inertance (kg); did you mean `{}({})`?",
-                match d {
-                    Dimension::STIFFNESS => "spring",
-                    Dimension::DAMPING => "damper",
-                    Dimension::MASS => "inerter",
-                    _ => kind.keyword(),
-                },
-                match value {
+            // The element that takes this dimension, if one does.
+            let meant = AstKind::ALL.into_iter().find(|k| required_dimension(*k) == d).map_or(String::new(), |k| {
+                let shown = match value {
                     Value::Name(id) => id.name.clone(),
                     Value::Literal(q) => q.number.clone() + q.unit.as_ref().map_or("", |_| " …"),
-                }
+                };
+                format!("; did you mean `{}({shown})`?", k.keyword())
+            });
+            self.diags.push(diag.with_help(format!(
+                "a spring takes a stiffness (N/m), a damper a damping (N*s/m), an inerter an inertance (kg){meant}"
             )));
             return None;
         }
         if si.is_negative() {
+            // A negative parameter (often a `--set` value) is reported once, at its first use.
+            if let Some((span, _)) = &declared
+                && !self.negative.insert(*span)
+            {
+                return None;
+            }
             let mut diag = Diagnostic::new(
                 Code::BadValue,
                 format!("a {}'s {} must not be negative", kind.keyword(), quantity_name(kind)),
@@ -845,8 +836,9 @@ impl<'a> Lowerer<'a> {
                 format!("{} here", format_si(&si, Some(need))),
             )
             .with_help("passive elements have positive values (zero leaves the element open); to test a non-passive admittance, write it out");
-            if let Some((span, _)) = declared {
-                diag = diag.with_label(span, "declared here");
+            if let (Some((span, _)), ElementValue::Param(i)) = (declared, &element_value) {
+                let from_set = if self.params[*i].overridden { "; its value is the --set one" } else { "" };
+                diag = diag.with_label(span, format!("declared here{from_set}"));
             }
             self.diags.push(diag);
             return None;
@@ -1182,12 +1174,11 @@ impl Lowerer<'_> {
                     let i = *i;
                     (self.params[i].value.clone(), self.dimension_of_use(i, need, id.span))
                 }
-                Some((Entry::Broken, _)) => return None,
                 _ => {
-                    self.undefined_parameter(
-                        id,
-                        format!("write a value such as `{}`", if need == Dimension::TIME { "1 s" } else { "0.05 m" }),
-                    );
+                    let example = if need == Dimension::TIME { "1 s" } else { "0.05 m" };
+                    self.misnamed(id, Kind::Parameter, format!("write a value such as `{example}`"), |_| {
+                        format!("`{key}` takes a value such as `{example}` or a parameter")
+                    });
                     return None;
                 }
             },
@@ -1272,13 +1263,42 @@ impl Lowerer<'_> {
         }
     }
 
-    /// Reports a name that should be a parameter but is not declared, suggesting a close one.
-    fn undefined_parameter(&mut self, id: &ast::Ident, otherwise: String) {
-        let help = suggest(&id.name, self.params.iter().map(|p| p.name.as_str()), || otherwise);
-        self.diags.push(
-            Diagnostic::new(Code::UndefinedName, format!("no parameter named `{}`", id.name), id.span, "not declared")
-                .with_help(help),
-        );
+    /// Reports `id`, used where a declaration of kind `wanted` is needed: either it is not
+    /// declared (a close name of that kind is suggested, else `undeclared` is the help), or
+    /// it is declared as another kind, which the message names and points at (`instead`
+    /// gives the help for that kind). A name broken by an earlier error is not reported again.
+    fn misnamed(&mut self, id: &ast::Ident, wanted: Kind, undeclared: String, instead: impl Fn(Kind) -> String) {
+        let found = self.names.get(id.name.as_str()).copied();
+        let d = match found.and_then(|(entry, at)| Some((entry.kind()?, at))) {
+            Some((kind, at)) => {
+                let (real, wanted) = (kind.word(), wanted.word());
+                let help = instead(kind);
+                let help = if help.is_empty() { format!("name a {wanted} here") } else { help };
+                Diagnostic::new(
+                    Code::WrongKind,
+                    format!("`{}` is a {real}, not a {wanted}", id.name),
+                    id.span,
+                    format!("a {real}"),
+                )
+                .with_label(at, format!("`{}` is declared as a {real} here", id.name))
+                .with_help(help)
+            }
+            None if found.is_some() => return, // broken: reported already
+            None => {
+                let mut names: Vec<&str> =
+                    self.names.iter().filter(|(_, (e, _))| e.kind() == Some(wanted)).map(|(n, _)| *n).collect();
+                names.sort_unstable();
+                let help = suggest(&id.name, names, || undeclared);
+                Diagnostic::new(
+                    Code::UndefinedName,
+                    format!("no {} named `{}`", wanted.word(), id.name),
+                    id.span,
+                    "not declared",
+                )
+                .with_help(help)
+            }
+        };
+        self.diags.push(d);
     }
 
     fn vehicle(&mut self, v: &ast::Vehicle) -> Option<Vehicle> {
@@ -1352,20 +1372,12 @@ impl Lowerer<'_> {
                                 ok = false; // reported where the network is
                             }
                         }
-                        Some((Entry::Broken, _)) => ok = false,
                         _ => {
-                            let networks = self.lowered.values().map(|n| n.name.as_str());
-                            let help = suggest(&id.name, networks, || {
-                                "name a network of this file, e.g. `strut = base`".to_owned()
-                            });
-                            self.diags.push(
-                                Diagnostic::new(
-                                    Code::WrongKind,
-                                    format!("`{}` is not a network", id.name),
-                                    id.span,
-                                    "a strut must be a network",
-                                )
-                                .with_help(help),
+                            self.misnamed(
+                                id,
+                                Kind::Network,
+                                "declare the strut with `network NAME = …` and name it here".into(),
+                                |_| "a strut is a network: name one of this file, e.g. `strut = base`".into(),
                             );
                             ok = false;
                         }
@@ -1487,21 +1499,13 @@ impl Lowerer<'_> {
                     let p = &self.params[i];
                     (p.value.clone(), dim, Some(p.span))
                 }
-                Some((Entry::Broken, _)) => return None,
-                Some(_) => {
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::WrongKind,
-                            format!("`{}` is not a parameter", id.name),
-                            id.span,
-                            "not a value",
-                        )
-                        .with_help(format!("give `{}` a value such as `63 kg` or a parameter", f.key.name)),
+                _ => {
+                    self.misnamed(
+                        id,
+                        Kind::Parameter,
+                        format!("declare it with `param {} = …`, or write a value", id.name),
+                        |_| format!("give `{}` a value such as `63 kg` or a parameter", f.key.name),
                     );
-                    return None;
-                }
-                None => {
-                    self.undefined_parameter(id, format!("declare it with `param {} = …`, or write a value", id.name));
                     return None;
                 }
             },
@@ -1588,12 +1592,9 @@ impl Lowerer<'_> {
                     ast::Factor::S(p, _) => s_power += p,
                     ast::Factor::Param(id) => match self.names.get(id.name.as_str()) {
                         Some((Entry::Param(i), _)) => params.push(*i),
-                        Some((Entry::Broken, _)) => return None,
                         _ => {
-                            self.undefined_parameter(
-                                id,
-                                "the coefficients of an admittance are numbers and parameters".into(),
-                            );
+                            let help = "the coefficients of an admittance are numbers and parameters";
+                            self.misnamed(id, Kind::Parameter, help.into(), |_| help.into());
                             return None;
                         }
                     },

@@ -1,9 +1,16 @@
 //! "Did you mean …?" for misspelt names.
 
 /// The candidate closest to `name` by edit distance, if it is close enough to be a typo.
+/// Case is compared last: `K` finds `k` before `b`.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.len() / 3).max(1);
-    candidates.into_iter().map(|c| (edit_distance(name, c), c)).filter(|&(d, _)| d <= limit).min().map(|(_, c)| c)
+    let lower = name.to_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| ((edit_distance(&lower, &c.to_lowercase()), edit_distance(name, c)), c))
+        .filter(|&((folded, _), _)| folded <= limit)
+        .min()
+        .map(|(_, c)| c)
 }
 
 /// "did you mean `x`?" for the closest candidate, else `otherwise()`.
@@ -41,5 +48,7 @@ mod tests {
         assert_eq!(super::closest("kk", ["k", "c", "b"]), Some("k"));
         assert_eq!(super::closest("stiffnes", ["stiffness", "c"]), Some("stiffness"));
         assert_eq!(super::closest("xyz", ["k", "c"]), None);
+        assert_eq!(super::closest("K", ["b", "c", "k"]), Some("k"));
+        assert_eq!(super::closest("Sprung_Mass", ["sprung_mass", "unsprung_mass"]), Some("sprung_mass"));
     }
 }

@@ -348,6 +348,9 @@ pub enum ElementKind {
 }
 
 impl ElementKind {
+    /// Every kind of element.
+    pub const ALL: [ElementKind; 3] = [ElementKind::Spring, ElementKind::Damper, ElementKind::Inerter];
+
     /// The keyword, `spring`, `damper` or `inerter`.
     pub fn keyword(self) -> &'static str {
         match self {

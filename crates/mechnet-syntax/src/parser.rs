@@ -76,6 +76,20 @@ fn check_size(src: &str) -> Option<Diagnostic> {
 
 type In<'a> = &'a str;
 
+/// What a line that goes on past a complete declaration probably meant, from what follows.
+fn continuation_help(rest: &str) -> &'static str {
+    let starts_name = rest.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_' || c == '(');
+    if rest.starts_with('-') || rest.starts_with('+') {
+        "`-` and `+` do not combine networks: write `--` for series (velocities add) or `|` for parallel (forces add)"
+    } else if rest.starts_with(['/', '*', '^']) {
+        "a unit is written without spaces, e.g. `24 kN/m` or `1.2 kN*s/m`"
+    } else if starts_name {
+        "two networks side by side need an operator: `--` (series) or `|` (parallel); a unit has no spaces (`24 kN/m`); each declaration is on a line of its own"
+    } else {
+        "put each declaration on a line of its own"
+    }
+}
+
 /// A parse failure on its way up to the item level.
 struct Fail {
     diagnostic: Diagnostic,
@@ -270,7 +284,7 @@ impl<'s> Parser<'s> {
                     span,
                     "expected the end of the line",
                 )
-                .with_help("put each declaration on a line of its own"),
+                .with_help(continuation_help(j)),
             ))
         }
     }
@@ -782,7 +796,20 @@ impl<'s> Parser<'s> {
                 match (call, element, id.name.as_str()) {
                     (Some(args), None, "admittance") => {
                         let (args, r) = self.rational(ws(args))?;
-                        let (end, _) = self.expect_punct(ws(args), ")", "to close `admittance(`")?;
+                        let after = ws(args);
+                        if after.starts_with(['+', '-']) {
+                            let (span, _) = self.next_token(after);
+                            return Err(self.fail(
+                                Diagnostic::new(
+                                    Code::Syntax,
+                                    "a polynomial of several terms must be in parentheses",
+                                    span,
+                                    "the polynomial goes on here",
+                                )
+                                .with_help("wrap it: `admittance((s^2 + s + 1) / (s + 2))`"),
+                            ));
+                        }
+                        let (end, _) = self.expect_punct(after, ")", "to close `admittance(`")?;
                         i = end;
                         Expr { kind: ExprKind::Admittance(r), span: self.span(j, end) }
                     }
@@ -816,6 +843,12 @@ impl<'s> Parser<'s> {
                     Diagnostic::new(Code::Syntax, "a number is not a network", span, "a bare number").with_help(
                         "wrap the value in an element: `spring(24 kN/m)`, `damper(1200 N*s/m)` or `inerter(20 kg)`",
                     ),
+                ));
+            } else if j.starts_with('|') {
+                let (span, _) = self.next_token(j);
+                return Err(self.fail(
+                    Diagnostic::new(Code::Syntax, "`||` is not an operator", span, "a second `|`")
+                        .with_help("parallel is one `|`: `spring(k) | damper(c)`; series is `--`"),
                 ));
             } else {
                 return Err(self.unexpected(j, EXPECTED));

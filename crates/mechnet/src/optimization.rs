@@ -104,6 +104,16 @@ pub struct MeasureReport {
     pub satisfied: Option<bool>,
 }
 
+impl MeasureReport {
+    /// Whether the surface's prediction at the optimum keeps the limits (rsm constraints
+    /// only): `Some(false)` means even the surfaces found no point satisfying them.
+    pub fn predicted_satisfied(&self) -> Option<bool> {
+        let p = self.predicted?;
+        (self.lower.is_some() || self.upper.is_some())
+            .then(|| self.lower.is_none_or(|l| p >= l) && self.upper.is_none_or(|u| p <= u))
+    }
+}
+
 /// The response-surface method's workings.
 #[derive(Clone, Debug, Serialize)]
 pub struct RsmReport {

@@ -7,7 +7,7 @@ use mechnet_syntax::ast::{self, CallArg, Limit, StudyTerm, TermHead};
 use mechnet_syntax::{Code, Diagnostic, Span};
 use num_traits::ToPrimitive;
 
-use super::{Entry, Lowerer};
+use super::{Entry, Kind, Lowerer};
 use crate::ir::{Constraint, Measure, MeasureKind, Method, Road, Statistic, Study, Variable, Vehicle};
 use crate::suggest::suggest;
 use crate::units::Dimension;
@@ -77,19 +77,9 @@ impl Lowerer<'_> {
         if let Some(vehicle) = &vehicle
             && !vehicles.iter().any(|v| v.name == vehicle.name)
         {
-            if !matches!(self.names.get(vehicle.name.as_str()), Some((Entry::Vehicle(_) | Entry::Broken, _))) {
-                let help = suggest(&vehicle.name, vehicles.iter().map(|v| v.name.as_str()), || {
-                    "name a vehicle declared in this file".to_owned()
-                });
-                self.diags.push(
-                    Diagnostic::new(
-                        Code::UndefinedName,
-                        format!("no vehicle named `{}`", vehicle.name),
-                        vehicle.span,
-                        "not a vehicle",
-                    )
-                    .with_help(help),
-                );
+            if !matches!(self.names.get(vehicle.name.as_str()), Some((Entry::Vehicle(_), _))) {
+                let help = "name a vehicle declared in this file";
+                self.misnamed(vehicle, Kind::Vehicle, help.into(), |_| help.into());
             }
             ok = false; // a vehicle that failed to resolve was reported there
         }
@@ -298,9 +288,9 @@ impl Lowerer<'_> {
         };
         let index = match self.names.get(id.name.as_str()) {
             Some((Entry::Param(i), _)) => *i,
-            Some((Entry::Broken, _)) => return None,
             _ => {
-                self.undefined_parameter(id, "vary parameters declared with `param`".into());
+                let help = "vary parameters declared with `param`";
+                self.misnamed(id, Kind::Parameter, help.into(), |_| help.into());
                 return None;
             }
         };
@@ -428,19 +418,9 @@ impl Lowerer<'_> {
                         return misuse(self, &format!("{}(zs, hump)", id.name));
                     };
                     if !roads.iter().any(|r| r.name == road.name) {
-                        if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_) | Entry::Broken, _))) {
-                            let help = suggest(&road.name, roads.iter().map(|r| r.name.as_str()), || {
-                                "name a road declared in this file".to_owned()
-                            });
-                            self.diags.push(
-                                Diagnostic::new(
-                                    Code::UndefinedName,
-                                    format!("no road named `{}`", road.name),
-                                    road.span,
-                                    "not a road",
-                                )
-                                .with_help(help),
-                            );
+                        if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_), _))) {
+                            let help = "name a road declared in this file";
+                            self.misnamed(road, Kind::Road, help.into(), |_| help.into());
                         }
                         return None;
                     }
