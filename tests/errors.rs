@@ -190,3 +190,14 @@ fn a_bad_set_is_reported_once_and_suggestions_ignore_case_first() {
     let d = compile("param k = 24 kN/m\nparam b = 20 kg\nnetwork a = spring(k)\n", &set("K", "1")).err().unwrap();
     assert_eq!(d[0].help.as_deref(), Some("did you mean `k`?"));
 }
+
+#[test]
+fn an_over_long_line_is_located_where_it_passes_the_limit() {
+    let src = format!("param k = 1 kN/m\nnetwork a = {}spring(k)\n", "spring(k) | ".repeat(400));
+    let d = errors_of(&src);
+    assert_eq!(d[0].code, Code::Limit);
+    let span = d[0].span().expect("located");
+    assert_eq!(mechnet::line_and_column(&src, span.start as usize), (2, mechnet::limits::MAX_LINE_BYTES + 1));
+    let text = render_diagnostics(&d, "long.mnet", &src);
+    assert!(text.contains("long.mnet:2:4097") && text.contains('^') && text.len() < 2000, "{text}");
+}

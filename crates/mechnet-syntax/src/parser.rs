@@ -64,14 +64,32 @@ fn check_size(src: &str) -> Option<Diagnostic> {
             .with_help("split the networks over several files"),
         );
     }
-    let (line, len) = src.split('\n').enumerate().map(|(n, l)| (n + 1, l.len())).max_by_key(|&(_, l)| l)?;
-    (len > MAX_LINE_BYTES).then(|| {
-        Diagnostic::unlocated(
-            Code::Limit,
-            format!("line {line} is {len} bytes long; mechnet accepts lines of at most {MAX_LINE_BYTES} bytes"),
-        )
-        .with_help("break the line, or check that this is a network file")
-    })
+    // The first line over the limit, located where it crosses it.
+    let mut start = 0;
+    for (n, l) in src.split('\n').enumerate() {
+        if l.len() > MAX_LINE_BYTES {
+            let mut at = start + MAX_LINE_BYTES;
+            while !src.is_char_boundary(at) {
+                at -= 1;
+            }
+            let end = at + src[at..].chars().next().map_or(0, char::len_utf8);
+            return Some(
+                Diagnostic::new(
+                    Code::Limit,
+                    format!(
+                        "line {} is {} bytes long; mechnet accepts lines of at most {MAX_LINE_BYTES} bytes",
+                        n + 1,
+                        l.len()
+                    ),
+                    Span::new(at, end),
+                    "the limit is passed here",
+                )
+                .with_help("break the line, or check that this is a network file"),
+            );
+        }
+        start += l.len() + 1;
+    }
+    None
 }
 
 type In<'a> = &'a str;

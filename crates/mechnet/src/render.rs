@@ -13,12 +13,25 @@ use mechnet_syntax::Diagnostic;
 /// Control characters in the source and in messages are shown escaped (`\u{1b}`), so an
 /// echoed line can neither drive the terminal nor hide the caret.
 pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) -> String {
-    let shown = Printable::new(source);
     let name = escape_controls(name);
-    let file = Escaped { file: SimpleFile::new(name.as_str(), shown.text.as_str()), source, shown: &shown };
+    // Lines too long to echo are cut around the spans shown on them, so the text is built
+    // per diagnostic when the source has such lines, and once otherwise.
+    let has_long_lines = source.split('\n').any(|l| l.len() > MAX_ECHOED_LINE);
+    let shared = (!has_long_lines).then(|| Printable::new(source, &[]));
     let config = Config::default();
     let mut out = String::new();
     for d in diagnostics {
+        let own;
+        let shown = match &shared {
+            Some(shown) => shown,
+            None => {
+                let keep: Vec<usize> =
+                    d.labels.iter().flat_map(|l| [l.span.start as usize, l.span.end as usize]).collect();
+                own = Printable::new(source, &keep);
+                &own
+            }
+        };
+        let file = Escaped { file: SimpleFile::new(name.as_str(), shown.text.as_str()), source, shown };
         let mut labels = Vec::new();
         for (i, l) in d.labels.iter().enumerate() {
             // Clamp to the source and to character boundaries, so no span can break rendering.
@@ -141,43 +154,127 @@ fn is_hidden(c: char, next: Option<char>) -> bool {
     }
 }
 
-/// The source with each hidden character written as its escape, and where the escapes are.
+/// Lines longer than this (in bytes) are echoed cut: their start, and a window around each
+/// span on them, with `…` for what is left out.
+const MAX_ECHOED_LINE: usize = 200;
+
+/// Bytes kept either side of a span on a cut line, and at the start of the line.
+const ECHO_WINDOW: usize = 40;
+
+/// The source as echoed: each hidden character written as its escape, over-long lines cut
+/// to windows, and how offsets move between the two.
 struct Printable {
     text: String,
-    /// (offset in the source just past an escaped character, bytes added up to there).
-    shifts: Vec<(usize, usize)>,
+    /// (offset in the source just past a change, bytes added there in all up to it; negative
+    /// when text was cut).
+    shifts: Vec<(usize, isize)>,
+    /// Source ranges left out (each shown as `…`): an offset inside one is shown at its `…`.
+    cuts: Vec<Range<usize>>,
+    /// The source's length.
+    source_len: usize,
 }
 
 impl Printable {
-    fn new(source: &str) -> Printable {
-        let mut text = String::with_capacity(source.len());
-        let mut shifts = Vec::new();
-        let mut chars = source.char_indices().peekable();
-        while let Some((at, c)) = chars.next() {
+    /// `keep`: source offsets to keep visible on lines that are cut.
+    fn new(source: &str, keep: &[usize]) -> Printable {
+        let mut p = Printable {
+            text: String::with_capacity(source.len().min(1 << 20)),
+            shifts: Vec::new(),
+            cuts: Vec::new(),
+            source_len: source.len(),
+        };
+        let mut line_start = 0;
+        for line in source.split_inclusive('\n') {
+            let line_end = line_start + line.len();
+            if line.len() > MAX_ECHOED_LINE {
+                p.cut_line(source, line_start..line_end, keep);
+            } else {
+                p.push_escaped(&source[line_start..line_end], line_start);
+            }
+            line_start = line_end;
+        }
+        p
+    }
+
+    fn added(&self) -> isize {
+        self.shifts.last().map_or(0, |&(_, a)| a)
+    }
+
+    /// Appends `text`, which starts at source offset `at`, escaping hidden characters.
+    fn push_escaped(&mut self, text: &str, at: usize) {
+        let mut chars = text.char_indices().peekable();
+        while let Some((i, c)) = chars.next() {
             if is_hidden(c, chars.peek().map(|&(_, n)| n)) {
                 let escaped = c.escape_unicode().to_string();
-                let added = shifts.last().map_or(0, |&(_, a)| a) + escaped.len() - c.len_utf8();
-                text.push_str(&escaped);
-                shifts.push((at + c.len_utf8(), added));
+                let added = self.added() + (escaped.len() - c.len_utf8()) as isize;
+                self.text.push_str(&escaped);
+                self.shifts.push((at + i + c.len_utf8(), added));
             } else {
-                text.push(c);
+                self.text.push(c);
             }
         }
-        Printable { text, shifts }
     }
 
-    /// Where a source offset (on a character boundary) lies in the escaped text.
+    /// Appends the over-long line `range` of `source`: its first bytes and windows around the
+    /// offsets in `keep` that fall on it, with `…` for each gap.
+    fn cut_line(&mut self, source: &str, range: Range<usize>, keep: &[usize]) {
+        let floor = |mut i: usize| {
+            while !source.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        // The line without its line break, which is kept as it is.
+        let line = &source[range.clone()];
+        let body_end = range.start + line.trim_end_matches(['\n', '\r']).len();
+        let line_head = range.start..(range.start + ECHO_WINDOW).min(body_end);
+        let around = keep
+            .iter()
+            .filter(|&&k| range.contains(&k))
+            .map(|&k| k.saturating_sub(ECHO_WINDOW).max(range.start)..(k + ECHO_WINDOW).min(body_end));
+        let mut windows: Vec<Range<usize>> = std::iter::once(line_head).chain(around).collect();
+        windows.sort_by_key(|w| w.start);
+        let mut at = range.start;
+        for w in windows {
+            let (start, end) = (floor(w.start.max(at)), floor(w.end));
+            if start > at {
+                self.cut(at..start);
+            }
+            if end > start.max(at) {
+                let from = start.max(at);
+                self.push_escaped(&source[from..end], from);
+                at = end;
+            }
+        }
+        if body_end > at {
+            self.cut(at..body_end);
+        }
+        self.push_escaped(&source[body_end..range.end], body_end);
+    }
+
+    /// Leaves `range` out, showing `…` (3 bytes) in its place.
+    fn cut(&mut self, range: Range<usize>) {
+        self.text.push('…');
+        let added = self.added() + '…'.len_utf8() as isize - range.len() as isize;
+        self.shifts.push((range.end, added));
+        self.cuts.push(range);
+    }
+
+    /// Where a source offset (on a character boundary) lies in the shown text.
     fn offset(&self, at: usize) -> usize {
+        if let Some(cut) = self.cuts.iter().find(|c| c.start < at && at < c.end) {
+            return self.offset(cut.start);
+        }
         let before = self.shifts.partition_point(|&(end, _)| end <= at);
-        at + before.checked_sub(1).map_or(0, |i| self.shifts[i].1)
+        (at as isize + before.checked_sub(1).map_or(0, |i| self.shifts[i].1)) as usize
     }
 
-    /// Where an offset in the escaped text lies in the source (an offset inside an escape
+    /// Where an offset in the shown text lies in the source (an offset inside an escape
     /// maps to the escaped character).
     fn source_offset(&self, at: usize) -> usize {
         let mut lo = 0;
-        let mut hi = at;
-        // The escaped offset grows with the source offset: bisect for the last one not past `at`.
+        let mut hi = self.source_len;
+        // The shown offset grows with the source offset: bisect for the last one not past `at`.
         while lo < hi {
             let mid = (lo + hi).div_ceil(2);
             if self.offset(mid) <= at { lo = mid } else { hi = mid - 1 }
@@ -256,6 +353,28 @@ mod tests {
         let j = LocatedDiagnostic::new(&d, Some("f.mnet"), Some(source));
         assert_eq!((j.line, j.column, j.end_line, j.end_column), (Some(2), Some(2), Some(2), Some(3)));
         assert_eq!((j.code, j.severity, j.help.as_deref()), ("undefined-name", "error", Some("declare it")));
+    }
+
+    #[test]
+    fn an_over_long_line_is_echoed_cut_around_its_span_with_the_caret_under_it() {
+        let line = format!("network a = {} | spring(q) | {}", "spring(k) | ".repeat(100), "spring(k) | ".repeat(100));
+        let source = format!("param k = 1\n{line}\nnetwork b = spring(k)\n");
+        let q = source.find('q').unwrap();
+        let d = Diagnostic::new(Code::UndefinedName, "no `q`", Span::new(q, q + 1), "here");
+        let text = render_diagnostics(&[d], "f.mnet", &source);
+        let column = q - source.find('\n').unwrap();
+        assert!(text.contains(&format!("f.mnet:2:{column}")), "{text}");
+        assert!(text.lines().all(|l| l.chars().count() < 3 * MAX_ECHOED_LINE), "{text}");
+        let lines: Vec<&str> = text.lines().collect();
+        let echoed = lines.iter().position(|l| l.contains("spring(q)")).expect("the span is echoed");
+        assert!(lines[echoed].contains('…'), "{text}");
+        let at = lines[echoed].char_indices().find(|&(_, c)| c == 'q').unwrap().0;
+        let caret = lines[echoed + 1].find('^').unwrap();
+        assert_eq!(lines[echoed][..at].chars().count(), lines[echoed + 1][..caret].chars().count(), "{text}");
+        // Short lines are untouched.
+        let short = "network b = spring(q)\n";
+        let d = Diagnostic::new(Code::UndefinedName, "no `q`", Span::new(19, 20), "here");
+        assert!(!render_diagnostics(&[d], "f.mnet", short).contains('…'));
     }
 
     #[test]
