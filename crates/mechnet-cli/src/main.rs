@@ -100,8 +100,9 @@ struct SimulateArgs {
     /// per vehicle and output, each header with its unit.
     #[arg(long, value_name = "FILE.csv")]
     csv: Option<PathBuf>,
-    /// Write the histories as an SVG plot, a panel per output, the vehicles overlaid.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Write the histories as a plot, SVG or PNG by the extension: a panel per output, the
+    /// vehicles overlaid.
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
     plot: Option<PathBuf>,
 }
 
@@ -127,8 +128,8 @@ struct AnalyzeArgs {
     /// Print one JSON object instead of tables.
     #[arg(long)]
     json: bool,
-    /// Write the responses as an SVG Bode plot.
-    #[arg(long, value_name = "FILE.svg")]
+    /// Write the responses as a Bode plot (magnitude and phase), SVG or PNG by the extension.
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
     plot: Option<PathBuf>,
     /// Also print each vehicle's state-space matrices A, B, C, D with the names of states,
     /// inputs and outputs (in the JSON too, as `state_space`).
@@ -171,6 +172,12 @@ fn quantity_arg(flag: &str, text: &str, need: mechnet::units::Dimension, example
         return Err(bad(format!("expected {}, e.g. `{example}`", need.describe())));
     }
     Ok(mechnet::algebra::display::f64_from_rational(&value))
+}
+
+/// The plot format `path`'s extension names (`.svg` or `.png`).
+fn plot_format(path: &Path) -> Result<mechnet_plot::Format, Failure> {
+    mechnet_plot::Format::from_path(path)
+        .map_err(|e| Failure::request(format!("--plot: {e}"), "write --plot FILE.svg or --plot FILE.png"))
 }
 
 /// Refuses a name given twice to a repeatable flag (it would be analysed twice).
@@ -407,8 +414,8 @@ fn inputs(path: &Path, source: &str) -> Vec<PathBuf> {
 }
 
 /// Writes an output file a flag names, never over one of `inputs`.
-fn write_file(flag: &str, path: &Path, contents: &str, inputs: &[PathBuf]) -> Result<(), Failure> {
-    io::write_output(path, contents.as_bytes(), inputs).map_err(|why| {
+fn write_file(flag: &str, path: &Path, contents: &[u8], inputs: &[PathBuf]) -> Result<(), Failure> {
+    io::write_output(path, contents, inputs).map_err(|why| {
         Failure::io(format!("--{flag}: {why}"), "choose a path in a writable folder that is not an input")
     })
 }
@@ -550,10 +557,11 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     };
     let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     if let Some(path) = &args.plot {
-        let svg = mechnet_plot::bode_svg(&report.vehicles).map_err(|e| {
+        let format = plot_format(path)?;
+        let image = mechnet_plot::bode(&report.vehicles, format).map_err(|e| {
             Failure::request(format!("--plot: {e}"), "choose frequencies and responses with something to draw")
         })?;
-        write_file("plot", path, &svg, &inputs(&args.file, &source))?;
+        write_file("plot", path, &image, &inputs(&args.file, &source))?;
     }
     if args.json {
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
@@ -642,9 +650,10 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
     warn(&report.warnings, &args.file, &source)?;
     if let Some(path) = &args.plot {
-        let svg = mechnet_plot::time_svg(&report)
+        let format = plot_format(path)?;
+        let image = mechnet_plot::time(&report, format)
             .map_err(|e| Failure::request(format!("--plot: {e}"), "choose outputs with something to draw"))?;
-        write_file("plot", path, &svg, &inputs(&args.file, &source))?;
+        write_file("plot", path, &image, &inputs(&args.file, &source))?;
     }
     if let Some(path) = &args.csv {
         // The header names each column's unit: `t (s)`, `car:zs (m)`.
@@ -668,7 +677,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         if path == Path::new("-") {
             return Ok(csv);
         }
-        write_file("csv", path, &csv, &inputs(&args.file, &source))?;
+        write_file("csv", path, csv.as_bytes(), &inputs(&args.file, &source))?;
     }
     if args.json {
         let mut value = serde_json::to_value(&report).expect("reports serialise");

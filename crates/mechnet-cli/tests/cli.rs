@@ -191,9 +191,67 @@ fn plot_writes_a_well_formed_svg_with_series_and_axis_labels() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.trim_start().starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     assert!(xml_elements(&text) > 100, "a plot has axes, ticks, lines and labels");
-    for label in ["base_quarter", "series_quarter", "frequency (Hz)", "zr → zs_acc", "zr → zs", "dB"] {
+    for label in ["base_quarter", "series_quarter", "frequency (Hz)", "zr → zs_acc", "zr → zs", "dB", "phase (°)"]
+    {
         assert!(text.contains(label), "missing {label}");
     }
+    // Tick labels as engineers write them: `10`, not `10.0`.
+    let labels: Vec<&str> =
+        text.split("</text>").filter_map(|t| t.rsplit_once('>').map(|(_, label)| label.trim())).collect();
+    assert!(labels.contains(&"10") && !labels.iter().any(|l| l.ends_with(".0")), "{labels:?}");
+}
+
+/// The x coordinates of each polyline of an SVG, in drawing order.
+fn polylines(svg: &str) -> Vec<Vec<f64>> {
+    svg.split("<polyline")
+        .skip(1)
+        .map(|p| {
+            let points = p.split("points=\"").nth(1).unwrap().split('"').next().unwrap();
+            points.split_whitespace().map(|xy| xy.split(',').next().unwrap().parse().unwrap()).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn plots_are_svg_or_png_by_extension_and_points_are_in_frequency_order() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"));
+    let analyze = |hz: &str, plot: &Path| {
+        mechnet()
+            .args(["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--response", "zr:zs", "--hz", hz])
+            .arg("--plot")
+            .arg(plot)
+            .output()
+            .unwrap()
+    };
+    // PNG: a valid image of the size drawn (the signature, then an IHDR of 1000 × 520).
+    let png = dir.join("bode.png");
+    assert_eq!(analyze("1:20:50", &png).status.code(), Some(0));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    assert_eq!(
+        (u32::from_be_bytes(bytes[16..20].try_into().unwrap()), u32::from_be_bytes(bytes[20..24].try_into().unwrap())),
+        (1000, 520)
+    );
+    // Any other extension is refused, and nothing is written.
+    let pdf = dir.join("bode.pdf");
+    let out = analyze("1:20:50", &pdf);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("neither .svg nor .png"));
+    assert!(!pdf.exists());
+    // Frequencies out of order are drawn in order (no zigzag), and a short list as points.
+    let svg = dir.join("zigzag.svg");
+    assert_eq!(analyze("10,1,5", &svg).status.code(), Some(0));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let lines = polylines(&text);
+    assert!(!lines.is_empty());
+    for xs in lines.iter().filter(|xs| xs.len() == 3) {
+        assert!(xs.windows(2).all(|w| w[0] < w[1]), "{xs:?}");
+    }
+    assert!(text.matches("<circle").count() >= 6, "three points, magnitude and phase");
+    let one = dir.join("one.svg");
+    assert_eq!(analyze("3", &one).status.code(), Some(0));
+    assert!(std::fs::read_to_string(&one).unwrap().matches("<circle").count() >= 2);
 }
 
 #[test]

@@ -1,8 +1,33 @@
-//! SVG plots: Bode magnitudes (a panel per response) and time histories (a panel per
-//! output), every vehicle overlaid.
+//! Plots as SVG or PNG: Bode plots (magnitude and phase, a panel per response) and time
+//! histories (a panel per output), every vehicle overlaid, the legend beside each panel so it
+//! never covers a curve.
+
+use std::path::Path;
+use std::sync::OnceLock;
 
 use mechnet::VehicleReport;
+use plotters::coord::Shift;
 use plotters::prelude::*;
+
+/// The format a plot is written in, chosen by the file's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics, text as text.
+    Svg,
+    /// A bitmap, text drawn with the bundled DejaVu Sans.
+    Png,
+}
+
+impl Format {
+    /// `.svg` or `.png` (any case); anything else is refused.
+    pub fn from_path(path: &Path) -> Result<Format, String> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("svg") => Ok(Format::Svg),
+            Some("png") => Ok(Format::Png),
+            _ => Err(format!("{} is neither .svg nor .png; name the plot FILE.svg or FILE.png", path.display())),
+        }
+    }
+}
 
 /// The unit of a signal, for axis labels: a model output's, or an input's (road
 /// displacements in m, forces in N, moments in N·m).
@@ -17,31 +42,65 @@ fn unit(signal: &str) -> &'static str {
     }
 }
 
-/// Draws one labelled line per series, in the palette's order, and the legend.
-fn overlay<'a, 'b, DB, X, Y, P>(
+/// Series colours, in order: the Okabe–Ito palette for colour-blind readers, without its
+/// yellow (unreadable on white), then black and grey.
+const COLORS: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(120, 120, 120),
+];
+
+fn color(i: usize) -> RGBColor {
+    COLORS[i % COLORS.len()]
+}
+
+/// Series with at most this many points also get a marker at each point, so that one
+/// frequency or a short list shows as points rather than an empty panel.
+const MARKED_POINTS: usize = 20;
+
+/// Width of the legend strip to the right of each panel, px.
+const LEGEND_WIDTH: u32 = 180;
+
+/// Draws one line per series in the palette's order, with markers for short series.
+fn overlay<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
-    series: impl Iterator<Item = (&'b str, P)>,
+    series: &[Vec<(f64, f64)>],
 ) -> Result<(), String>
 where
     DB: DrawingBackend + 'a,
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,
-    P: Iterator<Item = (f64, f64)>,
 {
-    for (i, (name, points)) in series.enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(points, color.stroke_width(2)))
-            .map_err(|e| e.to_string())?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    for (i, points) in series.iter().enumerate() {
+        let c = color(i);
+        chart.draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2))).map_err(|e| e.to_string())?;
+        if points.len() <= MARKED_POINTS {
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(|e| e.to_string())?;
+        }
     }
-    chart
-        .configure_series_labels()
-        .border_style(BLACK)
-        .background_style(WHITE.mix(0.85))
-        .draw()
-        .map_err(|e| e.to_string())
+    Ok(())
+}
+
+/// The legend, in a strip of its own: a line of each series' colour and its name.
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, names: &[&str]) -> Result<(), String> {
+    let font = ("sans-serif", 14).into_font();
+    for (i, name) in names.iter().enumerate() {
+        let y = 40 + 22 * i as i32;
+        let c = color(i);
+        area.draw(&PathElement::new(vec![(8, y), (34, y)], c.stroke_width(3))).map_err(|e| e.to_string())?;
+        let shown: String = if name.chars().count() > 18 {
+            name.chars().take(17).chain(std::iter::once('…')).collect()
+        } else {
+            (*name).to_owned()
+        };
+        area.draw(&Text::new(shown, (40, y - 8), font.clone())).map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// Frequencies a log axis can show: at most this many decades, between these bounds (Hz).
@@ -74,108 +133,260 @@ fn linear_axis(lo: f64, hi: f64, floor: f64) -> Result<(f64, f64), String> {
     }
 }
 
-/// An SVG with one panel per distinct response among the vehicles.
-pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
-    let mut pairs: Vec<(String, String)> = Vec::new();
-    for v in vehicles {
-        for r in &v.responses {
-            let p = (r.input.clone(), r.output.clone());
-            if !pairs.contains(&p) {
-                pairs.push(p);
+/// A tick label as engineers write it: `0.5`, `1`, `20`, `1e-3`, never `10.0` beside `10`.
+fn tick(v: &f64) -> String {
+    let v = *v;
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e5).contains(&v.abs()) {
+        return format!("{v:e}");
+    }
+    let text = format!("{v:.4}");
+    text.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// Phase in degrees made continuous along increasing frequency: a jump of more than 180°
+/// between neighbours is a wrap of the angle, not a change of the response.
+fn unwrapped(points: impl Iterator<Item = (f64, f64)>) -> Vec<(f64, f64)> {
+    let mut turns = 0.0;
+    let mut last: Option<f64> = None;
+    points
+        .map(|(f, p)| {
+            if let Some(q) = last {
+                turns += ((q - p) / 360.0).round();
             }
+            last = Some(p);
+            (f, p + 360.0 * turns)
+        })
+        .collect()
+}
+
+/// The smallest and largest of some values, if any is finite.
+fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.filter(|v| v.is_finite()).fold(None, |acc, v| match acc {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
+}
+
+/// What a plot draws, on any backend.
+trait Figure {
+    /// Width and height, px.
+    fn size(&self) -> (u32, u32);
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// The bundled font, registered once: the bitmap backend draws its glyphs, and both backends
+/// measure text with it to lay out labels (SVG text names the family and leaves the glyphs
+/// to the viewer).
+fn register_font() -> Result<(), String> {
+    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
+    REGISTERED
+        .get_or_init(|| {
+            let bytes: &'static [u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+            plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+                .map_err(|_| "the bundled font could not be read".to_owned())
+        })
+        .clone()
+}
+
+/// The figure encoded in `format`.
+fn encode(figure: &impl Figure, format: Format) -> Result<Vec<u8>, String> {
+    let (w, h) = figure.size();
+    register_font()?;
+    match format {
+        Format::Svg => {
+            let mut svg = String::new();
+            {
+                let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+                root.fill(&WHITE).map_err(|e| e.to_string())?;
+                figure.draw(&root)?;
+                root.present().map_err(|e| e.to_string())?;
+            }
+            Ok(svg.into_bytes())
+        }
+        Format::Png => {
+            let mut rgb = vec![0u8; w as usize * h as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+                root.fill(&WHITE).map_err(|e| e.to_string())?;
+                figure.draw(&root)?;
+                root.present().map_err(|e| e.to_string())?;
+            }
+            let mut png = Vec::new();
+            let mut encoder = png::Encoder::new(&mut png, w, h);
+            encoder.set_color(png::ColorType::Rgb);
+            encoder.set_depth(png::BitDepth::Eight);
+            let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+            writer.write_image_data(&rgb).map_err(|e| e.to_string())?;
+            writer.finish().map_err(|e| e.to_string())?;
+            Ok(png)
         }
     }
-    if pairs.is_empty() {
-        return Err("there is no response to plot; choose a vehicle with --vehicle".into());
-    }
-    let mut svg = String::new();
-    {
-        let height = 320 * pairs.len() as u32;
-        let root = SVGBackend::with_string(&mut svg, (900, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((pairs.len(), 1));
-        for (panel, (input, output)) in panels.iter().zip(&pairs) {
-            let series: Vec<(&str, Vec<(f64, f64)>)> = vehicles
+}
+
+/// One response of every vehicle that has it: (vehicle, points (Hz, dB), points (Hz, °)).
+type Curves<'a> = Vec<(&'a str, Vec<(f64, f64)>, Vec<(f64, f64)>)>;
+
+/// Bode plots, a magnitude and a phase panel per distinct response among the vehicles.
+struct Bode<'a> {
+    panels: Vec<(String, String, Curves<'a>)>,
+}
+
+impl<'a> Bode<'a> {
+    fn new(vehicles: &'a [VehicleReport]) -> Result<Bode<'a>, String> {
+        let mut pairs: Vec<(String, String)> = Vec::new();
+        for v in vehicles {
+            for r in &v.responses {
+                let p = (r.input.clone(), r.output.clone());
+                if !pairs.contains(&p) {
+                    pairs.push(p);
+                }
+            }
+        }
+        if pairs.is_empty() {
+            return Err("there is no response to plot; choose a vehicle with --vehicle".into());
+        }
+        let mut panels = Vec::new();
+        for (input, output) in pairs {
+            let curves: Curves = vehicles
                 .iter()
                 .filter_map(|v| {
-                    let r = v.responses.iter().find(|r| &r.input == input && &r.output == output)?;
-                    let pts = r.hz.iter().zip(&r.db).filter(|(f, d)| **f > 0.0 && d.is_finite()).map(|(f, d)| (*f, *d));
-                    Some((v.name.as_str(), pts.collect()))
+                    let r = v.responses.iter().find(|r| r.input == input && r.output == output)?;
+                    // Points in increasing frequency, whatever order they were asked in.
+                    let mut order: Vec<usize> = (0..r.hz.len()).filter(|&i| r.hz[i] > 0.0).collect();
+                    order.sort_by(|&a, &b| r.hz[a].total_cmp(&r.hz[b]));
+                    let db = order.iter().filter(|&&i| r.db[i].is_finite()).map(|&i| (r.hz[i], r.db[i])).collect();
+                    let phase = unwrapped(
+                        order.iter().filter(|&&i| r.phase_deg[i].is_finite()).map(|&i| (r.hz[i], r.phase_deg[i])),
+                    );
+                    Some((v.name.as_str(), db, phase))
                 })
                 .collect();
-            let all = series.iter().flat_map(|(_, p)| p.iter());
-            let (mut lo, mut hi, mut ymin, mut ymax) = (f64::INFINITY, 0.0f64, f64::INFINITY, f64::NEG_INFINITY);
-            for &(f, d) in all {
-                lo = lo.min(f);
-                hi = hi.max(f);
-                ymin = ymin.min(d);
-                ymax = ymax.max(d);
-            }
-            let title = format!("{input} → {output}");
-            if !lo.is_finite() {
+            if curves.iter().all(|(_, db, _)| Vec::is_empty(db)) {
                 return Err(format!(
-                    "the response {title} has no point to draw on a dB axis above 0 Hz (its gain is 0 or unbounded at every frequency asked for)"
+                    "the response {input} → {output} has no point to draw on a dB axis above 0 Hz (its gain is 0 or unbounded at every frequency asked for)"
                 ));
             }
+            panels.push((input, output, curves));
+        }
+        Ok(Bode { panels })
+    }
+}
+
+impl Figure for Bode<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 520 * self.panels.len() as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        for (panel, (input, output, curves)) in root.split_evenly((self.panels.len(), 1)).iter().zip(&self.panels) {
+            let title = format!("{input} → {output}");
+            let (width, height) = panel.dim_in_pixel();
+            let (charts, key) = panel.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
+            let (top, bottom) = charts.split_vertically(height * 3 / 5);
+            let (lo, hi) = extent(curves.iter().flat_map(|(_, db, _)| db.iter().map(|p| p.0))).expect("checked");
             let (lo, hi) = log_axis(lo, hi)?;
+            let (ymin, ymax) = extent(curves.iter().flat_map(|(_, db, _)| db.iter().map(|p| p.1))).expect("checked");
             let (ymin, ymax) = linear_axis(ymin, ymax, 1.0).map_err(|e| format!("{title}: {e}"))?;
-            let mut chart = ChartBuilder::on(panel)
+            let mut magnitude = ChartBuilder::on(&top)
                 .caption(&title, ("sans-serif", 18))
                 .margin(12)
-                .x_label_area_size(40)
+                .x_label_area_size(30)
                 .y_label_area_size(70)
                 .build_cartesian_2d((lo..hi).log_scale(), ymin..ymax)
                 .map_err(|e| e.to_string())?;
-            chart
+            magnitude
                 .configure_mesh()
-                .x_desc("frequency (Hz)")
+                .x_label_formatter(&tick)
+                .y_label_formatter(&tick)
+                .y_labels(8)
                 .y_desc(format!("|{output}/{input}| (dB re 1 {}/{})", unit(output), unit(input)))
                 .draw()
                 .map_err(|e| e.to_string())?;
-            overlay(&mut chart, series.iter().map(|(name, pts)| (*name, pts.iter().copied())))?;
+            overlay(&mut magnitude, &curves.iter().map(|(_, db, _)| db.clone()).collect::<Vec<_>>())?;
+            let (pmin, pmax) =
+                extent(curves.iter().flat_map(|(_, _, p)| p.iter().map(|p| p.1))).unwrap_or((-90.0, 90.0));
+            let (pmin, pmax) = linear_axis(pmin, pmax, 5.0).map_err(|e| format!("{title}: {e}"))?;
+            let mut phase = ChartBuilder::on(&bottom)
+                .margin(12)
+                .x_label_area_size(40)
+                .y_label_area_size(70)
+                .build_cartesian_2d((lo..hi).log_scale(), pmin..pmax)
+                .map_err(|e| e.to_string())?;
+            phase
+                .configure_mesh()
+                .x_label_formatter(&tick)
+                .y_label_formatter(&tick)
+                .y_labels(5)
+                .x_desc("frequency (Hz)")
+                .y_desc("phase (°)")
+                .draw()
+                .map_err(|e| e.to_string())?;
+            overlay(&mut phase, &curves.iter().map(|(_, _, p)| p.clone()).collect::<Vec<_>>())?;
+            legend(&key, &curves.iter().map(|(name, ..)| *name).collect::<Vec<_>>())?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        Ok(())
     }
-    Ok(svg)
 }
 
-/// An SVG with one panel per output of a simulation, every vehicle overlaid.
-pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
-    let mut names: Vec<String> = Vec::new();
-    for s in &report.simulations {
-        for o in &s.outputs {
-            if !names.contains(&o.name) {
-                names.push(o.name.clone());
-            }
-        }
-    }
-    if names.is_empty() || report.t.is_empty() {
-        return Err("there is nothing to plot".into());
-    }
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (900, 300 * names.len() as u32)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((names.len(), 1));
-        let (t0, t1) = (report.t[0], *report.t.last().expect("samples"));
-        for (panel, name) in panels.iter().zip(&names) {
-            let series: Vec<(&str, &[f64])> = report
-                .simulations
-                .iter()
-                .filter_map(|s| Some((s.vehicle.as_str(), s.outputs.iter().find(|o| &o.name == name)?.y.as_slice())))
-                .collect();
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for (_, y) in &series {
-                for v in y.iter().filter(|v| v.is_finite()) {
-                    lo = lo.min(*v);
-                    hi = hi.max(*v);
+/// Bode plots (magnitude and phase) of every response of `vehicles`, in `format`.
+pub fn bode(vehicles: &[VehicleReport], format: Format) -> Result<Vec<u8>, String> {
+    encode(&Bode::new(vehicles)?, format)
+}
+
+/// [`bode`] as SVG text.
+pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
+    Ok(String::from_utf8(bode(vehicles, Format::Svg)?).expect("SVG is text"))
+}
+
+/// Time histories, a panel per output of a simulation, every vehicle overlaid.
+struct Histories<'a> {
+    report: &'a mechnet::SimulationReport,
+    names: Vec<String>,
+}
+
+impl<'a> Histories<'a> {
+    fn new(report: &'a mechnet::SimulationReport) -> Result<Histories<'a>, String> {
+        let mut names: Vec<String> = Vec::new();
+        for s in &report.simulations {
+            for o in &s.outputs {
+                if !names.contains(&o.name) {
+                    names.push(o.name.clone());
                 }
             }
-            if !lo.is_finite() {
-                (lo, hi) = (-1.0, 1.0);
-            }
+        }
+        if names.is_empty() || report.t.is_empty() {
+            return Err("there is nothing to plot".into());
+        }
+        Ok(Histories { report, names })
+    }
+}
+
+impl Figure for Histories<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 300 * self.names.len() as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let report = self.report;
+        let (t0, t1) = (report.t[0], *report.t.last().expect("samples"));
+        let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
+        for (panel, name) in root.split_evenly((self.names.len(), 1)).iter().zip(&self.names) {
+            let series: Vec<(&str, Vec<(f64, f64)>)> = report
+                .simulations
+                .iter()
+                .filter_map(|s| {
+                    let y = &s.outputs.iter().find(|o| &o.name == name)?.y;
+                    Some((s.vehicle.as_str(), report.t.iter().copied().zip(y.iter().copied()).collect()))
+                })
+                .collect();
+            let (lo, hi) = extent(series.iter().flat_map(|(_, p)| p.iter().map(|p| p.1))).unwrap_or((-1.0, 1.0));
             let (lo, hi) = linear_axis(lo, hi, 1e-12).map_err(|e| format!("{name}: {e}"))?;
-            let mut chart = ChartBuilder::on(panel)
+            let (width, _) = panel.dim_in_pixel();
+            let (chart_area, key) = panel.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
+            let mut chart = ChartBuilder::on(&chart_area)
                 .caption(format!("{name} over road {}", report.simulations[0].road), ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(40)
@@ -184,16 +395,64 @@ pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
                 .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
+                .x_label_formatter(&tick)
+                .y_label_formatter(&tick)
                 .x_desc("time (s)")
                 .y_desc(format!("{name} ({})", unit(name)))
                 .draw()
                 .map_err(|e| e.to_string())?;
-            overlay(
-                &mut chart,
-                series.iter().map(|(vehicle, y)| (*vehicle, report.t.iter().copied().zip(y.iter().copied()))),
-            )?;
+            overlay(&mut chart, &series.iter().map(|(_, p)| p.clone()).collect::<Vec<_>>())?;
+            legend(&key, &series.iter().map(|(vehicle, _)| *vehicle).collect::<Vec<_>>())?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        Ok(())
     }
-    Ok(svg)
+}
+
+/// Time histories of a simulation, in `format`.
+pub fn time(report: &mechnet::SimulationReport, format: Format) -> Result<Vec<u8>, String> {
+    encode(&Histories::new(report)?, format)
+}
+
+/// [`time`] as SVG text.
+pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
+    Ok(String::from_utf8(time(report, Format::Svg)?).expect("SVG is text"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_read_as_written_and_never_repeat() {
+        assert_eq!(tick(&10.0), "10");
+        assert_eq!(tick(&0.5), "0.5");
+        assert_eq!(tick(&2.0), "2");
+        assert_eq!(tick(&1e-4), "1e-4");
+        assert_eq!(tick(&0.0), "0");
+        assert_ne!(tick(&10.0), tick(&20.0));
+    }
+
+    #[test]
+    fn phase_is_unwrapped_across_the_180_degree_cut() {
+        let wrapped = [(1.0, 170.0), (2.0, -175.0), (3.0, -100.0), (4.0, 175.0)];
+        let p: Vec<f64> = unwrapped(wrapped.into_iter()).iter().map(|p| p.1).collect();
+        assert_eq!(p, [170.0, 185.0, 260.0, 175.0]);
+    }
+
+    #[test]
+    fn formats_follow_the_extension() {
+        assert_eq!(Format::from_path(Path::new("a/b.svg")), Ok(Format::Svg));
+        assert_eq!(Format::from_path(Path::new("b.PNG")), Ok(Format::Png));
+        assert!(Format::from_path(Path::new("b.pdf")).is_err());
+        assert!(Format::from_path(Path::new("b")).is_err());
+    }
+
+    #[test]
+    fn no_series_colour_is_yellow_and_all_differ() {
+        for (i, c) in COLORS.iter().enumerate() {
+            // Yellow: strong red and green, weak blue.
+            assert!(!(c.0 > 200 && c.1 > 200 && c.2 < 120), "{c:?}");
+            assert!(COLORS[..i].iter().all(|d| d != c));
+        }
+    }
 }
