@@ -61,6 +61,29 @@ pub fn f64_number(x: f64) -> String {
     if x != 0.0 && !(1e-4..1e15).contains(&x.abs()) { format!("{x:e}") } else { format!("{x}") }
 }
 
+/// `x` to `digits` significant digits, plain from 0.01 up to 10^5, in exponent form
+/// outside (`1.248`, `0.07728`, `5.695e-3`, `2.282e5`); zero of either sign is `0`.
+pub fn significant(x: f64, digits: usize) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor() as i64;
+    if (-2..5).contains(&magnitude) {
+        let decimals = (digits as i64 - 1 - magnitude).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.prec$e}", prec = digits.saturating_sub(1))
+    }
+}
+
+/// A measured number as engineers write it: four significant digits ([`significant`]).
+pub fn engineering(x: f64) -> String {
+    significant(x, 4)
+}
+
 /// The nearest f64 to an exact rational.
 pub fn f64_from_rational(x: &num_rational::BigRational) -> f64 {
     num_traits::ToPrimitive::to_f64(x).unwrap_or(f64::NAN)
@@ -79,5 +102,19 @@ mod tests {
         assert_eq!(ratio("k1*k2".into(), "(k1+k2)*s".into()), "k1*k2 / ((k1+k2)*s)");
         assert_eq!(ratio("c*s + k".into(), "s".into()), "(c*s + k) / s");
         assert_eq!(ratio("c".into(), "1".into()), "c");
+        for (x, shown) in [
+            (1.248308, "1.248"),
+            (0.0772777, "0.07728"),
+            (5.6946e-3, "5.695e-3"),
+            (0.0, "0"),
+            (-0.0, "0"),
+            (-2.16927e-2, "-0.02169"),
+            (12994.0, "12994"),
+            (228168.9, "2.282e5"),
+            (-7.5299e-12, "-7.530e-12"),
+        ] {
+            assert_eq!(engineering(x), shown, "{x}");
+        }
+        assert_eq!(significant(0.0703457, 6), "0.0703457");
     }
 }

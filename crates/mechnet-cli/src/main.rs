@@ -580,12 +580,16 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         out.push_str(&format!("\nvehicle {}: {}, {} states, {}\n", v.name, v.model, v.states, v.stability));
         out.push_str(&format!("  {}\n", v.stability_detail.cause));
         for s in &v.struts {
-            out.push_str(&format!("  strut {}: {}\n", s.name, verdict_text(&s.verdict)));
+            let side = s.side.map_or(String::new(), |side| format!(" ({side})"));
+            out.push_str(&format!("  strut {}{side}: {}\n", s.name, verdict_text(&s.verdict)));
         }
         if let Some(ix) = &v.indices {
             out.push_str(&format!(
-                "  white road (κ = {:e} m³/cycle, V = {} m/s): J1 = {:.6e} m/s² (RMS body acceleration), J3 = {:.6e} N (RMS dynamic tyre load)\n",
-                ix.kappa, ix.speed, ix.j1, ix.j3
+                "  white road (κ = {} m³/cycle, V = {} m/s): J1 = {} m/s² (RMS body acceleration), J3 = {} N (RMS dynamic tyre load)\n",
+                display::engineering(ix.kappa),
+                display::engineering(ix.speed),
+                display::engineering(ix.j1),
+                display::engineering(ix.j3)
             ));
         }
         out.push_str("  poles (1/s)                       frequency   damping ratio\n");
@@ -601,28 +605,36 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         }
         let every_point = args.hz.is_some() || args.hz_log.is_some();
         for r in &v.responses {
+            let unit = mechnet::response_unit(&r.input, &r.output);
             match &r.peak {
                 Some(p) => out.push_str(&format!(
-                    "  response {} → {}: peak {:.6e} ({:.2} dB) at {:.4} Hz\n",
-                    r.input, r.output, p.magnitude, p.db, p.hz
+                    "  response {} → {}: peak {} {unit} ({:.2} dB) at {} Hz\n",
+                    r.input,
+                    r.output,
+                    display::engineering(p.magnitude),
+                    p.db,
+                    display::engineering(p.hz)
                 )),
                 None => out.push_str(&format!("  response {} → {}\n", r.input, r.output)),
             }
-            out.push_str("      Hz        |H|           dB    phase (deg)\n");
             // Without an explicit grid, a dozen rows of the default 200 points.
             let step = if every_point { 1 } else { (r.hz.len() / 12).max(1) };
-            for i in (0..r.hz.len()).step_by(step) {
+            let rows = (0..r.hz.len()).step_by(step).map(|i| {
                 // A gain of exactly 0 is −∞ dB; a pole on the axis is an unbounded gain.
                 let db = match r.db[i] {
                     d if d == f64::NEG_INFINITY => "−∞".to_owned(),
                     d if d == f64::INFINITY => "∞".to_owned(),
                     d => format!("{d:.3}"),
                 };
-                out.push_str(&format!(
-                    "    {:>8.4}  {:>12.6e}  {db:>8}  {:>8.2}\n",
-                    r.hz[i], r.magnitude[i], r.phase_deg[i]
-                ));
-            }
+                vec![
+                    display::engineering(r.hz[i]),
+                    display::engineering(r.magnitude[i]),
+                    db,
+                    format!("{:.2}", r.phase_deg[i]),
+                ]
+            });
+            let headers = ["frequency (Hz)".to_owned(), format!("|H| ({unit})"), "dB".into(), "phase (deg)".into()];
+            out.push_str(&table(&headers, rows, 4, false));
         }
     }
     Ok(out)
@@ -695,7 +707,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     let (mut unsettled, mut no_steady) = (false, false);
     for s in &report.simulations {
         out.push_str(&format!("vehicle {} on road {}\n", s.vehicle, s.road));
-        out.push_str("  output          max     at (s)         min     at (s)        peak     at (s)         rms       final  settles (s)\n");
+        let mut rows = Vec::new();
         for o in &s.outputs {
             let m = &o.summary;
             let settle = match (m.steady_state, m.settling_time) {
@@ -709,11 +721,22 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
                     "—".to_owned()
                 }
             };
-            out.push_str(&format!(
-                "  {:<10} {:>11.5e} {:>8.3} {:>11.5e} {:>8.3} {:>11.5e} {:>8.3} {:>11.5e} {:>11.5e}  {settle}\n",
-                o.name, m.max, m.max_time, m.min, m.min_time, m.peak, m.peak_time, m.rms, m.final_value
-            ));
+            let e = display::engineering;
+            rows.push(vec![
+                format!("{} ({})", o.name, mechnet::output_unit(&o.name).unwrap_or("SI")),
+                e(m.max),
+                format!("{:.3}", m.max_time),
+                e(m.min),
+                format!("{:.3}", m.min_time),
+                e(m.peak),
+                format!("{:.3}", m.peak_time),
+                e(m.rms),
+                e(m.final_value),
+                settle,
+            ]);
         }
+        let headers = ["output", "max", "at (s)", "min", "at (s)", "peak", "at (s)", "rms", "final", "settles (s)"];
+        out.push_str(&table(&headers.map(str::to_owned), rows.into_iter(), 2, true));
     }
     if unsettled {
         out.push_str(
@@ -728,14 +751,33 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     Ok(out)
 }
 
+/// A text table, each column as wide as its widest cell, numbers right-aligned (and the first
+/// column left-aligned when it holds names), indented by `indent` spaces.
+fn table(headers: &[String], rows: impl Iterator<Item = Vec<String>>, indent: usize, names_first: bool) -> String {
+    let rows: Vec<Vec<String>> = std::iter::once(headers.to_vec()).chain(rows).collect();
+    let width = |c: usize| rows.iter().map(|r| r.get(c).map_or(0, |cell| cell.chars().count())).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..headers.len()).map(width).collect();
+    let mut out = String::new();
+    for row in &rows {
+        let cells: Vec<String> = row
+            .iter()
+            .zip(&widths)
+            .enumerate()
+            .map(|(c, (cell, &w))| if c == 0 && names_first { format!("{cell:<w$}") } else { format!("{cell:>w$}") })
+            .collect();
+        out.push_str(&format!("{:indent$}{}\n", "", cells.join("  ").trim_end()));
+    }
+    out
+}
+
 fn verdict_text(v: &mechnet::eval::PositiveReal) -> String {
     use mechnet::eval::Witness;
     match &v.witness {
         None => "positive-real".into(),
         Some(Witness::NegativeRealPart { omega, real_part }) => format!(
             "NOT positive-real: Re Q(jω) = {real_part:.6e} < 0 at ω = {} rad/s ({} Hz)",
-            six_digits(*omega),
-            six_digits(omega / (2.0 * std::f64::consts::PI))
+            display::significant(*omega, 6),
+            display::significant(omega / (2.0 * std::f64::consts::PI), 6)
         ),
         Some(Witness::RightHalfPlanePole { re, im }) => {
             format!("NOT positive-real: a pole in the right half-plane at {re:.6} {im:+.6}j")
@@ -831,7 +873,7 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
 }
 
 fn optimize_text(report: &mechnet::OptimizeReport) -> String {
-    let g = six_digits;
+    let g = |v: f64| display::significant(v, 6);
     let mut out = String::new();
     for s in &report.studies {
         out.push_str(&format!(
@@ -896,17 +938,4 @@ fn optimize_text(report: &mechnet::OptimizeReport) -> String {
         }
     }
     out
-}
-
-/// Six significant digits: plain between 0.001 and 10⁶, in exponent form outside.
-fn six_digits(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    if (1e-3..1e6).contains(&v.abs()) {
-        let decimals = (5 - v.abs().log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.5e}")
-    }
 }

@@ -519,7 +519,8 @@ fn tempfile_dir(tag: &str) -> PathBuf {
 #[test]
 fn a_gain_of_zero_is_printed_as_minus_infinity_decibels_and_the_json_says_why_it_is_null() {
     let out = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "0,1"]);
-    assert!(out.contains("0.0000    0.000000e0        −∞"), "{out}");
+    let zero_row = out.lines().find(|l| l.contains("−∞")).expect("a row at 0 Hz with a gain of 0");
+    assert_eq!(zero_row.split_whitespace().take(3).collect::<Vec<_>>(), ["0", "0", "−∞"], "{out}");
     assert!(!out.contains("inf"), "{out}");
     let json = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_quarter", "--hz", "0,1", "--json"]);
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
@@ -665,4 +666,36 @@ fn implausible_values_warn_and_deny_warnings_makes_them_errors() {
     assert!(fine.stderr.is_empty(), "{}", String::from_utf8_lossy(&fine.stderr));
     let denied = mechnet().args([&args[..], &["--dt", "20ms", "--deny", "warnings"]].concat()).output().unwrap();
     assert_eq!(denied.status.code(), Some(2));
+}
+
+#[test]
+fn tables_carry_units_and_numbers_read_as_engineers_write_them() {
+    let sim = stdout(&["simulate", "networks/fsae.mnet", "--vehicle", "base_roll", "--road", "roll_hump"]);
+    for name in ["roll (rad)", "z (m)", "travel_left (m)", "travel_right (m)"] {
+        assert!(sim.lines().any(|l| l.trim_start().starts_with(name)), "{name} in\n{sim}");
+    }
+    // No long mantissas, no `e0`, no negative zero.
+    for bad in ["e0 ", "00000e", "-0 ", "-0.0000"] {
+        assert!(!sim.contains(bad), "`{bad}` in\n{sim}");
+    }
+    // The columns line up: right-aligned, every row of the table ends where the header does.
+    let rows: Vec<&str> = sim.lines().skip(1).collect();
+    assert!(rows.iter().all(|r| r.chars().count() == rows[0].chars().count()), "{sim}");
+    let analysis = stdout(&[
+        "analyze",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_roll",
+        "--hz",
+        "1,5",
+        "--roughness",
+        "5e-7",
+        "--speed",
+        "25",
+    ]);
+    assert!(
+        analysis.contains("strut base (left): positive-real") && analysis.contains("strut base (right): positive-real")
+    );
+    assert!(analysis.contains("|H| (rad/m)") && analysis.contains("|H| (m/m)"), "{analysis}");
+    assert!(analysis.contains("J1 = 1.931 m/s²"), "{analysis}");
 }

@@ -193,6 +193,19 @@ pub struct Vehicle {
     pub strut_right: String,
 }
 
+impl Vehicle {
+    /// Each strut position of the model and the network there: one unnamed position for a
+    /// quarter car, `left` and `right` for a half car.
+    pub fn strut_positions(&self) -> Vec<(Option<&'static str>, &str)> {
+        match self.model {
+            VehicleModel::QuarterCar => vec![(None, self.strut_left.as_str())],
+            VehicleModel::HalfCar => {
+                vec![(Some("left"), self.strut_left.as_str()), (Some("right"), self.strut_right.as_str())]
+            }
+        }
+    }
+}
+
 /// A node of a network: a named netlist node or one made by lowering a series chain.
 #[derive(Clone, PartialEq, Eq, Debug, Default)]
 pub struct Node {

@@ -32,13 +32,12 @@ impl Format {
 /// The unit of a signal, for axis labels: a model output's, or an input's (road
 /// displacements in m, forces in N, moments in N·m).
 fn unit(signal: &str) -> &'static str {
-    match mechnet::output_unit(signal) {
+    match mechnet::output_unit(signal).or_else(|| mechnet::input_unit(signal)) {
         Some("m/s^2") => "m/s²",
         Some("rad/s^2") => "rad/s²",
+        Some("N*m") => "N·m",
         Some(u) => u,
-        None if signal == "fs" => "N",
-        None if signal == "ms" => "N·m",
-        None => "m",
+        None => "SI",
     }
 }
 

@@ -748,6 +748,24 @@ pub fn output_unit(name: &str) -> Option<&'static str> {
     })
 }
 
+/// The SI unit of a model input, by name: road displacements in `m`, the body force `fs` in
+/// `N`, the roll moment `ms` in `N*m` (`None` for a name no model has).
+pub fn input_unit(name: &str) -> Option<&'static str> {
+    match name {
+        "zr" | "zr_left" | "zr_right" => Some("m"),
+        "fs" => Some("N"),
+        "ms" => Some("N*m"),
+        _ => None,
+    }
+}
+
+/// The unit of a frequency response from `input` to `output`: `m/m`, `(m/s^2)/m`.
+pub fn response_unit(input: &str, output: &str) -> String {
+    let (o, i) = (output_unit(output).unwrap_or("SI"), input_unit(input).unwrap_or("SI"));
+    let wrap = |u: &str| if u.contains('/') { format!("({u})") } else { u.to_owned() };
+    format!("{}/{}", wrap(o), wrap(i))
+}
+
 /// The physical dimension of a model output, by name (`None` for a name no model has).
 pub fn output_dimension(name: &str) -> Option<mechnet_network::units::Dimension> {
     use mechnet_network::units::Dimension;

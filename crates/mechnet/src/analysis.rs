@@ -230,6 +230,10 @@ pub struct AnalyzeReport {
 pub struct NetworkVerdict {
     /// Its name.
     pub name: String,
+    /// Where a vehicle's strut sits (`left`, `right`); absent for a quarter car's only strut
+    /// and for networks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub side: Option<&'static str>,
     /// The verdict and witness.
     #[serde(flatten)]
     pub verdict: PositiveReal,
@@ -276,7 +280,7 @@ pub fn default_responses(v: &CompiledVehicle) -> Vec<(String, String)> {
 pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, Diagnostic> {
     let verdict = |name: &str| -> NetworkVerdict {
         let n = module.network(name).expect("a strut of a compiled vehicle is compiled");
-        NetworkVerdict { name: name.to_owned(), verdict: positive_real(&n.reduction.admittance.exact) }
+        NetworkVerdict { name: name.to_owned(), side: None, verdict: positive_real(&n.reduction.admittance.exact) }
     };
     let networks: Vec<NetworkVerdict> = module.networks.iter().map(|n| verdict(&n.network.name)).collect();
     // A strut's verdict is its network's, computed once above.
@@ -317,10 +321,12 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
             }
             responses.push(response);
         }
-        let mut struts = vec![strut_verdict(&v.vehicle.strut_left)];
-        if v.vehicle.strut_right != v.vehicle.strut_left {
-            struts.push(strut_verdict(&v.vehicle.strut_right));
-        }
+        let struts = v
+            .vehicle
+            .strut_positions()
+            .into_iter()
+            .map(|(side, network)| NetworkVerdict { side, ..strut_verdict(network) })
+            .collect();
         let indices = match options.white_road {
             None => None,
             Some((kappa, speed)) => Some(white_indices(v, kappa, speed)?),

@@ -35,7 +35,7 @@ pub use mechnet_network::{
 };
 pub use mechnet_optimize as optimizer;
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Severity, Span, ast, limits, parse};
-pub use mechnet_vehicle::{StateSpace, build as build_vehicle, output_unit};
+pub use mechnet_vehicle::{StateSpace, build as build_vehicle, input_unit, output_unit, response_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
     VariableReport, optimize,
