@@ -201,3 +201,27 @@ fn an_over_long_line_is_located_where_it_passes_the_limit() {
     let text = render_diagnostics(&d, "long.mnet", &src);
     assert!(text.contains("long.mnet:2:4097") && text.contains('^') && text.len() < 2000, "{text}");
 }
+
+#[test]
+fn every_snapshot_belongs_to_a_fixture() {
+    // The equivalent of `cargo insta test --unreferenced reject`: a snapshot whose fixture is
+    // gone (renamed, deleted) fails here instead of piling up unread.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let stems = |dir: &str, ext: &str| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(root.join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == ext))
+            .map(|p| p.file_stem().unwrap().to_str().unwrap().to_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(stems("snapshots", "snap"), stems("in/err", "mnet"), "snapshots and fixtures differ");
+    let pending: Vec<_> = std::fs::read_dir(root.join("snapshots"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_str().unwrap().ends_with(".snap.new"))
+        .collect();
+    assert!(pending.is_empty(), "unreviewed snapshots: {pending:?}");
+}

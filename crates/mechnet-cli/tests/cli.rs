@@ -699,3 +699,32 @@ fn tables_carry_units_and_numbers_read_as_engineers_write_them() {
     assert!(analysis.contains("|H| (rad/m)") && analysis.contains("|H| (m/m)"), "{analysis}");
     assert!(analysis.contains("J1 = 1.931 m/s²"), "{analysis}");
 }
+
+#[test]
+fn compile_prints_coefficients_exactly_or_says_they_are_rounded() {
+    let run = |src: &str| {
+        let out = mechnet().args(["compile", "-", "--numeric-only"]).write_stdin(src).output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    // Terminating decimals: exact and monic. 1 and 4 N/m in series: 0.8 N/m.
+    assert!(run("network a = spring(1 kN/m) -- spring(4 kN/m)\n").contains("Q(s) = 800 / s\n"));
+    assert!(run("network a = spring(1.5) | damper(0.25)\n").contains("Q(s) = (0.25*s + 1.5) / s\n"));
+    // 1 and 2 N/m in series is 2/3 N/m: the integers, exactly, and why.
+    let third = run("network a = spring(1 kN/m) -- spring(2 kN/m)\n");
+    assert!(third.contains("Q(s) = 2000 / (3*s)") && third.contains("exact integer coefficients"), "{third}");
+    // Too long to print exactly: rounded, and it says so.
+    let mut grid = String::from("network g {\n  terminals a0, b0\n");
+    for i in 0..12 {
+        grid.push_str(&format!(
+            "  spring({} N/m) a{i} b{i}\n  damper({} N*s/m) a{i} a{}\n",
+            1000 + 7 * i,
+            13 + i,
+            i + 1
+        ));
+        grid.push_str(&format!("  inerter({} kg) b{i} b{}\n", 3 + i, i + 1));
+    }
+    grid.push_str("  spring(5000 N/m) a12 b12\n}\n");
+    let rounded = run(&grid);
+    assert!(rounded.contains("coefficients rounded to f64"), "{rounded}");
+}
