@@ -283,3 +283,17 @@ fn contradictory_constraints_under_rsm_are_told_apart_from_coarse_surfaces() {
     assert_eq!(s.constraints[0].predicted_satisfied(), Some(true));
     assert_eq!(s.objective.predicted_satisfied(), None, "an objective has no limits");
 }
+
+#[test]
+fn a_study_step_too_long_for_the_fastest_mode_warns_at_the_study() {
+    let src = paper("quarter.mnet").replace("  method     = rsm\n}", "  method     = rsm\n  dt         = 50 ms\n}");
+    assert!(src.contains("dt         = 50 ms"));
+    let m = mechnet::compile(&src, &CompileOptions::default()).unwrap();
+    let w: Vec<_> = m.warnings.iter().filter(|d| d.code == mechnet::Code::Implausible).collect();
+    assert_eq!(w.len(), 1, "{:?}", m.warnings);
+    let study = m.study("qc_rsm").unwrap();
+    assert_eq!(w[0].span(), Some(study.span));
+    assert!(w[0].message.contains("fastest mode"), "{}", w[0].message);
+    // The paper's own steps are fine.
+    assert!(mechnet::compile(&paper("quarter.mnet"), &CompileOptions::default()).unwrap().warnings.is_empty());
+}

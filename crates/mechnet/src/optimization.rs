@@ -155,6 +155,17 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
     let ss = &v.model;
     let mut out = Vec::new();
     let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
+    // A study that simulates, with a step too long for the vehicle's fastest mode: a warning
+    // at the study (its `dt`, or the default).
+    if measures.clone().any(|m| matches!(m.kind, MeasureKind::Time { .. }))
+        && let Ok((_, poles)) = crate::analysis::certify(v)
+        && let Some(w) = crate::simulation::step_warning(v, &poles, study.dt)
+    {
+        out.push(Diagnostic {
+            labels: vec![crate::Label { span: study.span, message: "this study's step".into() }],
+            ..w
+        });
+    }
     for m in measures {
         if let MeasureKind::Time { road, .. } = &m.kind
             && let Some(road) = roads.iter().find(|r| &r.name == road)

@@ -166,7 +166,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
 
 /// A warning when `dt` is longer than a tenth of the period of the vehicle's fastest
 /// oscillating mode: the discretisation is exact, but samples that far apart miss peaks.
-fn step_warning(v: &CompiledVehicle, poles: &[mechnet_eval::Pole], dt: f64) -> Option<Diagnostic> {
+pub(crate) fn step_warning(v: &CompiledVehicle, poles: &[mechnet_eval::Pole], dt: f64) -> Option<Diagnostic> {
     let fastest = poles.iter().filter(|p| p.im != 0.0).map(|p| p.re.hypot(p.im)).fold(0.0, f64::max);
     let period = 2.0 * std::f64::consts::PI / fastest;
     (fastest > 0.0 && dt > period / 10.0).then(|| {
