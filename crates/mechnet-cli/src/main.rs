@@ -899,7 +899,14 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     })?;
     warn(&report.warnings, &args.file, &source)?;
     let out = if args.json {
-        serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
+        // The studies that could not run, located by line and column as every JSON error is.
+        let mut value = serde_json::to_value(&report).expect("reports serialise");
+        if !report.errors.is_empty() {
+            let shown = shown(&args.file);
+            let located = mechnet::DiagnosticsReport::new(&report.errors, Some(&shown), Some(&source));
+            value["errors"] = serde_json::to_value(located.diagnostics).expect("diagnostics serialise");
+        }
+        serde_json::to_string_pretty(&value).expect("reports serialise") + "\n"
     } else {
         optimize_text(&report)
     };

@@ -728,3 +728,23 @@ fn compile_prints_coefficients_exactly_or_says_they_are_rounded() {
     let rounded = run(&grid);
     assert!(rounded.contains("coefficients rounded to f64"), "{rounded}");
 }
+
+#[test]
+fn a_study_that_fails_is_located_by_line_and_column_in_the_optimize_json() {
+    let src = "param c = 1200 N*s/m in 1000 N*s/m .. 1400 N*s/m\nparam kl = 24 kN/m in 20 kN/m .. 28 kN/m\n\
+               network st = spring(24 kN/m) | damper(c)\nnetwork bare = spring(kl)\n\
+               vehicle q = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = st\n}\n\
+               vehicle undamped = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = bare\n}\n\
+               road hump = step(height = 0.05 m, at = 1 s)\n\
+               optimize good {\n  vehicle = q\n  vary = c\n  minimize = peak(zs, hump)\n}\n\
+               optimize bad {\n  vehicle = undamped\n  vary = kl\n  minimize = J1\n}\n";
+    let out = mechnet().args(["optimize", "-", "--json"]).write_stdin(src).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["studies"][0]["study"], "good");
+    let e = &v["errors"][0];
+    let line = src.lines().position(|l| l == "optimize bad {").unwrap() + 1;
+    assert_eq!((e["line"].as_u64(), e["column"].as_u64()), (Some(line as u64), Some(1)), "{e}");
+    assert_eq!((e["severity"].as_str(), e["file"].as_str()), (Some("error"), Some("<stdin>")), "{e}");
+    assert!(e["code"].is_string() && e["help"].is_string() && e["end_line"].is_u64(), "{e}");
+}
