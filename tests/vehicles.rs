@@ -338,3 +338,27 @@ fn struts_that_cannot_make_a_model_are_diagnosed() {
     let r = stability(&m.vehicle("v").unwrap().exact_state_matrix());
     assert_eq!(r.stability, Stability::Unstable);
 }
+
+#[test]
+fn each_model_builds_exactly_the_signals_its_description_names() {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
+    let kerb = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/kerb.csv")).unwrap();
+    let options =
+        mechnet::CompileOptions { files: mechnet::Files::from([("kerb.csv".into(), kerb)]), ..Default::default() };
+    let m = mechnet::compile(&src, &options).unwrap();
+    let mut seen = Vec::new();
+    for v in &m.vehicles {
+        let d = v.vehicle.model.description();
+        fn names(xs: &[String]) -> Vec<&str> {
+            xs.iter().map(String::as_str).collect()
+        }
+        assert_eq!(names(&v.model.inputs), d.inputs.iter().map(|i| i.name).collect::<Vec<_>>(), "{}", d.keyword);
+        assert_eq!(names(&v.model.outputs), d.outputs.iter().map(|o| o.name).collect::<Vec<_>>(), "{}", d.keyword);
+        assert_eq!(&names(&v.model.states)[..d.coordinates.len()], d.coordinates, "{}", d.keyword);
+        assert_eq!(v.vehicle.strut_positions().len(), d.struts.len());
+        if !seen.contains(&v.vehicle.model) {
+            seen.push(v.vehicle.model);
+        }
+    }
+    assert_eq!(seen.len(), mechnet::VehicleModel::ALL.len(), "networks/fsae.mnet has a vehicle of every model");
+}

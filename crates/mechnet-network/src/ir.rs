@@ -142,23 +142,13 @@ impl Element {
     }
 }
 
-/// Which vehicle model.
+/// Which vehicle model; each is described in [`crate::models`].
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum VehicleModel {
     /// Body and one wheel.
     QuarterCar,
     /// Roll-plane model: body heave and roll, two wheels.
     HalfCar,
-}
-
-impl VehicleModel {
-    /// `quarter_car` or `half_car`.
-    pub fn keyword(self) -> &'static str {
-        match self {
-            VehicleModel::QuarterCar => "quarter_car",
-            VehicleModel::HalfCar => "half_car",
-        }
-    }
 }
 
 /// A vehicle: its model, its numbers in SI, and its struts by network name.
@@ -194,15 +184,11 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// Each strut position of the model and the network there: one unnamed position for a
-    /// quarter car, `left` and `right` for a half car.
+    /// Each strut position of the model ([`crate::models::Model::struts`], in order: the left
+    /// or only one first) and the network there.
     pub fn strut_positions(&self) -> Vec<(Option<&'static str>, &str)> {
-        match self.model {
-            VehicleModel::QuarterCar => vec![(None, self.strut_left.as_str())],
-            VehicleModel::HalfCar => {
-                vec![(Some("left"), self.strut_left.as_str()), (Some("right"), self.strut_right.as_str())]
-            }
-        }
+        let networks = [self.strut_left.as_str(), self.strut_right.as_str()];
+        self.model.description().struts.iter().zip(networks).map(|(p, n)| (p.side, n)).collect()
     }
 }
 

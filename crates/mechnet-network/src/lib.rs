@@ -10,6 +10,7 @@
 
 mod ir;
 mod lower;
+pub mod models;
 mod reduce;
 mod suggest;
 mod table;

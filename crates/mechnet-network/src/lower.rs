@@ -18,6 +18,7 @@ use crate::ir::{
     BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile, Study,
     Vehicle, VehicleModel,
 };
+use crate::models::{Field, FieldKind, StrutPosition};
 use crate::suggest::suggest;
 use crate::units::{Dimension, format_si, resolve_quantity};
 
@@ -898,40 +899,6 @@ fn display_si(v: f64, unit: &str) -> String {
     format!("{} {unit}", mechnet_algebra::display::f64_number(v))
 }
 
-/// What a vehicle field holds.
-#[derive(Clone, Copy, PartialEq)]
-enum FieldKind {
-    Quantity(Dimension),
-    Strut,
-}
-
-/// The fields of each model: name, kind, default (`None`: required).
-fn fields_of(model: VehicleModel) -> &'static [(&'static str, FieldKind, Option<&'static str>)] {
-    use FieldKind::*;
-    match model {
-        VehicleModel::QuarterCar => &[
-            ("sprung_mass", Quantity(Dimension::MASS), None),
-            ("unsprung_mass", Quantity(Dimension::MASS), None),
-            ("tyre_stiffness", Quantity(Dimension::STIFFNESS), None),
-            ("tyre_damping", Quantity(Dimension::DAMPING), Some("0")),
-            ("strut", Strut, None),
-            ("motion_ratio", Quantity(Dimension::NONE), Some("1")),
-        ],
-        VehicleModel::HalfCar => &[
-            ("body_mass", Quantity(Dimension::MASS), None),
-            ("roll_inertia", Quantity(Dimension::MOMENT_OF_INERTIA), None),
-            ("half_track", Quantity(Dimension::LENGTH), None),
-            ("unsprung_mass", Quantity(Dimension::MASS), None),
-            ("tyre_stiffness", Quantity(Dimension::STIFFNESS), None),
-            ("tyre_damping", Quantity(Dimension::DAMPING), Some("0")),
-            ("strut", Strut, Some("")),
-            ("strut_left", Strut, Some("")),
-            ("strut_right", Strut, Some("")),
-            ("motion_ratio", Quantity(Dimension::NONE), Some("1")),
-        ],
-    }
-}
-
 impl Lowerer<'_> {
     /// A road declaration: a profile, or `sides(left = …, right = …)` of earlier roads.
     fn road(&mut self, r: &ast::Road, earlier: &[Road]) -> Option<Road> {
@@ -1302,12 +1269,13 @@ impl Lowerer<'_> {
     }
 
     fn vehicle(&mut self, v: &ast::Vehicle) -> Option<Vehicle> {
-        let model = match v.model.name.as_str() {
-            "quarter_car" => VehicleModel::QuarterCar,
-            "half_car" => VehicleModel::HalfCar,
-            other => {
-                let help = suggest(other, ["quarter_car", "half_car"], || {
-                    "the models are `quarter_car` and `half_car`".to_owned()
+        let Some(model) = VehicleModel::from_keyword(&v.model.name) else {
+            {
+                let other = v.model.name.as_str();
+                let keywords = VehicleModel::ALL.map(|m| m.keyword());
+                let help = suggest(other, keywords, || {
+                    let all: Vec<String> = keywords.iter().map(|k| format!("`{k}`")).collect();
+                    format!("the models are {}", all.join(", "))
                 });
                 self.diags.push(
                     Diagnostic::new(
@@ -1321,19 +1289,20 @@ impl Lowerer<'_> {
                 return None;
             }
         };
-        let table = fields_of(model);
+        let description = model.description();
+        let table = description.fields;
         let mut ok = true;
         let mut quantities: HashMap<&str, BigRational> = HashMap::new();
         let mut struts: HashMap<&str, String> = HashMap::new();
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for f in &v.fields {
             let key = f.key.name.as_str();
-            let Some(&(name, kind, _)) = table.iter().find(|(n, _, _)| *n == key) else {
-                let help = suggest(key, table.iter().map(|(n, _, _)| *n), || {
+            let Some(&Field { name, kind, .. }) = description.field(key) else {
+                let help = suggest(key, table.iter().map(|f| f.name), || {
                     format!(
                         "a {} has the fields {}",
                         model.keyword(),
-                        table.iter().map(|(n, _, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+                        table.iter().map(|f| format!("`{}`", f.name)).collect::<Vec<_>>().join(", ")
                     )
                 });
                 self.diags.push(
@@ -1398,26 +1367,37 @@ impl Lowerer<'_> {
                 },
             }
         }
-        // `strut` sets both sides; a side given as well would silently win or lose.
-        if let Some(&both) = seen.get("strut") {
-            for side in ["strut_left", "strut_right"] {
-                if let Some(&span) = seen.get(side) {
-                    self.diags.push(
-                        Diagnostic::new(
-                            Code::DuplicateName,
-                            format!("vehicle `{}` gives both `strut` and `{side}`", v.name.name),
-                            span,
-                            "this side",
-                        )
-                        .with_label(both, "already set by `strut`")
-                        .with_help("give `strut` for both sides, or `strut_left` and `strut_right`"),
-                    );
-                    ok = false;
-                }
+        // A field that sets several strut positions (`strut`), and one of those positions
+        // given as well, would silently win or lose.
+        for p in description.struts {
+            if let (Some(fallback), Some(&span)) = (p.fallback, seen.get(p.field))
+                && let Some(&both) = seen.get(fallback)
+            {
+                let positions: Vec<String> = description
+                    .struts
+                    .iter()
+                    .filter(|q| q.fallback == Some(fallback))
+                    .map(|q| format!("`{}`", q.field))
+                    .collect();
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        format!("vehicle `{}` gives both `{fallback}` and `{}`", v.name.name, p.field),
+                        span,
+                        "this position",
+                    )
+                    .with_label(both, format!("already set by `{fallback}`"))
+                    .with_help(format!("give `{fallback}` for all of them, or each of {}", positions.join(" and "))),
+                );
+                ok = false;
             }
         }
         // Required fields, defaults, and the strut(s).
-        for &(name, kind, default) in table {
+        let strut_fields = |name: &str| description.struts.iter().any(|p| p.field == name || p.fallback == Some(name));
+        for &Field { name, kind, default } in table {
+            if strut_fields(name) && !description.struts.iter().any(|p| p.field == name && p.fallback.is_none()) {
+                continue; // a position with a fallback, or the fallback itself: checked below
+            }
             match (kind, default) {
                 (FieldKind::Quantity(_), Some(d)) => {
                     quantities.entry(name).or_insert_with(|| mechnet_algebra::parse_decimal(d).expect("default"));
@@ -1439,14 +1419,27 @@ impl Lowerer<'_> {
                 (FieldKind::Strut, Some(_)) => {}
             }
         }
-        let (left, right) = match model {
-            VehicleModel::QuarterCar => (struts.get("strut").cloned(), struts.get("strut").cloned()),
-            VehicleModel::HalfCar => {
-                let both = struts.get("strut").cloned();
-                (struts.get("strut_left").cloned().or(both.clone()), struts.get("strut_right").cloned().or(both))
+        // Each position's network: its own field, else its fallback. The IR holds the first
+        // position (the left, or only one) and the last (the right, or the same).
+        let at = |p: &StrutPosition| struts.get(p.field).or_else(|| p.fallback.and_then(|f| struts.get(f))).cloned();
+        let positions: Option<Vec<String>> = description.struts.iter().map(at).collect();
+        let (Some(strut_left), Some(strut_right)) =
+            (positions.as_ref().and_then(|p| p.first().cloned()), positions.as_ref().and_then(|p| p.last().cloned()))
+        else {
+            if ok && !struts.is_empty() {
+                let missing: Vec<String> =
+                    description.struts.iter().filter(|p| at(p).is_none()).map(|p| format!("`{}`", p.field)).collect();
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::MissingField,
+                        format!("vehicle `{}` has no {}", v.name.name, missing.join(" or ")),
+                        v.name.span,
+                        "no strut there",
+                    )
+                    .with_help("name a network for every strut position"),
+                );
+                return None;
             }
-        };
-        let (Some(strut_left), Some(strut_right)) = (left, right) else {
             if ok {
                 self.diags.push(
                     Diagnostic::new(

@@ -371,12 +371,14 @@ fn mechanics<T: Scalar>(
     let cv = |x: &BigRational| T::from_rational(x);
     let (kt, ct, mu) = (&cv(&vehicle.tyre_stiffness), &cv(&vehicle.tyre_damping), &cv(&vehicle.unsprung_mass));
     let (body, inertia, half_track) = (cv(&vehicle.mass), cv(&vehicle.roll_inertia), cv(&vehicle.half_track));
+    // Names come from the model's description; the equations below are in its order.
+    let described = vehicle.model.description();
     match vehicle.model {
         VehicleModel::QuarterCar => {
             // x = (zs, zu); u = (zr, fs).
             let mut mech = Mechanics {
-                coords: vec!["zs", "zu"],
-                inputs: vec!["zr", "fs"],
+                coords: described.coordinates.to_vec(),
+                inputs: described.inputs.iter().map(|i| i.name).collect(),
                 mass: diag(&[body.clone(), mu.clone()]),
                 damping: diag(&[q(0), ct.clone()]),
                 stiffness: diag(&[q(0), kt.clone()]),
@@ -433,8 +435,8 @@ fn mechanics<T: Scalar>(
             // x = (z, roll, zu_left, zu_right); body points z ∓ a·roll (roll > 0 lifts the right).
             let a = &half_track;
             let mut mech = Mechanics {
-                coords: vec!["z", "roll", "zu_left", "zu_right"],
-                inputs: vec!["zr_left", "zr_right", "fs", "ms"],
+                coords: described.coordinates.to_vec(),
+                inputs: described.inputs.iter().map(|i| i.name).collect(),
                 mass: diag(&[body.clone(), inertia.clone(), mu.clone(), mu.clone()]),
                 damping: diag(&[q(0), q(0), ct.clone(), ct.clone()]),
                 stiffness: diag(&[q(0), q(0), kt.clone(), kt.clone()]),
@@ -736,27 +738,13 @@ pub fn exact_state_matrix(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn
 /// The SI unit of a model output, by name, for table and CSV headers and plot axes:
 /// `m`, `m/s^2`, `rad`, `rad/s^2`, `N` (`None` for a name no model has).
 pub fn output_unit(name: &str) -> Option<&'static str> {
-    use mechnet_network::units::Dimension;
-    Some(match output_dimension(name)? {
-        Dimension::LENGTH => "m",
-        Dimension::FORCE => "N",
-        // The models' dimensionless outputs are angles, and their second derivatives.
-        Dimension::NONE => "rad",
-        d if d == Dimension::new(0, 0, -2) => "rad/s^2",
-        d if d == Dimension::new(0, 1, -2) => "m/s^2",
-        _ => return None,
-    })
+    mechnet_network::models::any_output(name).map(|o| o.unit)
 }
 
-/// The SI unit of a model input, by name: road displacements in `m`, the body force `fs` in
-/// `N`, the roll moment `ms` in `N*m` (`None` for a name no model has).
+/// The SI unit of a model input, by name: road displacements in `m`, a body force in `N`, a
+/// body moment in `N*m` (`None` for a name no model has).
 pub fn input_unit(name: &str) -> Option<&'static str> {
-    match name {
-        "zr" | "zr_left" | "zr_right" => Some("m"),
-        "fs" => Some("N"),
-        "ms" => Some("N*m"),
-        _ => None,
-    }
+    mechnet_network::models::any_input(name).map(|i| i.unit())
 }
 
 /// The unit of a frequency response from `input` to `output`: `m/m`, `(m/s^2)/m`.
@@ -768,15 +756,5 @@ pub fn response_unit(input: &str, output: &str) -> String {
 
 /// The physical dimension of a model output, by name (`None` for a name no model has).
 pub fn output_dimension(name: &str) -> Option<mechnet_network::units::Dimension> {
-    use mechnet_network::units::Dimension;
-    match name {
-        "zs" | "zu" | "travel" | "tyre" | "z" | "travel_left" | "travel_right" | "tyre_left" | "tyre_right" => {
-            Some(Dimension::LENGTH)
-        }
-        "roll" => Some(Dimension::NONE),
-        "zs_acc" | "z_acc" => Some(Dimension::new(0, 1, -2)),
-        "roll_acc" => Some(Dimension::new(0, 0, -2)),
-        "strut_force" | "strut_force_left" | "strut_force_right" => Some(Dimension::FORCE),
-        _ => None,
-    }
+    mechnet_network::models::any_output(name).map(|o| o.dimension)
 }

@@ -125,12 +125,11 @@ pub struct Indices {
     pub j3: f64,
 }
 
-/// The road inputs of a vehicle's model: one wheel, or both (taken as independent roads).
-pub(crate) fn road_inputs(v: &CompiledVehicle) -> &'static [usize] {
-    match v.vehicle.model {
-        crate::VehicleModel::QuarterCar => &[0],
-        crate::VehicleModel::HalfCar => &[0, 1],
-    }
+/// The road inputs of a vehicle's model, by index: one per wheel (taken as independent
+/// roads), as its description says.
+pub(crate) fn road_inputs(v: &CompiledVehicle) -> Vec<usize> {
+    let inputs = v.vehicle.model.description().inputs;
+    (0..inputs.len()).filter(|&i| matches!(inputs[i].feed, mechnet_network::models::Feed::Road(_))).collect()
 }
 
 /// A located error about vehicle `v`.
@@ -193,7 +192,7 @@ pub(crate) fn follows_road_at_rest(v: &CompiledVehicle, y: usize) -> bool {
 pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
     let name = &v.model.outputs[output];
     require_asymptotically_stable(v, &format!("the white-road RMS of `{name}` is"))?;
-    mechnet_eval::white_road_rms(&v.model, output, road_inputs(v), kappa, speed).map_err(|e| {
+    mechnet_eval::white_road_rms(&v.model, output, &road_inputs(v), kappa, speed).map_err(|e| {
         at_vehicle(
             v,
             Code::NotStable,
@@ -205,10 +204,8 @@ pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f
 
 /// J1 (RMS body acceleration) and J3 (RMS dynamic tyre load of the left, or only, wheel).
 pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
-    let (acc, tyre) = match v.vehicle.model {
-        crate::VehicleModel::QuarterCar => ("zs_acc", "tyre"),
-        crate::VehicleModel::HalfCar => ("z_acc", "tyre_left"),
-    };
+    let described = v.vehicle.model.description();
+    let (acc, tyre) = (described.j1, described.j3);
     require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
     let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
     let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
@@ -268,11 +265,7 @@ pub struct VehicleReport {
 
 /// The default responses of a model.
 pub fn default_responses(v: &CompiledVehicle) -> Vec<(String, String)> {
-    let pairs: &[(&str, &str)] = match v.vehicle.model {
-        crate::VehicleModel::QuarterCar => &[("zr", "zs"), ("zr", "zs_acc"), ("zr", "travel"), ("zr", "tyre")],
-        crate::VehicleModel::HalfCar => &[("zr_right", "roll"), ("zr_right", "z")],
-    };
-    pairs.iter().map(|(a, b)| ((*a).to_owned(), (*b).to_owned())).collect()
+    v.vehicle.model.description().responses.iter().map(|(a, b)| ((*a).to_owned(), (*b).to_owned())).collect()
 }
 
 /// Analyses a module. Fails when a vehicle or a response does not exist (`bad-request`), or

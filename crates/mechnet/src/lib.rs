@@ -31,7 +31,7 @@ pub use mechnet_eval as eval;
 pub use mechnet_network::{
     Admittance, Constraint, Element, ElementKind, ElementValue, Files, Form, Lowered, Measure, MeasureKind, Method,
     Network, Override, Parameter, ReduceOptions, Reduction, Road, RoadProfile, Statistic, Structure, Study,
-    SymbolicAdmittance, Variable, Vehicle, VehicleModel, display_rational, lower, reduce, units,
+    SymbolicAdmittance, Variable, Vehicle, VehicleModel, display_rational, lower, models, reduce, units,
 };
 pub use mechnet_optimize as optimizer;
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Severity, Span, ast, limits, parse};

@@ -4,7 +4,8 @@ use mechnet_eval::OutputHistory;
 use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
-use crate::{CompiledVehicle, Module, Road, VehicleModel};
+use crate::{CompiledVehicle, Module, Road};
+use mechnet_network::models::{Feed, Track};
 
 /// What to simulate.
 #[derive(Clone, Debug)]
@@ -50,28 +51,26 @@ pub struct VehicleSimulation {
 }
 
 fn default_outputs(v: &CompiledVehicle) -> Vec<String> {
-    let names: &[&str] = match v.vehicle.model {
-        VehicleModel::QuarterCar => &["zs", "zs_acc", "zu", "travel", "tyre"],
-        VehicleModel::HalfCar => &["roll", "z", "travel_left", "travel_right"],
-    };
-    names.iter().map(|s| (*s).to_owned()).collect()
+    v.vehicle.model.description().simulated.iter().map(|s| (*s).to_owned()).collect()
 }
 
-/// The model's inputs from the road: the left profile under a quarter car's wheel; each side
-/// under a half car's; no force or moment on the body.
+/// The model's inputs from the road, as its description feeds them: each road input from its
+/// side of the road, every load zero. `right`: the value just after `t` (at a step).
 pub(crate) fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out: &mut [f64]) {
     let at = |p: &crate::RoadProfile| if right { p.height_at(t) } else { p.height_before(t) };
-    out.fill(0.0);
-    out[0] = at(&road.left);
-    if v.vehicle.model == VehicleModel::HalfCar {
-        out[1] = at(&road.right);
+    for (x, input) in out.iter_mut().zip(v.vehicle.model.description().inputs) {
+        *x = match input.feed {
+            Feed::Road(Track::Left) => at(&road.left),
+            Feed::Road(Track::Right) => at(&road.right),
+            Feed::Load(_) => 0.0,
+        };
     }
 }
 
-/// `Ok` when the road's sides can drive the vehicle: a quarter car has one wheel, so a road
-/// with two different sides is refused rather than read as its left side.
+/// `Ok` when the road's sides can drive the vehicle: a model with one track (a quarter car)
+/// is refused a road with two different sides rather than read as its left side.
 pub(crate) fn road_fits(v: &CompiledVehicle, road: &Road) -> Result<(), Diagnostic> {
-    if v.vehicle.model == VehicleModel::QuarterCar && road.left != road.right {
+    if !v.vehicle.model.description().has_two_tracks() && road.left != road.right {
         return Err(Diagnostic::new(
             Code::BadRequest,
             format!("road `{}` has two different sides, and quarter car `{}` has one wheel", road.name, v.vehicle.name),

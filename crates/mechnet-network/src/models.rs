@@ -1,0 +1,313 @@
+//! Every vehicle model described once, as data: the fields a declaration takes (with
+//! dimensions and defaults), where its struts sit, its coordinates, its inputs and what feeds
+//! each, its outputs with their dimensions, what J1 and J3 measure, and its default responses
+//! and simulation outputs. Lowering, the facade, the plot crate and the command line read
+//! this; the vehicle crate holds each model's equations, and a test there checks that they
+//! produce exactly the coordinates, inputs and outputs described here.
+//!
+//! Adding a model is one [`Model`] here, its variant in [`VehicleModel`], and its equations
+//! in `mechnet-vehicle` (see docs/ARCHITECTURE.md).
+
+use crate::ir::VehicleModel;
+use crate::units::Dimension;
+
+/// A vehicle model's description.
+#[derive(Debug)]
+pub struct Model {
+    /// The keyword that names it in a file, e.g. `quarter_car`.
+    pub keyword: &'static str,
+    /// What it is, in a few words.
+    pub summary: &'static str,
+    /// The fields a declaration takes.
+    pub fields: &'static [Field],
+    /// Where its struts sit, and the field naming each one's network.
+    pub struts: &'static [StrutPosition],
+    /// Generalized coordinates of the body and wheels (each strut's internal states follow).
+    pub coordinates: &'static [&'static str],
+    /// Inputs, in the model's order.
+    pub inputs: &'static [Input],
+    /// Outputs, in the model's order.
+    pub outputs: &'static [Output],
+    /// The output whose RMS under a white road is J1 (ride comfort).
+    pub j1: &'static str,
+    /// The output whose RMS, times the tyre stiffness, is J3 (tyre grip).
+    pub j3: &'static str,
+    /// The responses `analyze` reports when none is asked for: (input, output).
+    pub responses: &'static [(&'static str, &'static str)],
+    /// The outputs `simulate` reports when none is asked for.
+    pub simulated: &'static [&'static str],
+}
+
+/// A field of a vehicle declaration.
+#[derive(Clone, Copy, Debug)]
+pub struct Field {
+    /// Its key, e.g. `sprung_mass`.
+    pub name: &'static str,
+    /// What it holds.
+    pub kind: FieldKind,
+    /// Its value when not given (a decimal in SI); `None`: the field is required (a strut
+    /// position's field is required unless its fallback is given).
+    pub default: Option<&'static str>,
+}
+
+/// What a vehicle field holds.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum FieldKind {
+    /// A quantity of this dimension (a parameter or a value).
+    Quantity(Dimension),
+    /// A network's name.
+    Strut,
+}
+
+/// A strut position: the field naming its network, and a field that names it for several
+/// positions at once (`strut` for both sides of a half car).
+#[derive(Clone, Copy, Debug)]
+pub struct StrutPosition {
+    /// `left`, `right`; `None` for a model's only strut.
+    pub side: Option<&'static str>,
+    /// The field for this position alone.
+    pub field: &'static str,
+    /// The field that sets this position with others, when that one is not given.
+    pub fallback: Option<&'static str>,
+}
+
+/// What feeds an input.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Feed {
+    /// A road profile under a wheel: the road's left side (a quarter car's only one) or right.
+    Road(Track),
+    /// A load on the body, of this dimension (zero in simulations over a road).
+    Load(Dimension),
+}
+
+/// A side of the road.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Track {
+    /// The left side, or the only one.
+    Left,
+    /// The right side.
+    Right,
+}
+
+/// A model input.
+#[derive(Clone, Copy, Debug)]
+pub struct Input {
+    /// Its name, e.g. `zr_left`.
+    pub name: &'static str,
+    /// What feeds it.
+    pub feed: Feed,
+}
+
+impl Input {
+    /// The SI unit of its values: `m` for a road, `N` or `N*m` for a load.
+    pub fn unit(&self) -> &'static str {
+        match self.feed {
+            Feed::Road(_) => "m",
+            Feed::Load(d) if d == Dimension::FORCE => "N",
+            Feed::Load(_) => "N*m",
+        }
+    }
+}
+
+/// A model output.
+#[derive(Clone, Copy, Debug)]
+pub struct Output {
+    /// Its name, e.g. `travel_left`.
+    pub name: &'static str,
+    /// Its physical dimension (angles are pure numbers).
+    pub dimension: Dimension,
+    /// The SI unit it is printed in: `m`, `m/s^2`, `rad`, `rad/s^2`, `N`.
+    pub unit: &'static str,
+}
+
+const ACCELERATION: Dimension = Dimension::new(0, 1, -2);
+const ANGULAR_ACCELERATION: Dimension = Dimension::new(0, 0, -2);
+
+const fn length(name: &'static str) -> Output {
+    Output { name, dimension: Dimension::LENGTH, unit: "m" }
+}
+
+const fn acceleration(name: &'static str) -> Output {
+    Output { name, dimension: ACCELERATION, unit: "m/s^2" }
+}
+
+const fn angle(name: &'static str) -> Output {
+    Output { name, dimension: Dimension::NONE, unit: "rad" }
+}
+
+const fn angular_acceleration(name: &'static str) -> Output {
+    Output { name, dimension: ANGULAR_ACCELERATION, unit: "rad/s^2" }
+}
+
+const fn force(name: &'static str) -> Output {
+    Output { name, dimension: Dimension::FORCE, unit: "N" }
+}
+
+const fn quantity(name: &'static str, dimension: Dimension, default: Option<&'static str>) -> Field {
+    Field { name, kind: FieldKind::Quantity(dimension), default }
+}
+
+const fn strut(name: &'static str) -> Field {
+    Field { name, kind: FieldKind::Strut, default: None }
+}
+
+/// Body and one wheel.
+pub const QUARTER_CAR: Model = Model {
+    keyword: "quarter_car",
+    summary: "body and one wheel",
+    fields: &[
+        quantity("sprung_mass", Dimension::MASS, None),
+        quantity("unsprung_mass", Dimension::MASS, None),
+        quantity("tyre_stiffness", Dimension::STIFFNESS, None),
+        quantity("tyre_damping", Dimension::DAMPING, Some("0")),
+        strut("strut"),
+        quantity("motion_ratio", Dimension::NONE, Some("1")),
+    ],
+    struts: &[StrutPosition { side: None, field: "strut", fallback: None }],
+    coordinates: &["zs", "zu"],
+    inputs: &[
+        Input { name: "zr", feed: Feed::Road(Track::Left) },
+        Input { name: "fs", feed: Feed::Load(Dimension::FORCE) },
+    ],
+    outputs: &[
+        length("zs"),
+        acceleration("zs_acc"),
+        length("zu"),
+        length("travel"),
+        length("tyre"),
+        force("strut_force"),
+    ],
+    j1: "zs_acc",
+    j3: "tyre",
+    responses: &[("zr", "zs"), ("zr", "zs_acc"), ("zr", "travel"), ("zr", "tyre")],
+    simulated: &["zs", "zs_acc", "zu", "travel", "tyre"],
+};
+
+/// Roll plane: body heave and roll, two wheels.
+pub const HALF_CAR: Model = Model {
+    keyword: "half_car",
+    summary: "roll plane: body heave and roll, two wheels",
+    fields: &[
+        quantity("body_mass", Dimension::MASS, None),
+        quantity("roll_inertia", Dimension::MOMENT_OF_INERTIA, None),
+        quantity("half_track", Dimension::LENGTH, None),
+        quantity("unsprung_mass", Dimension::MASS, None),
+        quantity("tyre_stiffness", Dimension::STIFFNESS, None),
+        quantity("tyre_damping", Dimension::DAMPING, Some("0")),
+        strut("strut"),
+        strut("strut_left"),
+        strut("strut_right"),
+        quantity("motion_ratio", Dimension::NONE, Some("1")),
+    ],
+    struts: &[
+        StrutPosition { side: Some("left"), field: "strut_left", fallback: Some("strut") },
+        StrutPosition { side: Some("right"), field: "strut_right", fallback: Some("strut") },
+    ],
+    coordinates: &["z", "roll", "zu_left", "zu_right"],
+    inputs: &[
+        Input { name: "zr_left", feed: Feed::Road(Track::Left) },
+        Input { name: "zr_right", feed: Feed::Road(Track::Right) },
+        Input { name: "fs", feed: Feed::Load(Dimension::FORCE) },
+        Input { name: "ms", feed: Feed::Load(Dimension::new(1, 2, -2)) },
+    ],
+    outputs: &[
+        length("z"),
+        acceleration("z_acc"),
+        angle("roll"),
+        angular_acceleration("roll_acc"),
+        length("travel_left"),
+        length("travel_right"),
+        length("tyre_left"),
+        length("tyre_right"),
+        force("strut_force_left"),
+        force("strut_force_right"),
+    ],
+    j1: "z_acc",
+    j3: "tyre_left",
+    responses: &[("zr_right", "roll"), ("zr_right", "z")],
+    simulated: &["roll", "z", "travel_left", "travel_right"],
+};
+
+impl VehicleModel {
+    /// Every model.
+    pub const ALL: [VehicleModel; 2] = [VehicleModel::QuarterCar, VehicleModel::HalfCar];
+
+    /// Its description.
+    pub fn description(self) -> &'static Model {
+        match self {
+            VehicleModel::QuarterCar => &QUARTER_CAR,
+            VehicleModel::HalfCar => &HALF_CAR,
+        }
+    }
+
+    /// The model a keyword names.
+    pub fn from_keyword(keyword: &str) -> Option<VehicleModel> {
+        VehicleModel::ALL.into_iter().find(|m| m.description().keyword == keyword)
+    }
+
+    /// `quarter_car` or `half_car`.
+    pub fn keyword(self) -> &'static str {
+        self.description().keyword
+    }
+}
+
+impl Model {
+    /// The field named `name`.
+    pub fn field(&self, name: &str) -> Option<&Field> {
+        self.fields.iter().find(|f| f.name == name)
+    }
+
+    /// The output named `name`.
+    pub fn output(&self, name: &str) -> Option<&Output> {
+        self.outputs.iter().find(|o| o.name == name)
+    }
+
+    /// The input named `name`.
+    pub fn input(&self, name: &str) -> Option<&Input> {
+        self.inputs.iter().find(|i| i.name == name)
+    }
+
+    /// Whether some input is fed by the right side of the road (the model has two tracks).
+    pub fn has_two_tracks(&self) -> bool {
+        self.inputs.iter().any(|i| i.feed == Feed::Road(Track::Right))
+    }
+}
+
+/// The output of any model named `name` (outputs of the same name mean the same in every
+/// model), for units in tables and plots.
+pub fn any_output(name: &str) -> Option<&'static Output> {
+    VehicleModel::ALL.iter().find_map(|m| m.description().output(name))
+}
+
+/// The input of any model named `name`.
+pub fn any_input(name: &str) -> Option<&'static Input> {
+    VehicleModel::ALL.iter().find_map(|m| m.description().input(name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn descriptions_are_consistent() {
+        for m in VehicleModel::ALL {
+            let d = m.description();
+            assert_eq!(VehicleModel::from_keyword(d.keyword), Some(m));
+            for name in d.simulated.iter().chain([&d.j1, &d.j3]).chain(d.responses.iter().map(|(_, o)| o)) {
+                assert!(d.output(name).is_some(), "{}: {name}", d.keyword);
+            }
+            for (i, _) in d.responses {
+                assert!(d.input(i).is_some(), "{}: {i}", d.keyword);
+            }
+            for s in d.struts {
+                assert!(d.field(s.field).is_some_and(|f| f.kind == FieldKind::Strut));
+                assert!(s.fallback.is_none_or(|f| d.field(f).is_some_and(|f| f.kind == FieldKind::Strut)));
+            }
+            // Names mean one thing across models.
+            for o in d.outputs {
+                let other = any_output(o.name).unwrap();
+                assert_eq!((other.dimension, other.unit), (o.dimension, o.unit), "{}", o.name);
+            }
+        }
+    }
+}
