@@ -179,7 +179,7 @@ mod vehicle_parts {
     fn setup(name: &str) -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
         let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
         let v = m.vehicle(name).unwrap();
-        (v.vehicle.clone(), v.struts.0.clone(), v.model.clone())
+        (v.vehicle.clone(), v.struts[0].1.clone(), v.model.clone())
     }
 
     #[divan::bench(args = ["q", "h"])]

@@ -151,10 +151,8 @@ pub enum VehicleModel {
     HalfCar,
 }
 
-/// A vehicle: its model, its numbers in SI, and its struts by network name.
-///
-/// For a quarter car `mass` is the sprung mass and `roll_inertia`, `half_track` are unused;
-/// for a half car `mass` is the whole body's. `strut_left == strut_right` for a quarter car.
+/// A vehicle: its model, its quantities in SI by field name, and the network at each of the
+/// model's strut positions ([`crate::models::Model`] says which fields and positions).
 #[derive(Clone, PartialEq, Debug)]
 pub struct Vehicle {
     /// Its name.
@@ -163,32 +161,36 @@ pub struct Vehicle {
     pub model: VehicleModel,
     /// The declaration.
     pub span: Span,
-    /// Sprung (quarter car) or body (half car) mass, kg.
-    pub mass: BigRational,
-    /// Roll moment of inertia, kg·m² (half car).
-    pub roll_inertia: BigRational,
-    /// Half the track width, m (half car).
-    pub half_track: BigRational,
-    /// Each wheel's unsprung mass, kg.
-    pub unsprung_mass: BigRational,
-    /// Tyre stiffness, N/m.
-    pub tyre_stiffness: BigRational,
-    /// Tyre damping, N·s/m.
-    pub tyre_damping: BigRational,
-    /// Strut travel per wheel travel; the strut acts at the wheel scaled by its square.
-    pub motion_ratio: BigRational,
-    /// The left (or only) strut's network.
-    pub strut_left: String,
-    /// The right strut's network.
-    pub strut_right: String,
+    /// Every quantity field of the model, in SI: the value given, or its default.
+    pub quantities: std::collections::BTreeMap<&'static str, BigRational>,
+    /// The network at each strut position, in the order of the model's description.
+    pub struts: Vec<String>,
 }
 
 impl Vehicle {
-    /// Each strut position of the model ([`crate::models::Model::struts`], in order: the left
-    /// or only one first) and the network there.
+    /// The value of the model's quantity field `field`, SI.
+    ///
+    /// # Panics
+    /// When the model has no such field (lowering fills every one, so that is a bug).
+    pub fn quantity(&self, field: &str) -> &BigRational {
+        self.quantities.get(field).unwrap_or_else(|| panic!("a {} has no field `{field}`", self.model.keyword()))
+    }
+
+    /// Each strut position of the model ([`crate::models::Model::struts`], in order) and the
+    /// network there.
     pub fn strut_positions(&self) -> Vec<(Option<&'static str>, &str)> {
-        let networks = [self.strut_left.as_str(), self.strut_right.as_str()];
-        self.model.description().struts.iter().zip(networks).map(|(p, n)| (p.side, n)).collect()
+        self.model.description().struts.iter().zip(&self.struts).map(|(p, n)| (p.side, n.as_str())).collect()
+    }
+
+    /// The distinct networks of its struts, in position order.
+    pub fn strut_networks(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for n in &self.struts {
+            if !out.contains(&n.as_str()) {
+                out.push(n);
+            }
+        }
+        out
     }
 }
 

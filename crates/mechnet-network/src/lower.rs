@@ -1419,13 +1419,10 @@ impl Lowerer<'_> {
                 (FieldKind::Strut, Some(_)) => {}
             }
         }
-        // Each position's network: its own field, else its fallback. The IR holds the first
-        // position (the left, or only one) and the last (the right, or the same).
+        // Each position's network: its own field, else its fallback.
         let at = |p: &StrutPosition| struts.get(p.field).or_else(|| p.fallback.and_then(|f| struts.get(f))).cloned();
         let positions: Option<Vec<String>> = description.struts.iter().map(at).collect();
-        let (Some(strut_left), Some(strut_right)) =
-            (positions.as_ref().and_then(|p| p.first().cloned()), positions.as_ref().and_then(|p| p.last().cloned()))
-        else {
+        let Some(positions) = positions else {
             if ok && !struts.is_empty() {
                 let missing: Vec<String> =
                     description.struts.iter().filter(|p| at(p).is_none()).map(|p| format!("`{}`", p.field)).collect();
@@ -1456,26 +1453,12 @@ impl Lowerer<'_> {
         if !ok {
             return None;
         }
-        let zero = BigRational::default();
-        let mut q = |k: &str| quantities.remove(k).unwrap_or_else(|| zero.clone());
-        let (mass, roll_inertia, half_track) = match model {
-            VehicleModel::QuarterCar => (q("sprung_mass"), zero.clone(), zero.clone()),
-            VehicleModel::HalfCar => (q("body_mass"), q("roll_inertia"), q("half_track")),
-        };
-        Some(Vehicle {
-            name: v.name.name.clone(),
-            model,
-            span: v.span,
-            mass,
-            roll_inertia,
-            half_track,
-            unsprung_mass: q("unsprung_mass"),
-            tyre_stiffness: q("tyre_stiffness"),
-            tyre_damping: q("tyre_damping"),
-            motion_ratio: q("motion_ratio"),
-            strut_left,
-            strut_right,
-        })
+        let quantities = table
+            .iter()
+            .filter(|f| matches!(f.kind, FieldKind::Quantity(_)))
+            .filter_map(|f| Some((f.name, quantities.remove(f.name)?)))
+            .collect();
+        Some(Vehicle { name: v.name.name.clone(), model, span: v.span, quantities, struts: positions })
     }
 
     /// A vehicle field's value in SI: checked for dimension, positive (tyre damping may be 0).

@@ -30,8 +30,11 @@ pub struct Model {
     pub outputs: &'static [Output],
     /// The output whose RMS under a white road is J1 (ride comfort).
     pub j1: &'static str,
-    /// The output whose RMS, times the tyre stiffness, is J3 (tyre grip).
+    /// The output whose RMS, times the stiffness field [`Model::j3_stiffness`], is J3 (tyre
+    /// grip: the RMS dynamic tyre load).
     pub j3: &'static str,
+    /// The field J3's deflection is scaled by: the tyre stiffness of that wheel.
+    pub j3_stiffness: &'static str,
     /// The responses `analyze` reports when none is asked for: (input, output).
     pub responses: &'static [(&'static str, &'static str)],
     /// The outputs `simulate` reports when none is asked for.
@@ -179,6 +182,7 @@ pub const QUARTER_CAR: Model = Model {
     ],
     j1: "zs_acc",
     j3: "tyre",
+    j3_stiffness: "tyre_stiffness",
     responses: &[("zr", "zs"), ("zr", "zs_acc"), ("zr", "travel"), ("zr", "tyre")],
     simulated: &["zs", "zs_acc", "zu", "travel", "tyre"],
 };
@@ -224,6 +228,7 @@ pub const HALF_CAR: Model = Model {
     ],
     j1: "z_acc",
     j3: "tyre_left",
+    j3_stiffness: "tyre_stiffness",
     responses: &[("zr_right", "roll"), ("zr_right", "z")],
     simulated: &["roll", "z", "travel_left", "travel_right"],
 };
@@ -299,6 +304,7 @@ mod tests {
             for (i, _) in d.responses {
                 assert!(d.input(i).is_some(), "{}: {i}", d.keyword);
             }
+            assert!(d.field(d.j3_stiffness).is_some_and(|f| f.kind == FieldKind::Quantity(Dimension::STIFFNESS)));
             for s in d.struts {
                 assert!(d.field(s.field).is_some_and(|f| f.kind == FieldKind::Strut));
                 assert!(s.fallback.is_none_or(|f| d.field(f).is_some_and(|f| f.kind == FieldKind::Strut)));

@@ -367,14 +367,16 @@ fn mechanics<T: Scalar>(
     vehicle: &Vehicle,
     strut: &impl Fn(&str) -> RationalFn,
 ) -> Result<(Mechanics<T>, Vec<OutputDef<T>>), CodegenError> {
-    let mr = &vehicle.motion_ratio;
+    let field = |name: &str| vehicle.quantity(name);
+    let mr = field("motion_ratio");
     let cv = |x: &BigRational| T::from_rational(x);
-    let (kt, ct, mu) = (&cv(&vehicle.tyre_stiffness), &cv(&vehicle.tyre_damping), &cv(&vehicle.unsprung_mass));
-    let (body, inertia, half_track) = (cv(&vehicle.mass), cv(&vehicle.roll_inertia), cv(&vehicle.half_track));
+    let (kt, ct, mu) = (&cv(field("tyre_stiffness")), &cv(field("tyre_damping")), &cv(field("unsprung_mass")));
     // Names come from the model's description; the equations below are in its order.
     let described = vehicle.model.description();
     match vehicle.model {
         VehicleModel::QuarterCar => {
+            let body = cv(field("sprung_mass"));
+            let only = &vehicle.struts[0];
             // x = (zs, zu); u = (zr, fs).
             let mut mech = Mechanics {
                 coords: described.coordinates.to_vec(),
@@ -388,7 +390,7 @@ fn mechanics<T: Scalar>(
             };
             mech.mounts.push(Mount {
                 l: vec![q(-1), q(1)],
-                model: StrutModel::new(&vehicle.strut_left, &strut(&vehicle.strut_left), mr)?,
+                model: StrutModel::new(only, &strut(only), mr)?,
                 label: "strut".into(),
             });
             let zero = || vec![q(0); 2];
@@ -433,6 +435,9 @@ fn mechanics<T: Scalar>(
         }
         VehicleModel::HalfCar => {
             // x = (z, roll, zu_left, zu_right); body points z ∓ a·roll (roll > 0 lifts the right).
+            let (body, inertia, half_track) =
+                (cv(field("body_mass")), cv(field("roll_inertia")), cv(field("half_track")));
+            let (left, right) = (&vehicle.struts[0], &vehicle.struts[1]);
             let a = &half_track;
             let mut mech = Mechanics {
                 coords: described.coordinates.to_vec(),
@@ -456,15 +461,15 @@ fn mechanics<T: Scalar>(
             };
             mech.mounts.push(Mount {
                 l: vec![q(-1), a.clone(), q(1), q(0)],
-                model: StrutModel::new(&vehicle.strut_left, &strut(&vehicle.strut_left), mr)?,
+                model: StrutModel::new(left, &strut(left), mr)?,
                 label: "strut_left".into(),
             });
             mech.mounts.push(Mount {
                 l: vec![q(-1), -a.clone(), q(0), q(1)],
-                model: if vehicle.strut_right == vehicle.strut_left {
+                model: if right == left {
                     mech.mounts[0].model.clone()
                 } else {
-                    StrutModel::new(&vehicle.strut_right, &strut(&vehicle.strut_right), mr)?
+                    StrutModel::new(right, &strut(right), mr)?
                 },
                 label: "strut_right".into(),
             });

@@ -208,7 +208,7 @@ pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Resu
     let (acc, tyre) = (described.j1, described.j3);
     require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
     let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
-    let kt = crate::algebra::display::f64_from_rational(&v.vehicle.tyre_stiffness);
+    let kt = crate::algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));
     Ok(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
 }
 

@@ -98,8 +98,8 @@ pub struct CompiledVehicle {
     pub vehicle: Vehicle,
     /// Its model, in f64.
     pub model: StateSpace,
-    /// The exact admittances of its left and right struts.
-    pub struts: (algebra::RationalFn, algebra::RationalFn),
+    /// The exact admittance of each distinct strut network, by name, in position order.
+    pub struts: Vec<(String, algebra::RationalFn)>,
     /// Its exact stability verdict and certified poles, computed once when first needed.
     pub(crate) certificate: std::sync::OnceLock<Result<(eval::StabilityReport, Vec<eval::Pole>), Diagnostic>>,
 }
@@ -107,12 +107,16 @@ pub struct CompiledVehicle {
 impl CompiledVehicle {
     /// The model's state matrix in exact rationals (built on demand), for exact verdicts.
     pub fn exact_state_matrix(&self) -> algebra::QMat {
-        let (left, right) = &self.struts;
-        let v = &self.vehicle;
-        mechnet_vehicle::exact_state_matrix(v, &|name: &str| {
-            if name == v.strut_left { left.clone() } else { right.clone() }
-        })
-        .expect("the f64 model of the same vehicle was built")
+        mechnet_vehicle::exact_state_matrix(&self.vehicle, &|name: &str| self.strut(name).clone())
+            .expect("the f64 model of the same vehicle was built")
+    }
+
+    /// The exact admittance of its strut network `name`.
+    ///
+    /// # Panics
+    /// When no strut of the vehicle is that network.
+    pub fn strut(&self, name: &str) -> &algebra::RationalFn {
+        &self.struts.iter().find(|(n, _)| n == name).expect("a strut of this vehicle").1
     }
 }
 
@@ -269,8 +273,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
     // Networks asked for, and the struts of every vehicle.
-    let struts: Vec<&str> =
-        lowered.vehicles.iter().flat_map(|v| [v.strut_left.as_str(), v.strut_right.as_str()]).collect();
+    let struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.strut_networks()).collect();
     let wanted = |n: &Network| {
         options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
     };
@@ -284,7 +287,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let mut vehicles = Vec::new();
     for vehicle in &lowered.vehicles {
         let strut = |name: &str| networks.iter().find(|n: &&CompiledNetwork| n.network.name == name);
-        if strut(&vehicle.strut_left).is_none() || strut(&vehicle.strut_right).is_none() {
+        if vehicle.strut_networks().into_iter().any(|n| strut(n).is_none()) {
             continue; // the strut failed to reduce: reported there
         }
         let q = |name: &str| strut(name).expect("checked").reduction.admittance.exact.clone();
@@ -292,7 +295,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             Ok(model) => vehicles.push(CompiledVehicle {
                 vehicle: vehicle.clone(),
                 model,
-                struts: (q(&vehicle.strut_left), q(&vehicle.strut_right)),
+                struts: vehicle.strut_networks().into_iter().map(|n| (n.to_owned(), q(n))).collect(),
                 certificate: std::sync::OnceLock::new(),
             }),
             Err(e) => diagnostics.push(e.diagnostic(vehicle.span)),

@@ -98,10 +98,7 @@ pub fn list(source: &str, options: &CompileOptions) -> Result<Listing, Vec<Diagn
             .vehicles
             .iter()
             .map(|v| {
-                let mut struts = vec![v.strut_left.clone()];
-                if v.strut_right != v.strut_left {
-                    struts.push(v.strut_right.clone());
-                }
+                let struts = v.strut_networks().into_iter().map(str::to_owned).collect();
                 ListedVehicle { name: v.name.clone(), model: v.model.keyword(), struts }
             })
             .collect(),

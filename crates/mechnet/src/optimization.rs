@@ -370,7 +370,8 @@ impl<'a> Model<'a> {
         }
         let vehicle = lowered.vehicles.iter().find(|v| v.name == self.study.vehicle).ok_or("the vehicle is gone")?;
         let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
-        let struts = |n: &crate::Network| n.name == vehicle.strut_left || n.name == vehicle.strut_right;
+        let networks = vehicle.strut_networks();
+        let struts = |n: &crate::Network| networks.contains(&n.name.as_str());
         let (reduced, failed) = crate::reduce_networks(&lowered.networks, &lowered.parameters, options, &struts);
         if let Some(d) = failed.first() {
             return Err(d.message.clone());
@@ -378,15 +379,14 @@ impl<'a> Model<'a> {
         let reduce = |name: &str| -> Result<crate::algebra::RationalFn, String> {
             Ok(reduced.get(name).ok_or("the strut is gone")?.admittance.exact.clone())
         };
-        let left = reduce(&vehicle.strut_left)?;
-        let right =
-            if vehicle.strut_right == vehicle.strut_left { left.clone() } else { reduce(&vehicle.strut_right)? };
-        let q = |name: &str| if name == vehicle.strut_left { left.clone() } else { right.clone() };
+        let struts: Vec<(String, crate::algebra::RationalFn)> =
+            networks.iter().map(|&n| Ok((n.to_owned(), reduce(n)?))).collect::<Result<_, String>>()?;
+        let q = |name: &str| struts.iter().find(|(n, _)| n == name).expect("reduced").1.clone();
         let model = mechnet_vehicle::build(vehicle, &q).map_err(|e| e.to_string())?;
         let compiled = CompiledVehicle {
             vehicle: vehicle.clone(),
             model,
-            struts: (left.clone(), right.clone()),
+            struts: struts.clone(),
             certificate: std::sync::OnceLock::new(),
         };
         if self.roads_vary {
