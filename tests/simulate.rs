@@ -461,3 +461,49 @@ fn step_responses_match_an_adaptive_integrator_at_tight_tolerance() {
         );
     }
 }
+
+#[test]
+fn a_pitch_cars_rear_wheel_meets_the_road_a_wheelbase_later() {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
+    let kerb = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/kerb.csv")).unwrap();
+    let options =
+        mechnet::CompileOptions { files: mechnet::Files::from([("kerb.csv".into(), kerb)]), ..Default::default() };
+    let m = mechnet::compile(&src, &options).unwrap();
+    let outputs: Vec<String> = ["z", "pitch", "travel_front", "travel_rear", "tyre_rear"].map(String::from).to_vec();
+    let request = mechnet::SimulateOptions {
+        vehicles: vec!["base_pitch".into()],
+        road: "bump".into(),
+        until: 2.0,
+        dt: 1e-3,
+        outputs: outputs.clone(),
+        histories: true,
+    };
+    let report = mechnet::simulate(&m, &request).unwrap();
+    // The same simulation with the inputs built here: the bump under the front wheel, and
+    // under the rear one (0.84 + 0.71) m / 10 m/s = 0.155 s later (the road is flat before).
+    let v = m.vehicle("base_pitch").unwrap();
+    let bump = &m.road("bump").unwrap().left;
+    let delay = (0.84 + 0.71) / 10.0;
+    let input = |t: f64, right: bool, u: &mut [f64]| {
+        let at = |t: f64| if right { bump.height_at(t.max(0.0)) } else { bump.height_before(t.max(0.0)) };
+        u.fill(0.0);
+        u[0] = at(t);
+        u[1] = at(t - delay);
+    };
+    let idx: Vec<usize> = outputs.iter().map(|o| v.model.output(o).unwrap()).collect();
+    let direct = mechnet::eval::simulate(&v.model, &input, &[], 2.0, 1e-3, &idx, None, true).unwrap();
+    for (got, want) in report.simulations[0].outputs.iter().zip(&direct.outputs) {
+        let scale = want.y.iter().fold(0.0f64, |a, y| a.max(y.abs()));
+        let worst = got.y.iter().zip(&want.y).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+        assert!(worst <= 1e-12 * scale, "{}: {worst} of {scale}", got.name);
+    }
+    // And the comparison can tell: with no delay the rear wheel's travel differs by far.
+    let together = |t: f64, right: bool, u: &mut [f64]| {
+        u.fill(0.0);
+        u[0] = if right { bump.height_at(t) } else { bump.height_before(t) };
+        u[1] = u[0];
+    };
+    let undelayed = mechnet::eval::simulate(&v.model, &together, &[], 2.0, 1e-3, &idx, None, true).unwrap();
+    let (a, b) = (&report.simulations[0].outputs[3].y, &undelayed.outputs[3].y);
+    assert!(a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-3), "a delay of 0.155 s shows in the rear travel");
+}

@@ -362,3 +362,123 @@ fn each_model_builds_exactly_the_signals_its_description_names() {
     }
     assert_eq!(seen.len(), mechnet::VehicleModel::ALL.len(), "networks/fsae.mnet has a vehicle of every model");
 }
+
+/// A pitch car's transfer functions from `zr_front` and `zr_rear`, solved directly from its
+/// equations (docs/models.md) at `s`, for struts of dynamic stiffness `zf`, `zr` (r²·s·Q):
+/// body heave M s² z = −Zf δf − Zr δr, pitch I s² θ = −a Zf δf + b Zr δr, front wheel
+/// mf s² zf = Zf δf − (ktf + ctf s)(zf − zr_front), rear likewise, with δf = z + aθ − zf and
+/// δr = z − bθ − zr. Returns, per input, (z, θ, zf, zr).
+#[allow(clippy::too_many_arguments)]
+fn pitch_car_direct(
+    s: Complex64,
+    (m, i, a, b): (f64, f64, f64, f64),
+    (mf, mr): (f64, f64),
+    (ktf, ktr, ct): (f64, f64, f64),
+    zf: Complex64,
+    zr: Complex64,
+) -> [nalgebra::DVector<Complex64>; 2] {
+    let c = |x: f64| Complex64::new(x, 0.0);
+    let (tf, tr) = (c(ktf) + s * ct, c(ktr) + s * ct);
+    // Rows: heave, pitch, front wheel, rear wheel; columns z, θ, zf, zr.
+    let k = nalgebra::DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            s * s * m + zf + zr,
+            zf * a - zr * b,
+            -zf,
+            -zr,
+            zf * a - zr * b,
+            s * s * i + zf * a * a + zr * b * b,
+            -zf * a,
+            zr * b,
+            -zf,
+            -zf * a,
+            s * s * mf + zf + tf,
+            c(0.0),
+            -zr,
+            zr * b,
+            c(0.0),
+            s * s * mr + zr + tr,
+        ],
+    );
+    let lu = k.lu();
+    let front = nalgebra::DVector::from_vec(vec![c(0.0), c(0.0), tf, c(0.0)]);
+    let rear = nalgebra::DVector::from_vec(vec![c(0.0), c(0.0), c(0.0), tr]);
+    [lu.solve(&front).unwrap(), lu.solve(&rear).unwrap()]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// The pitch car's state space equals a direct solve of its dynamic-stiffness equations,
+    /// assembled here from docs/models.md, for random passive struts (with internal states),
+    /// geometry, motion ratios and tyre damping.
+    #[test]
+    fn pitch_car_matches_its_dynamic_stiffness_equations(
+        front in tree(),
+        rear in tree(),
+        a in 0.4f64..1.6,
+        b in 0.4f64..1.6,
+        rf in 0.6f64..1.0,
+        rr in 0.6f64..1.0,
+        ct in prop::sample::select(vec![0.0, 300.0]),
+    ) {
+        let src = format!(
+            "network front = {}\nnetwork rear = {}\nvehicle p = pitch_car {{\n  body_mass = 250 kg\n  pitch_inertia = 95 kg*m^2\n  \
+             front_axle = {a} m\n  rear_axle = {b} m\n  front_unsprung_mass = 24 kg\n  rear_unsprung_mass = 26 kg\n  \
+             front_tyre_stiffness = 140 kN/m\n  rear_tyre_stiffness = 150 kN/m\n  front_tyre_damping = {ct} N*s/m\n  \
+             rear_tyre_damping = {ct} N*s/m\n  front_strut = front\n  rear_strut = rear\n  front_motion_ratio = {rf}\n  \
+             rear_motion_ratio = {rr}\n}}\n",
+            text(&front),
+            text(&rear)
+        );
+        let m = compile(&src);
+        let ss = &m.vehicle("p").unwrap().model;
+        let q = |n: &str| m.network(n).unwrap().reduction.admittance.exact.clone();
+        let (qf, qr) = (q("front"), q("rear"));
+        let n = ss.a.nrows();
+        let out = |name: &str| ss.outputs.iter().position(|o| o == name).unwrap();
+        for w in [0.7, 6.0, 25.0, 90.0] {
+            let s = Complex64::new(0.0, w);
+            let (zf, zr) = (qf.eval(s) * s * rf * rf, qr.eval(s) * s * rr * rr);
+            let direct = pitch_car_direct(s, (250.0, 95.0, a, b), (24.0, 26.0), (140e3, 150e3, ct), zf, zr);
+            let mut sia = ss.a.map(|x| Complex64::new(-x, 0.0));
+            for i in 0..n {
+                sia[(i, i)] += s;
+            }
+            let lu = sia.lu();
+            for (u, x) in direct.iter().enumerate() {
+                let xs = lu.solve(&ss.b.column(u).map(|x| Complex64::new(x, 0.0))).unwrap();
+                let h = |y: usize| (0..n).map(|j| xs[j] * ss.c[(y, j)]).sum::<Complex64>() + ss.d[(y, u)] + s * ss.d_dot[(y, u)];
+                let road = if u == 0 { Complex64::new(1.0, 0.0) } else { Complex64::new(0.0, 0.0) };
+                let rear_road = Complex64::new(1.0, 0.0) - road;
+                let want = [
+                    ("z", x[0]),
+                    ("pitch", x[1]),
+                    ("zu_front", x[2]),
+                    ("travel_front", x[0] + x[1] * a - x[2]),
+                    ("travel_rear", x[0] - x[1] * b - x[3]),
+                    ("tyre_front", x[2] - road),
+                    ("tyre_rear", x[3] - rear_road),
+                    ("z_acc", x[0] * s * s),
+                    ("strut_force_front", zf * (x[2] - x[0] - x[1] * a)),
+                ];
+                for (name, value) in want {
+                    let got = h(out(name));
+                    // Relative to the response, or to the output's own scale for a unit road
+                    // input (1 m of motion, ω² of acceleration, a tyre's stiffness of force)
+                    // where the response itself is small (a strut that passes little there).
+                    let scale = match name {
+                        n if n.ends_with("_acc") => (w * w).max(1.0),
+                        n if n.starts_with("strut_force") => 1.5e5,
+                        _ => 1.0,
+                    };
+                    let err = (got - value).norm();
+                    prop_assert!(rel_err(got, value) < 1e-9 || err < 1e-9 * scale,
+                        "{} from {}: {got} vs {value} at {w} rad/s ({} / {})", name, ss.inputs[u], text(&front), text(&rear));
+                }
+            }
+        }
+    }
+}

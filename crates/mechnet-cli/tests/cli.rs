@@ -125,12 +125,12 @@ fn analyze_reports_verdicts_poles_and_responses() {
         "--hz",
         "1,2,5",
     ]);
-    assert!(out.contains("  series    positive-real\n"), "{out}");
+    assert!(out.lines().any(|l| l.split_whitespace().eq(["series", "positive-real"])), "{out}");
     assert!(out.contains("-0.4869 ± 13.7976j"), "{out}");
     assert!(out.contains("response zr → zs_acc"), "{out}");
     let json = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_roll", "--json", "--hz-log", "1:20:50"]);
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert_eq!(v["networks"].as_array().unwrap().len(), 5);
+    assert_eq!(v["networks"].as_array().unwrap().len(), 7);
     assert_eq!(v["networks"][0]["positive_real"], true);
     let car = &v["vehicles"][0];
     assert_eq!(
@@ -565,7 +565,7 @@ fn list_names_what_a_file_declares_by_kind() {
     let names = |key: &str| -> Vec<String> {
         v[key].as_array().unwrap().iter().map(|e| e["name"].as_str().unwrap().to_owned()).collect()
     };
-    assert_eq!(names("networks"), ["base", "parallel", "series", "layered", "bridge"]);
+    assert_eq!(names("networks"), ["base", "parallel", "series", "layered", "bridge", "axle", "inerter_axle"]);
     assert_eq!(v["networks"][4]["form"], "netlist");
     assert_eq!(v["networks"][3]["elements"], 6);
     assert!(names("vehicles").contains(&"base_roll".to_owned()));
@@ -575,7 +575,8 @@ fn list_names_what_a_file_declares_by_kind() {
     assert_eq!((road("hump"), road("roll_hump"), road("kerb")), ("step".into(), "sides".into(), "table".into()));
     // The same as text, one section a kind; a unitless parameter's dimension comes from its use.
     let text = stdout(&["list", "networks/fsae.mnet"]);
-    for line in ["parameters", "  k   24000 N/m  in 20000 N/m .. 28000 N/m", "  bridge    netlist, 5 elements", "roads"]
+    for line in
+        ["parameters", "  k   24000 N/m  in 20000 N/m .. 28000 N/m", "  bridge        netlist, 5 elements", "roads"]
     {
         assert!(text.lines().any(|l| l == line), "no line `{line}` in\n{text}");
     }
@@ -747,4 +748,53 @@ fn a_study_that_fails_is_located_by_line_and_column_in_the_optimize_json() {
     assert_eq!((e["line"].as_u64(), e["column"].as_u64()), (Some(line as u64), Some(1)), "{e}");
     assert_eq!((e["severity"].as_str(), e["file"].as_str()), (Some("error"), Some("<stdin>")), "{e}");
     assert!(e["code"].is_string() && e["help"].is_string() && e["end_line"].is_u64(), "{e}");
+}
+
+#[test]
+fn the_pitch_car_runs_through_every_command() {
+    let analysis = stdout(&["analyze", "networks/fsae.mnet", "--vehicle", "base_pitch", "--json", "--hz", "1,3"]);
+    let v: serde_json::Value = serde_json::from_str(&analysis).unwrap();
+    let car = &v["vehicles"][0];
+    assert_eq!((car["model"].as_str(), car["stability"].as_str()), (Some("pitch_car"), Some("stable")));
+    let sides: Vec<&str> = car["struts"].as_array().unwrap().iter().map(|s| s["side"].as_str().unwrap()).collect();
+    assert_eq!(sides, ["front", "rear"]);
+    let responses: Vec<String> = car["responses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| format!("{}:{}", r["input"].as_str().unwrap(), r["output"].as_str().unwrap()))
+        .collect();
+    assert_eq!(responses, ["zr_front:z", "zr_front:pitch", "zr_rear:pitch"]);
+    // Quasi-statically a 1 m rise of the front wheel pitches the body by about 1/(a + b) rad.
+    let pitch_1hz = car["responses"][1]["magnitude"][0].as_f64().unwrap();
+    assert!((pitch_1hz - 1.0 / 1.55).abs() < 0.15, "{pitch_1hz}");
+    let sim = stdout(&["simulate", "networks/fsae.mnet", "--vehicle", "base_pitch", "--road", "bump", "--json"]);
+    let s: serde_json::Value = serde_json::from_str(&sim).unwrap();
+    let names: Vec<&str> =
+        s["simulations"][0]["outputs"].as_array().unwrap().iter().map(|o| o["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["z", "pitch", "travel_front", "travel_rear"]);
+    // The rear travel peaks a wheelbase after the front one: (0.84 + 0.71) m at 10 m/s.
+    let at = |i: usize, key: &str| s["simulations"][0]["outputs"][i][key].as_f64().unwrap();
+    assert!((at(3, "min_time") - at(2, "min_time") - 0.155).abs() < 0.01, "{}", sim);
+    // White-road indices with a wheelbase delay are refused, not guessed.
+    let j = mechnet()
+        .args(["analyze", "networks/fsae.mnet", "--vehicle", "base_pitch", "--roughness", "5e-7", "--speed", "25"])
+        .output()
+        .unwrap();
+    assert_eq!(j.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&j.stderr).contains("wheelbase"), "{}", String::from_utf8_lossy(&j.stderr));
+    // And a study of the pitch car optimises over a road.
+    let src = std::fs::read_to_string(root().join("networks/fsae.mnet"))
+        .unwrap()
+        .replace("table(\"kerb.csv\")", "flat")
+        + "param cf = 2400 N*s/m in 1500 N*s/m .. 3500 N*s/m\nnetwork tuned = spring(48 kN/m) | damper(cf)\n\
+           vehicle tuned_pitch = pitch_car {\n  body_mass = 230 kg\n  pitch_inertia = 95 kg*m^2\n  front_axle = 0.84 m\n  \
+           rear_axle = 0.71 m\n  front_unsprung_mass = 22 kg\n  rear_unsprung_mass = 24 kg\n  front_tyre_stiffness = 140 kN/m\n  \
+           rear_tyre_stiffness = 140 kN/m\n  front_strut = tuned\n  rear_strut = axle\n}\n\
+           optimize pitch_ride {\n  vehicle = tuned_pitch\n  vary = cf\n  minimize = peak(pitch, bump)\n}\n";
+    let out = mechnet().args(["optimize", "-", "--json"]).write_stdin(src).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let o: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let study = &o["studies"][0];
+    assert!(study["objective"]["optimum"].as_f64().unwrap() <= study["objective"]["start"].as_f64().unwrap());
 }

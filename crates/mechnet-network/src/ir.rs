@@ -149,6 +149,8 @@ pub enum VehicleModel {
     QuarterCar,
     /// Roll-plane model: body heave and roll, two wheels.
     HalfCar,
+    /// Pitch-plane model: body heave and pitch, a front and a rear axle.
+    PitchCar,
 }
 
 /// A vehicle: its model, its quantities in SI by field name, and the network at each of the
@@ -403,6 +405,15 @@ impl RoadProfile {
             RoadProfile::Step { at, .. } => vec![*at],
             RoadProfile::Table { samples } => samples.iter().map(|&(t, _)| t).collect(),
             _ => Vec::new(),
+        }
+    }
+
+    /// The speed the road is driven at, for profiles laid out along the road (a bump, a
+    /// random road); `None` for profiles given in time (a step, a table).
+    pub fn speed(&self) -> Option<f64> {
+        match *self {
+            RoadProfile::Bump { speed, .. } | RoadProfile::Random { speed, .. } => Some(speed),
+            RoadProfile::Flat | RoadProfile::Step { .. } | RoadProfile::Table { .. } => None,
         }
     }
 

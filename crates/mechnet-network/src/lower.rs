@@ -1297,7 +1297,7 @@ impl Lowerer<'_> {
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for f in &v.fields {
             let key = f.key.name.as_str();
-            let Some(&Field { name, kind, .. }) = description.field(key) else {
+            let Some(&Field { name, kind, default }) = description.field(key) else {
                 let help = suggest(key, table.iter().map(|f| f.name), || {
                     format!(
                         "a {} has the fields {}",
@@ -1359,7 +1359,8 @@ impl Lowerer<'_> {
                         ok = false;
                     }
                 },
-                FieldKind::Quantity(need) => match self.field_quantity(f, need) {
+                // A field whose default is 0 (tyre damping) may be 0; the others must be positive.
+                FieldKind::Quantity(need) => match self.field_quantity(f, need, default == Some("0")) {
                     Some(x) => {
                         quantities.insert(name, x);
                     }
@@ -1461,8 +1462,9 @@ impl Lowerer<'_> {
         Some(Vehicle { name: v.name.name.clone(), model, span: v.span, quantities, struts: positions })
     }
 
-    /// A vehicle field's value in SI: checked for dimension, positive (tyre damping may be 0).
-    fn field_quantity(&mut self, f: &ast::Field, need: Dimension) -> Option<BigRational> {
+    /// A vehicle field's value in SI: checked for dimension, positive (or zero, when
+    /// `allowed_zero`: a field whose default is 0, such as tyre damping).
+    fn field_quantity(&mut self, f: &ast::Field, need: Dimension, allowed_zero: bool) -> Option<BigRational> {
         let (value, dim, declared) = match &f.value {
             Value::Literal(q) => {
                 let (v, d) = self.resolve(q)?;
@@ -1503,7 +1505,6 @@ impl Lowerer<'_> {
             self.diags.push(diag);
             return None;
         }
-        let allowed_zero = f.key.name == "tyre_damping";
         if value.is_negative() || (!allowed_zero && value == BigRational::default()) {
             self.diags.push(
                 Diagnostic::new(

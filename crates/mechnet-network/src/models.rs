@@ -99,6 +99,19 @@ pub struct Input {
     pub name: &'static str,
     /// What feeds it.
     pub feed: Feed,
+    /// Whether a road reaches it later than the front wheels: a rear wheel on the same
+    /// track, by the wheelbase over the road's speed.
+    pub delay: Delay,
+}
+
+/// When a road input sees the road.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Delay {
+    /// As the road is given (the front wheels, or a wheel of its own track).
+    None,
+    /// Behind the front wheels by the wheelbase (the sum of these two length fields) over the
+    /// road's speed; at the same time on a road without a speed (a step at a time).
+    Wheelbase(&'static str, &'static str),
 }
 
 impl Input {
@@ -124,6 +137,7 @@ pub struct Output {
 }
 
 const ACCELERATION: Dimension = Dimension::new(0, 1, -2);
+const MOMENT: Dimension = Dimension::new(1, 2, -2);
 const ANGULAR_ACCELERATION: Dimension = Dimension::new(0, 0, -2);
 
 const fn length(name: &'static str) -> Output {
@@ -169,8 +183,8 @@ pub const QUARTER_CAR: Model = Model {
     struts: &[StrutPosition { side: None, field: "strut", fallback: None }],
     coordinates: &["zs", "zu"],
     inputs: &[
-        Input { name: "zr", feed: Feed::Road(Track::Left) },
-        Input { name: "fs", feed: Feed::Load(Dimension::FORCE) },
+        Input { name: "zr", feed: Feed::Road(Track::Left), delay: Delay::None },
+        Input { name: "fs", feed: Feed::Load(Dimension::FORCE), delay: Delay::None },
     ],
     outputs: &[
         length("zs"),
@@ -209,10 +223,10 @@ pub const HALF_CAR: Model = Model {
     ],
     coordinates: &["z", "roll", "zu_left", "zu_right"],
     inputs: &[
-        Input { name: "zr_left", feed: Feed::Road(Track::Left) },
-        Input { name: "zr_right", feed: Feed::Road(Track::Right) },
-        Input { name: "fs", feed: Feed::Load(Dimension::FORCE) },
-        Input { name: "ms", feed: Feed::Load(Dimension::new(1, 2, -2)) },
+        Input { name: "zr_left", feed: Feed::Road(Track::Left), delay: Delay::None },
+        Input { name: "zr_right", feed: Feed::Road(Track::Right), delay: Delay::None },
+        Input { name: "fs", feed: Feed::Load(Dimension::FORCE), delay: Delay::None },
+        Input { name: "ms", feed: Feed::Load(MOMENT), delay: Delay::None },
     ],
     outputs: &[
         length("z"),
@@ -233,15 +247,69 @@ pub const HALF_CAR: Model = Model {
     simulated: &["roll", "z", "travel_left", "travel_right"],
 };
 
+/// Pitch plane (a bicycle model): body heave and pitch, a front and a rear axle. Each axle's
+/// mass, tyre and strut stand for its two corners together.
+pub const PITCH_CAR: Model = Model {
+    keyword: "pitch_car",
+    summary: "pitch plane: body heave and pitch, a front and a rear axle",
+    fields: &[
+        quantity("body_mass", Dimension::MASS, None),
+        quantity("pitch_inertia", Dimension::MOMENT_OF_INERTIA, None),
+        quantity("front_axle", Dimension::LENGTH, None),
+        quantity("rear_axle", Dimension::LENGTH, None),
+        quantity("front_unsprung_mass", Dimension::MASS, None),
+        quantity("rear_unsprung_mass", Dimension::MASS, None),
+        quantity("front_tyre_stiffness", Dimension::STIFFNESS, None),
+        quantity("rear_tyre_stiffness", Dimension::STIFFNESS, None),
+        quantity("front_tyre_damping", Dimension::DAMPING, Some("0")),
+        quantity("rear_tyre_damping", Dimension::DAMPING, Some("0")),
+        strut("front_strut"),
+        strut("rear_strut"),
+        quantity("front_motion_ratio", Dimension::NONE, Some("1")),
+        quantity("rear_motion_ratio", Dimension::NONE, Some("1")),
+    ],
+    struts: &[
+        StrutPosition { side: Some("front"), field: "front_strut", fallback: None },
+        StrutPosition { side: Some("rear"), field: "rear_strut", fallback: None },
+    ],
+    coordinates: &["z", "pitch", "zu_front", "zu_rear"],
+    inputs: &[
+        Input { name: "zr_front", feed: Feed::Road(Track::Left), delay: Delay::None },
+        Input { name: "zr_rear", feed: Feed::Road(Track::Left), delay: Delay::Wheelbase("front_axle", "rear_axle") },
+        Input { name: "fs", feed: Feed::Load(Dimension::FORCE), delay: Delay::None },
+        Input { name: "mp", feed: Feed::Load(MOMENT), delay: Delay::None },
+    ],
+    outputs: &[
+        length("z"),
+        acceleration("z_acc"),
+        angle("pitch"),
+        angular_acceleration("pitch_acc"),
+        length("zu_front"),
+        length("zu_rear"),
+        length("travel_front"),
+        length("travel_rear"),
+        length("tyre_front"),
+        length("tyre_rear"),
+        force("strut_force_front"),
+        force("strut_force_rear"),
+    ],
+    j1: "z_acc",
+    j3: "tyre_front",
+    j3_stiffness: "front_tyre_stiffness",
+    responses: &[("zr_front", "z"), ("zr_front", "pitch"), ("zr_rear", "pitch")],
+    simulated: &["z", "pitch", "travel_front", "travel_rear"],
+};
+
 impl VehicleModel {
     /// Every model.
-    pub const ALL: [VehicleModel; 2] = [VehicleModel::QuarterCar, VehicleModel::HalfCar];
+    pub const ALL: [VehicleModel; 3] = [VehicleModel::QuarterCar, VehicleModel::HalfCar, VehicleModel::PitchCar];
 
     /// Its description.
     pub fn description(self) -> &'static Model {
         match self {
             VehicleModel::QuarterCar => &QUARTER_CAR,
             VehicleModel::HalfCar => &HALF_CAR,
+            VehicleModel::PitchCar => &PITCH_CAR,
         }
     }
 
@@ -250,7 +318,7 @@ impl VehicleModel {
         VehicleModel::ALL.into_iter().find(|m| m.description().keyword == keyword)
     }
 
-    /// `quarter_car` or `half_car`.
+    /// The keyword that names it, e.g. `quarter_car`.
     pub fn keyword(self) -> &'static str {
         self.description().keyword
     }
@@ -270,6 +338,11 @@ impl Model {
     /// The input named `name`.
     pub fn input(&self, name: &str) -> Option<&Input> {
         self.inputs.iter().find(|i| i.name == name)
+    }
+
+    /// Whether some road input sees the road later than the front wheels.
+    pub fn has_delayed_inputs(&self) -> bool {
+        self.inputs.iter().any(|i| i.delay != Delay::None)
     }
 
     /// Whether some input is fed by the right side of the road (the model has two tracks).
@@ -300,6 +373,13 @@ mod tests {
             assert_eq!(VehicleModel::from_keyword(d.keyword), Some(m));
             for name in d.simulated.iter().chain([&d.j1, &d.j3]).chain(d.responses.iter().map(|(_, o)| o)) {
                 assert!(d.output(name).is_some(), "{}: {name}", d.keyword);
+            }
+            for i in d.inputs {
+                if let Delay::Wheelbase(a, b) = i.delay {
+                    for f in [a, b] {
+                        assert!(d.field(f).is_some_and(|f| f.kind == FieldKind::Quantity(Dimension::LENGTH)));
+                    }
+                }
             }
             for (i, _) in d.responses {
                 assert!(d.input(i).is_some(), "{}: {i}", d.keyword);

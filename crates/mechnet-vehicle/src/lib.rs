@@ -368,14 +368,16 @@ fn mechanics<T: Scalar>(
     strut: &impl Fn(&str) -> RationalFn,
 ) -> Result<(Mechanics<T>, Vec<OutputDef<T>>), CodegenError> {
     let field = |name: &str| vehicle.quantity(name);
-    let mr = field("motion_ratio");
     let cv = |x: &BigRational| T::from_rational(x);
-    let (kt, ct, mu) = (&cv(field("tyre_stiffness")), &cv(field("tyre_damping")), &cv(field("unsprung_mass")));
+    // The quantities every wheel of a quarter or roll-plane half car shares.
+    let wheel =
+        || (field("motion_ratio"), cv(field("tyre_stiffness")), cv(field("tyre_damping")), cv(field("unsprung_mass")));
     // Names come from the model's description; the equations below are in its order.
     let described = vehicle.model.description();
     match vehicle.model {
         VehicleModel::QuarterCar => {
             let body = cv(field("sprung_mass"));
+            let (mr, ref kt, ref ct, ref mu) = wheel();
             let only = &vehicle.struts[0];
             // x = (zs, zu); u = (zr, fs).
             let mut mech = Mechanics {
@@ -437,6 +439,7 @@ fn mechanics<T: Scalar>(
             // x = (z, roll, zu_left, zu_right); body points z ∓ a·roll (roll > 0 lifts the right).
             let (body, inertia, half_track) =
                 (cv(field("body_mass")), cv(field("roll_inertia")), cv(field("half_track")));
+            let (mr, ref kt, ref ct, ref mu) = wheel();
             let (left, right) = (&vehicle.struts[0], &vehicle.struts[1]);
             let a = &half_track;
             let mut mech = Mechanics {
@@ -523,6 +526,77 @@ fn mechanics<T: Scalar>(
                 },
                 strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force_left"),
                 strut_force(&mech.mounts[1], 1, &mech.mounts, "strut_force_right"),
+            ];
+            Ok((mech, outputs))
+        }
+        VehicleModel::PitchCar => {
+            // x = (z, pitch, zu_front, zu_rear); body points z + a·pitch (front) and
+            // z − b·pitch (rear): pitch > 0 lifts the front.
+            let (body, inertia) = (cv(field("body_mass")), cv(field("pitch_inertia")));
+            let (a, b) = (cv(field("front_axle")), cv(field("rear_axle")));
+            let (mf, mr_) = (cv(field("front_unsprung_mass")), cv(field("rear_unsprung_mass")));
+            let (ktf, ktr) = (cv(field("front_tyre_stiffness")), cv(field("rear_tyre_stiffness")));
+            let (ctf, ctr) = (cv(field("front_tyre_damping")), cv(field("rear_tyre_damping")));
+            let (front, rear) = (&vehicle.struts[0], &vehicle.struts[1]);
+            let mut mech = Mechanics {
+                coords: described.coordinates.to_vec(),
+                inputs: described.inputs.iter().map(|i| i.name).collect(),
+                mass: diag(&[body, inertia, mf, mr_]),
+                damping: diag(&[q(0), q(0), ctf.clone(), ctr.clone()]),
+                stiffness: diag(&[q(0), q(0), ktf.clone(), ktr.clone()]),
+                // u = (zr_front, zr_rear, fs, mp).
+                e0: from_rows(&[
+                    vec![q(0), q(0), q(1), q(0)],
+                    vec![q(0), q(0), q(0), q(1)],
+                    vec![ktf, q(0), q(0), q(0)],
+                    vec![q(0), ktr, q(0), q(0)],
+                ]),
+                e1: from_rows(&[
+                    vec![q(0); 4],
+                    vec![q(0); 4],
+                    vec![ctf, q(0), q(0), q(0)],
+                    vec![q(0), ctr, q(0), q(0)],
+                ]),
+                mounts: Vec::new(),
+            };
+            mech.mounts.push(Mount {
+                l: vec![q(-1), -a.clone(), q(1), q(0)],
+                model: StrutModel::new(front, &strut(front), field("front_motion_ratio"))?,
+                label: "strut_front".into(),
+            });
+            mech.mounts.push(Mount {
+                l: vec![q(-1), b.clone(), q(0), q(1)],
+                model: StrutModel::new(rear, &strut(rear), field("rear_motion_ratio"))?,
+                label: "strut_rear".into(),
+            });
+            let zero = || vec![q(0); 4];
+            let unit = |i: usize| {
+                let mut v = zero();
+                v[i] = q(1);
+                v
+            };
+            let output = |name: &'static str, x: Vec<T>, acc: Vec<T>, u: Vec<T>| OutputDef {
+                name,
+                x,
+                v: zero(),
+                acc,
+                xi: vec![],
+                u,
+                strut: None,
+            };
+            let outputs = vec![
+                output("z", unit(0), zero(), zero()),
+                output("z_acc", zero(), unit(0), zero()),
+                output("pitch", unit(1), zero(), zero()),
+                output("pitch_acc", zero(), unit(1), zero()),
+                output("zu_front", unit(2), zero(), zero()),
+                output("zu_rear", unit(3), zero(), zero()),
+                output("travel_front", vec![q(1), a.clone(), q(-1), q(0)], zero(), zero()),
+                output("travel_rear", vec![q(1), -b.clone(), q(0), q(-1)], zero(), zero()),
+                output("tyre_front", unit(2), zero(), vec![q(-1), q(0), q(0), q(0)]),
+                output("tyre_rear", unit(3), zero(), vec![q(0), q(-1), q(0), q(0)]),
+                strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force_front"),
+                strut_force(&mech.mounts[1], 1, &mech.mounts, "strut_force_rear"),
             ];
             Ok((mech, outputs))
         }

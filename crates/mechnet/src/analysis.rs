@@ -187,10 +187,30 @@ pub(crate) fn follows_road_at_rest(v: &CompiledVehicle, y: usize) -> bool {
     road_inputs(v).iter().any(|&u| mechnet_eval::static_gain(&v.model, u, y).is_some_and(|g| g != 0.0))
 }
 
+/// `Ok` unless a road input of `v` sees the road later than another (a rear wheel on the
+/// front's track): the white-road RMS treats every road input as an independent white
+/// velocity, which a delayed copy of the same road is not, and a rational (Padé)
+/// approximation of the delay would not be exact, so mechnet refuses rather than guess.
+pub(crate) fn refuse_delayed_white_road(v: &CompiledVehicle) -> Result<(), Diagnostic> {
+    if !v.vehicle.model.description().has_delayed_inputs() {
+        return Ok(());
+    }
+    Err(at_vehicle(
+        v,
+        Code::BadRequest,
+        format!(
+            "a {}'s rear wheel follows the front one on the same road, delayed by the wheelbase; white-road RMS values (J1, J3) with that delay are not computed yet",
+            v.vehicle.model.keyword()
+        ),
+        "use time measures over a road (peak, max, rms of a simulation), or a quarter or half car for J1 and J3",
+    ))
+}
+
 /// RMS of output `output` under a white road velocity of roughness `kappa` at `speed` on
 /// every wheel.
 pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
     let name = &v.model.outputs[output];
+    refuse_delayed_white_road(v)?;
     require_asymptotically_stable(v, &format!("the white-road RMS of `{name}` is"))?;
     mechnet_eval::white_road_rms(&v.model, output, &road_inputs(v), kappa, speed).map_err(|e| {
         at_vehicle(
@@ -206,6 +226,7 @@ pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f
 pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
     let described = v.vehicle.model.description();
     let (acc, tyre) = (described.j1, described.j3);
+    refuse_delayed_white_road(v)?;
     require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
     let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
     let kt = crate::algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));

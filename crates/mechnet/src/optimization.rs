@@ -173,6 +173,14 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
         {
             out.push(d.with_label(m.span, "in this measure"));
         }
+        if matches!(m.kind, MeasureKind::J1 | MeasureKind::J3 | MeasureKind::WhiteRms { .. })
+            && let Err(d) = crate::analysis::refuse_delayed_white_road(v)
+        {
+            out.push(Diagnostic {
+                labels: vec![crate::Label { span: m.span, message: "a white-road measure".into() }],
+                ..d
+            });
+        }
         if let MeasureKind::WhiteRms { output } = &m.kind
             && let Some(y) = ss.output(output)
             && crate::analysis::follows_road_at_rest(v, y)
@@ -280,7 +288,7 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
             .collect();
         let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
         let input = |t: f64, right: bool, out: &mut [f64]| inputs(v, road, t, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &breaks(road), study.until, study.dt, &outputs, None, false)
+        let sim = mechnet_eval::simulate(ss, &input, &breaks(v, road), study.until, study.dt, &outputs, None, false)
             .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
         for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {
             let s = &history.summary;

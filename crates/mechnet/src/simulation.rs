@@ -5,7 +5,7 @@ use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
 use crate::{CompiledVehicle, Module, Road};
-use mechnet_network::models::{Feed, Track};
+use mechnet_network::models::{Delay, Feed, Input, Track};
 
 /// What to simulate.
 #[derive(Clone, Debug)]
@@ -54,15 +54,37 @@ fn default_outputs(v: &CompiledVehicle) -> Vec<String> {
     v.vehicle.model.description().simulated.iter().map(|s| (*s).to_owned()).collect()
 }
 
+/// The profile an input sees, if a road feeds it, and how long after the front wheels: a
+/// rear wheel on the same track sees it the wheelbase over the road's speed later (at the
+/// same time on a road without a speed).
+fn feed<'r>(v: &CompiledVehicle, road: &'r Road, input: &Input) -> Option<(&'r crate::RoadProfile, f64)> {
+    let profile = match input.feed {
+        Feed::Road(Track::Left) => &road.left,
+        Feed::Road(Track::Right) => &road.right,
+        Feed::Load(_) => return None,
+    };
+    let delay = match (input.delay, profile.speed()) {
+        (Delay::Wheelbase(a, b), Some(speed)) => {
+            let wheelbase =
+                crate::algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b)));
+            wheelbase / speed
+        }
+        (Delay::Wheelbase(..), None) | (Delay::None, _) => 0.0,
+    };
+    Some((profile, delay))
+}
+
 /// The model's inputs from the road, as its description feeds them: each road input from its
-/// side of the road, every load zero. `right`: the value just after `t` (at a step).
+/// side of the road (delayed for a rear wheel, and before time 0 the road's start), every load
+/// zero. `right`: the value just after `t` (at a step).
 pub(crate) fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out: &mut [f64]) {
-    let at = |p: &crate::RoadProfile| if right { p.height_at(t) } else { p.height_before(t) };
     for (x, input) in out.iter_mut().zip(v.vehicle.model.description().inputs) {
-        *x = match input.feed {
-            Feed::Road(Track::Left) => at(&road.left),
-            Feed::Road(Track::Right) => at(&road.right),
-            Feed::Load(_) => 0.0,
+        *x = match feed(v, road, input) {
+            Some((p, delay)) => {
+                let t = (t - delay).max(0.0);
+                if right { p.height_at(t) } else { p.height_before(t) }
+            }
+            None => 0.0,
         };
     }
 }
@@ -83,22 +105,36 @@ pub(crate) fn road_fits(v: &CompiledVehicle, road: &Road) -> Result<(), Diagnost
     Ok(())
 }
 
-/// The input the road keeps once every side has settled, if that happens by `until`.
+/// The input the road keeps once every wheel has seen it settle, if that happens by `until`.
 pub(crate) fn settles_to(v: &CompiledVehicle, road: &Road, until: f64) -> Option<Vec<f64>> {
-    let (left_from, _) = road.left.settles()?;
-    let (right_from, _) = road.right.settles()?;
-    if left_from.max(right_from) > until {
+    let mut from: f64 = 0.0;
+    for input in v.vehicle.model.description().inputs {
+        if let Some((p, delay)) = feed(v, road, input) {
+            from = from.max(p.settles()?.0 + delay);
+        }
+    }
+    if from > until {
         return None;
     }
     let mut u = vec![0.0; v.model.inputs.len()];
-    inputs(v, road, left_from.max(right_from), true, &mut u);
+    inputs(v, road, from, true, &mut u);
     Some(u)
 }
 
-/// The times where either side of the road jumps or changes slope, in order.
-pub(crate) fn breaks(road: &Road) -> Vec<f64> {
-    let mut breaks: Vec<f64> = road.left.breaks().into_iter().chain(road.right.breaks()).collect();
+/// The times where an input of `v` from the road jumps or changes slope (a rear wheel's
+/// later than the front's), in order.
+pub(crate) fn breaks(v: &CompiledVehicle, road: &Road) -> Vec<f64> {
+    let mut breaks: Vec<f64> = v
+        .vehicle
+        .model
+        .description()
+        .inputs
+        .iter()
+        .filter_map(|input| feed(v, road, input))
+        .flat_map(|(p, delay)| p.breaks().into_iter().map(move |t| t + delay))
+        .collect();
     breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
     breaks
 }
 
@@ -121,7 +157,6 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
             "choose a step shorter than the horizon, e.g. `--dt 1ms`".into(),
         ));
     }
-    let breaks = breaks(road);
     let mut simulations = Vec::new();
     let mut t = Vec::new();
     let mut warnings = Vec::new();
@@ -144,6 +179,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
         let (exact, poles) = crate::analysis::certify(v)?;
         warnings.extend(step_warning(v, &poles, options.dt));
         let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
+        let breaks = breaks(v, road);
         let settles =
             (exact.stability == mechnet_eval::Stability::Stable).then(|| settles_to(v, road, options.until)).flatten();
         let sim = mechnet_eval::simulate(
