@@ -341,13 +341,13 @@ fn struts_that_cannot_make_a_model_are_diagnosed() {
 
 #[test]
 fn each_model_builds_exactly_the_signals_its_description_names() {
-    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
-    let kerb = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/kerb.csv")).unwrap();
-    let options =
-        mechnet::CompileOptions { files: mechnet::Files::from([("kerb.csv".into(), kerb)]), ..Default::default() };
-    let m = mechnet::compile(&src, &options).unwrap();
+    let read = |f: &str| std::fs::read_to_string(format!("{}/networks/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let files = mechnet::Files::from([("kerb.csv".into(), read("kerb.csv"))]);
+    let options = mechnet::CompileOptions { files, ..Default::default() };
+    let modules: Vec<mechnet::Module> =
+        ["fsae.mnet", "fsae_full.mnet"].iter().map(|f| mechnet::compile(&read(f), &options).unwrap()).collect();
     let mut seen = Vec::new();
-    for v in &m.vehicles {
+    for v in modules.iter().flat_map(|m| &m.vehicles) {
         let d = v.vehicle.model.description();
         fn names(xs: &[String]) -> Vec<&str> {
             xs.iter().map(String::as_str).collect()
@@ -360,7 +360,7 @@ fn each_model_builds_exactly_the_signals_its_description_names() {
             seen.push(v.vehicle.model);
         }
     }
-    assert_eq!(seen.len(), mechnet::VehicleModel::ALL.len(), "networks/fsae.mnet has a vehicle of every model");
+    assert_eq!(seen.len(), mechnet::VehicleModel::ALL.len(), "the bundled networks have a vehicle of every model");
 }
 
 /// A pitch car's transfer functions from `zr_front` and `zr_rear`, solved directly from its
@@ -481,4 +481,168 @@ proptest! {
             }
         }
     }
+}
+
+/// The generalized forces on a full car at displacement `x` = (z, pitch, roll, zu_fl, zu_fr,
+/// zu_rl, zu_rr) and roads `zr`, written from the physics in docs/models.md: each corner's
+/// strut pulls its body point towards its wheel by Z·travel, each tyre pushes its wheel by
+/// kt·(road − wheel), and each anti-roll bar puts ∓(K/2)(δ_L − δ_R) on the left and right body
+/// points of its axle and the opposite on the wheels.
+#[allow(clippy::too_many_arguments)]
+fn full_car_forces(
+    x: &[Complex64],
+    zr: &[Complex64],
+    (a, b, tf, tr): (f64, f64, f64, f64),
+    z: &[Complex64; 4],
+    tyre: &[Complex64; 4],
+    bars: (f64, f64),
+) -> Vec<Complex64> {
+    let c = |v: f64| Complex64::new(v, 0.0);
+    // Corner positions: (longitudinal, lateral), fl fr rl rr.
+    let at = [(a, -tf / 2.0), (a, tf / 2.0), (-b, -tr / 2.0), (-b, tr / 2.0)];
+    let point = |k: usize| x[0] + x[1] * at[k].0 + x[2] * at[k].1;
+    let travel: Vec<Complex64> = (0..4).map(|k| point(k) - x[3 + k]).collect();
+    let mut on_point: Vec<Complex64> = (0..4).map(|k| -z[k] * travel[k]).collect();
+    let mut on_wheel: Vec<Complex64> = (0..4).map(|k| z[k] * travel[k] + tyre[k] * (zr[k] - x[3 + k])).collect();
+    for (l, r, k) in [(0, 1, bars.0), (2, 3, bars.1)] {
+        let f = (travel[l] - travel[r]) * (k / 2.0);
+        on_point[l] -= f;
+        on_point[r] += f;
+        on_wheel[l] += f;
+        on_wheel[r] -= f;
+    }
+    let mut g = vec![c(0.0); 7];
+    for k in 0..4 {
+        g[0] += on_point[k];
+        g[1] += on_point[k] * at[k].0;
+        g[2] += on_point[k] * at[k].1;
+    }
+    g[3..].copy_from_slice(&on_wheel);
+    g
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// The full car's state space equals a direct solve of its equations of motion, written
+    /// here as forces at the body points and wheels (not as the code's mount vectors), for
+    /// random passive struts, geometry, motion ratios and anti-roll bars.
+    #[test]
+    fn full_car_matches_its_equations_of_motion(
+        front in tree(),
+        rear in tree(),
+        a in 0.5f64..1.2,
+        b in 0.5f64..1.2,
+        tf in 1.0f64..1.4,
+        tr in 1.0f64..1.4,
+        rf in 0.7f64..1.0,
+        bars in prop::sample::select(vec![(0.0, 0.0), (12000.0, 8000.0)]),
+    ) {
+        let (m, ip, ir, mf, mr, ktf, ktr) = (230.0, 95.0, 28.0, 11.0, 12.0, 90e3, 95e3);
+        let src = format!(
+            "network front = {}\nnetwork rear = {}\nvehicle car = full_car {{\n  body_mass = {m} kg\n  pitch_inertia = {ip} kg*m^2\n  \
+             roll_inertia = {ir} kg*m^2\n  front_axle = {a} m\n  rear_axle = {b} m\n  front_track = {tf} m\n  rear_track = {tr} m\n  \
+             front_unsprung_mass = {mf} kg\n  rear_unsprung_mass = {mr} kg\n  front_tyre_stiffness = {ktf} N/m\n  \
+             rear_tyre_stiffness = {ktr} N/m\n  front_strut = front\n  rear_strut = rear\n  front_motion_ratio = {rf}\n  \
+             front_anti_roll = {} N/m\n  rear_anti_roll = {} N/m\n}}\n",
+            text(&front),
+            text(&rear),
+            bars.0,
+            bars.1
+        );
+        let module = compile(&src);
+        let ss = &module.vehicle("car").unwrap().model;
+        let q = |n: &str| module.network(n).unwrap().reduction.admittance.exact.clone();
+        let (qf, qr) = (q("front"), q("rear"));
+        let n = ss.a.nrows();
+        let out = |name: &str| ss.outputs.iter().position(|o| o == name).unwrap();
+        for w in [0.8, 7.0, 30.0] {
+            let s = Complex64::new(0.0, w);
+            let zf = qf.eval(s) * s * rf * rf;
+            let zr_ = qr.eval(s) * s;
+            let zc = [zf, zf, zr_, zr_];
+            let tyre = [Complex64::new(ktf, 0.0), Complex64::new(ktf, 0.0), Complex64::new(ktr, 0.0), Complex64::new(ktr, 0.0)];
+            let inertia = [m, ip, ir, mf, mf, mr, mr];
+            // The dynamic-stiffness matrix, column by column: s² M e_j − forces(e_j, no road).
+            let zero7 = vec![Complex64::new(0.0, 0.0); 7];
+            let zero4 = [Complex64::new(0.0, 0.0); 4];
+            let mut k = nalgebra::DMatrix::<Complex64>::zeros(7, 7);
+            for j in 0..7 {
+                let mut e = zero7.clone();
+                e[j] = Complex64::new(1.0, 0.0);
+                let g = full_car_forces(&e, &zero4, (a, b, tf, tr), &zc, &tyre, bars);
+                for i in 0..7 {
+                    k[(i, j)] = -g[i] + if i == j { s * s * inertia[i] } else { Complex64::new(0.0, 0.0) };
+                }
+            }
+            let lu = k.lu();
+            let mut sia = ss.a.map(|x| Complex64::new(-x, 0.0));
+            for i in 0..n {
+                sia[(i, i)] += s;
+            }
+            let ss_lu = sia.lu();
+            for corner in [0usize, 3] {
+                let mut road = zero4;
+                road[corner] = Complex64::new(1.0, 0.0);
+                let rhs = full_car_forces(&zero7, &road, (a, b, tf, tr), &zc, &tyre, bars);
+                let x = lu.solve(&nalgebra::DVector::from_vec(rhs)).unwrap();
+                let u = corner;
+                let xs = ss_lu.solve(&ss.b.column(u).map(|x| Complex64::new(x, 0.0))).unwrap();
+                let h = |y: usize| (0..n).map(|j| xs[j] * ss.c[(y, j)]).sum::<Complex64>() + ss.d[(y, u)] + s * ss.d_dot[(y, u)];
+                let at = [(a, -tf / 2.0), (a, tf / 2.0), (-b, -tr / 2.0), (-b, tr / 2.0)];
+                let mut want = vec![("z", x[0]), ("pitch", x[1]), ("roll", x[2])];
+                for (i, c) in ["fl", "fr", "rl", "rr"].iter().enumerate() {
+                    let travel = x[0] + x[1] * at[i].0 + x[2] * at[i].1 - x[3 + i];
+                    want.push((Box::leak(format!("travel_{c}").into_boxed_str()), travel));
+                    want.push((Box::leak(format!("tyre_{c}").into_boxed_str()), x[3 + i] - road[i]));
+                }
+                for (name, value) in want {
+                    let got = h(out(name));
+                    let err = (got - value).norm();
+                    prop_assert!(rel_err(got, value) < 1e-9 || err < 1e-9,
+                        "{} from {}: {got} vs {value} at {w} rad/s ({} / {}, bars {:?})", name, ss.inputs[u], text(&front), text(&rear), bars);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn full_car_anti_roll_bars_change_roll_only_and_corners_override_axles() {
+    let read = |f: &str| std::fs::read_to_string(format!("{}/networks/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let with = read("fsae_full.mnet");
+    let without = with
+        .replace("front_anti_roll     = 12 kN/m", "front_anti_roll     = 0 N/m")
+        .replace("rear_anti_roll      = 8 kN/m", "rear_anti_roll      = 0 N/m");
+    assert_ne!(with, without);
+    let (a, b) = (compile(&with), compile(&without));
+    let h = |m: &mechnet::Module, input: &str, output: &str, hz: f64| {
+        let ss = &m.vehicle("fsae").unwrap().model;
+        let r = frequency_response(ss, ss.input(input).unwrap(), ss.output(output).unwrap(), &[hz]);
+        Complex64::from_polar(r.magnitude[0], r.phase_deg[0].to_radians())
+    };
+    for hz in [0.5, 2.0, 8.0] {
+        // Both front wheels raised together (a symmetric input): no roll, and the bars do
+        // nothing to heave or pitch.
+        for m in [&a, &b] {
+            let roll = h(m, "zr_fl", "roll", hz) + h(m, "zr_fr", "roll", hz);
+            assert!(roll.norm() < 1e-9, "{roll}");
+        }
+        for out in ["z", "pitch"] {
+            let (x, y) =
+                (h(&a, "zr_fl", out, hz) + h(&a, "zr_fr", out, hz), h(&b, "zr_fl", out, hz) + h(&b, "zr_fr", out, hz));
+            assert!(rel_err(x, y) < 1e-9, "{out} at {hz} Hz: {x} vs {y}");
+        }
+        // One wheel raised: the bars stiffen roll, so the body rolls less at low frequency.
+        if hz < 1.0 {
+            assert!(h(&a, "zr_fl", "roll", hz).norm() > 0.0);
+            assert!(h(&a, "zr_fl", "travel_fl", hz).norm() < h(&b, "zr_fl", "travel_fl", hz).norm());
+        }
+    }
+    // A corner's strut overrides its axle's.
+    let with_corner = with.replace("override one corner\n", "override one corner\n  strut_fl            = parallel\n");
+    assert_ne!(with_corner, with);
+    let corner = compile(&with_corner);
+    let v = &corner.vehicle("fsae").unwrap().vehicle;
+    assert_eq!(v.struts, ["parallel", "base", "base", "base"]);
 }

@@ -798,3 +798,29 @@ fn the_pitch_car_runs_through_every_command() {
     let study = &o["studies"][0];
     assert!(study["objective"]["optimum"].as_f64().unwrap() <= study["objective"]["start"].as_f64().unwrap());
 }
+
+#[test]
+fn the_full_car_runs_through_analyze_and_simulate() {
+    let analysis = stdout(&["analyze", "networks/fsae_full.mnet", "--vehicle", "fsae", "--json", "--hz", "1"]);
+    let v: serde_json::Value = serde_json::from_str(&analysis).unwrap();
+    let car = &v["vehicles"][0];
+    assert_eq!(
+        (car["model"].as_str(), car["states"].as_u64(), car["stability"].as_str()),
+        (Some("full_car"), Some(14), Some("stable"))
+    );
+    let sides: Vec<&str> = car["struts"].as_array().unwrap().iter().map(|s| s["side"].as_str().unwrap()).collect();
+    assert_eq!(sides, ["fl", "fr", "rl", "rr"]);
+    let sim = stdout(&["simulate", "networks/fsae_full.mnet", "--vehicle", "fsae", "--road", "kerb_left", "--json"]);
+    let s: serde_json::Value = serde_json::from_str(&sim).unwrap();
+    let out = |name: &str| {
+        s["simulations"][0]["outputs"].as_array().unwrap().iter().find(|o| o["name"] == name).unwrap().clone()
+    };
+    // The left rear wheel meets the kerb (0.84 + 0.71) m / 10 m/s after the left front.
+    let delay = out("travel_rl")["min_time"].as_f64().unwrap() - out("travel_fl")["min_time"].as_f64().unwrap();
+    assert!((delay - 0.155).abs() < 0.01, "{delay}");
+    let j = mechnet()
+        .args(["analyze", "networks/fsae_full.mnet", "--vehicle", "fsae", "--roughness", "5e-7", "--speed", "25"])
+        .output()
+        .unwrap();
+    assert_eq!(j.status.code(), Some(2));
+}

@@ -151,6 +151,8 @@ pub enum VehicleModel {
     HalfCar,
     /// Pitch-plane model: body heave and pitch, a front and a rear axle.
     PitchCar,
+    /// The whole car: heave, pitch, roll and four wheels.
+    FullCar,
 }
 
 /// A vehicle: its model, its quantities in SI by field name, and the network at each of the

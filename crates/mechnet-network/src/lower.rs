@@ -1297,7 +1297,7 @@ impl Lowerer<'_> {
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for f in &v.fields {
             let key = f.key.name.as_str();
-            let Some(&Field { name, kind, default }) = description.field(key) else {
+            let Some(&Field { name, kind, default, .. }) = description.field(key) else {
                 let help = suggest(key, table.iter().map(|f| f.name), || {
                     format!(
                         "a {} has the fields {}",
@@ -1370,7 +1370,7 @@ impl Lowerer<'_> {
         }
         // A field that sets several strut positions (`strut`), and one of those positions
         // given as well, would silently win or lose.
-        for p in description.struts {
+        for p in description.struts.iter().filter(|p| !p.overrides) {
             if let (Some(fallback), Some(&span)) = (p.fallback, seen.get(p.field))
                 && let Some(&both) = seen.get(fallback)
             {
@@ -1395,20 +1395,30 @@ impl Lowerer<'_> {
         }
         // Required fields, defaults, and the strut(s).
         let strut_fields = |name: &str| description.struts.iter().any(|p| p.field == name || p.fallback == Some(name));
-        for &Field { name, kind, default } in table {
+        for &Field { name, kind, default, fallback } in table {
             if strut_fields(name) && !description.struts.iter().any(|p| p.field == name && p.fallback.is_none()) {
                 continue; // a position with a fallback, or the fallback itself: checked below
             }
+            if quantities.contains_key(name) || struts.contains_key(name) {
+                continue;
+            }
+            // Not given: its fallback's value, else its default, else it is missing.
+            if let Some(value) = fallback.and_then(|f| quantities.get(f)).cloned() {
+                quantities.insert(name, value);
+                continue;
+            }
             match (kind, default) {
+                (FieldKind::Quantity(_), Some("")) => {} // optional: only a fallback for others
                 (FieldKind::Quantity(_), Some(d)) => {
-                    quantities.entry(name).or_insert_with(|| mechnet_algebra::parse_decimal(d).expect("default"));
+                    quantities.insert(name, mechnet_algebra::parse_decimal(d).expect("default"));
                 }
                 (FieldKind::Quantity(_), None) | (FieldKind::Strut, None) => {
-                    if !quantities.contains_key(name) && !struts.contains_key(name) && ok {
+                    if ok {
+                        let or = fallback.map_or(String::new(), |f| format!(" (or `{f}`)"));
                         self.diags.push(
                             Diagnostic::new(
                                 Code::MissingField,
-                                format!("vehicle `{}` has no `{name}`", v.name.name),
+                                format!("vehicle `{}` has no `{name}`{or}", v.name.name),
                                 v.name.span,
                                 "incomplete",
                             )

@@ -49,8 +49,12 @@ pub struct Field {
     /// What it holds.
     pub kind: FieldKind,
     /// Its value when not given (a decimal in SI); `None`: the field is required (a strut
-    /// position's field is required unless its fallback is given).
+    /// position's field is required unless its fallback is given); `Some("")`: it may be left
+    /// out, and then has no value (it only stands in for the fields that fall back on it).
     pub default: Option<&'static str>,
+    /// A field whose value this one takes when it is not given (`tyre_stiffness` for
+    /// `front_tyre_stiffness`), before its default.
+    pub fallback: Option<&'static str>,
 }
 
 /// What a vehicle field holds.
@@ -72,6 +76,9 @@ pub struct StrutPosition {
     pub field: &'static str,
     /// The field that sets this position with others, when that one is not given.
     pub fallback: Option<&'static str>,
+    /// Whether this position's field may be given beside its fallback, and then wins (a
+    /// corner overriding its axle); otherwise giving both is an error.
+    pub overrides: bool,
 }
 
 /// What feeds an input.
@@ -161,11 +168,19 @@ const fn force(name: &'static str) -> Output {
 }
 
 const fn quantity(name: &'static str, dimension: Dimension, default: Option<&'static str>) -> Field {
-    Field { name, kind: FieldKind::Quantity(dimension), default }
+    Field { name, kind: FieldKind::Quantity(dimension), default, fallback: None }
+}
+
+const fn quantity_or(name: &'static str, dimension: Dimension, fallback: &'static str) -> Field {
+    Field { name, kind: FieldKind::Quantity(dimension), default: None, fallback: Some(fallback) }
 }
 
 const fn strut(name: &'static str) -> Field {
-    Field { name, kind: FieldKind::Strut, default: None }
+    Field { name, kind: FieldKind::Strut, default: None, fallback: None }
+}
+
+const fn corner(side: &'static str, field: &'static str, axle: &'static str) -> StrutPosition {
+    StrutPosition { side: Some(side), field, fallback: Some(axle), overrides: true }
 }
 
 /// Body and one wheel.
@@ -180,7 +195,7 @@ pub const QUARTER_CAR: Model = Model {
         strut("strut"),
         quantity("motion_ratio", Dimension::NONE, Some("1")),
     ],
-    struts: &[StrutPosition { side: None, field: "strut", fallback: None }],
+    struts: &[StrutPosition { side: None, field: "strut", fallback: None, overrides: false }],
     coordinates: &["zs", "zu"],
     inputs: &[
         Input { name: "zr", feed: Feed::Road(Track::Left), delay: Delay::None },
@@ -218,8 +233,8 @@ pub const HALF_CAR: Model = Model {
         quantity("motion_ratio", Dimension::NONE, Some("1")),
     ],
     struts: &[
-        StrutPosition { side: Some("left"), field: "strut_left", fallback: Some("strut") },
-        StrutPosition { side: Some("right"), field: "strut_right", fallback: Some("strut") },
+        StrutPosition { side: Some("left"), field: "strut_left", fallback: Some("strut"), overrides: false },
+        StrutPosition { side: Some("right"), field: "strut_right", fallback: Some("strut"), overrides: false },
     ],
     coordinates: &["z", "roll", "zu_left", "zu_right"],
     inputs: &[
@@ -269,8 +284,8 @@ pub const PITCH_CAR: Model = Model {
         quantity("rear_motion_ratio", Dimension::NONE, Some("1")),
     ],
     struts: &[
-        StrutPosition { side: Some("front"), field: "front_strut", fallback: None },
-        StrutPosition { side: Some("rear"), field: "rear_strut", fallback: None },
+        StrutPosition { side: Some("front"), field: "front_strut", fallback: None, overrides: false },
+        StrutPosition { side: Some("rear"), field: "rear_strut", fallback: None, overrides: false },
     ],
     coordinates: &["z", "pitch", "zu_front", "zu_rear"],
     inputs: &[
@@ -300,9 +315,87 @@ pub const PITCH_CAR: Model = Model {
     simulated: &["z", "pitch", "travel_front", "travel_rear"],
 };
 
+/// The whole car: body heave, pitch and roll, and four wheels, with anti-roll bars.
+pub const FULL_CAR: Model = Model {
+    keyword: "full_car",
+    summary: "body heave, pitch and roll, four wheels, anti-roll bars",
+    fields: &[
+        quantity("body_mass", Dimension::MASS, None),
+        quantity("pitch_inertia", Dimension::MOMENT_OF_INERTIA, None),
+        quantity("roll_inertia", Dimension::MOMENT_OF_INERTIA, None),
+        quantity("front_axle", Dimension::LENGTH, None),
+        quantity("rear_axle", Dimension::LENGTH, None),
+        quantity("front_track", Dimension::LENGTH, None),
+        quantity("rear_track", Dimension::LENGTH, None),
+        quantity("front_unsprung_mass", Dimension::MASS, None),
+        quantity("rear_unsprung_mass", Dimension::MASS, None),
+        quantity("tyre_stiffness", Dimension::STIFFNESS, Some("")),
+        quantity_or("front_tyre_stiffness", Dimension::STIFFNESS, "tyre_stiffness"),
+        quantity_or("rear_tyre_stiffness", Dimension::STIFFNESS, "tyre_stiffness"),
+        quantity("front_tyre_damping", Dimension::DAMPING, Some("0")),
+        quantity("rear_tyre_damping", Dimension::DAMPING, Some("0")),
+        strut("front_strut"),
+        strut("rear_strut"),
+        strut("strut_fl"),
+        strut("strut_fr"),
+        strut("strut_rl"),
+        strut("strut_rr"),
+        quantity("front_motion_ratio", Dimension::NONE, Some("1")),
+        quantity("rear_motion_ratio", Dimension::NONE, Some("1")),
+        quantity("front_anti_roll", Dimension::STIFFNESS, Some("0")),
+        quantity("rear_anti_roll", Dimension::STIFFNESS, Some("0")),
+    ],
+    struts: &[
+        corner("fl", "strut_fl", "front_strut"),
+        corner("fr", "strut_fr", "front_strut"),
+        corner("rl", "strut_rl", "rear_strut"),
+        corner("rr", "strut_rr", "rear_strut"),
+    ],
+    coordinates: &["z", "pitch", "roll", "zu_fl", "zu_fr", "zu_rl", "zu_rr"],
+    inputs: &[
+        Input { name: "zr_fl", feed: Feed::Road(Track::Left), delay: Delay::None },
+        Input { name: "zr_fr", feed: Feed::Road(Track::Right), delay: Delay::None },
+        Input { name: "zr_rl", feed: Feed::Road(Track::Left), delay: Delay::Wheelbase("front_axle", "rear_axle") },
+        Input { name: "zr_rr", feed: Feed::Road(Track::Right), delay: Delay::Wheelbase("front_axle", "rear_axle") },
+        Input { name: "fs", feed: Feed::Load(Dimension::FORCE), delay: Delay::None },
+        Input { name: "mp", feed: Feed::Load(MOMENT), delay: Delay::None },
+        Input { name: "ms", feed: Feed::Load(MOMENT), delay: Delay::None },
+    ],
+    outputs: &[
+        length("z"),
+        acceleration("z_acc"),
+        angle("pitch"),
+        angular_acceleration("pitch_acc"),
+        angle("roll"),
+        angular_acceleration("roll_acc"),
+        length("zu_fl"),
+        length("zu_fr"),
+        length("zu_rl"),
+        length("zu_rr"),
+        length("travel_fl"),
+        length("travel_fr"),
+        length("travel_rl"),
+        length("travel_rr"),
+        length("tyre_fl"),
+        length("tyre_fr"),
+        length("tyre_rl"),
+        length("tyre_rr"),
+        force("strut_force_fl"),
+        force("strut_force_fr"),
+        force("strut_force_rl"),
+        force("strut_force_rr"),
+    ],
+    j1: "z_acc",
+    j3: "tyre_fl",
+    j3_stiffness: "front_tyre_stiffness",
+    responses: &[("zr_fl", "z"), ("zr_fl", "pitch"), ("zr_fl", "roll")],
+    simulated: &["z", "pitch", "roll", "travel_fl", "travel_fr", "travel_rl", "travel_rr"],
+};
+
 impl VehicleModel {
     /// Every model.
-    pub const ALL: [VehicleModel; 3] = [VehicleModel::QuarterCar, VehicleModel::HalfCar, VehicleModel::PitchCar];
+    pub const ALL: [VehicleModel; 4] =
+        [VehicleModel::QuarterCar, VehicleModel::HalfCar, VehicleModel::PitchCar, VehicleModel::FullCar];
 
     /// Its description.
     pub fn description(self) -> &'static Model {
@@ -310,6 +403,7 @@ impl VehicleModel {
             VehicleModel::QuarterCar => &QUARTER_CAR,
             VehicleModel::HalfCar => &HALF_CAR,
             VehicleModel::PitchCar => &PITCH_CAR,
+            VehicleModel::FullCar => &FULL_CAR,
         }
     }
 

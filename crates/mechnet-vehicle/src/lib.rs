@@ -600,6 +600,132 @@ fn mechanics<T: Scalar>(
             ];
             Ok((mech, outputs))
         }
+        VehicleModel::FullCar => {
+            // x = (z, pitch, roll, zu_fl, zu_fr, zu_rl, zu_rr). Body points: front
+            // z + a·pitch, rear z − b·pitch; right + track/2·roll, left − (pitch > 0 lifts the
+            // front, roll > 0 the right side).
+            let (a, b) = (cv(field("front_axle")), cv(field("rear_axle")));
+            let half = |t: &str| cv(&(field(t) / BigRational::from_integer(2.into())));
+            let (tf, tr) = (half("front_track"), half("rear_track"));
+            let n = 7;
+            let point = |front: bool, right: bool| {
+                let mut p = vec![q(0); n];
+                p[0] = q(1);
+                p[1] = if front { a.clone() } else { -b.clone() };
+                let t = if front { tf.clone() } else { tr.clone() };
+                p[2] = if right { t } else { -t };
+                p
+            };
+            // The corners in the description's order, with their wheel coordinate.
+            let corners = [(true, false, 3), (true, true, 4), (false, false, 5), (false, true, 6)];
+            let axle = |front: bool, what: &str| field(&format!("{}_{what}", if front { "front" } else { "rear" }));
+            let mut mass = vec![cv(field("body_mass")), cv(field("pitch_inertia")), cv(field("roll_inertia"))];
+            let (mut kt, mut ct) = (vec![q(0); 3], vec![q(0); 3]);
+            for &(front, _, _) in &corners {
+                mass.push(cv(axle(front, "unsprung_mass")));
+                kt.push(cv(axle(front, "tyre_stiffness")));
+                ct.push(cv(axle(front, "tyre_damping")));
+            }
+            // u = (zr_fl, zr_fr, zr_rl, zr_rr, fs, mp, ms): each road under its corner, the
+            // loads on heave, pitch and roll.
+            let mut e0 = Mat::zeros(n, 7);
+            let mut e1 = Mat::zeros(n, 7);
+            for (c, &(_, _, w)) in corners.iter().enumerate() {
+                e0.set(w, c, kt[w].clone());
+                e1.set(w, c, ct[w].clone());
+            }
+            for body in 0..3 {
+                e0.set(body, 4 + body, q(1));
+            }
+            let mut mech = Mechanics {
+                coords: described.coordinates.to_vec(),
+                inputs: described.inputs.iter().map(|i| i.name).collect(),
+                mass: diag(&mass),
+                damping: diag(&ct),
+                stiffness: diag(&kt),
+                e0,
+                e1,
+                mounts: Vec::new(),
+            };
+            // Each corner's strut: δ' = zu − body point (the travel's negative).
+            let mount_l = |front: bool, right: bool, w: usize| {
+                let mut l: Vec<T> = point(front, right).into_iter().map(|x| -x).collect();
+                l[w] = q(1);
+                l
+            };
+            let labels = ["strut_fl", "strut_fr", "strut_rl", "strut_rr"];
+            for (c, &(front, right, w)) in corners.iter().enumerate() {
+                let network = &vehicle.struts[c];
+                let shared = (0..c).find(|&d| vehicle.struts[d] == *network && corners[d].0 == front);
+                let model = match shared {
+                    Some(d) => mech.mounts[d].model.clone(),
+                    None => StrutModel::new(network, &strut(network), axle(front, "motion_ratio"))?,
+                };
+                mech.mounts.push(Mount { l: mount_l(front, right, w), model, label: labels[c].into() });
+            }
+            // Anti-roll bars: a rate K at the wheels acting on δ_L − δ_R, as a spring of K/2 on
+            // that difference (so each wheel feels K·δ in pure roll, and nothing in heave).
+            for (front, name) in [(true, "front_anti_roll"), (false, "rear_anti_roll")] {
+                let rate = field(name);
+                if rate.is_zero() {
+                    continue;
+                }
+                let (left, right) = if front { (0, 1) } else { (2, 3) };
+                let l: Vec<T> =
+                    mech.mounts[left].l.iter().zip(&mech.mounts[right].l).map(|(x, y)| x.clone() - y.clone()).collect();
+                let half_rate = rate / BigRational::from_integer(2.into());
+                let q_bar = RationalFn::monomial(&half_rate, -1);
+                let model = StrutModel::new(name, &q_bar, &BigRational::from_integer(1.into()))?;
+                mech.mounts.push(Mount { l, model, label: name.into() });
+            }
+            let zero = || vec![q(0); n];
+            let unit = |i: usize| {
+                let mut v = zero();
+                v[i] = q(1);
+                v
+            };
+            let output = |name: &'static str, x: Vec<T>, acc: Vec<T>, u: Vec<T>| OutputDef {
+                name,
+                x,
+                v: zero(),
+                acc,
+                xi: vec![],
+                u,
+                strut: None,
+            };
+            let no_input = || vec![q(0); 7];
+            let mut outputs = vec![
+                output("z", unit(0), zero(), no_input()),
+                output("z_acc", zero(), unit(0), no_input()),
+                output("pitch", unit(1), zero(), no_input()),
+                output("pitch_acc", zero(), unit(1), no_input()),
+                output("roll", unit(2), zero(), no_input()),
+                output("roll_acc", zero(), unit(2), no_input()),
+            ];
+            let corner_names = [
+                ["zu_fl", "travel_fl", "tyre_fl", "strut_force_fl"],
+                ["zu_fr", "travel_fr", "tyre_fr", "strut_force_fr"],
+                ["zu_rl", "travel_rl", "tyre_rl", "strut_force_rl"],
+                ["zu_rr", "travel_rr", "tyre_rr", "strut_force_rr"],
+            ];
+            for (c, &(_, _, w)) in corners.iter().enumerate() {
+                outputs.push(output(corner_names[c][0], unit(w), zero(), no_input()));
+            }
+            for (c, &(front, right, w)) in corners.iter().enumerate() {
+                let mut travel = point(front, right);
+                travel[w] = q(-1);
+                outputs.push(output(corner_names[c][1], travel, zero(), no_input()));
+            }
+            for (c, &(_, _, w)) in corners.iter().enumerate() {
+                let mut road = no_input();
+                road[c] = q(-1);
+                outputs.push(output(corner_names[c][2], unit(w), zero(), road));
+            }
+            for (c, names) in corner_names.iter().enumerate() {
+                outputs.push(strut_force(&mech.mounts[c], c, &mech.mounts, names[3]));
+            }
+            Ok((mech, outputs))
+        }
     }
 }
 
