@@ -569,21 +569,8 @@ fn mechanics<T: Scalar>(
                 model: StrutModel::new(rear, &strut(rear), field("rear_motion_ratio"))?,
                 label: "strut_rear".into(),
             });
-            let zero = || vec![q(0); 4];
-            let unit = |i: usize| {
-                let mut v = zero();
-                v[i] = q(1);
-                v
-            };
-            let output = |name: &'static str, x: Vec<T>, acc: Vec<T>, u: Vec<T>| OutputDef {
-                name,
-                x,
-                v: zero(),
-                acc,
-                xi: vec![],
-                u,
-                strut: None,
-            };
+            let (zero, unit) = (|| vec![q(0); 4], |i: usize| unit_vector(4, i));
+            let output = |name, x, acc, u| OutputDef::linear(name, x, acc, u);
             let outputs = vec![
                 output("z", unit(0), zero(), zero()),
                 output("z_acc", zero(), unit(0), zero()),
@@ -678,21 +665,8 @@ fn mechanics<T: Scalar>(
                 let model = StrutModel::new(name, &q_bar, &BigRational::from_integer(1.into()))?;
                 mech.mounts.push(Mount { l, model, label: name.into() });
             }
-            let zero = || vec![q(0); n];
-            let unit = |i: usize| {
-                let mut v = zero();
-                v[i] = q(1);
-                v
-            };
-            let output = |name: &'static str, x: Vec<T>, acc: Vec<T>, u: Vec<T>| OutputDef {
-                name,
-                x,
-                v: zero(),
-                acc,
-                xi: vec![],
-                u,
-                strut: None,
-            };
+            let (zero, unit) = (|| vec![q(0); n], |i: usize| unit_vector(n, i));
+            let output = |name, x, acc, u| OutputDef::linear(name, x, acc, u);
             let no_input = || vec![q(0); 7];
             let mut outputs = vec![
                 output("z", unit(0), zero(), no_input()),
@@ -726,6 +700,21 @@ fn mechanics<T: Scalar>(
             }
             Ok((mech, outputs))
         }
+    }
+}
+
+/// The `i`th unit vector of length `n`.
+fn unit_vector<T: Scalar>(n: usize, i: usize) -> Vec<T> {
+    let mut v = vec![q(0); n];
+    v[i] = q(1);
+    v
+}
+
+impl<T: Scalar> OutputDef<T> {
+    /// An output that is a combination of positions `x`, accelerations `acc` and inputs `u`.
+    fn linear(name: &'static str, x: Vec<T>, acc: Vec<T>, u: Vec<T>) -> OutputDef<T> {
+        let v = vec![q(0); x.len()];
+        OutputDef { name, x, v, acc, xi: vec![], u, strut: None }
     }
 }
 
