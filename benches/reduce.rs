@@ -241,3 +241,54 @@ fn paper_study(name: &str) -> mechnet::OptimizeReport {
     let request = mechnet::OptimizeOptions { studies: vec![name.into()], method: None };
     mechnet::optimize(divan::black_box(src), &CompileOptions::default(), &request).unwrap()
 }
+
+const FSAE_FULL: &str = include_str!("../networks/fsae_full.mnet");
+
+/// The full car of networks/fsae_full.mnet with four parallel-inerter struts (7 coordinates,
+/// 14 states), in process.
+mod full_car {
+    use super::*;
+
+    fn module() -> mechnet::Module {
+        let src = FSAE_FULL.replace("rear_strut          = base", "rear_strut          = parallel");
+        mechnet::compile(&src, &CompileOptions::default()).unwrap()
+    }
+
+    /// Codegen, poles and a 200-point response zr_fl → z.
+    #[divan::bench]
+    fn codegen_poles_response_200(bencher: divan::Bencher) {
+        let m = module();
+        let v = m.vehicle("fsae_inerter").unwrap();
+        let (vehicle, q) = (v.vehicle.clone(), v.struts.clone());
+        let grid = mechnet::FrequencyGrid::default().0;
+        bencher.bench(|| {
+            let ss =
+                mechnet::build_vehicle(&vehicle, &|n: &str| q.iter().find(|(k, _)| k == n).unwrap().1.clone()).unwrap();
+            let p = mechnet::eval::poles(&ss).unwrap();
+            (p, mechnet::eval::frequency_response(&ss, 0, 0, &grid))
+        });
+    }
+
+    /// A 5 s, 1 kHz simulation over a one-sided bump, the rear wheels delayed.
+    #[divan::bench]
+    fn simulate_5s_1khz_wheelbase_delay(bencher: divan::Bencher) {
+        let m = module();
+        let options = mechnet::SimulateOptions {
+            vehicles: vec!["fsae_inerter".into()],
+            road: "kerb_left".into(),
+            until: 5.0,
+            dt: 1e-3,
+            outputs: vec!["z".into(), "roll".into()],
+            histories: false,
+        };
+        bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
+    }
+
+    /// The exact stability verdict (characteristic polynomial of the exact state matrix).
+    #[divan::bench]
+    fn exact_stability(bencher: divan::Bencher) {
+        let m = module();
+        let v = m.vehicle("fsae_inerter").unwrap();
+        bencher.bench(|| mechnet::eval::stability(&v.exact_state_matrix()));
+    }
+}

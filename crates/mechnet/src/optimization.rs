@@ -9,7 +9,7 @@ use mechnet_syntax::{Code, Diagnostic, ast};
 use serde::Serialize;
 
 use crate::analysis::{white_indices, white_rms};
-use crate::simulation::{breaks, inputs};
+use crate::simulation::{RoadFeeds, breaks};
 use crate::{CompileOptions, CompiledVehicle, Module, Override, ReduceOptions};
 
 /// Which studies to run, and how.
@@ -287,7 +287,8 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
             })
             .collect();
         let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
-        let input = |t: f64, right: bool, out: &mut [f64]| inputs(v, road, t, right, out);
+        let feeds = RoadFeeds::new(v, road);
+        let input = |t: f64, right: bool, out: &mut [f64]| feeds.at(t, right, out);
         let sim = mechnet_eval::simulate(ss, &input, &breaks(v, road), study.until, study.dt, &outputs, None, false)
             .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
         for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {

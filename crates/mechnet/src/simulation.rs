@@ -74,18 +74,27 @@ fn feed<'r>(v: &CompiledVehicle, road: &'r Road, input: &Input) -> Option<(&'r c
     Some((profile, delay))
 }
 
-/// The model's inputs from the road, as its description feeds them: each road input from its
-/// side of the road (delayed for a rear wheel, and before time 0 the road's start), every load
-/// zero. `right`: the value just after `t` (at a step).
-pub(crate) fn inputs(v: &CompiledVehicle, road: &Road, t: f64, right: bool, out: &mut [f64]) {
-    for (x, input) in out.iter_mut().zip(v.vehicle.model.description().inputs) {
-        *x = match feed(v, road, input) {
-            Some((p, delay)) => {
-                let t = (t - delay).max(0.0);
-                if right { p.height_at(t) } else { p.height_before(t) }
-            }
-            None => 0.0,
-        };
+/// What feeds each input of a vehicle on a road ([`feed`]), worked out once per run.
+pub(crate) struct RoadFeeds<'r>(Vec<Option<(&'r crate::RoadProfile, f64)>>);
+
+impl<'r> RoadFeeds<'r> {
+    pub(crate) fn new(v: &CompiledVehicle, road: &'r Road) -> RoadFeeds<'r> {
+        RoadFeeds(v.vehicle.model.description().inputs.iter().map(|i| feed(v, road, i)).collect())
+    }
+
+    /// The model's inputs at `t`, as its description feeds them: each road input from its
+    /// side of the road (delayed for a rear wheel, and before time 0 the road's start), every
+    /// load zero. `right`: the value just after `t` (at a step).
+    pub(crate) fn at(&self, t: f64, right: bool, out: &mut [f64]) {
+        for (x, feed) in out.iter_mut().zip(&self.0) {
+            *x = match feed {
+                Some((p, delay)) => {
+                    let t = (t - delay).max(0.0);
+                    if right { p.height_at(t) } else { p.height_before(t) }
+                }
+                None => 0.0,
+            };
+        }
     }
 }
 
@@ -117,7 +126,7 @@ pub(crate) fn settles_to(v: &CompiledVehicle, road: &Road, until: f64) -> Option
         return None;
     }
     let mut u = vec![0.0; v.model.inputs.len()];
-    inputs(v, road, from, true, &mut u);
+    RoadFeeds::new(v, road).at(from, true, &mut u);
     Some(u)
 }
 
@@ -178,7 +187,8 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
         road_fits(v, road)?;
         let (exact, poles) = crate::analysis::certify(v)?;
         warnings.extend(step_warning(v, &poles, options.dt));
-        let input = |time: f64, right: bool, out: &mut [f64]| inputs(v, road, time, right, out);
+        let feeds = RoadFeeds::new(v, road);
+        let input = |time: f64, right: bool, out: &mut [f64]| feeds.at(time, right, out);
         let breaks = breaks(v, road);
         let settles =
             (exact.stability == mechnet_eval::Stability::Stable).then(|| settles_to(v, road, options.until)).flatten();
