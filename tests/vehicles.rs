@@ -646,3 +646,88 @@ fn full_car_anti_roll_bars_change_roll_only_and_corners_override_axles() {
     let v = &corner.vehicle("fsae").unwrap().vehicle;
     assert_eq!(v.struts, ["parallel", "base", "base", "base"]);
 }
+
+/// A full car with the given axle stiffnesses, struts pure springs.
+fn spring_full_car(a: f64, b: f64, (kf, kr): (f64, f64), (ktf, ktr): (f64, f64), (bf, br): (f64, f64)) -> String {
+    format!(
+        "network sf = spring({kf} N/m) | damper(1000 N*s/m)\nnetwork sr = spring({kr} N/m) | damper(1000 N*s/m)\n\
+         vehicle car = full_car {{\n  body_mass = 230 kg\n  pitch_inertia = 95 kg*m^2\n  roll_inertia = 28 kg*m^2\n  \
+         front_axle = {a} m\n  rear_axle = {b} m\n  front_track = 1.2 m\n  rear_track = 1.1 m\n  front_unsprung_mass = 11 kg\n  \
+         rear_unsprung_mass = 12 kg\n  front_tyre_stiffness = {ktf} N/m\n  rear_tyre_stiffness = {ktr} N/m\n  \
+         front_strut = sf\n  rear_strut = sr\n  front_motion_ratio = 0.9\n  rear_motion_ratio = 0.9\n  \
+         front_anti_roll = {bf} N/m\n  rear_anti_roll = {br} N/m\n}}\n"
+    )
+}
+
+#[test]
+fn full_car_heave_and_pitch_decouple_statically_and_the_bars_add_roll_stiffness() {
+    // a·k_f = b·k_r with tyres in the same ratio: each axle's stiffness at the body is in
+    // that ratio too, so a heave force pitches nothing and a pitch moment heaves nothing.
+    let (a, b) = (0.8, 1.2);
+    let m = compile(&spring_full_car(a, b, (30e3, 20e3), (150e3, 100e3), (0.0, 0.0)));
+    let ss = &m.vehicle("car").unwrap().model;
+    let gain = |u: &str, y: &str| mechnet::eval::static_gain(ss, ss.input(u).unwrap(), ss.output(y).unwrap()).unwrap();
+    assert!(gain("fs", "pitch").abs() < 1e-12 * gain("fs", "z").abs(), "{}", gain("fs", "pitch"));
+    assert!(gain("mp", "z").abs() < 1e-12 * gain("mp", "pitch").abs(), "{}", gain("mp", "z"));
+    // Out of that ratio they couple.
+    let m = compile(&spring_full_car(a, b, (20e3, 30e3), (150e3, 100e3), (0.0, 0.0)));
+    let ss = &m.vehicle("car").unwrap().model;
+    let coupled = mechnet::eval::static_gain(ss, ss.input("fs").unwrap(), ss.output("pitch").unwrap()).unwrap();
+    assert!(coupled.abs() > 1e-6, "{coupled}");
+    // Static roll stiffness with (nearly) rigid tyres: Σ over the axles of 2·(t/2)²·(r²·k + K).
+    let roll_stiffness = |bars: (f64, f64)| {
+        let m = compile(&spring_full_car(a, b, (30e3, 20e3), (1e9, 1e9), bars));
+        let ss = &m.vehicle("car").unwrap().model;
+        1.0 / mechnet::eval::static_gain(ss, ss.input("ms").unwrap(), ss.output("roll").unwrap()).unwrap()
+    };
+    let expect =
+        |(bf, br): (f64, f64)| 2.0 * 0.6f64.powi(2) * (0.81 * 30e3 + bf) + 2.0 * 0.55f64.powi(2) * (0.81 * 20e3 + br);
+    for bars in [(0.0, 0.0), (12e3, 8e3)] {
+        let (got, want) = (roll_stiffness(bars), expect(bars));
+        assert!((got - want).abs() < 1e-4 * want, "{bars:?}: {got} vs {want} N*m/rad");
+    }
+}
+
+#[test]
+fn full_car_poles_equal_the_eigenvalues_of_its_second_order_system() {
+    // Spring ∥ damper struts: the model is M ẍ + C ẋ + K x = 0 with K and C assembled here from
+    // the force equations (full_car_forces) with Z = k (for K) and Z = c (for C).
+    let (a, b, tf, tr) = (0.84, 0.71, 1.22, 1.18);
+    let src = spring_full_car(a, b, (24e3, 22e3), (90e3, 95e3), (12e3, 8e3))
+        .replace("front_track = 1.2 m", "front_track = 1.22 m")
+        .replace("rear_track = 1.1 m", "rear_track = 1.18 m");
+    let m = compile(&src);
+    let ss = &m.vehicle("car").unwrap().model;
+    let r2 = 0.81;
+    let assemble = |z: [f64; 4], tyre: [f64; 4], bars: (f64, f64)| {
+        let c = |x: f64| Complex64::new(x, 0.0);
+        let (z, tyre) = (z.map(c), tyre.map(c));
+        let mut k = nalgebra::DMatrix::<f64>::zeros(7, 7);
+        for j in 0..7 {
+            let mut e = vec![c(0.0); 7];
+            e[j] = c(1.0);
+            let g = full_car_forces(&e, &[c(0.0); 4], (a, b, tf, tr), &z, &tyre, bars);
+            for i in 0..7 {
+                k[(i, j)] = -g[i].re;
+            }
+        }
+        k
+    };
+    let stiffness = assemble([24e3 * r2, 24e3 * r2, 22e3 * r2, 22e3 * r2], [90e3, 90e3, 95e3, 95e3], (12e3, 8e3));
+    let damping = assemble([1000.0 * r2; 4], [0.0; 4], (0.0, 0.0));
+    let mass =
+        nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![230.0, 95.0, 28.0, 11.0, 11.0, 12.0, 12.0]));
+    let minv = mass.try_inverse().unwrap();
+    let mut companion = nalgebra::DMatrix::<f64>::zeros(14, 14);
+    companion.view_mut((0, 7), (7, 7)).copy_from(&nalgebra::DMatrix::identity(7, 7));
+    companion.view_mut((7, 0), (7, 7)).copy_from(&(-&minv * &stiffness));
+    companion.view_mut((7, 7), (7, 7)).copy_from(&(-&minv * &damping));
+    let want: Vec<Complex64> = companion.complex_eigenvalues().iter().copied().collect();
+    let got = poles(ss).unwrap();
+    assert_eq!(got.len(), 14);
+    for p in &got {
+        let p = Complex64::new(p.re, p.im);
+        let nearest = want.iter().map(|w| (w - p).norm()).fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-8 * p.norm().max(1.0), "pole {p} has no eigenvalue near it: {want:?}");
+    }
+}
