@@ -731,3 +731,20 @@ fn full_car_poles_equal_the_eigenvalues_of_its_second_order_system() {
         assert!(nearest < 1e-8 * p.norm().max(1.0), "pole {p} has no eigenvalue near it: {want:?}");
     }
 }
+
+#[test]
+fn an_anti_roll_bar_may_be_given_as_a_roll_stiffness() {
+    let read = |f: &str| std::fs::read_to_string(format!("{}/networks/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let src = read("fsae_full.mnet");
+    // 12 kN/m at the wheels of a 1.22 m track is a roll stiffness of 12000·1.22²/2 N·m/rad.
+    let as_roll = src.replacen("front_anti_roll     = 12 kN/m", "front_anti_roll     = 8930.4 N*m/rad", 1);
+    assert_ne!(as_roll, src);
+    let (a, b) = (compile(&src), compile(&as_roll));
+    let rate = |m: &mechnet::Module| m.vehicle("fsae").unwrap().vehicle.quantity("front_anti_roll").clone();
+    assert_eq!(rate(&a), rate(&b));
+    assert_eq!(rate(&b), mechnet::algebra::BigRational::from_integer(12000.into()));
+    // Any other dimension is refused.
+    let wrong = src.replacen("front_anti_roll     = 12 kN/m", "front_anti_roll     = 12 kg", 1);
+    let d = mechnet::compile(&wrong, &mechnet::CompileOptions::default()).unwrap_err();
+    assert!(d.iter().any(|d| d.code == mechnet::Code::WrongDimension), "{d:?}");
+}

@@ -890,6 +890,9 @@ impl<'a> Lowerer<'a> {
     }
 }
 
+/// A roll stiffness, N·m/rad (a moment per unit angle).
+const ROLL_STIFFNESS: Dimension = Dimension::new(1, 2, -2);
+
 /// Values plausible for a vehicle, by dimension, in SI: outside, a value is legal but is
 /// warned about (`implausible`).
 const PLAUSIBLE: &[(Dimension, f64, f64, &str)] =
@@ -1295,9 +1298,10 @@ impl Lowerer<'_> {
         let mut quantities: HashMap<&str, BigRational> = HashMap::new();
         let mut struts: HashMap<&str, String> = HashMap::new();
         let mut seen: HashMap<&str, Span> = HashMap::new();
+        let mut roll_rates: Vec<(&str, &str, BigRational)> = Vec::new();
         for f in &v.fields {
             let key = f.key.name.as_str();
-            let Some(&Field { name, kind, default, .. }) = description.field(key) else {
+            let Some(&Field { name, kind, default, roll_track, .. }) = description.field(key) else {
                 let help = suggest(key, table.iter().map(|f| f.name), || {
                     format!(
                         "a {} has the fields {}",
@@ -1359,6 +1363,17 @@ impl Lowerer<'_> {
                         ok = false;
                     }
                 },
+                // A rate at the wheels given as a roll stiffness: converted once the track is known.
+                FieldKind::Quantity(_)
+                    if roll_track.is_some() && self.value_dimension(&f.value) == Some(ROLL_STIFFNESS) =>
+                {
+                    match self.field_quantity(f, ROLL_STIFFNESS, true) {
+                        Some(x) => {
+                            roll_rates.push((name, roll_track.expect("checked"), x));
+                        }
+                        None => ok = false,
+                    }
+                }
                 // A field whose default is 0 (tyre damping) may be 0; the others must be positive.
                 FieldKind::Quantity(need) => match self.field_quantity(f, need, default == Some("0")) {
                     Some(x) => {
@@ -1366,6 +1381,13 @@ impl Lowerer<'_> {
                     }
                     None => ok = false,
                 },
+            }
+        }
+        // Roll stiffnesses to rates at the wheels, K = 2·K_φ / t².
+        for (name, track, k_roll) in roll_rates {
+            if let Some(t) = quantities.get(track).filter(|t| **t != BigRational::default()) {
+                let k = k_roll * BigRational::from_integer(2.into()) / (t * t);
+                quantities.insert(name, k);
             }
         }
         // A field that sets several strut positions (`strut`), and one of those positions
@@ -1395,7 +1417,7 @@ impl Lowerer<'_> {
         }
         // Required fields, defaults, and the strut(s).
         let strut_fields = |name: &str| description.struts.iter().any(|p| p.field == name || p.fallback == Some(name));
-        for &Field { name, kind, default, fallback } in table {
+        for &Field { name, kind, default, fallback, .. } in table {
             if strut_fields(name) && !description.struts.iter().any(|p| p.field == name && p.fallback.is_none()) {
                 continue; // a position with a fallback, or the fallback itself: checked below
             }
@@ -1470,6 +1492,17 @@ impl Lowerer<'_> {
             .filter_map(|f| Some((f.name, quantities.remove(f.name)?)))
             .collect();
         Some(Vehicle { name: v.name.name.clone(), model, span: v.span, quantities, struts: positions })
+    }
+
+    /// The dimension a field's value is written in, if it says (a unit, or a parameter's).
+    fn value_dimension(&self, v: &Value) -> Option<Dimension> {
+        match v {
+            Value::Literal(q) => resolve_quantity(q).ok()?.1,
+            Value::Name(id) => match self.names.get(id.name.as_str()) {
+                Some((Entry::Param(i), _)) => self.params[*i].dimension,
+                _ => None,
+            },
+        }
     }
 
     /// A vehicle field's value in SI: checked for dimension, positive (or zero, when

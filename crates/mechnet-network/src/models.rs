@@ -55,6 +55,10 @@ pub struct Field {
     /// A field whose value this one takes when it is not given (`tyre_stiffness` for
     /// `front_tyre_stiffness`), before its default.
     pub fallback: Option<&'static str>,
+    /// For a rate at the wheels (an anti-roll bar's, N/m): the track field through which a
+    /// roll stiffness (N*m/rad) given instead is converted, K = 2·K_φ / t² (so that the bar's
+    /// roll stiffness 2·(t/2)²·K is K_φ).
+    pub roll_track: Option<&'static str>,
 }
 
 /// What a vehicle field holds.
@@ -168,15 +172,25 @@ const fn force(name: &'static str) -> Output {
 }
 
 const fn quantity(name: &'static str, dimension: Dimension, default: Option<&'static str>) -> Field {
-    Field { name, kind: FieldKind::Quantity(dimension), default, fallback: None }
+    Field { name, kind: FieldKind::Quantity(dimension), default, fallback: None, roll_track: None }
 }
 
 const fn quantity_or(name: &'static str, dimension: Dimension, fallback: &'static str) -> Field {
-    Field { name, kind: FieldKind::Quantity(dimension), default: None, fallback: Some(fallback) }
+    Field { name, kind: FieldKind::Quantity(dimension), default: None, fallback: Some(fallback), roll_track: None }
 }
 
 const fn strut(name: &'static str) -> Field {
-    Field { name, kind: FieldKind::Strut, default: None, fallback: None }
+    Field { name, kind: FieldKind::Strut, default: None, fallback: None, roll_track: None }
+}
+
+const fn roll_rate(name: &'static str, track: &'static str) -> Field {
+    Field {
+        name,
+        kind: FieldKind::Quantity(Dimension::STIFFNESS),
+        default: Some("0"),
+        fallback: None,
+        roll_track: Some(track),
+    }
 }
 
 const fn corner(side: &'static str, field: &'static str, axle: &'static str) -> StrutPosition {
@@ -342,8 +356,8 @@ pub const FULL_CAR: Model = Model {
         strut("strut_rr"),
         quantity("front_motion_ratio", Dimension::NONE, Some("1")),
         quantity("rear_motion_ratio", Dimension::NONE, Some("1")),
-        quantity("front_anti_roll", Dimension::STIFFNESS, Some("0")),
-        quantity("rear_anti_roll", Dimension::STIFFNESS, Some("0")),
+        roll_rate("front_anti_roll", "front_track"),
+        roll_rate("rear_anti_roll", "rear_track"),
     ],
     struts: &[
         corner("fl", "strut_fl", "front_strut"),
