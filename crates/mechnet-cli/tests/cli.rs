@@ -824,3 +824,46 @@ fn the_full_car_runs_through_analyze_and_simulate() {
         .unwrap();
     assert_eq!(j.status.code(), Some(2));
 }
+
+#[test]
+fn modal_road_inputs_are_combinations_of_the_wheels() {
+    let response = |input: &str, output: &str| {
+        let json = stdout(&[
+            "analyze",
+            "networks/fsae_full.mnet",
+            "--vehicle",
+            "fsae",
+            "--response",
+            &format!("{input}:{output}"),
+            "--hz",
+            "0.7,3,11",
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let r = &v["vehicles"][0]["responses"][0];
+        let (m, p) = (r["magnitude"].as_array().unwrap().clone(), r["phase_deg"].as_array().unwrap().clone());
+        // As (re, im): |H|·(cos φ, sin φ).
+        m.iter()
+            .zip(&p)
+            .map(|(m, p)| {
+                let (m, p) = (m.as_f64().unwrap(), p.as_f64().unwrap().to_radians());
+                (m * p.cos(), m * p.sin())
+            })
+            .collect::<Vec<(f64, f64)>>()
+    };
+    let corners: Vec<Vec<(f64, f64)>> = ["zr_fl", "zr_fr", "zr_rl", "zr_rr"].iter().map(|c| response(c, "z")).collect();
+    let norm = |(re, im): (f64, f64)| re.hypot(im);
+    let heave = response("heave", "z");
+    let warp = response("warp", "z");
+    for i in 0..3 {
+        let sum = corners.iter().fold((0.0, 0.0), |(a, b), c| (a + c[i].0, b + c[i].1));
+        assert!(norm((heave[i].0 - sum.0, heave[i].1 - sum.1)) < 1e-9 * norm(sum), "heave {:?} vs {sum:?}", heave[i]);
+        // A left-right symmetric car: warp (one diagonal up, the other down) does not heave it.
+        assert!(norm(warp[i]) < 1e-9 * norm(sum), "warp heaves by {:?}", warp[i]);
+    }
+    let bad = mechnet()
+        .args(["analyze", "networks/fsae_full.mnet", "--vehicle", "fsae", "--response", "twist:z"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("modal road inputs heave, pitch, roll, warp"));
+}

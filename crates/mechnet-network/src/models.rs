@@ -39,6 +39,18 @@ pub struct Model {
     pub responses: &'static [(&'static str, &'static str)],
     /// The outputs `simulate` reports when none is asked for.
     pub simulated: &'static [&'static str],
+    /// Modal road inputs for frequency responses: a name and the weight of each road input
+    /// (heave: every wheel up; warp: one diagonal up, the other down).
+    pub modes: &'static [Mode],
+}
+
+/// A modal road input: a pattern of the road inputs, each with its weight.
+#[derive(Clone, Copy, Debug)]
+pub struct Mode {
+    /// Its name, e.g. `warp`.
+    pub name: &'static str,
+    /// (road input, weight).
+    pub weights: &'static [(&'static str, f64)],
 }
 
 /// A field of a vehicle declaration.
@@ -228,6 +240,7 @@ pub const QUARTER_CAR: Model = Model {
     j3_stiffness: "tyre_stiffness",
     responses: &[("zr", "zs"), ("zr", "zs_acc"), ("zr", "travel"), ("zr", "tyre")],
     simulated: &["zs", "zs_acc", "zu", "travel", "tyre"],
+    modes: &[],
 };
 
 /// Roll plane: body heave and roll, two wheels.
@@ -274,6 +287,10 @@ pub const HALF_CAR: Model = Model {
     j3_stiffness: "tyre_stiffness",
     responses: &[("zr_right", "roll"), ("zr_right", "z")],
     simulated: &["roll", "z", "travel_left", "travel_right"],
+    modes: &[
+        Mode { name: "heave", weights: &[("zr_left", 1.0), ("zr_right", 1.0)] },
+        Mode { name: "roll", weights: &[("zr_left", -1.0), ("zr_right", 1.0)] },
+    ],
 };
 
 /// Pitch plane (a bicycle model): body heave and pitch, a front and a rear axle. Each axle's
@@ -327,6 +344,10 @@ pub const PITCH_CAR: Model = Model {
     j3_stiffness: "front_tyre_stiffness",
     responses: &[("zr_front", "z"), ("zr_front", "pitch"), ("zr_rear", "pitch")],
     simulated: &["z", "pitch", "travel_front", "travel_rear"],
+    modes: &[
+        Mode { name: "heave", weights: &[("zr_front", 1.0), ("zr_rear", 1.0)] },
+        Mode { name: "pitch", weights: &[("zr_front", 1.0), ("zr_rear", -1.0)] },
+    ],
 };
 
 /// The whole car: body heave, pitch and roll, and four wheels, with anti-roll bars.
@@ -404,6 +425,12 @@ pub const FULL_CAR: Model = Model {
     j3_stiffness: "front_tyre_stiffness",
     responses: &[("zr_fl", "z"), ("zr_fl", "pitch"), ("zr_fl", "roll")],
     simulated: &["z", "pitch", "roll", "travel_fl", "travel_fr", "travel_rl", "travel_rr"],
+    modes: &[
+        Mode { name: "heave", weights: &[("zr_fl", 1.0), ("zr_fr", 1.0), ("zr_rl", 1.0), ("zr_rr", 1.0)] },
+        Mode { name: "pitch", weights: &[("zr_fl", 1.0), ("zr_fr", 1.0), ("zr_rl", -1.0), ("zr_rr", -1.0)] },
+        Mode { name: "roll", weights: &[("zr_fl", -1.0), ("zr_fr", 1.0), ("zr_rl", -1.0), ("zr_rr", 1.0)] },
+        Mode { name: "warp", weights: &[("zr_fl", 1.0), ("zr_fr", -1.0), ("zr_rl", -1.0), ("zr_rr", 1.0)] },
+    ],
 };
 
 impl VehicleModel {
@@ -487,6 +514,12 @@ mod tests {
                     for f in [a, b] {
                         assert!(d.field(f).is_some_and(|f| f.kind == FieldKind::Quantity(Dimension::LENGTH)));
                     }
+                }
+            }
+            for mode in d.modes {
+                assert!(d.input(mode.name).is_none(), "{}: a mode named like an input", mode.name);
+                for (i, _) in mode.weights {
+                    assert!(d.input(i).is_some_and(|i| matches!(i.feed, Feed::Road(_))), "{}: {i}", mode.name);
                 }
             }
             for (i, _) in d.responses {

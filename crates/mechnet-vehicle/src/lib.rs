@@ -106,6 +106,30 @@ pub struct Dynamics {
 }
 
 impl Dynamics {
+    /// The same model with one more input, the combination Σ wᵢ·(input uᵢ).
+    fn with_combined_input(&self, weights: &[(usize, f64)]) -> Dynamics {
+        let widen = |e: &Mat<f64>| {
+            let mut out = Mat::zeros(e.rows, e.cols + 1);
+            for i in 0..e.rows {
+                for j in 0..e.cols {
+                    out.set(i, j, *e.get(i, j));
+                }
+                out.set(i, e.cols, weights.iter().map(|&(u, w)| w * e.get(i, u)).sum());
+            }
+            out
+        };
+        let mut d = self.clone();
+        d.e0 = widen(&self.e0);
+        d.e1 = widen(&self.e1);
+        for (coefficients, _) in &mut d.outputs {
+            let u = &coefficients[3];
+            let combined = weights.iter().map(|&(i, w)| w * u.get(i).copied().unwrap_or(0.0)).sum();
+            coefficients[3].resize(self.e0.cols, 0.0);
+            coefficients[3].push(combined);
+        }
+        d
+    }
+
     /// Output `y`'s response to a unit of input `u` at each of `points` (`None` exactly at a
     /// pole), reusing one workspace for all of them.
     pub fn response(&self, u: usize, y: usize, points: &[Complex64]) -> Vec<Option<Complex64>> {
@@ -256,6 +280,23 @@ impl StateSpace {
     /// The index of a named input.
     pub fn input(&self, name: &str) -> Option<usize> {
         self.inputs.iter().position(|n| n == name)
+    }
+
+    /// The same model with one more input, `name`: the combination Σ wᵢ·(input uᵢ) of
+    /// existing inputs (a modal road input such as heave or warp), appended last.
+    pub fn with_combined_input(&self, name: &str, weights: &[(usize, f64)]) -> StateSpace {
+        let widen = |m: &DMatrix<f64>| {
+            DMatrix::from_fn(m.nrows(), m.ncols() + 1, |i, j| {
+                if j < m.ncols() { m[(i, j)] } else { weights.iter().map(|&(u, w)| w * m[(i, u)]).sum() }
+            })
+        };
+        let mut ss = self.clone();
+        ss.b = widen(&self.b);
+        ss.d = widen(&self.d);
+        ss.d_dot = widen(&self.d_dot);
+        ss.inputs.push(name.to_owned());
+        ss.dynamics = self.dynamics.with_combined_input(weights);
+        ss
     }
 
     /// The index of a named output.

@@ -313,16 +313,32 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
         let pairs = if options.responses.is_empty() { default_responses(v) } else { options.responses.clone() };
         let mut responses = Vec::new();
         for (input, output) in &pairs {
+            // A modal road input (heave, pitch, roll, warp): the model with that pattern of its
+            // road inputs as one more input.
+            let modal = v.vehicle.model.description().modes.iter().find(|m| m.name == input.as_str()).map(|mode| {
+                let weights: Vec<(usize, f64)> =
+                    mode.weights.iter().map(|&(i, w)| (ss.input(i).expect("described"), w)).collect();
+                ss.with_combined_input(mode.name, &weights)
+            });
+            let ss = modal.as_ref().unwrap_or(ss);
             let (Some(u), Some(y)) = (ss.input(input), ss.output(output)) else {
                 return Err(Diagnostic::unlocated(
                     Code::BadRequest,
                     format!("vehicle `{name}` ({}) has no response {input}:{output}", v.vehicle.model.keyword()),
                 )
-                .with_help(format!(
-                    "its inputs are {} and its outputs are {}",
-                    ss.inputs.join(", "),
-                    ss.outputs.join(", ")
-                )));
+                .with_help({
+                    let modes: Vec<&str> = v.vehicle.model.description().modes.iter().map(|m| m.name).collect();
+                    let modal = if modes.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" (and the modal road inputs {})", modes.join(", "))
+                    };
+                    format!(
+                        "its inputs are {}{modal} and its outputs are {}",
+                        ss.inputs.join(", "),
+                        ss.outputs.join(", ")
+                    )
+                }));
             };
             let response = frequency_response(ss, u, y, &options.grid.0).with_peak(ss, u, y);
             if let Some(i) = response.magnitude.iter().position(|m| m.is_nan()) {
