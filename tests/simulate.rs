@@ -507,3 +507,38 @@ fn a_pitch_cars_rear_wheel_meets_the_road_a_wheelbase_later() {
     let (a, b) = (&report.simulations[0].outputs[3].y, &undelayed.outputs[3].y);
     assert!(a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-3), "a delay of 0.155 s shows in the rear travel");
 }
+
+#[test]
+fn a_road_given_in_time_says_how_late_the_rear_wheels_meet_it() {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae_full.mnet")).unwrap()
+        + "road step_now = step(height = 0.02 m, at = 0.5 s)\n\
+           road step_rear = step(height = 0.02 m, at = 0.5 s, wheelbase_delay = 0.3 s)\n";
+    let m = mechnet::compile(&src, &mechnet::CompileOptions::default()).unwrap();
+    let run = |road: &str| {
+        let options = mechnet::SimulateOptions {
+            vehicles: vec!["fsae".into()],
+            road: road.into(),
+            until: 2.0,
+            dt: 1e-3,
+            outputs: vec!["tyre_rl".into(), "tyre_fl".into()],
+            histories: true,
+        };
+        mechnet::simulate(&m, &options).unwrap()
+    };
+    let (now, later) = (run("step_now"), run("step_rear"));
+    // The rear road steps at 0.5 s, or 0.3 s later: until then the rear tyre of the delayed
+    // road only feels the body, not the step.
+    let (a, b) = (&now.simulations[0].outputs[0].y, &later.simulations[0].outputs[0].y);
+    let at = |t: f64| (t / 1e-3).round() as usize;
+    // Just after 0.5 s the undelayed rear road has stepped (the tyre deflects by about the step).
+    assert!(a[at(0.501)] < -0.01, "{}", a[at(0.501)]);
+    assert!(b[at(0.501)].abs() < 1e-3, "{}", b[at(0.501)]);
+    assert!(b[at(0.801)] < -0.005, "{}", b[at(0.801)]);
+    // A road with a speed takes its delay from the speed, not from the declaration.
+    let wrong = mechnet::compile(
+        &(src
+            + "road b2 = bump(height = 0.05 m, length = 0.6 m, speed = 10 m/s, at = 1 s, shape = cosine, wheelbase_delay = 1 s)\n"),
+        &mechnet::CompileOptions::default(),
+    );
+    assert!(wrong.is_err());
+}

@@ -486,6 +486,9 @@ pub struct Road {
     pub left: RoadProfile,
     /// Under the right wheel.
     pub right: RoadProfile,
+    /// How long after the front wheels a rear wheel meets a road given in time (no speed),
+    /// s; `None`: at the same time. Roads with a speed delay the rear by the wheelbase over it.
+    pub rear_delay: Option<f64>,
 }
 
 /// An optimisation study: vary some parameters of a vehicle within bounds to minimise one

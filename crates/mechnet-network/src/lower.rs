@@ -921,11 +921,12 @@ impl Lowerer<'_> {
                 return None;
             }
         }
+        // A road given in time (no speed) may say how long a rear wheel takes to reach it.
         let allowed: &[&str] = match r.kind.name.as_str() {
             "flat" => &[],
-            "step" => &["height", "at"],
+            "step" => &["height", "at", "wheelbase_delay"],
             "bump" => &["height", "length", "speed", "at", "shape"],
-            "sides" => &["left", "right"],
+            "sides" => &["left", "right", "wheelbase_delay"],
             "iso8608" => &["class", "speed", "duration", "seed"],
             _ => &[],
         };
@@ -1111,7 +1112,27 @@ impl Lowerer<'_> {
                 }
             },
         };
-        Some(Road { name: r.name.name.clone(), span: r.span, left, right })
+        // Given here, or kept from the earlier road this one names.
+        let rear_delay = match args.get("wheelbase_delay") {
+            Some(_) => Some(self.road_quantity(r, &args, "wheelbase_delay", Dimension::TIME, None)?),
+            None => earlier.iter().find(|e| e.name == r.kind.name).and_then(|e| e.rear_delay),
+        };
+        if let Some(delay) = rear_delay
+            && (delay < 0.0 || left.speed().is_some() || right.speed().is_some())
+        {
+            let v = args["wheelbase_delay"];
+            self.diags.push(
+                Diagnostic::new(
+                    Code::BadValue,
+                    "`wheelbase_delay` is for a road given in time, and is not negative",
+                    v.span(),
+                    "here",
+                )
+                .with_help("a road with a speed (a bump, an ISO 8608 road) reaches the rear wheels a wheelbase over that speed later by itself"),
+            );
+            return None;
+        }
+        Some(Road { name: r.name.name.clone(), span: r.span, left, right, rear_delay })
     }
 
     /// A road argument's SI value, checked for dimension; `default` when absent (else required).

@@ -69,7 +69,8 @@ fn feed<'r>(v: &CompiledVehicle, road: &'r Road, input: &Input) -> Option<(&'r c
                 crate::algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b)));
             wheelbase / speed
         }
-        (Delay::Wheelbase(..), None) | (Delay::None, _) => 0.0,
+        (Delay::Wheelbase(..), None) => road.rear_delay.unwrap_or(0.0),
+        (Delay::None, _) => 0.0,
     };
     Some((profile, delay))
 }
