@@ -861,6 +861,9 @@ fn modal_road_inputs_are_combinations_of_the_wheels() {
         // A left-right symmetric car: warp (one diagonal up, the other down) does not heave it.
         assert!(norm(warp[i]) < 1e-9 * norm(sum), "warp heaves by {:?}", warp[i]);
     }
+    let text =
+        stdout(&["analyze", "networks/fsae_full.mnet", "--vehicle", "fsae", "--response", "warp:roll", "--hz", "1"]);
+    assert!(text.contains("|H| (rad/m)"), "a modal road input is a road displacement, in m: {text}");
     let bad = mechnet()
         .args(["analyze", "networks/fsae_full.mnet", "--vehicle", "fsae", "--response", "twist:z"])
         .output()

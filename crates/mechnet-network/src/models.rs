@@ -497,6 +497,11 @@ pub fn any_input(name: &str) -> Option<&'static Input> {
     VehicleModel::ALL.iter().find_map(|m| m.description().input(name))
 }
 
+/// The modal road input of any model named `name` (a pattern of road displacements, in m).
+pub fn any_mode(name: &str) -> Option<&'static Mode> {
+    VehicleModel::ALL.iter().find_map(|m| m.description().modes.iter().find(|mode| mode.name == name))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

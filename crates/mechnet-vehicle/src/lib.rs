@@ -976,10 +976,12 @@ pub fn output_unit(name: &str) -> Option<&'static str> {
     mechnet_network::models::any_output(name).map(|o| o.unit)
 }
 
-/// The SI unit of a model input, by name: road displacements in `m`, a body force in `N`, a
-/// body moment in `N*m` (`None` for a name no model has).
+/// The SI unit of a model input, by name: road displacements (and modal road inputs such as
+/// `heave`) in `m`, a body force in `N`, a body moment in `N*m` (`None` for a name no model
+/// has).
 pub fn input_unit(name: &str) -> Option<&'static str> {
-    mechnet_network::models::any_input(name).map(|i| i.unit())
+    use mechnet_network::models::{any_input, any_mode};
+    any_input(name).map(|i| i.unit()).or_else(|| any_mode(name).map(|_| "m"))
 }
 
 /// The unit of a frequency response from `input` to `output`: `m/m`, `(m/s^2)/m`.
