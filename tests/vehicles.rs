@@ -748,3 +748,27 @@ fn an_anti_roll_bar_may_be_given_as_a_roll_stiffness() {
     let d = mechnet::compile(&wrong, &mechnet::CompileOptions::default()).unwrap_err();
     assert!(d.iter().any(|d| d.code == mechnet::Code::WrongDimension), "{d:?}");
 }
+
+#[test]
+fn an_anti_roll_bar_may_be_a_network() {
+    let read = |f: &str| std::fs::read_to_string(format!("{}/networks/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let src = read("fsae_full.mnet");
+    // A spring of 12 kN/m as the bar has the dynamic stiffness s·Q(s) = 12 kN/m: the same car.
+    let as_network = src.replacen("front_anti_roll     = 12 kN/m", "front_anti_roll     = bar", 1)
+        + "network bar = spring(12 kN/m)\nnetwork inerter_bar = spring(12 kN/m) | inerter(5 kg)\n";
+    let with_inerter = as_network.replacen("front_anti_roll     = bar", "front_anti_roll     = inerter_bar", 1);
+    let (a, b, c) = (compile(&src), compile(&as_network), compile(&with_inerter));
+    assert_eq!(b.vehicle("fsae").unwrap().vehicle.devices.get("front_anti_roll").map(String::as_str), Some("bar"));
+    let roll = |m: &mechnet::Module, hz: f64| {
+        let ss = &m.vehicle("fsae").unwrap().model;
+        frequency_response(ss, ss.input("zr_fl").unwrap(), ss.output("roll").unwrap(), &[hz]).magnitude[0]
+    };
+    for hz in [0.5, 3.0, 12.0] {
+        assert!((roll(&a, hz) - roll(&b, hz)).abs() < 1e-9 * roll(&a, hz), "{hz} Hz");
+    }
+    // An inerter in the bar: the same statically, different dynamically.
+    assert!((roll(&c, 0.01) - roll(&a, 0.01)).abs() < 1e-3 * roll(&a, 0.01));
+    assert!((roll(&c, 12.0) - roll(&a, 12.0)).abs() > 1e-3 * roll(&a, 12.0));
+    // The inerter adds states only through the bar's network (a spring ∥ inerter has none).
+    assert_eq!(c.vehicle("fsae").unwrap().model.a.nrows(), a.vehicle("fsae").unwrap().model.a.nrows());
+}

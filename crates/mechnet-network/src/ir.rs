@@ -169,6 +169,9 @@ pub struct Vehicle {
     pub quantities: std::collections::BTreeMap<&'static str, BigRational>,
     /// The network at each strut position, in the order of the model's description.
     pub struts: Vec<String>,
+    /// Networks given for rate fields that take one (an anti-roll bar with an inerter): field
+    /// name to network; its dynamic stiffness s·Q(s) is the rate.
+    pub devices: std::collections::BTreeMap<&'static str, String>,
 }
 
 impl Vehicle {
@@ -184,6 +187,18 @@ impl Vehicle {
     /// network there.
     pub fn strut_positions(&self) -> Vec<(Option<&'static str>, &str)> {
         self.model.description().struts.iter().zip(&self.struts).map(|(p, n)| (p.side, n.as_str())).collect()
+    }
+
+    /// Every network the vehicle uses, distinct: its struts' in position order, then its
+    /// devices'.
+    pub fn networks(&self) -> Vec<&str> {
+        let mut out = self.strut_networks();
+        for n in self.devices.values() {
+            if !out.contains(&n.as_str()) {
+                out.push(n);
+            }
+        }
+        out
     }
 
     /// The distinct networks of its struts, in position order.

@@ -1320,6 +1320,7 @@ impl Lowerer<'_> {
         let mut struts: HashMap<&str, String> = HashMap::new();
         let mut seen: HashMap<&str, Span> = HashMap::new();
         let mut roll_rates: Vec<(&str, &str, BigRational)> = Vec::new();
+        let mut devices = std::collections::BTreeMap::new();
         for f in &v.fields {
             let key = f.key.name.as_str();
             let Some(&Field { name, kind, default, roll_track, .. }) = description.field(key) else {
@@ -1384,6 +1385,21 @@ impl Lowerer<'_> {
                         ok = false;
                     }
                 },
+                // A rate at the wheels given as a network (an anti-roll device with an inerter):
+                // its dynamic stiffness s·Q(s) is the rate.
+                FieldKind::Quantity(_)
+                    if roll_track.is_some()
+                        && matches!(&f.value, Value::Name(id)
+                            if matches!(self.names.get(id.name.as_str()), Some((Entry::Network(_), _)))) =>
+                {
+                    let Value::Name(id) = &f.value else { unreachable!("matched above") };
+                    match self.names.get(id.name.as_str()) {
+                        Some((Entry::Network(i), _)) if self.lowered.contains_key(i) => {
+                            devices.insert(name, id.name.clone());
+                        }
+                        _ => ok = false, // reported where the network is
+                    }
+                }
                 // A rate at the wheels given as a roll stiffness: converted once the track is known.
                 FieldKind::Quantity(_)
                     if roll_track.is_some() && self.value_dimension(&f.value) == Some(ROLL_STIFFNESS) =>
@@ -1512,7 +1528,7 @@ impl Lowerer<'_> {
             .filter(|f| matches!(f.kind, FieldKind::Quantity(_)))
             .filter_map(|f| Some((f.name, quantities.remove(f.name)?)))
             .collect();
-        Some(Vehicle { name: v.name.name.clone(), model, span: v.span, quantities, struts: positions })
+        Some(Vehicle { name: v.name.name.clone(), model, span: v.span, quantities, struts: positions, devices })
     }
 
     /// The dimension a field's value is written in, if it says (a unit, or a parameter's).

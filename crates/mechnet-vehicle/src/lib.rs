@@ -695,14 +695,19 @@ fn mechanics<T: Scalar>(
             // that difference (so each wheel feels K·δ in pure roll, and nothing in heave).
             for (front, name) in [(true, "front_anti_roll"), (false, "rear_anti_roll")] {
                 let rate = field(name);
-                if rate.is_zero() {
+                let device = vehicle.devices.get(name);
+                if rate.is_zero() && device.is_none() {
                     continue;
                 }
                 let (left, right) = if front { (0, 1) } else { (2, 3) };
                 let l: Vec<T> =
                     mech.mounts[left].l.iter().zip(&mech.mounts[right].l).map(|(x, y)| x.clone() - y.clone()).collect();
-                let half_rate = rate / BigRational::from_integer(2.into());
-                let q_bar = RationalFn::monomial(&half_rate, -1);
+                // K/2 as an admittance: (K/2)/s for a rate, Q(s)/2 for a network (K = s·Q).
+                let half = BigRational::new(1.into(), 2.into());
+                let q_bar = match device {
+                    Some(network) => strut(network).mul(&RationalFn::monomial(&half, 0)),
+                    None => RationalFn::monomial(&(rate * half), -1),
+                };
                 let model = StrutModel::new(name, &q_bar, &BigRational::from_integer(1.into()))?;
                 mech.mounts.push(Mount { l, model, label: name.into() });
             }

@@ -273,7 +273,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
     // Networks asked for, and the struts of every vehicle.
-    let struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.strut_networks()).collect();
+    let struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.networks()).collect();
     let wanted = |n: &Network| {
         options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
     };
@@ -287,7 +287,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
     let mut vehicles = Vec::new();
     for vehicle in &lowered.vehicles {
         let strut = |name: &str| networks.iter().find(|n: &&CompiledNetwork| n.network.name == name);
-        if vehicle.strut_networks().into_iter().any(|n| strut(n).is_none()) {
+        if vehicle.networks().into_iter().any(|n| strut(n).is_none()) {
             continue; // the strut failed to reduce: reported there
         }
         let q = |name: &str| strut(name).expect("checked").reduction.admittance.exact.clone();
@@ -295,7 +295,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             Ok(model) => vehicles.push(CompiledVehicle {
                 vehicle: vehicle.clone(),
                 model,
-                struts: vehicle.strut_networks().into_iter().map(|n| (n.to_owned(), q(n))).collect(),
+                struts: vehicle.networks().into_iter().map(|n| (n.to_owned(), q(n))).collect(),
                 certificate: std::sync::OnceLock::new(),
             }),
             Err(e) => diagnostics.push(e.diagnostic(vehicle.span)),

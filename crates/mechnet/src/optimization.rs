@@ -379,7 +379,7 @@ impl<'a> Model<'a> {
         }
         let vehicle = lowered.vehicles.iter().find(|v| v.name == self.study.vehicle).ok_or("the vehicle is gone")?;
         let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
-        let networks = vehicle.strut_networks();
+        let networks = vehicle.networks();
         let struts = |n: &crate::Network| networks.contains(&n.name.as_str());
         let (reduced, failed) = crate::reduce_networks(&lowered.networks, &lowered.parameters, options, &struts);
         if let Some(d) = failed.first() {
