@@ -772,3 +772,34 @@ fn an_anti_roll_bar_may_be_a_network() {
     // The inerter adds states only through the bar's network (a spring ∥ inerter has none).
     assert_eq!(c.vehicle("fsae").unwrap().model.a.nrows(), a.vehicle("fsae").unwrap().model.a.nrows());
 }
+
+#[test]
+fn a_pitch_car_of_dynamic_index_one_splits_into_two_quarter_cars() {
+    // With I = M·a·b the body's mass is M·b/(a+b) at the front axle point and M·a/(a+b) at the
+    // rear one, with no coupling between them (the classical result): the front axle is a
+    // quarter car of that sprung mass, and the front road does not reach the rear axle.
+    let (m, a, b) = (230.0, 0.84, 0.71);
+    let pitch = format!(
+        "network axle = spring(48 kN/m) | damper(2400 N*s/m)\nnetwork other = spring(30 kN/m) | damper(900 N*s/m) | inerter(20 kg)\n\
+         vehicle p = pitch_car {{\n  body_mass = {m} kg\n  pitch_inertia = {} kg*m^2\n  front_axle = {a} m\n  rear_axle = {b} m\n  \
+         front_unsprung_mass = 22 kg\n  rear_unsprung_mass = 24 kg\n  front_tyre_stiffness = 140 kN/m\n  rear_tyre_stiffness = 150 kN/m\n  \
+         front_strut = axle\n  rear_strut = other\n}}\n\
+         vehicle q = quarter_car {{\n  sprung_mass = {} kg\n  unsprung_mass = 22 kg\n  tyre_stiffness = 140 kN/m\n  strut = axle\n}}\n",
+        m * a * b,
+        m * b / (a + b)
+    );
+    let module = compile(&pitch);
+    let (p, q) = (&module.vehicle("p").unwrap().model, &module.vehicle("q").unwrap().model);
+    let h = |ss: &mechnet::StateSpace, u: &str, y: &str, hz: f64| {
+        let r = frequency_response(ss, ss.input(u).unwrap(), ss.output(y).unwrap(), &[hz]);
+        Complex64::from_polar(r.magnitude[0], r.phase_deg[0].to_radians())
+    };
+    for hz in [0.3, 1.5, 4.0, 12.0, 30.0] {
+        for (pitch_out, quarter_out) in [("travel_front", "travel"), ("tyre_front", "tyre"), ("zu_front", "zu")] {
+            let (x, y) = (h(p, "zr_front", pitch_out, hz), h(q, "zr", quarter_out, hz));
+            assert!(rel_err(x, y) < 1e-9, "{pitch_out} at {hz} Hz: {x} vs {y}");
+        }
+        let rear = h(p, "zr_front", "travel_rear", hz);
+        assert!(rear.norm() < 1e-9, "the front road reaches the rear axle: {rear} at {hz} Hz");
+    }
+}
