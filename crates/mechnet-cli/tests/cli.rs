@@ -870,3 +870,15 @@ fn modal_road_inputs_are_combinations_of_the_wheels() {
         .unwrap();
     assert!(String::from_utf8_lossy(&bad.stderr).contains("modal road inputs heave, pitch, roll, warp"));
 }
+
+#[test]
+fn a_full_car_study_optimises_over_a_road() {
+    let src = std::fs::read_to_string(root().join("networks/fsae_full.mnet")).unwrap()
+        + "optimize roll_ride {\n  vehicle = fsae\n  vary = c\n  minimize = peak(roll, kerb_left)\n}\n";
+    let out = mechnet().args(["optimize", "-", "--json"]).write_stdin(src).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let o: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let study = &o["studies"][0];
+    assert_eq!(study["vehicle"], "fsae");
+    assert!(study["objective"]["optimum"].as_f64().unwrap() <= study["objective"]["start"].as_f64().unwrap());
+}
