@@ -225,3 +225,13 @@ fn every_snapshot_belongs_to_a_fixture() {
         .collect();
     assert!(pending.is_empty(), "unreviewed snapshots: {pending:?}");
 }
+
+#[test]
+fn an_unknown_model_is_told_every_model_and_what_it_is() {
+    let d = errors_of("vehicle r = zzzz {\n}\n");
+    let help = d[0].help.as_deref().unwrap();
+    for m in mechnet::VehicleModel::ALL {
+        let described = format!("`{}` ({})", m.keyword(), m.description().summary);
+        assert!(help.contains(&described), "{help}");
+    }
+}

@@ -1298,8 +1298,11 @@ impl Lowerer<'_> {
                 let other = v.model.name.as_str();
                 let keywords = VehicleModel::ALL.map(|m| m.keyword());
                 let help = suggest(other, keywords, || {
-                    let all: Vec<String> = keywords.iter().map(|k| format!("`{k}`")).collect();
-                    format!("the models are {}", all.join(", "))
+                    let all: Vec<String> = VehicleModel::ALL
+                        .iter()
+                        .map(|m| format!("`{}` ({})", m.keyword(), m.description().summary))
+                        .collect();
+                    format!("the models are {}", all.join("; "))
                 });
                 self.diags.push(
                     Diagnostic::new(

@@ -132,17 +132,16 @@ fn linear_axis(lo: f64, hi: f64, floor: f64) -> Result<(f64, f64), String> {
     }
 }
 
-/// A tick label as engineers write it: `0.5`, `1`, `20`, `1e-3`, never `10.0` beside `10`.
+/// A tick label as engineers write it: four significant digits (`display::significant`, the
+/// tables' format) without trailing zeros: `0.5`, `1`, `20`, `1e-4`, never `10.0`.
 fn tick(v: &f64) -> String {
-    let v = *v;
-    if v == 0.0 {
-        return "0".into();
+    let shown = mechnet::algebra::display::significant(*v, 4);
+    let (mantissa, exponent) = shown.split_once('e').map_or((shown.as_str(), None), |(m, e)| (m, Some(e)));
+    let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
+    match exponent {
+        Some(e) => format!("{mantissa}e{e}"),
+        None => mantissa.to_owned(),
     }
-    if !(1e-3..1e5).contains(&v.abs()) {
-        return format!("{v:e}");
-    }
-    let text = format!("{v:.4}");
-    text.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 /// Phase in degrees made continuous along increasing frequency: a jump of more than 180°
