@@ -226,7 +226,9 @@ fn quarter_car_j1_index(bencher: divan::Bencher) {
     let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
     let ss = m.vehicle("q").unwrap().model.clone();
     let y = ss.output("zs_acc").unwrap();
-    bencher.bench(|| mechnet::eval::white_road_rms(&ss, y, &[0], 5e-7, 25.0).unwrap());
+    bencher.bench(|| {
+        mechnet::eval::white_road_rms(&ss, y, &[vec![mechnet::eval::Wheel::undelayed(0)]], 5e-7, 25.0).unwrap()
+    });
 }
 
 const PAPER_QUARTER: &str = include_str!("../networks/paper/quarter.mnet");
@@ -282,6 +284,22 @@ mod full_car {
             histories: false,
         };
         bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
+    }
+
+    /// J1 under a white road on both sides, the rear wheels delayed by the wheelbase at 20 m/s:
+    /// a 196 × 196 Lyapunov factorisation, three gramians per side and e^(Aτ).
+    #[divan::bench]
+    fn j1_wheelbase_delay(bencher: divan::Bencher) {
+        use mechnet::eval::Wheel;
+        let m = module();
+        let ss = m.vehicle("fsae_inerter").unwrap().model.clone();
+        let (y, i) = (ss.output("z_acc").unwrap(), |n: &str| ss.input(n).unwrap());
+        let tau = 1.55 / 20.0;
+        let sides = [
+            vec![Wheel::undelayed(i("zr_fl")), Wheel { input: i("zr_rl"), delay: tau }],
+            vec![Wheel::undelayed(i("zr_fr")), Wheel { input: i("zr_rr"), delay: tau }],
+        ];
+        bencher.bench(|| mechnet::eval::white_road_rms(&ss, y, &sides, 5e-7, 20.0).unwrap());
     }
 
     /// The exact stability verdict (characteristic polynomial of the exact state matrix).

@@ -3,7 +3,7 @@
 
 mod support;
 
-use mechnet::eval::{frequency_response, white_road_rms};
+use mechnet::eval::{Wheel, frequency_response, white_road_rms};
 use mechnet::{SimulateOptions, simulate};
 use support::compile;
 
@@ -22,7 +22,7 @@ fn lyapunov_equals_the_frequency_domain_integral() {
         let ss = &m.vehicle(car).unwrap().model;
         for out in ["zs_acc", "tyre", "travel"] {
             let y = ss.output(out).unwrap();
-            let lyapunov = white_road_rms(ss, y, &[0], kappa, speed).unwrap();
+            let lyapunov = white_road_rms(ss, y, &[vec![Wheel::undelayed(0)]], kappa, speed).unwrap();
             // E[y²] = ∫ 2πκV |T(jω)/(jω)|² dω over all ω = 2 ∫₀^∞ …, by the trapezoid rule on a
             // fine logarithmic grid from 1e-4 to 1e5 Hz.
             let hz: Vec<f64> = (0..=200_000).map(|i| 1e-4 * 1e9f64.powf(i as f64 / 200_000.0)).collect();
@@ -46,7 +46,7 @@ fn lyapunov_matches_a_long_simulation_over_an_iso_road() {
     let kappa = 256e-6 * 0.01 / 2.0;
     for (car, out) in [("fsae_q", "zs_acc"), ("smith_wang", "zs_acc"), ("smith_wang", "tyre")] {
         let ss = &m.vehicle(car).unwrap().model;
-        let lyapunov = white_road_rms(ss, ss.output(out).unwrap(), &[0], kappa, speed).unwrap();
+        let lyapunov = white_road_rms(ss, ss.output(out).unwrap(), &[vec![Wheel::undelayed(0)]], kappa, speed).unwrap();
         let dt = 2e-3;
         let r = simulate(
             &m,
@@ -81,12 +81,29 @@ fn half_car_indices_take_both_wheels_as_independent_roads() {
     );
     let m = compile(&src);
     let ss = &m.vehicle("h").unwrap().model;
-    let heave = white_road_rms(ss, ss.output("z_acc").unwrap(), &[0, 1], 5e-7, 25.0).unwrap();
+    let heave = white_road_rms(
+        ss,
+        ss.output("z_acc").unwrap(),
+        &[vec![Wheel::undelayed(0)], vec![Wheel::undelayed(1)]],
+        5e-7,
+        25.0,
+    )
+    .unwrap();
     let quarter = &m.vehicle("smith_wang").unwrap().model;
-    let q = white_road_rms(quarter, quarter.output("zs_acc").unwrap(), &[0], 5e-7, 25.0).unwrap();
+    let q =
+        white_road_rms(quarter, quarter.output("zs_acc").unwrap(), &[vec![Wheel::undelayed(0)]], 5e-7, 25.0).unwrap();
     assert!((heave - q / 2f64.sqrt()).abs() < 1e-9 * q, "{heave} vs {}", q / 2f64.sqrt());
     // The left tyre is bounded: raising one wheel tilts the body without loading the other.
-    assert!(white_road_rms(ss, ss.output("tyre_left").unwrap(), &[0, 1], 5e-7, 25.0).is_ok());
+    assert!(
+        white_road_rms(
+            ss,
+            ss.output("tyre_left").unwrap(),
+            &[vec![Wheel::undelayed(0)], vec![Wheel::undelayed(1)]],
+            5e-7,
+            25.0
+        )
+        .is_ok()
+    );
 }
 
 #[test]
@@ -95,6 +112,120 @@ fn unbounded_rms_is_refused_with_the_reason() {
     let ss = &m.vehicle("smith_wang").unwrap().model;
     // The body follows the road's height at rest: its displacement's RMS under white road
     // velocity grows without bound.
-    let e = white_road_rms(ss, ss.output("zs").unwrap(), &[0], 5e-7, 25.0).unwrap_err();
+    let e = white_road_rms(ss, ss.output("zs").unwrap(), &[vec![Wheel::undelayed(0)]], 5e-7, 25.0).unwrap_err();
     assert!(e.contains("follows the road's height"), "{e}");
+}
+
+/// E[y²]/(2πκV)² for one side of the road feeding `wheels` (input, delay in s) of `ss`, by the
+/// trapezoid rule on a fine logarithmic grid: 2·(1/2π)∫₀^∞ |Σₖ Tₖ(jω) e^{−jωτₖ}|²/ω² dω,
+/// with the state space's responses (themselves checked against the dynamic-stiffness
+/// equations in tests/vehicles.rs) and the delays as exact phase factors.
+fn delayed_quadrature(ss: &mechnet::StateSpace, y: usize, wheels: &[(usize, f64)]) -> f64 {
+    use num_complex::Complex64;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let hz: Vec<f64> = (0..=600_000).map(|i| 1e-4 * 1e10f64.powf(i as f64 / 600_000.0)).collect();
+    let mut sum = vec![Complex64::new(0.0, 0.0); hz.len()];
+    for &(u, delay) in wheels {
+        let r = frequency_response(ss, u, y, &hz);
+        for (k, f) in hz.iter().enumerate() {
+            let t = Complex64::from_polar(r.magnitude[k], r.phase_deg[k].to_radians());
+            sum[k] += t * Complex64::from_polar(1.0, -two_pi * f * delay);
+        }
+    }
+    let g: Vec<f64> = hz.iter().zip(&sum).map(|(f, t)| (t.norm() / (two_pi * f)).powi(2)).collect();
+    let integral: f64 = (1..hz.len()).map(|i| 0.5 * (g[i] + g[i - 1]) * two_pi * (hz[i] - hz[i - 1])).sum();
+    2.0 * integral / two_pi
+}
+
+const PITCH: &str = "network front = spring(30 kN/m) | damper(1500 N*s/m)\n\
+network rear = spring(26 kN/m) | (damper(1200 N*s/m) -- spring(80 kN/m))\n\
+vehicle p = pitch_car {\n body_mass = 230 kg\n pitch_inertia = 95 kg*m^2\n front_axle = 0.84 m\n rear_axle = 0.71 m\n \
+front_unsprung_mass = 11 kg\n rear_unsprung_mass = 12 kg\n front_tyre_stiffness = 90 kN/m\n rear_tyre_stiffness = 95 kN/m\n \
+front_strut = front\n rear_strut = rear\n}\n";
+
+#[test]
+fn a_rear_wheel_delayed_by_the_wheelbase_equals_the_frequency_domain_integral() {
+    let m = compile(PITCH);
+    let ss = &m.vehicle("p").unwrap().model;
+    let (kappa, speed): (f64, f64) = (5e-7, 25.0);
+    let (front, rear) = (ss.input("zr_front").unwrap(), ss.input("zr_rear").unwrap());
+    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    // The pitch angle follows the road at rest (+1/L from the front wheel, −1/L from the rear),
+    // yet is bounded: at rest it sees zr(t) − zr(t − τ), a bounded difference of a random walk.
+    for out in ["z_acc", "pitch_acc", "tyre_front", "tyre_rear", "travel_rear", "pitch"] {
+        let y = ss.output(out).unwrap();
+        for delay in [0.0, 1.55 / 25.0, 1.55 / 5.0] {
+            let sides = [vec![Wheel { input: front, delay: 0.0 }, Wheel { input: rear, delay }]];
+            let lyapunov = white_road_rms(ss, y, &sides, kappa, speed).unwrap();
+            let quadrature = scale * delayed_quadrature(ss, y, &[(front, 0.0), (rear, delay)]).sqrt();
+            assert!(
+                (lyapunov - quadrature).abs() < 1e-4 * quadrature,
+                "{out}, τ = {delay}: {lyapunov} vs {quadrature}"
+            );
+        }
+    }
+    // The heave follows the road at rest from both wheels together: unbounded.
+    let sides = [vec![Wheel { input: front, delay: 0.0 }, Wheel { input: rear, delay: 0.062 }]];
+    let e = white_road_rms(ss, ss.output("z").unwrap(), &sides, kappa, speed).unwrap_err();
+    assert!(e.contains("follows the road's height"), "{e}");
+}
+
+#[test]
+fn a_delay_far_beyond_the_cars_memory_makes_the_wheels_independent() {
+    // A delay of 60 s, thousands of the slowest time constants: the cross term e^{Aτ} is
+    // below rounding and J1 is the root sum of squares of independent front and rear roads.
+    let m = compile(PITCH);
+    let ss = &m.vehicle("p").unwrap().model;
+    let (front, rear) = (ss.input("zr_front").unwrap(), ss.input("zr_rear").unwrap());
+    let y = ss.output("z_acc").unwrap();
+    let far = white_road_rms(ss, y, &[vec![Wheel::undelayed(front), Wheel { input: rear, delay: 60.0 }]], 5e-7, 25.0)
+        .unwrap();
+    let independent =
+        white_road_rms(ss, y, &[vec![Wheel::undelayed(front)], vec![Wheel::undelayed(rear)]], 5e-7, 25.0).unwrap();
+    assert!((far - independent).abs() < 1e-9 * independent, "{far} vs {independent}");
+}
+
+#[test]
+fn full_car_indices_take_the_wheelbase_delay_on_each_track() {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae_full.mnet")).unwrap();
+    let (kappa, speed): (f64, f64) = (5e-7, 20.0);
+    let options = mechnet::AnalyzeOptions {
+        vehicles: vec!["fsae_inerter".into()],
+        white_road: Some((kappa, speed)),
+        ..Default::default()
+    };
+    let tau = (0.84 + 0.71) / speed; // front_axle + rear_axle of networks/fsae_full.mnet
+    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    let by_quadrature = |ss: &mechnet::StateSpace, out: &str| {
+        let (i, y) = (|name: &str| ss.input(name).unwrap(), ss.output(out).unwrap());
+        scale
+            * (delayed_quadrature(ss, y, &[(i("zr_fl"), 0.0), (i("zr_rl"), tau)])
+                + delayed_quadrature(ss, y, &[(i("zr_fr"), 0.0), (i("zr_rr"), tau)]))
+            .sqrt()
+    };
+
+    // The bundled car's front (1.22 m) and rear (1.18 m) tracks differ, so raising the left
+    // side and holding it twists the body against the four corners (a warp load at rest): the
+    // tyre load's white-road RMS is unbounded, and J3 is refused with that reason.
+    let m = compile(&src);
+    let unequal = mechnet::analyze(&m, &options).unwrap_err();
+    assert!(unequal.message.contains("follows the road's height at rest"), "{unequal}");
+    assert!(unequal.help.as_deref().unwrap_or("").contains("tracks differ"), "{unequal:?}");
+
+    // With equal tracks a raised side tilts the body without loading the tyres.
+    let m = compile(&src.replace("rear_track          = 1.18 m", "rear_track          = 1.22 m"));
+    let report = mechnet::analyze(&m, &options).unwrap();
+    let indices = report.vehicles[0].indices.as_ref().unwrap();
+    let ss = &m.vehicle("fsae_inerter").unwrap().model;
+    let j1 = by_quadrature(ss, "z_acc");
+    assert!((indices.j1 - j1).abs() < 1e-4 * j1, "J1 {} vs {j1}", indices.j1);
+    let kt = 90e3; // fsae_full.mnet's tyre stiffness
+    let j3 = kt * by_quadrature(ss, "tyre_fl");
+    assert!((indices.j3 - j3).abs() < 1e-4 * j3, "J3 {} vs {j3}", indices.j3);
+
+    // Without the delay J1 differs by far more than the tolerance: the test sees the delay.
+    let i = |name: &str| Wheel::undelayed(ss.input(name).unwrap());
+    let together = [vec![i("zr_fl"), i("zr_rl")], vec![i("zr_fr"), i("zr_rr")]];
+    let undelayed = white_road_rms(ss, ss.output("z_acc").unwrap(), &together, kappa, speed).unwrap();
+    assert!((undelayed - j1).abs() > 1e-2 * j1, "{undelayed} vs {j1}");
 }

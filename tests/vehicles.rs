@@ -803,3 +803,49 @@ fn a_pitch_car_of_dynamic_index_one_splits_into_two_quarter_cars() {
         assert!(rear.norm() < 1e-9, "the front road reaches the rear axle: {rear} at {hz} Hz");
     }
 }
+
+#[test]
+fn a_full_car_of_dynamic_index_one_splits_in_heave_but_not_in_roll() {
+    // With I_p = M·a·b the body is two masses, M·b/(a+b) over the front axle and M·a/(a+b)
+    // over the rear, in heave and pitch: under a front heave input (both front wheels alike)
+    // the front axle is the roll-plane half car of that mass, and the rear axle does not move.
+    // Roll does not split: the body has one roll angle, which both axles resist, so a front
+    // roll input reaches the rear axle (docs/models.md).
+    let (m, a, b) = (230.0, 0.84, 0.71);
+    let src = format!(
+        "network s = spring(30 kN/m) | damper(1500 N*s/m) | inerter(15 kg)\n\
+         vehicle f = full_car {{\n  body_mass = {m} kg\n  pitch_inertia = {} kg*m^2\n  roll_inertia = 28 kg*m^2\n  \
+         front_axle = {a} m\n  rear_axle = {b} m\n  front_track = 1.22 m\n  rear_track = 1.22 m\n  \
+         front_unsprung_mass = 11 kg\n  rear_unsprung_mass = 11 kg\n  tyre_stiffness = 90 kN/m\n  \
+         front_strut = s\n  rear_strut = s\n}}\n\
+         vehicle h = half_car {{\n  body_mass = {} kg\n  roll_inertia = 14 kg*m^2\n  half_track = 0.61 m\n  \
+         unsprung_mass = 11 kg\n  tyre_stiffness = 90 kN/m\n  strut = s\n}}\n",
+        m * a * b,
+        m * b / (a + b)
+    );
+    let module = compile(&src);
+    let (f, h) = (&module.vehicle("f").unwrap().model, &module.vehicle("h").unwrap().model);
+    let sum = |ss: &mechnet::StateSpace, inputs: &[(&str, f64)], y: &str, hz: f64| {
+        inputs
+            .iter()
+            .map(|(u, w)| {
+                let r = frequency_response(ss, ss.input(u).unwrap(), ss.output(y).unwrap(), &[hz]);
+                Complex64::from_polar(w * r.magnitude[0], r.phase_deg[0].to_radians())
+            })
+            .sum::<Complex64>()
+    };
+    let front_heave = [("zr_fl", 1.0), ("zr_fr", 1.0)];
+    let half_heave = [("zr_left", 1.0), ("zr_right", 1.0)];
+    for hz in [0.3, 1.5, 4.0, 12.0, 30.0] {
+        for (full, half) in
+            [("travel_fl", "travel_left"), ("tyre_fr", "tyre_right"), ("strut_force_fl", "strut_force_left")]
+        {
+            let (x, y) = (sum(f, &front_heave, full, hz), sum(h, &half_heave, half, hz));
+            assert!(rel_err(x, y) < 1e-9, "{full} at {hz} Hz: {x} vs {y}");
+        }
+        let rear = sum(f, &front_heave, "travel_rl", hz);
+        assert!(rear.norm() < 1e-9, "a front heave input reaches the rear axle: {rear} at {hz} Hz");
+        let rolled = sum(f, &[("zr_fl", -1.0), ("zr_fr", 1.0)], "travel_rl", hz);
+        assert!(rolled.norm() > 1e-3, "a front roll input does not reach the rear axle: {rolled} at {hz} Hz");
+    }
+}

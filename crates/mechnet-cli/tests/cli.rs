@@ -776,13 +776,22 @@ fn the_pitch_car_runs_through_every_command() {
     // The rear travel peaks a wheelbase after the front one: (0.84 + 0.71) m at 10 m/s.
     let at = |i: usize, key: &str| s["simulations"][0]["outputs"][i][key].as_f64().unwrap();
     assert!((at(3, "min_time") - at(2, "min_time") - 0.155).abs() < 0.01, "{}", sim);
-    // White-road indices with a wheelbase delay are refused, not guessed.
-    let j = mechnet()
-        .args(["analyze", "networks/fsae.mnet", "--vehicle", "base_pitch", "--roughness", "5e-7", "--speed", "25"])
-        .output()
-        .unwrap();
-    assert_eq!(j.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&j.stderr).contains("wheelbase"), "{}", String::from_utf8_lossy(&j.stderr));
+    // White-road indices take the rear wheel's wheelbase delay (tests/indices.rs checks the
+    // values against a quadrature); the heave itself has no white-road RMS, but J1 and J3 do.
+    let j = stdout(&[
+        "analyze",
+        "networks/fsae.mnet",
+        "--vehicle",
+        "base_pitch",
+        "--roughness",
+        "5e-7",
+        "--speed",
+        "25",
+        "--json",
+    ]);
+    let j: serde_json::Value = serde_json::from_str(&j).unwrap();
+    let (j1, j3) = (&j["vehicles"][0]["indices"]["J1"], &j["vehicles"][0]["indices"]["J3"]);
+    assert!(j1.as_f64().is_some_and(|x| x > 0.0) && j3.as_f64().is_some_and(|x| x > 0.0), "{j1} {j3}");
     // And a study of the pitch car optimises over a road.
     let src = std::fs::read_to_string(root().join("networks/fsae.mnet"))
         .unwrap()

@@ -1,4 +1,4 @@
-//! RMS responses to a white-noise road velocity, exactly, from a Lyapunov equation.
+//! RMS responses to a white-noise road velocity, exactly, from Lyapunov equations.
 //!
 //! Scaling (Smith & Wang, Vehicle System Dynamics 42(4), 2004): the road's velocity ż_r is
 //! white noise of two-sided spectral density 2πκV per rad/s, i.e. E[y²] = ∫ 2πκV |T(jω)|² dω
@@ -6,63 +6,155 @@
 //! cycles/m; ISO 8608's one-sided Gd(n) is 2κ/n²) driven at speed V. Then
 //! RMS(y) = 2π·√(κV)·‖T_{zr→y}(s)/s‖₂, with ‖·‖₂ the H2 norm ((1/2π)∫|·|²dω)^½.
 //!
-//! When T_{zr→y}(0) = 0 (an acceleration, a tyre deflection, a strut travel) T(s)/s is
-//! realised by (A, A⁻¹B, C, 0): (sI − A)⁻¹/s = (sI − A)⁻¹A⁻¹ − A⁻¹/s, and the 1/s terms cancel.
-//! So ‖T/s‖₂² = c P cᵀ with A P + P Aᵀ + (A⁻¹B)(A⁻¹B)ᵀ = 0, solved as
-//! (I ⊗ A + A ⊗ I) vec P = −vec Q — at most a 64 × 64 system here. Several road inputs (the
-//! two wheels of a half car) are taken as independent roads of the same roughness.
+//! Each side of the road is one white velocity, independent of the other side, with the same
+//! roughness; a side may feed several wheels, each some time after the first (a rear wheel
+//! behind a front one by wheelbase / V). Its output is y = Σₖ hₖ ∗ ż_r(· − τₖ), and its
+//! impulse response from the side's velocity is exact, with no rational approximation of the
+//! delay: with bₖ = A⁻¹Bₖ and gₖ = Dₖ − C A⁻¹Bₖ (wheel k's gain at 0 Hz),
+//! T_k(s)/s = C(sI − A)⁻¹bₖ + gₖ/s, so between the j-th and the next wheel's arrival
+//! h(t) = C e^{A(t−τⱼ)} βⱼ + Gⱼ, with βⱼ = Σ_{k≤j} e^{A(τⱼ−τₖ)} bₖ and Gⱼ = Σ_{k≤j} gₖ.
+//! After the last arrival the constant must vanish (Gₙ = 0, else y follows the road at rest
+//! and its RMS is unbounded), and the tail contributes c Pₙ cᵀ with A P + P Aᵀ + β βᵀ = 0.
+//! A segment of length L contributes ∫₀ᴸ (C e^{As} β + G)² ds
+//! = c (P − E P Eᵀ) cᵀ + 2G·c A⁻¹(E − I) β + G² L, with E = e^{AL}.
+//! Every Lyapunov equation is (I ⊗ A + A ⊗ I) vec P = −vec(β βᵀ), one LU factorisation for all.
+//! The only errors are floating-point rounding in the LU solve and in e^{AL} (scaling and
+//! squaring on the balanced matrix, refused past [`crate::MAX_STEP_NORM`]).
 
 use mechnet_vehicle::StateSpace;
 use nalgebra::{DMatrix, DVector};
 
+use crate::numeric::exponential;
+
+/// A wheel on a side of the road: the model input it is, and how long after the side's first
+/// wheel it sees the road, in seconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wheel {
+    /// The model input.
+    pub input: usize,
+    /// Its delay behind the side's first wheel, s (0 for the first).
+    pub delay: f64,
+}
+
+impl Wheel {
+    /// A wheel that sees the road as given.
+    pub fn undelayed(input: usize) -> Wheel {
+        Wheel { input, delay: 0.0 }
+    }
+}
+
 /// The gain at 0 Hz from input `u` to output `y`, D − C A⁻¹ B, with what rounding makes of an
 /// exact zero (below 1e-9 of the terms' size) returned as 0; `None` when A is singular.
 pub fn static_gain(ss: &StateSpace, u: usize, y: usize) -> Option<f64> {
-    let b = ss.a.clone().lu().solve(&ss.b.column(u).into_owned())?;
-    let c = ss.c.row(y).transpose();
-    let dc = ss.d[(y, u)] - c.dot(&b);
-    let scale = ss.d[(y, u)].abs() + c.norm() * b.norm();
-    Some(if dc.abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) { dc } else { 0.0 })
+    let (gain, scale) = raw_static_gain(ss, u, y)?;
+    Some(if gain.abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) { gain } else { 0.0 })
 }
 
-/// RMS of output `y` under white road velocity on each of `inputs`, roughness `kappa`
-/// (m³/cycle, two-sided) at `speed` (m/s). Fails when the RMS is unbounded.
-pub fn white_road_rms(ss: &StateSpace, y: usize, inputs: &[usize], kappa: f64, speed: f64) -> Result<f64, String> {
+/// D − C A⁻¹ B and the size of its terms.
+fn raw_static_gain(ss: &StateSpace, u: usize, y: usize) -> Option<(f64, f64)> {
+    let b = ss.a.clone().lu().solve(&ss.b.column(u).into_owned())?;
+    let c = ss.c.row(y).transpose();
+    Some((ss.d[(y, u)] - c.dot(&b), ss.d[(y, u)].abs() + c.norm() * b.norm()))
+}
+
+/// Whether output `y` follows the road's height at rest on some side of `sides`: the gains at
+/// 0 Hz of the side's wheels add up to something other than 0 (by rounding's measure, as in
+/// [`static_gain`]), so that y's RMS under white road velocity is unbounded.
+pub fn follows_road_at_rest(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>]) -> bool {
+    sides.iter().any(|side| {
+        let (mut gain, mut scale) = (0.0, 0.0);
+        for w in side {
+            if let Some((g, s)) = raw_static_gain(ss, w.input, y) {
+                gain += g;
+                scale += s;
+            }
+        }
+        gain.abs() > 1e-9 * f64::max(scale, f64::MIN_POSITIVE)
+    })
+}
+
+/// RMS of output `y` under a white road velocity of roughness `kappa` (m³/cycle, two-sided) at
+/// `speed` (m/s) on each of `sides`, independent of one another. Fails when the RMS is
+/// unbounded or a delay is negative or not finite.
+pub fn white_road_rms(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>], kappa: f64, speed: f64) -> Result<f64, String> {
     let n = ss.a.nrows();
     let name = &ss.outputs[y];
     let a_inv = ss.a.clone().try_inverse().ok_or_else(|| {
         format!("the model has a pole at s = 0, so `{name}` has no stationary RMS under a random road")
     })?;
-    let c = ss.c.row(y).transpose();
-    let mut q = DMatrix::<f64>::zeros(n, n);
-    for &u in inputs {
-        if ss.d_dot[(y, u)] != 0.0 {
-            return Err(format!(
-                "`{name}` responds to the road's rate directly (tyre damping with an inerter), so its RMS under white road velocity is unbounded"
-            ));
-        }
-        let b = a_inv.clone() * ss.b.column(u);
-        // T(0) = D − C A⁻¹ B must vanish for T(s)/s to be proper.
-        if static_gain(ss, u, y).is_some_and(|g| g != 0.0) {
-            return Err(format!(
-                "`{name}` follows the road's height at rest, so its RMS under white road velocity is unbounded"
-            ));
-        }
-        q += &b * b.transpose();
+    if follows_road_at_rest(ss, y, sides) {
+        return Err(format!(
+            "`{name}` follows the road's height at rest: it keeps a value when a side of the road is raised and held, and a white road velocity lets that height wander without bound, so its RMS is unbounded"
+        ));
     }
-    // (I ⊗ A + A ⊗ I) vec P = −vec Q, column-major vec.
-    let mut k = DMatrix::<f64>::zeros(n * n, n * n);
-    for i in 0..n {
-        for j in 0..n {
-            for l in 0..n {
-                k[(j * n + i, j * n + l)] += ss.a[(i, l)]; // (I ⊗ A)
-                k[(j * n + i, l * n + i)] += ss.a[(j, l)]; // (A ⊗ I)
+    let lyapunov = Lyapunov::new(&ss.a)?;
+    let c = ss.c.row(y).transpose();
+    let mut variance = 0.0;
+    for side in sides {
+        let mut wheels = side.clone();
+        if let Some(w) = wheels.iter().find(|w| !(w.delay.is_finite() && w.delay >= 0.0)) {
+            return Err(format!("a wheel's delay behind the front one is {} s; it must be finite and ≥ 0", w.delay));
+        }
+        wheels.sort_by(|p, q| p.delay.total_cmp(&q.delay));
+        let mut beta = DVector::<f64>::zeros(n);
+        let mut gain = 0.0;
+        for (j, w) in wheels.iter().enumerate() {
+            if ss.d_dot[(y, w.input)] != 0.0 {
+                return Err(format!(
+                    "`{name}` responds to the road's rate directly (tyre damping with an inerter), so its RMS under white road velocity is unbounded"
+                ));
+            }
+            beta += &a_inv * ss.b.column(w.input);
+            gain += raw_static_gain(ss, w.input, y).map_or(0.0, |(g, _)| g);
+            let p = lyapunov.gramian(&beta)?;
+            match wheels.get(j + 1).map(|next| next.delay - w.delay) {
+                // The tail, after the last wheel: its constant is 0 (checked above).
+                None => variance += c.dot(&(&p * &c)),
+                Some(length) if length > 0.0 => {
+                    let e = exponential(&(&ss.a * length)).map_err(|e| e.to_string())?;
+                    let decayed = &e * &p * e.transpose();
+                    let ramp = c.dot(&(&a_inv * ((&e * &beta) - &beta)));
+                    variance += c.dot(&((&p - decayed) * &c)) + 2.0 * gain * ramp + gain * gain * length;
+                    beta = &e * beta;
+                }
+                Some(_) => {} // two wheels at once
             }
         }
     }
-    let rhs = DVector::from_iterator(n * n, q.iter().map(|x| -x));
-    let p = k.lu().solve(&rhs).ok_or("the Lyapunov equation is singular: the model is not stable")?;
-    let p = DMatrix::from_column_slice(n, n, p.as_slice());
-    let h2 = (c.transpose() * &p * &c)[(0, 0)].max(0.0);
-    Ok(2.0 * std::f64::consts::PI * (kappa * speed).sqrt() * h2.sqrt())
+    Ok(2.0 * std::f64::consts::PI * (kappa * speed).sqrt() * variance.max(0.0).sqrt())
+}
+
+/// The Lyapunov operator P ↦ A P + P Aᵀ as an LU factorisation of I ⊗ A + A ⊗ I.
+struct Lyapunov {
+    n: usize,
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+}
+
+impl Lyapunov {
+    fn new(a: &DMatrix<f64>) -> Result<Lyapunov, String> {
+        let n = a.nrows();
+        // Column-major vec: (I ⊗ A) and (A ⊗ I).
+        let mut k = DMatrix::<f64>::zeros(n * n, n * n);
+        for i in 0..n {
+            for j in 0..n {
+                for l in 0..n {
+                    k[(j * n + i, j * n + l)] += a[(i, l)];
+                    k[(j * n + i, l * n + i)] += a[(j, l)];
+                }
+            }
+        }
+        let lu = k.lu();
+        if !lu.is_invertible() {
+            return Err("the Lyapunov equation is singular: the model is not stable".into());
+        }
+        Ok(Lyapunov { n, lu })
+    }
+
+    /// P with A P + P Aᵀ + β βᵀ = 0.
+    fn gramian(&self, beta: &DVector<f64>) -> Result<DMatrix<f64>, String> {
+        let n = self.n;
+        let rhs = DVector::from_iterator(n * n, (0..n * n).map(|k| -beta[k % n] * beta[k / n]));
+        let p = self.lu.solve(&rhs).ok_or("the Lyapunov equation is singular: the model is not stable")?;
+        Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
+    }
 }

@@ -125,11 +125,27 @@ pub struct Indices {
     pub j3: f64,
 }
 
-/// The road inputs of a vehicle's model, by index: one per wheel (taken as independent
-/// roads), as its description says.
-pub(crate) fn road_inputs(v: &CompiledVehicle) -> Vec<usize> {
-    let inputs = v.vehicle.model.description().inputs;
-    (0..inputs.len()).filter(|&i| matches!(inputs[i].feed, mechnet_network::models::Feed::Road(_))).collect()
+/// The sides of the road under a vehicle at `speed` (m/s), each with the wheels it feeds and
+/// when: a rear wheel behind the front one by the wheelbase over the speed, as its
+/// description says. The sides are independent roads of the same roughness.
+pub(crate) fn road_sides(v: &CompiledVehicle, speed: f64) -> Vec<Vec<mechnet_eval::Wheel>> {
+    use mechnet_network::models::{Delay, Feed};
+    let mut sides: Vec<(mechnet_network::models::Track, Vec<mechnet_eval::Wheel>)> = Vec::new();
+    for (input, i) in v.vehicle.model.description().inputs.iter().enumerate() {
+        let Feed::Road(track) = i.feed else { continue };
+        let delay = match i.delay {
+            Delay::None => 0.0,
+            Delay::Wheelbase(a, b) => {
+                crate::algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b))) / speed
+            }
+        };
+        let wheel = mechnet_eval::Wheel { input, delay };
+        match sides.iter_mut().find(|(t, _)| *t == track) {
+            Some((_, wheels)) => wheels.push(wheel),
+            None => sides.push((track, vec![wheel])),
+        }
+    }
+    sides.into_iter().map(|(_, wheels)| wheels).collect()
 }
 
 /// A located error about vehicle `v`.
@@ -182,42 +198,25 @@ pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> 
 }
 
 /// Whether output `y` of `v` follows the road's height at rest (a nonzero gain at 0 Hz from a
-/// road input), so that its white-road RMS is unbounded.
+/// side of the road), so that its white-road RMS is unbounded.
 pub(crate) fn follows_road_at_rest(v: &CompiledVehicle, y: usize) -> bool {
-    road_inputs(v).iter().any(|&u| mechnet_eval::static_gain(&v.model, u, y).is_some_and(|g| g != 0.0))
-}
-
-/// `Ok` unless a road input of `v` sees the road later than another (a rear wheel on the
-/// front's track): the white-road RMS treats every road input as an independent white
-/// velocity, which a delayed copy of the same road is not, and a rational (Padé)
-/// approximation of the delay would not be exact, so mechnet refuses rather than guess.
-pub(crate) fn refuse_delayed_white_road(v: &CompiledVehicle) -> Result<(), Diagnostic> {
-    if !v.vehicle.model.description().has_delayed_inputs() {
-        return Ok(());
-    }
-    Err(at_vehicle(
-        v,
-        Code::BadRequest,
-        format!(
-            "a {}'s rear wheel follows the front one on the same road, delayed by the wheelbase; white-road RMS values (J1, J3) with that delay are not computed yet",
-            v.vehicle.model.keyword()
-        ),
-        "use time measures over a road (peak, max, rms of a simulation), or a quarter or half car for J1 and J3",
-    ))
+    // Delays do not change a gain at 0 Hz; any speed will do.
+    mechnet_eval::follows_road_at_rest(&v.model, y, &road_sides(v, 1.0))
 }
 
 /// RMS of output `output` under a white road velocity of roughness `kappa` at `speed` on
-/// every wheel.
+/// each side of the road (rear wheels behind the front ones by the wheelbase over `speed`).
 pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
     let name = &v.model.outputs[output];
-    refuse_delayed_white_road(v)?;
     require_asymptotically_stable(v, &format!("the white-road RMS of `{name}` is"))?;
-    mechnet_eval::white_road_rms(&v.model, output, &road_inputs(v), kappa, speed).map_err(|e| {
+    mechnet_eval::white_road_rms(&v.model, output, &road_sides(v, speed), kappa, speed).map_err(|e| {
         at_vehicle(
             v,
             Code::NotStable,
             e,
-            "ask for an output that returns to zero at rest (an acceleration, a travel, a tyre load)",
+            "ask for an output that returns to zero when a side of the road is raised and held: an acceleration, \
+             or a travel or tyre load of a car that a raised side lifts without loading (a full car whose front and \
+             rear tracks differ takes a warp load from a raised side, so its tyre loads have no white-road RMS)",
         )
     })
 }
@@ -226,7 +225,6 @@ pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f
 pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
     let described = v.vehicle.model.description();
     let (acc, tyre) = (described.j1, described.j3);
-    refuse_delayed_white_road(v)?;
     require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
     let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
     let kt = crate::algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));

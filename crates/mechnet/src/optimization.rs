@@ -173,14 +173,6 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
         {
             out.push(d.with_label(m.span, "in this measure"));
         }
-        if matches!(m.kind, MeasureKind::J1 | MeasureKind::J3 | MeasureKind::WhiteRms { .. })
-            && let Err(d) = crate::analysis::refuse_delayed_white_road(v)
-        {
-            out.push(Diagnostic {
-                labels: vec![crate::Label { span: m.span, message: "a white-road measure".into() }],
-                ..d
-            });
-        }
         if let MeasureKind::WhiteRms { output } = &m.kind
             && let Some(y) = ss.output(output)
             && crate::analysis::follows_road_at_rest(v, y)
