@@ -1,6 +1,7 @@
 //! The `mechnet` command line. The only place that reads files, prints, and sets exit codes:
 //! 0 when all is well, 1 when a check failed, 2 when the input is bad.
 
+mod check;
 mod io;
 
 use std::path::{Path, PathBuf};
@@ -36,6 +37,29 @@ enum Command {
     /// Run a file's `optimize` studies: the optimum parameters, the objective there, the
     /// improvement over the declared values. Exits 1 when an optimum breaks a constraint.
     Optimize(OptimizeArgs),
+    /// Compile every file given (a folder: every `.mnet` file under it) and run its `check`
+    /// blocks, as a test runner does. Exits 0 when every check passes, 1 when one fails, 2
+    /// when a file does not compile.
+    Check(CheckArgs),
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    /// Files, or folders searched for `.mnet` files.
+    #[arg(required = true, value_name = "PATH")]
+    paths: Vec<PathBuf>,
+    /// Print a JSON report instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Also write a JUnit XML report to this file.
+    #[arg(long, value_name = "FILE.xml")]
+    junit: Option<PathBuf>,
+    /// `github`: print GitHub workflow commands (`::error file=…,line=…::…`) for each failure.
+    #[arg(long, value_parser = ["text", "github"], default_value = "text")]
+    format: String,
+    /// Set a parameter in every file, e.g. `--set k=25kN/m`.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
 }
 
 #[derive(Args)]
@@ -207,6 +231,14 @@ enum Failure {
 }
 
 impl Failure {
+    /// The diagnostics it carries (a report's errors, when it has a report).
+    fn diagnostics(self) -> Vec<mechnet::Diagnostic> {
+        match self {
+            Failure::BadInput(e) | Failure::BadInputAfter(_, e) => e.diagnostics,
+            Failure::CheckFailed(_) => Vec::new(),
+        }
+    }
+
     /// Bad input of the command line itself (a flag's value), not located in a file.
     fn request(message: impl Into<String>, help: impl Into<String>) -> Failure {
         Failure::BadInput(Errors::unlocated(mechnet::Code::BadRequest, message, help))
@@ -217,9 +249,9 @@ impl Failure {
         Failure::BadInput(Errors::unlocated(mechnet::Code::Io, message, help))
     }
 
-    /// Diagnostics located in `source`, the text of `path`.
-    fn at(diagnostics: Vec<mechnet::Diagnostic>, path: &Path, source: &str) -> Failure {
-        Failure::BadInput(Errors::at(diagnostics, path, source))
+    /// Diagnostics located in the files of `sources`.
+    fn at(diagnostics: Vec<mechnet::Diagnostic>, sources: &mechnet::Sources) -> Failure {
+        Failure::BadInput(Errors::at(diagnostics, sources))
     }
 }
 
@@ -228,35 +260,37 @@ fn shown(path: &Path) -> String {
     if path == Path::new("-") { "<stdin>".to_owned() } else { path.display().to_string() }
 }
 
-/// The errors of a run, and the source their spans point into when they point anywhere.
+/// The errors of a run, and the files their spans point into when they point anywhere.
 struct Errors {
     diagnostics: Vec<mechnet::Diagnostic>,
-    file: Option<String>,
-    source: Option<String>,
+    sources: Option<mechnet::Sources>,
 }
 
 impl Errors {
     fn unlocated(code: mechnet::Code, message: impl Into<String>, help: impl Into<String>) -> Errors {
         let d = mechnet::Diagnostic::unlocated(code, message).with_help(help);
-        Errors { diagnostics: vec![d], file: None, source: None }
+        Errors { diagnostics: vec![d], sources: None }
     }
 
-    fn at(diagnostics: Vec<mechnet::Diagnostic>, path: &Path, source: &str) -> Errors {
-        Errors { diagnostics, file: Some(shown(path)), source: Some(source.to_owned()) }
+    fn at(diagnostics: Vec<mechnet::Diagnostic>, sources: &mechnet::Sources) -> Errors {
+        Errors { diagnostics, sources: Some(sources.clone()) }
     }
 
     /// As a terminal shows them: located ones with the source line and a caret.
     fn text(&self) -> String {
-        match (&self.file, &self.source) {
-            (Some(file), Some(source)) => mechnet::render_diagnostics(&self.diagnostics, file, source),
-            _ => self.diagnostics.iter().map(|d| format!("{d}\n")).collect(),
+        match &self.sources {
+            Some(sources) => mechnet::render_in(&self.diagnostics, sources),
+            None => self.diagnostics.iter().map(|d| format!("{d}\n")).collect(),
         }
     }
 
     /// `{"schema": "mechnet/1", "diagnostics": [...]}`, what `--json` prints on standard
     /// output when a run fails on bad input.
     fn json(&self) -> String {
-        let doc = mechnet::DiagnosticsReport::new(&self.diagnostics, self.file.as_deref(), self.source.as_deref());
+        let doc = match &self.sources {
+            Some(sources) => mechnet::DiagnosticsReport::in_sources(&self.diagnostics, sources),
+            None => mechnet::DiagnosticsReport::new(&self.diagnostics, None, None),
+        };
         serde_json::to_string_pretty(&doc).expect("diagnostics serialise") + "\n"
     }
 }
@@ -273,6 +307,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => args.json,
         Command::Optimize(args) => args.json,
         Command::List(args) => args.json,
+        Command::Check(args) => args.json,
     };
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
@@ -280,6 +315,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate(&args),
         Command::Optimize(args) => optimize(&args),
         Command::List(args) => list(&args),
+        Command::Check(args) => check_files(&args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),
@@ -325,7 +361,7 @@ fn read_source(path: &Path) -> Result<String, Failure> {
             "not UTF-8",
         )
         .with_help(format!("save the file as UTF-8; {help}"));
-        Failure::at(vec![d], path, &text)
+        Failure::at(vec![d], &mechnet::Sources::single(&shown(path), &text))
     })
 }
 
@@ -338,61 +374,35 @@ fn read_source_bytes(path: &Path) -> Result<Vec<u8>, String> {
     }
 }
 
-/// A diagnostic about `source`, as bad input.
-fn rendered(d: mechnet::Diagnostic, path: &Path, source: &str) -> Failure {
-    Failure::at(vec![d], path, source)
+/// A diagnostic about the program, as bad input.
+fn rendered(d: mechnet::Diagnostic, program: &mechnet::Program) -> Failure {
+    Failure::at(vec![d], &program.sources)
 }
 
-/// Compiles a source read from `path`, first reading the files it names (relative paths are
-/// relative to the source's directory).
-fn compile_source(path: &Path, source: &str, options: CompileOptions) -> Result<mechnet::Module, Failure> {
-    let options = with_files(path, source, options)?;
-    let module = mechnet::compile(source, &options).map_err(|d| Failure::at(d, path, source))?;
-    warn(&module.warnings, path, source)?;
+/// Reads the source file at `path` and every file it imports or names (a relative path is
+/// relative to the folder of the file that names it), each capped and checked as UTF-8.
+fn load(path: &Path) -> Result<mechnet::Program, Failure> {
+    let text = read_source(path)?;
+    Ok(mechnet::Program::load(&shown(path), text, &mut |p: &str| read_text(Path::new(p))))
+}
+
+/// Compiles a program, printing its warnings.
+fn compile_source(program: &mechnet::Program, options: CompileOptions) -> Result<mechnet::Module, Failure> {
+    let module = mechnet::compile_program(program, &options).map_err(|d| Failure::at(d, &program.sources))?;
+    warn(&module.warnings, &program.sources)?;
     Ok(module)
 }
 
 /// Prints warnings on standard error, or, with `--deny warnings`, fails with them as errors.
-fn warn(warnings: &[mechnet::Diagnostic], path: &Path, source: &str) -> Result<(), Failure> {
+fn warn(warnings: &[mechnet::Diagnostic], sources: &mechnet::Sources) -> Result<(), Failure> {
     if warnings.is_empty() {
         return Ok(());
     }
     if DENY_WARNINGS.get().copied().unwrap_or(false) {
-        return Err(Failure::at(warnings.iter().cloned().map(mechnet::Diagnostic::denied).collect(), path, source));
+        return Err(Failure::at(warnings.iter().cloned().map(mechnet::Diagnostic::denied).collect(), sources));
     }
-    io::write_stderr(&Errors::at(warnings.to_vec(), path, source).text());
+    io::write_stderr(&Errors::at(warnings.to_vec(), sources).text());
     Ok(())
-}
-
-/// `options` with the text of every file the source names, read relative to its directory.
-fn with_files(path: &Path, source: &str, mut options: CompileOptions) -> Result<CompileOptions, Failure> {
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let mut unreadable = Vec::new();
-    for (name, span) in mechnet::file_references(source) {
-        if options.files.contains_key(&name) {
-            continue;
-        }
-        match read_text(&dir.join(&name)) {
-            Ok(text) => {
-                options.files.insert(name, text);
-            }
-            Err(why) => unreadable.push(
-                mechnet::Diagnostic::new(mechnet::Code::Io, format!("cannot read `{name}`: {why}"), span, "this file")
-                    .with_help(format!(
-                        "a relative path is relative to {}",
-                        if dir.as_os_str().is_empty() {
-                            "the current directory".to_owned()
-                        } else {
-                            dir.display().to_string()
-                        }
-                    )),
-            ),
-        }
-    }
-    if !unreadable.is_empty() {
-        return Err(Failure::at(unreadable, path, source));
-    }
-    Ok(options)
 }
 
 /// A file's text, within the source size limit.
@@ -405,12 +415,10 @@ fn read_text(path: &Path) -> Result<String, String> {
     })
 }
 
-/// The files a run reads: the source and the files it names, which no output may replace.
-fn inputs(path: &Path, source: &str) -> Vec<PathBuf> {
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let mut all = vec![path.to_owned()];
-    all.extend(mechnet::file_references(source).into_iter().map(|(name, _)| dir.join(name)));
-    all
+/// The files a run reads: the source and the files it imports and names, which no output
+/// may replace.
+fn inputs(path: &Path, program: &mechnet::Program) -> Vec<PathBuf> {
+    std::iter::once(path.to_owned()).chain(program.paths().into_iter().skip(1).map(PathBuf::from)).collect()
 }
 
 /// Writes an output file a flag names, never over one of `inputs`.
@@ -421,9 +429,9 @@ fn write_file(flag: &str, path: &Path, contents: &[u8], inputs: &[PathBuf]) -> R
 }
 
 fn compile(args: &CompileArgs) -> Result<String, Failure> {
-    let source = read_source(&args.file)?;
+    let program = load(&args.file)?;
     // Check the names first, so that a typo is reported without reducing anything.
-    let declared = mechnet::network_names(&source);
+    let declared = program.network_names();
     for wanted in &args.networks {
         if !declared.contains(wanted) {
             let names: Vec<String> = declared.iter().map(|n| format!("`{n}`")).collect();
@@ -439,7 +447,7 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
         networks: args.networks.clone(),
         ..Default::default()
     };
-    let module = compile_source(&args.file, &source, options)?;
+    let module = compile_source(&program, options)?;
     if args.json {
         let report = CompileReport::new(&module, &args.networks);
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
@@ -452,10 +460,9 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
 }
 
 fn list(args: &ListArgs) -> Result<String, Failure> {
-    let source = read_source(&args.file)?;
-    let options =
-        with_files(&args.file, &source, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
-    let listing = mechnet::list(&source, &options).map_err(|d| Failure::at(d, &args.file, &source))?;
+    let program = load(&args.file)?;
+    let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
+    let listing = mechnet::list_program(&program, &options).map_err(|d| Failure::at(d, &program.sources))?;
     if args.json {
         return Ok(serde_json::to_string_pretty(&listing).expect("listings serialise") + "\n");
     }
@@ -518,9 +525,9 @@ fn list(args: &ListArgs) -> Result<String, Failure> {
 fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     distinct("--vehicle", &args.vehicles)?;
     distinct("--response", &args.responses)?;
-    let source = read_source(&args.file)?;
+    let program = load(&args.file)?;
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
-    let module = compile_source(&args.file, &source, options)?;
+    let module = compile_source(&program, options)?;
     let grid = match (&args.hz, &args.hz_log) {
         (Some(h), _) => mechnet::FrequencyGrid::parse(h, false),
         (_, Some(h)) => mechnet::FrequencyGrid::parse(h, true),
@@ -555,13 +562,13 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
         white_road,
         state_space: args.state_space,
     };
-    let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
+    let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &program))?;
     if let Some(path) = &args.plot {
         let format = plot_format(path)?;
         let image = mechnet_plot::bode(&report.vehicles, format).map_err(|e| {
             Failure::request(format!("--plot: {e}"), "choose frequencies and responses with something to draw")
         })?;
-        write_file("plot", path, &image, &inputs(&args.file, &source))?;
+        write_file("plot", path, &image, &inputs(&args.file, &program))?;
     }
     if args.json {
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
@@ -648,9 +655,9 @@ fn duration(flag: &str, text: &str) -> Result<f64, Failure> {
 fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
     distinct("--vehicle", &args.vehicles)?;
     distinct("--output", &args.outputs)?;
-    let source = read_source(&args.file)?;
+    let program = load(&args.file)?;
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
-    let module = compile_source(&args.file, &source, options)?;
+    let module = compile_source(&program, options)?;
     let options = mechnet::SimulateOptions {
         vehicles: args.vehicles.clone(),
         road: args.road.clone(),
@@ -659,13 +666,13 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         outputs: args.outputs.clone(),
         histories: args.histories || args.csv.is_some() || args.plot.is_some(),
     };
-    let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &args.file, &source))?;
-    warn(&report.warnings, &args.file, &source)?;
+    let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &program))?;
+    warn(&report.warnings, &program.sources)?;
     if let Some(path) = &args.plot {
         let format = plot_format(path)?;
         let image = mechnet_plot::time(&report, format)
             .map_err(|e| Failure::request(format!("--plot: {e}"), "choose outputs with something to draw"))?;
-        write_file("plot", path, &image, &inputs(&args.file, &source))?;
+        write_file("plot", path, &image, &inputs(&args.file, &program))?;
     }
     if let Some(path) = &args.csv {
         // The header names each column's unit: `t (s)`, `car:zs (m)`.
@@ -689,7 +696,7 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         if path == Path::new("-") {
             return Ok(csv);
         }
-        write_file("csv", path, csv.as_bytes(), &inputs(&args.file, &source))?;
+        write_file("csv", path, csv.as_bytes(), &inputs(&args.file, &program))?;
     }
     if args.json {
         let mut value = serde_json::to_value(&report).expect("reports serialise");
@@ -771,28 +778,7 @@ fn table(headers: &[String], rows: impl Iterator<Item = Vec<String>>, indent: us
 }
 
 fn verdict_text(v: &mechnet::eval::PositiveReal) -> String {
-    use mechnet::eval::Witness;
-    match &v.witness {
-        None => "positive-real".into(),
-        Some(Witness::NegativeRealPart { omega, real_part }) => format!(
-            "NOT positive-real: Re Q(jω) = {real_part:.6e} < 0 at ω = {} rad/s ({} Hz)",
-            display::significant(*omega, 6),
-            display::significant(omega / (2.0 * std::f64::consts::PI), 6)
-        ),
-        Some(Witness::RightHalfPlanePole { re, im }) => {
-            format!("NOT positive-real: a pole in the right half-plane at {re:.6} {im:+.6}j")
-        }
-        Some(Witness::ImaginaryAxisPole { omega }) => {
-            format!(
-                "NOT positive-real: a repeated or negative-residue pole on the imaginary axis at ω = {omega:.6} rad/s"
-            )
-        }
-        Some(Witness::PoleAtInfinity) => "NOT positive-real: it grows faster than s, or like −s, at infinity".into(),
-        Some(Witness::NegativeRealPartSomewhere) => "NOT positive-real: Re Q(jω) < 0 for some ω".into(),
-        Some(Witness::NotHurwitz) => {
-            "NOT positive-real: N + D is not strictly Hurwitz (a pole in the closed right half-plane)".into()
-        }
-    }
+    v.describe()
 }
 
 fn state_space_text(m: &mechnet::StateSpace) -> String {
@@ -886,24 +872,22 @@ fn numeric_text(a: &mechnet::Admittance) -> String {
 }
 
 fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
-    let source = read_source(&args.file)?;
-    let options =
-        with_files(&args.file, &source, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+    let program = load(&args.file)?;
+    let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
     let request = mechnet::OptimizeOptions {
         studies: args.studies.clone(),
         method: args.method.as_deref().map(|m| if m == "rsm" { mechnet::Method::Rsm } else { mechnet::Method::Direct }),
     };
-    let report = mechnet::optimize(&source, &options, &request).map_err(|e| match e {
-        mechnet::OptimizeError::Diagnostics(d) => Failure::at(d, &args.file, &source),
-        mechnet::OptimizeError::Request(d) => Failure::at(vec![d], &args.file, &source),
+    let report = mechnet::optimize_program(&program, &options, &request).map_err(|e| match e {
+        mechnet::OptimizeError::Diagnostics(d) => Failure::at(d, &program.sources),
+        mechnet::OptimizeError::Request(d) => Failure::at(vec![d], &program.sources),
     })?;
-    warn(&report.warnings, &args.file, &source)?;
+    warn(&report.warnings, &program.sources)?;
     let out = if args.json {
         // The studies that could not run, located by line and column as every JSON error is.
         let mut value = serde_json::to_value(&report).expect("reports serialise");
         if !report.errors.is_empty() {
-            let shown = shown(&args.file);
-            let located = mechnet::DiagnosticsReport::new(&report.errors, Some(&shown), Some(&source));
+            let located = mechnet::DiagnosticsReport::in_sources(&report.errors, &program.sources);
             value["errors"] = serde_json::to_value(located.diagnostics).expect("diagnostics serialise");
         }
         serde_json::to_string_pretty(&value).expect("reports serialise") + "\n"
@@ -912,9 +896,43 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     };
     if !report.errors.is_empty() {
         // The studies that ran are reported all the same; the run is still bad input.
-        return Err(Failure::BadInputAfter(out, Errors::at(report.errors.clone(), &args.file, &source)));
+        return Err(Failure::BadInputAfter(out, Errors::at(report.errors.clone(), &program.sources)));
     }
     if report.studies.iter().all(|s| s.feasible) { Ok(out) } else { Err(Failure::CheckFailed(out)) }
+}
+
+fn check_files(args: &CheckArgs) -> Result<String, Failure> {
+    let files = check::files(&args.paths).map_err(|why| Failure::io(why, "give files or folders that can be read"))?;
+    if files.is_empty() {
+        let given: Vec<String> = args.paths.iter().map(|p| p.display().to_string()).collect();
+        return Err(Failure::request(
+            format!("no .mnet file in {}", given.join(", ")),
+            "give a network file, or a folder that holds some",
+        ));
+    }
+    let outcomes = check::run(&files, &args.overrides);
+    let github = args.format == "github";
+    io::write_stderr(&check::diagnostics_text(&outcomes));
+    if let Some(path) = &args.junit {
+        let inputs: Vec<PathBuf> = files.clone();
+        write_file("junit", path, check::junit(&outcomes).as_bytes(), &inputs)?;
+    }
+    let out = match (args.json, github) {
+        (true, g) => {
+            if g {
+                io::write_stderr(&check::github(&outcomes));
+            }
+            check::json(&outcomes)
+        }
+        (false, true) => check::github(&outcomes) + &check::text(&outcomes),
+        (false, false) => check::text(&outcomes),
+    };
+    let (_, failed) = check::counts(&outcomes);
+    if outcomes.iter().any(|o| !o.errors.is_empty()) {
+        // The diagnostics were printed above.
+        return Err(Failure::BadInputAfter(out, Errors { diagnostics: Vec::new(), sources: None }));
+    }
+    if failed > 0 { Err(Failure::CheckFailed(out)) } else { Ok(out) }
 }
 
 fn optimize_text(report: &mechnet::OptimizeReport) -> String {

@@ -54,6 +54,36 @@ pub struct PositiveReal {
     pub witness: Option<Witness>,
 }
 
+impl PositiveReal {
+    /// The verdict in words, with its witness: `positive-real`, or `NOT positive-real: …`.
+    pub fn describe(&self) -> String {
+        use mechnet_algebra::display;
+        match &self.witness {
+            None => "positive-real".into(),
+            Some(Witness::NegativeRealPart { omega, real_part }) => format!(
+                "NOT positive-real: Re Q(jω) = {real_part:.6e} < 0 at ω = {} rad/s ({} Hz)",
+                display::significant(*omega, 6),
+                display::significant(omega / (2.0 * std::f64::consts::PI), 6)
+            ),
+            Some(Witness::RightHalfPlanePole { re, im }) => {
+                format!("NOT positive-real: a pole in the right half-plane at {re:.6} {im:+.6}j")
+            }
+            Some(Witness::ImaginaryAxisPole { omega }) => {
+                format!(
+                    "NOT positive-real: a repeated or negative-residue pole on the imaginary axis at ω = {omega:.6} rad/s"
+                )
+            }
+            Some(Witness::PoleAtInfinity) => {
+                "NOT positive-real: it grows faster than s, or like −s, at infinity".into()
+            }
+            Some(Witness::NegativeRealPartSomewhere) => "NOT positive-real: Re Q(jω) < 0 for some ω".into(),
+            Some(Witness::NotHurwitz) => {
+                "NOT positive-real: N + D is not strictly Hurwitz (a pole in the closed right half-plane)".into()
+            }
+        }
+    }
+}
+
 /// Decides whether `q` is positive-real.
 pub fn positive_real(q: &RationalFn) -> PositiveReal {
     let (n, d) = (q.num(), q.den());

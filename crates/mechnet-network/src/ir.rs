@@ -665,3 +665,264 @@ impl Method {
         }
     }
 }
+
+/// The settings of time and white-road measures: a study's fields, or a check measure's named
+/// arguments, with the same defaults.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub struct MeasureSettings {
+    /// Simulation horizon for time-domain measures, s.
+    pub until: f64,
+    /// Simulation step, s.
+    pub dt: f64,
+    /// Road roughness κ for `J1`, `J3` and `white_rms`, m³/cycle (two-sided, Smith & Wang).
+    pub roughness: f64,
+    /// Speed for the white-road measures, m/s.
+    pub speed: f64,
+}
+
+impl MeasureSettings {
+    /// 5 s at 1 ms; κ = 5e-7 m³ at 25 m/s.
+    pub const DEFAULT: MeasureSettings = MeasureSettings { until: 5.0, dt: 1e-3, roughness: 5e-7, speed: 25.0 };
+
+    /// Each setting: its name, dimension, and an example value as written.
+    pub const FIELDS: [(&'static str, Dimension, &'static str); 4] = [
+        ("until", Dimension::TIME, "5 s"),
+        ("dt", Dimension::TIME, "1 ms"),
+        ("roughness", Dimension::new(0, 3, 0), "5e-7 m^3"),
+        ("speed", Dimension::VELOCITY, "25 m/s"),
+    ];
+
+    /// The setting named `key`, to be set.
+    pub fn slot(&mut self, key: &str) -> Option<&mut f64> {
+        match key {
+            "until" => Some(&mut self.until),
+            "dt" => Some(&mut self.dt),
+            "roughness" => Some(&mut self.roughness),
+            "speed" => Some(&mut self.speed),
+            _ => None,
+        }
+    }
+}
+
+impl Study {
+    /// Its measures' settings.
+    pub fn settings(&self) -> MeasureSettings {
+        MeasureSettings { until: self.until, dt: self.dt, roughness: self.roughness, speed: self.speed }
+    }
+}
+
+impl MeasureKind {
+    /// The dimension of its value, where one is defined (a gain's is the output's over the
+    /// input's).
+    pub fn dimension(&self) -> Option<Dimension> {
+        let output = |name: &str| crate::models::any_output(name).map(|o| o.dimension);
+        match self {
+            MeasureKind::Time { output: o, .. } | MeasureKind::WhiteRms { output: o } => output(o),
+            MeasureKind::J1 => Some(Dimension::new(0, 1, -2)),
+            MeasureKind::J3 => Some(Dimension::FORCE),
+            MeasureKind::BandPeak { input, output: o, .. } => {
+                let input = crate::models::any_input(input)
+                    .map(|i| i.feed.dimension())
+                    .or_else(|| crate::models::any_mode(input).map(|_| Dimension::LENGTH))?;
+                let o = output(o)?;
+                Some(Dimension::new(o.mass - input.mass, o.length - input.length, o.time - input.time))
+            }
+        }
+    }
+}
+
+/// A `check`: assertions about the file's networks and vehicles.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Check {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+    /// Its assertions, in order.
+    pub assertions: Vec<Assertion>,
+}
+
+/// One line of a check.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Assertion {
+    /// What it asserts.
+    pub kind: AssertionKind,
+    /// The line.
+    pub span: Span,
+}
+
+/// The kinds of [`Assertion`].
+#[derive(Clone, PartialEq, Debug)]
+pub enum AssertionKind {
+    /// `positive_real(NETWORK)`, decided exactly.
+    PositiveReal {
+        /// The network.
+        network: String,
+    },
+    /// `stable(VEHICLE)`, decided exactly.
+    Stable {
+        /// The vehicle.
+        vehicle: String,
+    },
+    /// `LHS OP RHS [± TOLERANCE]`.
+    Compare {
+        /// The left side.
+        lhs: Box<Operand>,
+        /// The operator.
+        op: mechnet_syntax::ast::CompareOp,
+        /// The right side.
+        rhs: Box<Operand>,
+        /// For `==`: how far apart the sides may be.
+        tolerance: Option<Tolerance>,
+        /// The dimension both sides share, where known.
+        dimension: Option<Dimension>,
+    },
+}
+
+/// How far apart the sides of `==` may be.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub enum Tolerance {
+    /// A fraction of the right side's magnitude (`± 1 %` is 0.01).
+    Relative(f64),
+    /// An absolute amount, SI.
+    Absolute(f64),
+}
+
+impl Tolerance {
+    /// The allowed |lhs − rhs| for a right side `rhs`.
+    pub fn allowance(self, rhs: f64) -> f64 {
+        match self {
+            Tolerance::Relative(f) => f * rhs.abs(),
+            Tolerance::Absolute(a) => a,
+        }
+    }
+}
+
+/// A side of a comparison: `factor × value`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Operand {
+    /// The plain-number factor before `*` (1 without one).
+    pub factor: f64,
+    /// What is scaled.
+    pub value: OperandValue,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// What an [`Operand`] scales.
+#[derive(Clone, PartialEq, Debug)]
+pub enum OperandValue {
+    /// A number, SI.
+    Constant(f64),
+    /// A measure.
+    Measure(CheckMeasure),
+}
+
+/// Something a check measures.
+#[derive(Clone, PartialEq, Debug)]
+pub enum CheckMeasure {
+    /// A study's measure on a vehicle, with its settings.
+    Vehicle {
+        /// The vehicle.
+        vehicle: String,
+        /// The measure.
+        measure: Measure,
+        /// Its settings.
+        settings: MeasureSettings,
+    },
+    /// A property of a network's admittance or topology.
+    Network {
+        /// The network.
+        network: String,
+        /// Which.
+        property: NetworkProperty,
+    },
+    /// A property of a vehicle's poles.
+    Modal {
+        /// The vehicle.
+        vehicle: String,
+        /// Which.
+        property: ModalProperty,
+    },
+}
+
+/// Properties of a network a check can measure.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum NetworkProperty {
+    /// `elements(N)`: how many springs, dampers and inerters it holds, named networks expanded.
+    Elements,
+    /// `count(N, KIND)`: how many of one kind.
+    Count(ElementKind),
+    /// `static_stiffness(N)`: lim s→0 of s·Q(s), N/m.
+    StaticStiffness,
+    /// `inertance(N)`: lim s→∞ of Q(s)/s, kg (the inertance seen at high frequency).
+    Inertance,
+}
+
+impl NetworkProperty {
+    /// Every property's keyword.
+    pub const KEYWORDS: [&'static str; 4] = ["elements", "count", "static_stiffness", "inertance"];
+
+    /// The property named `keyword`, with `kind` the element kind `count` takes.
+    pub fn from_keyword(keyword: &str, kind: Option<ElementKind>) -> Option<NetworkProperty> {
+        Some(match (keyword, kind) {
+            ("elements", None) => NetworkProperty::Elements,
+            ("count", Some(k)) => NetworkProperty::Count(k),
+            ("static_stiffness", None) => NetworkProperty::StaticStiffness,
+            ("inertance", None) => NetworkProperty::Inertance,
+            _ => return None,
+        })
+    }
+
+    /// Whether `keyword` names a network property.
+    pub fn is_keyword(keyword: &str) -> bool {
+        Self::KEYWORDS.contains(&keyword)
+    }
+
+    /// The dimension of its value.
+    pub fn dimension(self) -> Dimension {
+        match self {
+            NetworkProperty::Elements | NetworkProperty::Count(_) => Dimension::NONE,
+            NetworkProperty::StaticStiffness => Dimension::STIFFNESS,
+            NetworkProperty::Inertance => Dimension::MASS,
+        }
+    }
+}
+
+/// Properties of a vehicle's poles a check can measure.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum ModalProperty {
+    /// `least_damping(V)`: the smallest damping ratio −Re p/|p| of its poles.
+    LeastDamping,
+    /// `natural_frequency(V)`: the lowest undamped frequency |p|/2π of its oscillatory poles
+    /// (of every nonzero pole when none oscillates), Hz.
+    NaturalFrequency,
+    /// `stability_margin(V)`: −max Re p, 1/s (negative when unstable).
+    StabilityMargin,
+    /// `states(V)`: the number of states of its minimal model.
+    States,
+}
+
+impl ModalProperty {
+    /// Every property's keyword.
+    pub const KEYWORDS: [&'static str; 4] = ["least_damping", "natural_frequency", "stability_margin", "states"];
+
+    /// The property named `keyword`.
+    pub fn from_keyword(keyword: &str) -> Option<ModalProperty> {
+        Some(match keyword {
+            "least_damping" => ModalProperty::LeastDamping,
+            "natural_frequency" => ModalProperty::NaturalFrequency,
+            "stability_margin" => ModalProperty::StabilityMargin,
+            "states" => ModalProperty::States,
+            _ => return None,
+        })
+    }
+
+    /// The dimension of its value.
+    pub fn dimension(self) -> Dimension {
+        match self {
+            ModalProperty::LeastDamping | ModalProperty::States => Dimension::NONE,
+            ModalProperty::NaturalFrequency | ModalProperty::StabilityMargin => Dimension::new(0, 0, -1),
+        }
+    }
+}

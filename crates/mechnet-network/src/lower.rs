@@ -1,6 +1,7 @@
 //! Lowering: names resolved in one namespace, parameters evaluated (with overrides), every
 //! network expanded into a validated two-terminal multigraph.
 
+mod check;
 mod study;
 
 pub use study::MAX_RSM_VARIABLES;
@@ -44,6 +45,8 @@ pub struct Lowered {
     pub roads: Vec<Road>,
     /// Optimisation studies that resolved, in source order.
     pub studies: Vec<Study>,
+    /// Checks that resolved, in source order.
+    pub checks: Vec<crate::ir::Check>,
 }
 
 /// What a name refers to.
@@ -59,6 +62,8 @@ enum Entry {
     Road(usize),
     /// Index into the file's items.
     Study(usize),
+    /// Index into the file's items.
+    Check(usize),
     /// Declared, but unusable because of an earlier error (already reported).
     Broken,
 }
@@ -72,6 +77,7 @@ impl Entry {
             Entry::Vehicle(_) => Some(Kind::Vehicle),
             Entry::Road(_) => Some(Kind::Road),
             Entry::Study(_) => Some(Kind::Study),
+            Entry::Check(_) => Some(Kind::Check),
             Entry::Broken => None,
         }
     }
@@ -90,6 +96,7 @@ enum Kind {
     Vehicle,
     Road,
     Study,
+    Check,
 }
 
 impl Kind {
@@ -100,6 +107,7 @@ impl Kind {
             Kind::Vehicle => "vehicle",
             Kind::Road => "road",
             Kind::Study => "study",
+            Kind::Check => "check",
         }
     }
 }
@@ -192,6 +200,15 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
             studies.push(study);
         }
     }
+    let mut checks = Vec::new();
+    for (i, item) in file.items.iter().enumerate() {
+        if let Item::Check(c) = item
+            && matches!(l.names.get(c.name.name.as_str()), Some((Entry::Check(j), _)) if *j == i)
+            && let Some(check) = l.check(c, &vehicles, &roads)
+        {
+            checks.push(check);
+        }
+    }
     l.settle_dimensions();
     let mut networks: Vec<(usize, Network)> = l.lowered.into_iter().collect();
     networks.sort_by_key(|(i, _)| *i);
@@ -201,6 +218,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         vehicles,
         roads,
         studies,
+        checks,
     };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
@@ -261,6 +279,7 @@ impl<'a> Lowerer<'a> {
                 Item::Vehicle(_) => Entry::Vehicle(index),
                 Item::Road(_) => Entry::Road(index),
                 Item::Optimize(_) => Entry::Study(index),
+                Item::Check(_) => Entry::Check(index),
             };
             self.names.insert(&name.name, (entry, name.span));
         }
@@ -346,7 +365,11 @@ impl<'a> Lowerer<'a> {
             let index = match self.names.get(o.name.as_str()) {
                 Some((Entry::Param(i), _)) => *i,
                 Some((Entry::Broken, _)) => continue,
-                Some((entry @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_)), _)) => {
+                Some((
+                    entry
+                    @ (Entry::Network(_) | Entry::Vehicle(_) | Entry::Road(_) | Entry::Study(_) | Entry::Check(_)),
+                    _,
+                )) => {
                     let what = entry.word();
                     self.diags.push(
                         fail(format!("`{}` is a {what}, not a parameter", o.name))
@@ -1292,7 +1315,51 @@ impl Lowerer<'_> {
         self.diags.push(d);
     }
 
-    fn vehicle(&mut self, v: &ast::Vehicle) -> Option<Vehicle> {
+    /// A vehicle declared from another (`vehicle b = a { strut = s }`), as the model keyword
+    /// and the fields of the chain it derives from, each field it gives replacing its base's;
+    /// `None` after reporting a cycle, or when a base failed (reported at the base).
+    fn derivation(&mut self, v: &ast::Vehicle) -> Option<(ast::Ident, Vec<ast::Field>)> {
+        let file = self.file;
+        let mut chain: Vec<&ast::Vehicle> = vec![v];
+        let mut current = v;
+        while VehicleModel::from_keyword(&current.model.name).is_none() {
+            let Some((Entry::Vehicle(j), _)) = self.names.get(current.model.name.as_str()).copied() else {
+                // Not a vehicle: the unknown model is reported at the declaration that names it.
+                return (chain.len() == 1).then(|| (v.model.clone(), v.fields.clone()));
+            };
+            let Item::Vehicle(base) = &file.items[j] else { unreachable!("a vehicle entry is a vehicle item") };
+            if chain.iter().any(|c| std::ptr::eq(*c, base)) {
+                let names: Vec<&str> =
+                    chain.iter().map(|c| c.name.name.as_str()).chain([base.name.name.as_str()]).collect();
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::ReferenceCycle,
+                        format!("vehicle `{}` derives from itself: {}", v.name.name, names.join(" → ")),
+                        v.model.span,
+                        "derived from here",
+                    )
+                    .with_help("derive each vehicle from a model (`quarter_car`, …) or from a vehicle that does not lead back to it"),
+                );
+                return None;
+            }
+            chain.push(base);
+            current = base;
+        }
+        let mut fields: Vec<(usize, ast::Field)> = Vec::new();
+        for (depth, decl) in chain.iter().enumerate().rev() {
+            for f in &decl.fields {
+                match fields.iter_mut().find(|(d, g)| *d != depth && g.key.name == f.key.name) {
+                    Some(slot) => *slot = (depth, f.clone()),
+                    None => fields.push((depth, f.clone())),
+                }
+            }
+        }
+        Some((current.model.clone(), fields.into_iter().map(|(_, f)| f).collect()))
+    }
+
+    fn vehicle(&mut self, declared: &ast::Vehicle) -> Option<Vehicle> {
+        let (model_name, fields) = self.derivation(declared)?;
+        let v = &ast::Vehicle { model: model_name, fields, ..declared.clone() };
         let Some(model) = VehicleModel::from_keyword(&v.model.name) else {
             {
                 let other = v.model.name.as_str();
@@ -1302,7 +1369,7 @@ impl Lowerer<'_> {
                         .iter()
                         .map(|m| format!("`{}` ({})", m.keyword(), m.description().summary))
                         .collect();
-                    format!("the models are {}", all.join("; "))
+                    format!("the models are {}; or name a vehicle to derive from it", all.join("; "))
                 });
                 self.diags.push(
                     Diagnostic::new(

@@ -106,6 +106,16 @@ pub enum Feed {
     Load(Dimension),
 }
 
+impl Feed {
+    /// The dimension of what it feeds: a length for a road, the load's own.
+    pub fn dimension(self) -> Dimension {
+        match self {
+            Feed::Road(_) => Dimension::LENGTH,
+            Feed::Load(d) => d,
+        }
+    }
+}
+
 /// A side of the road.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub enum Track {

@@ -11,6 +11,19 @@ pub struct File {
     /// Names of declarations left out because of syntax errors. Later stages treat them as
     /// declared, so that one mistake is reported once rather than at every use.
     pub broken: Vec<Ident>,
+    /// `import "PATH"` lines, in order.
+    pub imports: Vec<Import>,
+}
+
+/// `import "PATH"`: every declaration of another file, in this file's namespace.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Import {
+    /// The path as written, without the quotes (relative to the importing file).
+    pub path: String,
+    /// Where the quoted path stands.
+    pub path_span: Span,
+    /// The whole line.
+    pub span: Span,
 }
 
 /// A top-level declaration.
@@ -26,6 +39,8 @@ pub enum Item {
     Road(Road),
     /// `optimize NAME { key = term, … }`
     Optimize(Study),
+    /// `check NAME { assertion … }`
+    Check(Check),
 }
 
 impl Item {
@@ -37,6 +52,7 @@ impl Item {
             Item::Vehicle(v) => &v.name,
             Item::Road(r) => &r.name,
             Item::Optimize(o) => &o.name,
+            Item::Check(c) => &c.name,
         }
     }
 
@@ -48,6 +64,7 @@ impl Item {
             Item::Vehicle(_) => "vehicle",
             Item::Road(_) => "road",
             Item::Optimize(_) => "study",
+            Item::Check(_) => "check",
         }
     }
 }
@@ -257,6 +274,112 @@ pub enum CallArg {
     Range(Quantity, Quantity),
     /// A quantity.
     Quantity(Quantity),
+    /// `NAME = QUANTITY`, a setting such as `speed = 25 m/s` (in checks).
+    Named(Ident, Quantity),
+}
+
+/// `check NAME { … }`: assertions a CI job runs, one a line.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Check {
+    /// The check's name.
+    pub name: Ident,
+    /// Its assertions, in order.
+    pub assertions: Vec<Assertion>,
+    /// The whole declaration.
+    pub span: Span,
+}
+
+/// One line of a check: a predicate (`stable(car)`) or a comparison (`J1(car) <= 2 m/s^2`).
+#[derive(Clone, PartialEq, Debug)]
+pub struct Assertion {
+    /// The left side, or the predicate.
+    pub lhs: Operand,
+    /// `OP RHS [± TOLERANCE]`, for a comparison.
+    pub comparison: Option<Comparison>,
+    /// The whole line.
+    pub span: Span,
+}
+
+/// `OP RHS [± TOLERANCE]`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Comparison {
+    /// The operator.
+    pub op: CompareOp,
+    /// Where it stands.
+    pub op_span: Span,
+    /// The right side.
+    pub rhs: Operand,
+    /// `± 1 %` or `± 0.5 mm`, for `==`.
+    pub tolerance: Option<Tolerance>,
+}
+
+/// A comparison operator.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum CompareOp {
+    /// `<`
+    Less,
+    /// `<=`
+    AtMost,
+    /// `>`
+    Greater,
+    /// `>=`
+    AtLeast,
+    /// `==` (with a tolerance)
+    Equal,
+}
+
+impl CompareOp {
+    /// The operator as written.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            CompareOp::Less => "<",
+            CompareOp::AtMost => "<=",
+            CompareOp::Greater => ">",
+            CompareOp::AtLeast => ">=",
+            CompareOp::Equal => "==",
+        }
+    }
+}
+
+/// A side of an assertion.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Operand {
+    /// A number with an optional unit.
+    Value(Quantity),
+    /// `[NUMBER *] NAME(arg, …)`: a measure, optionally scaled.
+    Measure(MeasureCall),
+}
+
+impl Operand {
+    /// Where it stands.
+    pub fn span(&self) -> Span {
+        match self {
+            Operand::Value(q) => q.span,
+            Operand::Measure(m) => m.span,
+        }
+    }
+}
+
+/// `[NUMBER *] NAME(arg, …)` in a check.
+#[derive(Clone, PartialEq, Debug)]
+pub struct MeasureCall {
+    /// The factor before `*`, if any (a plain number).
+    pub factor: Option<Quantity>,
+    /// The measure's name.
+    pub name: Ident,
+    /// Its arguments.
+    pub args: Vec<CallArg>,
+    /// The whole operand.
+    pub span: Span,
+}
+
+/// How far apart the sides of `==` may be.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Tolerance {
+    /// `± N %`: relative to the right side.
+    Percent(String, Span),
+    /// `± QUANTITY`: absolute.
+    Absolute(Quantity),
 }
 
 /// A limit on a study term.

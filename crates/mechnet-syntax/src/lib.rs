@@ -11,9 +11,9 @@ mod parser;
 mod span;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity};
-pub use parser::{Parsed, parse, parse_quantity};
+pub use parser::{Parsed, parse, parse_at, parse_quantity};
 pub use span::Span;
 
 /// Words that begin a top-level item; a line starting with one of them is where the parser
 /// resumes after an error.
-pub const ITEM_KEYWORDS: &[&str] = &["param", "network", "vehicle", "road", "optimize"];
+pub const ITEM_KEYWORDS: &[&str] = &["param", "network", "vehicle", "road", "optimize", "check", "import"];

@@ -27,12 +27,21 @@ pub struct Parsed<T> {
 
 /// Parses a whole `.mnet` source. Never fails: errors come back in [`Parsed::diagnostics`].
 pub fn parse(src: &str) -> Parsed<File> {
-    if let Some(d) = check_size(src) {
+    parse_at(src, 0)
+}
+
+/// Parses a source whose spans start at byte offset `base` (a file of several: see the
+/// facade's `Sources`, which gives each file its own range of offsets).
+pub fn parse_at(src: &str, base: usize) -> Parsed<File> {
+    if let Some(mut d) = check_size(src) {
+        for l in &mut d.labels {
+            l.span = Span::new(l.span.start as usize + base, l.span.end as usize + base);
+        }
         return Parsed { tree: File::default(), diagnostics: vec![d] };
     }
-    let mut p = Parser { src, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
+    let mut p = Parser { src, base, diagnostics: Vec::new(), item_name: None, broken: Vec::new(), imports: Vec::new() };
     let items = p.file();
-    Parsed { tree: File { items, broken: p.broken }, diagnostics: p.diagnostics }
+    Parsed { tree: File { items, broken: p.broken, imports: p.imports }, diagnostics: p.diagnostics }
 }
 
 /// Parses a lone quantity such as `25 kN/m` (for command-line overrides); spans are relative to `text`.
@@ -41,7 +50,14 @@ pub fn parse_quantity(text: &str) -> Result<Quantity, Diagnostic> {
         return Err(Diagnostic::unlocated(Code::Limit, "the value is too long")
             .with_help("write a number with an optional unit"));
     }
-    let mut p = Parser { src: text, diagnostics: Vec::new(), item_name: None, broken: Vec::new() };
+    let mut p = Parser {
+        src: text,
+        base: 0,
+        diagnostics: Vec::new(),
+        item_name: None,
+        broken: Vec::new(),
+        imports: Vec::new(),
+    };
     let i = ws(text);
     let (i, q) = p.quantity(i, "a value such as `25 kN/m`").map_err(Fail::into_diagnostic)?;
     let i = ws(i);
@@ -167,6 +183,10 @@ fn is_ident_char(c: char) -> bool {
 
 struct Parser<'s> {
     src: &'s str,
+    /// The offset of `src`'s first byte in the spans made.
+    base: usize,
+    /// `import` lines.
+    imports: Vec<Import>,
     diagnostics: Vec<Diagnostic>,
     /// The name of the item being parsed, once known.
     item_name: Option<Ident>,
@@ -180,12 +200,17 @@ impl<'s> Parser<'s> {
     }
 
     fn span(&self, from: In<'s>, to: In<'s>) -> Span {
-        Span::new(self.pos(from), self.pos(to))
+        Span::new(self.base + self.pos(from), self.base + self.pos(to))
+    }
+
+    /// The position in `src` of a span's start.
+    fn local(&self, span: Span) -> usize {
+        (span.start as usize).saturating_sub(self.base).min(self.src.len())
     }
 
     /// The span and a description of the next token, for "found …" messages.
     fn next_token(&self, i: In<'s>) -> (Span, String) {
-        let start = self.pos(i);
+        let start = self.base + self.pos(i);
         let Some(c) = i.chars().next() else {
             return (Span::new(start, start), "the end of the file".into());
         };
@@ -345,8 +370,13 @@ impl<'s> Parser<'s> {
         while !i.is_empty() && !self.too_many() {
             self.item_name = None;
             let errors_before = self.diagnostics.len();
-            match self.item(i) {
-                Ok((rest, item)) => {
+            let parsed = match self.import(i) {
+                Some(result) => result.map(|(rest, ())| (rest, None)),
+                None => self.item(i).map(|(rest, item)| (rest, Some(item))),
+            };
+            match parsed {
+                Ok((rest, None)) => i = rest,
+                Ok((rest, Some(item))) => {
                     if self.diagnostics.len() == errors_before {
                         items.push(item);
                     } else {
@@ -356,7 +386,7 @@ impl<'s> Parser<'s> {
                 }
                 Err(fail) => {
                     self.broken.extend(self.item_name.take());
-                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
+                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| self.local(s));
                     let resume = fail.resume_at.unwrap_or_else(|| self.recovery_point(self.pos(i), at));
                     self.push(fail.diagnostic);
                     i = &self.src[resume.max(self.pos(i) + 1).min(self.src.len())..];
@@ -372,7 +402,7 @@ impl<'s> Parser<'s> {
     }
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
-        let expected = "a declaration (`param`, `network`, `vehicle`, `road` or `optimize`)";
+        let expected = "a declaration (`param`, `network`, `vehicle`, `road`, `optimize`, `check` or `import`)";
         let Some((rest, kw)) = self.ident(i) else {
             return Err(self.unexpected(i, expected));
         };
@@ -382,8 +412,83 @@ impl<'s> Parser<'s> {
             "vehicle" => self.vehicle(i, rest).map(|(r, v)| (r, Item::Vehicle(v))),
             "road" => self.road(i, rest).map(|(r, v)| (r, Item::Road(v))),
             "optimize" => self.study(i, rest).map(|(r, v)| (r, Item::Optimize(v))),
+            "check" => self.check(i, rest).map(|(r, v)| (r, Item::Check(v))),
             _ => Err(self.unexpected(i, expected)),
         }
+    }
+
+    /// `import "PATH"`, kept aside in `imports`; `None` when the line is not an import.
+    fn import(&mut self, i: In<'s>) -> Option<PResult<'s, ()>> {
+        let rest = self.keyword(i, "import")?;
+        Some((|| {
+            let (rest, (path, path_span)) = match inline_ws(rest) {
+                r if r.starts_with('"') => self.string(r)?,
+                r => return Err(self.unexpected(r, "a quoted path after `import`, e.g. `import \"car.mnet\"`")),
+            };
+            let span = self.span(i, rest);
+            let (rest, ()) = self.end_of_line(rest, "the import")?;
+            self.imports.push(Import { path, path_span, span });
+            Ok((rest, ()))
+        })())
+    }
+
+    fn check(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Check> {
+        let (i, name) = self.declared_name(ws(i), "a check name after `check`")?;
+        self.item_name = Some(name.clone());
+        let (rest, (assertions, span)) = self.block(start, ws(i), "check", |this, line| this.assertion(line))?;
+        Ok((rest, Check { name, assertions, span }))
+    }
+
+    /// `OPERAND [OP OPERAND [± TOLERANCE]]`.
+    fn assertion(&mut self, i: In<'s>) -> PResult<'s, Assertion> {
+        let (rest, lhs) = self.operand(i)?;
+        let j = inline_ws(rest);
+        let ops = [
+            ("<=", CompareOp::AtMost),
+            (">=", CompareOp::AtLeast),
+            ("==", CompareOp::Equal),
+            ("<", CompareOp::Less),
+            (">", CompareOp::Greater),
+        ];
+        let Some((after, op)) = ops.iter().find_map(|(text, op)| j.strip_prefix(text).map(|r| (r, *op))) else {
+            return Ok((rest, Assertion { lhs, comparison: None, span: self.span(i, rest) }));
+        };
+        let op_span = self.span(j, after);
+        let (rest, rhs) = self.operand(inline_ws(after))?;
+        let k = inline_ws(rest);
+        let (rest, tolerance) = match k.strip_prefix('±').or_else(|| k.strip_prefix("+-")) {
+            None => (rest, None),
+            Some(after) => {
+                let t = inline_ws(after);
+                let (r, q) = self.quantity(t, "a tolerance such as `1 %` or `0.5 mm` after `±`")?;
+                match inline_ws(&t[q.number.len()..]).strip_prefix('%') {
+                    Some(r) if q.unit.is_none() => (r, Some(Tolerance::Percent(q.number, self.span(t, r)))),
+                    _ => (r, Some(Tolerance::Absolute(q))),
+                }
+            }
+        };
+        let comparison = Comparison { op, op_span, rhs, tolerance };
+        Ok((rest, Assertion { lhs, comparison: Some(comparison), span: self.span(i, rest) }))
+    }
+
+    /// `QUANTITY`, `NAME(arg, …)` or `NUMBER * NAME(arg, …)`.
+    fn operand(&mut self, i: In<'s>) -> PResult<'s, Operand> {
+        let what = "a measure such as `J1(car)`, a value such as `0.075 m`, or `0.97 * J1(car)`";
+        let (rest, factor) = if nom_number(i).is_ok() {
+            let (rest, q) = self.quantity(i, what)?;
+            match inline_ws(rest).strip_prefix('*') {
+                Some(after) if q.unit.is_none() => (inline_ws(after), Some(q)),
+                _ => return Ok((rest, Operand::Value(q))),
+            }
+        } else {
+            (i, None)
+        };
+        let (after, name) = self.expect_ident(rest, what)?;
+        let Some(args) = inline_ws(after).strip_prefix('(') else {
+            return Err(self.unexpected(inline_ws(after), &format!("`(` and the arguments of `{}`", name.name)));
+        };
+        let (rest, args) = self.call_args(ws(args))?;
+        Ok((rest, Operand::Measure(MeasureCall { factor, name, args, span: self.span(i, rest) })))
     }
 
     fn param(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Param> {
@@ -518,8 +623,30 @@ impl<'s> Parser<'s> {
             return Err(self.unexpected(i, &format!("`{{` to start the {what}'s fields")));
         };
         let open_span = self.span(i, rest);
-        let (mut next, ()) = self.end_of_line(rest, "`{`")?;
         let mut lines = Vec::new();
+        // `{ a = 1, b = 2 }` on one line.
+        let inline = inline_ws(rest);
+        if !(inline.is_empty() || inline.starts_with(['\n', '\r', '#'])) {
+            let mut at = inline;
+            loop {
+                if let Some(after) = at.strip_prefix('}') {
+                    let span = self.span(start, after);
+                    let (after, ()) = self.end_of_line(after, &format!("the {what} declaration"))?;
+                    return Ok((after, (lines, span)));
+                }
+                let (after, item) = line(self, at)?;
+                lines.push(item);
+                let after = inline_ws(after);
+                at = match after.strip_prefix(',') {
+                    Some(r) => inline_ws(r),
+                    None if after.starts_with('}') => after,
+                    None => {
+                        return Err(self.unexpected(after, &format!("`,` or `}}` to close the {what} on this line")));
+                    }
+                };
+            }
+        }
+        let (mut next, ()) = self.end_of_line(rest, "`{`")?;
         loop {
             let i = ws(next);
             if let Some(rest) = i.strip_prefix('}') {
@@ -592,12 +719,15 @@ impl<'s> Parser<'s> {
         }
         loop {
             let (rest, arg) = if let Some((rest, id)) = self.ident(i) {
-                match inline_ws(rest).strip_prefix(':') {
-                    Some(r) => {
-                        let (r, out) = self.expect_ident(inline_ws(r), "an output name after `:`")?;
-                        (r, CallArg::Path(id, out))
-                    }
-                    None => (rest, CallArg::Name(id)),
+                let after = inline_ws(rest);
+                if let Some(r) = after.strip_prefix(':') {
+                    let (r, out) = self.expect_ident(inline_ws(r), "an output name after `:`")?;
+                    (r, CallArg::Path(id, out))
+                } else if let Some(r) = after.strip_prefix('=').filter(|r| !r.starts_with('=')) {
+                    let (r, q) = self.quantity(inline_ws(r), &format!("a value for `{}`", id.name))?;
+                    (r, CallArg::Named(id, q))
+                } else {
+                    (rest, CallArg::Name(id))
                 }
             } else {
                 let (rest, lo) = self.quantity(i, "an output, a road, `INPUT:OUTPUT` or a value")?;
@@ -757,7 +887,7 @@ impl<'s> Parser<'s> {
             match result.and_then(|r| self.end_of_line(r, "the netlist line")) {
                 Ok((r, ())) => line = r,
                 Err(fail) => {
-                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| s.start as usize);
+                    let at = fail.diagnostic.span().map_or(self.pos(i), |s| self.local(s));
                     self.push(fail.diagnostic);
                     // Resume on the error's own line when the branch ran onto it (say, onto
                     // the closing `}`), else on the next line.

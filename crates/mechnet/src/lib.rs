@@ -15,39 +15,44 @@
 //! and chooses exit codes.
 
 mod analysis;
+mod checks;
 mod listing;
 mod optimization;
 mod render;
 pub mod report;
 mod simulation;
+mod sources;
 
 pub use analysis::{
     AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, StateSpaceReport, VehicleReport, analyze,
     default_responses,
 };
-pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list};
+pub use checks::{AssertionReport, CheckReport, run_checks};
+pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
 pub use mechnet_algebra as algebra;
 pub use mechnet_eval as eval;
 pub use mechnet_network::{
-    Admittance, Constraint, Element, ElementKind, ElementValue, Files, Form, Lowered, Measure, MeasureKind, Method,
-    Network, Override, Parameter, ReduceOptions, Reduction, Road, RoadProfile, Statistic, Structure, Study,
-    SymbolicAdmittance, Variable, Vehicle, VehicleModel, display_rational, lower, models, reduce, units,
+    Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementValue, Files,
+    Form, Lowered, Measure, MeasureKind, MeasureSettings, Method, ModalProperty, Network, NetworkProperty, Operand,
+    OperandValue, Override, Parameter, ReduceOptions, Reduction, Road, RoadProfile, Statistic, Structure, Study,
+    SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleModel, display_rational, lower, models, reduce, units,
 };
 pub use mechnet_optimize as optimizer;
 pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Severity, Span, ast, limits, parse};
 pub use mechnet_vehicle::{StateSpace, build as build_vehicle, input_unit, output_unit, response_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
-    VariableReport, optimize,
+    VariableReport, optimize, optimize_program,
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
+pub use sources::{MAX_FILES, Program, SourceFile, Sources};
 
 /// The version of the JSON documents mechnet writes, their `"schema"` field.
 pub const JSON_SCHEMA: &str = "mechnet/1";
 
 /// The f64 matrix type of state-space models.
 pub type Matrix = mechnet_vehicle::Matrix;
-pub use render::{DiagnosticsReport, LocatedDiagnostic, line_and_column, render_diagnostics};
+pub use render::{DiagnosticsReport, LocatedDiagnostic, line_and_column, render_diagnostics, render_in};
 
 /// Parses a lone quantity such as `5s` or `25 kN/m` (for command-line values).
 pub fn ast_quantity(text: &str) -> Result<ast::Quantity, Diagnostic> {
@@ -133,6 +138,8 @@ pub struct Module {
     pub roads: Vec<Road>,
     /// Every optimisation study, in source order.
     pub studies: Vec<Study>,
+    /// Every check, in source order.
+    pub checks: Vec<Check>,
     /// Warnings (`implausible` values), in source order: the module compiled, but these
     /// are probably mistakes.
     pub warnings: Vec<Diagnostic>,
@@ -250,12 +257,12 @@ pub(crate) fn reduce_networks(
     (done, diagnostics)
 }
 
-/// The file parsed and lowered, with every diagnostic of both stages (an empty file is one).
-pub(crate) fn parse_and_lower(source: &str, options: &CompileOptions) -> (Lowered, Vec<Diagnostic>) {
-    let parsed = mechnet_syntax::parse(source);
-    let (lowered, semantic) = mechnet_network::lower(&parsed.tree, &options.overrides, &options.files);
-    let mut diagnostics = parsed.diagnostics;
-    if diagnostics.is_empty() && parsed.tree.items.is_empty() && parsed.tree.broken.is_empty() {
+/// The program lowered, with every diagnostic of reading, parsing and lowering (an empty file
+/// is one).
+pub(crate) fn parse_and_lower(program: &Program, options: &CompileOptions) -> (Lowered, Vec<Diagnostic>) {
+    let (lowered, semantic) = mechnet_network::lower(&program.tree, &options.overrides, &program.tables);
+    let mut diagnostics = program.diagnostics.clone();
+    if diagnostics.is_empty() && program.tree.items.is_empty() && program.tree.broken.is_empty() {
         diagnostics.push(
             Diagnostic::new(Code::Empty, "the file declares nothing", Span::new(0, 0), "nothing declared").with_help(
                 "declare a network, e.g. `network strut = spring(24 kN/m) | damper(1200 N*s/m)`; see docs/language.md",
@@ -267,9 +274,17 @@ pub(crate) fn parse_and_lower(source: &str, options: &CompileOptions) -> (Lowere
 }
 
 /// Parses, resolves and reduces a whole source file. On failure, returns every diagnostic
-/// found (syntax errors and resolution errors alike), in source order.
+/// found (syntax errors and resolution errors alike), in source order. Its imports and
+/// tables are looked up in [`CompileOptions::files`]; see [`compile_program`] for files read
+/// through a reader.
 pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
-    let (lowered, mut diagnostics) = parse_and_lower(source, options);
+    compile_program(&Program::from_text(source, &options.files), options)
+}
+
+/// Resolves and reduces a program read with [`Program::load`] (`options.files` is not used:
+/// the program has read its files).
+pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
+    let (lowered, mut diagnostics) = parse_and_lower(program, options);
     let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
     // Networks asked for, and the struts of every vehicle.
@@ -306,6 +321,9 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             diagnostics.extend(optimization::check_study(study, v, &lowered.roads));
         }
     }
+    for check in &lowered.checks {
+        diagnostics.extend(checks::validate(check, &vehicles, &lowered.roads));
+    }
     diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     if !diagnostics.iter().any(Diagnostic::is_error) {
         Ok(Module {
@@ -314,6 +332,7 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
             vehicles,
             roads: lowered.roads,
             studies: lowered.studies,
+            checks: lowered.checks,
             warnings: diagnostics,
         })
     } else {

@@ -71,7 +71,12 @@ pub struct ListedKind {
 /// Lists what `source` declares. The file is checked as `compile` checks it, but no network
 /// is reduced and no vehicle model built, so listing a large file is quick.
 pub fn list(source: &str, options: &CompileOptions) -> Result<Listing, Vec<Diagnostic>> {
-    let (lowered, mut diagnostics) = crate::parse_and_lower(source, options);
+    list_program(&crate::Program::from_text(source, &options.files), options)
+}
+
+/// Lists what a program declares, as [`list`] does.
+pub fn list_program(program: &crate::Program, options: &CompileOptions) -> Result<Listing, Vec<Diagnostic>> {
+    let (lowered, mut diagnostics) = crate::parse_and_lower(program, options);
     if diagnostics.iter().any(Diagnostic::is_error) {
         mechnet_syntax::limits::cap_diagnostics(&mut diagnostics);
         return Err(diagnostics);

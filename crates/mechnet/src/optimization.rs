@@ -152,21 +152,48 @@ pub struct DirectReport {
 /// Checks a study against its vehicle's model: every output and input it names exists, and
 /// each limit is written in the dimension of its measure.
 pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Road]) -> Vec<Diagnostic> {
-    let ss = &v.model;
-    let mut out = Vec::new();
-    let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
-    // A study that simulates, with a step too long for the vehicle's fastest mode: a warning
-    // at the study (its `dt`, or the default).
-    if measures.clone().any(|m| matches!(m.kind, MeasureKind::Time { .. }))
-        && let Ok((_, poles)) = crate::analysis::certify(v)
-        && let Some(w) = crate::simulation::step_warning(v, &poles, study.dt)
-    {
-        out.push(Diagnostic {
-            labels: vec![crate::Label { span: study.span, message: "this study's step".into() }],
-            ..w
-        });
+    let measures: Vec<&Measure> =
+        std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
+    let mut out = check_measures(&measures, v, roads, study.dt, (study.span, "this study's step"));
+    for c in &study.constraints {
+        let want = c.measure.kind.dimension();
+        if let (Some(want), Some(got)) = (want, c.dimension)
+            && want != got
+        {
+            out.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("`{}` is {}, but its limits are {}", c.measure, want.describe(), got.describe()),
+                    c.measure.span,
+                    format!("limits should be {}", want.describe()),
+                )
+                .with_help("write the limits in units of the measured quantity"),
+            );
+        }
     }
-    for m in measures {
+    out
+}
+
+/// Checks measures against the vehicle they measure: every output and input they name
+/// exists, every road fits, no white-road RMS is unbounded; a simulation step too long for
+/// the vehicle's fastest mode is a warning at `step` (a span and its label).
+pub(crate) fn check_measures(
+    measures: &[&Measure],
+    v: &CompiledVehicle,
+    roads: &[crate::Road],
+    dt: f64,
+    step: (crate::Span, &str),
+) -> Vec<Diagnostic> {
+    let ss = &v.model;
+    let vehicle = &v.vehicle.name;
+    let mut out = Vec::new();
+    if measures.iter().any(|m| matches!(m.kind, MeasureKind::Time { .. }))
+        && let Ok((_, poles)) = crate::analysis::certify(v)
+        && let Some(w) = crate::simulation::step_warning(v, &poles, dt)
+    {
+        out.push(Diagnostic { labels: vec![crate::Label { span: step.0, message: step.1.into() }], ..w });
+    }
+    for &m in measures {
         if let MeasureKind::Time { road, .. } = &m.kind
             && let Some(road) = roads.iter().find(|r| &r.name == road)
             && let Err(d) = crate::simulation::road_fits(v, road)
@@ -197,7 +224,7 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
                 out.push(
                     Diagnostic::new(
                         Code::UndefinedName,
-                        format!("vehicle `{}` ({}) has no output `{o}`", study.vehicle, v.vehicle.model.keyword()),
+                        format!("vehicle `{vehicle}` ({}) has no output `{o}`", v.vehicle.model.keyword()),
                         m.span,
                         "unknown output",
                     )
@@ -211,7 +238,7 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
             out.push(
                 Diagnostic::new(
                     Code::UndefinedName,
-                    format!("vehicle `{}` has no input `{i}`", study.vehicle),
+                    format!("vehicle `{vehicle}` has no input `{i}`"),
                     m.span,
                     "unknown input",
                 )
@@ -219,47 +246,30 @@ pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Ro
             );
         }
     }
-    for c in &study.constraints {
-        let want = measure_dimension(&c.measure.kind);
-        if let (Some(want), Some(got)) = (want, c.dimension)
-            && want != got
-        {
-            out.push(
-                Diagnostic::new(
-                    Code::WrongDimension,
-                    format!("`{}` is {}, but its limits are {}", c.measure, want.describe(), got.describe()),
-                    c.measure.span,
-                    format!("limits should be {}", want.describe()),
-                )
-                .with_help("write the limits in units of the measured quantity"),
-            );
-        }
-    }
     out
-}
-
-/// The dimension of a measure's value, where known.
-fn measure_dimension(kind: &MeasureKind) -> Option<crate::units::Dimension> {
-    use crate::units::Dimension;
-    match kind {
-        MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => {
-            mechnet_vehicle::output_dimension(output)
-        }
-        MeasureKind::J1 => Some(Dimension::new(0, 1, -2)),
-        MeasureKind::J3 => Some(Dimension::FORCE),
-        MeasureKind::BandPeak { .. } => None,
-    }
 }
 
 /// The study's measures on one model: the objective, then each constraint's.
 fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f64>, String> {
-    let ss = &v.model;
     let measures: Vec<&Measure> =
         std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
+    measure_values(&measures, study.settings(), module, v)
+}
+
+/// The values of `measures` on vehicle `v` with `settings`: one simulation per road for the
+/// time measures, and each white-road or frequency measure computed directly. Studies and
+/// checks both measure with this.
+pub(crate) fn measure_values(
+    measures: &[&Measure],
+    settings: crate::MeasureSettings,
+    module: &Module,
+    v: &CompiledVehicle,
+) -> Result<Vec<f64>, String> {
+    let ss = &v.model;
     let mut values = vec![f64::NAN; measures.len()];
     // Time measures: one simulation per road, with every output that road needs.
     let mut roads: Vec<&str> = Vec::new();
-    for m in &measures {
+    for m in measures {
         if let MeasureKind::Time { road, .. } = &m.kind
             && !roads.contains(&road.as_str())
         {
@@ -281,8 +291,9 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
         let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
         let feeds = RoadFeeds::new(v, road);
         let input = |t: f64, right: bool, out: &mut [f64]| feeds.at(t, right, out);
-        let sim = mechnet_eval::simulate(ss, &input, &breaks(v, road), study.until, study.dt, &outputs, None, false)
-            .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
+        let sim =
+            mechnet_eval::simulate(ss, &input, &breaks(v, road), settings.until, settings.dt, &outputs, None, false)
+                .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
         for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {
             let s = &history.summary;
             values[*k] = match statistic {
@@ -296,10 +307,10 @@ fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f6
     for (k, m) in measures.iter().enumerate() {
         values[k] = match &m.kind {
             MeasureKind::Time { .. } => continue,
-            MeasureKind::J1 => white_indices(v, study.roughness, study.speed).map_err(|d| d.message)?.j1,
-            MeasureKind::J3 => white_indices(v, study.roughness, study.speed).map_err(|d| d.message)?.j3,
+            MeasureKind::J1 => white_indices(v, settings.roughness, settings.speed).map_err(|d| d.message)?.j1,
+            MeasureKind::J3 => white_indices(v, settings.roughness, settings.speed).map_err(|d| d.message)?.j3,
             MeasureKind::WhiteRms { output } => {
-                white_rms(v, ss.output(output).expect("checked"), study.roughness, study.speed)
+                white_rms(v, ss.output(output).expect("checked"), settings.roughness, settings.speed)
                     .map_err(|d| d.message)?
             }
             MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
@@ -323,6 +334,7 @@ fn band_peak(v: &CompiledVehicle, u: usize, y: usize, from: f64, to: f64) -> f64
 /// road uses a varied parameter), its struts reduced and the model built.
 struct Model<'a> {
     tree: ast::File,
+    files: &'a crate::Files,
     options: &'a CompileOptions,
     study: &'a Study,
     names: Vec<String>,
@@ -332,19 +344,33 @@ struct Model<'a> {
 }
 
 impl<'a> Model<'a> {
-    fn new(full: &ast::File, options: &'a CompileOptions, study: &'a Study, module: &'a Module) -> Model<'a> {
+    fn new(
+        full: &ast::File,
+        files: &'a crate::Files,
+        options: &'a CompileOptions,
+        study: &'a Study,
+        module: &'a Module,
+    ) -> Model<'a> {
         let names: Vec<String> = study.vary.iter().map(|v| module.parameters[v.parameter].name.clone()).collect();
         let uses_varied =
             |r: &ast::Road| r.args.iter().any(|(_, v)| matches!(v, ast::Value::Name(id) if names.contains(&id.name)));
         let roads_vary = full.items.iter().any(|i| matches!(i, ast::Item::Road(r) if uses_varied(r)));
+        // The study's vehicle and the vehicles it derives from.
+        let mut chain = vec![study.vehicle.clone()];
+        while let Some(ast::Item::Vehicle(v)) =
+            full.items.iter().find(|i| matches!(i, ast::Item::Vehicle(v) if v.name.name == *chain.last().expect("one")))
+            && !chain.contains(&v.model.name)
+        {
+            chain.push(v.model.name.clone());
+        }
         let items = full
             .items
             .iter()
             .filter(|i| match i {
                 ast::Item::Param(_) | ast::Item::Network(_) => true,
-                ast::Item::Vehicle(v) => v.name.name == study.vehicle,
+                ast::Item::Vehicle(v) => chain.contains(&v.name.name),
                 ast::Item::Road(_) => roads_vary,
-                ast::Item::Optimize(_) => false,
+                ast::Item::Optimize(_) | ast::Item::Check(_) => false,
             })
             .cloned()
             .map(|mut item| {
@@ -358,14 +384,15 @@ impl<'a> Model<'a> {
                 item
             })
             .collect();
-        Model { tree: ast::File { items, broken: full.broken.clone() }, options, study, names, module, roads_vary }
+        let tree = ast::File { items, broken: full.broken.clone(), imports: Vec::new() };
+        Model { tree, files, options, study, names, module, roads_vary }
     }
 
     /// The measures at `x` (SI values of the varied parameters).
     fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, String> {
         let mut overrides = self.options.overrides.clone();
         overrides.extend(self.names.iter().zip(x).map(|(n, v)| Override { name: n.clone(), value: format!("{v}") }));
-        let (lowered, diagnostics) = mechnet_network::lower(&self.tree, &overrides, &self.options.files);
+        let (lowered, diagnostics) = mechnet_network::lower(&self.tree, &overrides, self.files);
         if let Some(d) = diagnostics.iter().find(|d| d.is_error()) {
             return Err(d.message.clone());
         }
@@ -407,7 +434,16 @@ pub fn optimize(
     options: &CompileOptions,
     request: &OptimizeOptions,
 ) -> Result<OptimizeReport, OptimizeError> {
-    let module = crate::compile(source, options).map_err(OptimizeError::Diagnostics)?;
+    optimize_program(&crate::Program::from_text(source, &options.files), options, request)
+}
+
+/// Runs a program's studies, as [`optimize`] does.
+pub fn optimize_program(
+    program: &crate::Program,
+    options: &CompileOptions,
+    request: &OptimizeOptions,
+) -> Result<OptimizeReport, OptimizeError> {
+    let module = crate::compile_program(program, options).map_err(OptimizeError::Diagnostics)?;
     for wanted in &request.studies {
         if module.study(wanted).is_none() {
             let declared = module.studies.iter().map(|s| s.name.as_str());
@@ -420,10 +456,9 @@ pub fn optimize(
                 .with_help("declare one: `optimize NAME { vehicle = …, vary = …, minimize = … }` (docs/language.md)"),
         ));
     }
-    let tree = mechnet_syntax::parse(source).tree;
     let (mut studies, mut errors) = (Vec::new(), Vec::new());
     for study in module.studies.iter().filter(|s| request.studies.is_empty() || request.studies.contains(&s.name)) {
-        match run(&tree, options, &module, study, request.method.unwrap_or(study.method)) {
+        match run(program, options, &module, study, request.method.unwrap_or(study.method)) {
             Ok(report) => studies.push(report),
             Err(d) => errors.push(d),
         }
@@ -470,7 +505,7 @@ fn bound_without_model(study: &Study, model: &Model, problem: &Problem, start: &
 
 /// Runs one study; a failure is located at the study.
 fn run(
-    tree: &ast::File,
+    program: &crate::Program,
     options: &CompileOptions,
     module: &Module,
     study: &Study,
@@ -498,7 +533,7 @@ fn run(
         .with_help("vary fewer parameters, or use `--method direct`"));
     }
     let to_f64 = crate::algebra::display::f64_from_rational;
-    let model = Model::new(tree, options, study, module);
+    let model = Model::new(&program.tree, &program.tables, options, study, module);
     let problem = Problem {
         lower: study.vary.iter().map(|v| to_f64(&v.lower)).collect(),
         upper: study.vary.iter().map(|v| to_f64(&v.upper)).collect(),

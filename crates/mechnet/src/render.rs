@@ -13,50 +13,84 @@ use mechnet_syntax::Diagnostic;
 /// Control characters in the source and in messages are shown escaped (`\u{1b}`), so an
 /// echoed line can neither drive the terminal nor hide the caret.
 pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) -> String {
-    let name = escape_controls(name);
-    // Lines too long to echo are cut around the spans shown on them, so the text is built
-    // per diagnostic when the source has such lines, and once otherwise.
-    let has_long_lines = source.split('\n').any(|l| l.len() > MAX_ECHOED_LINE);
-    let shared = (!has_long_lines).then(|| Printable::new(source, &[]));
+    render_in(diagnostics, &crate::Sources::single(name, source))
+}
+
+/// Renders diagnostics whose spans point into any file of `sources`, each with its file's
+/// name, line and caret; one inside an imported file also shows the `import` that brought it.
+pub fn render_in(diagnostics: &[Diagnostic], sources: &crate::Sources) -> String {
+    let names: Vec<String> = sources.files.iter().map(|f| escape_controls(&f.path)).collect();
+    // Lines too long to echo are cut around the spans shown on them, so such a file's text is
+    // built per diagnostic, and once otherwise.
+    let shared: Vec<Option<Printable>> = sources
+        .files
+        .iter()
+        .map(|f| (!f.text.split('\n').any(|l| l.len() > MAX_ECHOED_LINE)).then(|| Printable::new(&f.text, &[])))
+        .collect();
     let config = Config::default();
     let mut out = String::new();
     for d in diagnostics {
-        let own;
-        let shown = match &shared {
-            Some(shown) => shown,
-            None => {
-                let keep: Vec<usize> =
-                    d.labels.iter().flat_map(|l| [l.span.start as usize, l.span.end as usize]).collect();
-                own = Printable::new(source, &keep);
-                &own
-            }
-        };
-        let file = Escaped { file: SimpleFile::new(name.as_str(), shown.text.as_str()), source, shown };
-        let mut labels = Vec::new();
+        // Labels by file; an imported file's primary label brings its import line along.
+        let mut labels: Vec<(usize, Range<usize>, String, bool)> = Vec::new();
         for (i, l) in d.labels.iter().enumerate() {
-            // Clamp to the source and to character boundaries, so no span can break rendering.
-            let mut start = (l.span.start as usize).min(source.len());
-            let mut end = (l.span.end as usize).clamp(start, source.len());
+            let Some(file) = sources.file_at(l.span.start).map(|f| index_of(sources, f)) else { continue };
+            let (_, range) = sources.locate(l.span).expect("a file holds it");
+            labels.push((file, range, escape_controls(&l.message), i == 0));
+        }
+        if let Some(&(file, ..)) = labels.first()
+            && let Some(at) = sources.files[file].imported_at
+            && let Some((importer, range)) = sources.locate(at)
+        {
+            let message = format!("`{}` is imported here", sources.files[file].path);
+            labels.push((index_of(sources, importer), range, escape_controls(&message), false));
+        }
+        let mut own: Vec<Option<Printable>> = (0..sources.files.len()).map(|_| None).collect();
+        for (file, text) in sources.files.iter().enumerate() {
+            if shared[file].is_none() && labels.iter().any(|l| l.0 == file) {
+                let keep: Vec<usize> =
+                    labels.iter().filter(|l| l.0 == file).flat_map(|l| [l.1.start, l.1.end]).collect();
+                own[file] = Some(Printable::new(&text.text, &keep));
+            }
+        }
+        let set = Set(sources
+            .files
+            .iter()
+            .enumerate()
+            .map(|(k, f)| {
+                let shown = shared[k].as_ref().or(own[k].as_ref());
+                shown.map(|shown| Escaped {
+                    file: SimpleFile::new(names[k].as_str(), shown.text.as_str()),
+                    source: &f.text,
+                    shown,
+                })
+            })
+            .collect());
+        let mut shown_labels = Vec::new();
+        for (file, range, message, primary) in labels {
+            let Some(Some(escaped)) = set.0.get(file) else { continue };
+            let (mut start, mut end) = (range.start, range.end);
+            let source = escaped.source;
+            // Clamp to character boundaries, so no span can break rendering.
             while !source.is_char_boundary(start) {
                 start -= 1;
             }
             while !source.is_char_boundary(end) {
                 end += 1;
             }
-            let range = shown.offset(start)..shown.offset(end);
-            let label = if i == 0 { Label::primary((), range) } else { Label::secondary((), range) };
-            labels.push(label.with_message(escape_controls(&l.message)));
+            let range = escaped.shown.offset(start)..escaped.shown.offset(end);
+            let label = if primary { Label::primary(file, range) } else { Label::secondary(file, range) };
+            shown_labels.push(label.with_message(message));
         }
         let report = if d.is_error() { Report::error() } else { Report::warning() };
         let mut report =
-            report.with_code(d.code.as_str()).with_message(escape_controls(&d.message)).with_labels(labels);
+            report.with_code(d.code.as_str()).with_message(escape_controls(&d.message)).with_labels(shown_labels);
         if d.labels.is_empty() {
-            report = report.with_notes(vec![format!("in {name}")]);
+            report = report.with_notes(vec![format!("in {}", names.first().map_or("", String::as_str))]);
         }
         if let Some(help) = &d.help {
             report = report.with_notes(vec![format!("help: {}", escape_controls(help))]);
         }
-        match term::emit_into_string(&config, &file, &report) {
+        match term::emit_into_string(&config, &set, &report) {
             Ok(text) => out.push_str(&text),
             Err(_) => out.push_str(&format!(
                 "{}[{}]: {}\n",
@@ -67,6 +101,45 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
         }
     }
     out
+}
+
+fn index_of(sources: &crate::Sources, f: &crate::SourceFile) -> usize {
+    sources.files.iter().position(|g| std::ptr::eq(g, f)).expect("a file of these sources")
+}
+
+/// The files a diagnostic is shown in, by index (`None` for a file it does not point into).
+struct Set<'a>(Vec<Option<Escaped<'a>>>);
+
+impl<'a> Files<'a> for Set<'a> {
+    type FileId = usize;
+    type Name = &'a str;
+    type Source = &'a str;
+
+    fn name(&'a self, id: usize) -> Result<&'a str, files::Error> {
+        Files::name(self.get(id)?, ())
+    }
+
+    fn source(&'a self, id: usize) -> Result<&'a str, files::Error> {
+        Files::source(self.get(id)?, ())
+    }
+
+    fn line_index(&'a self, id: usize, byte_index: usize) -> Result<usize, files::Error> {
+        self.get(id)?.line_index((), byte_index)
+    }
+
+    fn line_range(&'a self, id: usize, line_index: usize) -> Result<Range<usize>, files::Error> {
+        self.get(id)?.line_range((), line_index)
+    }
+
+    fn column_number(&'a self, id: usize, line_index: usize, byte_index: usize) -> Result<usize, files::Error> {
+        self.get(id)?.column_number((), line_index, byte_index)
+    }
+}
+
+impl<'a> Set<'a> {
+    fn get(&self, id: usize) -> Result<&Escaped<'a>, files::Error> {
+        self.0.get(id).and_then(Option::as_ref).ok_or(files::Error::FileMissing)
+    }
 }
 
 /// A diagnostic as `--json` reports it: where it points as 1-based lines and columns
@@ -115,6 +188,32 @@ impl LocatedDiagnostic {
     }
 }
 
+impl LocatedDiagnostic {
+    /// `d` located in whichever file of `sources` its primary span points into.
+    pub fn in_sources(d: &Diagnostic, sources: &crate::Sources) -> LocatedDiagnostic {
+        match d.span().and_then(|s| sources.file_at(s.start)) {
+            Some(f) => {
+                let shifted = Diagnostic {
+                    labels: d
+                        .labels
+                        .iter()
+                        .map(|l| mechnet_syntax::Label {
+                            span: mechnet_syntax::Span {
+                                start: l.span.start.saturating_sub(f.base),
+                                end: l.span.end.saturating_sub(f.base),
+                            },
+                            message: l.message.clone(),
+                        })
+                        .collect(),
+                    ..d.clone()
+                };
+                LocatedDiagnostic::new(&shifted, Some(&f.path), Some(&f.text))
+            }
+            None => LocatedDiagnostic::new(d, sources.files.first().map(|f| f.path.as_str()), None),
+        }
+    }
+}
+
 /// `{"schema": "mechnet/1", "diagnostics": [...]}`: what `--json` prints when a run fails.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct DiagnosticsReport {
@@ -125,6 +224,12 @@ pub struct DiagnosticsReport {
 }
 
 impl DiagnosticsReport {
+    /// The diagnostics located in the files of `sources`.
+    pub fn in_sources(diagnostics: &[Diagnostic], sources: &crate::Sources) -> DiagnosticsReport {
+        let diagnostics = diagnostics.iter().map(|d| LocatedDiagnostic::in_sources(d, sources)).collect();
+        DiagnosticsReport { schema: crate::JSON_SCHEMA, diagnostics }
+    }
+
     /// The diagnostics located in `source`, the text of `file`.
     pub fn new(diagnostics: &[Diagnostic], file: Option<&str>, source: Option<&str>) -> DiagnosticsReport {
         let diagnostics = diagnostics.iter().map(|d| LocatedDiagnostic::new(d, file, source)).collect();

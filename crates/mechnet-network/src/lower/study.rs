@@ -377,7 +377,7 @@ impl Lowerer<'_> {
 
     /// A measure: `peak|max|min|rms(OUTPUT, ROAD)`, `J1`, `J3`, `white_rms(OUTPUT)` or
     /// `band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)`.
-    fn measure(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Measure> {
+    pub(super) fn measure(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Measure> {
         let unknown = |this: &mut Self, id: &ast::Ident| {
             let help = suggest(&id.name, MEASURES, || {
                 "the measures are peak, max, min and rms (OUTPUT, ROAD), J1, J3, white_rms(OUTPUT) and band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)".to_owned()

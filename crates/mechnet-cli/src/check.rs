@@ -1,0 +1,319 @@
+//! `mechnet check`: every file given compiled and its checks run, reported as test runners
+//! report (text), as JSON, as JUnit XML and as GitHub workflow commands.
+
+use std::path::{Path, PathBuf};
+
+use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// How deep `mechnet check DIR` looks for `.mnet` files.
+const MAX_DEPTH: usize = 32;
+
+/// One file's outcome.
+pub struct FileOutcome {
+    /// As given or found.
+    pub path: String,
+    /// What was read (absent when the file itself could not be read).
+    pub program: Option<Program>,
+    /// Errors that kept it from compiling (empty when it compiled).
+    pub errors: Vec<Diagnostic>,
+    /// Warnings of a file that compiled.
+    pub warnings: Vec<Diagnostic>,
+    /// Its checks' outcomes.
+    pub checks: Vec<CheckReport>,
+}
+
+impl FileOutcome {
+    fn compiled(&self) -> bool {
+        self.errors.is_empty()
+    }
+
+    fn located(&self, d: &Diagnostic) -> LocatedDiagnostic {
+        match &self.program {
+            Some(p) => LocatedDiagnostic::in_sources(d, &p.sources),
+            None => LocatedDiagnostic::new(d, Some(&self.path), None),
+        }
+    }
+}
+
+/// The `.mnet` files named by `paths`: a file as it is, a folder's files at any depth, each
+/// folder's entries in sorted order.
+pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            walk(p, 0, &mut out)?;
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) -> Result<(), String> {
+    if depth > MAX_DEPTH {
+        return Err(format!("{} is nested more than {MAX_DEPTH} folders deep", dir.display()));
+    }
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("cannot read the folder {}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    entries.sort();
+    for e in entries {
+        // A symbolic link to a folder is not followed, so a link loop cannot recurse forever.
+        let is_link = e.symlink_metadata().is_ok_and(|m| m.file_type().is_symlink());
+        if e.is_dir() && !is_link {
+            walk(&e, depth + 1, out)?;
+        } else if e.extension().is_some_and(|x| x == "mnet") && e.is_file() {
+            out.push(e);
+        }
+    }
+    Ok(())
+}
+
+/// Compiles each file and runs its checks, files in parallel.
+pub fn run(files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
+    files.par_iter().map(|f| run_file(f, overrides)).collect()
+}
+
+fn run_file(path: &Path, overrides: &[Override]) -> FileOutcome {
+    let shown = path.display().to_string();
+    let program = match crate::load(path) {
+        Ok(p) => p,
+        Err(failure) => {
+            return FileOutcome {
+                path: shown,
+                program: None,
+                errors: failure.diagnostics(),
+                warnings: Vec::new(),
+                checks: Vec::new(),
+            };
+        }
+    };
+    let options = CompileOptions { overrides: overrides.to_vec(), ..Default::default() };
+    match mechnet::compile_program(&program, &options) {
+        Err(errors) => {
+            FileOutcome { path: shown, program: Some(program), errors, warnings: Vec::new(), checks: Vec::new() }
+        }
+        Ok(module) => {
+            let deny = crate::DENY_WARNINGS.get().copied().unwrap_or(false);
+            let (errors, warnings) = if deny {
+                (module.warnings.iter().cloned().map(Diagnostic::denied).collect(), Vec::new())
+            } else {
+                (Vec::new(), module.warnings.clone())
+            };
+            let checks = if errors.is_empty() { mechnet::run_checks(&module, &program.sources) } else { Vec::new() };
+            FileOutcome { path: shown, program: Some(program), errors, warnings, checks }
+        }
+    }
+}
+
+/// (passed, failed) checks over every file.
+pub fn counts(outcomes: &[FileOutcome]) -> (usize, usize) {
+    let all = outcomes.iter().flat_map(|o| &o.checks);
+    let passed = all.clone().filter(|c| c.passed).count();
+    (passed, all.count() - passed)
+}
+
+/// The diagnostics of every file, rendered for a terminal.
+pub fn diagnostics_text(outcomes: &[FileOutcome]) -> String {
+    let mut out = String::new();
+    for o in outcomes {
+        let shown: Vec<Diagnostic> = o.errors.iter().chain(&o.warnings).cloned().collect();
+        if shown.is_empty() {
+            continue;
+        }
+        match &o.program {
+            Some(p) => out.push_str(&mechnet::render_in(&shown, &p.sources)),
+            None => out.extend(shown.iter().map(|d| format!("{d}\n"))),
+        }
+    }
+    out
+}
+
+/// As test runners print it.
+pub fn text(outcomes: &[FileOutcome]) -> String {
+    let mut out = String::new();
+    for o in outcomes {
+        if !o.compiled() {
+            let n = o.errors.iter().filter(|d| d.is_error()).count();
+            out.push_str(&format!("{} ... does not compile ({n} error{})\n", o.path, if n == 1 { "" } else { "s" }));
+            continue;
+        }
+        if o.checks.is_empty() {
+            out.push_str(&format!("{} ... compiled, no checks\n", o.path));
+            continue;
+        }
+        out.push_str(&format!("{}\n", o.path));
+        for c in &o.checks {
+            out.push_str(&format!("check {} ... {}\n", c.name, if c.passed { "ok" } else { "FAILED" }));
+            for a in c.assertions.iter().filter(|a| !a.passed) {
+                out.push_str(&format!("    line {}: {}\n", a.line, a.message));
+            }
+        }
+    }
+    let (passed, failed) = counts(outcomes);
+    out.push_str(&format!("{passed} passed, {failed} failed\n"));
+    out
+}
+
+#[derive(Serialize)]
+struct Report<'a> {
+    schema: &'static str,
+    passed: usize,
+    failed: usize,
+    files: Vec<FileReport<'a>>,
+}
+
+#[derive(Serialize)]
+struct FileReport<'a> {
+    path: &'a str,
+    compiled: bool,
+    diagnostics: Vec<LocatedDiagnostic>,
+    checks: &'a [CheckReport],
+}
+
+/// `{"schema": "mechnet/1", "passed", "failed", "files": [...]}`.
+pub fn json(outcomes: &[FileOutcome]) -> String {
+    let (passed, failed) = counts(outcomes);
+    let files = outcomes
+        .iter()
+        .map(|o| FileReport {
+            path: &o.path,
+            compiled: o.compiled(),
+            diagnostics: o.errors.iter().chain(&o.warnings).map(|d| o.located(d)).collect(),
+            checks: &o.checks,
+        })
+        .collect();
+    let report = Report { schema: mechnet::JSON_SCHEMA, passed, failed, files };
+    serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
+}
+
+/// JUnit XML: a `testsuite` per file, a `testcase` per check (a `failure` for each failed
+/// one), and for a file that does not compile one `testcase` named `compile` with an `error`.
+pub fn junit(outcomes: &[FileOutcome]) -> String {
+    let mut suites = String::new();
+    let (mut tests, mut failures, mut errors, mut total_time) = (0, 0, 0, 0.0);
+    for o in outcomes {
+        let time: f64 = o.checks.iter().map(|c| c.seconds).sum();
+        total_time += time;
+        if !o.compiled() {
+            tests += 1;
+            errors += 1;
+            let message = o.errors.first().map_or_else(String::new, |d| d.message.clone());
+            let detail: String = o
+                .errors
+                .iter()
+                .map(|d| {
+                    let l = o.located(d);
+                    format!("{}:{}:{}: {}\n", l.file.unwrap_or_default(), l.line.unwrap_or(0), l.column.unwrap_or(0), d)
+                })
+                .collect();
+            suites.push_str(&format!(
+                "  <testsuite name=\"{p}\" tests=\"1\" failures=\"0\" errors=\"1\" time=\"0\">\n    <testcase name=\"compile\" classname=\"{p}\" time=\"0\">\n      <error message=\"{m}\" type=\"does-not-compile\">{d}</error>\n    </testcase>\n  </testsuite>\n",
+                p = xml(&o.path),
+                m = xml(&message),
+                d = xml(&detail)
+            ));
+            continue;
+        }
+        let failed = o.checks.iter().filter(|c| !c.passed).count();
+        tests += o.checks.len();
+        failures += failed;
+        suites.push_str(&format!(
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{failed}\" errors=\"0\" time=\"{time:.6}\">\n",
+            xml(&o.path),
+            o.checks.len()
+        ));
+        for c in &o.checks {
+            suites.push_str(&format!(
+                "    <testcase name=\"{}\" classname=\"{}\" time=\"{:.6}\"",
+                xml(&c.name),
+                xml(&o.path),
+                c.seconds
+            ));
+            if c.passed {
+                suites.push_str("/>\n");
+                continue;
+            }
+            let failing: Vec<String> =
+                c.assertions.iter().filter(|a| !a.passed).map(|a| format!("line {}: {}", a.line, a.message)).collect();
+            suites.push_str(&format!(
+                ">\n      <failure message=\"{}\" type=\"assertion\">{}</failure>\n    </testcase>\n",
+                xml(&failing[0]),
+                xml(&failing.join("\n"))
+            ));
+        }
+        suites.push_str("  </testsuite>\n");
+    }
+    format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"mechnet check\" tests=\"{tests}\" failures=\"{failures}\" errors=\"{errors}\" time=\"{total_time:.6}\">\n{suites}</testsuites>\n"
+    )
+}
+
+/// `text` escaped for XML 1.0 text and attributes; characters XML cannot hold are written as
+/// their Unicode escapes.
+fn xml(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            '\n' => out.push_str("&#10;"),
+            '\t' | '\r' => out.push_str(&format!("&#{};", c as u32)),
+            c if (c as u32) < 0x20 || c == '\u{fffe}' || c == '\u{ffff}' => out.extend(c.escape_unicode()),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// GitHub workflow commands: `::error file=…,line=…,col=…,title=…::message`, one for each
+/// failing assertion and each diagnostic, so each shows on its line of the change.
+pub fn github(outcomes: &[FileOutcome]) -> String {
+    let mut out = String::new();
+    let mut line = |kind: &str, file: &str, at: Option<(usize, usize)>, title: &str, message: &str| {
+        let mut props = format!("file={}", property(file));
+        if let Some((l, c)) = at {
+            props.push_str(&format!(",line={l},col={c}"));
+        }
+        out.push_str(&format!("::{kind} {props},title={}::{}\n", property(title), data(message)));
+    };
+    for o in outcomes {
+        for d in o.errors.iter().chain(&o.warnings) {
+            let l = o.located(d);
+            let kind = if d.is_error() { "error" } else { "warning" };
+            let at = l.line.zip(l.column);
+            let title = format!("mechnet {}", d.code.as_str());
+            let message = match &d.help {
+                Some(help) => format!("{}\nhelp: {help}", d.message),
+                None => d.message.clone(),
+            };
+            line(kind, l.file.as_deref().unwrap_or(&o.path), at, &title, &message);
+        }
+        for c in &o.checks {
+            for a in c.assertions.iter().filter(|a| !a.passed) {
+                let (file, column) = match o.program.as_ref().and_then(|p| p.sources.position(a.span)) {
+                    Some((file, _, column)) => (file.to_owned(), column),
+                    None => (o.path.clone(), 1),
+                };
+                line("error", &file, Some((a.line, column)), &format!("check {}", c.name), &a.message);
+            }
+        }
+    }
+    out
+}
+
+/// A workflow command's data, escaped as GitHub's runner reads it.
+fn data(text: &str) -> String {
+    text.replace('%', "%25").replace('\r', "%0D").replace('\n', "%0A")
+}
+
+/// A workflow command's property value, escaped.
+fn property(text: &str) -> String {
+    data(text).replace(':', "%3A").replace(',', "%2C")
+}

@@ -1,0 +1,328 @@
+//! Running `check` blocks: each assertion's measures evaluated with the implementation studies
+//! use (`optimization::measure_values`), verdicts decided exactly as `analyze` decides them,
+//! each distinct measure evaluated once per run.
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use mechnet_network::{AssertionKind, Check, CheckMeasure, ModalProperty, NetworkProperty, Operand, OperandValue};
+use mechnet_syntax::ast::CompareOp;
+use mechnet_syntax::{Diagnostic, Span};
+use serde::Serialize;
+
+use crate::algebra::display;
+use crate::analysis::certify;
+use crate::eval::Stability;
+use crate::{CompiledVehicle, ElementKind, Module, Sources};
+
+/// A check's outcome.
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckReport {
+    /// Its name.
+    pub name: String,
+    /// The line it is declared on (1-based).
+    pub line: usize,
+    /// Whether every assertion held.
+    pub passed: bool,
+    /// How long it took, s.
+    pub seconds: f64,
+    /// Each assertion's outcome, in order.
+    pub assertions: Vec<AssertionReport>,
+    /// Where it is declared.
+    #[serde(skip)]
+    pub span: Span,
+}
+
+/// An assertion's outcome.
+#[derive(Clone, Debug, Serialize)]
+pub struct AssertionReport {
+    /// Its line (1-based).
+    pub line: usize,
+    /// The assertion as written.
+    pub text: String,
+    /// Whether it held.
+    pub passed: bool,
+    /// The left side's value, SI (`null` for a verdict).
+    pub lhs: Option<f64>,
+    /// The right side's value, SI (`null` for a verdict).
+    pub rhs: Option<f64>,
+    /// The SI unit of both sides (empty for a pure number or a verdict).
+    pub unit: String,
+    /// What was found, in words: the measured sides, or the verdict and its witness.
+    pub message: String,
+    /// Where it is written.
+    #[serde(skip)]
+    pub span: Span,
+}
+
+/// Checks the measures of `check` against the vehicles they measure, as a study's are checked
+/// (outputs, inputs, roads, unbounded white-road RMS): errors found before anything runs.
+pub(crate) fn validate(check: &Check, vehicles: &[CompiledVehicle], roads: &[crate::Road]) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    for a in &check.assertions {
+        let AssertionKind::Compare { lhs, rhs, .. } = &a.kind else { continue };
+        for side in [lhs, rhs] {
+            if let OperandValue::Measure(CheckMeasure::Vehicle { vehicle, measure, settings }) = &side.value
+                && let Some(v) = vehicles.iter().find(|v| &v.vehicle.name == vehicle)
+            {
+                out.extend(crate::optimization::check_measures(
+                    &[measure],
+                    v,
+                    roads,
+                    settings.dt,
+                    (measure.span, "this measure's step"),
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Runs every check of `module`; `sources` gives lines and the assertions' text.
+pub fn run_checks(module: &Module, sources: &Sources) -> Vec<CheckReport> {
+    let mut cache: HashMap<String, Result<f64, String>> = HashMap::new();
+    module.checks.iter().map(|c| run_check(module, sources, c, &mut cache)).collect()
+}
+
+fn line_of(sources: &Sources, span: Span) -> usize {
+    sources.position(span).map_or(0, |p| p.1)
+}
+
+fn run_check(
+    module: &Module,
+    sources: &Sources,
+    check: &Check,
+    cache: &mut HashMap<String, Result<f64, String>>,
+) -> CheckReport {
+    let clock = Instant::now();
+    let assertions: Vec<AssertionReport> = check
+        .assertions
+        .iter()
+        .map(|a| {
+            let (passed, lhs, rhs, unit, message) = assess(module, &a.kind, cache);
+            AssertionReport {
+                line: line_of(sources, a.span),
+                text: sources.text(a.span).trim().to_owned(),
+                passed,
+                lhs,
+                rhs,
+                unit,
+                message,
+                span: a.span,
+            }
+        })
+        .collect();
+    CheckReport {
+        name: check.name.clone(),
+        line: line_of(sources, check.span),
+        passed: assertions.iter().all(|a| a.passed),
+        seconds: clock.elapsed().as_secs_f64(),
+        assertions,
+        span: check.span,
+    }
+}
+
+type Assessed = (bool, Option<f64>, Option<f64>, String, String);
+
+fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Result<f64, String>>) -> Assessed {
+    match kind {
+        AssertionKind::PositiveReal { network } => {
+            let n = module.network(network).expect("a checked network is compiled");
+            let verdict = crate::eval::positive_real(&n.reduction.admittance.exact);
+            (verdict.positive_real, None, None, String::new(), format!("network `{network}` is {}", verdict.describe()))
+        }
+        AssertionKind::Stable { vehicle } => {
+            let v = module.vehicle(vehicle).expect("a checked vehicle is compiled");
+            match certify(v) {
+                Ok((exact, poles)) => {
+                    let stable = exact.stability == Stability::Stable;
+                    let mut message = format!("vehicle `{vehicle}` is {} ({})", exact.stability.as_str(), exact.cause);
+                    if !stable && let Some(p) = poles.iter().max_by(|a, b| a.re.total_cmp(&b.re)) {
+                        message.push_str(&format!(
+                            "; its rightmost pole is {} {:+}j",
+                            display::significant(p.re, 6),
+                            display::significant(p.im, 6)
+                        ));
+                    }
+                    (stable, None, None, String::new(), message)
+                }
+                Err(d) => (false, None, None, String::new(), d.message),
+            }
+        }
+        AssertionKind::Compare { lhs, op, rhs, tolerance, dimension } => {
+            let unit = dimension.map(|d| d.si_unit()).unwrap_or_default();
+            let (l, r) = (value(module, lhs, cache), value(module, rhs, cache));
+            let (l, r) = match (l, r) {
+                (Ok(l), Ok(r)) => (l, r),
+                (Err(e), _) | (_, Err(e)) => return (false, None, None, unit, e),
+            };
+            let allowance = tolerance.map_or(0.0, |t| t.allowance(r));
+            let passed = match op {
+                CompareOp::Less => l < r,
+                CompareOp::AtMost => l <= r,
+                CompareOp::Greater => l > r,
+                CompareOp::AtLeast => l >= r,
+                CompareOp::Equal => (l - r).abs() <= allowance,
+            };
+            let shown = |x: f64| {
+                let n = display::significant(x, 6);
+                if unit.is_empty() { n } else { format!("{n} {unit}") }
+            };
+            let mut expected = match rhs.value {
+                OperandValue::Constant(_) => format!("{} {}", op.symbol(), shown(r)),
+                OperandValue::Measure(_) => format!("{} {} = {}", op.symbol(), side_text(rhs), shown(r)),
+            };
+            if let Some(t) = tolerance {
+                expected.push_str(&match t {
+                    mechnet_network::Tolerance::Relative(f) => format!(" ± {} %", display::significant(f * 100.0, 6)),
+                    mechnet_network::Tolerance::Absolute(a) => format!(" ± {}", shown(*a)),
+                });
+            }
+            (passed, Some(l), Some(r), unit.clone(), format!("{} = {}, expected {expected}", side_text(lhs), shown(l)))
+        }
+    }
+}
+
+/// How a side is named in a message.
+fn side_text(o: &Operand) -> String {
+    let base = match &o.value {
+        OperandValue::Constant(c) => return format!("{}", o.factor * c),
+        OperandValue::Measure(CheckMeasure::Vehicle { vehicle, measure, .. }) => match measure.to_string() {
+            m if m.contains('(') => m.replacen('(', &format!("({vehicle}, "), 1),
+            m => format!("{m}({vehicle})"),
+        },
+        OperandValue::Measure(CheckMeasure::Network { network, property }) => match property {
+            NetworkProperty::Count(k) => format!("count({network}, {})", k.keyword()),
+            p => format!("{}({network})", network_keyword(*p)),
+        },
+        OperandValue::Measure(CheckMeasure::Modal { vehicle, property }) => {
+            format!("{}({vehicle})", modal_keyword(*property))
+        }
+    };
+    if o.factor == 1.0 { base } else { format!("{} * {base}", o.factor) }
+}
+
+fn network_keyword(p: NetworkProperty) -> &'static str {
+    NetworkProperty::KEYWORDS.into_iter().find(|k| NetworkProperty::from_keyword(k, None) == Some(p)).unwrap_or("count")
+}
+
+fn modal_keyword(p: ModalProperty) -> &'static str {
+    ModalProperty::KEYWORDS.into_iter().find(|k| ModalProperty::from_keyword(k) == Some(p)).expect("every property")
+}
+
+/// A side's value, SI: its factor times its measure (each measure evaluated once per run).
+fn value(module: &Module, o: &Operand, cache: &mut HashMap<String, Result<f64, String>>) -> Result<f64, String> {
+    let m = match &o.value {
+        OperandValue::Constant(c) => return Ok(o.factor * c),
+        OperandValue::Measure(m) => m,
+    };
+    let key = match m {
+        CheckMeasure::Vehicle { vehicle, measure, settings } => format!("{vehicle}|{measure}|{settings:?}"),
+        CheckMeasure::Network { network, property } => format!("{network}|{property:?}"),
+        CheckMeasure::Modal { vehicle, property } => format!("{vehicle}|{property:?}"),
+    };
+    let v = cache.entry(key).or_insert_with(|| measure(module, m)).clone()?;
+    Ok(o.factor * v)
+}
+
+fn measure(module: &Module, m: &CheckMeasure) -> Result<f64, String> {
+    match m {
+        CheckMeasure::Vehicle { vehicle, measure, settings } => {
+            let v = module.vehicle(vehicle).expect("a checked vehicle is compiled");
+            let values = crate::optimization::measure_values(&[measure], *settings, module, v)?;
+            Ok(values[0])
+        }
+        CheckMeasure::Network { network, property } => network_property(module, network, *property),
+        CheckMeasure::Modal { vehicle, property } => {
+            let v = module.vehicle(vehicle).expect("a checked vehicle is compiled");
+            modal_property(v, *property)
+        }
+    }
+}
+
+fn network_property(module: &Module, network: &str, property: NetworkProperty) -> Result<f64, String> {
+    let n = module.network(network).expect("a checked network is compiled");
+    let q = &n.reduction.admittance.exact;
+    let (num, den) = (q.num().coeffs(), q.den().coeffs());
+    let ratio = |a: &crate::algebra::BigInt, b: &crate::algebra::BigInt| {
+        display::f64_from_rational(&crate::algebra::BigRational::new(a.clone(), b.clone()))
+    };
+    let zero = crate::algebra::BigInt::from(0);
+    match property {
+        NetworkProperty::Elements => Ok(count(module, network, None) as f64),
+        NetworkProperty::Count(kind) => Ok(count(module, network, Some(kind)) as f64),
+        // lim s→0 of s·N/D: 0 when D(0) ≠ 0, N(0)/D'(0) for a simple zero of D at 0.
+        NetworkProperty::StaticStiffness => match (den.first(), den.get(1)) {
+            (Some(d0), _) if *d0 != zero => Ok(0.0),
+            (_, Some(d1)) if *d1 != zero => Ok(ratio(num.first().unwrap_or(&zero), d1)),
+            _ => Err(format!("`{network}` has no finite static stiffness (a double pole at s = 0)")),
+        },
+        // lim s→∞ of N/(s·D).
+        NetworkProperty::Inertance => match (num.len(), den.len()) {
+            (n, d) if n <= d => Ok(0.0),
+            (n, d) if n == d + 1 => Ok(ratio(&num[n - 1], &den[d - 1])),
+            _ => Err(format!("`{network}` grows faster than s at high frequency; it has no inertance")),
+        },
+    }
+}
+
+/// How many elements (of `kind`, or all) a network holds, named networks expanded (each
+/// counted as often as it is named), by an iterative post-order walk with one count per
+/// network, so neither long chains nor shared sub-networks cost stack or repeated work.
+fn count(module: &Module, root: &str, kind: Option<ElementKind>) -> usize {
+    let mut memo: HashMap<&str, usize> = HashMap::new();
+    let mut stack = vec![(root, false)];
+    while let Some((name, children_done)) = stack.pop() {
+        if memo.contains_key(name) {
+            continue;
+        }
+        let Some(n) = module.network(name) else {
+            memo.insert(name, 0);
+            continue;
+        };
+        if !children_done {
+            stack.push((name, true));
+            stack.extend(n.network.subnetworks().into_iter().filter(|s| !memo.contains_key(s)).map(|s| (s, false)));
+            continue;
+        }
+        let total = n
+            .network
+            .graph
+            .edge_weights()
+            .map(|e| match &e.value {
+                crate::ElementValue::Network { name, .. } => memo.get(name.as_str()).copied().unwrap_or(0),
+                _ => usize::from(kind.is_none_or(|want| want == e.kind)),
+            })
+            .fold(0usize, usize::saturating_add);
+        memo.insert(name, total);
+    }
+    memo.get(root).copied().unwrap_or(0)
+}
+
+fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, String> {
+    if property == ModalProperty::States {
+        return Ok(v.model.a.nrows() as f64);
+    }
+    let (_, poles) = certify(v).map_err(|d| d.message)?;
+    let nonzero: Vec<&crate::eval::Pole> = poles.iter().filter(|p| p.re != 0.0 || p.im != 0.0).collect();
+    let modulus = |p: &crate::eval::Pole| p.re.hypot(p.im);
+    let none = || format!("vehicle `{}` has no pole away from s = 0", v.vehicle.name);
+    match property {
+        ModalProperty::LeastDamping => {
+            nonzero.iter().map(|p| -p.re / modulus(p)).min_by(f64::total_cmp).ok_or_else(none)
+        }
+        ModalProperty::NaturalFrequency => {
+            let oscillating: Vec<&&crate::eval::Pole> = nonzero.iter().filter(|p| p.im != 0.0).collect();
+            let pool: Vec<f64> = if oscillating.is_empty() {
+                nonzero.iter().map(|p| modulus(p)).collect()
+            } else {
+                oscillating.iter().map(|p| modulus(p)).collect()
+            };
+            pool.into_iter().min_by(f64::total_cmp).map(|w| w / (2.0 * std::f64::consts::PI)).ok_or_else(none)
+        }
+        ModalProperty::StabilityMargin => {
+            poles.iter().map(|p| -p.re).min_by(f64::total_cmp).ok_or_else(|| "the model has no states".to_owned())
+        }
+        ModalProperty::States => unreachable!("answered above"),
+    }
+}
