@@ -25,15 +25,13 @@ fn check(what: &str, src: &str) {
     check_in(what, src, root())
 }
 
-/// Compiles `src` with the files it names read from `dir`.
+/// Compiles `src` with the files it imports and names read from `dir`.
 fn check_in(what: &str, src: &str, dir: &Path) {
-    let mut files = mechnet::Files::new();
-    for (path, _) in mechnet::file_references(src) {
-        let text = std::fs::read_to_string(dir.join(&path)).unwrap_or_else(|e| panic!("{what}: {path}: {e}"));
-        files.insert(path, text);
-    }
-    if let Err(d) = mechnet::compile(src, &mechnet::CompileOptions { files, ..Default::default() }) {
-        panic!("{what} does not compile:\n{}", mechnet::render_diagnostics(&d, what, src));
+    let program = mechnet::Program::load("<example>", src.to_owned(), &mut |path: &str| {
+        std::fs::read_to_string(dir.join(path)).map_err(|e| format!("{what}: {path}: {e}"))
+    });
+    if let Err(d) = mechnet::compile_program(&program, &mechnet::CompileOptions::default()) {
+        panic!("{what} does not compile:\n{}", mechnet::render_in(&d, &program.sources));
     }
 }
 

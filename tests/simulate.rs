@@ -271,7 +271,7 @@ fn logged_tables_are_linear_between_samples_and_integrated_exactly() {
     // Without the file's text, or with a bad row, compiling fails and names the file.
     let files = support::files_for(&src);
     let err = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap_err();
-    assert!(err[0].message.contains("`logged.csv` was not read"), "{}", err[0].message);
+    assert!(err[0].message.contains("cannot read `logged.csv`"), "{}", err[0].message);
     let mut files = support::files_for(&src);
     files.insert("logged.csv".into(), "0,0\n0.5,oops\n".into());
     let err = mechnet::compile(&src, &mechnet::CompileOptions { files, ..Default::default() }).unwrap_err();

@@ -918,6 +918,15 @@ impl ModalProperty {
         })
     }
 
+    /// The unit its value is printed in.
+    pub fn unit(self) -> &'static str {
+        match self {
+            ModalProperty::LeastDamping | ModalProperty::States => "",
+            ModalProperty::NaturalFrequency => "Hz",
+            ModalProperty::StabilityMargin => "1/s",
+        }
+    }
+
     /// The dimension of its value.
     pub fn dimension(self) -> Dimension {
         match self {

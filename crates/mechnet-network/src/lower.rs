@@ -262,7 +262,7 @@ impl<'a> Lowerer<'a> {
                     )
                     .with_label(*first, "first declared here")
                     .with_help(
-                        "rename one of them: parameters, networks and everything else in a file share one namespace",
+                        "rename one of them: parameters, networks and everything else in a file and the files it imports share one namespace",
                     ),
                 );
                 continue;

@@ -138,10 +138,11 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
                     let stable = exact.stability == Stability::Stable;
                     let mut message = format!("vehicle `{vehicle}` is {} ({})", exact.stability.as_str(), exact.cause);
                     if !stable && let Some(p) = poles.iter().max_by(|a, b| a.re.total_cmp(&b.re)) {
+                        let sign = if p.im < 0.0 { '-' } else { '+' };
                         message.push_str(&format!(
-                            "; its rightmost pole is {} {:+}j",
+                            "; its rightmost pole is {} {sign} {}j",
                             display::significant(p.re, 6),
-                            display::significant(p.im, 6)
+                            display::significant(p.im.abs(), 6)
                         ));
                     }
                     (stable, None, None, String::new(), message)
@@ -150,7 +151,13 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
             }
         }
         AssertionKind::Compare { lhs, op, rhs, tolerance, dimension } => {
-            let unit = dimension.map(|d| d.si_unit()).unwrap_or_default();
+            let unit = [lhs, rhs]
+                .iter()
+                .find_map(|o| match &o.value {
+                    OperandValue::Measure(m) => Some(unit_of(m)),
+                    OperandValue::Constant(_) => None,
+                })
+                .unwrap_or_else(|| dimension.map(|d| d.si_unit()).unwrap_or_default());
             let (l, r) = (value(module, lhs, cache), value(module, rhs, cache));
             let (l, r) = match (l, r) {
                 (Ok(l), Ok(r)) => (l, r),
@@ -165,21 +172,43 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
                 CompareOp::Equal => (l - r).abs() <= allowance,
             };
             let shown = |x: f64| {
-                let n = display::significant(x, 6);
+                // A count is shown whole; a measured number to six digits.
+                let n = if x.fract() == 0.0 && x.abs() < 1e15 { format!("{x}") } else { display::significant(x, 6) };
+                if unit.is_empty() { n } else { format!("{n} {unit}") }
+            };
+            let constant = |x: f64| {
+                let n = display::f64_number(x);
                 if unit.is_empty() { n } else { format!("{n} {unit}") }
             };
             let mut expected = match rhs.value {
-                OperandValue::Constant(_) => format!("{} {}", op.symbol(), shown(r)),
+                OperandValue::Constant(_) => format!("{} {}", op.symbol(), constant(r)),
                 OperandValue::Measure(_) => format!("{} {} = {}", op.symbol(), side_text(rhs), shown(r)),
             };
             if let Some(t) = tolerance {
                 expected.push_str(&match t {
-                    mechnet_network::Tolerance::Relative(f) => format!(" ± {} %", display::significant(f * 100.0, 6)),
-                    mechnet_network::Tolerance::Absolute(a) => format!(" ± {}", shown(*a)),
+                    mechnet_network::Tolerance::Relative(f) => format!(" ± {} %", display::f64_number(f * 100.0)),
+                    mechnet_network::Tolerance::Absolute(a) => format!(" ± {}", constant(*a)),
                 });
             }
             (passed, Some(l), Some(r), unit.clone(), format!("{} = {}, expected {expected}", side_text(lhs), shown(l)))
         }
+    }
+}
+
+/// The unit a measure's value is printed in: an output's own (`m/s^2`), a gain's as output
+/// over input (`(m/s^2)/m`), `Hz` for a frequency.
+fn unit_of(m: &CheckMeasure) -> String {
+    use crate::MeasureKind;
+    match m {
+        CheckMeasure::Vehicle { measure, .. } => match &measure.kind {
+            MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => {
+                crate::output_unit(output).unwrap_or("").to_owned()
+            }
+            MeasureKind::BandPeak { input, output, .. } => crate::response_unit(input, output),
+            kind => kind.dimension().map(|d| d.si_unit()).unwrap_or_default(),
+        },
+        CheckMeasure::Network { property, .. } => property.dimension().si_unit(),
+        CheckMeasure::Modal { property, .. } => property.unit().to_owned(),
     }
 }
 
