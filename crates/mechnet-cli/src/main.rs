@@ -519,6 +519,7 @@ fn list(args: &ListArgs) -> Result<String, Failure> {
     );
     section("roads", listing.roads.iter().map(|r| (r.name.clone(), r.kind.to_owned())).collect());
     section("studies", listing.studies.iter().map(|s| (s.name.clone(), s.kind.to_owned())).collect());
+    section("checks", listing.checks.iter().map(|s| (s.name.clone(), s.kind.to_owned())).collect());
     Ok(out)
 }
 

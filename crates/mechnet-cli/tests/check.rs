@@ -220,3 +220,32 @@ fn a_vehicle_derived_from_another_takes_its_fields_and_replaces_those_given() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("has no field `half_track`"));
 }
+
+#[test]
+fn every_vehicle_model_runs_through_check() {
+    let dir = folder(
+        "models",
+        &[
+            ("fsae.mnet", &std::fs::read_to_string(root().join("networks/fsae.mnet")).unwrap()),
+            ("kerb.csv", &std::fs::read_to_string(root().join("networks/kerb.csv")).unwrap()),
+            ("fsae_full.mnet", &std::fs::read_to_string(root().join("networks/fsae_full.mnet")).unwrap()),
+            (
+                "planar.mnet",
+                "import \"fsae.mnet\"\ncheck planar {\n  stable(base_quarter)\n  stable(base_roll)\n  stable(base_pitch)\n  \
+                 J1(base_pitch) > 0 m/s^2\n  peak(base_pitch, pitch, bump) > 0\n  least_damping(base_roll) > 0\n}\n",
+            ),
+            (
+                "full.mnet",
+                "import \"fsae_full.mnet\"\ncheck whole_car {\n  stable(fsae_inerter)\n  J1(fsae_inerter, speed = 20 m/s) > 0 m/s^2\n  \
+                 peak(fsae, roll, kerb_left) > 0\n  states(fsae) >= 14\n}\n",
+            ),
+        ],
+    );
+    for file in ["planar.mnet", "full.mnet"] {
+        let (code, out, err) = run(&["check", dir.join(file).to_str().unwrap(), "--json"]);
+        assert_eq!(code, Some(0), "{file}: {out}{err}");
+        let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(j["failed"], 0, "{out}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -223,12 +223,21 @@ pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f
 
 /// J1 (RMS body acceleration) and J3 (RMS dynamic tyre load of the left, or only, wheel).
 pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
-    let described = v.vehicle.model.description();
-    let (acc, tyre) = (described.j1, described.j3);
     require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
-    let rms = |o: &str| white_rms(v, v.model.output(o).expect("a model output"), kappa, speed);
+    Ok(Indices { kappa, speed, j1: j1(v, kappa, speed)?, j3: j3(v, kappa, speed)? })
+}
+
+/// J1: the RMS of the acceleration the model's description names, under a white road.
+pub(crate) fn j1(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
+    let acc = v.vehicle.model.description().j1;
+    white_rms(v, v.model.output(acc).expect("a model output"), kappa, speed)
+}
+
+/// J3: the tyre stiffness times the RMS of the tyre deflection the description names.
+pub(crate) fn j3(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
+    let described = v.vehicle.model.description();
     let kt = crate::algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));
-    Ok(Indices { kappa, speed, j1: rms(acc)?, j3: kt * rms(tyre)? })
+    Ok(kt * white_rms(v, v.model.output(described.j3).expect("a model output"), kappa, speed)?)
 }
 
 /// `{"networks": [...], "vehicles": [...]}`, the output of `mechnet analyze --json`.

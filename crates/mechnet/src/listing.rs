@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use crate::{CompileOptions, Diagnostic};
 
-/// `{"schema", "parameters", "networks", "vehicles", "roads", "studies"}`, the output of
+/// `{"schema", "parameters", "networks", "vehicles", "roads", "studies", "checks"}`, the output of
 /// `mechnet list --json`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Listing {
@@ -20,6 +20,8 @@ pub struct Listing {
     pub roads: Vec<ListedKind>,
     /// Every study.
     pub studies: Vec<ListedKind>,
+    /// Every check.
+    pub checks: Vec<ListedKind>,
 }
 
 /// A parameter: its value and bounds in SI, and the SI unit of its dimension.
@@ -116,5 +118,6 @@ pub fn list_program(program: &crate::Program, options: &CompileOptions) -> Resul
             })
             .collect(),
         studies: lowered.studies.iter().map(|s| ListedKind { name: s.name.clone(), kind: "optimize" }).collect(),
+        checks: lowered.checks.iter().map(|c| ListedKind { name: c.name.clone(), kind: "check" }).collect(),
     })
 }

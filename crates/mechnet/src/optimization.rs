@@ -8,7 +8,7 @@ use mechnet_optimize::{DirectOptions, Point, Problem, Start};
 use mechnet_syntax::{Code, Diagnostic, ast};
 use serde::Serialize;
 
-use crate::analysis::{white_indices, white_rms};
+use crate::analysis::white_rms;
 use crate::simulation::{RoadFeeds, breaks};
 use crate::{CompileOptions, CompiledVehicle, Module, Override, ReduceOptions};
 
@@ -200,18 +200,30 @@ pub(crate) fn check_measures(
         {
             out.push(d.with_label(m.span, "in this measure"));
         }
-        if let MeasureKind::WhiteRms { output } = &m.kind
+        let j3 = v.vehicle.model.description().j3;
+        let white_output = match &m.kind {
+            MeasureKind::WhiteRms { output } => Some(output.as_str()),
+            MeasureKind::J3 => Some(j3),
+            _ => None,
+        };
+        if let Some(output) = white_output
             && let Some(y) = ss.output(output)
             && crate::analysis::follows_road_at_rest(v, y)
         {
             out.push(
                 Diagnostic::new(
                     Code::NotStable,
-                    format!("`{output}` follows the road's height at rest, so its RMS under a white road velocity is unbounded"),
+                    format!(
+                        "`{output}` follows the road's height at rest, so its RMS under a white road velocity is unbounded{}",
+                        if matches!(m.kind, MeasureKind::J3) { " (J3 is the RMS load of that tyre)" } else { "" }
+                    ),
                     m.span,
                     "unbounded",
                 )
-                .with_help("take the white-road RMS of an output that returns to 0 at rest: an acceleration, a travel, a tyre load"),
+                .with_help(
+                    "take the white-road RMS of an output that returns to 0 at rest: an acceleration, a travel, a tyre load \
+                     (a full car whose front and rear tracks differ takes a warp load at rest, so its tyre loads have none)",
+                ),
             );
         }
         let (outputs, input): (Vec<&str>, Option<&str>) = match &m.kind {
@@ -307,8 +319,8 @@ pub(crate) fn measure_values(
     for (k, m) in measures.iter().enumerate() {
         values[k] = match &m.kind {
             MeasureKind::Time { .. } => continue,
-            MeasureKind::J1 => white_indices(v, settings.roughness, settings.speed).map_err(|d| d.message)?.j1,
-            MeasureKind::J3 => white_indices(v, settings.roughness, settings.speed).map_err(|d| d.message)?.j3,
+            MeasureKind::J1 => crate::analysis::j1(v, settings.roughness, settings.speed).map_err(|d| d.message)?,
+            MeasureKind::J3 => crate::analysis::j3(v, settings.roughness, settings.speed).map_err(|d| d.message)?,
             MeasureKind::WhiteRms { output } => {
                 white_rms(v, ss.output(output).expect("checked"), settings.roughness, settings.speed)
                     .map_err(|d| d.message)?
