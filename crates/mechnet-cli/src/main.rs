@@ -41,6 +41,31 @@ enum Command {
     /// blocks, as a test runner does. Exits 0 when every check passes, 1 when one fails, 2
     /// when a file does not compile.
     Check(CheckArgs),
+    /// Export a network or a quarter car as a SPICE netlist (force-current analogy, with an
+    /// `.ac` analysis), or a vehicle's state-space model as a MATLAB/Octave script or JSON.
+    Export(ExportArgs),
+}
+
+#[derive(Args)]
+struct ExportArgs {
+    file: PathBuf,
+    /// The network to export (`--to spice`).
+    #[arg(long, conflicts_with = "vehicle", required_unless_present = "vehicle")]
+    network: Option<String>,
+    /// The vehicle to export.
+    #[arg(long)]
+    vehicle: Option<String>,
+    /// What to write.
+    #[arg(long, value_parser = ["spice", "matlab", "json"])]
+    to: String,
+    /// The SPICE AC sweep, `LO:HI` in Hz (20 points a decade).
+    #[arg(long, default_value = "0.1:100")]
+    hz: String,
+    /// The file ngspice's `wrdata` writes the sweep to (frequency, real, imaginary).
+    #[arg(long, value_name = "FILE")]
+    wrdata: Option<String>,
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
 }
 
 #[derive(Args)]
@@ -308,6 +333,7 @@ fn main() -> ExitCode {
         Command::Optimize(args) => args.json,
         Command::List(args) => args.json,
         Command::Check(args) => args.json,
+        Command::Export(args) => args.to == "json",
     };
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
@@ -316,6 +342,7 @@ fn main() -> ExitCode {
         Command::Optimize(args) => optimize(&args),
         Command::List(args) => list(&args),
         Command::Check(args) => check_files(&args),
+        Command::Export(args) => export(&args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),
@@ -900,6 +927,34 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
         return Err(Failure::BadInputAfter(out, Errors::at(report.errors.clone(), &program.sources)));
     }
     if report.studies.iter().all(|s| s.feasible) { Ok(out) } else { Err(Failure::CheckFailed(out)) }
+}
+
+fn export(args: &ExportArgs) -> Result<String, Failure> {
+    let program = load(&args.file)?;
+    let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
+    let module = compile_source(&program, options)?;
+    let (lo, hi) = args
+        .hz
+        .split_once(':')
+        .and_then(|(a, b)| Some((a.trim().parse::<f64>().ok()?, b.trim().parse::<f64>().ok()?)))
+        .filter(|(a, b)| *a > 0.0 && a < b && b.is_finite())
+        .ok_or_else(|| Failure::request(format!("--hz {}: not LO:HI", args.hz), "write e.g. `--hz 0.1:100` (Hz)"))?;
+    let analysis = mechnet::export::Analysis { from_hz: lo, to_hz: hi, per_decade: 20, output: args.wrdata.clone() };
+    let exported = match (&args.network, &args.vehicle, args.to.as_str()) {
+        (Some(n), _, "spice") => mechnet::export::network_spice(&module, n, &analysis),
+        (Some(_), _, _) => {
+            return Err(Failure::request(
+                format!("--network exports to SPICE only, not {}", args.to),
+                "use `--to spice`, or export a vehicle with `--vehicle NAME --to matlab|json`",
+            ));
+        }
+        (None, Some(v), "spice") => mechnet::export::vehicle(&module, v, mechnet::export::Target::Spice, &analysis),
+        (None, Some(v), "matlab") => mechnet::export::vehicle(&module, v, mechnet::export::Target::Matlab, &analysis),
+        (None, Some(v), _) => mechnet::export::state_space(&module, v)
+            .map(|doc| serde_json::to_string_pretty(&doc).expect("exports serialise") + "\n"),
+        (None, None, _) => unreachable!("clap requires --network or --vehicle"),
+    };
+    exported.map_err(|d| rendered(d, &program))
 }
 
 fn check_files(args: &CheckArgs) -> Result<String, Failure> {

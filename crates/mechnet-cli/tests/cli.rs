@@ -891,3 +891,33 @@ fn a_full_car_study_optimises_over_a_road() {
     assert_eq!(study["vehicle"], "fsae");
     assert!(study["objective"]["optimum"].as_f64().unwrap() <= study["objective"]["start"].as_f64().unwrap());
 }
+
+#[test]
+fn export_writes_spice_matlab_and_json_and_refuses_what_it_cannot_translate() {
+    let spice = stdout(&["export", "networks/fsae.mnet", "--network", "bridge", "--to", "spice", "--hz", "1:10"]);
+    assert!(spice.contains(".subckt net_bridge a b") && spice.contains("ac dec 20 1e0 1e1"), "{spice}");
+    assert!(spice.contains("I1 0 top DC 0 AC 1") && spice.trim_end().ends_with(".end"), "{spice}");
+    let car = stdout(&["export", "networks/fsae.mnet", "--vehicle", "series_quarter", "--to", "spice"]);
+    assert!(car.contains("Cs body 0 6.3e1") && car.contains("Lt wheel road"), "{car}");
+    let m = stdout(&["export", "networks/fsae.mnet", "--vehicle", "base_roll", "--to", "matlab"]);
+    assert!(m.contains("sys = ss(A, B, C, D, 'StateName', state_names") && m.contains("'zr_left'"), "{m}");
+    let j: serde_json::Value =
+        serde_json::from_str(&stdout(&["export", "networks/fsae.mnet", "--vehicle", "base_quarter", "--to", "json"]))
+            .unwrap();
+    assert_eq!((j["schema"].as_str(), j["model"].as_str()), (Some("mechnet/1"), Some("quarter_car")));
+    assert_eq!(j["state_space"]["a"].as_array().unwrap().len(), j["state_space"]["states"].as_array().unwrap().len());
+    // A half car is not a circuit of two-terminal elements; an admittance has no element.
+    for args in [
+        &["export", "networks/fsae.mnet", "--vehicle", "base_roll", "--to", "spice"][..],
+        &["export", "networks/layouts.mnet", "--network", "nowhere", "--to", "spice"][..],
+        &["export", "networks/fsae.mnet", "--network", "base", "--to", "matlab"][..],
+    ] {
+        let out = mechnet().args(args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(!out.stderr.is_empty());
+    }
+    let src = "network a = admittance((s + 1) / (s + 2))\n";
+    let out = mechnet().args(["export", "-", "--network", "a", "--to", "spice"]).write_stdin(src).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has no SPICE element"));
+}

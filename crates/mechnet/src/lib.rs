@@ -16,6 +16,7 @@
 
 mod analysis;
 mod checks;
+pub mod export;
 mod listing;
 mod optimization;
 mod render;

@@ -1,0 +1,80 @@
+//! Exports of a compiled module for other tools (the `mechnet-export` stage): networks and
+//! quarter cars as SPICE netlists, vehicles as MATLAB/Octave scripts or JSON.
+
+use mechnet_export::ExportError;
+use serde::Serialize;
+
+pub use mechnet_export::Analysis;
+
+use crate::{Code, Diagnostic, Module, StateSpaceReport};
+
+/// What to export a vehicle as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// A SPICE netlist (quarter cars), with an `.ac` analysis of its road responses.
+    Spice,
+    /// A MATLAB/Octave script building its `ss` model.
+    Matlab,
+}
+
+/// `{"schema", "vehicle", "model", "state_space": {...}}`: a vehicle's model as JSON.
+#[derive(Clone, Debug, Serialize)]
+pub struct StateSpaceExport {
+    /// [`crate::JSON_SCHEMA`].
+    pub schema: &'static str,
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// Its model's keyword.
+    pub model: &'static str,
+    /// The matrices with the names of states, inputs and outputs.
+    pub state_space: StateSpaceReport,
+}
+
+fn refused(e: ExportError) -> Diagnostic {
+    let help = match e {
+        ExportError::Admittance { .. } => {
+            "export the network's elements instead of a rational admittance, or its vehicle as MATLAB or JSON"
+        }
+        ExportError::NotACircuit { .. } => "export the vehicle with `--to matlab` or `--to json`",
+        ExportError::MissingNetwork(_) | ExportError::BadValue { .. } => "check the network's element values",
+    };
+    Diagnostic::unlocated(Code::BadRequest, e.to_string()).with_help(help)
+}
+
+/// Network `name` as a SPICE netlist whose AC analysis gives Q(j2πf) = 1 / V(top).
+pub fn network_spice(module: &Module, name: &str, analysis: &Analysis) -> Result<String, Diagnostic> {
+    let n = module.network(name).ok_or_else(|| {
+        crate::not_declared(("network", "networks"), name, module.networks.iter().map(|n| n.network.name.as_str()))
+    })?;
+    let lookup = |other: &str| module.network(other).map(|n| &n.network);
+    mechnet_export::network_netlist(&n.network, &lookup, &module.parameters, analysis).map_err(refused)
+}
+
+fn find<'m>(module: &'m Module, name: &str) -> Result<&'m crate::CompiledVehicle, Diagnostic> {
+    module.vehicle(name).ok_or_else(|| {
+        crate::not_declared(("vehicle", "vehicles"), name, module.vehicles.iter().map(|v| v.vehicle.name.as_str()))
+    })
+}
+
+/// Vehicle `name`'s state-space model with its names, for `--to json`.
+pub fn state_space(module: &Module, name: &str) -> Result<StateSpaceExport, Diagnostic> {
+    let v = find(module, name)?;
+    Ok(StateSpaceExport {
+        schema: crate::JSON_SCHEMA,
+        vehicle: name.to_owned(),
+        model: v.vehicle.model.keyword(),
+        state_space: StateSpaceReport::new(&v.model),
+    })
+}
+
+/// Vehicle `name` exported as `target`.
+pub fn vehicle(module: &Module, name: &str, target: Target, analysis: &Analysis) -> Result<String, Diagnostic> {
+    let v = find(module, name)?;
+    match target {
+        Target::Spice => {
+            let lookup = |other: &str| module.network(other).map(|n| &n.network);
+            mechnet_export::quarter_car_netlist(&v.vehicle, &lookup, &module.parameters, analysis).map_err(refused)
+        }
+        Target::Matlab => Ok(mechnet_export::state_space_script(name, v.vehicle.model.keyword(), &v.model)),
+    }
+}
