@@ -100,7 +100,12 @@ fn renamed(module: &Module, vehicle: &str, road: &str, outputs: &[&str], name: &
 fn merge(parts: Vec<SimulationReport>) -> SimulationReport {
     let t = parts[0].t.clone();
     let warnings = parts.iter().flat_map(|p| p.warnings.clone()).collect();
-    SimulationReport { simulations: parts.into_iter().flat_map(|p| p.simulations).collect(), t, warnings }
+    SimulationReport {
+        schema: mechnet::JSON_SCHEMA,
+        simulations: parts.into_iter().flat_map(|p| p.simulations).collect(),
+        t,
+        warnings,
+    }
 }
 
 /// Four significant digits.

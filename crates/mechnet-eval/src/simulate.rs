@@ -278,7 +278,8 @@ pub fn simulate(
                 }
                 resolved &= c_abs[i].dot(&deviation) <= 0.5 * bands[i];
             }
-            if resolved {
+            // Settled, or every output has left its band (nothing more to learn): done.
+            if resolved || !stays.contains(&true) {
                 break;
             }
             next.gemv(1.0, &step, &w, 0.0);

@@ -243,6 +243,8 @@ pub(crate) fn j3(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<f64, Dia
 /// `{"networks": [...], "vehicles": [...]}`, the output of `mechnet analyze --json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct AnalyzeReport {
+    /// [`crate::JSON_SCHEMA`]: the version of this document's form.
+    pub schema: &'static str,
     /// Every network's positive-realness.
     pub networks: Vec<NetworkVerdict>,
     /// The chosen vehicles.
@@ -381,5 +383,5 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
             state_space: options.state_space.then(|| StateSpaceReport::new(ss)),
         });
     }
-    Ok(AnalyzeReport { networks, vehicles })
+    Ok(AnalyzeReport { schema: crate::JSON_SCHEMA, networks, vehicles })
 }

@@ -24,6 +24,8 @@ pub struct OptimizeOptions {
 /// `{"studies": [...], "errors": [...]}`, the output of `mechnet optimize --json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct OptimizeReport {
+    /// [`crate::JSON_SCHEMA`]: the version of this document's form.
+    pub schema: &'static str,
     /// One per study that ran.
     pub studies: Vec<StudyReport>,
     /// Why each study that could not run failed, located at the study; the others still ran.
@@ -475,7 +477,7 @@ pub fn optimize_program(
             Err(d) => errors.push(d),
         }
     }
-    Ok(OptimizeReport { studies, errors, warnings: module.warnings.clone() })
+    Ok(OptimizeReport { schema: crate::JSON_SCHEMA, studies, errors, warnings: module.warnings.clone() })
 }
 
 /// Why optimisation could not run.

@@ -7,6 +7,8 @@ use crate::{CompiledNetwork, Module};
 /// `{"networks": [...]}`, the output of `mechnet compile --json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct CompileReport {
+    /// [`crate::JSON_SCHEMA`]: the version of this document's form.
+    pub schema: &'static str,
     /// One entry a network.
     pub networks: Vec<NetworkReport>,
 }
@@ -84,6 +86,6 @@ impl CompileReport {
             .filter(|n| only.is_empty() || only.contains(&n.network.name))
             .map(NetworkReport::new)
             .collect();
-        CompileReport { networks }
+        CompileReport { schema: crate::JSON_SCHEMA, networks }
     }
 }

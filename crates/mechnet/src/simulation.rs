@@ -28,6 +28,8 @@ pub struct SimulateOptions {
 /// `{"simulations": [...]}`, the output of `mechnet simulate --json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct SimulationReport {
+    /// [`crate::JSON_SCHEMA`]: the version of this document's form.
+    pub schema: &'static str,
     /// One per vehicle.
     pub simulations: Vec<VehicleSimulation>,
     /// Sample times, s (shared by every simulation; empty unless histories were asked for).
@@ -207,7 +209,7 @@ pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<Simulation
         t = sim.t;
         simulations.push(VehicleSimulation { vehicle: name.clone(), road: road.name.clone(), outputs: sim.outputs });
     }
-    Ok(SimulationReport { simulations, t, warnings })
+    Ok(SimulationReport { schema: crate::JSON_SCHEMA, simulations, t, warnings })
 }
 
 /// A warning when `dt` is longer than a tenth of the period of the vehicle's fastest

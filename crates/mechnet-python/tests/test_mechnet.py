@@ -1,0 +1,90 @@
+"""The Python package against independent Python truth: python-control on the exported
+state space, numpy on the network's own element equations, scipy's lsim against simulate."""
+
+import pathlib
+
+import numpy as np
+import pytest
+
+import mechnet
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+FSAE = ROOT / "networks" / "fsae.mnet"
+
+
+@pytest.fixture(scope="module")
+def fsae():
+    return mechnet.load(str(FSAE))
+
+
+def test_admittance_equals_the_element_equations(fsae):
+    # series = (damper(c) | spring(k1)) -- (inerter(b) | spring(k2)), Table 1 values.
+    c, k1, b, k2 = 1200.0, 48e3, 20.0, 24e3
+    s = 1j * 2 * np.pi * np.logspace(-1, 2, 50) + 0.3
+    truth = 1 / (1 / (c + k1 / s) + 1 / (b * s + k2 / s))
+    q = fsae.network("series").admittance
+    assert np.allclose(q(s), truth, rtol=1e-12, atol=0)
+    assert q.den[-1] == 1.0 and "k1" in q.symbolic
+    assert fsae.network("series").positive_real
+
+
+def test_state_space_poles_and_responses_equal_python_control(fsae):
+    control = pytest.importorskip("control")
+    for name in ["base_quarter", "series_quarter", "base_roll", "base_pitch"]:
+        car = fsae.vehicle(name)
+        a, b, c, d = car.state_space()
+        assert a.shape == (len(car.states), len(car.states))
+        sys = control.ss(a, b, c, d)
+        theirs = np.sort_complex(control.poles(sys))
+        ours = np.sort_complex(car.poles)
+        assert np.allclose(theirs, ours, rtol=1e-9, atol=1e-9), name
+        hz = np.logspace(0, 1.3, 40)
+        u, y = 0, car.outputs.index(car.outputs[0])
+        h = car.frequency_response(car.inputs[u], car.outputs[y], hz)
+        g = control.ss(a, b[:, [u]], c[[y], :], d[[y], [u]])
+        ref = np.array([complex(control.evalfr(g, 2j * np.pi * f)) for f in hz]).ravel()
+        assert np.allclose(h, ref, rtol=1e-9, atol=1e-12), name
+        named = car.to_control()
+        assert list(named.input_labels) == car.inputs and list(named.output_labels) == car.outputs
+
+
+def test_simulation_equals_scipy_lsim():
+    signal = pytest.importorskip("scipy.signal")
+    src = FSAE.read_text().replace('table("kerb.csv")', "flat") + "road held = step(height = 0.02 m, at = 0 s)\n"
+    m = mechnet.compile(src)
+    sim = m.simulate("series_quarter", road="held", until=2.0, dt=1e-3, outputs=["zs"])
+    car = m.vehicle("series_quarter")
+    a, b, c, d = car.state_space()
+    u, y = car.inputs.index("zr"), car.outputs.index("zs")
+    t = sim["t"]
+    _, out, _ = signal.lsim((a, b[:, [u]], c[[y], :], d[[y], [u]]), U=np.full(len(t), 0.02), T=t)
+    assert np.allclose(sim["outputs"]["zs"], out, rtol=1e-6, atol=1e-9)
+    assert sim["summaries"]["zs"]["peak"] == pytest.approx(np.max(np.abs(out)), rel=1e-6)
+
+
+def test_bad_input_raises_compile_error_with_located_diagnostics():
+    with pytest.raises(mechnet.CompileError) as e:
+        mechnet.compile("param k = 24 kN/m\nnetwork a = spring(q) | damper(k)\n")
+    d = e.value.diagnostics
+    codes = [x["code"] for x in d]
+    assert "undefined-name" in codes and "wrong-dimension" in codes
+    first = d[0]
+    assert (first["line"], first["column"]) == (2, 20) and "^" in first["rendered"]
+
+
+def test_imports_overrides_and_checks():
+    car = (ROOT / "networks" / "car.mnet").read_text()
+    src = (
+        'import "car.mnet"\nnetwork p = spring(k) | damper(c) | inerter(15 kg)\n'
+        "vehicle pq = fsae_quarter { strut = p }\n"
+        "check c1 {\n  stable(pq)\n  static_stiffness(p) == 30 kN/m ± 0.1 %\n}\n"
+    )
+    m = mechnet.compile(src, files={"car.mnet": car}, set={"k": "30 kN/m"})
+    [report] = m.check()
+    assert report["passed"] and report["name"] == "c1"
+    m = mechnet.compile(src, files={"car.mnet": car}, set={"k": 24e3})
+    [report] = m.check()
+    assert not report["passed"]
+    assert report["assertions"][1]["lhs"] == pytest.approx(24e3)
+    with pytest.raises(KeyError):
+        m.vehicle("nowhere")
