@@ -194,3 +194,6 @@ impl Diagnostic {
         self.labels.first().map(|l| l.span)
     }
 }
+
+/// A diagnostic is an error value, so library callers can propagate it with `?`.
+impl std::error::Error for Diagnostic {}

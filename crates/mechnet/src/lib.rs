@@ -15,6 +15,7 @@
 //! and chooses exit codes.
 
 mod analysis;
+mod build;
 mod checks;
 pub mod export;
 mod listing;
@@ -28,6 +29,7 @@ pub use analysis::{
     AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, StateSpaceReport, VehicleReport, analyze,
     default_responses,
 };
+pub use build::NetworkSpec;
 pub use checks::{AssertionReport, CheckReport, run_checks};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
 pub use mechnet_algebra as algebra;

@@ -1,0 +1,35 @@
+//! Sweeps the inertance of the parallel-inerter strut and writes J1 (RMS body acceleration
+//! under a white road) at each value as CSV.
+//!
+//!     cargo run -p mechnet --example sweep_j1 > j1.csv
+
+use mechnet::{AnalyzeOptions, CompileOptions, Override};
+
+const SOURCE: &str = "param b = 20 kg in 1 kg .. 60 kg
+network parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(b)
+vehicle car = quarter_car {
+  sprung_mass    = 63 kg
+  unsprung_mass  = 12 kg
+  tyre_stiffness = 70 kN/m
+  strut          = parallel
+}
+";
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    println!("b (kg),J1 (m/s^2)");
+    for i in 0..=12 {
+        let b = 1.0 + 59.0 * f64::from(i) / 12.0;
+        let options = CompileOptions {
+            overrides: vec![Override { name: "b".into(), value: format!("{b}") }],
+            ..Default::default()
+        };
+        let module =
+            mechnet::compile(SOURCE, &options).map_err(|d| mechnet::render_diagnostics(&d, "sweep", SOURCE))?;
+        let request =
+            AnalyzeOptions { vehicles: vec!["car".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
+        let report = mechnet::analyze(&module, &request).map_err(|d| d.to_string())?;
+        let j1 = report.vehicles[0].indices.as_ref().expect("asked for").j1;
+        println!("{b},{j1}");
+    }
+    Ok(())
+}
