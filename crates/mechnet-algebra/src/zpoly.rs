@@ -159,7 +159,7 @@ impl ZPoly {
     /// Shortcuts come first: powers of `s` are split off, a constant operand gives a constant
     /// gcd, and coprimality modulo one prime proves coprimality over the rationals (a common
     /// factor would survive reduction mod p when both leading coefficients do). Otherwise
-    /// the gcd is found from images modulo primes ([`crate::modular`]) and proved by the
+    /// the gcd is found from images modulo primes (the `modular` module) and proved by the
     /// divisions that give the cofactors.
     pub fn common_factor(&self, other: &ZPoly) -> Option<(ZPoly, ZPoly, ZPoly)> {
         if self.is_zero() || other.is_zero() {

@@ -14,7 +14,7 @@ use crate::certify::inclusion_radii;
 use crate::stability::polynomial_roots;
 
 /// Evidence that an admittance is not positive-real.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Witness {
     /// Re Q(jω) < 0 at this ω (rad/s), checked exactly at a rational ω², chosen well inside an
@@ -46,7 +46,7 @@ pub enum Witness {
 }
 
 /// The verdict, with a witness when negative.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PositiveReal {
     /// Whether Q is positive-real.
     pub positive_real: bool,

@@ -5,7 +5,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 /// A frequency response from one input to one output.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Response {
     /// The input's name.
     pub input: String,
@@ -41,7 +41,7 @@ impl Response {
 }
 
 /// Where a response's gain is largest.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Peak {
     /// Frequency, Hz.
     pub hz: f64,

@@ -14,7 +14,7 @@ use crate::numeric::{NumericError, exponential};
 use serde::Serialize;
 
 /// How one output behaved.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Summary {
     /// Largest value.
     pub max: f64,
@@ -46,7 +46,7 @@ pub struct Summary {
 }
 
 /// One output's history and summary.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct OutputHistory {
     /// The output's name.
     pub name: String,

@@ -12,7 +12,7 @@ use num_traits::ToPrimitive;
 use serde::Serialize;
 
 /// A pole.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Pole {
     /// Real part, 1/s.
     pub re: f64,
@@ -21,7 +21,7 @@ pub struct Pole {
 }
 
 /// The stability class.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub enum Stability {
     /// Every pole in the open left half-plane.
     #[serde(rename = "stable")]
@@ -46,7 +46,7 @@ impl Stability {
 }
 
 /// The verdict and what it rests on.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct StabilityReport {
     /// Stable, marginal or unstable (exact).
     pub stability: Stability,
@@ -59,6 +59,7 @@ pub struct StabilityReport {
     /// The characteristic polynomial det(sI − A); in JSON `characteristic`, its coefficients
     /// ascending as exact integers (strings).
     #[serde(rename = "characteristic", serialize_with = "exact_coefficients")]
+    #[schemars(with = "Vec<String>")]
     pub chi: ZPoly,
 }
 

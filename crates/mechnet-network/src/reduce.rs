@@ -23,7 +23,7 @@ use serde::Serialize;
 use crate::ir::{Element, ElementValue, Network, Parameter, PolyTerm};
 
 /// How a network reduced.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize)]
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize, schemars::JsonSchema)]
 pub enum Structure {
     /// By series and parallel steps alone.
     #[serde(rename = "series-parallel")]

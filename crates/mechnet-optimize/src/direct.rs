@@ -27,7 +27,7 @@ impl Default for DirectOptions {
 }
 
 /// One start of [`direct`].
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Start {
     /// Where it started.
     pub from: Vec<f64>,
@@ -40,7 +40,7 @@ pub struct Start {
 }
 
 /// What [`direct`] found.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct DirectOutcome {
     /// The best point of every start (feasible first, then lowest objective).
     pub best: Point,

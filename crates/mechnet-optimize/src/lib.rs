@@ -42,7 +42,7 @@ pub struct Problem {
 pub type Evaluate<'a> = dyn FnMut(&[f64]) -> Result<Vec<f64>, String> + 'a;
 
 /// A point of the design space and the model's values there (objective first).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Point {
     /// The variables.
     pub x: Vec<f64>,
@@ -133,7 +133,7 @@ impl Problem {
 }
 
 /// What [`rsm`] found.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct RsmOutcome {
     /// The L27 columns (1-based) the variables were assigned to, in order.
     pub columns: Vec<usize>,

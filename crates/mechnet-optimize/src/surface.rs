@@ -4,7 +4,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 /// One term of a quadratic: 1, ξᵢ, ξᵢ² or ξᵢξⱼ.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize)]
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Term {
     /// The constant.
@@ -39,7 +39,7 @@ impl Term {
 }
 
 /// A fitted quadratic q(ξ) = Σ βₜ·termₜ(ξ) in coded variables.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Surface {
     /// The terms, in order.
     pub terms: Vec<Term>,

@@ -5,7 +5,7 @@ use serde::Serialize;
 use crate::Span;
 
 /// What kind of problem a diagnostic reports; each is documented in `docs/diagnostics.md`.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Serialize)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Code {
     /// The text does not follow the grammar.
@@ -58,7 +58,7 @@ pub enum Code {
 }
 
 /// Whether a diagnostic stops the run.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default, Serialize)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default, Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
     /// The input is wrong: nothing is computed from it.
@@ -119,7 +119,7 @@ impl std::fmt::Display for Diagnostic {
 }
 
 /// A span of source with a message, shown as a caret line under the source.
-#[derive(Clone, PartialEq, Eq, Debug, Serialize)]
+#[derive(Clone, PartialEq, Eq, Debug, Serialize, schemars::JsonSchema)]
 pub struct Label {
     /// Where.
     pub span: Span,
@@ -128,7 +128,7 @@ pub struct Label {
 }
 
 /// One error or warning, with where it is and what to do about it.
-#[derive(Clone, PartialEq, Eq, Debug, Serialize)]
+#[derive(Clone, PartialEq, Eq, Debug, Serialize, schemars::JsonSchema)]
 pub struct Diagnostic {
     /// Whether it stops the run.
     pub severity: Severity,

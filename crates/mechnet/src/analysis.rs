@@ -71,7 +71,7 @@ pub struct AnalyzeOptions {
 
 /// A vehicle's minimal state-space model ẋ = A x + B u, y = C x + D u + D₁ u̇, with the
 /// names of its states, inputs and outputs; matrices as rows.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct StateSpaceReport {
     /// State names (the rows and columns of A).
     pub states: Vec<String>,
@@ -111,7 +111,7 @@ impl StateSpaceReport {
 
 /// Performance indices under a white-noise road velocity (Smith & Wang 2004 scaling; see
 /// `mechnet_eval::white_road_rms`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Indices {
     /// Road roughness κ, m³/cycle (two-sided).
     pub kappa: f64,
@@ -241,7 +241,7 @@ pub(crate) fn j3(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<f64, Dia
 }
 
 /// `{"networks": [...], "vehicles": [...]}`, the output of `mechnet analyze --json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct AnalyzeReport {
     /// [`crate::JSON_SCHEMA`]: the version of this document's form.
     pub schema: &'static str,
@@ -253,7 +253,7 @@ pub struct AnalyzeReport {
 }
 
 /// A network's positive-realness.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct NetworkVerdict {
     /// Its name.
     pub name: String,
@@ -267,7 +267,7 @@ pub struct NetworkVerdict {
 }
 
 /// A vehicle's analysis.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct VehicleReport {
     /// Its name.
     pub name: String,

@@ -16,7 +16,7 @@ use crate::eval::Stability;
 use crate::{CompiledVehicle, ElementKind, Module, Sources};
 
 /// A check's outcome.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct CheckReport {
     /// Its name.
     pub name: String,
@@ -34,7 +34,7 @@ pub struct CheckReport {
 }
 
 /// An assertion's outcome.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct AssertionReport {
     /// Its line (1-based).
     pub line: usize,

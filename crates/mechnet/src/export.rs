@@ -18,7 +18,7 @@ pub enum Target {
 }
 
 /// `{"schema", "vehicle", "model", "state_space": {...}}`: a vehicle's model as JSON.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct StateSpaceExport {
     /// [`crate::JSON_SCHEMA`].
     pub schema: &'static str,

@@ -345,3 +345,18 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
         Err(diagnostics)
     }
 }
+
+/// The JSON Schema of each `--json` document mechnet writes, by command (`compile`,
+/// `analyze`, `simulate`, `optimize`, `list`, `export`, and `diagnostics` for a failed run),
+/// generated from the types that serialise it; `docs/schema/` holds them.
+pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
+    vec![
+        ("compile", schemars::schema_for!(report::CompileReport)),
+        ("analyze", schemars::schema_for!(AnalyzeReport)),
+        ("simulate", schemars::schema_for!(SimulationReport)),
+        ("optimize", schemars::schema_for!(OptimizeReport)),
+        ("list", schemars::schema_for!(Listing)),
+        ("export", schemars::schema_for!(export::StateSpaceExport)),
+        ("diagnostics", schemars::schema_for!(DiagnosticsReport)),
+    ]
+}

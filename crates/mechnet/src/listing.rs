@@ -6,7 +6,7 @@ use crate::{CompileOptions, Diagnostic};
 
 /// `{"schema", "parameters", "networks", "vehicles", "roads", "studies", "checks"}`, the output of
 /// `mechnet list --json`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Listing {
     /// [`crate::JSON_SCHEMA`].
     pub schema: &'static str,
@@ -25,7 +25,7 @@ pub struct Listing {
 }
 
 /// A parameter: its value and bounds in SI, and the SI unit of its dimension.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ListedParameter {
     /// Its name.
     pub name: String,
@@ -39,7 +39,7 @@ pub struct ListedParameter {
 }
 
 /// A network: how it was written and its element count (named networks expanded).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ListedNetwork {
     /// Its name.
     pub name: String,
@@ -50,7 +50,7 @@ pub struct ListedNetwork {
 }
 
 /// A vehicle and its model.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ListedVehicle {
     /// Its name.
     pub name: String,
@@ -61,7 +61,7 @@ pub struct ListedVehicle {
 }
 
 /// A road or a study, and its kind.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ListedKind {
     /// Its name.
     pub name: String,

@@ -22,7 +22,7 @@ pub struct OptimizeOptions {
 }
 
 /// `{"studies": [...], "errors": [...]}`, the output of `mechnet optimize --json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct OptimizeReport {
     /// [`crate::JSON_SCHEMA`]: the version of this document's form.
     pub schema: &'static str,
@@ -37,7 +37,7 @@ pub struct OptimizeReport {
 }
 
 /// What one study found.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct StudyReport {
     /// The study.
     pub study: String,
@@ -66,7 +66,7 @@ pub struct StudyReport {
 }
 
 /// A design variable.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct VariableReport {
     /// The parameter.
     pub name: String,
@@ -81,7 +81,7 @@ pub struct VariableReport {
 }
 
 /// A measure at the start and at the optimum.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct MeasureReport {
     /// The measure, as written.
     pub measure: String,
@@ -117,7 +117,7 @@ impl MeasureReport {
 }
 
 /// The response-surface method's workings.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct RsmReport {
     /// L27 columns (1-based) given to the variables, in order.
     pub columns: Vec<usize>,
@@ -132,7 +132,7 @@ pub struct RsmReport {
 }
 
 /// A fitted response surface.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct SurfaceReport {
     /// The measure.
     pub measure: String,
@@ -143,7 +143,7 @@ pub struct SurfaceReport {
 }
 
 /// The direct method's workings.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct DirectReport {
     /// Seed of the random starts.
     pub seed: u64,

@@ -144,7 +144,7 @@ impl<'a> Set<'a> {
 
 /// A diagnostic as `--json` reports it: where it points as 1-based lines and columns
 /// (columns count characters), so that programs need not parse text or count bytes.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct LocatedDiagnostic {
     /// `"error"` or `"warning"`.
     pub severity: &'static str,
@@ -215,7 +215,7 @@ impl LocatedDiagnostic {
 }
 
 /// `{"schema": "mechnet/1", "diagnostics": [...]}`: what `--json` prints when a run fails.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, schemars::JsonSchema)]
 pub struct DiagnosticsReport {
     /// [`crate::JSON_SCHEMA`].
     pub schema: &'static str,

@@ -5,7 +5,7 @@ use serde::Serialize;
 use crate::{CompiledNetwork, Module};
 
 /// `{"networks": [...]}`, the output of `mechnet compile --json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct CompileReport {
     /// [`crate::JSON_SCHEMA`]: the version of this document's form.
     pub schema: &'static str,
@@ -14,7 +14,7 @@ pub struct CompileReport {
 }
 
 /// One network's structure and admittance.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct NetworkReport {
     /// Its name.
     pub name: String,
@@ -29,7 +29,7 @@ pub struct NetworkReport {
 }
 
 /// Q(s) = N(s)/D(s).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct AdmittanceReport {
     /// N's coefficients, ascending powers of s, scaled so that D's highest coefficient is 1;
     /// each is the exact lowest-terms coefficient rounded to the nearest f64.

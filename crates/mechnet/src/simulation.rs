@@ -26,7 +26,7 @@ pub struct SimulateOptions {
 }
 
 /// `{"simulations": [...]}`, the output of `mechnet simulate --json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct SimulationReport {
     /// [`crate::JSON_SCHEMA`]: the version of this document's form.
     pub schema: &'static str,
@@ -42,7 +42,7 @@ pub struct SimulationReport {
 }
 
 /// One vehicle over the road.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct VehicleSimulation {
     /// The vehicle.
     pub vehicle: String,
