@@ -5,7 +5,6 @@ use std::path::{Path, PathBuf};
 
 use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program};
 use rayon::prelude::*;
-use serde::Serialize;
 
 /// How deep `mechnet check DIR` looks for `.mnet` files.
 const MAX_DEPTH: usize = 32;
@@ -158,35 +157,19 @@ pub fn text(outcomes: &[FileOutcome]) -> String {
     out
 }
 
-#[derive(Serialize)]
-struct Report<'a> {
-    schema: &'static str,
-    passed: usize,
-    failed: usize,
-    files: Vec<FileReport<'a>>,
-}
-
-#[derive(Serialize)]
-struct FileReport<'a> {
-    path: &'a str,
-    compiled: bool,
-    diagnostics: Vec<LocatedDiagnostic>,
-    checks: &'a [CheckReport],
-}
-
 /// `{"schema": "mechnet/1", "passed", "failed", "files": [...]}`.
 pub fn json(outcomes: &[FileOutcome]) -> String {
     let (passed, failed) = counts(outcomes);
     let files = outcomes
         .iter()
-        .map(|o| FileReport {
-            path: &o.path,
+        .map(|o| mechnet::CheckFileReport {
+            path: o.path.clone(),
             compiled: o.compiled(),
             diagnostics: o.errors.iter().chain(&o.warnings).map(|d| o.located(d)).collect(),
-            checks: &o.checks,
+            checks: o.checks.clone(),
         })
         .collect();
-    let report = Report { schema: mechnet::JSON_SCHEMA, passed, failed, files };
+    let report = mechnet::CheckRunReport { schema: mechnet::JSON_SCHEMA, passed, failed, files };
     serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
 }
 

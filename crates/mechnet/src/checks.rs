@@ -55,6 +55,32 @@ pub struct AssertionReport {
     pub span: Span,
 }
 
+/// `{"schema", "passed", "failed", "files": [...]}`: what `mechnet check --json` prints.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct CheckRunReport {
+    /// [`crate::JSON_SCHEMA`].
+    pub schema: &'static str,
+    /// Checks that passed, over every file.
+    pub passed: usize,
+    /// Checks that failed.
+    pub failed: usize,
+    /// Each file, in the order checked.
+    pub files: Vec<CheckFileReport>,
+}
+
+/// One file of a `mechnet check` run.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct CheckFileReport {
+    /// The file, as given or found.
+    pub path: String,
+    /// Whether it compiled (its checks ran).
+    pub compiled: bool,
+    /// Its errors (when it did not compile) and warnings, located.
+    pub diagnostics: Vec<crate::LocatedDiagnostic>,
+    /// Its checks' outcomes.
+    pub checks: Vec<CheckReport>,
+}
+
 /// Checks the measures of `check` against the vehicles they measure, as a study's are checked
 /// (outputs, inputs, roads, unbounded white-road RMS): errors found before anything runs.
 pub(crate) fn validate(check: &Check, vehicles: &[CompiledVehicle], roads: &[crate::Road]) -> Vec<Diagnostic> {

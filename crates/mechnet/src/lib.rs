@@ -30,7 +30,7 @@ pub use analysis::{
     default_responses,
 };
 pub use build::NetworkSpec;
-pub use checks::{AssertionReport, CheckReport, run_checks};
+pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
 pub use mechnet_algebra as algebra;
 pub use mechnet_eval as eval;
@@ -347,7 +347,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
 }
 
 /// The JSON Schema of each `--json` document mechnet writes, by command (`compile`,
-/// `analyze`, `simulate`, `optimize`, `list`, `export`, and `diagnostics` for a failed run),
+/// `analyze`, `simulate`, `optimize`, `list`, `export`, `check`, and `diagnostics` for a failed run),
 /// generated from the types that serialise it; `docs/schema/` holds them.
 pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
     vec![
@@ -357,6 +357,7 @@ pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
         ("optimize", schemars::schema_for!(OptimizeReport)),
         ("list", schemars::schema_for!(Listing)),
         ("export", schemars::schema_for!(export::StateSpaceExport)),
+        ("check", schemars::schema_for!(CheckRunReport)),
         ("diagnostics", schemars::schema_for!(DiagnosticsReport)),
     ]
 }
