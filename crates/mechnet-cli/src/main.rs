@@ -727,16 +727,14 @@ fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
         write_file("csv", path, csv.as_bytes(), &inputs(&args.file, &program))?;
     }
     if args.json {
-        let mut value = serde_json::to_value(&report).expect("reports serialise");
-        if args.histories {
-            for (sim, json) in report.simulations.iter().zip(value["simulations"].as_array_mut().expect("array")) {
-                for (o, j) in sim.outputs.iter().zip(json["outputs"].as_array_mut().expect("array")) {
-                    j["t"] = serde_json::json!(report.t);
-                    j["y"] = serde_json::json!(o.y);
-                }
-            }
+        // The samples were kept for a plot or CSV; the JSON has them only with --histories:
+        // `t` once, each output's `y`.
+        let mut report = report;
+        if !args.histories {
+            report.t.clear();
+            report.simulations.iter_mut().flat_map(|s| &mut s.outputs).for_each(|o| o.y.clear());
         }
-        return Ok(serde_json::to_string_pretty(&value).expect("json") + "\n");
+        return Ok(serde_json::to_string_pretty(&report).expect("json") + "\n");
     }
     let mut out = String::new();
     let (mut unsettled, mut no_steady) = (false, false);

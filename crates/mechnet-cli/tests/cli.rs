@@ -285,7 +285,7 @@ fn simulate_reports_json_histories_and_csv() {
     for key in ["max", "max_time", "min", "min_time", "peak", "peak_time", "rms", "final"] {
         assert!(zs[key].is_number(), "{key}");
     }
-    assert_eq!(zs["t"].as_array().unwrap().len(), 1001);
+    assert_eq!(v["t"].as_array().unwrap().len(), 1001);
     assert_eq!(zs["y"].as_array().unwrap().len(), 1001);
     let csv = Path::new(env!("CARGO_TARGET_TMPDIR")).join("hump.csv");
     stdout(&[
@@ -490,7 +490,7 @@ fn durations_and_values_keep_their_decimals() {
         "--histories",
     ]))
     .unwrap();
-    let t = v["simulations"][0]["outputs"][0]["t"].as_array().unwrap();
+    let t = v["t"].as_array().unwrap();
     assert_eq!((t.len(), &t[5000]), (5001, &serde_json::json!(2.5)), "2.5 s at 0.5 ms");
     let out = stdout(&["compile", "networks/fsae.mnet", "--network", "parallel", "--set", "b=23.5"]);
     assert!(out.contains("= (23.5*s^2 + 1200*s + 24000) / s"), "{out}");

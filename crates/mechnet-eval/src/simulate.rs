@@ -53,8 +53,9 @@ pub struct OutputHistory {
     /// Its summary.
     #[serde(flatten)]
     pub summary: Summary,
-    /// Samples, at the simulation's times (empty unless histories were asked for).
-    #[serde(skip)]
+    /// Samples, at the simulation's times (empty, and absent from JSON, unless histories
+    /// were asked for).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub y: Vec<f64>,
 }
 

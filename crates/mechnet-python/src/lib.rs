@@ -210,14 +210,7 @@ impl Module {
         };
         let module = &self.module;
         let report = py.detach(|| mechnet::simulate(module, &options)).map_err(bad_request)?;
-        let mut value = serde_json::to_value(&report).expect("reports serialise");
-        for (sim, json) in report.simulations.iter().zip(value["simulations"].as_array_mut().expect("array")) {
-            for (o, j) in sim.outputs.iter().zip(json["outputs"].as_array_mut().expect("array")) {
-                j["y"] = serde_json::json!(o.y);
-            }
-        }
-        value["t"] = serde_json::json!(report.t);
-        Ok(value.to_string())
+        Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
     /// The file's checks as `mechnet check --json` reports them (one file's `checks`).

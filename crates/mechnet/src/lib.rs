@@ -350,14 +350,18 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
 /// `analyze`, `simulate`, `optimize`, `list`, `export`, `check`, and `diagnostics` for a failed run),
 /// generated from the types that serialise it; `docs/schema/` holds them.
 pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
+    // The schemas of what mechnet writes (a field it leaves out when empty is not required).
+    fn of<T: schemars::JsonSchema>() -> schemars::Schema {
+        schemars::generate::SchemaSettings::default().for_serialize().into_generator().into_root_schema_for::<T>()
+    }
     vec![
-        ("compile", schemars::schema_for!(report::CompileReport)),
-        ("analyze", schemars::schema_for!(AnalyzeReport)),
-        ("simulate", schemars::schema_for!(SimulationReport)),
-        ("optimize", schemars::schema_for!(OptimizeReport)),
-        ("list", schemars::schema_for!(Listing)),
-        ("export", schemars::schema_for!(export::StateSpaceExport)),
-        ("check", schemars::schema_for!(CheckRunReport)),
-        ("diagnostics", schemars::schema_for!(DiagnosticsReport)),
+        ("compile", of::<report::CompileReport>()),
+        ("analyze", of::<AnalyzeReport>()),
+        ("simulate", of::<SimulationReport>()),
+        ("optimize", of::<OptimizeReport>()),
+        ("list", of::<Listing>()),
+        ("export", of::<export::StateSpaceExport>()),
+        ("check", of::<CheckRunReport>()),
+        ("diagnostics", of::<DiagnosticsReport>()),
     ]
 }

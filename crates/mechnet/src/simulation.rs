@@ -32,8 +32,9 @@ pub struct SimulationReport {
     pub schema: &'static str,
     /// One per vehicle.
     pub simulations: Vec<VehicleSimulation>,
-    /// Sample times, s (shared by every simulation; empty unless histories were asked for).
-    #[serde(skip)]
+    /// Sample times, s, shared by every simulation and output (empty, and absent from JSON,
+    /// unless histories were asked for).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub t: Vec<f64>,
     /// Warnings: a step too long for a vehicle's fastest mode (the samples are exact, but
     /// peaks between them are missed). Printed, not in the JSON.
