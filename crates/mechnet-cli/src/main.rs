@@ -910,13 +910,7 @@ fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     })?;
     warn(&report.warnings, &program.sources)?;
     let out = if args.json {
-        // The studies that could not run, located by line and column as every JSON error is.
-        let mut value = serde_json::to_value(&report).expect("reports serialise");
-        if !report.errors.is_empty() {
-            let located = mechnet::DiagnosticsReport::in_sources(&report.errors, &program.sources);
-            value["errors"] = serde_json::to_value(located.diagnostics).expect("diagnostics serialise");
-        }
-        serde_json::to_string_pretty(&value).expect("reports serialise") + "\n"
+        serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"
     } else {
         optimize_text(&report)
     };

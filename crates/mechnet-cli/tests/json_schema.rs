@@ -176,6 +176,19 @@ fn every_bundled_output_matches_its_documented_schema() {
             ),
         ),
         ("optimize", output(&["optimize", "networks/paper/quarter.mnet", "--json"], None)),
+        // A study that cannot run (J1 of a car without damping): its error, located.
+        (
+            "optimize",
+            output(
+                &["optimize", "-", "--json"],
+                Some(
+                    "param kl = 24 kN/m in 20 kN/m .. 28 kN/m\nnetwork bare = spring(kl)\n\
+                     vehicle undamped = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n  \
+                     tyre_stiffness = 150 kN/m\n  strut = bare\n}\n\
+                     optimize bad {\n  vehicle = undamped\n  vary = kl\n  minimize = J1\n}\n",
+                ),
+            ),
+        ),
         ("list", output(&["list", "networks/fsae.mnet", "--json"], None)),
         ("export", output(&["export", "networks/fsae.mnet", "--vehicle", "series_quarter", "--to", "json"], None)),
         (

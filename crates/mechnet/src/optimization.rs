@@ -29,8 +29,11 @@ pub struct OptimizeReport {
     /// One per study that ran.
     pub studies: Vec<StudyReport>,
     /// Why each study that could not run failed, located at the study; the others still ran.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(skip)]
     pub errors: Vec<Diagnostic>,
+    /// The same errors located by file, line and column, as every JSON error is.
+    #[serde(rename = "errors", skip_serializing_if = "Vec::is_empty")]
+    pub located_errors: Vec<crate::LocatedDiagnostic>,
     /// The file's warnings ([`crate::Module::warnings`]); printed, not in the JSON.
     #[serde(skip)]
     pub warnings: Vec<Diagnostic>,
@@ -477,7 +480,14 @@ pub fn optimize_program(
             Err(d) => errors.push(d),
         }
     }
-    Ok(OptimizeReport { schema: crate::JSON_SCHEMA, studies, errors, warnings: module.warnings.clone() })
+    let located_errors = errors.iter().map(|d| crate::LocatedDiagnostic::in_sources(d, &program.sources)).collect();
+    Ok(OptimizeReport {
+        schema: crate::JSON_SCHEMA,
+        studies,
+        errors,
+        located_errors,
+        warnings: module.warnings.clone(),
+    })
 }
 
 /// Why optimisation could not run.
