@@ -874,6 +874,16 @@ impl NetworkProperty {
         })
     }
 
+    /// Its keyword (`count` for every kind it counts).
+    pub fn keyword(self) -> &'static str {
+        match self {
+            NetworkProperty::Elements => "elements",
+            NetworkProperty::Count(_) => "count",
+            NetworkProperty::StaticStiffness => "static_stiffness",
+            NetworkProperty::Inertance => "inertance",
+        }
+    }
+
     /// Whether `keyword` names a network property.
     pub fn is_keyword(keyword: &str) -> bool {
         Self::KEYWORDS.contains(&keyword)
@@ -916,6 +926,16 @@ impl ModalProperty {
             "states" => ModalProperty::States,
             _ => return None,
         })
+    }
+
+    /// Its keyword.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            ModalProperty::LeastDamping => "least_damping",
+            ModalProperty::NaturalFrequency => "natural_frequency",
+            ModalProperty::StabilityMargin => "stability_margin",
+            ModalProperty::States => "states",
+        }
     }
 
     /// The unit its value is printed in.

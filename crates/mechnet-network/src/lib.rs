@@ -66,6 +66,17 @@ mod tests {
     use super::*;
 
     #[test]
+    fn check_property_keywords_name_their_properties() {
+        for k in NetworkProperty::KEYWORDS {
+            let kind = (k == "count").then_some(ElementKind::Spring);
+            assert_eq!(NetworkProperty::from_keyword(k, kind).map(NetworkProperty::keyword), Some(k));
+        }
+        for k in ModalProperty::KEYWORDS {
+            assert_eq!(ModalProperty::from_keyword(k).map(ModalProperty::keyword), Some(k));
+        }
+    }
+
+    #[test]
     fn rationals_display_exactly_when_they_can() {
         let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
         assert_eq!(display_rational(&q(24000, 1)), "24000");

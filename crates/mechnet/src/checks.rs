@@ -248,21 +248,13 @@ fn side_text(o: &Operand) -> String {
         },
         OperandValue::Measure(CheckMeasure::Network { network, property }) => match property {
             NetworkProperty::Count(k) => format!("count({network}, {})", k.keyword()),
-            p => format!("{}({network})", network_keyword(*p)),
+            p => format!("{}({network})", p.keyword()),
         },
         OperandValue::Measure(CheckMeasure::Modal { vehicle, property }) => {
-            format!("{}({vehicle})", modal_keyword(*property))
+            format!("{}({vehicle})", property.keyword())
         }
     };
     if o.factor == 1.0 { base } else { format!("{} * {base}", o.factor) }
-}
-
-fn network_keyword(p: NetworkProperty) -> &'static str {
-    NetworkProperty::KEYWORDS.into_iter().find(|k| NetworkProperty::from_keyword(k, None) == Some(p)).unwrap_or("count")
-}
-
-fn modal_keyword(p: ModalProperty) -> &'static str {
-    ModalProperty::KEYWORDS.into_iter().find(|k| ModalProperty::from_keyword(k) == Some(p)).expect("every property")
 }
 
 /// A side's value, SI: its factor times its measure (each measure evaluated once per run).
