@@ -16,8 +16,8 @@ use num_traits::Signed;
 use petgraph::graph::{NodeIndex, UnGraph};
 
 use crate::ir::{
-    BumpShape, Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm, Road, RoadProfile, Study,
-    Vehicle, VehicleModel,
+    BumpShape, Element, ElementKind, ElementValue, FieldSource, Form, Network, Node, Parameter, PolyTerm, Road,
+    RoadProfile, Study, Vehicle, VehicleModel,
 };
 use crate::models::{Field, FieldKind, StrutPosition};
 use crate::suggest::suggest;
@@ -1389,7 +1389,16 @@ impl Lowerer<'_> {
         let mut quantities: HashMap<&str, BigRational> = HashMap::new();
         let mut struts: HashMap<&str, String> = HashMap::new();
         let mut seen: HashMap<&str, Span> = HashMap::new();
-        let mut roll_rates: Vec<(&str, &str, BigRational)> = Vec::new();
+        let mut roll_rates: Vec<(&str, &str, BigRational, Option<usize>)> = Vec::new();
+        let mut sources: std::collections::BTreeMap<&'static str, FieldSource> = std::collections::BTreeMap::new();
+        // The parameter a field's value names, if it names one.
+        let parameter_of = |this: &Self, f: &ast::Field| match &f.value {
+            Value::Name(id) => match this.names.get(id.name.as_str()) {
+                Some((Entry::Param(i), _)) => Some(*i),
+                _ => None,
+            },
+            Value::Literal(_) => None,
+        };
         let mut devices = std::collections::BTreeMap::new();
         for f in &v.fields {
             let key = f.key.name.as_str();
@@ -1476,7 +1485,7 @@ impl Lowerer<'_> {
                 {
                     match self.field_quantity(f, ROLL_STIFFNESS, true) {
                         Some(x) => {
-                            roll_rates.push((name, roll_track.expect("checked"), x));
+                            roll_rates.push((name, roll_track.expect("checked"), x, parameter_of(self, f)));
                         }
                         None => ok = false,
                     }
@@ -1484,6 +1493,9 @@ impl Lowerer<'_> {
                 // A field whose default is 0 (tyre damping) may be 0; the others must be positive.
                 FieldKind::Quantity(need) => match self.field_quantity(f, need, default == Some("0")) {
                     Some(x) => {
+                        if let Some(i) = parameter_of(self, f) {
+                            sources.insert(name, FieldSource::Parameter(i));
+                        }
                         quantities.insert(name, x);
                     }
                     None => ok = false,
@@ -1491,10 +1503,11 @@ impl Lowerer<'_> {
             }
         }
         // Roll stiffnesses to rates at the wheels, K = 2·K_φ / t².
-        for (name, track, k_roll) in roll_rates {
+        for (name, track, k_roll, parameter) in roll_rates {
             if let Some(t) = quantities.get(track).filter(|t| **t != BigRational::default()) {
-                let k = k_roll * BigRational::from_integer(2.into()) / (t * t);
+                let k = &k_roll * BigRational::from_integer(2.into()) / (t * t);
                 quantities.insert(name, k);
+                sources.insert(name, FieldSource::RollStiffness { parameter, stiffness: k_roll, track });
             }
         }
         // A field that sets several strut positions (`strut`), and one of those positions
@@ -1532,8 +1545,9 @@ impl Lowerer<'_> {
                 continue;
             }
             // Not given: its fallback's value, else its default, else it is missing.
-            if let Some(value) = fallback.and_then(|f| quantities.get(f)).cloned() {
+            if let Some((from, value)) = fallback.and_then(|f| Some((f, quantities.get(f)?.clone()))) {
                 quantities.insert(name, value);
+                sources.insert(name, FieldSource::Field(from));
                 continue;
             }
             match (kind, default) {
@@ -1598,7 +1612,15 @@ impl Lowerer<'_> {
             .filter(|f| matches!(f.kind, FieldKind::Quantity(_)))
             .filter_map(|f| Some((f.name, quantities.remove(f.name)?)))
             .collect();
-        Some(Vehicle { name: v.name.name.clone(), model, span: v.span, quantities, struts: positions, devices })
+        Some(Vehicle {
+            name: v.name.name.clone(),
+            model,
+            span: v.span,
+            quantities,
+            struts: positions,
+            devices,
+            sources,
+        })
     }
 
     /// The dimension a field's value is written in, if it says (a unit, or a parameter's).

@@ -24,6 +24,7 @@ mod render;
 pub mod report;
 mod simulation;
 mod sources;
+mod values;
 
 pub use analysis::{
     AnalyzeOptions, AnalyzeReport, FrequencyGrid, NetworkVerdict, StateSpaceReport, VehicleReport, analyze,
@@ -49,6 +50,7 @@ pub use optimization::{
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
 pub use sources::{MAX_FILES, Program, SourceFile, Sources};
+pub use values::ValueError;
 
 /// The version of the JSON documents mechnet writes, their `"schema"` field.
 pub const JSON_SCHEMA: &str = "mechnet/1";
@@ -146,6 +148,8 @@ pub struct Module {
     /// Warnings (`implausible` values), in source order: the module compiled, but these
     /// are probably mistakes.
     pub warnings: Vec<Diagnostic>,
+    /// What [`Module::with_values`] needs beyond the above.
+    pub(crate) context: std::sync::Arc<values::Context>,
 }
 
 impl Module {
@@ -213,19 +217,22 @@ pub(crate) fn not_declared<'a>(
 
 /// Reduces the networks `wanted` picks and every network they name, each once and named
 /// networks first (an iterative post-order walk, so a chain of any length costs no stack);
-/// a network that names one that failed is left out, its failure reported once.
+/// a network that names one that failed is left out, its failure reported once. Returns the
+/// reductions, the indices of the networks reduced in the order they were (each after the
+/// networks it names), and the failures.
 pub(crate) fn reduce_networks(
     networks: &[Network],
     parameters: &[Parameter],
     options: ReduceOptions,
     wanted: &dyn Fn(&Network) -> bool,
-) -> (std::collections::HashMap<String, Reduction>, Vec<Diagnostic>) {
+) -> (std::collections::HashMap<String, Reduction>, Vec<usize>, Vec<Diagnostic>) {
     let index: std::collections::HashMap<&str, usize> =
         networks.iter().enumerate().map(|(i, n)| (n.name.as_str(), i)).collect();
     let mut done: std::collections::HashMap<String, Reduction> = std::collections::HashMap::new();
     let mut visited = vec![false; networks.len()];
     let mut failed = vec![false; networks.len()];
     let mut diagnostics = Vec::new();
+    let mut order = Vec::new();
     for root in (0..networks.len()).filter(|&i| wanted(&networks[i])) {
         let mut stack = vec![(root, false)];
         while let Some((i, children_done)) = stack.pop() {
@@ -238,6 +245,7 @@ pub(crate) fn reduce_networks(
                 match mechnet_network::reduce(&networks[i], parameters, options, &|name| done.get(name)) {
                     Ok(r) => {
                         done.insert(networks[i].name.clone(), r);
+                        order.push(i);
                     }
                     Err(d) => {
                         failed[i] = true;
@@ -257,7 +265,7 @@ pub(crate) fn reduce_networks(
             }
         }
     }
-    (done, diagnostics)
+    (done, order, diagnostics)
 }
 
 /// The program lowered, with every diagnostic of reading, parsing and lowering (an empty file
@@ -295,13 +303,16 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     let wanted = |n: &Network| {
         options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
     };
-    let (mut reduced, failed) = reduce_networks(&lowered.networks, &lowered.parameters, reduce_options, &wanted);
+    let (mut reduced, order, failed) = reduce_networks(&lowered.networks, &lowered.parameters, reduce_options, &wanted);
     diagnostics.extend(failed);
-    for network in lowered.networks.into_iter().filter(wanted) {
+    for network in lowered.networks.iter().filter(|n| wanted(n)) {
         if let Some(reduction) = reduced.remove(&network.name) {
-            networks.push(CompiledNetwork { network, reduction });
+            networks.push(CompiledNetwork { network: network.clone(), reduction });
         }
     }
+    // What re-evaluation at new values needs: the networks named by those kept, the roads'
+    // declarations.
+    let context = values::Context::new(program, options, lowered.networks, order, reduced);
     let mut vehicles = Vec::new();
     for vehicle in &lowered.vehicles {
         let strut = |name: &str| networks.iter().find(|n: &&CompiledNetwork| n.network.name == name);
@@ -337,6 +348,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             studies: lowered.studies,
             checks: lowered.checks,
             warnings: diagnostics,
+            context: std::sync::Arc::new(context),
         })
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));

@@ -5,12 +5,12 @@ use std::time::Instant;
 
 use mechnet_network::{Measure, MeasureKind, Method, Statistic, Study};
 use mechnet_optimize::{DirectOptions, Point, Problem, Start};
-use mechnet_syntax::{Code, Diagnostic, ast};
+use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
 use crate::analysis::white_rms;
 use crate::simulation::{RoadFeeds, breaks};
-use crate::{CompileOptions, CompiledVehicle, Module, Override, ReduceOptions};
+use crate::{CompileOptions, CompiledVehicle, Module};
 
 /// Which studies to run, and how.
 #[derive(Clone, Debug, Default)]
@@ -346,100 +346,26 @@ fn band_peak(v: &CompiledVehicle, u: usize, y: usize, from: f64, to: f64) -> f64
     mechnet_eval::peak_gain(&v.model, u, y, from, to).magnitude
 }
 
-/// Regenerates the study's vehicle at parameter values: the file lowered again with the
-/// values as overrides (only its parameters, networks and this vehicle, and its roads when a
-/// road uses a varied parameter), its struts reduced and the model built.
+/// The study's measures at parameter values: the module re-evaluated there for the study's
+/// vehicle ([`Module::with_values`]: nothing parsed or lowered again).
 struct Model<'a> {
-    tree: ast::File,
-    files: &'a crate::Files,
-    options: &'a CompileOptions,
     study: &'a Study,
     names: Vec<String>,
-    /// The module's roads, when no road depends on a varied parameter.
     module: &'a Module,
-    roads_vary: bool,
 }
 
 impl<'a> Model<'a> {
-    fn new(
-        full: &ast::File,
-        files: &'a crate::Files,
-        options: &'a CompileOptions,
-        study: &'a Study,
-        module: &'a Module,
-    ) -> Model<'a> {
+    fn new(study: &'a Study, module: &'a Module) -> Model<'a> {
         let names: Vec<String> = study.vary.iter().map(|v| module.parameters[v.parameter].name.clone()).collect();
-        let uses_varied =
-            |r: &ast::Road| r.args.iter().any(|(_, v)| matches!(v, ast::Value::Name(id) if names.contains(&id.name)));
-        let roads_vary = full.items.iter().any(|i| matches!(i, ast::Item::Road(r) if uses_varied(r)));
-        // The study's vehicle and the vehicles it derives from.
-        let mut chain = vec![study.vehicle.clone()];
-        while let Some(ast::Item::Vehicle(v)) =
-            full.items.iter().find(|i| matches!(i, ast::Item::Vehicle(v) if v.name.name == *chain.last().expect("one")))
-            && !chain.contains(&v.model.name)
-        {
-            chain.push(v.model.name.clone());
-        }
-        let items = full
-            .items
-            .iter()
-            .filter(|i| match i {
-                ast::Item::Param(_) | ast::Item::Network(_) => true,
-                ast::Item::Vehicle(v) => chain.contains(&v.name.name),
-                ast::Item::Road(_) => roads_vary,
-                ast::Item::Optimize(_) | ast::Item::Check(_) => false,
-            })
-            .cloned()
-            .map(|mut item| {
-                // The optimiser keeps each point within the study's box; a value that f64 puts
-                // an ulp past a bound that is not a terminating decimal must not be refused.
-                if let ast::Item::Param(p) = &mut item
-                    && names.contains(&p.name.name)
-                {
-                    p.bounds = None;
-                }
-                item
-            })
-            .collect();
-        let tree = ast::File { items, broken: full.broken.clone(), imports: Vec::new() };
-        Model { tree, files, options, study, names, module, roads_vary }
+        Model { study, names, module }
     }
 
     /// The measures at `x` (SI values of the varied parameters).
     fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, String> {
-        let mut overrides = self.options.overrides.clone();
-        overrides.extend(self.names.iter().zip(x).map(|(n, v)| Override { name: n.clone(), value: format!("{v}") }));
-        let (lowered, diagnostics) = mechnet_network::lower(&self.tree, &overrides, self.files);
-        if let Some(d) = diagnostics.iter().find(|d| d.is_error()) {
-            return Err(d.message.clone());
-        }
-        let vehicle = lowered.vehicles.iter().find(|v| v.name == self.study.vehicle).ok_or("the vehicle is gone")?;
-        let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
-        let networks = vehicle.networks();
-        let struts = |n: &crate::Network| networks.contains(&n.name.as_str());
-        let (reduced, failed) = crate::reduce_networks(&lowered.networks, &lowered.parameters, options, &struts);
-        if let Some(d) = failed.first() {
-            return Err(d.message.clone());
-        }
-        let reduce = |name: &str| -> Result<crate::algebra::RationalFn, String> {
-            Ok(reduced.get(name).ok_or("the strut is gone")?.admittance.exact.clone())
-        };
-        let struts: Vec<(String, crate::algebra::RationalFn)> =
-            networks.iter().map(|&n| Ok((n.to_owned(), reduce(n)?))).collect::<Result<_, String>>()?;
-        let q = |name: &str| struts.iter().find(|(n, _)| n == name).expect("reduced").1.clone();
-        let model = mechnet_vehicle::build(vehicle, &q).map_err(|e| e.to_string())?;
-        let compiled = CompiledVehicle {
-            vehicle: vehicle.clone(),
-            model,
-            struts: struts.clone(),
-            certificate: std::sync::OnceLock::new(),
-        };
-        if self.roads_vary {
-            let module = Module { roads: lowered.roads.clone(), ..self.module.clone() };
-            measure(self.study, &module, &compiled)
-        } else {
-            measure(self.study, self.module, &compiled)
-        }
+        let values: Vec<(&str, f64)> = self.names.iter().map(String::as_str).zip(x.iter().copied()).collect();
+        let module = self.module.at_values(&values, Some(&self.study.vehicle)).map_err(|e| e.to_string())?;
+        let vehicle = module.vehicle(&self.study.vehicle).ok_or("the vehicle is gone")?;
+        measure(self.study, &module, vehicle)
     }
 }
 
@@ -475,7 +401,7 @@ pub fn optimize_program(
     }
     let (mut studies, mut errors) = (Vec::new(), Vec::new());
     for study in module.studies.iter().filter(|s| request.studies.is_empty() || request.studies.contains(&s.name)) {
-        match run(program, options, &module, study, request.method.unwrap_or(study.method)) {
+        match run(&module, study, request.method.unwrap_or(study.method)) {
             Ok(report) => studies.push(report),
             Err(d) => errors.push(d),
         }
@@ -528,13 +454,7 @@ fn bound_without_model(study: &Study, model: &Model, problem: &Problem, start: &
 }
 
 /// Runs one study; a failure is located at the study.
-fn run(
-    program: &crate::Program,
-    options: &CompileOptions,
-    module: &Module,
-    study: &Study,
-    method: Method,
-) -> Result<StudyReport, Diagnostic> {
+fn run(module: &Module, study: &Study, method: Method) -> Result<StudyReport, Diagnostic> {
     let clock = Instant::now();
     let fail = |e: String| {
         Diagnostic::new(Code::BadValue, format!("study `{}`: {e}", study.name), study.span, "this study").with_help(
@@ -557,7 +477,7 @@ fn run(
         .with_help("vary fewer parameters, or use `--method direct`"));
     }
     let to_f64 = crate::algebra::display::f64_from_rational;
-    let model = Model::new(&program.tree, &program.tables, options, study, module);
+    let model = Model::new(study, module);
     let problem = Problem {
         lower: study.vary.iter().map(|v| to_f64(&v.lower)).collect(),
         upper: study.vary.iter().map(|v| to_f64(&v.upper)).collect(),
