@@ -2,7 +2,8 @@
 //! `cargo bench -p mechnet-tests --bench reduce`. Results and targets are in
 //! docs/benchmarks.md. `cargo test` runs each benchmark once, so they cannot rot.
 
-use mechnet::{CompileOptions, Network, Parameter, ReduceOptions};
+use mechnet::stages::network::ReduceOptions;
+use mechnet::{CompileOptions, Network, Parameter};
 
 fn main() {
     divan::main();
@@ -70,8 +71,8 @@ fn grid_exact_only(bencher: divan::Bencher, (n, mixed): (usize, bool)) {
 }
 
 fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
-    let parsed = mechnet::parse(src);
-    let (l, d) = mechnet::lower(&parsed.tree, &[], &fsae_options().files);
+    let parsed = mechnet::stages::syntax::parse(src);
+    let (l, d) = mechnet::stages::network::lower(&parsed.tree, &[], &fsae_options().files);
     assert!(d.is_empty());
     let net = l.networks.into_iter().find(|n| n.name == name).unwrap();
     (net, l.parameters)
@@ -80,22 +81,27 @@ fn lowered(src: &str, name: &str) -> (Network, Vec<Parameter>) {
 #[divan::bench]
 fn sp12_symbolic_and_exact(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default(), &|_| None).unwrap());
+    bencher.bench(|| mechnet::stages::network::reduce(&net, &params, ReduceOptions::default(), &|_| None).unwrap());
 }
 
 #[divan::bench]
 fn sp12_exact_only(bencher: divan::Bencher) {
     let (net, params) = lowered(SP12, "sp12");
     bencher.bench(|| {
-        mechnet::reduce(&net, &params, ReduceOptions { symbolic: false, ..ReduceOptions::default() }, &|_| None)
-            .unwrap()
+        mechnet::stages::network::reduce(
+            &net,
+            &params,
+            ReduceOptions { symbolic: false, ..ReduceOptions::default() },
+            &|_| None,
+        )
+        .unwrap()
     });
 }
 
 #[divan::bench]
 fn bridge5_symbolic_and_exact(bencher: divan::Bencher) {
     let (net, params) = lowered(FSAE, "bridge");
-    bencher.bench(|| mechnet::reduce(&net, &params, ReduceOptions::default(), &|_| None).unwrap());
+    bencher.bench(|| mechnet::stages::network::reduce(&net, &params, ReduceOptions::default(), &|_| None).unwrap());
 }
 
 #[divan::bench]
@@ -126,7 +132,7 @@ fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
 fn ladder_positive_real(bencher: divan::Bencher, n: usize) {
     let m = ladder_compiled(n, true);
     let q = m.network("ladder").unwrap().reduction.admittance.exact.clone();
-    bencher.bench(|| mechnet::eval::positive_real(&q));
+    bencher.bench(|| mechnet::stages::eval::positive_real(&q));
 }
 
 const QUARTER: &str = "param kt = 70000 N/m\nnetwork parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(20 kg)\n\
@@ -141,14 +147,15 @@ fn vehicle_end_to_end(bencher: divan::Bencher, name: &str, input: &str, output: 
     let grid = mechnet::FrequencyGrid::default().0;
     bencher.bench(|| {
         let ss = mechnet_vehicle_build(&v, &q);
-        let p = mechnet::eval::poles(&ss).unwrap();
-        let r = mechnet::eval::frequency_response(&ss, ss.input(input).unwrap(), ss.output(output).unwrap(), &grid);
+        let p = mechnet::stages::eval::poles(&ss).unwrap();
+        let r =
+            mechnet::stages::eval::frequency_response(&ss, ss.input(input).unwrap(), ss.output(output).unwrap(), &grid);
         (p, r)
     });
 }
 
-fn mechnet_vehicle_build(v: &mechnet::Vehicle, q: &mechnet::algebra::RationalFn) -> mechnet::StateSpace {
-    mechnet::build_vehicle(v, &|_: &str| q.clone()).unwrap()
+fn mechnet_vehicle_build(v: &mechnet::Vehicle, q: &mechnet::stages::algebra::RationalFn) -> mechnet::StateSpace {
+    mechnet::stages::vehicle::build(v, &|_: &str| q.clone()).unwrap()
 }
 
 /// Codegen, poles and a 200-point response of the quarter car.
@@ -168,7 +175,7 @@ fn half_car_end_to_end(bencher: divan::Bencher) {
 fn quarter_car_exact_stability(bencher: divan::Bencher) {
     let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
     let v = m.vehicle("q").unwrap().clone();
-    bencher.bench(|| mechnet::eval::stability(&v.exact_state_matrix()));
+    bencher.bench(|| mechnet::stages::eval::stability(&v.exact_state_matrix()));
 }
 
 /// The parts of the end-to-end figures: `q` is the quarter car, `h` the half car.
@@ -176,7 +183,7 @@ fn quarter_car_exact_stability(bencher: divan::Bencher) {
 mod vehicle_parts {
     use super::*;
 
-    fn setup(name: &str) -> (mechnet::Vehicle, mechnet::algebra::RationalFn, mechnet::StateSpace) {
+    fn setup(name: &str) -> (mechnet::Vehicle, mechnet::stages::algebra::RationalFn, mechnet::StateSpace) {
         let m = mechnet::compile(QUARTER, &CompileOptions::default()).unwrap();
         let v = m.vehicle(name).unwrap();
         (v.vehicle.clone(), v.struts[0].1.clone(), v.model.clone())
@@ -191,7 +198,7 @@ mod vehicle_parts {
     #[divan::bench(args = ["q", "h"])]
     fn poles(bencher: divan::Bencher, name: &str) {
         let (_, _, ss) = setup(name);
-        bencher.bench(|| mechnet::eval::poles(&ss));
+        bencher.bench(|| mechnet::stages::eval::poles(&ss));
     }
 
     /// zr → zs_acc for the quarter car, zr_right → roll for the half car.
@@ -200,7 +207,7 @@ mod vehicle_parts {
         let (_, _, ss) = setup(name);
         let grid = mechnet::FrequencyGrid::default().0;
         let (u, y) = if name == "q" { (0, 1) } else { (1, 2) };
-        bencher.bench(|| mechnet::eval::frequency_response(&ss, u, y, &grid));
+        bencher.bench(|| mechnet::stages::eval::frequency_response(&ss, u, y, &grid));
     }
 }
 
@@ -227,7 +234,8 @@ fn quarter_car_j1_index(bencher: divan::Bencher) {
     let ss = m.vehicle("q").unwrap().model.clone();
     let y = ss.output("zs_acc").unwrap();
     bencher.bench(|| {
-        mechnet::eval::white_road_rms(&ss, y, &[vec![mechnet::eval::Wheel::undelayed(0)]], 5e-7, 25.0).unwrap()
+        mechnet::stages::eval::white_road_rms(&ss, y, &[vec![mechnet::stages::eval::Wheel::undelayed(0)]], 5e-7, 25.0)
+            .unwrap()
     });
 }
 
@@ -265,9 +273,10 @@ mod full_car {
         let grid = mechnet::FrequencyGrid::default().0;
         bencher.bench(|| {
             let ss =
-                mechnet::build_vehicle(&vehicle, &|n: &str| q.iter().find(|(k, _)| k == n).unwrap().1.clone()).unwrap();
-            let p = mechnet::eval::poles(&ss).unwrap();
-            (p, mechnet::eval::frequency_response(&ss, 0, 0, &grid))
+                mechnet::stages::vehicle::build(&vehicle, &|n: &str| q.iter().find(|(k, _)| k == n).unwrap().1.clone())
+                    .unwrap();
+            let p = mechnet::stages::eval::poles(&ss).unwrap();
+            (p, mechnet::stages::eval::frequency_response(&ss, 0, 0, &grid))
         });
     }
 
@@ -290,7 +299,7 @@ mod full_car {
     /// a 196 × 196 Lyapunov factorisation, three gramians per side and e^(Aτ).
     #[divan::bench]
     fn j1_wheelbase_delay(bencher: divan::Bencher) {
-        use mechnet::eval::Wheel;
+        use mechnet::stages::eval::Wheel;
         let m = module();
         let ss = m.vehicle("fsae_inerter").unwrap().model.clone();
         let (y, i) = (ss.output("z_acc").unwrap(), |n: &str| ss.input(n).unwrap());
@@ -299,7 +308,7 @@ mod full_car {
             vec![Wheel::undelayed(i("zr_fl")), Wheel { input: i("zr_rl"), delay: tau }],
             vec![Wheel::undelayed(i("zr_fr")), Wheel { input: i("zr_rr"), delay: tau }],
         ];
-        bencher.bench(|| mechnet::eval::white_road_rms(&ss, y, &sides, 5e-7, 20.0).unwrap());
+        bencher.bench(|| mechnet::stages::eval::white_road_rms(&ss, y, &sides, 5e-7, 20.0).unwrap());
     }
 
     /// The exact stability verdict (characteristic polynomial of the exact state matrix).
@@ -307,6 +316,6 @@ mod full_car {
     fn exact_stability(bencher: divan::Bencher) {
         let m = module();
         let v = m.vehicle("fsae_inerter").unwrap();
-        bencher.bench(|| mechnet::eval::stability(&v.exact_state_matrix()));
+        bencher.bench(|| mechnet::stages::eval::stability(&v.exact_state_matrix()));
     }
 }

@@ -69,7 +69,7 @@ fn check_measures_equal_the_commands_own_numbers() {
     let v = m.vehicle("s5_q").unwrap();
     let ss = &v.model;
     let grid: Vec<f64> = (0..=4000).map(|i| 1.0 + 3.0 * i as f64 / 4000.0).collect();
-    let r = mechnet::eval::frequency_response(ss, ss.input("zr").unwrap(), ss.output("zs_acc").unwrap(), &grid);
+    let r = mechnet::stages::eval::frequency_response(ss, ss.input("zr").unwrap(), ss.output("zs_acc").unwrap(), &grid);
     let top = r.magnitude.iter().copied().fold(0.0, f64::max);
     assert!(lhs[4] >= top * (1.0 - 1e-12) && lhs[4] <= top * (1.0 + 1e-4), "band peak {} vs grid {top}", lhs[4]);
     // The network's: k = 30 kN/m at rest; the inerter is behind a damper, so none at high
@@ -96,7 +96,7 @@ fn a_measure_on_both_sides_is_one_number_and_verdicts_are_the_exact_ones() {
     let (m, program) = module_and_sources(src);
     let r = &run_checks(&m, &program.sources)[0];
     assert!(!r.passed);
-    let verdict = mechnet::eval::positive_real(&m.network("bad").unwrap().reduction.admittance.exact);
+    let verdict = mechnet::stages::eval::positive_real(&m.network("bad").unwrap().reduction.admittance.exact);
     assert!(!verdict.positive_real);
     assert!(!r.assertions[0].passed && r.assertions[0].message.contains(&verdict.describe()), "{:?}", r.assertions[0]);
     // Both sides of the second line are one measure: the same number, scaled.

@@ -201,7 +201,7 @@ fn a_resonance_between_grid_points_is_reported_at_its_peak() {
     let m = compile(src);
     let ss = &m.vehicle("q").unwrap().model;
     let fine: Vec<f64> = (0..=20_000).map(|i| 12.9 + 0.2 * i as f64 / 20_000.0).collect();
-    let scan = mechnet::eval::frequency_response(ss, 0, ss.output("zs_acc").unwrap(), &fine);
+    let scan = mechnet::stages::eval::frequency_response(ss, 0, ss.output("zs_acc").unwrap(), &fine);
     let best = scan.magnitude.iter().copied().fold(0.0, f64::max);
     assert!(peak.magnitude >= best * (1.0 - 1e-9), "{} < {best}", peak.magnitude);
     assert!((peak.hz - 13.0091).abs() < 1e-3 && (peak.db - 102.12).abs() < 0.01, "{peak:?}");

@@ -123,7 +123,7 @@ fn a_parameter_without_a_unit_has_the_dimension_of_its_first_use() {
     // One use, or several that agree, compile; the dimension shows in the module.
     let src = "param x = 1000\nnetwork a = spring(x) | spring(x)\n";
     let m = compile(src, &CompileOptions::default()).unwrap();
-    assert_eq!(m.parameters[0].dimension, Some(mechnet::units::Dimension::STIFFNESS));
+    assert_eq!(m.parameters[0].dimension, Some(mechnet::stages::network::units::Dimension::STIFFNESS));
     // Two dimensions are an error at the second use (the fixture `unitless-parameter`).
     let two = "param x = 1000\nnetwork a = spring(x) | damper(x)\n";
     let d = errors_of(two);
@@ -197,7 +197,10 @@ fn an_over_long_line_is_located_where_it_passes_the_limit() {
     let d = errors_of(&src);
     assert_eq!(d[0].code, Code::Limit);
     let span = d[0].span().expect("located");
-    assert_eq!(mechnet::line_and_column(&src, span.start as usize), (2, mechnet::limits::MAX_LINE_BYTES + 1));
+    assert_eq!(
+        mechnet::line_and_column(&src, span.start as usize),
+        (2, mechnet::stages::syntax::limits::MAX_LINE_BYTES + 1)
+    );
     let text = render_diagnostics(&d, "long.mnet", &src);
     assert!(text.contains("long.mnet:2:4097") && text.contains('^') && text.len() < 2000, "{text}");
 }

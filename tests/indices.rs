@@ -3,7 +3,7 @@
 
 mod support;
 
-use mechnet::eval::{Wheel, frequency_response, white_road_rms};
+use mechnet::stages::eval::{Wheel, frequency_response, white_road_rms};
 use mechnet::{SimulateOptions, simulate};
 use support::compile;
 

@@ -45,7 +45,7 @@ fn the_exported_models_have_mechnets_poles_and_responses() {
         let script = mechnet::export::vehicle(m, car, mechnet::export::Target::Matlab, &Default::default()).unwrap();
         let ss = &m.vehicle(car).unwrap().model;
         // Poles: eig(A) against mechnet's certified poles, matched by nearest.
-        let ours = mechnet::eval::poles(ss).unwrap();
+        let ours = mechnet::stages::eval::poles(ss).unwrap();
         let theirs = octave(&script, "p = eig(sys.a); printf('%.17g %.17g\\n', [real(p) imag(p)]');", car);
         assert_eq!(theirs.len(), ours.len(), "{car}");
         for p in &ours {
@@ -61,7 +61,8 @@ fn the_exported_models_have_mechnets_poles_and_responses() {
             w.join(" ")
         );
         let theirs = octave(&script, &tail, car);
-        let r = mechnet::eval::frequency_response(ss, ss.input(input).unwrap(), ss.output(output).unwrap(), &hz);
+        let r =
+            mechnet::stages::eval::frequency_response(ss, ss.input(input).unwrap(), ss.output(output).unwrap(), &hz);
         for (i, h) in theirs.iter().enumerate() {
             let ours = Complex64::from_polar(r.magnitude[i], r.phase_deg[i].to_radians());
             assert!(

@@ -2,7 +2,7 @@
 
 mod support;
 
-use mechnet::algebra::{BigRational, MPoly, parse_decimal};
+use mechnet::stages::algebra::{BigRational, MPoly, parse_decimal};
 use num_complex::Complex64;
 use proptest::prelude::*;
 use support::{compile, element, nodal_admittance, rel_err};
@@ -128,7 +128,7 @@ fn poly_mul(a: &[BigRational], b: &[BigRational]) -> Vec<BigRational> {
     out
 }
 
-fn to_q(p: &mechnet::algebra::ZPoly) -> Vec<BigRational> {
+fn to_q(p: &mechnet::stages::algebra::ZPoly) -> Vec<BigRational> {
     p.coeffs().iter().map(|c| BigRational::from_integer(c.clone())).collect()
 }
 
@@ -136,7 +136,7 @@ fn to_q(p: &mechnet::algebra::ZPoly) -> Vec<BigRational> {
 /// substituted with the parameter values equals the exact form, as rational functions.
 fn check_algebra(m: &mechnet::Module, params: &[String]) -> Result<(), TestCaseError> {
     let a = &m.networks[0].reduction.admittance;
-    let nonneg = |p: &mechnet::algebra::ZPoly| p.coeffs().iter().all(|c| *c >= 0.into());
+    let nonneg = |p: &mechnet::stages::algebra::ZPoly| p.coeffs().iter().all(|c| *c >= 0.into());
     prop_assert!(nonneg(a.exact.num()) && nonneg(a.exact.den()), "negative coefficient in {:?}", a.exact);
     let sym = a.symbolic.clone().unwrap().unwrap();
     let positive = |p: &MPoly| p.terms().iter().all(|(_, c)| *c > 0.into());

@@ -491,7 +491,7 @@ fn a_pitch_cars_rear_wheel_meets_the_road_a_wheelbase_later() {
         u[1] = at(t - delay);
     };
     let idx: Vec<usize> = outputs.iter().map(|o| v.model.output(o).unwrap()).collect();
-    let direct = mechnet::eval::simulate(&v.model, &input, &[], 2.0, 1e-3, &idx, None, true).unwrap();
+    let direct = mechnet::stages::eval::simulate(&v.model, &input, &[], 2.0, 1e-3, &idx, None, true).unwrap();
     for (got, want) in report.simulations[0].outputs.iter().zip(&direct.outputs) {
         let scale = want.y.iter().fold(0.0f64, |a, y| a.max(y.abs()));
         let worst = got.y.iter().zip(&want.y).fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
@@ -503,7 +503,7 @@ fn a_pitch_cars_rear_wheel_meets_the_road_a_wheelbase_later() {
         u[0] = if right { bump.height_at(t) } else { bump.height_before(t) };
         u[1] = u[0];
     };
-    let undelayed = mechnet::eval::simulate(&v.model, &together, &[], 2.0, 1e-3, &idx, None, true).unwrap();
+    let undelayed = mechnet::stages::eval::simulate(&v.model, &together, &[], 2.0, 1e-3, &idx, None, true).unwrap();
     let (a, b) = (&report.simulations[0].outputs[3].y, &undelayed.outputs[3].y);
     assert!(a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-3), "a delay of 0.155 s shows in the rear travel");
 }

@@ -102,7 +102,8 @@ fn quarter_cars_match_ngspice() {
         let ss = &m.vehicle(car).unwrap().model;
         let hz: Vec<f64> = rows.iter().map(|r| r.0).collect();
         for (k, out) in ["zs", "zu"].iter().enumerate() {
-            let r = mechnet::eval::frequency_response(ss, ss.input("zr").unwrap(), ss.output(out).unwrap(), &hz);
+            let r =
+                mechnet::stages::eval::frequency_response(ss, ss.input("zr").unwrap(), ss.output(out).unwrap(), &hz);
             for (i, (f, values)) in rows.iter().enumerate() {
                 let mechnet = Complex64::from_polar(r.magnitude[i], r.phase_deg[i].to_radians());
                 assert!(

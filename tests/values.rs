@@ -96,7 +96,7 @@ fn the_roll_stiffness_follows_the_track() {
     let base = compiled(&[]);
     let rate = |m: &Module| {
         let v = &m.vehicle("car").unwrap().vehicle;
-        mechnet::algebra::display::f64_from_rational(v.quantity("front_anti_roll"))
+        mechnet::stages::algebra::display::f64_from_rational(v.quantity("front_anti_roll"))
     };
     assert!((rate(&base) - 2.0 * 8e3 / (1.25 * 1.25)).abs() < 1e-9);
     let wider = base.with_values(&[("tf", 1.5), ("arb", 9e3)]).unwrap();
@@ -104,7 +104,7 @@ fn the_roll_stiffness_follows_the_track() {
     // A fallback follows the field it falls back on.
     let v = &base.with_values(&[("kt", 175e3)]).unwrap().vehicles[1].vehicle;
     assert_eq!(v.quantity("front_tyre_stiffness"), v.quantity("rear_tyre_stiffness"));
-    assert_eq!(mechnet::algebra::display::f64_from_rational(v.quantity("rear_tyre_stiffness")), 175e3);
+    assert_eq!(mechnet::stages::algebra::display::f64_from_rational(v.quantity("rear_tyre_stiffness")), 175e3);
 }
 
 #[test]
@@ -148,8 +148,14 @@ fn the_optimiser_evaluates_without_lowering_again() {
         .unwrap();
         let model = &m.vehicle("q").unwrap().model;
         let acc = model.output("zs_acc").unwrap();
-        mechnet::eval::white_road_rms(model, acc, &[vec![mechnet::eval::Wheel { input: 0, delay: 0.0 }]], 1.0, 1.0)
-            .unwrap()
+        mechnet::stages::eval::white_road_rms(
+            model,
+            acc,
+            &[vec![mechnet::stages::eval::Wheel { input: 0, delay: 0.0 }]],
+            1.0,
+            1.0,
+        )
+        .unwrap()
     };
     let scan = (0..=250).map(|i| 500.0 + 10.0 * f64::from(i)).map(|c| (c, j1(c))).min_by(|a, b| a.1.total_cmp(&b.1));
     let (c_scan, _) = scan.unwrap();

@@ -3,8 +3,8 @@
 
 mod support;
 
-use mechnet::algebra::{BigInt, ZPoly};
-use mechnet::eval::{Stability, Witness, certified_poles, frequency_response, poles, positive_real, stability};
+use mechnet::stages::algebra::{BigInt, ZPoly};
+use mechnet::stages::eval::{Stability, Witness, certified_poles, frequency_response, poles, positive_real, stability};
 use mechnet::{AnalyzeOptions, FrequencyGrid};
 use num_complex::Complex64;
 use proptest::prelude::*;
@@ -666,19 +666,20 @@ fn full_car_heave_and_pitch_decouple_statically_and_the_bars_add_roll_stiffness(
     let (a, b) = (0.8, 1.2);
     let m = compile(&spring_full_car(a, b, (30e3, 20e3), (150e3, 100e3), (0.0, 0.0)));
     let ss = &m.vehicle("car").unwrap().model;
-    let gain = |u: &str, y: &str| mechnet::eval::static_gain(ss, ss.input(u).unwrap(), ss.output(y).unwrap()).unwrap();
+    let gain =
+        |u: &str, y: &str| mechnet::stages::eval::static_gain(ss, ss.input(u).unwrap(), ss.output(y).unwrap()).unwrap();
     assert!(gain("fs", "pitch").abs() < 1e-12 * gain("fs", "z").abs(), "{}", gain("fs", "pitch"));
     assert!(gain("mp", "z").abs() < 1e-12 * gain("mp", "pitch").abs(), "{}", gain("mp", "z"));
     // Out of that ratio they couple.
     let m = compile(&spring_full_car(a, b, (20e3, 30e3), (150e3, 100e3), (0.0, 0.0)));
     let ss = &m.vehicle("car").unwrap().model;
-    let coupled = mechnet::eval::static_gain(ss, ss.input("fs").unwrap(), ss.output("pitch").unwrap()).unwrap();
+    let coupled = mechnet::stages::eval::static_gain(ss, ss.input("fs").unwrap(), ss.output("pitch").unwrap()).unwrap();
     assert!(coupled.abs() > 1e-6, "{coupled}");
     // Static roll stiffness with (nearly) rigid tyres: Σ over the axles of 2·(t/2)²·(r²·k + K).
     let roll_stiffness = |bars: (f64, f64)| {
         let m = compile(&spring_full_car(a, b, (30e3, 20e3), (1e9, 1e9), bars));
         let ss = &m.vehicle("car").unwrap().model;
-        1.0 / mechnet::eval::static_gain(ss, ss.input("ms").unwrap(), ss.output("roll").unwrap()).unwrap()
+        1.0 / mechnet::stages::eval::static_gain(ss, ss.input("ms").unwrap(), ss.output("roll").unwrap()).unwrap()
     };
     let expect =
         |(bf, br): (f64, f64)| 2.0 * 0.6f64.powi(2) * (0.81 * 30e3 + bf) + 2.0 * 0.55f64.powi(2) * (0.81 * 20e3 + br);
@@ -742,7 +743,7 @@ fn an_anti_roll_bar_may_be_given_as_a_roll_stiffness() {
     let (a, b) = (compile(&src), compile(&as_roll));
     let rate = |m: &mechnet::Module| m.vehicle("fsae").unwrap().vehicle.quantity("front_anti_roll").clone();
     assert_eq!(rate(&a), rate(&b));
-    assert_eq!(rate(&b), mechnet::algebra::BigRational::from_integer(12000.into()));
+    assert_eq!(rate(&b), mechnet::stages::algebra::BigRational::from_integer(12000.into()));
     // Any other dimension is refused.
     let wrong = src.replacen("front_anti_roll     = 12 kN/m", "front_anti_roll     = 12 kg", 1);
     let d = mechnet::compile(&wrong, &mechnet::CompileOptions::default()).unwrap_err();

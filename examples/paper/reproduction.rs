@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use mechnet::optimizer::Problem;
+use mechnet::stages::optimizer::Problem;
 use mechnet::{
     AnalyzeOptions, CompileOptions, FrequencyGrid, Module, OptimizeOptions, Override, SimulateOptions,
     SimulationReport, StudyReport,

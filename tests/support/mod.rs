@@ -52,7 +52,7 @@ pub fn files_for(src: &str) -> mechnet::Files {
 
 /// Evaluates a symbolic admittance at parameter values and `s`, in f64.
 pub fn eval_symbolic(sym: &SymbolicAdmittance, values: &HashMap<&str, f64>, s: Complex64) -> Complex64 {
-    let eval = |p: &mechnet::algebra::MPoly| {
+    let eval = |p: &mechnet::stages::algebra::MPoly| {
         p.terms()
             .iter()
             .map(|(m, c)| {

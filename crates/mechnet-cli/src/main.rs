@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use mechnet::algebra::display;
 use mechnet::report::CompileReport;
+use mechnet::stages::algebra::display;
 use mechnet::{CompileOptions, CompiledNetwork, Override};
 
 /// Compile mechanical networks of springs, dampers and inerters.
@@ -212,15 +212,20 @@ struct CompileArgs {
 }
 
 /// A command-line value with an optional unit, in SI: `25`, `25 m/s`, `90 km/h`.
-fn quantity_arg(flag: &str, text: &str, need: mechnet::units::Dimension, example: &str) -> Result<f64, Failure> {
+fn quantity_arg(
+    flag: &str,
+    text: &str,
+    need: mechnet::stages::network::units::Dimension,
+    example: &str,
+) -> Result<f64, Failure> {
     let bad =
         |why: String| Failure::request(format!("{flag} {text}: {why}"), format!("write a value such as `{example}`"));
     let q = mechnet::ast_quantity(text).map_err(|d| bad(d.message))?;
-    let (value, dim) = mechnet::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
+    let (value, dim) = mechnet::stages::network::units::resolve_quantity(&q).map_err(|d| bad(d.message))?;
     if dim.is_some_and(|d| d != need) {
         return Err(bad(format!("expected {}, e.g. `{example}`", need.describe())));
     }
-    Ok(mechnet::algebra::display::f64_from_rational(&value))
+    Ok(mechnet::stages::algebra::display::f64_from_rational(&value))
 }
 
 /// The plot format `path`'s extension names (`.svg` or `.png`).
@@ -372,7 +377,10 @@ fn main() -> ExitCode {
 
 /// Reads a source file, refusing what is too large or not UTF-8 text.
 fn read_source(path: &Path) -> Result<String, Failure> {
-    let help = format!("mechnet reads UTF-8 network files of at most {} bytes", mechnet::limits::MAX_SOURCE_BYTES);
+    let help = format!(
+        "mechnet reads UTF-8 network files of at most {} bytes",
+        mechnet::stages::syntax::limits::MAX_SOURCE_BYTES
+    );
     let bytes = read_source_bytes(path)
         .map_err(|why| Failure::io(format!("cannot read {}: {why}", shown(path)), help.clone()))?;
     String::from_utf8(bytes).map_err(|e| {
@@ -395,9 +403,9 @@ fn read_source(path: &Path) -> Result<String, Failure> {
 /// The bytes of the source file, `-` meaning standard input.
 fn read_source_bytes(path: &Path) -> Result<Vec<u8>, String> {
     if path == Path::new("-") {
-        io::read_stdin_capped(mechnet::limits::MAX_SOURCE_BYTES)
+        io::read_stdin_capped(mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
     } else {
-        io::read_capped(path, mechnet::limits::MAX_SOURCE_BYTES)
+        io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
     }
 }
 
@@ -434,7 +442,7 @@ fn warn(warnings: &[mechnet::Diagnostic], sources: &mechnet::Sources) -> Result<
 
 /// A file's text, within the source size limit.
 fn read_text(path: &Path) -> Result<String, String> {
-    let bytes = io::read_capped(path, mechnet::limits::MAX_SOURCE_BYTES)?;
+    let bytes = io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)?;
     String::from_utf8(bytes).map_err(|e| {
         let valid = std::str::from_utf8(&e.as_bytes()[..e.utf8_error().valid_up_to()]).expect("valid up to here");
         let (line, column) = mechnet::line_and_column(valid, valid.len());
@@ -571,8 +579,13 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
     }
     let white_road = match (&args.roughness, &args.speed) {
         (Some(kappa), Some(v)) => {
-            let kappa = quantity_arg("--roughness", kappa, mechnet::units::Dimension::new(0, 3, 0), "5e-7 m^3")?;
-            let speed = quantity_arg("--speed", v, mechnet::units::Dimension::VELOCITY, "25 m/s")?;
+            let kappa = quantity_arg(
+                "--roughness",
+                kappa,
+                mechnet::stages::network::units::Dimension::new(0, 3, 0),
+                "5e-7 m^3",
+            )?;
+            let speed = quantity_arg("--speed", v, mechnet::stages::network::units::Dimension::VELOCITY, "25 m/s")?;
             if !(kappa > 0.0 && speed > 0.0) {
                 return Err(Failure::request(
                     "--roughness and --speed must be positive",
@@ -677,7 +690,7 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
 
 /// A duration such as `5s`, `0.1ms` or `2` (seconds).
 fn duration(flag: &str, text: &str) -> Result<f64, Failure> {
-    quantity_arg(&format!("--{flag}"), text, mechnet::units::Dimension::TIME, "5s")
+    quantity_arg(&format!("--{flag}"), text, mechnet::stages::network::units::Dimension::TIME, "5s")
 }
 
 fn simulate(args: &SimulateArgs) -> Result<String, Failure> {
@@ -803,7 +816,7 @@ fn table(headers: &[String], rows: impl Iterator<Item = Vec<String>>, indent: us
     out
 }
 
-fn verdict_text(v: &mechnet::eval::PositiveReal) -> String {
+fn verdict_text(v: &mechnet::stages::eval::PositiveReal) -> String {
     v.describe()
 }
 
@@ -855,7 +868,7 @@ const EXACT_DIGITS: usize = 24;
 /// and a note that they are rounded (or the exact integers, with a note, when f64 cannot
 /// hold the monic form at all).
 fn numeric_text(a: &mechnet::Admittance) -> String {
-    use mechnet::algebra::{BigRational, ZPoly};
+    use mechnet::stages::algebra::{BigRational, ZPoly};
     let (n, d) = (a.exact.num(), a.exact.den());
     let lead = d.leading();
     let monic = |p: &ZPoly| -> Option<Vec<String>> {
@@ -868,7 +881,7 @@ fn numeric_text(a: &mechnet::Admittance) -> String {
                 let digits = text.chars().filter(char::is_ascii_digit).count();
                 let exact = !text.contains('e')
                     && digits <= EXACT_DIGITS
-                    && mechnet::algebra::parse_decimal(&text).is_ok_and(|back| back == q);
+                    && mechnet::stages::algebra::parse_decimal(&text).is_ok_and(|back| back == q);
                 exact.then_some(text)
             })
             .collect()

@@ -135,7 +135,7 @@ fn linear_axis(lo: f64, hi: f64, floor: f64) -> Result<(f64, f64), String> {
 /// A tick label as engineers write it: four significant digits (`display::significant`, the
 /// tables' format) without trailing zeros: `0.5`, `1`, `20`, `1e-4`, never `10.0`.
 fn tick(v: &f64) -> String {
-    let shown = mechnet::algebra::display::significant(*v, 4);
+    let shown = mechnet::stages::algebra::display::significant(*v, 4);
     let (mantissa, exponent) = shown.split_once('e').map_or((shown.as_str(), None), |(m, e)| (m, Some(e)));
     let mantissa = if mantissa.contains('.') { mantissa.trim_end_matches('0').trim_end_matches('.') } else { mantissa };
     match exponent {

@@ -85,8 +85,8 @@ fn compile(
 fn load(py: Python<'_>, path: &str, set: Option<HashMap<String, Bound<'_, PyAny>>>) -> PyResult<Module> {
     let read = |p: &str| -> Result<String, String> {
         let meta = std::fs::metadata(p).map_err(|e| e.to_string())?;
-        if meta.len() > mechnet::limits::MAX_SOURCE_BYTES as u64 {
-            return Err(format!("it is longer than {} bytes", mechnet::limits::MAX_SOURCE_BYTES));
+        if meta.len() > mechnet::stages::syntax::limits::MAX_SOURCE_BYTES as u64 {
+            return Err(format!("it is longer than {} bytes", mechnet::stages::syntax::limits::MAX_SOURCE_BYTES));
         }
         std::fs::read_to_string(p).map_err(|e| e.to_string())
     };
@@ -140,7 +140,7 @@ impl Module {
 
     /// (positive_real, verdict in words), decided exactly.
     fn positive_real(&self, network: &str) -> PyResult<(bool, String)> {
-        let v = mechnet::eval::positive_real(&self.network(network)?.reduction.admittance.exact);
+        let v = mechnet::stages::eval::positive_real(&self.network(network)?.reduction.admittance.exact);
         Ok((v.positive_real, v.describe()))
     }
 
@@ -170,7 +170,7 @@ impl Module {
         if let Some(f) = hz.iter().find(|f| !(f.is_finite() && **f >= 0.0)) {
             return Err(PyValueError::new_err(format!("frequency {f} Hz: give finite frequencies ≥ 0")));
         }
-        let r = py.detach(|| mechnet::eval::frequency_response(ss, u, y, &hz));
+        let r = py.detach(|| mechnet::stages::eval::frequency_response(ss, u, y, &hz));
         let (re, im) = r
             .magnitude
             .iter()

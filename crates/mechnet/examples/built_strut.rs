@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let strut = N::parallel([N::spring(24e3), N::series([N::damper(1500.0), N::inerter(15.0)])]);
     let q = &module.add_network("s2", &strut)?.reduction.admittance;
     println!("s2: Q(s) = {}", q.symbolic.as_ref().and_then(|s| s.as_ref().ok()).map_or("—".into(), |s| s.display()));
-    println!("    {}", mechnet::eval::positive_real(&q.exact).describe());
+    println!("    {}", mechnet::stages::eval::positive_real(&q.exact).describe());
     module.add_vehicle_with_strut("car_s2", "car", "s2")?;
     let options = mechnet::AnalyzeOptions {
         vehicles: vec!["car".into(), "car_s2".into()],

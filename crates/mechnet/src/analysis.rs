@@ -136,7 +136,7 @@ pub(crate) fn road_sides(v: &CompiledVehicle, speed: f64) -> Vec<Vec<mechnet_eva
         let delay = match i.delay {
             Delay::None => 0.0,
             Delay::Wheelbase(a, b) => {
-                crate::algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b))) / speed
+                mechnet_algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b))) / speed
             }
         };
         let wheel = mechnet_eval::Wheel { input, delay };
@@ -236,7 +236,7 @@ pub(crate) fn j1(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<f64, Dia
 /// J3: the tyre stiffness times the RMS of the tyre deflection the description names.
 pub(crate) fn j3(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
     let described = v.vehicle.model.description();
-    let kt = crate::algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));
+    let kt = mechnet_algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));
     Ok(kt * white_rms(v, v.model.output(described.j3).expect("a model output"), kappa, speed)?)
 }
 

@@ -10,10 +10,10 @@ use mechnet_syntax::ast::CompareOp;
 use mechnet_syntax::{Diagnostic, Span};
 use serde::Serialize;
 
-use crate::algebra::display;
 use crate::analysis::certify;
-use crate::eval::Stability;
 use crate::{CompiledVehicle, ElementKind, Module, Sources};
+use mechnet_algebra::display;
+use mechnet_eval::Stability;
 
 /// A check's outcome.
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
@@ -154,7 +154,7 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
     match kind {
         AssertionKind::PositiveReal { network } => {
             let n = module.network(network).expect("a checked network is compiled");
-            let verdict = crate::eval::positive_real(&n.reduction.admittance.exact);
+            let verdict = mechnet_eval::positive_real(&n.reduction.admittance.exact);
             (verdict.positive_real, None, None, String::new(), format!("network `{network}` is {}", verdict.describe()))
         }
         AssertionKind::Stable { vehicle } => {
@@ -291,10 +291,10 @@ fn network_property(module: &Module, network: &str, property: NetworkProperty) -
     let n = module.network(network).expect("a checked network is compiled");
     let q = &n.reduction.admittance.exact;
     let (num, den) = (q.num().coeffs(), q.den().coeffs());
-    let ratio = |a: &crate::algebra::BigInt, b: &crate::algebra::BigInt| {
-        display::f64_from_rational(&crate::algebra::BigRational::new(a.clone(), b.clone()))
+    let ratio = |a: &mechnet_algebra::BigInt, b: &mechnet_algebra::BigInt| {
+        display::f64_from_rational(&mechnet_algebra::BigRational::new(a.clone(), b.clone()))
     };
-    let zero = crate::algebra::BigInt::from(0);
+    let zero = mechnet_algebra::BigInt::from(0);
     match property {
         NetworkProperty::Elements => Ok(count(module, network, None) as f64),
         NetworkProperty::Count(kind) => Ok(count(module, network, Some(kind)) as f64),
@@ -351,15 +351,15 @@ fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, S
         return Ok(v.model.a.nrows() as f64);
     }
     let (_, poles) = certify(v).map_err(|d| d.message)?;
-    let nonzero: Vec<&crate::eval::Pole> = poles.iter().filter(|p| p.re != 0.0 || p.im != 0.0).collect();
-    let modulus = |p: &crate::eval::Pole| p.re.hypot(p.im);
+    let nonzero: Vec<&mechnet_eval::Pole> = poles.iter().filter(|p| p.re != 0.0 || p.im != 0.0).collect();
+    let modulus = |p: &mechnet_eval::Pole| p.re.hypot(p.im);
     let none = || format!("vehicle `{}` has no pole away from s = 0", v.vehicle.name);
     match property {
         ModalProperty::LeastDamping => {
             nonzero.iter().map(|p| -p.re / modulus(p)).min_by(f64::total_cmp).ok_or_else(none)
         }
         ModalProperty::NaturalFrequency => {
-            let oscillating: Vec<&&crate::eval::Pole> = nonzero.iter().filter(|p| p.im != 0.0).collect();
+            let oscillating: Vec<&&mechnet_eval::Pole> = nonzero.iter().filter(|p| p.im != 0.0).collect();
             let pool: Vec<f64> = if oscillating.is_empty() {
                 nonzero.iter().map(|p| modulus(p)).collect()
             } else {

@@ -33,17 +33,21 @@ pub use analysis::{
 pub use build::NetworkSpec;
 pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
-pub use mechnet_algebra as algebra;
-pub use mechnet_eval as eval;
-pub use mechnet_network::{
-    Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementValue, Files,
-    Form, Lowered, Measure, MeasureKind, MeasureSettings, Method, ModalProperty, Network, NetworkProperty, Operand,
-    OperandValue, Override, Parameter, ReduceOptions, Reduction, Road, RoadProfile, Statistic, Structure, Study,
-    SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleModel, display_rational, lower, models, reduce, units,
+// Exact numbers and polynomials: Q(s) and its coefficients.
+pub use mechnet_algebra::{BigInt, BigRational, RationalFn, ZPoly};
+// Verdicts, poles and responses, as the stages compute them.
+pub use mechnet_eval::{
+    Peak, Pole, PositiveReal, Response, Stability, StabilityReport, Witness, frequency_response, positive_real,
 };
-pub use mechnet_optimize as optimizer;
-pub use mechnet_syntax::{Code, Diagnostic, Label, Parsed, Severity, Span, ast, limits, parse};
-pub use mechnet_vehicle::{StateSpace, build as build_vehicle, input_unit, output_unit, response_unit};
+// The lowered program a module holds.
+pub use mechnet_network::{
+    Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementValue,
+    FieldSource, FieldValueError, Files, Form, Measure, MeasureKind, MeasureSettings, Method, ModalProperty, Network,
+    NetworkProperty, Operand, OperandValue, Override, Parameter, Reduction, Road, RoadProfile, Statistic, Structure,
+    Study, SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleModel, display_rational,
+};
+pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span};
+pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
     VariableReport, optimize, optimize_program,
@@ -51,6 +55,20 @@ pub use optimization::{
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
 pub use sources::{MAX_FILES, Program, SourceFile, Sources};
 pub use values::ValueError;
+
+/// Each stage's own crate, for what the API above does not cover: the parser and its AST
+/// (`syntax`), lowering and reduction (`network`), exact algebra (`algebra`), model generation
+/// (`vehicle`), evaluation (`eval`), the optimisers (`optimizer`) and the exporters (`export`).
+/// Their interfaces follow the stages' needs and change with them.
+pub mod stages {
+    pub use mechnet_algebra as algebra;
+    pub use mechnet_eval as eval;
+    pub use mechnet_export as export;
+    pub use mechnet_network as network;
+    pub use mechnet_optimize as optimizer;
+    pub use mechnet_syntax as syntax;
+    pub use mechnet_vehicle as vehicle;
+}
 
 /// The version of the JSON documents mechnet writes, their `"schema"` field.
 pub const JSON_SCHEMA: &str = "mechnet/1";
@@ -60,7 +78,7 @@ pub type Matrix = mechnet_vehicle::Matrix;
 pub use render::{DiagnosticsReport, LocatedDiagnostic, line_and_column, render_diagnostics, render_in};
 
 /// Parses a lone quantity such as `5s` or `25 kN/m` (for command-line values).
-pub fn ast_quantity(text: &str) -> Result<ast::Quantity, Diagnostic> {
+pub fn ast_quantity(text: &str) -> Result<mechnet_syntax::ast::Quantity, Diagnostic> {
     mechnet_syntax::parse_quantity(text)
 }
 
@@ -109,14 +127,15 @@ pub struct CompiledVehicle {
     /// Its model, in f64.
     pub model: StateSpace,
     /// The exact admittance of each distinct strut network, by name, in position order.
-    pub struts: Vec<(String, algebra::RationalFn)>,
+    pub struts: Vec<(String, mechnet_algebra::RationalFn)>,
     /// Its exact stability verdict and certified poles, computed once when first needed.
-    pub(crate) certificate: std::sync::OnceLock<Result<(eval::StabilityReport, Vec<eval::Pole>), Diagnostic>>,
+    pub(crate) certificate:
+        std::sync::OnceLock<Result<(mechnet_eval::StabilityReport, Vec<mechnet_eval::Pole>), Diagnostic>>,
 }
 
 impl CompiledVehicle {
     /// The model's state matrix in exact rationals (built on demand), for exact verdicts.
-    pub fn exact_state_matrix(&self) -> algebra::QMat {
+    pub fn exact_state_matrix(&self) -> mechnet_algebra::QMat {
         mechnet_vehicle::exact_state_matrix(&self.vehicle, &|name: &str| self.strut(name).clone())
             .expect("the f64 model of the same vehicle was built")
     }
@@ -125,7 +144,7 @@ impl CompiledVehicle {
     ///
     /// # Panics
     /// When no strut of the vehicle is that network.
-    pub fn strut(&self, name: &str) -> &algebra::RationalFn {
+    pub fn strut(&self, name: &str) -> &mechnet_algebra::RationalFn {
         &self.struts.iter().find(|(n, _)| n == name).expect("a strut of this vehicle").1
     }
 }
@@ -182,7 +201,7 @@ pub fn file_references(source: &str) -> Vec<(String, Span)> {
         .items
         .iter()
         .filter_map(|i| match i {
-            ast::Item::Road(r) => r.path.clone(),
+            mechnet_syntax::ast::Item::Road(r) => r.path.clone(),
             _ => None,
         })
         .collect()
@@ -194,7 +213,7 @@ pub fn network_names(source: &str) -> Vec<String> {
         .tree
         .items
         .iter()
-        .filter(|i| matches!(i, ast::Item::Network(_)))
+        .filter(|i| matches!(i, mechnet_syntax::ast::Item::Network(_)))
         .map(|i| i.name().name.clone())
         .collect()
 }
@@ -223,7 +242,7 @@ pub(crate) fn not_declared<'a>(
 pub(crate) fn reduce_networks(
     networks: &[Network],
     parameters: &[Parameter],
-    options: ReduceOptions,
+    options: mechnet_network::ReduceOptions,
     wanted: &dyn Fn(&Network) -> bool,
 ) -> (std::collections::HashMap<String, Reduction>, Vec<usize>, Vec<Diagnostic>) {
     let index: std::collections::HashMap<&str, usize> =
@@ -270,7 +289,10 @@ pub(crate) fn reduce_networks(
 
 /// The program lowered, with every diagnostic of reading, parsing and lowering (an empty file
 /// is one).
-pub(crate) fn parse_and_lower(program: &Program, options: &CompileOptions) -> (Lowered, Vec<Diagnostic>) {
+pub(crate) fn parse_and_lower(
+    program: &Program,
+    options: &CompileOptions,
+) -> (mechnet_network::Lowered, Vec<Diagnostic>) {
     let (lowered, semantic) = mechnet_network::lower(&program.tree, &options.overrides, &program.tables);
     let mut diagnostics = program.diagnostics.clone();
     if diagnostics.is_empty() && program.tree.items.is_empty() && program.tree.broken.is_empty() {
@@ -296,7 +318,8 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
 /// the program has read its files).
 pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
     let (lowered, mut diagnostics) = parse_and_lower(program, options);
-    let reduce_options = ReduceOptions { symbolic: !options.numeric_only, ..ReduceOptions::default() };
+    let reduce_options =
+        mechnet_network::ReduceOptions { symbolic: !options.numeric_only, ..mechnet_network::ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
     // Networks asked for, and the struts of every vehicle.
     let struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.networks()).collect();
@@ -353,7 +376,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     } else {
         diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
         // A parse that hit the cap already ends with the `limit` diagnostic; sorting kept it last.
-        limits::cap_diagnostics(&mut diagnostics);
+        mechnet_syntax::limits::cap_diagnostics(&mut diagnostics);
         Err(diagnostics)
     }
 }

@@ -83,7 +83,7 @@ pub fn list_program(program: &crate::Program, options: &CompileOptions) -> Resul
         mechnet_syntax::limits::cap_diagnostics(&mut diagnostics);
         return Err(diagnostics);
     }
-    let si = crate::algebra::display::f64_from_rational;
+    let si = mechnet_algebra::display::f64_from_rational;
     Ok(Listing {
         schema: crate::JSON_SCHEMA,
         parameters: lowered

@@ -476,7 +476,7 @@ fn run(module: &Module, study: &Study, method: Method) -> Result<StudyReport, Di
         )
         .with_help("vary fewer parameters, or use `--method direct`"));
     }
-    let to_f64 = crate::algebra::display::f64_from_rational;
+    let to_f64 = mechnet_algebra::display::f64_from_rational;
     let model = Model::new(study, module);
     let problem = Problem {
         lower: study.vary.iter().map(|v| to_f64(&v.lower)).collect(),

@@ -53,7 +53,7 @@ impl NetworkReport {
     pub fn new(n: &CompiledNetwork) -> NetworkReport {
         let a = &n.reduction.admittance;
         let (num, den) = a.exact.coefficients_f64();
-        let exact = |p: &crate::algebra::ZPoly| p.coeffs().iter().map(ToString::to_string).collect();
+        let exact = |p: &mechnet_algebra::ZPoly| p.coeffs().iter().map(ToString::to_string).collect();
         let (num_symbolic, den_symbolic, symbolic_limit) = match &a.symbolic {
             Some(Ok(s)) => (Some(s.num_display()), Some(s.den_display()), None),
             Some(Err(limit)) => (None, None, Some(format!("symbolic form given up: {limit}"))),

@@ -69,7 +69,7 @@ fn feed<'r>(v: &CompiledVehicle, road: &'r Road, input: &Input) -> Option<(&'r c
     let delay = match (input.delay, profile.speed()) {
         (Delay::Wheelbase(a, b), Some(speed)) => {
             let wheelbase =
-                crate::algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b)));
+                mechnet_algebra::display::f64_from_rational(&(v.vehicle.quantity(a) + v.vehicle.quantity(b)));
             wheelbase / speed
         }
         (Delay::Wheelbase(..), None) => road.rear_delay.unwrap_or(0.0),
