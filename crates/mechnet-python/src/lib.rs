@@ -213,6 +213,33 @@ impl Module {
         Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
+    /// The module at new parameter values (SI), without parsing or lowering again.
+    fn with_values(&self, py: Python<'_>, values: HashMap<String, f64>) -> PyResult<Module> {
+        let mut values: Vec<(&str, f64)> = values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+        values.sort_by(|a, b| a.0.cmp(b.0));
+        let module = &self.module;
+        let result = py.detach(|| module.with_values(&values));
+        match result {
+            Ok(m) => Ok(Module { module: Arc::new(m), sources: self.sources.clone() }),
+            Err(mechnet::ValueError::UnknownParameter(name)) => {
+                Err(not_found("parameter", &name, self.module.parameters.iter().map(|p| p.name.clone()).collect()))
+            }
+            Err(e) => Err(PyValueError::new_err(e.to_string())),
+        }
+    }
+
+    /// The file's studies (or those named) optimised, as `mechnet optimize --json` reports them.
+    #[pyo3(signature = (studies = None))]
+    fn optimize(&self, py: Python<'_>, studies: Option<Vec<String>>) -> PyResult<String> {
+        let request = mechnet::OptimizeOptions { studies: studies.unwrap_or_default(), ..Default::default() };
+        let (module, sources) = (&self.module, &self.sources);
+        match py.detach(|| mechnet::optimize_module(module, sources, &request)) {
+            Ok(report) => Ok(serde_json::to_string(&report).expect("reports serialise")),
+            Err(mechnet::OptimizeError::Request(d)) => Err(bad_request(d)),
+            Err(mechnet::OptimizeError::Diagnostics(d)) => Err(diagnostics_error(py, &d, sources)),
+        }
+    }
+
     /// The file's checks as `mechnet check --json` reports them (one file's `checks`).
     fn check(&self, py: Python<'_>) -> String {
         let (module, sources) = (&self.module, &self.sources);

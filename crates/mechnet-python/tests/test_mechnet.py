@@ -88,3 +88,48 @@ def test_imports_overrides_and_checks():
     assert report["assertions"][1]["lhs"] == pytest.approx(24e3)
     with pytest.raises(KeyError):
         m.vehicle("nowhere")
+
+
+def test_with_values_equals_compiling_with_the_values_set(fsae):
+    # The module re-evaluated in place is the file compiled with the same values set.
+    re = fsae.with_values({"k": 26e3, "b": 12.5})
+    set_ = mechnet.load(str(FSAE), set={"k": 26e3, "b": 12.5})
+    for name in ["series_quarter", "base_roll"]:
+        for ours, theirs in zip(re.vehicle(name).state_space(), set_.vehicle(name).state_space()):
+            assert np.array_equal(ours, theirs), name
+    q = re.network("series").admittance
+    assert np.array_equal(q.num, set_.network("series").admittance.num)
+    with pytest.raises(KeyError):
+        fsae.with_values({"no_such": 1.0})
+    with pytest.raises(ValueError):
+        fsae.with_values({"b": -1.0})
+
+
+def test_optimize_finds_the_scanned_optimum():
+    # One damping varied for J1: the study's optimum is where a scan of with_values puts it.
+    text = (
+        "param c = 1200 N*s/m in 300 N*s/m .. 4000 N*s/m\n"
+        "network strut = spring(24 kN/m) | damper(c)\n"
+        "vehicle scan_quarter = quarter_car {\n  sprung_mass = 250 kg\n  unsprung_mass = 35 kg\n"
+        "  tyre_stiffness = 150 kN/m\n  strut = strut\n}\n"
+        "optimize j1 {\n  vehicle = scan_quarter\n  vary = c\n  minimize = J1\n  method = direct\n}\n"
+    )
+    m = mechnet.compile(text)
+    report = m.optimize()
+    assert report["schema"] == "mechnet/1"
+    best = report["studies"][0]["variables"][0]["optimum"]
+    control = pytest.importorskip("control")
+
+    def j1(c):
+        car = m.with_values({"c": c}).vehicle("scan_quarter")
+        a, b, cc, d = car.state_space()
+        u, y = car.inputs.index("zr"), car.outputs.index("zs_acc")
+        # White road velocity into the road displacement: the integrator 1/s ahead of the car.
+        sys = control.ss(a, b[:, [u]], cc[[y], :], d[[y], [u]]) * control.tf([1], [1, 0])
+        w = np.logspace(-2, 4, 4000)
+        mag = np.ravel(control.frequency_response(sys, w).magnitude)
+        return (getattr(np, "trapezoid", None) or np.trapz)(mag**2, w)
+
+    grid = np.linspace(300, 4000, 75)
+    scan = grid[np.argmin([j1(c) for c in grid])]
+    assert abs(best - scan) <= 50.0 + 1e-9, (best, scan)

@@ -3,7 +3,7 @@
 //!
 //!     cargo run -p mechnet --example sweep_j1 > j1.csv
 
-use mechnet::{AnalyzeOptions, CompileOptions, Override};
+use mechnet::{AnalyzeOptions, CompileOptions};
 
 const SOURCE: &str = "param b = 20 kg in 1 kg .. 60 kg
 network parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(b)
@@ -16,18 +16,15 @@ vehicle car = quarter_car {
 ";
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    // Compiled once; each point is the module re-evaluated at its inertance (nothing re-parsed).
+    let module = mechnet::compile(SOURCE, &CompileOptions::default())
+        .map_err(|d| mechnet::render_diagnostics(&d, "sweep", SOURCE))?;
+    let request = AnalyzeOptions { vehicles: vec!["car".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
     println!("b (kg),J1 (m/s^2)");
     for i in 0..=12 {
         let b = 1.0 + 59.0 * f64::from(i) / 12.0;
-        let options = CompileOptions {
-            overrides: vec![Override { name: "b".into(), value: format!("{b}") }],
-            ..Default::default()
-        };
-        let module =
-            mechnet::compile(SOURCE, &options).map_err(|d| mechnet::render_diagnostics(&d, "sweep", SOURCE))?;
-        let request =
-            AnalyzeOptions { vehicles: vec!["car".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
-        let report = mechnet::analyze(&module, &request).map_err(|d| d.to_string())?;
+        let at = module.with_values(&[("b", b)])?;
+        let report = mechnet::analyze(&at, &request)?;
         let j1 = report.vehicles[0].indices.as_ref().expect("asked for").j1;
         println!("{b},{j1}");
     }

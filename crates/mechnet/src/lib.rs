@@ -50,7 +50,7 @@ pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span};
 pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
-    VariableReport, optimize, optimize_program,
+    VariableReport, optimize, optimize_module, optimize_program,
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
 pub use sources::{MAX_FILES, Program, SourceFile, Sources};

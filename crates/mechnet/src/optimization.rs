@@ -387,6 +387,16 @@ pub fn optimize_program(
     request: &OptimizeOptions,
 ) -> Result<OptimizeReport, OptimizeError> {
     let module = crate::compile_program(program, options).map_err(OptimizeError::Diagnostics)?;
+    optimize_module(&module, &program.sources, request)
+}
+
+/// Runs the studies of a compiled module (those asked for, or all); `sources` are the files it
+/// was compiled from, to locate the errors of studies that fail.
+pub fn optimize_module(
+    module: &Module,
+    sources: &crate::Sources,
+    request: &OptimizeOptions,
+) -> Result<OptimizeReport, OptimizeError> {
     for wanted in &request.studies {
         if module.study(wanted).is_none() {
             let declared = module.studies.iter().map(|s| s.name.as_str());
@@ -401,12 +411,12 @@ pub fn optimize_program(
     }
     let (mut studies, mut errors) = (Vec::new(), Vec::new());
     for study in module.studies.iter().filter(|s| request.studies.is_empty() || request.studies.contains(&s.name)) {
-        match run(&module, study, request.method.unwrap_or(study.method)) {
+        match run(module, study, request.method.unwrap_or(study.method)) {
             Ok(report) => studies.push(report),
             Err(d) => errors.push(d),
         }
     }
-    let located_errors = errors.iter().map(|d| crate::LocatedDiagnostic::in_sources(d, &program.sources)).collect();
+    let located_errors = errors.iter().map(|d| crate::LocatedDiagnostic::in_sources(d, sources)).collect();
     Ok(OptimizeReport {
         schema: crate::JSON_SCHEMA,
         studies,
@@ -417,11 +427,13 @@ pub fn optimize_program(
 }
 
 /// Why optimisation could not run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, thiserror::Error)]
 pub enum OptimizeError {
     /// The file does not compile.
+    #[error("the file does not compile ({} errors; the first: {})", .0.len(), .0.first().map_or(String::new(), ToString::to_string))]
     Diagnostics(Vec<Diagnostic>),
     /// The request names no study of the file, or the file has none.
+    #[error("{0}")]
     Request(Diagnostic),
 }
 

@@ -144,6 +144,18 @@ class Module:
             out["summaries"][o["name"]] = {k: v for k, v in o.items() if k not in ("name", "y", "t")}
         return out
 
+    def with_values(self, values: Mapping[str, float]) -> "Module":
+        """The module at new parameter values (SI: ``{"k": 25e3}``), without parsing or
+        lowering the file again; ``KeyError`` for an unknown parameter, ``ValueError`` for a
+        value it cannot take (outside its bounds, a negative mass)."""
+        return Module(self._native.with_values({str(k): float(v) for k, v in values.items()}))
+
+    def optimize(self, studies: Optional[Sequence[str]] = None) -> dict:
+        """Runs the file's ``optimize`` studies (or those named), as ``mechnet optimize
+        --json`` reports them: ``{"studies": [{"name", "objective", "variables": [...], …}],
+        "errors": [...]}``. The GIL is released while it runs."""
+        return json.loads(self._native.optimize(list(studies) if studies is not None else None))
+
     def check(self) -> list:
         """The file's checks as ``mechnet check --json`` reports them: a list of
         ``{"name", "line", "passed", "seconds", "assertions": [...]}``."""
