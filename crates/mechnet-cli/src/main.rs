@@ -3,6 +3,7 @@
 
 mod check;
 mod io;
+mod search;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -44,6 +45,13 @@ enum Command {
     /// Export a network or a quarter car as a SPICE netlist (force-current analogy, with an
     /// `.ac` analysis), or a vehicle's state-space model as a MATLAB/Octave script or JSON.
     Export(ExportArgs),
+    /// Run a file's `search` blocks: every series-parallel network within the element
+    /// limits as the vehicle's strut, its values optimised, ranked. Exits 1 when no candidate
+    /// meets the constraints.
+    Search(search::SearchArgs),
+    /// Merge the `--json` results of `mechnet search --shard I/N` runs into the ranking an
+    /// unsharded run gives.
+    Merge(search::MergeArgs),
 }
 
 #[derive(Args)]
@@ -339,6 +347,8 @@ fn main() -> ExitCode {
         Command::List(args) => args.json,
         Command::Check(args) => args.json,
         Command::Export(args) => args.to == "json",
+        Command::Search(args) => args.json,
+        Command::Merge(args) => args.json,
     };
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
@@ -348,6 +358,8 @@ fn main() -> ExitCode {
         Command::List(args) => list(&args),
         Command::Check(args) => check_files(&args),
         Command::Export(args) => export(&args),
+        Command::Search(args) => search::search(&args),
+        Command::Merge(args) => search::merge(&args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),

@@ -597,6 +597,59 @@ pub struct Road {
     pub rear_delay: Option<f64>,
 }
 
+/// A search over series-parallel networks for a vehicle's strut (`search NAME { … }`): every
+/// network within the element limits, its element values optimised for the objective.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Search {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+    /// The vehicle whose struts are replaced by each candidate.
+    pub vehicle: String,
+    /// Most elements of each kind (spring, damper, inerter), and in all.
+    pub limits: ElementLimits,
+    /// The range of each kind's values, SI: spring, damper, inerter.
+    pub ranges: [(f64, f64); 3],
+    /// `(value, tolerance)`, SI: the static stiffness every candidate must have.
+    pub static_stiffness: Option<(f64, f64)>,
+    /// What to minimise.
+    pub objective: Measure,
+    /// What to keep within limits.
+    pub constraints: Vec<SearchConstraint>,
+    /// How many of the best to report.
+    pub keep: usize,
+    /// The settings of its measures.
+    pub settings: MeasureSettings,
+    /// Seed of the multi-start optimisation.
+    pub seed: u64,
+    /// Starts per candidate.
+    pub starts: usize,
+}
+
+/// Most elements a search's networks have, of each kind and in all.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct ElementLimits {
+    /// Springs.
+    pub spring: usize,
+    /// Dampers.
+    pub damper: usize,
+    /// Inerters.
+    pub inerter: usize,
+    /// In all.
+    pub total: usize,
+}
+
+/// A limit on a measure in a search: absolute, or relative to the same measure of another
+/// vehicle (`J3 <= 1.0 * J3(new)`).
+#[derive(Clone, PartialEq, Debug)]
+pub struct SearchConstraint {
+    /// The measure, and its limits (factors when `relative_to` is given).
+    pub constraint: Constraint,
+    /// The vehicle whose measure the limits multiply.
+    pub relative_to: Option<String>,
+}
+
 /// An optimisation study: vary some parameters of a vehicle within bounds to minimise one
 /// measure, keeping others within limits.
 #[derive(Clone, PartialEq, Debug)]

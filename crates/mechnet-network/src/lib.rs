@@ -17,10 +17,10 @@ mod table;
 pub mod units;
 
 pub use ir::{
-    Assertion, AssertionKind, BumpShape, Check, CheckMeasure, Constraint, Element, ElementKind, ElementValue,
-    FieldSource, FieldValueError, Form, ISO_8608_GD, Measure, MeasureKind, MeasureSettings, Method, ModalProperty,
-    Network, NetworkProperty, Node, Operand, OperandValue, Parameter, PolyTerm, Road, RoadProfile, Statistic, Study,
-    Tolerance, Variable, Vehicle, VehicleModel,
+    Assertion, AssertionKind, BumpShape, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
+    ElementValue, FieldSource, FieldValueError, Form, ISO_8608_GD, Measure, MeasureKind, MeasureSettings, Method,
+    ModalProperty, Network, NetworkProperty, Node, Operand, OperandValue, Parameter, PolyTerm, Road, RoadProfile,
+    Search, SearchConstraint, Statistic, Study, Tolerance, Variable, Vehicle, VehicleModel,
 };
 pub use lower::{Files, Lowered, MAX_RSM_VARIABLES, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};

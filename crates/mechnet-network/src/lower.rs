@@ -2,6 +2,7 @@
 //! network expanded into a validated two-terminal multigraph.
 
 mod check;
+mod search;
 mod study;
 
 pub use study::MAX_RSM_VARIABLES;
@@ -47,6 +48,8 @@ pub struct Lowered {
     pub studies: Vec<Study>,
     /// Checks that resolved, in source order.
     pub checks: Vec<crate::ir::Check>,
+    /// Network searches that resolved, in source order.
+    pub searches: Vec<crate::ir::Search>,
 }
 
 /// What a name refers to.
@@ -200,6 +203,15 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
             studies.push(study);
         }
     }
+    let mut searches = Vec::new();
+    for (i, item) in file.items.iter().enumerate() {
+        if let Item::Search(s) = item
+            && matches!(l.names.get(s.name.name.as_str()), Some((Entry::Study(j), _)) if *j == i)
+            && let Some(search) = l.search(s, &vehicles, &roads)
+        {
+            searches.push(search);
+        }
+    }
     let mut checks = Vec::new();
     for (i, item) in file.items.iter().enumerate() {
         if let Item::Check(c) = item
@@ -219,6 +231,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         roads,
         studies,
         checks,
+        searches,
     };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
@@ -278,7 +291,7 @@ impl<'a> Lowerer<'a> {
                 Item::Network(_) => Entry::Network(index),
                 Item::Vehicle(_) => Entry::Vehicle(index),
                 Item::Road(_) => Entry::Road(index),
-                Item::Optimize(_) => Entry::Study(index),
+                Item::Optimize(_) | Item::Search(_) => Entry::Study(index),
                 Item::Check(_) => Entry::Check(index),
             };
             self.names.insert(&name.name, (entry, name.span));

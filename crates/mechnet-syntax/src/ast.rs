@@ -39,6 +39,8 @@ pub enum Item {
     Road(Road),
     /// `optimize NAME { key = term, … }`
     Optimize(Study),
+    /// `search NAME { key = term, … }`: a search over networks for a vehicle's strut.
+    Search(Study),
     /// `check NAME { assertion … }`
     Check(Check),
 }
@@ -51,7 +53,7 @@ impl Item {
             Item::Network(n) => &n.name,
             Item::Vehicle(v) => &v.name,
             Item::Road(r) => &r.name,
-            Item::Optimize(o) => &o.name,
+            Item::Optimize(o) | Item::Search(o) => &o.name,
             Item::Check(c) => &c.name,
         }
     }
@@ -64,6 +66,7 @@ impl Item {
             Item::Vehicle(_) => "vehicle",
             Item::Road(_) => "road",
             Item::Optimize(_) => "study",
+            Item::Search(_) => "search",
             Item::Check(_) => "check",
         }
     }
@@ -391,6 +394,20 @@ pub enum Limit {
     AtMost(Quantity),
     /// `>= LO`.
     AtLeast(Quantity),
+    /// `LO .. HI` after a name (a search's range of element values).
+    Range(Quantity, Quantity),
+    /// `== VALUE [± TOLERANCE]`.
+    Equal(Quantity, Option<Tolerance>),
+    /// `<= FACTOR * MEASURE` (or `>=`): relative to a measure of another vehicle, such as
+    /// `J3 <= 1.0 * J3(new)`.
+    Relative {
+        /// `true` for `<=`, `false` for `>=`.
+        at_most: bool,
+        /// The factor.
+        factor: Quantity,
+        /// The measure, e.g. `J3(new)`.
+        reference: TermHead,
+    },
 }
 
 /// `key = value` inside a vehicle.

@@ -402,7 +402,8 @@ impl<'s> Parser<'s> {
     }
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
-        let expected = "a declaration (`param`, `network`, `vehicle`, `road`, `optimize`, `check` or `import`)";
+        let expected =
+            "a declaration (`param`, `network`, `vehicle`, `road`, `optimize`, `search`, `check` or `import`)";
         let Some((rest, kw)) = self.ident(i) else {
             return Err(self.unexpected(i, expected));
         };
@@ -411,7 +412,8 @@ impl<'s> Parser<'s> {
             "network" => self.network(i, rest).map(|(r, n)| (r, Item::Network(n))),
             "vehicle" => self.vehicle(i, rest).map(|(r, v)| (r, Item::Vehicle(v))),
             "road" => self.road(i, rest).map(|(r, v)| (r, Item::Road(v))),
-            "optimize" => self.study(i, rest).map(|(r, v)| (r, Item::Optimize(v))),
+            "optimize" => self.study(i, rest, "optimize").map(|(r, v)| (r, Item::Optimize(v))),
+            "search" => self.study(i, rest, "search").map(|(r, v)| (r, Item::Search(v))),
             "check" => self.check(i, rest).map(|(r, v)| (r, Item::Check(v))),
             _ => Err(self.unexpected(i, expected)),
         }
@@ -455,8 +457,15 @@ impl<'s> Parser<'s> {
         };
         let op_span = self.span(j, after);
         let (rest, rhs) = self.operand(inline_ws(after))?;
+        let (rest, tolerance) = self.tolerance(rest)?;
+        let comparison = Comparison { op, op_span, rhs, tolerance };
+        Ok((rest, Assertion { lhs, comparison: Some(comparison), span: self.span(i, rest) }))
+    }
+
+    /// `± N %` or `± QUANTITY`, if the text goes on with one.
+    fn tolerance(&mut self, rest: In<'s>) -> PResult<'s, Option<Tolerance>> {
         let k = inline_ws(rest);
-        let (rest, tolerance) = match k.strip_prefix('±').or_else(|| k.strip_prefix("+-")) {
+        Ok(match k.strip_prefix('±').or_else(|| k.strip_prefix("+-")) {
             None => (rest, None),
             Some(after) => {
                 let t = inline_ws(after);
@@ -466,9 +475,7 @@ impl<'s> Parser<'s> {
                     _ => (r, Some(Tolerance::Absolute(q))),
                 }
             }
-        };
-        let comparison = Comparison { op, op_span, rhs, tolerance };
-        Ok((rest, Assertion { lhs, comparison: Some(comparison), span: self.span(i, rest) }))
+        })
     }
 
     /// `QUANTITY`, `NAME(arg, …)` or `NUMBER * NAME(arg, …)`.
@@ -587,8 +594,9 @@ impl<'s> Parser<'s> {
         Ok((rest, Vehicle { name, model, fields, span }))
     }
 
-    fn study(&mut self, start: In<'s>, i: In<'s>) -> PResult<'s, Study> {
-        let (i, name) = self.declared_name(ws(i), "a study name after `optimize`")?;
+    /// `optimize NAME { … }` or `search NAME { … }` (`keyword`): lines of `key = term, …`.
+    fn study(&mut self, start: In<'s>, i: In<'s>, keyword: &str) -> PResult<'s, Study> {
+        let (i, name) = self.declared_name(ws(i), &format!("a name after `{keyword}`"))?;
         self.item_name = Some(name.clone());
         let (rest, (fields, span)) = self.block(start, ws(i), "study", |this, line| {
             let (mut rest, key) = this.expect_ident(line, "a field name such as `vary` or `minimize`")?;
@@ -679,7 +687,50 @@ impl<'s> Parser<'s> {
     /// `<= HI` or `>= LO`.
     fn study_term(&mut self, i: In<'s>) -> PResult<'s, StudyTerm> {
         let what = "a name, a value such as `5 s`, or a measure such as `peak(zs, hump)`";
-        let (rest, head) = if let Some((rest, id)) = self.ident(i) {
+        let (rest, head) = self.term_head(i, what)?;
+        let j = inline_ws(rest);
+        // `NAME LO .. HI`: a range of values.
+        if matches!(head, TermHead::Name(_)) && nom_number(j).is_ok() {
+            let (k, lo) = self.quantity(j, "a lower end")?;
+            let (k, _) = self.expect_punct(inline_ws(k), "..", "between the lower and upper end")?;
+            let (k, hi) = self.quantity(inline_ws(k), "an upper end after `..`")?;
+            return Ok((k, StudyTerm { head, limit: Some(Limit::Range(lo, hi)), span: self.span(i, k) }));
+        }
+        let relative = |this: &mut Self, after: In<'s>, at_most: bool| -> PResult<'s, Limit> {
+            let after = inline_ws(after);
+            let (k, q) = this.quantity(after, "a limit")?;
+            match inline_ws(k).strip_prefix('*') {
+                Some(r) if q.unit.is_none() => {
+                    let (k, reference) = this.term_head(inline_ws(r), "a measure such as `J3(new)` after `*`")?;
+                    Ok((k, Limit::Relative { at_most, factor: q, reference }))
+                }
+                _ => Ok((k, if at_most { Limit::AtMost(q) } else { Limit::AtLeast(q) })),
+            }
+        };
+        let (rest, limit) = if let Some(after) = self.keyword(j, "in") {
+            let (k, lo) = self.quantity(inline_ws(after), "a lower limit after `in`")?;
+            let (k, _) = self.expect_punct(inline_ws(k), "..", "between the lower and upper limit")?;
+            let (k, hi) = self.quantity(inline_ws(k), "an upper limit after `..`")?;
+            (k, Some(Limit::Within(lo, hi)))
+        } else if let Some(after) = j.strip_prefix("<=") {
+            let (k, l) = relative(self, after, true)?;
+            (k, Some(l))
+        } else if let Some(after) = j.strip_prefix(">=") {
+            let (k, l) = relative(self, after, false)?;
+            (k, Some(l))
+        } else if let Some(after) = j.strip_prefix("==") {
+            let (k, q) = self.quantity(inline_ws(after), "a value after `==`")?;
+            let (k, tolerance) = self.tolerance(k)?;
+            (k, Some(Limit::Equal(q, tolerance)))
+        } else {
+            (rest, None)
+        };
+        Ok((rest, StudyTerm { head, limit, span: self.span(i, rest) }))
+    }
+
+    /// The head of a study term: `NAME`, `QUANTITY` or `NAME(arg, …)`.
+    fn term_head(&mut self, i: In<'s>, what: &str) -> PResult<'s, TermHead> {
+        Ok(if let Some((rest, id)) = self.ident(i) {
             match inline_ws(rest).strip_prefix('(') {
                 Some(args) => {
                     let (rest, args) = self.call_args(ws(args))?;
@@ -692,23 +743,7 @@ impl<'s> Parser<'s> {
             (rest, TermHead::Quantity(q))
         } else {
             return Err(self.unexpected(i, what));
-        };
-        let j = inline_ws(rest);
-        let (rest, limit) = if let Some(after) = self.keyword(j, "in") {
-            let (k, lo) = self.quantity(inline_ws(after), "a lower limit after `in`")?;
-            let (k, _) = self.expect_punct(inline_ws(k), "..", "between the lower and upper limit")?;
-            let (k, hi) = self.quantity(inline_ws(k), "an upper limit after `..`")?;
-            (k, Some(Limit::Within(lo, hi)))
-        } else if let Some(after) = j.strip_prefix("<=") {
-            let (k, hi) = self.quantity(inline_ws(after), "an upper limit after `<=`")?;
-            (k, Some(Limit::AtMost(hi)))
-        } else if let Some(after) = j.strip_prefix(">=") {
-            let (k, lo) = self.quantity(inline_ws(after), "a lower limit after `>=`")?;
-            (k, Some(Limit::AtLeast(lo)))
-        } else {
-            (rest, None)
-        };
-        Ok((rest, StudyTerm { head, limit, span: self.span(i, rest) }))
+        })
     }
 
     /// A call's arguments after `(`, through the closing `)`.

@@ -149,11 +149,26 @@ impl Module {
             return Err(Diagnostic::unlocated(Code::DuplicateName, format!("the module has a vehicle `{name}`"))
                 .with_help("choose another name"));
         }
-        let mut vehicle = self.vehicle(base).ok_or_else(|| missing("vehicle", base))?.vehicle.clone();
+        let base = self.vehicle(base).ok_or_else(|| missing("vehicle", base))?;
         let q = self.network(strut).ok_or_else(|| missing("network", strut))?.reduction.admittance.exact.clone();
+        let compiled = self.with_strut(base, name, strut, q).map_err(|e| e.diagnostic(base.vehicle.span))?;
+        self.vehicles.push(compiled);
+        Ok(self.vehicles.last().expect("pushed"))
+    }
+
+    /// Vehicle `base` named `name` with every strut the network `strut` of admittance `q`
+    /// (its devices, such as anti-roll bars, the module's networks as the base has them), its
+    /// model built.
+    pub(crate) fn with_strut(
+        &self,
+        base: &CompiledVehicle,
+        name: &str,
+        strut: &str,
+        q: mechnet_algebra::RationalFn,
+    ) -> Result<CompiledVehicle, mechnet_vehicle::CodegenError> {
+        let mut vehicle = base.vehicle.clone();
         vehicle.name = name.to_owned();
         vehicle.struts.iter_mut().for_each(|s| *s = strut.to_owned());
-        // The strut, and the networks of its devices (anti-roll bars) as the base has them.
         let admittance = |n: &str| {
             if n == strut {
                 q.clone()
@@ -161,9 +176,8 @@ impl Module {
                 self.network(n).expect("a device of a compiled vehicle").reduction.admittance.exact.clone()
             }
         };
-        let model = mechnet_vehicle::build(&vehicle, &admittance).map_err(|e| e.diagnostic(vehicle.span))?;
+        let model = mechnet_vehicle::build(&vehicle, &admittance)?;
         let struts = vehicle.networks().into_iter().map(|n| (n.to_owned(), admittance(n))).collect();
-        self.vehicles.push(CompiledVehicle { vehicle, model, struts, certificate: std::sync::OnceLock::new() });
-        Ok(self.vehicles.last().expect("pushed"))
+        Ok(CompiledVehicle { vehicle, model, struts, certificate: std::sync::OnceLock::new() })
     }
 }

@@ -22,6 +22,7 @@ mod listing;
 mod optimization;
 mod render;
 pub mod report;
+pub mod search;
 mod simulation;
 mod sources;
 mod values;
@@ -41,10 +42,11 @@ pub use mechnet_eval::{
 };
 // The lowered program a module holds.
 pub use mechnet_network::{
-    Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementValue,
-    FieldSource, FieldValueError, Files, Form, Measure, MeasureKind, MeasureSettings, Method, ModalProperty, Network,
-    NetworkProperty, Operand, OperandValue, Override, Parameter, Reduction, Road, RoadProfile, Statistic, Structure,
-    Study, SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleModel, display_rational,
+    Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
+    ElementValue, FieldSource, FieldValueError, Files, Form, Measure, MeasureKind, MeasureSettings, Method,
+    ModalProperty, Network, NetworkProperty, Operand, OperandValue, Override, Parameter, Reduction, Road, RoadProfile,
+    Search, SearchConstraint, Statistic, Structure, Study, SymbolicAdmittance, Tolerance, Variable, Vehicle,
+    VehicleModel, display_rational,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span};
 pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
@@ -164,6 +166,8 @@ pub struct Module {
     pub studies: Vec<Study>,
     /// Every check, in source order.
     pub checks: Vec<Check>,
+    /// Every network search, in source order.
+    pub searches: Vec<Search>,
     /// Warnings (`implausible` values), in source order: the module compiled, but these
     /// are probably mistakes.
     pub warnings: Vec<Diagnostic>,
@@ -361,6 +365,9 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     for check in &lowered.checks {
         diagnostics.extend(checks::validate(check, &vehicles, &lowered.roads));
     }
+    for s in &lowered.searches {
+        diagnostics.extend(search::validate(s, &vehicles, &lowered.roads));
+    }
     diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     if !diagnostics.iter().any(Diagnostic::is_error) {
         Ok(Module {
@@ -370,6 +377,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             roads: lowered.roads,
             studies: lowered.studies,
             checks: lowered.checks,
+            searches: lowered.searches,
             warnings: diagnostics,
             context: std::sync::Arc::new(context),
         })
@@ -382,7 +390,8 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
 }
 
 /// The JSON Schema of each `--json` document mechnet writes, by command (`compile`,
-/// `analyze`, `simulate`, `optimize`, `list`, `export`, `check`, and `diagnostics` for a failed run),
+/// `analyze`, `simulate`, `optimize`, `list`, `export`, `check`, `search` (and `merge`), and
+/// `diagnostics` for a failed run),
 /// generated from the types that serialise it; `docs/schema/` holds them.
 pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
     // The schemas of what mechnet writes (a field it leaves out when empty is not required).
@@ -397,6 +406,7 @@ pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
         ("list", of::<Listing>()),
         ("export", of::<export::StateSpaceExport>()),
         ("check", of::<CheckRunReport>()),
+        ("search", of::<search::SearchReport>()),
         ("diagnostics", of::<DiagnosticsReport>()),
     ]
 }

@@ -283,6 +283,7 @@ impl Module {
             roads,
             studies: self.studies.clone(),
             checks: self.checks.clone(),
+            searches: self.searches.clone(),
             warnings: self.warnings.clone(),
             context: self.context.clone(),
         })

@@ -29,36 +29,7 @@ impl Lowerer<'_> {
     /// A study, checked against the vehicles and roads that resolved.
     /// Every error in the study is reported, not only the first.
     pub(super) fn study(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Study> {
-        let mut ok = true;
-        let mut fields: HashMap<&str, &ast::StudyField> = HashMap::new();
-        for f in &s.fields {
-            if !FIELDS.contains(&f.key.name.as_str()) {
-                let help = suggest(&f.key.name, FIELDS, || format!("a study's fields are {}", FIELDS.join(", ")));
-                self.diags.push(
-                    Diagnostic::new(
-                        Code::UndefinedName,
-                        format!("a study has no field `{}`", f.key.name),
-                        f.key.span,
-                        "unknown field",
-                    )
-                    .with_help(help),
-                );
-                ok = false;
-                continue;
-            }
-            if fields.insert(f.key.name.as_str(), f).is_some() {
-                self.diags.push(
-                    Diagnostic::new(
-                        Code::DuplicateName,
-                        format!("field `{}` is given twice", f.key.name),
-                        f.key.span,
-                        "again",
-                    )
-                    .with_help("give each field once; list several terms on one line, separated by commas"),
-                );
-                ok = false;
-            }
-        }
+        let (fields, mut ok) = self.block_fields(s, &FIELDS, "a study");
         let required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
             let field = fields.get(key).copied();
             if field.is_none() {
@@ -214,8 +185,51 @@ impl Lowerer<'_> {
         })
     }
 
+    /// The fields of a block (`what`: `a study`, `a search`) by key: an unknown or repeated
+    /// key is reported (and `false` returned with what was read).
+    pub(super) fn block_fields<'f>(
+        &mut self,
+        s: &'f ast::Study,
+        allowed: &[&str],
+        what: &str,
+    ) -> (HashMap<&'f str, &'f ast::StudyField>, bool) {
+        let mut ok = true;
+        let mut fields: HashMap<&str, &ast::StudyField> = HashMap::new();
+        for f in &s.fields {
+            if !allowed.contains(&f.key.name.as_str()) {
+                let help = suggest(&f.key.name, allowed.iter().copied(), || {
+                    format!("{what}'s fields are {}", allowed.join(", "))
+                });
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::UndefinedName,
+                        format!("{what} has no field `{}`", f.key.name),
+                        f.key.span,
+                        "unknown field",
+                    )
+                    .with_help(help),
+                );
+                ok = false;
+                continue;
+            }
+            if fields.insert(f.key.name.as_str(), f).is_some() {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::DuplicateName,
+                        format!("field `{}` is given twice", f.key.name),
+                        f.key.span,
+                        "again",
+                    )
+                    .with_help("give each field once; list several terms on one line, separated by commas"),
+                );
+                ok = false;
+            }
+        }
+        (fields, ok)
+    }
+
     /// A constraint: a measure with its limits.
-    fn constraint(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Constraint> {
+    pub(super) fn constraint(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Constraint> {
         let measure = self.measure(term, roads);
         let Some(limit) = &term.limit else {
             self.diags.push(
@@ -228,6 +242,13 @@ impl Lowerer<'_> {
             Limit::Within(lo, hi) => (Some(lo), Some(hi)),
             Limit::AtMost(hi) => (None, Some(hi)),
             Limit::AtLeast(lo) => (Some(lo), None),
+            Limit::Range(..) | Limit::Equal(..) | Limit::Relative { .. } => {
+                self.diags.push(
+                    Diagnostic::new(Code::Syntax, "a study's constraint takes `in LO .. HI`, `<= HI` or `>= LO`", term.span, "here")
+                        .with_help("write `… in LO .. HI`, `… <= HI` or `… >= LO` (a limit relative to another vehicle, `<= 1.0 * J3(new)`, is for searches)"),
+                );
+                return None;
+            }
         };
         let mut dimension = None;
         let mut value = |this: &mut Self, q: Option<&ast::Quantity>| -> Option<Option<f64>> {
@@ -259,7 +280,7 @@ impl Lowerer<'_> {
     }
 
     /// A field that must be one bare name.
-    fn single_name(&mut self, f: &ast::StudyField) -> Option<ast::Ident> {
+    pub(super) fn single_name(&mut self, f: &ast::StudyField) -> Option<ast::Ident> {
         match &f.terms[..] {
             [StudyTerm { head: TermHead::Name(id), limit: None, .. }] => Some(id.clone()),
             _ => {
@@ -479,7 +500,7 @@ impl Lowerer<'_> {
     }
 
     /// A setting given as one quantity of dimension `need` (or a plain number), else `default`.
-    fn setting(
+    pub(super) fn setting(
         &mut self,
         fields: &HashMap<&str, &ast::StudyField>,
         key: &str,

@@ -1,0 +1,191 @@
+//! `mechnet search` and `mechnet merge`: a file's topology searches, whole or one shard, and
+//! shard results merged into the ranking an unsharded run gives.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use mechnet::search::{SearchOptions, SearchReport};
+use mechnet::stages::algebra::display;
+use mechnet::{CompileOptions, Override};
+
+use crate::{Failure, compile_source, load, parse_override, write_file};
+
+#[derive(Args)]
+pub(crate) struct SearchArgs {
+    /// The `.mnet` file (`-` reads standard input).
+    file: PathBuf,
+    /// A search to run (repeatable; default: all of them).
+    #[arg(long = "study", value_name = "NAME")]
+    searches: Vec<String>,
+    /// Worker threads (default: one per core); the results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Evaluate one deterministic share of the candidates, `I/N` (1-based); `mechnet merge`
+    /// combines the shards' `--json` results.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+    /// Write the ranking as CSV to this file.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Override a parameter's value (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+#[derive(Args)]
+pub(crate) struct MergeArgs {
+    /// The `mechnet search --shard I/N --json` results, one file per shard.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Write the ranking as CSV to this file.
+    #[arg(long, value_name = "FILE")]
+    csv: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub(crate) json: bool,
+}
+
+fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let parsed = text.split_once('/').and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
+    match parsed {
+        Some((i, n)) if n >= 1 && (1..=n).contains(&i) => Ok((i, n)),
+        _ => Err(format!("`{text}` is not a shard I/N with 1 ≤ I ≤ N, e.g. `--shard 2/8`")),
+    }
+}
+
+pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
+    let program = load(&args.file)?;
+    let module = compile_source(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+    let options = SearchOptions { searches: args.searches.clone(), threads: args.threads, shard: args.shard };
+    let report = mechnet::search::search(&module, &options).map_err(|d| crate::rendered(d, &program))?;
+    finish(&report, args.json, args.csv.as_ref(), std::slice::from_ref(&args.file))
+}
+
+pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
+    let mut reports = Vec::new();
+    for path in &args.files {
+        let text = crate::read_text(path)
+            .map_err(|why| Failure::io(format!("cannot read {}: {why}", path.display()), "give readable files"))?;
+        let report: SearchReport = serde_json::from_str(&text).map_err(|e| {
+            Failure::request(
+                format!("{}: not a `mechnet search --json` result ({e})", path.display()),
+                "give the JSON each `mechnet search --shard I/N --json` run printed",
+            )
+        })?;
+        if report.schema != mechnet::JSON_SCHEMA {
+            return Err(Failure::request(
+                format!("{}: schema `{}`, not `{}`", path.display(), report.schema, mechnet::JSON_SCHEMA),
+                "merge results of this version of mechnet",
+            ));
+        }
+        reports.push(report);
+    }
+    let merged = mechnet::search::merge(&reports)
+        .map_err(|e| Failure::request(e.to_string(), "give every shard's result once: 1/N, 2/N, … N/N"))?;
+    finish(&merged, args.json, args.csv.as_ref(), &args.files)
+}
+
+/// The report as text or JSON, the ranking as CSV when asked; exit 1 when a search found no
+/// feasible candidate.
+fn finish(report: &SearchReport, json: bool, csv: Option<&PathBuf>, inputs: &[PathBuf]) -> Result<String, Failure> {
+    if let Some(path) = csv {
+        write_file("csv", path, ranking_csv(report).as_bytes(), inputs)?;
+    }
+    let out = if json { serde_json::to_string_pretty(report).expect("reports serialise") + "\n" } else { text(report) };
+    let complete = report.searches.iter().all(|s| s.shards.is_empty());
+    if complete && report.searches.iter().any(|s| s.ranking.is_empty()) {
+        Err(Failure::CheckFailed(out))
+    } else {
+        Ok(out)
+    }
+}
+
+fn text(report: &SearchReport) -> String {
+    let g = |v: f64| display::significant(v, 5);
+    let mut out = String::new();
+    for s in &report.searches {
+        let shard = match &s.shards[..] {
+            [] => String::new(),
+            [[i, n]] => format!(", shard {i}/{n}"),
+            more => format!(", {} shards", more.len()),
+        };
+        out += &format!(
+            "search {}: vehicle `{}`, {} networks, {} candidates after pruning ({} evaluated{shard}), {} feasible; {} model evaluations in {:.2} s\n",
+            s.name, s.vehicle, s.enumerated, s.candidates, s.evaluated, s.feasible, s.evaluations, s.seconds
+        );
+        out += &format!("  minimise {}; the vehicle's own strut: {}\n", s.objective, g(s.baseline));
+        if s.ranking.is_empty() {
+            out += "  no candidate meets every constraint\n";
+        }
+        for r in &s.ranking {
+            let constraints: Vec<String> =
+                r.constraints.iter().map(|c| format!("{} ({})", g(c.value), c.text)).collect();
+            out += &format!(
+                "  {:>3}. {} = {} ({:+.2} %){}  {}\n",
+                r.rank,
+                s.objective,
+                g(r.objective),
+                r.improvement_percent,
+                if constraints.is_empty() { String::new() } else { format!("; {}", constraints.join(", ")) },
+                rounded(r)
+            );
+        }
+        if let Some(m) = &s.pareto_measure {
+            out += &format!("  Pareto front, {} against {m}:\n", s.objective);
+            for p in &s.pareto {
+                let mark = if p.feasible { "" } else { " (infeasible)" };
+                out += &format!("    {} {}  {}{mark}\n", g(p.objective), g(p.measure), p.network);
+            }
+        }
+    }
+    out
+}
+
+/// The candidate's network with its values to 5 significant digits (the JSON has them in full).
+fn rounded(r: &mechnet::search::Ranked) -> String {
+    let mut values = r.values.iter().peekable();
+    r.shape
+        .split(' ')
+        .map(|token| {
+            let open = token.len() - token.trim_start_matches('(').len();
+            let close = token.len() - token.trim_end_matches(')').len();
+            let word = &token[open..token.len() - close];
+            match values.next_if(|v| v.element == word) {
+                Some(v) => format!(
+                    "{}{word}({} {}){}",
+                    &token[..open],
+                    display::significant(v.value, 5),
+                    v.unit,
+                    &token[token.len() - close..]
+                ),
+                None => token.to_owned(),
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// One row per ranked candidate of every search.
+fn ranking_csv(report: &SearchReport) -> String {
+    let mut out = String::from("search,rank,objective,value,improvement_percent,constraints,network\n");
+    let quote = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
+    for s in &report.searches {
+        for r in &s.ranking {
+            let constraints: Vec<String> = r.constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
+            out += &format!(
+                "{},{},{},{},{},{},{}\n",
+                quote(&s.name),
+                r.rank,
+                quote(&s.objective),
+                r.objective,
+                r.improvement_percent,
+                quote(&constraints.join("; ")),
+                quote(&r.network)
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,70 @@
+//! `mechnet search` and `mechnet merge` end to end: the bundled search, its shards merged
+//! through files into the unsharded ranking, CSV, and the exit codes.
+
+mod common;
+
+use common::{mechnet, root};
+
+fn run(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = mechnet().current_dir(root()).args(args).output().unwrap();
+    (out.status.code(), String::from_utf8(out.stdout).unwrap(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// The JSON with its wall times taken out (they differ from run to run).
+fn without_seconds(text: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+    for s in v["searches"].as_array_mut().unwrap() {
+        s.as_object_mut().unwrap().remove("seconds");
+    }
+    v
+}
+
+#[test]
+fn the_bundled_search_ranks_and_its_shards_merge_into_the_same_result() {
+    let (code, out, err) = run(&["search", "networks/search.mnet"]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(out.contains("search best_strut: vehicle `car`, 65 networks, 20 candidates"), "{out}");
+    assert!(out.contains("    1. J1 = "), "{out}");
+
+    let dir = std::env::temp_dir().join(format!("mechnet-search-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, whole, _) = run(&["search", "networks/search.mnet", "--json", "--threads", "1"]);
+    let mut files = Vec::new();
+    for i in 1..=3 {
+        let (code, shard, err) = run(&["search", "networks/search.mnet", "--json", "--shard", &format!("{i}/3")]);
+        assert_eq!(code, Some(0), "{err}");
+        let path = dir.join(format!("{i}.json"));
+        std::fs::write(&path, shard).unwrap();
+        files.push(path.display().to_string());
+    }
+    let csv = dir.join("ranking.csv");
+    let mut args = vec!["merge", "--json", "--csv", csv.to_str().unwrap()];
+    args.extend(files.iter().map(String::as_str));
+    let (code, merged, err) = run(&args);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(without_seconds(&merged), without_seconds(&whole));
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert!(rows.starts_with("search,rank,objective,value,improvement_percent,constraints,network\n"), "{rows}");
+    assert_eq!(rows.lines().count(), 1 + 10, "{rows}");
+
+    // A shard missing is bad input, exit 2.
+    let (code, _, err) = run(&["merge", &files[0], &files[1]]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("merge needs each of 1/N"), "{err}");
+    let (code, _, err) = run(&["search", "networks/search.mnet", "--shard", "4/3"]);
+    assert_eq!(code, Some(2), "{err}");
+}
+
+#[test]
+fn a_search_without_a_feasible_candidate_exits_1() {
+    let dir = std::env::temp_dir().join(format!("mechnet-search-none-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("none.mnet");
+    let text = std::fs::read_to_string(root().join("networks/search.mnet"))
+        .unwrap()
+        .replace("subject_to = J3 <= 1.0 * J3(car)", "subject_to = J3 <= 0.1 * J3(car)");
+    std::fs::write(&file, text).unwrap();
+    let (code, out, err) = run(&["search", file.to_str().unwrap()]);
+    assert_eq!(code, Some(1), "{out}{err}");
+    assert!(out.contains("no candidate meets every constraint"), "{out}");
+}

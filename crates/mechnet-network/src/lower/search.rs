@@ -1,0 +1,388 @@
+//! Lowering of `search` blocks: element limits and value ranges, the static stiffness, the
+//! objective and constraints (absolute, or relative to another vehicle's measure).
+
+use mechnet_syntax::ast::{self, Limit, StudyTerm, TermHead};
+use mechnet_syntax::{Code, Diagnostic};
+use num_traits::ToPrimitive;
+
+use super::{Entry, Kind, Lowerer};
+use crate::ir::{Constraint, ElementLimits, Measure, MeasureSettings, Road, Search, SearchConstraint, Vehicle};
+use crate::suggest::suggest;
+use crate::units::Dimension;
+
+/// The fields a search takes.
+const FIELDS: [&str; 13] = [
+    "vehicle",
+    "elements",
+    "values",
+    "require",
+    "minimize",
+    "subject_to",
+    "keep",
+    "until",
+    "dt",
+    "roughness",
+    "speed",
+    "seed",
+    "starts",
+];
+
+/// The element kinds a search builds networks of, in the order of [`Search::ranges`].
+const KINDS: [ast::ElementKind; 3] = [ast::ElementKind::Spring, ast::ElementKind::Damper, ast::ElementKind::Inerter];
+
+/// Most elements a search may enumerate networks of (the count grows about 4× per element).
+pub const MAX_SEARCH_ELEMENTS: usize = 8;
+
+impl Lowerer<'_> {
+    /// A search, checked against the vehicles and roads that resolved; every error is reported.
+    pub(super) fn search(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Search> {
+        let (fields, mut ok) = self.block_fields(s, &FIELDS, "a search");
+        let mut required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
+            let field = fields.get(key).copied();
+            if field.is_none() {
+                this.diags.push(
+                    Diagnostic::new(Code::MissingField, format!("the search needs `{key}`"), s.name.span, "incomplete")
+                        .with_help(format!("add `{key} = {example}`")),
+                );
+                ok = false;
+            }
+            field
+        };
+        let vehicle_field = required(self, "vehicle", "NAME");
+        let elements_field = required(self, "elements", "spring <= 2, damper <= 2, inerter <= 1, total <= 5");
+        let values_field = required(
+            self,
+            "values",
+            "spring 5 kN/m .. 100 kN/m, damper 200 N*s/m .. 5000 N*s/m, inerter 1 kg .. 60 kg",
+        );
+        let objective_field = required(self, "minimize", "J1");
+
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f));
+        if let Some(id) = &vehicle {
+            ok &= self.known_vehicle(id, vehicles);
+        }
+
+        // `elements = spring <= 2, damper <= 2, inerter <= 1, total <= 5`
+        let mut limits = ElementLimits { spring: 0, damper: 0, inerter: 0, total: 0 };
+        let mut total = None;
+        for term in elements_field.map_or(&[][..], |f| &f.terms[..]) {
+            let (TermHead::Name(id), Some(Limit::AtMost(q))) = (&term.head, &term.limit) else {
+                self.bad_term(term, "an element limit", "spring <= 2");
+                ok = false;
+                continue;
+            };
+            let Some(n) = self.count(q, MAX_SEARCH_ELEMENTS) else {
+                ok = false;
+                continue;
+            };
+            match id.name.as_str() {
+                "spring" => limits.spring = n,
+                "damper" => limits.damper = n,
+                "inerter" => limits.inerter = n,
+                "total" => total = Some(n),
+                _ => {
+                    self.unknown_kind(id, &["spring", "damper", "inerter", "total"]);
+                    ok = false;
+                }
+            }
+        }
+        let sum = limits.spring + limits.damper + limits.inerter;
+        limits.total = total.unwrap_or(sum).min(sum);
+        if let Some(field) = elements_field
+            && limits.total == 0
+            && ok
+        {
+            self.diags.push(
+                Diagnostic::new(Code::BadValue, "the search allows no elements", field.span, "none")
+                    .with_help("allow at least one spring: `elements = spring <= 2, damper <= 1`"),
+            );
+            ok = false;
+        }
+        if limits.total > MAX_SEARCH_ELEMENTS {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::Limit,
+                    format!("a search takes networks of at most {MAX_SEARCH_ELEMENTS} elements"),
+                    elements_field.map_or(s.name.span, |f| f.span),
+                    "too many",
+                )
+                .with_help(
+                    "lower `total`; docs/search.md says how the count grows with it, and how to shard a large search",
+                ),
+            );
+            ok = false;
+        }
+
+        // `values = spring 5 kN/m .. 100 kN/m, …`: a range for each kind allowed.
+        let mut ranges: [Option<(f64, f64)>; 3] = [None; 3];
+        for term in values_field.map_or(&[][..], |f| &f.terms[..]) {
+            let (TermHead::Name(id), Some(Limit::Range(lo, hi) | Limit::Within(lo, hi))) = (&term.head, &term.limit)
+            else {
+                self.bad_term(term, "a range of values", "spring 5 kN/m .. 100 kN/m");
+                ok = false;
+                continue;
+            };
+            let Some(k) = KINDS.iter().position(|k| k.keyword() == id.name) else {
+                self.unknown_kind(id, &["spring", "damper", "inerter"]);
+                ok = false;
+                continue;
+            };
+            let need = super::required_dimension(KINDS[k]);
+            match (self.value_in(lo, need), self.value_in(hi, need)) {
+                (Some(lo), Some(hi)) if 0.0 < lo && lo < hi && hi.is_finite() => ranges[k] = Some((lo, hi)),
+                (Some(_), Some(_)) => {
+                    self.diags.push(
+                        Diagnostic::new(Code::OutOfBounds, "the range is empty or not positive", term.span, "here")
+                            .with_help("write 0 < LO < HI: element values are positive"),
+                    );
+                    ok = false;
+                }
+                _ => ok = false,
+            }
+        }
+        let allowed = [limits.spring, limits.damper, limits.inerter];
+        for (k, kind) in KINDS.iter().enumerate() {
+            if let Some(field) = values_field
+                && allowed[k] > 0
+                && ranges[k].is_none()
+            {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::MissingField,
+                        format!("the search allows {}s but gives no range of their values", kind.keyword()),
+                        field.span,
+                        "no range",
+                    )
+                    .with_help(format!("add `{} LO .. HI` to `values`", kind.keyword())),
+                );
+                ok = false;
+            }
+        }
+
+        // `require = static_stiffness == 24 kN/m ± 0.5 %`
+        let mut static_stiffness = None;
+        for term in fields.get("require").map_or(&[][..], |f| &f.terms[..]) {
+            let (TermHead::Name(id), Some(Limit::Equal(q, tolerance))) = (&term.head, &term.limit) else {
+                self.bad_term(term, "a requirement", "static_stiffness == 24 kN/m ± 0.5 %");
+                ok = false;
+                continue;
+            };
+            if id.name != "static_stiffness" {
+                self.unknown_kind(id, &["static_stiffness"]);
+                ok = false;
+                continue;
+            }
+            let Some(value) = self.value_in(q, Dimension::STIFFNESS) else {
+                ok = false;
+                continue;
+            };
+            let allowance = match tolerance {
+                None => 0.0,
+                Some(ast::Tolerance::Percent(p, _)) => p.parse::<f64>().map_or(f64::NAN, |p| p / 100.0 * value),
+                Some(ast::Tolerance::Absolute(t)) => self.value_in(t, Dimension::STIFFNESS).unwrap_or(f64::NAN),
+            };
+            if !(value > 0.0 && allowance >= 0.0) {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        "the static stiffness must be positive, its tolerance not negative",
+                        term.span,
+                        "here",
+                    )
+                    .with_help("write e.g. `static_stiffness == 24 kN/m ± 0.5 %`"),
+                );
+                ok = false;
+                continue;
+            }
+            static_stiffness = Some((value, allowance));
+        }
+
+        let objective = objective_field.and_then(|f| match &f.terms[..] {
+            [term] if term.limit.is_none() => self.measure(term, roads),
+            _ => {
+                self.diags.push(
+                    Diagnostic::new(Code::Syntax, "a search minimises one measure, without a limit", f.span, "here")
+                        .with_help("keep one measure in `minimize`; put limits in `subject_to`"),
+                );
+                None
+            }
+        });
+
+        let mut constraints = Vec::new();
+        for term in fields.get("subject_to").map_or(&[][..], |f| &f.terms[..]) {
+            match self.search_constraint(term, vehicles, roads) {
+                Some(c) => constraints.push(c),
+                None => ok = false,
+            }
+        }
+
+        let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
+            this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
+                ok = false;
+                default
+            })
+        };
+        let d = MeasureSettings::DEFAULT;
+        let settings = MeasureSettings {
+            until: setting(self, "until", Dimension::TIME, d.until, "5 s"),
+            dt: setting(self, "dt", Dimension::TIME, d.dt, "1 ms"),
+            roughness: setting(self, "roughness", Dimension::new(0, 3, 0), d.roughness, "5e-7 m^3"),
+            speed: setting(self, "speed", Dimension::VELOCITY, d.speed, "25 m/s"),
+        };
+        let keep = setting(self, "keep", Dimension::NONE, 20.0, "20");
+        let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");
+        let starts = setting(self, "starts", Dimension::NONE, 4.0, "4");
+        let whole = |x: f64, max: f64| x >= 1.0 && x <= max && x.fract() == 0.0;
+        let counts_ok = whole(keep, 1e6) && whole(seed + 1.0, 2f64.powi(53)) && whole(starts, 100.0);
+        let horizon_ok = settings.until > 0.0 && settings.dt > 0.0 && settings.until / settings.dt <= 1e7;
+        if !(counts_ok && horizon_ok && settings.roughness > 0.0 && settings.speed > 0.0) {
+            self.diags.push(
+                Diagnostic::new(Code::BadValue, "a setting of the search is out of range", s.name.span, "here").with_help(
+                    "`keep` is a whole number from 1, `seed` a whole number, `starts` 1 to 100; the horizon, step, roughness and speed are positive",
+                ),
+            );
+            ok = false;
+        }
+        let (Some(vehicle), Some(objective), true) = (vehicle, objective, ok) else {
+            return None;
+        };
+        let ranges = ranges.map(|r| r.unwrap_or((1.0, 1.0)));
+        Some(Search {
+            name: s.name.name.clone(),
+            span: s.span,
+            vehicle: vehicle.name,
+            limits,
+            ranges,
+            static_stiffness,
+            objective,
+            constraints,
+            keep: keep as usize,
+            settings,
+            seed: seed as u64,
+            starts: starts as usize,
+        })
+    }
+
+    /// `MEASURE <= HI`, `MEASURE in LO .. HI`, or `MEASURE <= F * MEASURE(VEHICLE)`.
+    fn search_constraint(
+        &mut self,
+        term: &StudyTerm,
+        vehicles: &[Vehicle],
+        roads: &[Road],
+    ) -> Option<SearchConstraint> {
+        let Some(Limit::Relative { at_most, factor, reference }) = &term.limit else {
+            let constraint = self.constraint(term, roads)?;
+            return Some(SearchConstraint { constraint, relative_to: None });
+        };
+        let measure: Measure = self.measure(&StudyTerm { limit: None, ..term.clone() }, roads)?;
+        // The reference is the same measure with the vehicle as its first argument.
+        let vehicle = match (reference, &term.head) {
+            (TermHead::Call(name, args), head) if head_name(head) == Some(&name.name) => match &args[..] {
+                [ast::CallArg::Name(v), ..] => Some(v.clone()),
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some(vehicle) = vehicle else {
+            let name = head_name(&term.head).map_or("J3", String::as_str);
+            self.diags.push(
+                Diagnostic::new(
+                    Code::Syntax,
+                    "a relative limit names the same measure of another vehicle",
+                    term.span,
+                    "here",
+                )
+                .with_help(format!("write e.g. `{name} <= 1.0 * {name}(VEHICLE)`")),
+            );
+            return None;
+        };
+        if !self.known_vehicle(&vehicle, vehicles) {
+            return None;
+        }
+        let f = self.value_in(factor, Dimension::NONE)?;
+        if !(f > 0.0 && f.is_finite()) {
+            self.diags.push(
+                Diagnostic::new(Code::BadValue, "the factor must be positive", factor.span, "here")
+                    .with_help("write e.g. `J3 <= 1.0 * J3(new)`"),
+            );
+            return None;
+        }
+        let (lower, upper) = if *at_most { (None, Some(f)) } else { (Some(f), None) };
+        Some(SearchConstraint {
+            constraint: Constraint { measure, lower, upper, dimension: None },
+            relative_to: Some(vehicle.name),
+        })
+    }
+
+    /// Whether `id` names a vehicle that resolved (a name that is not one is reported).
+    fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> bool {
+        if vehicles.iter().any(|v| v.name == id.name) {
+            return true;
+        }
+        if !matches!(self.names.get(id.name.as_str()), Some((Entry::Vehicle(_), _))) {
+            let help = "name a vehicle declared in this file";
+            self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
+        }
+        false // a vehicle that failed to resolve was reported there
+    }
+
+    /// A quantity in SI, checked to be of dimension `need` (a bare number is taken as SI).
+    fn value_in(&mut self, q: &ast::Quantity, need: Dimension) -> Option<f64> {
+        let (v, d) = self.resolve(q)?;
+        if let Some(d) = d
+            && d != need
+        {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("expected {}, but the value is {}", need.describe(), d.describe()),
+                    q.span,
+                    format!("expected {}", need.describe()),
+                )
+                .with_help(format!("write the value in a unit of {}", need.describe())),
+            );
+            return None;
+        }
+        v.to_f64()
+    }
+
+    /// A whole number from 0 to `max`.
+    fn count(&mut self, q: &ast::Quantity, max: usize) -> Option<usize> {
+        let v = self.value_in(q, Dimension::NONE)?;
+        if v >= 0.0 && v.fract() == 0.0 && v <= max as f64 {
+            return Some(v as usize);
+        }
+        self.diags.push(
+            Diagnostic::new(Code::BadValue, format!("expected a whole number from 0 to {max}"), q.span, "here")
+                .with_help("write e.g. `spring <= 2`"),
+        );
+        None
+    }
+
+    fn bad_term(&mut self, term: &StudyTerm, what: &str, example: &str) {
+        self.diags.push(
+            Diagnostic::new(Code::Syntax, format!("expected {what}"), term.span, "here")
+                .with_help(format!("write e.g. `{example}`")),
+        );
+    }
+
+    fn unknown_kind(&mut self, id: &ast::Ident, known: &[&str]) {
+        let help = suggest(&id.name, known.iter().copied(), || format!("write one of {}", known.join(", ")));
+        self.diags.push(
+            Diagnostic::new(
+                Code::UndefinedName,
+                format!("`{}` is not one of {}", id.name, known.join(", ")),
+                id.span,
+                "unknown",
+            )
+            .with_help(help),
+        );
+    }
+}
+
+fn head_name(head: &TermHead) -> Option<&String> {
+    match head {
+        TermHead::Name(id) | TermHead::Call(id, _) => Some(&id.name),
+        TermHead::Quantity(_) => None,
+    }
+}

@@ -1,0 +1,465 @@
+//! Topology search (`search NAME { … }`): every series-parallel network within the element
+//! limits, pruned, each candidate's values optimised on the true model, ranked; sharded
+//! runs merge into the same ranking. docs/search.md describes the method.
+
+pub mod topology;
+
+use std::time::Instant;
+
+use mechnet_network::{Measure, Search};
+use mechnet_optimize::{DirectOptions, Problem};
+use mechnet_syntax::{Code, Diagnostic};
+use serde::{Deserialize, Serialize};
+
+use crate::{CompiledVehicle, Module};
+use topology::{Kind, Shape};
+
+/// What to run.
+#[derive(Clone, Debug, Default)]
+pub struct SearchOptions {
+    /// The searches to run (all when empty).
+    pub searches: Vec<String>,
+    /// Worker threads (`None`: one per core). Results do not depend on it.
+    pub threads: Option<usize>,
+    /// `(i, n)`, 1-based: evaluate only the candidates whose index is `i − 1` modulo `n`.
+    pub shard: Option<(usize, usize)>,
+}
+
+/// `{"schema": "mechnet/1", "searches": [...]}`, what `mechnet search --json` prints.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct SearchReport {
+    /// `"mechnet/1"`.
+    pub schema: String,
+    /// Each search run.
+    pub searches: Vec<SearchResult>,
+}
+
+/// One search's result (or one shard's).
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct SearchResult {
+    /// The search's name.
+    pub name: String,
+    /// The vehicle whose strut is replaced.
+    pub vehicle: String,
+    /// Networks within the element limits, each once.
+    pub enumerated: usize,
+    /// Those left after pruning.
+    pub candidates: usize,
+    /// Candidates evaluated here (all, or this shard's).
+    pub evaluated: usize,
+    /// Those with values meeting every constraint.
+    pub feasible: usize,
+    /// Model evaluations in all.
+    pub evaluations: usize,
+    /// Wall time, s (shards merged: their sum).
+    pub seconds: f64,
+    /// How many of the best are reported.
+    pub keep: usize,
+    /// The shards merged into this result, `[i, n]` each (empty: an unsharded run).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shards: Vec<[usize; 2]>,
+    /// The objective, as written.
+    pub objective: String,
+    /// The objective of the vehicle with its own strut.
+    pub baseline: f64,
+    /// The best feasible candidates, best first (ties by network text).
+    pub ranking: Vec<Ranked>,
+    /// The objective against the first constraint's measure: the candidates no other beats on
+    /// both (feasible or not), by objective; empty without constraints.
+    pub pareto: Vec<ParetoPoint>,
+    /// The first constraint's measure, the Pareto front's second axis.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto_measure: Option<String>,
+}
+
+/// A candidate in the ranking.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct Ranked {
+    /// 1 for the best.
+    pub rank: usize,
+    /// The network as a `.mnet` expression with its optimal values as literals (SI units).
+    pub network: String,
+    /// The shape alone, e.g. `spring | (damper -- inerter)`.
+    pub shape: String,
+    /// Each element's optimal value, in the order of `network`.
+    pub values: Vec<ElementValue>,
+    /// The objective there.
+    pub objective: f64,
+    /// Each constraint's measure there.
+    pub constraints: Vec<ConstraintValue>,
+    /// (baseline − objective) / baseline × 100.
+    pub improvement_percent: f64,
+    /// Model evaluations its optimisation took.
+    pub evaluations: usize,
+}
+
+/// An element's value.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct ElementValue {
+    /// `spring`, `damper` or `inerter`.
+    pub element: String,
+    /// SI.
+    pub value: f64,
+    /// Its SI unit.
+    pub unit: String,
+}
+
+/// A constraint's measure at a candidate's optimum.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct ConstraintValue {
+    /// The constraint, with its limits in SI (`J3 <= 612.3`).
+    pub text: String,
+    /// The measure's value.
+    pub value: f64,
+}
+
+/// A point of the Pareto front.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct ParetoPoint {
+    /// The network with its values.
+    pub network: String,
+    /// The objective.
+    pub objective: f64,
+    /// The first constraint's measure.
+    pub measure: f64,
+    /// Whether the candidate meets every constraint.
+    pub feasible: bool,
+}
+
+/// The networks a search enumerates, and the candidates left after pruning (sorted: the
+/// order shards split).
+pub fn candidates(search: &Search) -> (usize, Vec<Shape>) {
+    let l = search.limits;
+    let all = topology::shapes_within([l.spring, l.damper, l.inerter], l.total);
+    let enumerated = all.len();
+    let kept = all.into_iter().filter(|s| !s.has_like_pair() && s.has_spring_path()).collect();
+    (enumerated, kept)
+}
+
+/// Checks a search against its vehicles at compile time: its measures exist on the vehicle
+/// (and on each vehicle a relative limit names).
+pub(crate) fn validate(search: &Search, vehicles: &[CompiledVehicle], roads: &[crate::Road]) -> Vec<Diagnostic> {
+    let Some(v) = vehicles.iter().find(|v| v.vehicle.name == search.vehicle) else {
+        return Vec::new(); // its failure was reported there
+    };
+    let measures: Vec<&Measure> =
+        std::iter::once(&search.objective).chain(search.constraints.iter().map(|c| &c.constraint.measure)).collect();
+    let step = (search.span, "this search's step");
+    let mut out = crate::optimization::check_measures(&measures, v, roads, search.settings.dt, step);
+    for c in &search.constraints {
+        if let Some(other) = c.relative_to.as_ref().and_then(|n| vehicles.iter().find(|v| &v.vehicle.name == n)) {
+            out.extend(crate::optimization::check_measures(
+                &[&c.constraint.measure],
+                other,
+                roads,
+                search.settings.dt,
+                step,
+            ));
+        }
+    }
+    out
+}
+
+/// Runs the module's searches (or those asked for).
+pub fn search(module: &Module, options: &SearchOptions) -> Result<SearchReport, Diagnostic> {
+    for wanted in &options.searches {
+        if !module.searches.iter().any(|s| &s.name == wanted) {
+            let declared = module.searches.iter().map(|s| s.name.as_str());
+            return Err(crate::not_declared(("search", "searches"), wanted, declared));
+        }
+    }
+    if module.searches.is_empty() {
+        return Err(Diagnostic::unlocated(Code::BadRequest, "the file declares no `search`").with_help(
+            "declare one: `search NAME { vehicle = …, elements = …, values = …, minimize = … }` (docs/search.md)",
+        ));
+    }
+    if let Some((i, n)) = options.shard
+        && !(n >= 1 && (1..=n).contains(&i))
+    {
+        return Err(Diagnostic::unlocated(Code::BadRequest, format!("no shard {i} of {n}"))
+            .with_help("write `--shard I/N` with 1 ≤ I ≤ N"));
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(options.threads.unwrap_or(0)).build().map_err(|e| {
+        Diagnostic::unlocated(Code::BadRequest, format!("cannot start the worker threads: {e}"))
+            .with_help("ask for fewer with `--threads N`")
+    })?;
+    let mut searches = Vec::new();
+    for s in module.searches.iter().filter(|s| options.searches.is_empty() || options.searches.contains(&s.name)) {
+        searches.push(pool.install(|| run(module, s, options.shard))?);
+    }
+    Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
+}
+
+/// Why merging shard results failed.
+#[derive(Debug, thiserror::Error)]
+pub enum MergeError {
+    /// The results are of different searches or files.
+    #[error("the results are not shards of one search: {0}")]
+    Mismatch(String),
+    /// A shard is missing or given twice.
+    #[error("{0}")]
+    Shards(String),
+}
+
+/// Merges shard results (each a [`SearchReport`] of `--shard I/N` runs) into the result an
+/// unsharded run gives: the same ranking and Pareto front, counts summed.
+pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
+    let mut by_name: Vec<(String, Vec<&SearchResult>)> = Vec::new();
+    for r in reports.iter().flat_map(|r| &r.searches) {
+        match by_name.iter_mut().find(|(n, _)| *n == r.name) {
+            Some((_, list)) => list.push(r),
+            None => by_name.push((r.name.clone(), vec![r])),
+        }
+    }
+    let mut searches = Vec::new();
+    for (name, parts) in by_name {
+        let first = parts[0];
+        let same = |p: &&SearchResult| {
+            p.vehicle == first.vehicle
+                && p.enumerated == first.enumerated
+                && p.candidates == first.candidates
+                && p.keep == first.keep
+                && p.objective == first.objective
+                && p.baseline.to_bits() == first.baseline.to_bits()
+                && p.pareto_measure == first.pareto_measure
+        };
+        if !parts.iter().all(same) {
+            return Err(MergeError::Mismatch(format!("search `{name}` differs between the results")));
+        }
+        let mut shards: Vec<[usize; 2]> = parts.iter().flat_map(|p| p.shards.iter().copied()).collect();
+        shards.sort_unstable();
+        let n = shards.first().map_or(0, |s| s[1]);
+        let complete = n > 0 && shards.len() == n && shards.iter().enumerate().all(|(k, s)| *s == [k + 1, n]);
+        if !complete {
+            return Err(MergeError::Shards(format!(
+                "search `{name}`: the shards given are {shards:?}; merge needs each of 1/N … N/N once"
+            )));
+        }
+        let ranked: Vec<Ranked> = parts.iter().flat_map(|p| p.ranking.iter().cloned()).collect();
+        let pareto: Vec<ParetoPoint> = parts.iter().flat_map(|p| p.pareto.iter().cloned()).collect();
+        searches.push(SearchResult {
+            name,
+            vehicle: first.vehicle.clone(),
+            enumerated: first.enumerated,
+            candidates: first.candidates,
+            evaluated: parts.iter().map(|p| p.evaluated).sum(),
+            feasible: parts.iter().map(|p| p.feasible).sum(),
+            evaluations: parts.iter().map(|p| p.evaluations).sum(),
+            seconds: parts.iter().map(|p| p.seconds).sum(),
+            keep: first.keep,
+            shards: Vec::new(),
+            objective: first.objective.clone(),
+            baseline: first.baseline,
+            ranking: rank(ranked, first.keep),
+            pareto: front(pareto),
+            pareto_measure: first.pareto_measure.clone(),
+        });
+    }
+    Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
+}
+
+/// The best `keep` of `ranked`, by objective then network text, numbered from 1.
+fn rank(mut ranked: Vec<Ranked>, keep: usize) -> Vec<Ranked> {
+    ranked.sort_by(|a, b| a.objective.total_cmp(&b.objective).then_with(|| a.network.cmp(&b.network)));
+    ranked.truncate(keep);
+    for (k, r) in ranked.iter_mut().enumerate() {
+        r.rank = k + 1;
+    }
+    ranked
+}
+
+/// The points no other point beats in both coordinates (lower is better), by objective.
+fn front(mut points: Vec<ParetoPoint>) -> Vec<ParetoPoint> {
+    points.sort_by(|a, b| {
+        a.objective
+            .total_cmp(&b.objective)
+            .then(a.measure.total_cmp(&b.measure))
+            .then_with(|| a.network.cmp(&b.network))
+    });
+    let mut out: Vec<ParetoPoint> = Vec::new();
+    for p in points {
+        if out.last().is_none_or(|last| p.measure < last.measure) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// A number to 6 significant digits, for text.
+fn shown(v: f64) -> String {
+    mechnet_algebra::display::significant(v, 6)
+}
+
+/// One candidate's optimum.
+struct Outcome {
+    shape: Shape,
+    x: Vec<f64>,
+    values: Vec<f64>,
+    feasible: bool,
+    evaluations: usize,
+}
+
+fn run(module: &Module, search: &Search, shard: Option<(usize, usize)>) -> Result<SearchResult, Diagnostic> {
+    let clock = Instant::now();
+    let fail = |e: String| {
+        Diagnostic::new(Code::BadValue, format!("search `{}`: {e}", search.name), search.span, "this search")
+            .with_help("the vehicle with its own strut must have every measure the search takes")
+    };
+    let base = module.vehicle(&search.vehicle).expect("checked at compile time");
+    let measures: Vec<&Measure> =
+        std::iter::once(&search.objective).chain(search.constraints.iter().map(|c| &c.constraint.measure)).collect();
+    let baseline = crate::optimization::measure_values(&measures[..1], search.settings, module, base).map_err(fail)?[0];
+    // Each limit, a relative one times its vehicle's measure.
+    let mut limits = Vec::new();
+    let mut texts = Vec::new();
+    for c in &search.constraints {
+        let scale = match &c.relative_to {
+            None => 1.0,
+            Some(v) => {
+                let other = module.vehicle(v).expect("checked at compile time");
+                crate::optimization::measure_values(&[&c.constraint.measure], search.settings, module, other)
+                    .map_err(|e| fail(format!("`{}` of vehicle `{v}`: {e}", c.constraint.measure)))?[0]
+            }
+        };
+        let (lo, hi) = (c.constraint.lower.map(|l| l * scale), c.constraint.upper.map(|u| u * scale));
+        let m = &c.constraint.measure;
+        let (lo_shown, hi_shown) = (lo.map(shown), hi.map(shown));
+        texts.push(match (lo_shown, hi_shown) {
+            (Some(lo), Some(hi)) => format!("{m} in {lo} .. {hi}"),
+            (None, Some(hi)) => format!("{m} <= {hi}"),
+            (Some(lo), None) => format!("{m} >= {lo}"),
+            (None, None) => m.to_string(),
+        });
+        limits.push((lo, hi));
+    }
+    let (enumerated, all) = candidates(search);
+    let candidates = all.len();
+    let mine: Vec<Shape> = match shard {
+        None => all,
+        Some((i, n)) => all.into_iter().enumerate().filter(|(k, _)| k % n == i - 1).map(|(_, s)| s).collect(),
+    };
+    let evaluated = mine.len();
+    use rayon::prelude::*;
+    let outcomes: Vec<Option<Outcome>> =
+        mine.into_par_iter().map(|shape| optimise(module, base, search, &measures, &limits, shape)).collect();
+    let outcomes: Vec<Outcome> = outcomes.into_iter().flatten().collect();
+    let evaluations = outcomes.iter().map(|o| o.evaluations).sum();
+    let feasible = outcomes.iter().filter(|o| o.feasible).count();
+    let ranked = outcomes
+        .iter()
+        .filter(|o| o.feasible)
+        .map(|o| Ranked {
+            rank: 0,
+            network: o.shape.mnet(Some(&o.x)),
+            shape: o.shape.mnet(None),
+            values: o
+                .shape
+                .leaves()
+                .iter()
+                .zip(&o.x)
+                .map(|(k, &value)| ElementValue { element: k.keyword().into(), value, unit: k.unit().into() })
+                .collect(),
+            objective: o.values[0],
+            constraints: texts
+                .iter()
+                .zip(&o.values[1..])
+                .map(|(t, &value)| ConstraintValue { text: t.clone(), value })
+                .collect(),
+            improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
+            evaluations: o.evaluations,
+        })
+        .collect();
+    let pareto = if search.constraints.is_empty() {
+        Vec::new()
+    } else {
+        front(
+            outcomes
+                .iter()
+                .map(|o| ParetoPoint {
+                    network: o.shape.mnet(Some(&o.x)),
+                    objective: o.values[0],
+                    measure: o.values[1],
+                    feasible: o.feasible,
+                })
+                .collect(),
+        )
+    };
+    Ok(SearchResult {
+        name: search.name.clone(),
+        vehicle: search.vehicle.clone(),
+        enumerated,
+        candidates,
+        evaluated,
+        feasible,
+        evaluations,
+        seconds: clock.elapsed().as_secs_f64(),
+        keep: search.keep,
+        shards: shard.map(|(i, n)| vec![[i, n]]).unwrap_or_default(),
+        objective: search.objective.to_string(),
+        baseline,
+        ranking: rank(ranked, search.keep),
+        pareto,
+        pareto_measure: search.constraints.first().map(|c| c.constraint.measure.to_string()),
+    })
+}
+
+/// The candidate's values optimised for the objective under the limits (COBYLA from several
+/// starts, in the logarithms of the values); `None` when no point within the ranges gives
+/// a model with every measure.
+fn optimise(
+    module: &Module,
+    base: &CompiledVehicle,
+    search: &Search,
+    measures: &[&Measure],
+    limits: &[(Option<f64>, Option<f64>)],
+    shape: Shape,
+) -> Option<Outcome> {
+    let kinds = shape.leaves();
+    let range = |k: Kind| search.ranges[Kind::ALL.iter().position(|&j| j == k).expect("a kind")];
+    let problem = Problem {
+        lower: kinds.iter().map(|&k| range(k).0.ln()).collect(),
+        upper: kinds.iter().map(|&k| range(k).1.ln()).collect(),
+        limits: limits.to_vec(),
+    };
+    let values_at = |x: &[f64]| -> Result<Vec<f64>, String> {
+        let mut v: Vec<f64> = x.iter().map(|l| l.exp()).collect();
+        if let Some((target, _)) = search.static_stiffness {
+            // The static stiffness is homogeneous of degree one in the springs: scaling them
+            // meets it exactly; a spring pushed outside its range is no candidate point.
+            let scale = target / shape.static_stiffness(&v);
+            for (value, &k) in v.iter_mut().zip(&kinds) {
+                if k == Kind::Spring {
+                    *value *= scale;
+                    let (lo, hi) = range(k);
+                    if !(*value >= lo * (1.0 - 1e-12) && *value <= hi * (1.0 + 1e-12)) {
+                        return Err("a spring outside its range at this static stiffness".into());
+                    }
+                }
+            }
+        }
+        Ok(v)
+    };
+    let mut evaluate = |x: &[f64]| -> Result<Vec<f64>, String> {
+        let v = values_at(x)?;
+        const NAME: &str = "candidate";
+        let q = shape.spec(&v).compile(NAME).map_err(|d| d.message)?.reduction.admittance.exact;
+        let vehicle = module.with_strut(base, &base.vehicle.name, NAME, q).map_err(|e| e.to_string())?;
+        crate::optimization::measure_values(measures, search.settings, module, &vehicle)
+    };
+    let start: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (l + u)).collect();
+    let options = DirectOptions {
+        starts: search.starts,
+        seed: search.seed,
+        evaluations_per_start: 80 * (1 + kinds.len()),
+        tolerance: 1e-5,
+    };
+    let outcome = mechnet_optimize::direct(&problem, &start, &mut evaluate, &options).ok()?;
+    let x = values_at(&outcome.best.x).ok()?;
+    Some(Outcome {
+        shape,
+        x,
+        values: outcome.best.values,
+        feasible: outcome.feasible,
+        evaluations: outcome.evaluations,
+    })
+}
