@@ -319,3 +319,35 @@ mod full_car {
         bencher.bench(|| mechnet::stages::eval::stability(&v.exact_state_matrix()));
     }
 }
+
+/// Topology search: every network of the limits, each optimised for J1 under a J3 limit.
+mod search {
+    use mechnet::search::{SearchOptions, search};
+
+    fn module(limits: &str) -> mechnet::Module {
+        let text = include_str!("../networks/search.mnet")
+            .replace("spring <= 2, damper <= 1, inerter <= 1, total <= 4", limits);
+        mechnet::compile(&text, &Default::default()).unwrap()
+    }
+
+    /// The 5-element search of docs/benchmarks.md (springs, dampers, inerters ≤ 2 each).
+    #[divan::bench(sample_count = 3, sample_size = 1)]
+    fn five_elements(bencher: divan::Bencher) {
+        let m = module("spring <= 2, damper <= 2, inerter <= 2, total <= 5");
+        bencher.bench(|| search(&m, &SearchOptions::default()).unwrap());
+    }
+
+    /// One candidate's share: the 4-element search on one thread, per candidate.
+    #[divan::bench(sample_count = 5, sample_size = 1)]
+    fn four_elements_one_thread(bencher: divan::Bencher) {
+        let m = module("spring <= 2, damper <= 1, inerter <= 1, total <= 4");
+        bencher.bench(|| search(&m, &SearchOptions { threads: Some(1), ..Default::default() }).unwrap());
+    }
+
+    /// Enumerating and pruning every network of at most 7 elements.
+    #[divan::bench(sample_count = 5, sample_size = 1)]
+    fn enumerate_seven(bencher: divan::Bencher) {
+        let m = module("spring <= 7, damper <= 7, inerter <= 7, total <= 7");
+        bencher.bench(|| mechnet::search::candidates(&m.searches[0]));
+    }
+}

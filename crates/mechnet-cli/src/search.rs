@@ -27,6 +27,9 @@ pub(crate) struct SearchArgs {
     /// Write the ranking as CSV to this file.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Count the networks and the candidates left after pruning, and stop (to size a run).
+    #[arg(long)]
+    count: bool,
     /// Override a parameter's value (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
@@ -59,8 +62,21 @@ fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
     let program = load(&args.file)?;
     let module = compile_source(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
-    let options = SearchOptions { searches: args.searches.clone(), threads: args.threads, shard: args.shard };
+    let options = SearchOptions {
+        searches: args.searches.clone(),
+        threads: args.threads,
+        shard: args.shard,
+        count_only: args.count,
+    };
     let report = mechnet::search::search(&module, &options).map_err(|d| crate::rendered(d, &program))?;
+    if args.count {
+        let lines: Vec<String> = report
+            .searches
+            .iter()
+            .map(|s| format!("search {}: {} networks, {} candidates after pruning\n", s.name, s.enumerated, s.candidates))
+            .collect();
+        return Ok(lines.concat());
+    }
     finish(&report, args.json, args.csv.as_ref(), std::slice::from_ref(&args.file))
 }
 

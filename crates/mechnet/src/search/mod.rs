@@ -23,6 +23,8 @@ pub struct SearchOptions {
     pub threads: Option<usize>,
     /// `(i, n)`, 1-based: evaluate only the candidates whose index is `i − 1` modulo `n`.
     pub shard: Option<(usize, usize)>,
+    /// Count the networks and candidates only, optimising none (to size a sharded run).
+    pub count_only: bool,
 }
 
 /// `{"schema": "mechnet/1", "searches": [...]}`, what `mechnet search --json` prints.
@@ -185,7 +187,7 @@ pub fn search(module: &Module, options: &SearchOptions) -> Result<SearchReport, 
     })?;
     let mut searches = Vec::new();
     for s in module.searches.iter().filter(|s| options.searches.is_empty() || options.searches.contains(&s.name)) {
-        searches.push(pool.install(|| run(module, s, options.shard))?);
+        searches.push(pool.install(|| run(module, s, options))?);
     }
     Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
 }
@@ -299,8 +301,9 @@ struct Outcome {
     evaluations: usize,
 }
 
-fn run(module: &Module, search: &Search, shard: Option<(usize, usize)>) -> Result<SearchResult, Diagnostic> {
+fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<SearchResult, Diagnostic> {
     let clock = Instant::now();
+    let shard = options.shard;
     let fail = |e: String| {
         Diagnostic::new(Code::BadValue, format!("search `{}`: {e}", search.name), search.span, "this search")
             .with_help("the vehicle with its own strut must have every measure the search takes")
@@ -335,6 +338,7 @@ fn run(module: &Module, search: &Search, shard: Option<(usize, usize)>) -> Resul
     let (enumerated, all) = candidates(search);
     let candidates = all.len();
     let mine: Vec<Shape> = match shard {
+        _ if options.count_only => Vec::new(),
         None => all,
         Some((i, n)) => all.into_iter().enumerate().filter(|(k, _)| k % n == i - 1).map(|(_, s)| s).collect(),
     };
