@@ -73,7 +73,9 @@ pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
         let lines: Vec<String> = report
             .searches
             .iter()
-            .map(|s| format!("search {}: {} networks, {} candidates after pruning\n", s.name, s.enumerated, s.candidates))
+            .map(|s| {
+                format!("search {}: {} networks, {} candidates after pruning\n", s.name, s.enumerated, s.candidates)
+            })
             .collect();
         return Ok(lines.concat());
     }
@@ -85,18 +87,12 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
     for path in &args.files {
         let text = crate::read_text(path)
             .map_err(|why| Failure::io(format!("cannot read {}: {why}", path.display()), "give readable files"))?;
-        let report: SearchReport = serde_json::from_str(&text).map_err(|e| {
+        let report = SearchReport::from_json(&text).map_err(|e| {
             Failure::request(
-                format!("{}: not a `mechnet search --json` result ({e})", path.display()),
+                format!("{}: {e}", path.display()),
                 "give the JSON each `mechnet search --shard I/N --json` run printed",
             )
         })?;
-        if report.schema != mechnet::JSON_SCHEMA {
-            return Err(Failure::request(
-                format!("{}: schema `{}`, not `{}`", path.display(), report.schema, mechnet::JSON_SCHEMA),
-                "merge results of this version of mechnet",
-            ));
-        }
         reports.push(report);
     }
     let merged = mechnet::search::merge(&reports)

@@ -240,6 +240,27 @@ impl Module {
         }
     }
 
+    /// The file's searches (or those named) as `mechnet search --json` reports them: all
+    /// candidates, or shard `(i, n)` of them.
+    #[pyo3(signature = (searches = None, shard = None, threads = None))]
+    fn search(
+        &self,
+        py: Python<'_>,
+        searches: Option<Vec<String>>,
+        shard: Option<(usize, usize)>,
+        threads: Option<usize>,
+    ) -> PyResult<String> {
+        let options = mechnet::search::SearchOptions {
+            searches: searches.unwrap_or_default(),
+            threads,
+            shard,
+            count_only: false,
+        };
+        let module = &self.module;
+        let report = py.detach(|| mechnet::search::search(module, &options)).map_err(bad_request)?;
+        Ok(serde_json::to_string(&report).expect("reports serialise"))
+    }
+
     /// The file's checks as `mechnet check --json` reports them (one file's `checks`).
     fn check(&self, py: Python<'_>) -> String {
         let (module, sources) = (&self.module, &self.sources);
@@ -248,11 +269,23 @@ impl Module {
     }
 }
 
+/// Shard results (JSON texts of `search(shard=…)`) merged into the unsharded result.
+#[pyfunction]
+fn merge(py: Python<'_>, reports: Vec<String>) -> PyResult<String> {
+    let parsed: Vec<mechnet::search::SearchReport> = reports
+        .iter()
+        .map(|r| mechnet::search::SearchReport::from_json(r).map_err(|e| PyValueError::new_err(e.to_string())))
+        .collect::<PyResult<_>>()?;
+    let merged = py.detach(|| mechnet::search::merge(&parsed)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(serde_json::to_string(&merged).expect("reports serialise"))
+}
+
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Module>()?;
     m.add_function(wrap_pyfunction!(compile, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(merge, m)?)?;
     m.add("CompileError", m.py().get_type::<CompileError>())?;
     Ok(())
 }

@@ -133,3 +133,25 @@ def test_optimize_finds_the_scanned_optimum():
     grid = np.linspace(300, 4000, 75)
     scan = grid[np.argmin([j1(c) for c in grid])]
     assert abs(best - scan) <= 50.0 + 1e-9, (best, scan)
+
+
+def test_search_shards_on_a_dask_cluster_merge_into_the_unsharded_result():
+    distributed = pytest.importorskip("dask.distributed")
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("dask_search", ROOT / "crates" / "mechnet-python" / "examples" / "dask_search.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    path = str(ROOT / "networks" / "search.mnet")
+    whole = mechnet.load(path).search()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            merged = example.run(path, 4, client)
+
+    def comparable(report):
+        s = dict(report["searches"][0])
+        s.pop("seconds")
+        return s
+
+    assert comparable(merged) == comparable(whole)
+    assert merged["searches"][0]["ranking"][0]["rank"] == 1

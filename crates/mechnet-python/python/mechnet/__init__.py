@@ -25,7 +25,7 @@ import numpy as np
 from . import _native
 from ._native import CompileError
 
-__all__ = ["CompileError", "Module", "Network", "Admittance", "Vehicle", "compile", "load"]
+__all__ = ["CompileError", "Module", "Network", "Admittance", "Vehicle", "compile", "load", "merge"]
 
 
 def compile(text: str, files: Optional[Mapping[str, str]] = None, set: Optional[Mapping[str, Any]] = None) -> "Module":
@@ -38,6 +38,12 @@ def compile(text: str, files: Optional[Mapping[str, str]] = None, set: Optional[
 def load(path: str, set: Optional[Mapping[str, Any]] = None) -> "Module":
     """Reads and compiles the `.mnet` file at ``path``, with the files it imports and names."""
     return Module(_native.load(str(path), dict(set or {})))
+
+
+def merge(results: Sequence[Mapping[str, Any]]) -> dict:
+    """Merges the results of ``Module.search(shard=(i, n))`` for every i of n into the result
+    an unsharded search gives (the same ranking and Pareto front, counts summed)."""
+    return json.loads(_native.merge([json.dumps(r) for r in results]))
 
 
 class Admittance:
@@ -155,6 +161,14 @@ class Module:
         --json`` reports them: ``{"studies": [{"name", "objective", "variables": [...], …}],
         "errors": [...]}``. The GIL is released while it runs."""
         return json.loads(self._native.optimize(list(studies) if studies is not None else None))
+
+    def search(self, searches: Optional[Sequence[str]] = None, shard: Optional[tuple] = None,
+               threads: Optional[int] = None) -> dict:
+        """Runs the file's ``search`` blocks (or those named), as ``mechnet search --json``
+        reports them; ``shard=(i, n)`` evaluates the i-th of n shares of the candidates (merge
+        them with ``mechnet.merge``). The GIL is released while it runs."""
+        return json.loads(self._native.search(list(searches) if searches is not None else None,
+                                              tuple(shard) if shard is not None else None, threads))
 
     def check(self) -> list:
         """The file's checks as ``mechnet check --json`` reports them: a list of

@@ -201,6 +201,21 @@ pub enum MergeError {
     /// A shard is missing or given twice.
     #[error("{0}")]
     Shards(String),
+    /// A text is not a search result of this version.
+    #[error("not a `mechnet search --json` result of schema mechnet/1: {0}")]
+    Json(String),
+}
+
+impl SearchReport {
+    /// A result as `mechnet search --json` printed it, its numbers read back exactly (so that
+    /// merged shards rank bit for bit as an unsharded run).
+    pub fn from_json(text: &str) -> Result<SearchReport, MergeError> {
+        let report: SearchReport = serde_json::from_str(text).map_err(|e| MergeError::Json(e.to_string()))?;
+        if report.schema != crate::JSON_SCHEMA {
+            return Err(MergeError::Json(format!("its schema is `{}`", report.schema)));
+        }
+        Ok(report)
+    }
 }
 
 /// Merges shard results (each a [`SearchReport`] of `--shard I/N` runs) into the result an
