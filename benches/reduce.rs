@@ -351,3 +351,22 @@ mod search {
         bencher.bench(|| mechnet::search::candidates(&m.searches[0]));
     }
 }
+
+/// Parameter sweeps: J1 and J3 at 2 000 points of the quarter car.
+mod sweep {
+    use mechnet::sweep::{SweepOptions, sweep};
+
+    /// A 40 × 50 grid of the spring and the inertance (docs/benchmarks.md: < 0.2 s).
+    #[divan::bench(sample_count = 10, sample_size = 1)]
+    fn j1_j3_2000_points(bencher: divan::Bencher) {
+        let text = include_str!("../networks/sweep.mnet")
+            .replace(
+                "k 20 kN/m .. 28 kN/m by 2 kN/m, b 0 kg .. 40 kg in 5",
+                "k 20 kN/m .. 28 kN/m in 40, b 0 kg .. 40 kg in 50",
+            )
+            .replace("measure = J1, J3, peak(zs, hump), band_peak(zr:zs_acc, 1 Hz .. 4 Hz)", "measure = J1, J3");
+        let m = mechnet::compile(&text, &Default::default()).unwrap();
+        assert_eq!(m.sweeps[0].axes.iter().map(|a| a.values.len()).product::<usize>(), 2000);
+        bencher.bench(|| sweep(&m, &SweepOptions::default()).unwrap());
+    }
+}

@@ -4,6 +4,7 @@
 mod check;
 mod io;
 mod search;
+mod sweep;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,6 +53,9 @@ enum Command {
     /// Merge the `--json` results of `mechnet search --shard I/N` runs into the ranking an
     /// unsharded run gives.
     Merge(search::MergeArgs),
+    /// Run a file's `sweep` blocks: every measure at every point of a grid (or a Latin
+    /// hypercube) of parameter values, as a table, CSV or JSON.
+    Sweep(sweep::SweepArgs),
 }
 
 #[derive(Args)]
@@ -349,6 +353,7 @@ fn main() -> ExitCode {
         Command::Export(args) => args.to == "json",
         Command::Search(args) => args.json,
         Command::Merge(args) => args.json,
+        Command::Sweep(args) => args.json,
     };
     let result = match cli.command {
         Command::Compile(args) => compile(&args),
@@ -360,6 +365,7 @@ fn main() -> ExitCode {
         Command::Export(args) => export(&args),
         Command::Search(args) => search::search(&args),
         Command::Merge(args) => search::merge(&args),
+        Command::Sweep(args) => sweep::sweep(&args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),

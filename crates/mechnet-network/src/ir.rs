@@ -597,6 +597,41 @@ pub struct Road {
     pub rear_delay: Option<f64>,
 }
 
+/// A parameter sweep (`sweep NAME { … }`): measures of a vehicle at every point of a grid of
+/// parameter values, or at a seeded Latin-hypercube sample of their ranges.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Sweep {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+    /// The vehicle measured.
+    pub vehicle: String,
+    /// The varied parameters, in order.
+    pub axes: Vec<SweepAxis>,
+    /// `Some(n)`: n points of a Latin hypercube over the axes' ranges instead of the grid.
+    pub samples: Option<usize>,
+    /// The hypercube's seed.
+    pub seed: u64,
+    /// What is measured at each point.
+    pub measures: Vec<Measure>,
+    /// The measures' settings.
+    pub settings: MeasureSettings,
+}
+
+/// One varied parameter of a sweep.
+#[derive(Clone, PartialEq, Debug)]
+pub struct SweepAxis {
+    /// Index into the parameters.
+    pub parameter: usize,
+    /// The range, SI.
+    pub lower: f64,
+    /// The range, SI.
+    pub upper: f64,
+    /// Its grid values, SI, in order.
+    pub values: Vec<f64>,
+}
+
 /// A search over series-parallel networks for a vehicle's strut (`search NAME { … }`): every
 /// network within the element limits, its element values optimised for the objective.
 #[derive(Clone, PartialEq, Debug)]

@@ -20,7 +20,7 @@ pub use ir::{
     Assertion, AssertionKind, BumpShape, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
     ElementValue, FieldSource, FieldValueError, Form, ISO_8608_GD, Measure, MeasureKind, MeasureSettings, Method,
     ModalProperty, Network, NetworkProperty, Node, Operand, OperandValue, Parameter, PolyTerm, Road, RoadProfile,
-    Search, SearchConstraint, Statistic, Study, Tolerance, Variable, Vehicle, VehicleModel,
+    Search, SearchConstraint, Statistic, Study, Sweep, SweepAxis, Tolerance, Variable, Vehicle, VehicleModel,
 };
 pub use lower::{Files, Lowered, MAX_RSM_VARIABLES, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, SymbolicAdmittance, reduce};

@@ -4,6 +4,7 @@
 mod check;
 mod search;
 mod study;
+mod sweep;
 
 pub use study::MAX_RSM_VARIABLES;
 
@@ -50,6 +51,8 @@ pub struct Lowered {
     pub checks: Vec<crate::ir::Check>,
     /// Network searches that resolved, in source order.
     pub searches: Vec<crate::ir::Search>,
+    /// Parameter sweeps that resolved, in source order.
+    pub sweeps: Vec<crate::ir::Sweep>,
 }
 
 /// What a name refers to.
@@ -212,6 +215,15 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
             searches.push(search);
         }
     }
+    let mut sweeps = Vec::new();
+    for (i, item) in file.items.iter().enumerate() {
+        if let Item::Sweep(s) = item
+            && matches!(l.names.get(s.name.name.as_str()), Some((Entry::Study(j), _)) if *j == i)
+            && let Some(sweep) = l.sweep(s, &vehicles, &roads)
+        {
+            sweeps.push(sweep);
+        }
+    }
     let mut checks = Vec::new();
     for (i, item) in file.items.iter().enumerate() {
         if let Item::Check(c) = item
@@ -232,6 +244,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         studies,
         checks,
         searches,
+        sweeps,
     };
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
@@ -291,7 +304,7 @@ impl<'a> Lowerer<'a> {
                 Item::Network(_) => Entry::Network(index),
                 Item::Vehicle(_) => Entry::Vehicle(index),
                 Item::Road(_) => Entry::Road(index),
-                Item::Optimize(_) | Item::Search(_) => Entry::Study(index),
+                Item::Optimize(_) | Item::Search(_) | Item::Sweep(_) => Entry::Study(index),
                 Item::Check(_) => Entry::Check(index),
             };
             self.names.insert(&name.name, (entry, name.span));

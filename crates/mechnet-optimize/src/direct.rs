@@ -166,7 +166,7 @@ pub fn direct(
 /// `count` points of a Latin hypercube in [−1, 1]ⁿ: each variable's range cut into `count`
 /// strata, each stratum used once, the pairing and the place within each stratum drawn from a
 /// seeded xorshift64* generator.
-fn latin_hypercube(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
+pub fn latin_hypercube(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
     let mut uniform = move || {
         state ^= state >> 12;

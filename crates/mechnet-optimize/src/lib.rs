@@ -16,7 +16,7 @@ mod doe;
 mod sqp;
 mod surface;
 
-pub use direct::{DirectOptions, DirectOutcome, Start, direct};
+pub use direct::{DirectOptions, DirectOutcome, Start, direct, latin_hypercube};
 pub use doe::{L27_ASSIGNMENT, l27, l27_design};
 pub use sqp::{Constrained, SqpOutcome, sqp};
 pub use surface::{Surface, Term};

@@ -41,6 +41,8 @@ pub enum Item {
     Optimize(Study),
     /// `search NAME { key = term, … }`: a search over networks for a vehicle's strut.
     Search(Study),
+    /// `sweep NAME { key = term, … }`: measures over a grid or a sample of parameter values.
+    Sweep(Study),
     /// `check NAME { assertion … }`
     Check(Check),
 }
@@ -53,7 +55,7 @@ impl Item {
             Item::Network(n) => &n.name,
             Item::Vehicle(v) => &v.name,
             Item::Road(r) => &r.name,
-            Item::Optimize(o) | Item::Search(o) => &o.name,
+            Item::Optimize(o) | Item::Search(o) | Item::Sweep(o) => &o.name,
             Item::Check(c) => &c.name,
         }
     }
@@ -67,6 +69,7 @@ impl Item {
             Item::Road(_) => "road",
             Item::Optimize(_) => "study",
             Item::Search(_) => "search",
+            Item::Sweep(_) => "sweep",
             Item::Check(_) => "check",
         }
     }
@@ -394,8 +397,9 @@ pub enum Limit {
     AtMost(Quantity),
     /// `>= LO`.
     AtLeast(Quantity),
-    /// `LO .. HI` after a name (a search's range of element values).
-    Range(Quantity, Quantity),
+    /// `LO .. HI [by STEP | in COUNT]` after a name: a search's range of element values, a
+    /// sweep's axis.
+    Range(Quantity, Quantity, Option<Step>),
     /// `== VALUE [± TOLERANCE]`.
     Equal(Quantity, Option<Tolerance>),
     /// `<= FACTOR * MEASURE` (or `>=`): relative to a measure of another vehicle, such as
@@ -408,6 +412,15 @@ pub enum Limit {
         /// The measure, e.g. `J3(new)`.
         reference: TermHead,
     },
+}
+
+/// How a sweep's range is divided.
+#[derive(Clone, PartialEq, Debug)]
+pub enum Step {
+    /// `by STEP`: LO, LO + STEP, … up to HI.
+    By(Quantity),
+    /// `in COUNT`: COUNT points from LO to HI, both included.
+    Count(Quantity),
 }
 
 /// `key = value` inside a vehicle.

@@ -16,4 +16,5 @@ pub use span::Span;
 
 /// Words that begin a top-level item; a line starting with one of them is where the parser
 /// resumes after an error.
-pub const ITEM_KEYWORDS: &[&str] = &["param", "network", "vehicle", "road", "optimize", "search", "check", "import"];
+pub const ITEM_KEYWORDS: &[&str] =
+    &["param", "network", "vehicle", "road", "optimize", "search", "sweep", "check", "import"];

@@ -403,7 +403,7 @@ impl<'s> Parser<'s> {
 
     fn item(&mut self, i: In<'s>) -> PResult<'s, Item> {
         let expected =
-            "a declaration (`param`, `network`, `vehicle`, `road`, `optimize`, `search`, `check` or `import`)";
+            "a declaration (`param`, `network`, `vehicle`, `road`, `optimize`, `search`, `sweep`, `check` or `import`)";
         let Some((rest, kw)) = self.ident(i) else {
             return Err(self.unexpected(i, expected));
         };
@@ -414,6 +414,7 @@ impl<'s> Parser<'s> {
             "road" => self.road(i, rest).map(|(r, v)| (r, Item::Road(v))),
             "optimize" => self.study(i, rest, "optimize").map(|(r, v)| (r, Item::Optimize(v))),
             "search" => self.study(i, rest, "search").map(|(r, v)| (r, Item::Search(v))),
+            "sweep" => self.study(i, rest, "sweep").map(|(r, v)| (r, Item::Sweep(v))),
             "check" => self.check(i, rest).map(|(r, v)| (r, Item::Check(v))),
             _ => Err(self.unexpected(i, expected)),
         }
@@ -694,7 +695,17 @@ impl<'s> Parser<'s> {
             let (k, lo) = self.quantity(j, "a lower end")?;
             let (k, _) = self.expect_punct(inline_ws(k), "..", "between the lower and upper end")?;
             let (k, hi) = self.quantity(inline_ws(k), "an upper end after `..`")?;
-            return Ok((k, StudyTerm { head, limit: Some(Limit::Range(lo, hi)), span: self.span(i, k) }));
+            let after = inline_ws(k);
+            let (k, step) = if let Some(r) = self.keyword(after, "by") {
+                let (r, q) = self.quantity(inline_ws(r), "a step after `by`")?;
+                (r, Some(Step::By(q)))
+            } else if let Some(r) = self.keyword(after, "in") {
+                let (r, q) = self.quantity(inline_ws(r), "a number of points after `in`")?;
+                (r, Some(Step::Count(q)))
+            } else {
+                (k, None)
+            };
+            return Ok((k, StudyTerm { head, limit: Some(Limit::Range(lo, hi, step)), span: self.span(i, k) }));
         }
         let relative = |this: &mut Self, after: In<'s>, at_most: bool| -> PResult<'s, Limit> {
             let after = inline_ws(after);

@@ -224,17 +224,22 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
 /// The unit a measure's value is printed in: an output's own (`m/s^2`), a gain's as output
 /// over input (`(m/s^2)/m`), `Hz` for a frequency.
 fn unit_of(m: &CheckMeasure) -> String {
-    use crate::MeasureKind;
     match m {
-        CheckMeasure::Vehicle { measure, .. } => match &measure.kind {
-            MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => {
-                crate::output_unit(output).unwrap_or("").to_owned()
-            }
-            MeasureKind::BandPeak { input, output, .. } => crate::response_unit(input, output),
-            kind => kind.dimension().map(|d| d.si_unit()).unwrap_or_default(),
-        },
+        CheckMeasure::Vehicle { measure, .. } => measure_unit(&measure.kind),
         CheckMeasure::Network { property, .. } => property.dimension().si_unit(),
         CheckMeasure::Modal { property, .. } => property.unit().to_owned(),
+    }
+}
+
+/// The SI unit of a vehicle measure's values.
+pub(crate) fn measure_unit(kind: &crate::MeasureKind) -> String {
+    use crate::MeasureKind;
+    match kind {
+        MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => {
+            crate::output_unit(output).unwrap_or("").to_owned()
+        }
+        MeasureKind::BandPeak { input, output, .. } => crate::response_unit(input, output),
+        kind => kind.dimension().map(|d| d.si_unit()).unwrap_or_default(),
     }
 }
 

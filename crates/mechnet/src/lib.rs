@@ -25,6 +25,7 @@ pub mod report;
 pub mod search;
 mod simulation;
 mod sources;
+pub mod sweep;
 mod values;
 
 pub use analysis::{
@@ -45,8 +46,8 @@ pub use mechnet_network::{
     Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
     ElementValue, FieldSource, FieldValueError, Files, Form, Measure, MeasureKind, MeasureSettings, Method,
     ModalProperty, Network, NetworkProperty, Operand, OperandValue, Override, Parameter, Reduction, Road, RoadProfile,
-    Search, SearchConstraint, Statistic, Structure, Study, SymbolicAdmittance, Tolerance, Variable, Vehicle,
-    VehicleModel, display_rational,
+    Search, SearchConstraint, Statistic, Structure, Study, Sweep, SweepAxis, SymbolicAdmittance, Tolerance, Variable,
+    Vehicle, VehicleModel, display_rational,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span};
 pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
@@ -168,6 +169,8 @@ pub struct Module {
     pub checks: Vec<Check>,
     /// Every network search, in source order.
     pub searches: Vec<Search>,
+    /// Every parameter sweep, in source order.
+    pub sweeps: Vec<Sweep>,
     /// Warnings (`implausible` values), in source order: the module compiled, but these
     /// are probably mistakes.
     pub warnings: Vec<Diagnostic>,
@@ -368,6 +371,13 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     for s in &lowered.searches {
         diagnostics.extend(search::validate(s, &vehicles, &lowered.roads));
     }
+    for s in &lowered.sweeps {
+        if let Some(v) = vehicles.iter().find(|v| v.vehicle.name == s.vehicle) {
+            let measures: Vec<&Measure> = s.measures.iter().collect();
+            let step = (s.span, "this sweep's step");
+            diagnostics.extend(optimization::check_measures(&measures, v, &lowered.roads, s.settings.dt, step));
+        }
+    }
     diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     if !diagnostics.iter().any(Diagnostic::is_error) {
         Ok(Module {
@@ -378,6 +388,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             studies: lowered.studies,
             checks: lowered.checks,
             searches: lowered.searches,
+            sweeps: lowered.sweeps,
             warnings: diagnostics,
             context: std::sync::Arc::new(context),
         })
@@ -407,6 +418,7 @@ pub fn json_schemas() -> Vec<(&'static str, schemars::Schema)> {
         ("export", of::<export::StateSpaceExport>()),
         ("check", of::<CheckRunReport>()),
         ("search", of::<search::SearchReport>()),
+        ("sweep", of::<sweep::SweepReport>()),
         ("diagnostics", of::<DiagnosticsReport>()),
     ]
 }

@@ -284,6 +284,7 @@ impl Module {
             studies: self.studies.clone(),
             checks: self.checks.clone(),
             searches: self.searches.clone(),
+            sweeps: self.sweeps.clone(),
             warnings: self.warnings.clone(),
             context: self.context.clone(),
         })

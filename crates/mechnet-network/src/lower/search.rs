@@ -116,7 +116,8 @@ impl Lowerer<'_> {
         // `values = spring 5 kN/m .. 100 kN/m, …`: a range for each kind allowed.
         let mut ranges: [Option<(f64, f64)>; 3] = [None; 3];
         for term in values_field.map_or(&[][..], |f| &f.terms[..]) {
-            let (TermHead::Name(id), Some(Limit::Range(lo, hi) | Limit::Within(lo, hi))) = (&term.head, &term.limit)
+            let (TermHead::Name(id), Some(Limit::Range(lo, hi, None) | Limit::Within(lo, hi))) =
+                (&term.head, &term.limit)
             else {
                 self.bad_term(term, "a range of values", "spring 5 kN/m .. 100 kN/m");
                 ok = false;
