@@ -27,6 +27,9 @@ pub(crate) struct SearchArgs {
     /// Write the ranking as CSV to this file.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Plot the first search's Pareto front and ranked candidates (`.svg` or `.png`).
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
     /// Count the networks and the candidates left after pruning, and stop (to size a run).
     #[arg(long)]
     count: bool,
@@ -78,6 +81,12 @@ pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
             })
             .collect();
         return Ok(lines.concat());
+    }
+    if let Some(path) = &args.plot {
+        let image = mechnet_plot::pareto(&report.searches[0], crate::plot_format(path)?).map_err(|e| {
+            Failure::request(format!("--plot: {e}"), "give the search a constraint: the front is drawn against it")
+        })?;
+        write_file("plot", path, &image, std::slice::from_ref(&args.file))?;
     }
     finish(&report, args.json, args.csv.as_ref(), std::slice::from_ref(&args.file))
 }

@@ -22,6 +22,10 @@ pub(crate) struct SweepArgs {
     /// Write the rows as CSV to this file (one file: the first sweep's, or the one asked for).
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
+    /// Plot the first sweep (`.svg` or `.png`): each measure against one varied parameter, or
+    /// a heat map over two.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
     /// Override a parameter's value (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
@@ -37,6 +41,12 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<String, Failure> {
     let report = mechnet::sweep::sweep(&module, &options).map_err(|d| crate::rendered(d, &program))?;
     if let Some(path) = &args.csv {
         write_file("csv", path, csv(&report.sweeps[0]).as_bytes(), std::slice::from_ref(&args.file))?;
+    }
+    if let Some(path) = &args.plot {
+        let image = mechnet_plot::sweep(&report.sweeps[0], crate::plot_format(path)?).map_err(|e| {
+            Failure::request(format!("--plot: {e}"), "plot a sweep of one parameter, or of two on a grid")
+        })?;
+        write_file("plot", path, &image, std::slice::from_ref(&args.file))?;
     }
     Ok(if args.json { serde_json::to_string_pretty(&report).expect("reports serialise") + "\n" } else { text(&report) })
 }

@@ -68,3 +68,31 @@ fn a_search_without_a_feasible_candidate_exits_1() {
     assert_eq!(code, Some(1), "{out}{err}");
     assert!(out.contains("no candidate meets every constraint"), "{out}");
 }
+
+#[test]
+fn sweeps_and_searches_plot_as_svg() {
+    let dir = std::env::temp_dir().join(format!("mechnet-plots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let heat = dir.join("sweep.svg");
+    let (code, _, err) = run(&["sweep", "networks/sweep.mnet", "--plot", heat.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    let svg = std::fs::read_to_string(&heat).unwrap();
+    // A heat map per measure: 4 measures × 25 cells, and the four captions.
+    assert!(svg.matches("<rect").count() >= 100, "{}", svg.matches("<rect").count());
+    assert!(svg.contains("J1 of new (sweep k_and_b)") && svg.contains("J3 of new"), "captions");
+    let front = dir.join("pareto.svg");
+    let (code, _, err) = run(&["search", "networks/search.mnet", "--plot", front.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(std::fs::read_to_string(&front).unwrap().contains("search best_strut: J1 against J3"));
+    // A sweep of three parameters on a grid cannot be drawn: bad input, with the reason.
+    let three = dir.join("three.mnet");
+    let text = std::fs::read_to_string(root().join("networks/sweep.mnet"))
+        .unwrap()
+        .replace("param b = 20 kg", "param m = 63 kg\nparam b = 20 kg")
+        .replace("sprung_mass    = 63 kg", "sprung_mass    = m")
+        .replace("b 0 kg .. 40 kg in 5", "b 0 kg .. 40 kg in 5, m 60 kg .. 66 kg in 2");
+    std::fs::write(&three, text).unwrap();
+    let (code, _, err) = run(&["sweep", three.to_str().unwrap(), "--plot", dir.join("x.svg").to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("one varied parameter, or two on a grid"), "{err}");
+}

@@ -416,6 +416,185 @@ pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
     Ok(String::from_utf8(time(report, Format::Svg)?).expect("SVG is text"))
 }
 
+/// A sweep: with one varied parameter, a panel per measure against it; with two (a grid), a
+/// heat map per measure. Points without values (an unstable car) are left out, and shown as
+/// grey cells in a heat map.
+struct SweepPlot<'a> {
+    sweep: &'a mechnet::sweep::SweepResult,
+}
+
+impl Figure for SweepPlot<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 320 * self.sweep.measures.len().max(1) as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let s = self.sweep;
+        let label = |c: &mechnet::sweep::Column| {
+            if c.unit.is_empty() { c.name.clone() } else { format!("{} ({})", c.name, c.unit) }
+        };
+        let panels = root.split_evenly((s.measures.len(), 1));
+        for (j, (panel, measure)) in panels.iter().zip(&s.measures).enumerate() {
+            let value = |r: &mechnet::sweep::Row| r.values.as_ref().map(|v| v[j]);
+            let (x0, x1) = extent(s.rows.iter().map(|r| r.at[0])).ok_or("the sweep has no points")?;
+            let (x0, x1) = linear_axis(x0, x1, 1e-12)?;
+            match s.parameters.len() {
+                1 => {
+                    let points: Vec<(f64, f64)> = s.rows.iter().filter_map(|r| Some((r.at[0], value(r)?))).collect();
+                    let (lo, hi) = extent(points.iter().map(|p| p.1)).unwrap_or((0.0, 1.0));
+                    let (lo, hi) = linear_axis(lo, hi, 1e-12)?;
+                    let mut chart = ChartBuilder::on(panel)
+                        .caption(format!("{} of {} (sweep {})", measure.name, s.vehicle, s.name), ("sans-serif", 18))
+                        .margin(12)
+                        .x_label_area_size(40)
+                        .y_label_area_size(80)
+                        .build_cartesian_2d(x0..x1, lo..hi)
+                        .map_err(|e| e.to_string())?;
+                    chart
+                        .configure_mesh()
+                        .x_label_formatter(&tick)
+                        .y_label_formatter(&tick)
+                        .x_desc(label(&s.parameters[0]))
+                        .y_desc(label(measure))
+                        .draw()
+                        .map_err(|e| e.to_string())?;
+                    overlay(&mut chart, &[points])?;
+                }
+                2 if s.design == "grid" => {
+                    let xs = distinct(s.rows.iter().map(|r| r.at[0]));
+                    let ys = distinct(s.rows.iter().map(|r| r.at[1]));
+                    let half = |v: &[f64], i: usize| {
+                        let d = if v.len() > 1 { (v[v.len() - 1] - v[0]) / (v.len() - 1) as f64 } else { 1.0 };
+                        (v[i] - d / 2.0, v[i] + d / 2.0)
+                    };
+                    let (lo, hi) = extent(s.rows.iter().filter_map(value)).unwrap_or((0.0, 1.0));
+                    let (width, _) = panel.dim_in_pixel();
+                    let (chart_area, key) = panel.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
+                    let (gx0, gx1) = (half(&xs, 0).0, half(&xs, xs.len() - 1).1);
+                    let (gy0, gy1) = (half(&ys, 0).0, half(&ys, ys.len() - 1).1);
+                    let mut chart = ChartBuilder::on(&chart_area)
+                        .caption(format!("{} of {} (sweep {})", measure.name, s.vehicle, s.name), ("sans-serif", 18))
+                        .margin(12)
+                        .x_label_area_size(40)
+                        .y_label_area_size(80)
+                        .build_cartesian_2d(gx0..gx1, gy0..gy1)
+                        .map_err(|e| e.to_string())?;
+                    chart
+                        .configure_mesh()
+                        .disable_mesh()
+                        .x_label_formatter(&tick)
+                        .y_label_formatter(&tick)
+                        .x_desc(label(&s.parameters[0]))
+                        .y_desc(label(&s.parameters[1]))
+                        .draw()
+                        .map_err(|e| e.to_string())?;
+                    let shade = |v: Option<f64>| match v {
+                        Some(v) if hi > lo => heat((v - lo) / (hi - lo)),
+                        Some(_) => heat(0.5),
+                        None => RGBColor(200, 200, 200),
+                    };
+                    chart
+                        .draw_series(s.rows.iter().map(|r| {
+                            let i = xs.iter().position(|&x| x == r.at[0]).expect("a grid value");
+                            let k = ys.iter().position(|&y| y == r.at[1]).expect("a grid value");
+                            let ((a, b), (c, d)) = (half(&xs, i), half(&ys, k));
+                            Rectangle::new([(a, c), (b, d)], shade(value(r)).filled())
+                        }))
+                        .map_err(|e| e.to_string())?;
+                    // The colour scale: low (dark) to high (light), with its ends.
+                    let font = ("sans-serif", 14).into_font();
+                    for step in 0..=10 {
+                        let y = 40 + 18 * step;
+                        let colour = heat(1.0 - f64::from(step) / 10.0);
+                        key.draw(&Rectangle::new([(8, y), (30, y + 18)], colour.filled()))
+                            .map_err(|e| e.to_string())?;
+                    }
+                    key.draw(&Text::new(tick(&hi), (36, 40), font.clone())).map_err(|e| e.to_string())?;
+                    key.draw(&Text::new(tick(&lo), (36, 40 + 18 * 10), font.clone())).map_err(|e| e.to_string())?;
+                }
+                _ => {
+                    return Err(
+                        "a sweep is plotted over one varied parameter, or two on a grid; write the CSV for more".into(),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The distinct values, in increasing order.
+fn distinct(values: impl Iterator<Item = f64>) -> Vec<f64> {
+    let mut v: Vec<f64> = values.collect();
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
+/// A colour from dark blue (0) through green to yellow (1), as viridis does.
+fn heat(t: f64) -> RGBColor {
+    let stops =
+        [(68.0, 1.0, 84.0), (59.0, 82.0, 139.0), (33.0, 145.0, 140.0), (94.0, 201.0, 98.0), (253.0, 231.0, 37.0)];
+    let t = t.clamp(0.0, 1.0) * (stops.len() - 1) as f64;
+    let (i, f) = ((t.floor() as usize).min(stops.len() - 2), t - t.floor().min((stops.len() - 2) as f64));
+    let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
+    let (a, b) = (stops[i], stops[i + 1]);
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// A sweep's measures over its varied parameters, in `format`.
+pub fn sweep(result: &mechnet::sweep::SweepResult, format: Format) -> Result<Vec<u8>, String> {
+    encode(&SweepPlot { sweep: result }, format)
+}
+
+/// A search's candidates: the ranked ones (grey) and the Pareto front (coloured), the
+/// objective against the first constraint's measure.
+struct Pareto<'a> {
+    search: &'a mechnet::search::SearchResult,
+}
+
+impl Figure for Pareto<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 600)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let s = self.search;
+        let measure = s.pareto_measure.as_deref().ok_or("the search has no constraint: no Pareto front to plot")?;
+        let ranked: Vec<(f64, f64)> =
+            s.ranking.iter().filter_map(|r| Some((r.objective, r.constraints.first()?.value))).collect();
+        let front: Vec<(f64, f64)> = s.pareto.iter().map(|p| (p.objective, p.measure)).collect();
+        let all = || ranked.iter().chain(&front);
+        let (x0, x1) = extent(all().map(|p| p.0)).ok_or("the search has no candidate to plot")?;
+        let (y0, y1) = extent(all().map(|p| p.1)).ok_or("the search has no candidate to plot")?;
+        let ((x0, x1), (y0, y1)) = (linear_axis(x0, x1, 1e-12)?, linear_axis(y0, y1, 1e-12)?);
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("search {}: {} against {measure}", s.name, s.objective), ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&tick)
+            .y_label_formatter(&tick)
+            .x_desc(s.objective.clone())
+            .y_desc(measure.to_owned())
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let grey = RGBColor(150, 150, 150);
+        chart.draw_series(ranked.iter().map(|&p| Circle::new(p, 4, grey.filled()))).map_err(|e| e.to_string())?;
+        overlay(&mut chart, &[front])?;
+        Ok(())
+    }
+}
+
+/// A search's Pareto front and ranked candidates, in `format`.
+pub fn pareto(result: &mechnet::search::SearchResult, format: Format) -> Result<Vec<u8>, String> {
+    encode(&Pareto { search: result }, format)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
