@@ -560,6 +560,11 @@ proptest! {
             let s = Complex64::new(0.0, w);
             let zf = qf.eval(s) * s * rf * rf;
             let zr_ = qr.eval(s) * s;
+            // A strut with a pole at this frequency (an inerter and a spring in series at
+            // their resonance) is rigid there: the dynamic-stiffness reference has no value.
+            if !(zf.is_finite() && zr_.is_finite()) {
+                continue;
+            }
             let zc = [zf, zf, zr_, zr_];
             let tyre = [Complex64::new(ktf, 0.0), Complex64::new(ktf, 0.0), Complex64::new(ktr, 0.0), Complex64::new(ktr, 0.0)];
             let inertia = [m, ip, ir, mf, mf, mr, mr];

@@ -65,13 +65,31 @@ fn parse_shard(text: &str) -> Result<(usize, usize), String> {
 pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
     let program = load(&args.file)?;
     let module = compile_source(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+    // A progress bar on a terminal, on standard error; none for JSON or a pipe.
+    use std::io::IsTerminal;
+    let bar = (!args.json && !args.count && std::io::stdout().is_terminal() && std::io::stderr().is_terminal())
+        .then(progress_bar);
+    let progress = bar.clone().map(|bar| -> mechnet::search::Progress {
+        std::sync::Arc::new(move |done, total, best| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+            if let Some(b) = best {
+                bar.set_message(format!("best {}", display::significant(b, 5)));
+            }
+        })
+    });
     let options = SearchOptions {
         searches: args.searches.clone(),
         threads: args.threads,
         shard: args.shard,
         count_only: args.count,
+        progress,
     };
-    let report = mechnet::search::search(&module, &options).map_err(|d| crate::rendered(d, &program))?;
+    let result = mechnet::search::search(&module, &options);
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let report = result.map_err(|d| crate::rendered(d, &program))?;
     if args.count {
         let lines: Vec<String> = report
             .searches
@@ -89,6 +107,16 @@ pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
         write_file("plot", path, &image, std::slice::from_ref(&args.file))?;
     }
     finish(&report, args.json, args.csv.as_ref(), std::slice::from_ref(&args.file))
+}
+
+/// Candidates done, the best objective so far and the time left, redrawn a few times a second.
+fn progress_bar() -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(Some(0), indicatif::ProgressDrawTarget::stderr());
+    let style = indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} candidates, {msg} (about {eta} left)")
+        .expect("a valid template");
+    bar.set_style(style);
+    bar.set_message("no feasible candidate yet");
+    bar
 }
 
 pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {

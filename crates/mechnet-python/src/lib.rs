@@ -255,6 +255,7 @@ impl Module {
             threads,
             shard,
             count_only: false,
+            progress: None,
         };
         let module = &self.module;
         let report = py.detach(|| mechnet::search::search(module, &options)).map_err(bad_request)?;

@@ -14,8 +14,12 @@ use serde::{Deserialize, Serialize};
 use crate::{CompiledVehicle, Module};
 use topology::{Kind, Shape};
 
+/// Called after each candidate: candidates done, candidates in all, the best feasible
+/// objective so far (`None` before the first).
+pub type Progress = std::sync::Arc<dyn Fn(usize, usize, Option<f64>) + Send + Sync>;
+
 /// What to run.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Default)]
 pub struct SearchOptions {
     /// The searches to run (all when empty).
     pub searches: Vec<String>,
@@ -25,6 +29,20 @@ pub struct SearchOptions {
     pub shard: Option<(usize, usize)>,
     /// Count the networks and candidates only, optimising none (to size a sharded run).
     pub count_only: bool,
+    /// Told of each candidate done (a progress bar); the results do not depend on it.
+    pub progress: Option<Progress>,
+}
+
+impl std::fmt::Debug for SearchOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SearchOptions")
+            .field("searches", &self.searches)
+            .field("threads", &self.threads)
+            .field("shard", &self.shard)
+            .field("count_only", &self.count_only)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
 }
 
 /// `{"schema": "mechnet/1", "searches": [...]}`, what `mechnet search --json` prints.
@@ -359,8 +377,22 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     };
     let evaluated = mine.len();
     use rayon::prelude::*;
-    let outcomes: Vec<Option<Outcome>> =
-        mine.into_par_iter().map(|shape| optimise(module, base, search, &measures, &limits, shape)).collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let best = std::sync::Mutex::new(None::<f64>);
+    let outcomes: Vec<Option<Outcome>> = mine
+        .into_par_iter()
+        .map(|shape| {
+            let outcome = optimise(module, base, search, &measures, &limits, shape);
+            if let Some(report) = &options.progress {
+                let mut best = best.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+                if let Some(o) = outcome.as_ref().filter(|o| o.feasible) {
+                    *best = Some(best.map_or(o.values[0], |b: f64| b.min(o.values[0])));
+                }
+                report(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, evaluated, *best);
+            }
+            outcome
+        })
+        .collect();
     let outcomes: Vec<Outcome> = outcomes.into_iter().flatten().collect();
     let evaluations = outcomes.iter().map(|o| o.evaluations).sum();
     let feasible = outcomes.iter().filter(|o| o.feasible).count();
