@@ -442,6 +442,10 @@ proptest! {
         for w in [0.7, 6.0, 25.0, 90.0] {
             let s = Complex64::new(0.0, w);
             let (zf, zr) = (qf.eval(s) * s * rf * rf, qr.eval(s) * s * rr * rr);
+            // A strut at its own resonance is rigid there: the reference has no value.
+            if !(zf.is_finite() && zr.is_finite()) {
+                continue;
+            }
             let direct = pitch_car_direct(s, (250.0, 95.0, a, b), (24.0, 26.0), (140e3, 150e3, ct), zf, zr);
             let mut sia = ss.a.map(|x| Complex64::new(-x, 0.0));
             for i in 0..n {
