@@ -118,15 +118,6 @@ impl Kind {
     }
 }
 
-/// The dimension each element's value must have.
-fn required_dimension(kind: AstKind) -> Dimension {
-    match kind {
-        AstKind::Spring => Dimension::STIFFNESS,
-        AstKind::Damper => Dimension::DAMPING,
-        AstKind::Inerter => Dimension::MASS,
-    }
-}
-
 fn quantity_name(kind: AstKind) -> &'static str {
     match kind {
         AstKind::Spring => "stiffness",
@@ -813,7 +804,7 @@ impl<'a> Lowerer<'a> {
     }
 
     fn element(&mut self, kind: AstKind, value: &Value) -> Option<Element> {
-        let need = required_dimension(kind);
+        let need = crate::units::element_dimension(kind);
         let (element_value, si, dim, declared) = match value {
             Value::Literal(q) => {
                 let (v, d) = self.resolve(q)?;
@@ -860,13 +851,16 @@ impl<'a> Lowerer<'a> {
                 diag = diag.with_label(*span, format!("`{name}` declared here"));
             }
             // The element that takes this dimension, if one does.
-            let meant = AstKind::ALL.into_iter().find(|k| required_dimension(*k) == d).map_or(String::new(), |k| {
-                let shown = match value {
-                    Value::Name(id) => id.name.clone(),
-                    Value::Literal(q) => q.number.clone() + q.unit.as_ref().map_or("", |_| " …"),
-                };
-                format!("; did you mean `{}({shown})`?", k.keyword())
-            });
+            let meant = AstKind::ALL.into_iter().find(|k| crate::units::element_dimension(*k) == d).map_or(
+                String::new(),
+                |k| {
+                    let shown = match value {
+                        Value::Name(id) => id.name.clone(),
+                        Value::Literal(q) => q.number.clone() + q.unit.as_ref().map_or("", |_| " …"),
+                    };
+                    format!("; did you mean `{}({shown})`?", k.keyword())
+                },
+            );
             self.diags.push(diag.with_help(format!(
                 "a spring takes a stiffness (N/m), a damper a damping (N*s/m), an inerter an inertance (kg){meant}"
             )));

@@ -221,6 +221,16 @@ impl Dimension {
     }
 }
 
+/// The dimension an element's value has: a stiffness, a damping or a mass (inertance).
+pub fn element_dimension(kind: mechnet_syntax::ast::ElementKind) -> Dimension {
+    use mechnet_syntax::ast::ElementKind;
+    match kind {
+        ElementKind::Spring => Dimension::STIFFNESS,
+        ElementKind::Damper => Dimension::DAMPING,
+        ElementKind::Inerter => Dimension::MASS,
+    }
+}
+
 /// Formats an SI value in a dimension's SI unit, e.g. `24000 N/m`.
 pub fn format_si(value: &BigRational, dim: Option<Dimension>) -> String {
     let v = crate::display_rational(value);

@@ -489,8 +489,8 @@ pub enum Factor {
     S(u32, Span),
 }
 
-/// The three ideal mechanical elements.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+/// The three ideal mechanical elements, in this order.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 pub enum ElementKind {
     /// Force ∝ relative displacement: admittance k/s.
     Spring,

@@ -28,7 +28,7 @@ const FIELDS: [&str; 13] = [
 ];
 
 /// The element kinds a search builds networks of, in the order of [`Search::ranges`].
-const KINDS: [ast::ElementKind; 3] = [ast::ElementKind::Spring, ast::ElementKind::Damper, ast::ElementKind::Inerter];
+const KINDS: [ast::ElementKind; 3] = ast::ElementKind::ALL;
 
 /// Most elements a search may enumerate networks of (the count grows about 4× per element).
 pub const MAX_SEARCH_ELEMENTS: usize = 8;
@@ -128,7 +128,7 @@ impl Lowerer<'_> {
                 ok = false;
                 continue;
             };
-            let need = super::required_dimension(KINDS[k]);
+            let need = crate::units::element_dimension(KINDS[k]);
             match (self.value_in(lo, need), self.value_in(hi, need)) {
                 (Some(lo), Some(hi)) if 0.0 < lo && lo < hi && hi.is_finite() => ranges[k] = Some((lo, hi)),
                 (Some(_), Some(_)) => {

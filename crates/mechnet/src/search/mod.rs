@@ -408,7 +408,7 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
                 .leaves()
                 .iter()
                 .zip(&o.x)
-                .map(|(k, &value)| ElementValue { element: k.keyword().into(), value, unit: k.unit().into() })
+                .map(|(k, &value)| ElementValue { element: k.keyword().into(), value, unit: topology::unit(*k) })
                 .collect(),
             objective: o.values[0],
             constraints: texts

@@ -5,42 +5,12 @@ use std::collections::HashMap;
 
 use crate::NetworkSpec;
 
-/// The element kinds a shape is built of, in the order of a search's ranges.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-pub enum Kind {
-    /// A spring (stiffness, N/m).
-    Spring,
-    /// A damper (damping, N·s/m).
-    Damper,
-    /// An inerter (inertance, kg).
-    Inerter,
-}
+/// The element kinds a shape is built of; their order is a search's ranges'.
+pub use mechnet_syntax::ast::ElementKind as Kind;
 
-impl Kind {
-    /// The three kinds, in order.
-    pub const ALL: [Kind; 3] = [Kind::Spring, Kind::Damper, Kind::Inerter];
-
-    /// The element's keyword.
-    pub fn keyword(self) -> &'static str {
-        match self {
-            Kind::Spring => "spring",
-            Kind::Damper => "damper",
-            Kind::Inerter => "inerter",
-        }
-    }
-
-    /// The SI unit its value is written in.
-    pub fn unit(self) -> &'static str {
-        match self {
-            Kind::Spring => "N/m",
-            Kind::Damper => "N*s/m",
-            Kind::Inerter => "kg",
-        }
-    }
-
-    fn index(self) -> usize {
-        self as usize
-    }
+/// The SI unit an element's value is written in.
+pub fn unit(kind: Kind) -> String {
+    mechnet_network::units::element_dimension(kind).si_unit()
 }
 
 /// A series-parallel shape in canonical form: a series node has no series child and a
@@ -175,7 +145,7 @@ impl Shape {
     /// How many elements of each kind.
     pub fn counts(&self) -> [usize; 3] {
         let mut c = [0; 3];
-        self.walk(&mut |k| c[k.index()] += 1);
+        self.walk(&mut |k| c[k as usize] += 1);
         c
     }
 
@@ -189,10 +159,10 @@ impl Shape {
                 let mut seen = [false; 3];
                 for p in parts {
                     if let Shape::Leaf(k) = p {
-                        if seen[k.index()] {
+                        if seen[*k as usize] {
                             return true;
                         }
-                        seen[k.index()] = true;
+                        seen[*k as usize] = true;
                     }
                 }
                 parts.iter().any(Shape::has_like_pair)
@@ -273,7 +243,7 @@ impl Shape {
         match self {
             Shape::Leaf(k) => {
                 let shown = match values {
-                    Some(v) => format!("{}({} {})", k.keyword(), show(v[*at]), k.unit()),
+                    Some(v) => format!("{}({} {})", k.keyword(), show(v[*at]), unit(*k)),
                     None => k.keyword().to_owned(),
                 };
                 *at += 1;
