@@ -77,19 +77,39 @@ pub fn follows_road_at_rest(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>]) -> 
 /// `speed` (m/s) on each of `sides`, independent of one another. Fails when the RMS is
 /// unbounded or a delay is negative or not finite.
 pub fn white_road_rms(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>], kappa: f64, speed: f64) -> Result<f64, String> {
+    Ok(white_road_rms_of(ss, &[y], sides, kappa, speed)?[0])
+}
+
+/// [`white_road_rms`] of each output of `ys`, in order, sharing the gramians (they depend on
+/// the road, not on the output).
+pub fn white_road_rms_of(
+    ss: &StateSpace,
+    ys: &[usize],
+    sides: &[Vec<Wheel>],
+    kappa: f64,
+    speed: f64,
+) -> Result<Vec<f64>, String> {
     let n = ss.a.nrows();
-    let name = &ss.outputs[y];
     let a_inv = ss.a.clone().try_inverse().ok_or_else(|| {
+        let name = ys.first().map_or("an output", |&y| ss.outputs[y].as_str());
         format!("the model has a pole at s = 0, so `{name}` has no stationary RMS under a random road")
     })?;
-    if follows_road_at_rest(ss, y, sides) {
-        return Err(format!(
-            "`{name}` follows the road's height at rest: it keeps a value when a side of the road is raised and held, and a white road velocity lets that height wander without bound, so its RMS is unbounded"
-        ));
+    for &y in ys {
+        let name = &ss.outputs[y];
+        if follows_road_at_rest(ss, y, sides) {
+            return Err(format!(
+                "`{name}` follows the road's height at rest: it keeps a value when a side of the road is raised and held, and a white road velocity lets that height wander without bound, so its RMS is unbounded"
+            ));
+        }
+        if sides.iter().flatten().any(|w| ss.d_dot[(y, w.input)] != 0.0) {
+            return Err(format!(
+                "`{name}` responds to the road's rate directly (tyre damping with an inerter), so its RMS under white road velocity is unbounded"
+            ));
+        }
     }
     let lyapunov = Lyapunov::new(&ss.a)?;
-    let c = ss.c.row(y).transpose();
-    let mut variance = 0.0;
+    let cs: Vec<DVector<f64>> = ys.iter().map(|&y| ss.c.row(y).transpose()).collect();
+    let mut variance = vec![0.0; ys.len()];
     for side in sides {
         let mut wheels = side.clone();
         if let Some(w) = wheels.iter().find(|w| !(w.delay.is_finite() && w.delay >= 0.0)) {
@@ -97,31 +117,35 @@ pub fn white_road_rms(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>], kappa: f6
         }
         wheels.sort_by(|p, q| p.delay.total_cmp(&q.delay));
         let mut beta = DVector::<f64>::zeros(n);
-        let mut gain = 0.0;
+        let mut gain = vec![0.0; ys.len()];
         for (j, w) in wheels.iter().enumerate() {
-            if ss.d_dot[(y, w.input)] != 0.0 {
-                return Err(format!(
-                    "`{name}` responds to the road's rate directly (tyre damping with an inerter), so its RMS under white road velocity is unbounded"
-                ));
-            }
             beta += &a_inv * ss.b.column(w.input);
-            gain += raw_static_gain(ss, w.input, y).map_or(0.0, |(g, _)| g);
+            for (g, &y) in gain.iter_mut().zip(ys) {
+                *g += raw_static_gain(ss, w.input, y).map_or(0.0, |(g, _)| g);
+            }
             let p = lyapunov.gramian(&beta)?;
             match wheels.get(j + 1).map(|next| next.delay - w.delay) {
                 // The tail, after the last wheel: its constant is 0 (checked above).
-                None => variance += c.dot(&(&p * &c)),
+                None => {
+                    for (v, c) in variance.iter_mut().zip(&cs) {
+                        *v += c.dot(&(&p * c));
+                    }
+                }
                 Some(length) if length > 0.0 => {
                     let e = exponential(&(&ss.a * length)).map_err(|e| e.to_string())?;
-                    let decayed = &e * &p * e.transpose();
-                    let ramp = c.dot(&(&a_inv * ((&e * &beta) - &beta)));
-                    variance += c.dot(&((&p - decayed) * &c)) + 2.0 * gain * ramp + gain * gain * length;
+                    let decayed = &p - &e * &p * e.transpose();
+                    let drift = &a_inv * ((&e * &beta) - &beta);
+                    for ((v, c), g) in variance.iter_mut().zip(&cs).zip(&gain) {
+                        *v += c.dot(&(&decayed * c)) + 2.0 * g * c.dot(&drift) + g * g * length;
+                    }
                     beta = &e * beta;
                 }
                 Some(_) => {} // two wheels at once
             }
         }
     }
-    Ok(2.0 * std::f64::consts::PI * (kappa * speed).sqrt() * variance.max(0.0).sqrt())
+    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    Ok(variance.into_iter().map(|v| scale * v.max(0.0).sqrt()).collect())
 }
 
 /// The Lyapunov operator P ↦ A P + P Aᵀ as an LU factorisation of I ⊗ A + A ⊗ I.

@@ -13,7 +13,7 @@ mod simulate;
 mod stability;
 
 pub use certify::{POLE_TOLERANCE, inclusion_radii};
-pub use indices::{Wheel, follows_road_at_rest, static_gain, white_road_rms};
+pub use indices::{Wheel, follows_road_at_rest, static_gain, white_road_rms, white_road_rms_of};
 pub use numeric::{MAX_STEP_NORM, NumericError};
 pub use positive_real::{PositiveReal, Witness, positive_real};
 pub use response::{Peak, Response, frequency_response, peak_gain};

@@ -207,9 +207,19 @@ pub(crate) fn follows_road_at_rest(v: &CompiledVehicle, y: usize) -> bool {
 /// RMS of output `output` under a white road velocity of roughness `kappa` at `speed` on
 /// each side of the road (rear wheels behind the front ones by the wheelbase over `speed`).
 pub(crate) fn white_rms(v: &CompiledVehicle, output: usize, kappa: f64, speed: f64) -> Result<f64, Diagnostic> {
-    let name = &v.model.outputs[output];
-    require_asymptotically_stable(v, &format!("the white-road RMS of `{name}` is"))?;
-    mechnet_eval::white_road_rms(&v.model, output, &road_sides(v, speed), kappa, speed).map_err(|e| {
+    Ok(white_rms_of(v, &[output], kappa, speed)?[0])
+}
+
+/// [`white_rms`] of each of `outputs`, the stability decided and the gramians solved once.
+pub(crate) fn white_rms_of(
+    v: &CompiledVehicle,
+    outputs: &[usize],
+    kappa: f64,
+    speed: f64,
+) -> Result<Vec<f64>, Diagnostic> {
+    let names: Vec<String> = outputs.iter().map(|&y| format!("`{}`", v.model.outputs[y])).collect();
+    require_asymptotically_stable(v, &format!("the white-road RMS of {} is", names.join(", ")))?;
+    mechnet_eval::white_road_rms_of(&v.model, outputs, &road_sides(v, speed), kappa, speed).map_err(|e| {
         at_vehicle(
             v,
             Code::NotStable,

@@ -8,7 +8,6 @@ use mechnet_optimize::{DirectOptions, Point, Problem, Start};
 use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
-use crate::analysis::white_rms;
 use crate::simulation::{RoadFeeds, breaks};
 use crate::{CompileOptions, CompiledVehicle, Module};
 
@@ -321,19 +320,35 @@ pub(crate) fn measure_values(
             };
         }
     }
+    // White-road measures: one RMS each (J3 scaled by its tyre's stiffness), all from one
+    // stability verdict and one set of gramians.
+    let described = v.vehicle.model.description();
+    let white: Vec<(usize, usize, f64)> = measures
+        .iter()
+        .enumerate()
+        .filter_map(|(k, m)| match &m.kind {
+            MeasureKind::J1 => Some((k, ss.output(described.j1).expect("a model output"), 1.0)),
+            MeasureKind::J3 => {
+                let kt = mechnet_algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));
+                Some((k, ss.output(described.j3).expect("a model output"), kt))
+            }
+            MeasureKind::WhiteRms { output } => Some((k, ss.output(output).expect("checked"), 1.0)),
+            _ => None,
+        })
+        .collect();
+    if !white.is_empty() {
+        let outputs: Vec<usize> = white.iter().map(|w| w.1).collect();
+        let rms =
+            crate::analysis::white_rms_of(v, &outputs, settings.roughness, settings.speed).map_err(|d| d.message)?;
+        for ((k, _, scale), r) in white.iter().zip(rms) {
+            values[*k] = scale * r;
+        }
+    }
     for (k, m) in measures.iter().enumerate() {
-        values[k] = match &m.kind {
-            MeasureKind::Time { .. } => continue,
-            MeasureKind::J1 => crate::analysis::j1(v, settings.roughness, settings.speed).map_err(|d| d.message)?,
-            MeasureKind::J3 => crate::analysis::j3(v, settings.roughness, settings.speed).map_err(|d| d.message)?,
-            MeasureKind::WhiteRms { output } => {
-                white_rms(v, ss.output(output).expect("checked"), settings.roughness, settings.speed)
-                    .map_err(|d| d.message)?
-            }
-            MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
-                band_peak(v, ss.input(input).expect("checked"), ss.output(output).expect("checked"), *from_hz, *to_hz)
-            }
-        };
+        if let MeasureKind::BandPeak { input, output, from_hz, to_hz } = &m.kind {
+            let (u, y) = (ss.input(input).expect("checked"), ss.output(output).expect("checked"));
+            values[k] = band_peak(v, u, y, *from_hz, *to_hz);
+        }
         if !values[k].is_finite() {
             return Err(format!("`{m}` is not finite here"));
         }
