@@ -2,6 +2,8 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
+__all__ = ["CompileError", "Module", "Network", "Admittance", "Vehicle", "compile", "load", "merge"]
+
 class CompileError(Exception):
     diagnostics: list[dict[str, Any]]
 
@@ -13,16 +15,19 @@ class Admittance:
     num: np.ndarray
     den: np.ndarray
     symbolic: Optional[str]
+    def __init__(self, num: Sequence[float], den: Sequence[float], symbolic: Optional[str]) -> None: ...
     def __call__(self, s: Any) -> Any: ...
 
 class Network:
     name: str
+    def __init__(self, module: Module, name: str) -> None: ...
     admittance: Admittance
     positive_real: bool
     verdict: str
 
 class Vehicle:
     name: str
+    def __init__(self, module: Module, name: str) -> None: ...
     states: list[str]
     inputs: list[str]
     outputs: list[str]
@@ -33,6 +38,7 @@ class Vehicle:
     def to_control(self) -> Any: ...
 
 class Module:
+    def __init__(self, native: Any) -> None: ...
     @property
     def networks(self) -> list[str]: ...
     @property
