@@ -87,10 +87,7 @@ pub fn sweep(module: &Module, options: &SweepOptions) -> Result<SweepReport, Dia
             "declare one: `sweep NAME { vehicle = …, vary = k 20 kN/m .. 28 kN/m by 0.5 kN/m, measure = J1 }`",
         ));
     }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(options.threads.unwrap_or(0)).build().map_err(|e| {
-        Diagnostic::unlocated(Code::BadRequest, format!("cannot start the worker threads: {e}"))
-            .with_help("ask for fewer with `--threads N`")
-    })?;
+    let pool = crate::search::thread_pool(options.threads)?;
     let chosen = module.sweeps.iter().filter(|s| options.sweeps.is_empty() || options.sweeps.contains(&s.name));
     let sweeps = chosen.map(|s| pool.install(|| run(module, s))).collect();
     Ok(SweepReport { schema: crate::JSON_SCHEMA, sweeps })

@@ -5,7 +5,7 @@ use mechnet_syntax::ast::{self, Limit, StudyTerm, TermHead};
 use mechnet_syntax::{Code, Diagnostic};
 use num_traits::ToPrimitive;
 
-use super::{Entry, Kind, Lowerer};
+use super::Lowerer;
 use crate::ir::{Constraint, ElementLimits, Measure, MeasureSettings, Road, Search, SearchConstraint, Vehicle};
 use crate::suggest::suggest;
 use crate::units::Dimension;
@@ -37,25 +37,21 @@ impl Lowerer<'_> {
     /// A search, checked against the vehicles and roads that resolved; every error is reported.
     pub(super) fn search(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Search> {
         let (fields, mut ok) = self.block_fields(s, &FIELDS, "a search");
-        let mut required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
-            let field = fields.get(key).copied();
-            if field.is_none() {
-                this.diags.push(
-                    Diagnostic::new(Code::MissingField, format!("the search needs `{key}`"), s.name.span, "incomplete")
-                        .with_help(format!("add `{key} = {example}`")),
-                );
-                ok = false;
-            }
-            field
-        };
-        let vehicle_field = required(self, "vehicle", "NAME");
-        let elements_field = required(self, "elements", "spring <= 2, damper <= 2, inerter <= 1, total <= 5");
-        let values_field = required(
-            self,
-            "values",
-            "spring 5 kN/m .. 100 kN/m, damper 200 N*s/m .. 5000 N*s/m, inerter 1 kg .. 60 kg",
+        let vehicle_field = self.required_field(&fields, s, "the search", ("vehicle", "NAME"));
+        let elements_field = self.required_field(
+            &fields,
+            s,
+            "the search",
+            ("elements", "spring <= 2, damper <= 2, inerter <= 1, total <= 5"),
         );
-        let objective_field = required(self, "minimize", "J1");
+        let values_field = self.required_field(
+            &fields,
+            s,
+            "the search",
+            ("values", "spring 5 kN/m .. 100 kN/m, damper 200 N*s/m .. 5000 N*s/m, inerter 1 kg .. 60 kg"),
+        );
+        let objective_field = self.required_field(&fields, s, "the search", ("minimize", "J1"));
+        ok &= [vehicle_field, elements_field, values_field, objective_field].iter().all(Option::is_some);
 
         let vehicle = vehicle_field.and_then(|f| self.single_name(f));
         if let Some(id) = &vehicle {
@@ -313,18 +309,6 @@ impl Lowerer<'_> {
             constraint: Constraint { measure, lower, upper, dimension: None },
             relative_to: Some(vehicle.name),
         })
-    }
-
-    /// Whether `id` names a vehicle that resolved (a name that is not one is reported).
-    fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> bool {
-        if vehicles.iter().any(|v| v.name == id.name) {
-            return true;
-        }
-        if !matches!(self.names.get(id.name.as_str()), Some((Entry::Vehicle(_), _))) {
-            let help = "name a vehicle declared in this file";
-            self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
-        }
-        false // a vehicle that failed to resolve was reported there
     }
 
     /// A quantity in SI, checked to be of dimension `need` (a bare number is taken as SI).

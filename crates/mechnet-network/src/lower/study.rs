@@ -30,29 +30,13 @@ impl Lowerer<'_> {
     /// Every error in the study is reported, not only the first.
     pub(super) fn study(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Study> {
         let (fields, mut ok) = self.block_fields(s, &FIELDS, "a study");
-        let required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
-            let field = fields.get(key).copied();
-            if field.is_none() {
-                this.diags.push(
-                    Diagnostic::new(Code::MissingField, format!("the study needs `{key}`"), s.name.span, "incomplete")
-                        .with_help(format!("add `{key} = {example}`")),
-                );
-            }
-            field
-        };
-        let vehicle_field = required(self, "vehicle", "NAME");
-        let vary_field = required(self, "vary", "k, c");
-        let objective_field = required(self, "minimize", "peak(zs, hump)");
+        let vehicle_field = self.required_field(&fields, s, "the study", ("vehicle", "NAME"));
+        let vary_field = self.required_field(&fields, s, "the study", ("vary", "k, c"));
+        let objective_field = self.required_field(&fields, s, "the study", ("minimize", "peak(zs, hump)"));
 
         let vehicle = vehicle_field.and_then(|f| self.single_name(f));
-        if let Some(vehicle) = &vehicle
-            && !vehicles.iter().any(|v| v.name == vehicle.name)
-        {
-            if !matches!(self.names.get(vehicle.name.as_str()), Some((Entry::Vehicle(_), _))) {
-                let help = "name a vehicle declared in this file";
-                self.misnamed(vehicle, Kind::Vehicle, help.into(), |_| help.into());
-            }
-            ok = false; // a vehicle that failed to resolve was reported there
+        if let Some(vehicle) = &vehicle {
+            ok &= self.known_vehicle(vehicle, vehicles);
         }
 
         let method = match fields.get("method").map(|f| self.single_name(f)) {
@@ -226,6 +210,38 @@ impl Lowerer<'_> {
             }
         }
         (fields, ok)
+    }
+
+    /// Field `key` of a block (`what`: `the study`, …), or a `missing-field` diagnostic at its
+    /// name with an example.
+    pub(super) fn required_field<'f>(
+        &mut self,
+        fields: &HashMap<&str, &'f ast::StudyField>,
+        block: &ast::Study,
+        what: &str,
+        (key, example): (&str, &str),
+    ) -> Option<&'f ast::StudyField> {
+        let field = fields.get(key).copied();
+        if field.is_none() {
+            self.diags.push(
+                Diagnostic::new(Code::MissingField, format!("{what} needs `{key}`"), block.name.span, "incomplete")
+                    .with_help(format!("add `{key} = {example}`")),
+            );
+        }
+        field
+    }
+
+    /// Whether `id` names a vehicle that resolved; a name that is no vehicle is reported (one
+    /// that failed to resolve was reported where it is declared).
+    pub(super) fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> bool {
+        if vehicles.iter().any(|v| v.name == id.name) {
+            return true;
+        }
+        if !matches!(self.names.get(id.name.as_str()), Some((Entry::Vehicle(_), _))) {
+            let help = "name a vehicle declared in this file";
+            self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
+        }
+        false
     }
 
     /// A constraint: a measure with its limits.

@@ -19,29 +19,13 @@ impl Lowerer<'_> {
     /// A sweep, checked against the vehicles and roads that resolved; every error is reported.
     pub(super) fn sweep(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Sweep> {
         let (fields, mut ok) = self.block_fields(s, &FIELDS, "a sweep");
-        let mut required = |this: &mut Self, key: &str, example: &str| -> Option<&ast::StudyField> {
-            let field = fields.get(key).copied();
-            if field.is_none() {
-                this.diags.push(
-                    Diagnostic::new(Code::MissingField, format!("the sweep needs `{key}`"), s.name.span, "incomplete")
-                        .with_help(format!("add `{key} = {example}`")),
-                );
-                ok = false;
-            }
-            field
-        };
-        let vehicle_field = required(self, "vehicle", "NAME");
-        let vary_field = required(self, "vary", "k 20 kN/m .. 28 kN/m by 0.5 kN/m");
-        let measure_field = required(self, "measure", "J1, J3");
+        let vehicle_field = self.required_field(&fields, s, "the sweep", ("vehicle", "NAME"));
+        let vary_field = self.required_field(&fields, s, "the sweep", ("vary", "k 20 kN/m .. 28 kN/m by 0.5 kN/m"));
+        let measure_field = self.required_field(&fields, s, "the sweep", ("measure", "J1, J3"));
+        ok &= [vehicle_field, vary_field, measure_field].iter().all(Option::is_some);
         let vehicle = vehicle_field.and_then(|f| self.single_name(f));
-        if let Some(id) = &vehicle
-            && !vehicles.iter().any(|v| v.name == id.name)
-        {
-            if !matches!(self.names.get(id.name.as_str()), Some((Entry::Vehicle(_), _))) {
-                let help = "name a vehicle declared in this file";
-                self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
-            }
-            ok = false;
+        if let Some(id) = &vehicle {
+            ok &= self.known_vehicle(id, vehicles);
         }
 
         let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {

@@ -199,15 +199,20 @@ pub fn search(module: &Module, options: &SearchOptions) -> Result<SearchReport, 
         return Err(Diagnostic::unlocated(Code::BadRequest, format!("no shard {i} of {n}"))
             .with_help("write `--shard I/N` with 1 ≤ I ≤ N"));
     }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(options.threads.unwrap_or(0)).build().map_err(|e| {
-        Diagnostic::unlocated(Code::BadRequest, format!("cannot start the worker threads: {e}"))
-            .with_help("ask for fewer with `--threads N`")
-    })?;
+    let pool = thread_pool(options.threads)?;
     let mut searches = Vec::new();
     for s in module.searches.iter().filter(|s| options.searches.is_empty() || options.searches.contains(&s.name)) {
         searches.push(pool.install(|| run(module, s, options))?);
     }
     Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
+}
+
+/// A pool of `threads` workers (`None`: one per core), for searches and sweeps.
+pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Diagnostic> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(|e| {
+        Diagnostic::unlocated(Code::BadRequest, format!("cannot start the worker threads: {e}"))
+            .with_help("ask for fewer with `--threads N`")
+    })
 }
 
 /// Why merging shard results failed.

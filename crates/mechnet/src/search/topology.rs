@@ -230,20 +230,14 @@ impl Shape {
     /// in full (`None`: the shape alone, `spring | (damper -- inerter)`).
     pub fn mnet(&self, values: Option<&[f64]>) -> String {
         let mut at = 0;
-        self.text(values, &|v| v.to_string(), &mut at, false)
+        self.text(values, &mut at, false)
     }
 
-    /// [`Shape::mnet`] with each value shown by `show`.
-    pub fn mnet_shown(&self, values: &[f64], show: &dyn Fn(f64) -> String) -> String {
-        let mut at = 0;
-        self.text(Some(values), show, &mut at, false)
-    }
-
-    fn text(&self, values: Option<&[f64]>, show: &dyn Fn(f64) -> String, at: &mut usize, nested: bool) -> String {
+    fn text(&self, values: Option<&[f64]>, at: &mut usize, nested: bool) -> String {
         match self {
             Shape::Leaf(k) => {
                 let shown = match values {
-                    Some(v) => format!("{}({} {})", k.keyword(), show(v[*at]), unit(*k)),
+                    Some(v) => format!("{}({} {})", k.keyword(), v[*at], unit(*k)),
                     None => k.keyword().to_owned(),
                 };
                 *at += 1;
@@ -251,7 +245,7 @@ impl Shape {
             }
             Shape::Series(parts) | Shape::Parallel(parts) => {
                 let op = if matches!(self, Shape::Series(_)) { " -- " } else { " | " };
-                let inner: Vec<String> = parts.iter().map(|p| p.text(values, show, at, true)).collect();
+                let inner: Vec<String> = parts.iter().map(|p| p.text(values, at, true)).collect();
                 let joined = inner.join(op);
                 if nested { format!("({joined})") } else { joined }
             }
