@@ -63,7 +63,7 @@ fn grid(n: usize, mixed: bool) -> String {
 }
 
 /// The exact Q(s) of a grid (`--numeric-only`), the whole compilation.
-#[divan::bench(args = [(5, true), (7, true), (10, false), (20, false)], sample_count = 10)]
+#[divan::bench(args = [(5, true), (7, true), (10, true), (10, false), (20, false), (45, false)], sample_count = 10)]
 fn grid_exact_only(bencher: divan::Bencher, (n, mixed): (usize, bool)) {
     let src = grid(n, mixed);
     let options = CompileOptions { numeric_only: true, ..CompileOptions::default() };

@@ -4,10 +4,13 @@
 //! * [`RationalFn`]: an exact rational function `N(s)/D(s)` kept in lowest terms.
 //! * [`MPoly`]: sparse polynomials in `s` and named parameters with integer coefficients.
 //! * [`SymbolicFn`]: a ratio of two [`MPoly`] with the cheap common factors cancelled.
+//! * [`SymmetricPolyMatrix`]: sparse symmetric matrices of [`ZPoly`], with exact determinants
+//!   found modulo primes.
 //!
 //! Nothing here knows about networks: the types are plain algebra, and every operation is exact.
 
 mod decimal;
+mod determinant;
 pub mod display;
 mod integer;
 mod modular;
@@ -20,6 +23,7 @@ mod symbolic;
 mod zpoly;
 
 pub use decimal::{DecimalError, MAX_DECIMAL_EXPONENT, in_range, parse_decimal};
+pub use determinant::{Determinants, SymmetricPolyMatrix};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
 pub use qmat::{Mat, QMat, Scalar};

@@ -16,15 +16,31 @@ pub(crate) struct Field {
 }
 
 impl Field {
-    fn mul(self, a: u64, b: u64) -> u64 {
+    pub(crate) fn new(p: u64) -> Field {
+        Field { p }
+    }
+
+    /// `a·b mod p` for `a, b < p`. (A quotient from the product in floating point was
+    /// measured twice as slow as the hardware division here.)
+    pub(crate) fn mul(self, a: u64, b: u64) -> u64 {
         a * b % self.p
     }
 
-    fn sub(self, a: u64, b: u64) -> u64 {
+    pub(crate) fn prime(self) -> u64 {
+        self.p
+    }
+
+    pub(crate) fn add(self, a: u64, b: u64) -> u64 {
+        let c = a + b;
+        if c >= self.p { c - self.p } else { c }
+    }
+
+    pub(crate) fn sub(self, a: u64, b: u64) -> u64 {
         if a >= b { a - b } else { a + self.p - b }
     }
 
-    fn inv(self, a: u64) -> u64 {
+    /// `1/a` for `a ≠ 0` (Fermat).
+    pub(crate) fn inv(self, a: u64) -> u64 {
         let (mut r, mut base, mut e) = (1, a, self.p - 2);
         while e > 0 {
             if e & 1 == 1 {
@@ -37,7 +53,7 @@ impl Field {
     }
 
     /// `c mod p` in `0..p`.
-    fn reduce(self, c: &BigInt) -> u64 {
+    pub(crate) fn reduce(self, c: &BigInt) -> u64 {
         let r = c.magnitude().iter_u32_digits().rev().fold(0u64, |r, d| ((r << 32) | u64::from(d)) % self.p);
         if c.sign() == Sign::Minus && r != 0 { self.p - r } else { r }
     }
@@ -78,8 +94,8 @@ impl Field {
     }
 }
 
-/// Primes below 2³¹, descending from the largest.
-fn primes() -> impl Iterator<Item = u64> {
+/// Primes below 2³¹ (and above 2³⁰), descending from the largest.
+pub(crate) fn primes() -> impl Iterator<Item = u64> {
     ((1u64 << 30)..(1u64 << 31)).rev().filter(|&n| is_prime(n))
 }
 
@@ -93,7 +109,7 @@ fn is_prime(n: u64) -> bool {
         d /= 2;
         r += 1;
     }
-    let f = Field { p: n };
+    let f = Field::new(n);
     'bases: for a in [2u64, 3, 5, 7] {
         if a % n == 0 {
             continue;
@@ -123,10 +139,55 @@ fn is_prime(n: u64) -> bool {
     true
 }
 
+/// Integers known modulo a growing product of primes, kept in its symmetric range and
+/// joined one image at a time (Garner's form of the Chinese remainder theorem).
+pub(crate) struct Crt {
+    values: Vec<BigInt>,
+    modulus: BigInt,
+}
+
+impl Crt {
+    /// The integers whose residues modulo `f`'s prime are `image`.
+    pub(crate) fn new(f: Field, image: &[u64]) -> Crt {
+        let half = f.p / 2;
+        let values = image.iter().map(|&c| if c > half { BigInt::from(c) - f.p } else { BigInt::from(c) }).collect();
+        Crt { values, modulus: BigInt::from(f.p) }
+    }
+
+    /// Joins the residues modulo one more prime; returns whether any value changed.
+    pub(crate) fn join(&mut self, f: Field, image: &[u64]) -> bool {
+        let m_inv = f.inv(f.reduce(&self.modulus));
+        let pm = &self.modulus * f.p;
+        let half = &pm >> 1;
+        let mut changed = false;
+        for (h, &r) in self.values.iter_mut().zip(image) {
+            let t = f.mul(f.sub(r, f.reduce(h)), m_inv);
+            if t == 0 {
+                continue;
+            }
+            changed = true;
+            *h += &self.modulus * t;
+            if *h > half {
+                *h -= &pm;
+            }
+        }
+        self.modulus = pm;
+        changed
+    }
+
+    pub(crate) fn values(&self) -> &[BigInt] {
+        &self.values
+    }
+
+    pub(crate) fn into_values(self) -> Vec<BigInt> {
+        self.values
+    }
+}
+
 /// True when `a` and `b` (nonzero) are certainly coprime over the rationals: modulo one
 /// prime that keeps both degrees their gcd is constant. False means "maybe not".
 pub(crate) fn certainly_coprime(a: &ZPoly, b: &ZPoly) -> bool {
-    let f = Field { p: primes().next().expect("a prime below 2^31") };
+    let f = Field::new(primes().next().expect("a prime below 2^31"));
     let (x, y) = (f.image(a), f.image(b));
     x.len() == a.coeffs().len() && y.len() == b.coeffs().len() && f.monic_gcd(x, y).len() == 1
 }
@@ -135,11 +196,11 @@ pub(crate) fn certainly_coprime(a: &ZPoly, b: &ZPoly) -> bool {
 /// coefficient, and the cofactors `a/gcd` and `b/gcd`.
 pub(crate) fn gcd(a: &ZPoly, b: &ZPoly) -> (ZPoly, ZPoly, ZPoly) {
     let gamma = crate::integer::gcd(&a.leading(), &b.leading());
-    // The candidate γ/lc(G)·G modulo `modulus`, in the symmetric range, and its degree.
-    let mut candidate: Option<(Vec<BigInt>, BigInt)> = None;
+    // The candidate γ/lc(G)·G and its degree.
+    let mut candidate: Option<Crt> = None;
     let mut degree = a.coeffs().len().min(b.coeffs().len());
     for p in primes() {
-        let f = Field { p };
+        let f = Field::new(p);
         let (x, y) = (f.image(a), f.image(b));
         if x.len() != a.coeffs().len() || y.len() != b.coeffs().len() {
             continue; // p divides a leading coefficient
@@ -153,42 +214,20 @@ pub(crate) fn gcd(a: &ZPoly, b: &ZPoly) -> (ZPoly, ZPoly, ZPoly) {
         }
         let scale = f.reduce(&gamma);
         let image: Vec<u64> = g.iter().map(|&c| f.mul(c, scale)).collect();
-        let lifted = match candidate.take() {
-            Some((h, m)) if g.len() == degree => {
-                let m_inv = f.inv(f.reduce(&m));
-                let pm = &m * p;
-                let half = &pm >> 1;
-                let mut changed = false;
-                let h2: Vec<BigInt> = h
-                    .iter()
-                    .zip(&image)
-                    .map(|(hc, &r)| {
-                        let t = f.mul(f.sub(r, f.reduce(hc)), m_inv);
-                        if t == 0 {
-                            return hc.clone();
-                        }
-                        changed = true;
-                        let mut v = hc + &m * t;
-                        if v > half {
-                            v -= &pm;
-                        }
-                        v
-                    })
-                    .collect();
-                if !changed && let Some(g) = proven(a, b, &h2) {
+        match candidate.as_mut() {
+            Some(h) if g.len() == degree => {
+                if !h.join(f, &image)
+                    && let Some(g) = proven(a, b, h.values())
+                {
                     return g;
                 }
-                (h2, pm)
             }
             _ => {
                 // The first image, or one of lower degree than all before: start again.
                 degree = g.len();
-                let half = p / 2;
-                let h = image.iter().map(|&c| if c > half { BigInt::from(c) - p } else { BigInt::from(c) }).collect();
-                (h, BigInt::from(p))
+                candidate = Some(Crt::new(f, &image));
             }
-        };
-        candidate = Some(lifted);
+        }
     }
     unreachable!("there are more primes below 2^31 than any gcd needs")
 }
@@ -275,7 +314,7 @@ mod tests {
 
     #[test]
     fn reduction_handles_signs_and_sizes() {
-        let f = Field { p: 2147483647 };
+        let f = Field::new(2147483647);
         let big: BigInt = BigInt::from(3).pow(200u32);
         let expected = big.mod_floor(&BigInt::from(2147483647u64));
         assert_eq!(BigInt::from(f.reduce(&big)), expected);

@@ -13,14 +13,15 @@
 use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 
-use mechnet_algebra::{BigInt, BigRational, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit, ZPoly};
+use mechnet_algebra::{
+    BigInt, BigRational, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit, SymmetricPolyMatrix, ZPoly,
+};
 use mechnet_syntax::{Code, Diagnostic};
 use num_integer::Integer;
-use num_traits::One;
-use num_traits::Zero;
+use num_traits::{One, Signed, Zero};
 use serde::Serialize;
 
-use crate::ir::{Element, ElementValue, Network, Parameter, PolyTerm};
+use crate::ir::{Element, ElementKind, ElementValue, Network, Parameter, PolyTerm};
 
 /// How a network reduced.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize, schemars::JsonSchema)]
@@ -138,8 +139,8 @@ pub fn reduce(
         subs.push((name, r));
     }
     let sub = |name: &str| subs.iter().find(|(n, _)| *n == name).map(|(_, r)| *r).expect("collected");
-    let Ok((exact, mut structure)) = eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters, &sub)))
-    else {
+    let by_elimination = || eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters, &sub)));
+    let Ok((exact, mut structure, _)) = by_determinants(network, parameters).map_or_else(by_elimination, Ok) else {
         return Err(Diagnostic::new(
             Code::DisconnectedTerminals,
             format!("the admittance of `{}` is undefined: its elements cancel to a short circuit", network.name),
@@ -223,7 +224,7 @@ fn symbolic<'r>(
     }
     let var_of = |param: usize| used.iter().position(|&u| u == param).expect("collected") + 1;
     let s = Mono::var(0, 1);
-    let (function, _) = eliminate(network, |e| {
+    let (function, ..) = eliminate(network, |e| {
         // value · s^power with value a symbol or a literal p/q.
         let (mut num, mut den) = match &e.value {
             ElementValue::Network { name, .. } => {
@@ -281,6 +282,89 @@ fn symbolic<'r>(
         Ok(SymbolicFn::new(num, den).expect("nonzero denominator"))
     })?;
     Ok(SymbolicAdmittance { function, symbols: used.iter().map(|&i| parameters[i].name.clone()).collect() })
+}
+
+/// Q(s) of a network that is not series-parallel and whose elements are springs, dampers
+/// and inerters of positive value, from its nodal matrix: with the bottom terminal's row
+/// last and the top's removed, the matrix M = s·Y(s) has polynomial entries k + c·s + b·s²
+/// and Q = det M / (s · det M'), M' without the bottom's row. Both determinants are found
+/// modulo primes ([`mechnet_algebra::SymmetricPolyMatrix`]) with rows in the order node
+/// elimination would take them, so that the fill is as small. Kron elimination of such a
+/// network carries fractions as long as the answer through every fill-in entry; this carries
+/// none. `None` when the network is not of that kind (it is then reduced by elimination).
+fn by_determinants(network: &Network, parameters: &[Parameter]) -> Option<(RationalFn, Structure, Vec<usize>)> {
+    let (top, bottom) = (network.top.index(), network.bottom.index());
+    let mut denominators = BigInt::one();
+    for e in network.graph.edge_weights() {
+        let positive = e.si_value(parameters).is_some_and(|v| v.is_positive());
+        if !matches!(e.kind, ElementKind::Spring | ElementKind::Damper | ElementKind::Inerter) || !positive {
+            return None;
+        }
+        denominators = denominators.lcm(e.si_value(parameters).expect("checked").denom());
+    }
+    let (connected, structure, order) = eliminate(network, |_| Ok::<_, Singular>(Present(true))).ok()?;
+    if structure == Structure::SeriesParallel || !connected.0 {
+        return None;
+    }
+    // The rows: nodes joined to the terminals, in elimination order, the bottom last.
+    let mut reached = vec![false; network.graph.node_count()];
+    let mut stack = vec![network.top];
+    reached[top] = true;
+    while let Some(v) = stack.pop() {
+        for u in network.graph.neighbors(v) {
+            if !std::mem::replace(&mut reached[u.index()], true) {
+                stack.push(u);
+            }
+        }
+    }
+    let mut row = vec![usize::MAX; reached.len()];
+    let rows: Vec<usize> = order.iter().copied().filter(|&v| reached[v]).chain([bottom]).collect();
+    for (i, &v) in rows.iter().enumerate() {
+        row[v] = i;
+    }
+    let mut matrix = SymmetricPolyMatrix::zeros(rows.len());
+    for e in network.graph.raw_edges() {
+        let (a, b) = (e.source().index(), e.target().index());
+        if a == b {
+            continue;
+        }
+        let value = e.weight.si_value(parameters).expect("checked") * BigRational::from_integer(denominators.clone());
+        let y = ZPoly::monomial(value.to_integer(), (e.weight.s_power() + 1) as usize);
+        for x in [a, b] {
+            if x != top {
+                matrix.add(row[x], row[x], &y);
+            }
+        }
+        if a != top && b != top {
+            matrix.add(row[a], row[b], &y.neg());
+        }
+    }
+    let d = matrix.determinants()?;
+    let q = RationalFn::new(d.whole, d.leading.scale(&denominators).shift_up(1))?;
+    Some((q, structure, order))
+}
+
+/// Whether an edge is there: eliminating these finds the order and the fill alone.
+#[derive(Clone)]
+struct Present(bool);
+
+impl Weight for Present {
+    type Error = Singular;
+    fn zero() -> Self {
+        Present(false)
+    }
+    fn is_zero(&self) -> bool {
+        !self.0
+    }
+    fn add(&self, other: &Self) -> Result<Self, Singular> {
+        Ok(Present(self.0 || other.0))
+    }
+    fn mesh(a: &Self, b: &Self, _: &Self) -> Result<Self, Singular> {
+        Ok(Present(a.0 && b.0))
+    }
+    fn series(_: &Self, _: &Self) -> Result<Self, Singular> {
+        Ok(Present(true))
+    }
 }
 
 /// Admittances that node elimination can combine.
@@ -343,12 +427,12 @@ impl Weight for SymbolicFn {
     }
 }
 
-/// Eliminates every internal node; returns the admittance between the terminals and whether
-/// only series and parallel steps were needed.
+/// Eliminates every internal node; returns the admittance between the terminals, whether
+/// only series and parallel steps were needed, and the order the nodes were eliminated in.
 fn eliminate<W: Weight>(
     network: &Network,
     weight: impl Fn(&Element) -> Result<W, W::Error>,
-) -> Result<(W, Structure), W::Error> {
+) -> Result<(W, Structure, Vec<usize>), W::Error> {
     let n = network.graph.node_count();
     // Merged edges: adjacency maps a neighbour to an index into `weights`.
     let mut adjacency: Vec<BTreeMap<usize, usize>> = vec![BTreeMap::new(); n];
@@ -373,6 +457,7 @@ fn eliminate<W: Weight>(
     let (top, bottom) = (network.top.index(), network.bottom.index());
     let mut alive = vec![true; n];
     let mut structure = Structure::SeriesParallel;
+    let mut order = Vec::new();
     // Fewest neighbours first (ties: lowest index), from a heap whose stale entries (the
     // degree has changed since) are skipped.
     let mut queue: BinaryHeap<Reverse<(usize, usize)>> =
@@ -382,6 +467,7 @@ fn eliminate<W: Weight>(
             continue;
         }
         alive[v] = false;
+        order.push(v);
         let star = std::mem::take(&mut adjacency[v]);
         if star.len() > 2 {
             structure = Structure::General;
@@ -424,5 +510,119 @@ fn eliminate<W: Weight>(
         }
     }
     let q = adjacency[top].get(&bottom).map_or_else(W::zero, |&id| weights[id].clone());
-    Ok((q, structure))
+    Ok((q, structure, order))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use proptest::prelude::*;
+
+    fn lowered(src: &str) -> (Network, Vec<Parameter>) {
+        let parsed = mechnet_syntax::parse(src);
+        assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+        let (l, d) = crate::lower(&parsed.tree, &[], &crate::Files::default());
+        assert!(!d.iter().any(Diagnostic::is_error), "{d:?}");
+        (l.networks.into_iter().last().expect("a network"), l.parameters)
+    }
+
+    /// Q(s) by determinants and by Kron elimination, which must agree exactly.
+    fn both(src: &str) -> (Option<RationalFn>, RationalFn) {
+        let (network, parameters) = lowered(src);
+        let by_determinants = by_determinants(&network, &parameters).map(|(q, structure, _)| {
+            assert_eq!(structure, Structure::General);
+            q
+        });
+        let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
+        let (kron, ..) = eliminate(&network, |e| Ok::<_, Singular>(exact_weight(e, &parameters, &no_subnetworks)))
+            .expect("not singular");
+        (by_determinants, kron)
+    }
+
+    fn grid(n: usize, values: impl Fn(usize) -> String) -> String {
+        let mut src = format!("network grid {{\n  terminals n0_0, n{0}_{0}\n", n - 1);
+        let mut i = 0;
+        for r in 0..n {
+            for c in 0..n {
+                for (rr, cc) in [(r, c + 1), (r + 1, c)] {
+                    if rr < n && cc < n {
+                        src.push_str(&format!("  {} n{r}_{c} n{rr}_{cc}\n", values(i)));
+                        i += 1;
+                    }
+                }
+            }
+        }
+        src + "}\n"
+    }
+
+    #[test]
+    fn a_bridge_by_determinants_is_the_bridge_by_elimination() {
+        // The Wheatstone bridge of five distinct springs: K = 159/71 kN/m by hand (nodal
+        // equations 8x − 3y = 1, 10y − 3x = 2 at unit displacement of `a`), so Q = K/s.
+        let src = "network bridge {\n  terminals a, b\n  spring(1 kN/m) a x\n  spring(2 kN/m) a y\n  \
+                   spring(3 kN/m) x y\n  spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n";
+        let (q, kron) = both(src);
+        assert_eq!(q.as_ref(), Some(&kron));
+        let k = BigRational::new(BigInt::from(159_000), BigInt::from(71));
+        assert_eq!(q.unwrap(), RationalFn::monomial(&k, -1));
+    }
+
+    #[test]
+    fn grids_by_determinants_are_grids_by_elimination() {
+        let kinds = ["spring", "damper", "inerter"];
+        let units = ["N/m", "N*s/m", "kg"];
+        // Values with non-terminating binary fractions, so the common denominator matters.
+        let mixed = |i: usize| format!("{}({}.{} {})", kinds[i % 3], 7 + i * i % 31, i % 7, units[i % 3]);
+        for n in [3, 4, 6] {
+            let (q, kron) = both(&grid(n, mixed));
+            assert_eq!(q, Some(kron), "{n} × {n}");
+        }
+        let (q, kron) = both(&grid(9, |i| format!("spring({} N/m)", 1000 + 37 * i)));
+        assert_eq!(q, Some(kron));
+    }
+
+    #[test]
+    fn other_networks_are_left_to_elimination() {
+        // Series-parallel, a zero value, a rational admittance.
+        for src in [
+            "network n = spring(1 kN/m) | damper(2 N*s/m) -- inerter(3 kg)\n",
+            "network n {\n  terminals a, b\n  spring(1 kN/m) a x\n  spring(0 N/m) a y\n  spring(3 kN/m) x y\n  \
+             spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n",
+            "network n {\n  terminals a, b\n  admittance((s + 1) / (s + 2)) a x\n  spring(2 kN/m) a y\n  \
+             spring(3 kN/m) x y\n  spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n",
+        ] {
+            let (network, parameters) = lowered(src);
+            assert!(by_determinants(&network, &parameters).is_none(), "{src}");
+        }
+    }
+
+    proptest! {
+        /// Random netlists with bridges, every kind and value, both ways.
+        #[test]
+        fn random_netlists_agree(
+            nodes in 4usize..9,
+            branches in prop::collection::vec((any::<prop::sample::Index>(), any::<prop::sample::Index>(), 0..3usize, 1u32..100_000, 0u32..4), 4..18),
+        ) {
+            let kinds = ["spring", "damper", "inerter"];
+            let units = ["N/m", "N*s/m", "kg"];
+            let name = |n: usize| match n { 0 => "top".to_owned(), 1 => "bottom".to_owned(), n => format!("n{n}") };
+            let mut body = String::from("network g {\n  terminals top, bottom\n");
+            // A ring through every node, so no node is a dead end.
+            for v in 1..=nodes {
+                body.push_str(&format!("  spring({} N/m) {} {}\n", 100 * v, name(v - 1), name(v % nodes)));
+            }
+            for (a, b, kind, value, shift) in branches {
+                let (a, b) = (a.index(nodes), b.index(nodes));
+                if a == b {
+                    continue;
+                }
+                let value = f64::from(value) / 10f64.powi(shift as i32);
+                body.push_str(&format!("  {}({value} {}) {} {}\n", kinds[kind], units[kind], name(a), name(b)));
+            }
+            let (q, kron) = both(&(body + "}\n"));
+            prop_assume!(q.is_some(), "series-parallel");
+            prop_assert_eq!(q, Some(kron));
+        }
+    }
 }
