@@ -254,3 +254,43 @@ proptest! {
         check_algebra(&m, &params)?;
     }
 }
+
+/// Grids, the largest networks users write by hand, whose Q(s) comes from determinants
+/// modulo primes: against a dense nodal solve in f64 at real points, where the exact Q is
+/// evaluated exactly.
+#[test]
+fn large_grid_netlists_match_a_nodal_solve() {
+    use num_traits::ToPrimitive;
+    let units = ["N/m", "N*s/m", "kg"];
+    for (n, mixed) in [(30, false), (12, true)] {
+        let index = |r: usize, c: usize| r * n + c;
+        let mut src = format!("network grid {{\n  terminals n0_0, n{0}_{0}\n", n - 1);
+        let mut branches = Vec::new();
+        for r in 0..n {
+            for c in 0..n {
+                for (rr, cc) in [(r, c + 1), (r + 1, c)] {
+                    if rr < n && cc < n {
+                        let i = branches.len();
+                        let kind = if mixed { i % 3 } else { 0 };
+                        let value = [1000.0 + 37.0 * i as f64, 10.0 + 0.5 * i as f64, 1.0 + 0.25 * i as f64][kind];
+                        src.push_str(&format!("  {}({value} {}) n{r}_{c} n{rr}_{cc}\n", KINDS[kind], units[kind]));
+                        branches.push((index(r, c), index(rr, cc), kind, value));
+                    }
+                }
+            }
+        }
+        let m = compile(&(src + "}\n"));
+        let network = &m.networks[0];
+        assert_eq!(network.reduction.structure, mechnet::Structure::General);
+        let q = &network.reduction.admittance.exact;
+        for s in [0.5, 3.0, 40.0] {
+            let ys: Vec<_> = branches
+                .iter()
+                .map(|&(a, b, kind, v)| (a, b, element(KINDS[kind], v, Complex64::new(s, 0.0))))
+                .collect();
+            let want = nodal_admittance(n * n, 0, n * n - 1, &ys);
+            let exact = q.eval_exact(&BigRational::from_float(s).unwrap()).unwrap().to_f64().unwrap();
+            assert!(rel_err(Complex64::new(exact, 0.0), want) < 1e-9, "{n} × {n} at s = {s}: {exact} vs {want}");
+        }
+    }
+}
