@@ -1,5 +1,6 @@
-//! Exact questions about the roots of integer polynomials: Hurwitz tests, Sturm counts of
-//! real roots, square-free decomposition. No floating point decides anything here.
+//! Exact questions about the roots of integer polynomials: Hurwitz tests, counts of real
+//! roots (Descartes' rule with bisection on a half-line, Sturm sequences on an interval),
+//! square-free decomposition. No floating point decides anything here.
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -163,10 +164,20 @@ impl ZPoly {
             }
             _ => None,
         };
-        if let Some((changes, at_zero)) = half_line
-            && changes <= 1
-        {
-            return changes + at_zero;
+        if let Some((changes, at_zero)) = half_line {
+            if changes <= 1 {
+                return changes + at_zero;
+            }
+            // The distinct roots are the square-free part's.
+            let p = if lo.is_some() { self.clone() } else { self.reflect() };
+            let v = p.s_valuation();
+            let p = p.shift_down(v);
+            let square_free = if p.degree() > Some(0) && !crate::modular::certainly_coprime(&p, &p.derivative()) {
+                exact_div_rational(&p, &p.gcd(&p.derivative()))
+            } else {
+                p
+            };
+            return square_free.positive_root_count() + at_zero;
         }
         let seq = self.sturm_sequence();
         let changes = |at: Option<&BigRational>, positive: bool| {
@@ -181,6 +192,52 @@ impl ZPoly {
             signs.windows(2).filter(|w| w[0] != w[1]).count()
         };
         changes(lo, false).saturating_sub(changes(hi, true))
+    }
+
+    /// How many roots a square-free polynomial with `p(0) ≠ 0` has in (0, ∞), by the
+    /// Vincent–Collins–Akritas method: Descartes' rule on the images of (0, 1) and (1, ∞) in
+    /// (0, ∞), bisected until each image has no sign change (no root) or one (one root).
+    /// Bisection stops at the roots' separation, which for a square-free polynomial is
+    /// positive; a Sturm sequence grows integers of n times the coefficients' length, these
+    /// Taylor shifts only by n bits per halving.
+    pub fn positive_root_count(&self) -> usize {
+        let Some(n) = self.degree() else { return 0 };
+        debug_assert!(!self.coeffs()[0].is_zero(), "a root at 0");
+        // (0, 1) of p, the point 1, and (0, 1) of x^n·p(1/x) (the roots above 1).
+        let reversed = ZPoly::new(self.coeffs().iter().rev().cloned().collect());
+        let at_one = usize::from(self.coeffs().iter().sum::<BigInt>().is_zero());
+        let mut count = at_one;
+        let mut stack = vec![self.coeffs().to_vec(), reversed.coeffs().to_vec()];
+        while let Some(p) = stack.pop() {
+            // The roots in (0, 1) of p are those in (0, ∞) of (x + 1)^n·p(1/(x + 1)).
+            let mut image: Vec<BigInt> = p.iter().rev().cloned().collect();
+            taylor_shift_one(&mut image);
+            match sign_variations(&image) {
+                0 => continue,
+                1 => {
+                    count += 1;
+                    continue;
+                }
+                _ => {}
+            }
+            // Halve: 2^n·p(x/2) on (0, 1) holds (0, ½); shifted by one, (½, 1).
+            let mut left: Vec<BigInt> = p.iter().enumerate().map(|(k, c)| c << (n - k)).collect();
+            let twos = left.iter().filter(|c| !c.is_zero()).map(|c| c.trailing_zeros().unwrap_or(0)).min().unwrap_or(0);
+            for c in &mut left {
+                *c >>= twos;
+            }
+            let mut right = left.clone();
+            taylor_shift_one(&mut right);
+            if right[0].is_zero() {
+                // The midpoint is a root: p(x + 1) = x·r(x), and the other roots of (½, 1)
+                // are r's in (0, 1).
+                count += 1;
+                right.remove(0);
+            }
+            stack.push(right);
+            stack.push(left);
+        }
+        count
     }
 
     /// The square-free decomposition: `[f1, f2, …]` with `self = c · f1 · f2² · f3³ …`, each
@@ -199,6 +256,23 @@ impl ZPoly {
             .map(|k| if k + 1 < s.len() { exact_div_rational(&s[k], &s[k + 1]) } else { s[k].clone() })
             .map(|f| if f.degree() == Some(0) { one.clone() } else { f })
             .collect()
+    }
+}
+
+/// Sign changes in a coefficient sequence, zeros skipped.
+fn sign_variations(c: &[BigInt]) -> usize {
+    let signs: Vec<bool> = c.iter().filter(|x| !x.is_zero()).map(Signed::is_positive).collect();
+    signs.windows(2).filter(|w| w[0] != w[1]).count()
+}
+
+/// `p(x) ← p(x + 1)`, coefficients ascending (Horner's scheme for the shift, n² additions).
+fn taylor_shift_one(c: &mut [BigInt]) {
+    let n = c.len();
+    for i in 0..n {
+        for j in (i..n - 1).rev() {
+            let next = c[j + 1].clone();
+            c[j] += next;
+        }
     }
 }
 
@@ -283,6 +357,26 @@ mod tests {
                 assert_eq!(got, want, "{f:?} on ({lo}.5, {hi}.5)");
             }
         }
+    }
+
+    #[test]
+    fn positive_roots_close_together_and_at_bisection_points() {
+        // Roots 1000/1001 and 1001/1002 (1e-6 apart), ½, 1, 3/4, 2 and 7, with −1 and a
+        // complex pair: seven positive roots.
+        let mut f = p(&[1, 1]).mul(&p(&[1, 1, 1]));
+        for (num, den) in [(1000, 1001), (1001, 1002), (1, 2), (1, 1), (3, 4), (2, 1), (7, 1)] {
+            f = f.mul(&p(&[-num, den]));
+        }
+        assert_eq!(f.positive_root_count(), 7);
+        assert_eq!(f.count_real_roots(Some(&q(0, 1)), None), 7);
+        assert_eq!(f.count_real_roots(None, Some(&q(0, 1))), 1);
+        // Repeated, through the square-free part.
+        assert_eq!(f.mul(&f).count_real_roots(Some(&q(0, 1)), None), 7);
+        // Wilkinson's polynomial of degree 20: twenty positive roots.
+        let w = (1..=20).fold(p(&[1]), |acc, r| acc.mul(&p(&[-r, 1])));
+        assert_eq!(w.positive_root_count(), 20);
+        assert_eq!(p(&[1, 0, 1]).positive_root_count(), 0);
+        assert_eq!(p(&[5]).positive_root_count(), 0);
     }
 
     #[test]
