@@ -128,7 +128,7 @@ fn ladder_exact_only(bencher: divan::Bencher, n: usize) {
 
 /// Positive-realness of the ladder's exact Q(s), decided exactly (Routh on N + D, Sturm on
 /// the real part's square-free factors).
-#[divan::bench(args = [40, 80, 159, 239, 319])]
+#[divan::bench(args = [40, 80, 159, 239, 319], sample_count = 10)]
 fn ladder_positive_real(bencher: divan::Bencher, n: usize) {
     let m = ladder_compiled(n, true);
     let q = m.network("ladder").unwrap().reduction.admittance.exact.clone();

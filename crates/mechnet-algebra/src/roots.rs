@@ -40,9 +40,54 @@ impl ZPoly {
         ZPoly::new(self.coeffs().iter().step_by(2).cloned().collect())
     }
 
-    /// Whether every root lies in the open left half-plane: the Routh array, computed exactly,
-    /// has a first column of one sign with no zero (Routh–Hurwitz criterion).
+    /// Whether every root lies in the open left half-plane.
+    ///
+    /// Up to degree [`ZPoly::ROUTH_MAX_DEGREE`] by the Routh array; above, by the
+    /// Hermite–Biehler theorem, whose root counts cost far less than the Routh array's
+    /// integers, which grow to n times the coefficients' length (docs/benchmarks.md).
     pub fn is_strictly_hurwitz(&self) -> bool {
+        match self.degree() {
+            Some(n) if n > Self::ROUTH_MAX_DEGREE => self.interlaces_on_the_axis(),
+            _ => self.routh_hurwitz(),
+        }
+    }
+
+    /// Below this degree the Routh array is the faster Hurwitz test (measured).
+    pub const ROUTH_MAX_DEGREE: usize = 32;
+
+    /// The Hermite–Biehler test. With p(s) = E(s²) + s·O(s²), p is strictly Hurwitz iff its
+    /// coefficients are positive and e(x) = E(−x), o(x) = O(−x) have only simple positive
+    /// roots that interlace, e's first. Given that e and o have all their roots there
+    /// (counted exactly), they interlace e-first iff the Wronskian W = e′o − eo′ is negative
+    /// at 0 and has no root in (0, ∞): then o/e increases between consecutive roots of e, from
+    /// −∞ to +∞, so exactly one root of o lies between them, and none before the first.
+    fn interlaces_on_the_axis(&self) -> bool {
+        let p = if self.leading().is_negative() { self.neg() } else { self.clone() };
+        if !p.coeffs().iter().all(Signed::is_positive) {
+            return false;
+        }
+        if p.degree() <= Some(2) {
+            return true; // positive coefficients suffice
+        }
+        let alternate = |c: Vec<BigInt>| {
+            ZPoly::new(c.into_iter().enumerate().map(|(k, c)| if k % 2 == 1 { -c } else { c }).collect())
+        };
+        let e = alternate(p.coeffs().iter().step_by(2).cloned().collect());
+        let o = alternate(p.coeffs().iter().skip(1).step_by(2).cloned().collect());
+        let real_rooted = |f: &ZPoly| {
+            let d = f.degree().expect("nonzero");
+            d == 0 || (f.common_factor(&f.derivative()).is_none() && f.positive_root_count() == d)
+        };
+        if !real_rooted(&e) || !real_rooted(&o) {
+            return false;
+        }
+        let w = e.derivative().mul(&o).sub(&e.mul(&o.derivative()));
+        w.coeffs().first().is_some_and(Signed::is_negative) && w.count_real_roots(Some(&BigRational::zero()), None) == 0
+    }
+
+    /// The Routh test: the Routh array, computed exactly, has a first column of one sign
+    /// with no zero.
+    fn routh_hurwitz(&self) -> bool {
         let Some(n) = self.degree() else { return false };
         if n == 0 {
             return true;
@@ -270,8 +315,8 @@ fn taylor_shift_one(c: &mut [BigInt]) {
     let n = c.len();
     for i in 0..n {
         for j in (i..n - 1).rev() {
-            let next = c[j + 1].clone();
-            c[j] += next;
+            let (low, high) = c.split_at_mut(j + 1);
+            low[j] += &high[0];
         }
     }
 }
@@ -309,6 +354,40 @@ mod tests {
         assert!(!p(&[3, 2, 2, 1, 1]).is_strictly_hurwitz()); // s⁴+s³+2s²+2s+3: a zero in the first column
         assert!(p(&[1, 3, 3, 1]).is_strictly_hurwitz()); // (s+1)³
         assert!(!p(&[0, 1, 1]).is_strictly_hurwitz()); // root at 0
+    }
+
+    proptest::proptest! {
+        /// The two Hurwitz tests agree: products of first- and second-order factors with
+        /// roots on either side of the axis (and on it), and random polynomials.
+        #[test]
+        fn hermite_biehler_agrees_with_routh(
+            factors in proptest::collection::vec((-3i64..40, -3i64..40, 1i64..60, proptest::bool::ANY), 1..18),
+            random in proptest::collection::vec(1i64..1_000_000, 3..40),
+        ) {
+            let mut f = p(&[1]);
+            for (a, b, c, quadratic) in factors {
+                f = f.mul(&if quadratic { p(&[c, b, 1]) } else { p(&[a, 1]) });
+            }
+            for g in [f.clone(), f.mul(&f), ZPoly::new(random.iter().map(|&x| BigInt::from(x)).collect())] {
+                proptest::prop_assert_eq!(g.interlaces_on_the_axis(), g.routh_hurwitz(), "{:?}", g);
+            }
+        }
+    }
+
+    #[test]
+    fn hermite_biehler_on_known_polynomials() {
+        for (c, hurwitz) in [
+            (vec![1, 3, 3, 1], true),  // (s + 1)³
+            (vec![2, 1, 1, 1], false), // a₁a₂ < a₀a₃
+            (vec![1, 0, 1], false),    // on the axis
+            (vec![2, 3, 1], true),
+            (vec![3, 2, 2, 1, 1], false), // a zero in the Routh array's first column
+            (vec![1, 2, 3, 4, 5, 6], false),
+            (vec![1, 5, 10, 10, 5, 1], true), // (s + 1)⁵
+        ] {
+            assert_eq!(p(&c).interlaces_on_the_axis(), hurwitz, "{c:?}");
+            assert_eq!(p(&c).routh_hurwitz(), hurwitz, "{c:?}");
+        }
     }
 
     #[test]

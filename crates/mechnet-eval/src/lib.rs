@@ -1,8 +1,9 @@
 //! Evaluation of admittances and vehicle models.
 //!
 //! Verdicts are exact: positive-realness and stability are decided on integer polynomials by
-//! Routh–Hurwitz, Sturm sequences and gcds; floating point only locates poles and witnesses
-//! for display, and every witness of a negative verdict is checked exactly.
+//! Routh–Hurwitz, Hermite–Biehler, Descartes' rule with bisection and gcds; floating point
+//! only locates poles and witnesses for display, and every witness of a negative verdict is
+//! checked exactly.
 
 mod certify;
 mod indices;

@@ -4,7 +4,7 @@
 //! polynomials, Q is positive-real iff N + D is strictly Hurwitz and Re Q(jω) ≥ 0 for all real
 //! ω. Re Q(jω) has the sign of P(ω) = Re N(jω)·Re D(jω) + Im N(jω)·Im D(jω), an even
 //! polynomial P(ω) = R(ω²); R ≥ 0 on [0, ∞) iff R's leading coefficient is positive (or R = 0)
-//! and no root of odd multiplicity lies in (0, ∞) — counted by a Sturm sequence.
+//! and no root of odd multiplicity lies in (0, ∞) — counted by Descartes' rule with bisection.
 
 use mechnet_algebra::{BigRational, RationalFn, ZPoly};
 use num_traits::{Signed, ToPrimitive, Zero};

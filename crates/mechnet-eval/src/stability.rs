@@ -72,7 +72,8 @@ fn exact_coefficients<S: serde::Serializer>(chi: &ZPoly, serializer: S) -> Resul
 ///
 /// With χ = s^m·q, q(0) ≠ 0: h = gcd(q(s), q(−s)) holds the roots symmetric about the axis
 /// (all axis roots among them) and r = q/h has none, so Routh–Hurwitz decides r. h = H(s²)
-/// has its roots on the axis, all simple, iff H's roots are real, negative and simple (Sturm).
+/// has its roots on the axis, all simple, iff H's roots are real, negative and simple
+/// (counted exactly).
 pub fn stability(exact_a: &QMat) -> StabilityReport {
     let chi = exact_a.characteristic_polynomial();
     let m = chi.s_valuation();
