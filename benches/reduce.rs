@@ -2,6 +2,9 @@
 //! `cargo bench -p mechnet-tests --bench reduce`. Results and targets are in
 //! docs/benchmarks.md. `cargo test` runs each benchmark once, so they cannot rot.
 
+#[path = "../tests/support/mod.rs"]
+mod support;
+
 use mechnet::stages::network::ReduceOptions;
 use mechnet::{CompileOptions, Network, Parameter};
 
@@ -39,27 +42,16 @@ fn ladder(n: usize) -> String {
     src
 }
 
-/// An `n × n` grid netlist between opposite corners, each edge an element with its own
-/// value: every kind in turn when `mixed`, else springs only. Not series-parallel, so
-/// reduced by general nodal elimination.
+/// An `n × n` grid netlist between opposite corners, the kinds and values cycling: every
+/// kind in turn when `mixed`, else springs only. Not series-parallel, so reduced from the
+/// determinants of its nodal matrix.
 fn grid(n: usize, mixed: bool) -> String {
     let kinds = ["spring(%u N/m)", "damper(%u N*s/m)", "inerter(%u kg)"];
     let values = [[20000, 24000, 31000], [900, 1200, 1500], [5, 10, 15]];
-    let mut src = format!("network grid {{\n  terminals n0_0, n{0}_{0}\n", n - 1);
-    let mut i = 0;
-    for r in 0..n {
-        for c in 0..n {
-            for (rr, cc) in [(r, c + 1), (r + 1, c)] {
-                if rr < n && cc < n {
-                    let kind = if mixed { i % 3 } else { 0 };
-                    let element = kinds[kind].replace("%u", &values[kind][i % 3].to_string());
-                    src.push_str(&format!("  {element} n{r}_{c} n{rr}_{cc}\n"));
-                    i += 1;
-                }
-            }
-        }
-    }
-    src + "}\n"
+    support::grid_netlist(n, |i| {
+        let kind = if mixed { i % 3 } else { 0 };
+        kinds[kind].replace("%u", &values[kind][i % 3].to_string())
+    })
 }
 
 /// The exact Q(s) of a grid (`--numeric-only`), the whole compilation.

@@ -1,6 +1,8 @@
 //! Values at the edges of f64: every run answers within a time limit, never panics, and either
 //! gives a number checked against an independent truth or refuses with a located diagnostic.
 
+mod support;
+
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -340,4 +342,20 @@ fn a_file_holds_at_most_a_million_elements() {
     let d = within(120, "a million elements", move || mechnet::compile(&src, &CompileOptions::default()))
         .expect_err("over the limit");
     assert!(d.iter().any(|d| d.code == Code::Limit && d.message.contains("`n100000`")), "{:?}", &d[..d.len().min(3)]);
+}
+
+/// The largest grids are solved exactly, and one too large to solve in minutes is refused at
+/// once, at the network, before any elimination.
+#[test]
+fn a_netlist_too_large_for_its_exact_admittance_is_refused_at_once() {
+    let kinds = ["spring(20 kN/m)", "damper(1.2 kN*s/m)", "inerter(15 kg)"];
+    let grid = move |n: usize| support::grid_netlist(n, |i| kinds[i % 3].to_owned());
+    let solved = within(60, "a 7 × 7 mixed grid", move || compile(&grid(7)));
+    assert_eq!(solved.networks[0].reduction.structure, mechnet::Structure::General);
+    let src = grid(60);
+    let d = within(20, "a 60 × 60 mixed grid", move || mechnet::compile(&src, &CompileOptions::default()))
+        .expect_err("over the limit");
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert!(d[0].code == Code::Limit && d[0].message.contains("`grid`"), "{}", d[0]);
+    assert_eq!(d[0].labels[0].span.start, 0, "located at the network");
 }

@@ -81,3 +81,21 @@ pub fn compile(src: &str) -> mechnet::Module {
         Err(d) => panic!("{}\n{}", mechnet::render_diagnostics(&d, "test.mnet", src), src),
     }
 }
+
+/// An `n × n` grid netlist between opposite corners, `element(i)` on its `i`-th edge (row by
+/// row, the right edge before the lower one): not series-parallel for n ≥ 3.
+pub fn grid_netlist(n: usize, element: impl Fn(usize) -> String) -> String {
+    let mut src = format!("network grid {{\n  terminals n0_0, n{0}_{0}\n", n - 1);
+    let mut i = 0;
+    for r in 0..n {
+        for c in 0..n {
+            for (rr, cc) in [(r, c + 1), (r + 1, c)] {
+                if rr < n && cc < n {
+                    src.push_str(&format!("  {} n{r}_{c} n{rr}_{cc}\n", element(i)));
+                    i += 1;
+                }
+            }
+        }
+    }
+    src + "}\n"
+}

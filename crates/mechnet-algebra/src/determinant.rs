@@ -50,20 +50,14 @@ impl SymmetricPolyMatrix {
         *entry = entry.add(value);
     }
 
-    /// Both determinants, eliminating rows in their order (row 0 first, without pivoting).
-    ///
-    /// `None` when a pivot is zero at every point tried, as it is when a leading principal
-    /// minor is identically zero (a positive-definite matrix at `s > 0`, such as a connected
-    /// network's reduced nodal matrix, never has one), and for the empty matrix.
-    pub fn determinants(&self) -> Option<Determinants> {
+    /// Both determinants, eliminating rows in their order (row 0 first, without pivoting),
+    /// unless that would take more than `max_operations` products modulo a prime (estimated
+    /// from the bounds and the fill before any is done; about 10⁹ take a second).
+    pub fn determinants(&self, max_operations: f64) -> Result<Determinants, DeterminantError> {
         let n = self.n;
         if n == 0 {
-            return None;
+            return Err(DeterminantError::Singular);
         }
-        let program = Program::new(n, &self.entries);
-        let entries: Vec<(&ZPoly, usize)> =
-            program.initial.iter().map(|&(key, slot)| (&self.entries[&key], slot)).collect();
-
         // deg det ≤ Σ over rows of the row's largest degree.
         let mut row_degree = vec![0usize; n];
         // |every coefficient| ≤ Σ |coefficients| of det ≤ Π over rows of Σ |coefficients|
@@ -81,6 +75,18 @@ impl SymmetricPolyMatrix {
         let bound_bits: u64 = row_weight.iter().map(|w| w.bits().max(1)).sum();
         // Each prime exceeds 2³⁰, and the modulus must exceed twice the bound.
         let prime_count = (bound_bits + 2).div_ceil(30);
+        let too_large = |updates: usize| DeterminantError::TooLarge {
+            operations: prime_count as f64 * (degree + 1) as f64 * updates as f64,
+            max_operations,
+            bits: bound_bits,
+        };
+        let max_updates = max_operations / (prime_count as f64 * (degree + 1) as f64);
+        let program = Program::new(n, &self.entries, max_updates).map_err(too_large)?;
+        if program.targets.len() as f64 > max_updates {
+            return Err(too_large(program.targets.len()));
+        }
+        let entries: Vec<(&ZPoly, usize)> =
+            program.initial.iter().map(|&(key, slot)| (&self.entries[&key], slot)).collect();
 
         // The primes' images are independent: found in parallel, joined in order.
         let mut primes = primes();
@@ -93,7 +99,7 @@ impl SymmetricPolyMatrix {
                 let Some((whole, leading)) = image else {
                     failed += 1;
                     if failed > 4 {
-                        return None;
+                        return Err(DeterminantError::Singular);
                     }
                     continue;
                 };
@@ -108,8 +114,28 @@ impl SymmetricPolyMatrix {
             }
         }
         let (whole, leading) = joined.expect("at least one prime");
-        Some(Determinants { whole: ZPoly::new(whole.into_values()), leading: ZPoly::new(leading.into_values()) })
+        Ok(Determinants { whole: ZPoly::new(whole.into_values()), leading: ZPoly::new(leading.into_values()) })
     }
+}
+
+/// Why [`SymmetricPolyMatrix::determinants`] gave no result.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DeterminantError {
+    /// A pivot was zero at every point tried, as it is when a leading principal minor is
+    /// identically zero (a positive-definite matrix at `s > 0`, such as a connected network's
+    /// reduced nodal matrix, never has one), or the matrix is empty.
+    #[error("a leading principal minor is zero")]
+    Singular,
+    /// The elimination would take more products modulo primes than allowed.
+    #[error("the determinants need about {operations:.1e} products modulo primes, more than {max_operations:.1e}")]
+    TooLarge {
+        /// The estimate (a lower bound once the fill passed the limit).
+        operations: f64,
+        /// The limit.
+        max_operations: f64,
+        /// Bits of the bound on the determinants' coefficients.
+        bits: u64,
+    },
 }
 
 /// The elimination of one sparsity pattern: for each pivot row `k`, the slots of its entries
@@ -127,7 +153,8 @@ struct Program {
 }
 
 impl Program {
-    fn new(n: usize, entries: &HashMap<(usize, usize), ZPoly>) -> Program {
+    /// The program, or the number of updates reached when it passed `max_updates`.
+    fn new(n: usize, entries: &HashMap<(usize, usize), ZPoly>, max_updates: f64) -> Result<Program, usize> {
         let mut slot_of: HashMap<(usize, usize), usize> = HashMap::new();
         let slot = |key: (usize, usize), slot_of: &mut HashMap<(usize, usize), usize>| {
             let next = slot_of.len();
@@ -160,8 +187,11 @@ impl Program {
                     targets.push(slot((a, b), &mut slot_of));
                 }
             }
+            if targets.len() as f64 > max_updates {
+                return Err(targets.len());
+            }
         }
-        Program { slots: slot_of.len(), initial, pivots, arm_ranges, arms, targets }
+        Ok(Program { slots: slot_of.len(), initial, pivots, arm_ranges, arms, targets })
     }
 
     /// Eliminates the matrix given by its entries' values; the products of the pivots
@@ -304,7 +334,7 @@ mod tests {
         m.add(0, 0, &poly(&[2, 1]));
         m.add(0, 1, &poly(&[-1]));
         m.add(1, 1, &poly(&[1, 1]));
-        let d = m.determinants().unwrap();
+        let d = m.determinants(f64::INFINITY).unwrap();
         assert_eq!(d.whole, poly(&[1, 3, 1]));
         assert_eq!(d.leading, poly(&[2, 1]));
     }
@@ -314,7 +344,8 @@ mod tests {
         let mut m = SymmetricPolyMatrix::zeros(2);
         m.add(0, 1, &poly(&[1]));
         m.add(1, 1, &poly(&[1]));
-        assert_eq!(m.determinants(), None);
+        assert_eq!(m.determinants(f64::INFINITY), Err(DeterminantError::Singular));
+        assert!(matches!(m.determinants(0.5), Err(DeterminantError::TooLarge { .. })));
     }
 
     #[test]
@@ -331,7 +362,7 @@ mod tests {
                 (0..3).map(|j| m.entries.get(&(i.min(j), i.max(j))).cloned().unwrap_or_else(ZPoly::zero)).collect()
             })
             .collect();
-        let d = m.determinants().unwrap();
+        let d = m.determinants(f64::INFINITY).unwrap();
         assert_eq!(d.whole, det(&dense));
         let lead: Vec<Vec<ZPoly>> = dense[..2].iter().map(|r| r[..2].to_vec()).collect();
         assert_eq!(d.leading, det(&lead));
@@ -368,7 +399,7 @@ mod tests {
             let dense: Vec<Vec<ZPoly>> = (0..n)
                 .map(|i| (0..n).map(|j| m.entries.get(&(i.min(j), i.max(j))).cloned().unwrap_or_else(ZPoly::zero)).collect())
                 .collect();
-            let d = m.determinants().unwrap();
+            let d = m.determinants(f64::INFINITY).unwrap();
             prop_assert_eq!(&d.whole, &det(&dense));
             let lead: Vec<Vec<ZPoly>> = dense[..n - 1].iter().map(|r| r[..n - 1].to_vec()).collect();
             prop_assert_eq!(&d.leading, &det(&lead));

@@ -23,7 +23,7 @@ mod symbolic;
 mod zpoly;
 
 pub use decimal::{DecimalError, MAX_DECIMAL_EXPONENT, in_range, parse_decimal};
-pub use determinant::{Determinants, SymmetricPolyMatrix};
+pub use determinant::{DeterminantError, Determinants, SymmetricPolyMatrix};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
 pub use qmat::{Mat, QMat, Scalar};

@@ -14,8 +14,10 @@ use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 
 use mechnet_algebra::{
-    BigInt, BigRational, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit, SymmetricPolyMatrix, ZPoly,
+    BigInt, BigRational, DeterminantError, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit,
+    SymmetricPolyMatrix, ZPoly,
 };
+use mechnet_syntax::limits::MAX_MODULAR_OPERATIONS;
 use mechnet_syntax::{Code, Diagnostic};
 use num_integer::Integer;
 use num_traits::{One, Signed, Zero};
@@ -140,7 +142,7 @@ pub fn reduce(
     }
     let sub = |name: &str| subs.iter().find(|(n, _)| *n == name).map(|(_, r)| *r).expect("collected");
     let by_elimination = || eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters, &sub)));
-    let Ok((exact, mut structure, _)) = by_determinants(network, parameters).map_or_else(by_elimination, Ok) else {
+    let Ok((exact, mut structure, _)) = by_determinants(network, parameters)?.map_or_else(by_elimination, Ok) else {
         return Err(Diagnostic::new(
             Code::DisconnectedTerminals,
             format!("the admittance of `{}` is undefined: its elements cancel to a short circuit", network.name),
@@ -291,20 +293,27 @@ fn symbolic<'r>(
 /// modulo primes ([`mechnet_algebra::SymmetricPolyMatrix`]) with rows in the order node
 /// elimination would take them, so that the fill is as small. Kron elimination of such a
 /// network carries fractions as long as the answer through every fill-in entry; this carries
-/// none. `None` when the network is not of that kind (it is then reduced by elimination).
-fn by_determinants(network: &Network, parameters: &[Parameter]) -> Option<(RationalFn, Structure, Vec<usize>)> {
+/// none. `None` when the network is not of that kind (it is then reduced by elimination);
+/// an error when the determinants would take more than
+/// [`MAX_MODULAR_OPERATIONS`](mechnet_syntax::limits::MAX_MODULAR_OPERATIONS).
+fn by_determinants(
+    network: &Network,
+    parameters: &[Parameter],
+) -> Result<Option<(RationalFn, Structure, Vec<usize>)>, Diagnostic> {
     let (top, bottom) = (network.top.index(), network.bottom.index());
     let mut denominators = BigInt::one();
     for e in network.graph.edge_weights() {
         let positive = e.si_value(parameters).is_some_and(|v| v.is_positive());
         if !matches!(e.kind, ElementKind::Spring | ElementKind::Damper | ElementKind::Inerter) || !positive {
-            return None;
+            return Ok(None);
         }
         denominators = denominators.lcm(e.si_value(parameters).expect("checked").denom());
     }
-    let (connected, structure, order) = eliminate(network, |_| Ok::<_, Singular>(Present(true))).ok()?;
+    let Ok((connected, structure, order)) = eliminate(network, |_| Ok::<_, Singular>(Present(true))) else {
+        return Ok(None);
+    };
     if structure == Structure::SeriesParallel || !connected.0 {
-        return None;
+        return Ok(None);
     }
     // The rows: nodes joined to the terminals, in elimination order, the bottom last.
     let mut reached = vec![false; network.graph.node_count()];
@@ -339,9 +348,28 @@ fn by_determinants(network: &Network, parameters: &[Parameter]) -> Option<(Ratio
             matrix.add(row[a], row[b], &y.neg());
         }
     }
-    let d = matrix.determinants()?;
-    let q = RationalFn::new(d.whole, d.leading.scale(&denominators).shift_up(1))?;
-    Some((q, structure, order))
+    match matrix.determinants(MAX_MODULAR_OPERATIONS) {
+        Ok(d) => {
+            let q = RationalFn::new(d.whole, d.leading.scale(&denominators).shift_up(1));
+            Ok(q.map(|q| (q, structure, order)))
+        }
+        Err(DeterminantError::Singular) => Ok(None),
+        Err(DeterminantError::TooLarge { bits, .. }) => Err(Diagnostic::new(
+            Code::Limit,
+            format!(
+                "the exact admittance of `{}` is too large to compute: its coefficients may have {} digits, \
+                 and finding them would take more than {MAX_MODULAR_OPERATIONS:.0e} products modulo primes \
+                 (about two minutes)",
+                network.name,
+                (bits as f64 * std::f64::consts::LOG10_2).ceil()
+            ),
+            network.span,
+            "a netlist this large and this connected",
+        )
+        .with_help(
+            "split it into smaller networks joined in series or in parallel, or merge elements that are in series or in parallel",
+        )),
+    }
 }
 
 /// Whether an edge is there: eliminating these finds the order and the fill alone.
@@ -530,7 +558,7 @@ mod tests {
     /// Q(s) by determinants and by Kron elimination, which must agree exactly.
     fn both(src: &str) -> (Option<RationalFn>, RationalFn) {
         let (network, parameters) = lowered(src);
-        let by_determinants = by_determinants(&network, &parameters).map(|(q, structure, _)| {
+        let by_determinants = by_determinants(&network, &parameters).unwrap().map(|(q, structure, _)| {
             assert_eq!(structure, Structure::General);
             q
         });
@@ -593,8 +621,20 @@ mod tests {
              spring(3 kN/m) x y\n  spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n",
         ] {
             let (network, parameters) = lowered(src);
-            assert!(by_determinants(&network, &parameters).is_none(), "{src}");
+            assert!(by_determinants(&network, &parameters).unwrap().is_none(), "{src}");
         }
+    }
+
+    #[test]
+    fn a_netlist_too_large_to_solve_exactly_is_refused_at_once() {
+        let kinds = ["spring(20 kN/m)", "damper(1.2 kN*s/m)", "inerter(15 kg)"];
+        let (network, parameters) = lowered(&grid(60, |i| kinds[i % 3].to_owned()));
+        let started = std::time::Instant::now();
+        let refused = by_determinants(&network, &parameters).unwrap_err();
+        assert_eq!(refused.code, Code::Limit);
+        assert!(refused.message.contains("too large to compute"), "{}", refused.message);
+        // Refused from the estimate, before any elimination (a generous bound for debug builds).
+        assert!(started.elapsed().as_secs() < 20);
     }
 
     proptest! {
