@@ -294,3 +294,29 @@ fn large_grid_netlists_match_a_nodal_solve() {
         }
     }
 }
+
+/// A bridge whose branches are named networks and given admittances: each branch's Q(s) is
+/// a rational function, and the bridge's Q(s) comes from the determinants of its nodal
+/// matrix. Against a dense nodal solve with each branch evaluated from its own formula.
+#[test]
+fn a_bridge_of_named_networks_matches_a_nodal_solve() {
+    let src = "param k = 24 kN/m\nparam c = 1200 N*s/m\nparam b = 20 kg\n\
+               network u = spring(k) | damper(c)\n\
+               network w = inerter(b) -- spring(48 kN/m)\n\
+               network bridge {\n  terminals top, bottom\n  u top n1\n  w n1 bottom\n  \
+               admittance((s + 3) / (s + 1)) top n2\n  spring(k) n2 bottom\n  w n1 n2\n}\n";
+    let m = compile(src);
+    let bridge = m.network("bridge").unwrap();
+    assert_eq!(bridge.reduction.structure, mechnet::Structure::General);
+    let q = &bridge.reduction.admittance.exact;
+    let (k, c, b) = (24e3, 1200.0, 20.0);
+    for (re, im) in [(0.3, 2.0), (-1.5, 40.0), (4.0, 0.5)] {
+        let s = Complex64::new(re, im);
+        let u = k / s + c;
+        let w = 1.0 / (1.0 / (b * s) + s / (2.0 * k));
+        let given = (s + 3.0) / (s + 1.0);
+        let branches = [(0, 2, u), (2, 1, w), (0, 3, given), (3, 1, k / s), (2, 3, w)];
+        let want = nodal_admittance(4, 0, 1, &branches);
+        assert!(rel_err(q.eval(s), want) < 1e-9, "at {s}: {} vs {want}", q.eval(s));
+    }
+}

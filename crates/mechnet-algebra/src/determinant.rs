@@ -1,78 +1,86 @@
-//! Determinants of a sparse symmetric matrix of integer polynomials in `s`, by elimination
-//! modulo word-sized primes.
+//! The driving-point function of a graph Laplacian whose edge weights are rational
+//! functions of `s`, by elimination modulo word-sized primes.
+//!
+//! For a Laplacian L with its ground row removed, det L / det L′ (L′ also without the last
+//! row) is what flows into the last node per unit of its potential: a network's admittance
+//! between its terminals. Scaling each row v by r_v, the lcm of its edges' denominators,
+//! makes both determinants integer polynomials, P = Π r_v · det L and P′ = Π r_v · det L′
+//! (the product without the last row for P′), so that det L / det L′ = P / (r_last · P′).
 //!
 //! The elimination pattern (the fill) is worked out once from the sparsity alone. Then, for
-//! each prime, the matrix is evaluated at points `s = 1, 2, …` and eliminated there in
-//! machine arithmetic; the products of the pivots are the determinants' values, and
-//! interpolation gives their coefficients modulo the prime. The Chinese remainder theorem
-//! joins the primes. How many primes are needed comes from a bound on the coefficients
-//! (below), so the result is exact as it stands: no big number is formed until the images
-//! are joined, and no fraction at all.
+//! each prime, the weights are evaluated at points `s = 1, 2, …` and L is eliminated there in
+//! machine arithmetic; the products of the pivots, times the row scales, are P's and P′'s
+//! values, and interpolation gives their coefficients modulo the prime. The Chinese remainder
+//! theorem joins the primes. How many are needed comes from a bound on the coefficients
+//! (below), so the result is exact as it stands: no big number is formed until the images are
+//! joined, and no fraction at all.
 
 use std::collections::HashMap;
 
 use num_bigint::BigInt;
-use num_traits::Signed;
+use num_traits::{One, Signed};
 use rayon::prelude::*;
 
-use crate::ZPoly;
 use crate::modular::{Crt, Field, primes};
+use crate::{RationalFn, ZPoly};
 
-/// A symmetric `n × n` matrix whose entries are integer polynomials in `s`, given by its
-/// nonzero entries on and above the diagonal.
+/// A Laplacian of `n` rows (a ground row removed) with rational-function edge weights.
 #[derive(Clone, Debug, Default)]
-pub struct SymmetricPolyMatrix {
+pub struct Laplacian {
     n: usize,
-    entries: HashMap<(usize, usize), ZPoly>,
+    /// Each edge: its rows (`None` for the ground) and its weight.
+    edges: Vec<(usize, Option<usize>, RationalFn)>,
 }
 
-/// `det M` and the determinant of `M`'s leading `(n−1) × (n−1)` block (`M` without its last
-/// row and column; 1 when `n = 1`).
-#[derive(Clone, PartialEq, Eq, Debug)]
-pub struct Determinants {
-    /// `det M`.
-    pub whole: ZPoly,
-    /// The determinant of the leading block.
-    pub leading: ZPoly,
-}
-
-impl SymmetricPolyMatrix {
-    /// The zero matrix of size `n`.
-    pub fn zeros(n: usize) -> SymmetricPolyMatrix {
-        SymmetricPolyMatrix { n, entries: HashMap::new() }
+impl Laplacian {
+    /// No edges, `n` rows.
+    pub fn new(n: usize) -> Laplacian {
+        Laplacian { n, edges: Vec::new() }
     }
 
-    /// Adds `value` to the entries `(i, j)` and `(j, i)`.
-    pub fn add(&mut self, i: usize, j: usize, value: &ZPoly) {
-        assert!(i < self.n && j < self.n, "an entry outside the matrix");
-        let key = (i.min(j), i.max(j));
-        let entry = self.entries.entry(key).or_insert_with(ZPoly::zero);
-        *entry = entry.add(value);
+    /// An edge of weight `y` between rows `a` and `b`, or `a` and the ground (`None`).
+    pub fn add_edge(&mut self, a: usize, b: Option<usize>, y: RationalFn) {
+        assert!(a < self.n && b.is_none_or(|b| b < self.n && b != a), "an edge outside the matrix");
+        if !y.is_zero() {
+            self.edges.push((a, b, y));
+        }
     }
 
-    /// Both determinants, eliminating rows in their order (row 0 first, without pivoting),
-    /// unless that would take more than `max_operations` products modulo a prime (estimated
-    /// from the bounds and the fill before any is done; about 10⁹ take a second).
-    pub fn determinants(&self, max_operations: f64) -> Result<Determinants, DeterminantError> {
+    /// det L / det L′, L′ without the last row and column (1 when n = 1), in lowest terms,
+    /// eliminating rows in their order (row 0 first, without pivoting), unless that would
+    /// take more than `max_operations` products modulo a prime (estimated from the bounds
+    /// and the fill before any is done; about 3·10⁸ take a second).
+    pub fn driving_point(&self, max_operations: f64) -> Result<RationalFn, DeterminantError> {
         let n = self.n;
         if n == 0 {
             return Err(DeterminantError::Singular);
         }
-        // deg det ≤ Σ over rows of the row's largest degree.
-        let mut row_degree = vec![0usize; n];
-        // |every coefficient| ≤ Σ |coefficients| of det ≤ Π over rows of Σ |coefficients|
-        // of the row's entries (expand the determinant by permutations).
-        let mut row_weight = vec![BigInt::from(0); n];
-        for (&(i, j), p) in &self.entries {
-            let degree = p.degree().unwrap_or(0);
-            let weight: BigInt = p.coeffs().iter().map(|c| c.abs()).sum();
-            for r in if i == j { vec![i] } else { vec![i, j] } {
-                row_degree[r] = row_degree[r].max(degree);
-                row_weight[r] += &weight;
+        // The row scales and the rows of diag(r)·L, as integer polynomials.
+        let mut scale = vec![ZPoly::constant(BigInt::one()); n];
+        for (a, b, y) in &self.edges {
+            for v in std::iter::once(*a).chain(*b) {
+                scale[v] = lcm(&scale[v], y.den());
             }
         }
-        let degree: usize = row_degree.iter().sum();
-        let bound_bits: u64 = row_weight.iter().map(|w| w.bits().max(1)).sum();
+        let mut rows: Vec<HashMap<usize, ZPoly>> = vec![HashMap::new(); n];
+        for (a, b, y) in &self.edges {
+            for (v, u) in std::iter::once((*a, *b)).chain(b.map(|b| (b, Some(*a)))) {
+                let term = scale[v].exact_div(y.den()).expect("the lcm of the denominators").mul(y.num());
+                let diagonal = rows[v].entry(v).or_insert_with(ZPoly::zero);
+                *diagonal = diagonal.add(&term);
+                if let Some(u) = u {
+                    let off = rows[v].entry(u).or_insert_with(ZPoly::zero);
+                    *off = off.sub(&term);
+                }
+            }
+        }
+        // deg P ≤ Σ over rows of the row's largest degree. |every coefficient| ≤ Σ |coefficients|
+        // of P ≤ Π over rows of Σ |coefficients| of the row's entries (expand by permutations).
+        let degree: usize = rows.iter().map(|r| r.values().filter_map(ZPoly::degree).max().unwrap_or(0)).sum();
+        let bound_bits: u64 = rows
+            .iter()
+            .map(|r| r.values().flat_map(|p| p.coeffs().iter().map(|c| c.abs())).sum::<BigInt>().bits().max(1))
+            .sum();
         // Each prime exceeds 2³⁰, and the modulus must exceed twice the bound.
         let prime_count = (bound_bits + 2).div_ceil(30);
         let too_large = |updates: usize| DeterminantError::TooLarge {
@@ -81,12 +89,16 @@ impl SymmetricPolyMatrix {
             bits: bound_bits,
         };
         let max_updates = max_operations / (prime_count as f64 * (degree + 1) as f64);
-        let program = Program::new(n, &self.entries, max_updates).map_err(too_large)?;
-        if program.targets.len() as f64 > max_updates {
-            return Err(too_large(program.targets.len()));
-        }
-        let entries: Vec<(&ZPoly, usize)> =
-            program.initial.iter().map(|&(key, slot)| (&self.entries[&key], slot)).collect();
+        let mut keys: Vec<(usize, usize)> = rows
+            .iter()
+            .enumerate()
+            .flat_map(|(v, r)| r.keys().filter(move |&&u| u >= v).map(move |&u| (v, u)))
+            .collect();
+        keys.extend((0..n).map(|v| (v, v)));
+        keys.sort_unstable();
+        keys.dedup();
+        let program = Program::new(n, &keys, max_updates).map_err(too_large)?;
+        let evaluation = Evaluation::new(&program, &self.edges, &scale);
 
         // The primes' images are independent: found in parallel, joined in order.
         let mut primes = primes();
@@ -94,7 +106,7 @@ impl SymmetricPolyMatrix {
         let (mut spent, mut failed) = (0, 0);
         while spent < prime_count {
             let batch: Vec<Field> = primes.by_ref().take((prime_count - spent) as usize).map(Field::new).collect();
-            let images: Vec<_> = batch.par_iter().map(|&f| program.images(f, &entries, degree)).collect();
+            let images: Vec<_> = batch.par_iter().map(|&f| evaluation.images(f, &program, degree)).collect();
             for (&f, image) in batch.iter().zip(images) {
                 let Some((whole, leading)) = image else {
                     failed += 1;
@@ -114,16 +126,136 @@ impl SymmetricPolyMatrix {
             }
         }
         let (whole, leading) = joined.expect("at least one prime");
-        Ok(Determinants { whole: ZPoly::new(whole.into_values()), leading: ZPoly::new(leading.into_values()) })
+        let (whole, leading) = (ZPoly::new(whole.into_values()), ZPoly::new(leading.into_values()));
+        RationalFn::new(whole, leading.mul(&scale[n - 1])).ok_or(DeterminantError::Singular)
     }
 }
 
-/// Why [`SymmetricPolyMatrix::determinants`] gave no result.
+/// The least common multiple, up to sign, of two nonzero integer polynomials.
+fn lcm(a: &ZPoly, b: &ZPoly) -> ZPoly {
+    if b.is_one() || a == b {
+        return a.clone();
+    }
+    let (ca, cb) = (a.content(), b.content());
+    let integer = &ca / crate::integer::gcd(&ca, &cb) * &cb;
+    let (pa, pb) = (a.primitive(), b.primitive());
+    let polynomial = match pa.common_factor(&pb) {
+        Some((_, _, qb)) => pa.mul(&qb),
+        None => pa.mul(&pb),
+    };
+    polynomial.scale(&integer)
+}
+
+/// The weights of one Laplacian, ready to evaluate: each edge's slots, and every
+/// polynomial's coefficients in one array (images modulo a prime are then one array too).
+struct Evaluation {
+    /// Per edge: the diagonal slot of its first row, and of its second with their
+    /// off-diagonal slot.
+    slots: Vec<(usize, Option<(usize, usize)>)>,
+    /// Per edge, the ranges of its numerator's and denominator's coefficients in `coeffs`;
+    /// then, per row, the range of its scale's.
+    weights: Vec<(std::ops::Range<usize>, std::ops::Range<usize>)>,
+    scales: Vec<std::ops::Range<usize>>,
+    coeffs: Vec<BigInt>,
+}
+
+impl Evaluation {
+    fn new(program: &Program, edges: &[(usize, Option<usize>, RationalFn)], scale: &[ZPoly]) -> Evaluation {
+        let mut coeffs = Vec::new();
+        let mut push = |p: &ZPoly| {
+            let start = coeffs.len();
+            coeffs.extend_from_slice(p.coeffs());
+            start..coeffs.len()
+        };
+        let weights = edges.iter().map(|(_, _, y)| (push(y.num()), push(y.den()))).collect();
+        let scales = scale.iter().map(&mut push).collect();
+        let slots = edges
+            .iter()
+            .map(|(a, b, _)| {
+                let other = b.map(|b| (program.slot_of[&(b, b)], program.slot_of[&((*a).min(b), (*a).max(b))]));
+                (program.slot_of[&(*a, *a)], other)
+            })
+            .collect();
+        Evaluation { slots, weights, scales, coeffs }
+    }
+
+    /// The images modulo `f`'s prime of P's and P′'s coefficients (degree at most `degree`),
+    /// from `degree + 1` points where no denominator and no pivot vanishes; `None` if too many
+    /// do.
+    fn images(&self, f: Field, program: &Program, degree: usize) -> Option<(Vec<u64>, Vec<u64>)> {
+        let residues: Vec<u64> = self.coeffs.iter().map(|c| f.reduce(c)).collect();
+        let at = |range: &std::ops::Range<usize>, x: u64| {
+            residues[range.clone()].iter().rev().fold(0, |acc, &c| f.add(f.mul(acc, x), c))
+        };
+        let weights = &self.weights;
+        let scales = &self.scales;
+        let mut values = vec![0u64; program.slots];
+        let (mut dens, mut prefix) = (vec![0u64; weights.len()], vec![0u64; weights.len()]);
+        let (mut xs, mut whole, mut leading) = (Vec::new(), Vec::new(), Vec::new());
+        let mut x = 0u64;
+        let mut misses = 0;
+        while xs.len() <= degree {
+            x += 1;
+            let found = (|| {
+                // Every denominator at x, inverted together (one inversion, three products each).
+                let mut running = 1;
+                for (i, (_, den)) in weights.iter().enumerate() {
+                    dens[i] = at(den, x);
+                    prefix[i] = running;
+                    running = f.mul(running, dens[i]);
+                }
+                if running == 0 {
+                    return None;
+                }
+                let mut inverse = f.inv(running);
+                values.fill(0);
+                for i in (0..weights.len()).rev() {
+                    let inv_den = f.mul(inverse, prefix[i]);
+                    inverse = f.mul(inverse, dens[i]);
+                    let y = f.mul(at(&weights[i].0, x), inv_den);
+                    let (diagonal, other) = self.slots[i];
+                    values[diagonal] = f.add(values[diagonal], y);
+                    if let Some((diagonal, off)) = other {
+                        values[diagonal] = f.add(values[diagonal], y);
+                        values[off] = f.sub(values[off], y);
+                    }
+                }
+                let (det, det_leading) = program.run(f, &mut values)?;
+                // Times the row scales: all of them for P, all but the last for P′.
+                let mut r = 1;
+                for s in &scales[..scales.len() - 1] {
+                    r = f.mul(r, at(s, x));
+                }
+                let last = at(&scales[scales.len() - 1], x);
+                Some((f.mul(det, f.mul(r, last)), f.mul(det_leading, r)))
+            })();
+            match found {
+                Some((w, l)) => {
+                    xs.push(x);
+                    whole.push(w);
+                    leading.push(l);
+                }
+                None => {
+                    // A denominator or a minor vanishes at this point modulo p: rare, as a
+                    // passive network's are positive at s > 0. Too many misses mean a
+                    // singular matrix.
+                    misses += 1;
+                    if misses > 16 + degree / 4 {
+                        return None;
+                    }
+                }
+            }
+        }
+        Some((interpolate(f, &xs, &whole), interpolate(f, &xs, &leading)))
+    }
+}
+
+/// Why [`Laplacian::driving_point`] gave no result.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum DeterminantError {
     /// A pivot was zero at every point tried, as it is when a leading principal minor is
-    /// identically zero (a positive-definite matrix at `s > 0`, such as a connected network's
-    /// reduced nodal matrix, never has one), or the matrix is empty.
+    /// identically zero (a connected passive network's nodal matrix is positive definite at
+    /// `s > 0` and never has one), or the matrix is empty.
     #[error("a leading principal minor is zero")]
     Singular,
     /// The elimination would take more products modulo primes than allowed.
@@ -142,34 +274,33 @@ pub enum DeterminantError {
 /// right of the diagonal (`arms`) and, for each pair of them `a ≤ b`, the slot of entry
 /// `(a, b)` that loses `M[k][a]·M[k][b]/M[k][k]`.
 struct Program {
+    /// The slot of every entry on and above the diagonal that is or becomes nonzero.
+    slot_of: HashMap<(usize, usize), usize>,
     slots: usize,
-    /// The slot of each given entry.
-    initial: Vec<((usize, usize), usize)>,
     pivots: Vec<usize>,
-    /// Per pivot, the range of its arms in `arms`, and of its updates in `targets`.
+    /// Per pivot, the range of its arms in `arms`; its updates follow in `targets`.
     arm_ranges: Vec<(usize, usize)>,
     arms: Vec<usize>,
     targets: Vec<usize>,
 }
 
 impl Program {
-    /// The program, or the number of updates reached when it passed `max_updates`.
-    fn new(n: usize, entries: &HashMap<(usize, usize), ZPoly>, max_updates: f64) -> Result<Program, usize> {
+    /// The program for the entries `keys` (`i ≤ j`, sorted, every diagonal among them), or
+    /// the number of updates reached when it passed `max_updates`.
+    fn new(n: usize, keys: &[(usize, usize)], max_updates: f64) -> Result<Program, usize> {
         let mut slot_of: HashMap<(usize, usize), usize> = HashMap::new();
         let slot = |key: (usize, usize), slot_of: &mut HashMap<(usize, usize), usize>| {
             let next = slot_of.len();
             *slot_of.entry(key).or_insert(next)
         };
         // The pattern right of the diagonal, row by row, filled in as elimination goes.
-        let mut keys: Vec<(usize, usize)> = entries.keys().copied().collect();
-        keys.sort_unstable();
         let mut right: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for &(i, j) in &keys {
+        for &(i, j) in keys {
+            slot((i, j), &mut slot_of);
             if i != j {
                 right[i].push(j);
             }
         }
-        let initial: Vec<((usize, usize), usize)> = keys.iter().map(|&key| (key, slot(key, &mut slot_of))).collect();
         let (mut pivots, mut arm_ranges, mut arms, mut targets) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for k in 0..n {
             let mut row = std::mem::take(&mut right[k]);
@@ -191,7 +322,7 @@ impl Program {
                 return Err(targets.len());
             }
         }
-        Ok(Program { slots: slot_of.len(), initial, pivots, arm_ranges, arms, targets })
+        Ok(Program { slots: slot_of.len(), slot_of, pivots, arm_ranges, arms, targets })
     }
 
     /// Eliminates the matrix given by its entries' values; the products of the pivots
@@ -222,40 +353,6 @@ impl Program {
             }
         }
         Some((product, leading))
-    }
-
-    /// The images modulo `f`'s prime of both determinants' coefficients (degree at most
-    /// `degree`), from `degree + 1` points where no pivot vanishes; `None` if too many do.
-    fn images(&self, f: Field, entries: &[(&ZPoly, usize)], degree: usize) -> Option<(Vec<u64>, Vec<u64>)> {
-        let residues: Vec<(Vec<u64>, usize)> =
-            entries.iter().map(|(p, slot)| (p.coeffs().iter().map(|c| f.reduce(c)).collect(), *slot)).collect();
-        let mut values = vec![0u64; self.slots];
-        let (mut xs, mut whole, mut leading) = (Vec::new(), Vec::new(), Vec::new());
-        let mut x = 0u64;
-        let mut misses = 0;
-        while xs.len() <= degree {
-            x += 1;
-            values.fill(0);
-            for (coeffs, slot) in &residues {
-                values[*slot] = coeffs.iter().rev().fold(0, |acc, &c| f.add(f.mul(acc, x), c));
-            }
-            match self.run(f, &mut values) {
-                Some((w, l)) => {
-                    xs.push(x);
-                    whole.push(w);
-                    leading.push(l);
-                }
-                None => {
-                    // A minor vanishes at this point modulo p: rare, as a passive network's
-                    // minors are positive at s > 0. Too many misses mean a singular matrix.
-                    misses += 1;
-                    if misses > 16 + degree / 4 {
-                        return None;
-                    }
-                }
-            }
-        }
-        Some((interpolate(f, &xs, &whole), interpolate(f, &xs, &leading)))
     }
 }
 
@@ -301,21 +398,47 @@ mod tests {
         ZPoly::new(c.iter().map(|&x| BigInt::from(x)).collect())
     }
 
-    /// det by cofactor expansion over ZPoly, for small matrices.
-    fn det(m: &[Vec<ZPoly>]) -> ZPoly {
-        if m.is_empty() {
-            return poly(&[1]);
+    fn ratio(n: &[i64], d: &[i64]) -> RationalFn {
+        RationalFn::new(poly(n), poly(d)).unwrap()
+    }
+
+    /// The dense Laplacian in rational functions.
+    fn dense(l: &Laplacian) -> Vec<Vec<RationalFn>> {
+        let mut m = vec![vec![RationalFn::zero(); l.n]; l.n];
+        for (a, b, y) in &l.edges {
+            m[*a][*a] = m[*a][*a].add(y);
+            if let Some(b) = *b {
+                m[b][b] = m[b][b].add(y);
+                m[*a][b] = m[*a][b].add(&y.mul(&ratio(&[-1], &[1])));
+                m[b][*a] = m[*a][b].clone();
+            }
         }
-        let mut total = ZPoly::zero();
+        m
+    }
+
+    /// det by cofactor expansion over rational functions, for small matrices: independent of
+    /// elimination and of primes.
+    fn det(m: &[Vec<RationalFn>]) -> RationalFn {
+        if m.is_empty() {
+            return ratio(&[1], &[1]);
+        }
+        let mut total = RationalFn::zero();
         for (j, entry) in m[0].iter().enumerate() {
-            let minor: Vec<Vec<ZPoly>> = m[1..]
+            let minor: Vec<Vec<RationalFn>> = m[1..]
                 .iter()
                 .map(|row| row.iter().enumerate().filter(|&(c, _)| c != j).map(|(_, p)| p.clone()).collect())
                 .collect();
             let term = entry.mul(&det(&minor));
-            total = if j % 2 == 0 { total.add(&term) } else { total.sub(&term) };
+            total = if j % 2 == 0 { total.add(&term) } else { total.add(&term.mul(&ratio(&[-1], &[1]))) };
         }
         total
+    }
+
+    fn by_cofactors(l: &Laplacian) -> RationalFn {
+        let m = dense(l);
+        let n = m.len();
+        let lead: Vec<Vec<RationalFn>> = m[..n - 1].iter().map(|r| r[..n - 1].to_vec()).collect();
+        det(&m).div(&det(&lead)).unwrap()
     }
 
     #[test]
@@ -328,81 +451,70 @@ mod tests {
     }
 
     #[test]
-    fn a_path_of_springs_and_dampers() {
-        // Tridiagonal [[2+s, -1], [-1, 1+s]]: det = s² + 3s + 1, leading 2 + s.
-        let mut m = SymmetricPolyMatrix::zeros(2);
-        m.add(0, 0, &poly(&[2, 1]));
-        m.add(0, 1, &poly(&[-1]));
-        m.add(1, 1, &poly(&[1, 1]));
-        let d = m.determinants(f64::INFINITY).unwrap();
-        assert_eq!(d.whole, poly(&[1, 3, 1]));
-        assert_eq!(d.leading, poly(&[2, 1]));
+    fn a_path_by_hand() {
+        // L = [[2 + s, −1], [−1, 1 + s]]: det L = s² + 3s + 1, det L′ = 2 + s.
+        let mut l = Laplacian::new(2);
+        l.add_edge(0, None, ratio(&[1, 1], &[1]));
+        l.add_edge(0, Some(1), ratio(&[1], &[1]));
+        l.add_edge(1, None, ratio(&[0, 1], &[1]));
+        assert_eq!(l.driving_point(f64::INFINITY).unwrap(), ratio(&[1, 3, 1], &[2, 1]));
+        // Springs (k/s) everywhere: the rows' scales cancel.
+        let mut l = Laplacian::new(2);
+        l.add_edge(0, None, ratio(&[2], &[0, 1]));
+        l.add_edge(0, Some(1), ratio(&[3], &[0, 1]));
+        l.add_edge(1, None, ratio(&[5], &[0, 1]));
+        assert_eq!(l.driving_point(f64::INFINITY).unwrap(), ratio(&[31], &[0, 5])); // 5 + 2·3/5
     }
 
     #[test]
-    fn a_singular_leading_block_is_refused() {
-        let mut m = SymmetricPolyMatrix::zeros(2);
-        m.add(0, 1, &poly(&[1]));
-        m.add(1, 1, &poly(&[1]));
-        assert_eq!(m.determinants(f64::INFINITY), Err(DeterminantError::Singular));
-        assert!(matches!(m.determinants(0.5), Err(DeterminantError::TooLarge { .. })));
+    fn a_singular_block_and_too_much_work_are_refused() {
+        let mut l = Laplacian::new(2);
+        l.add_edge(1, None, ratio(&[1], &[1]));
+        assert_eq!(l.driving_point(f64::INFINITY), Err(DeterminantError::Singular));
+        l.add_edge(0, Some(1), ratio(&[1], &[1]));
+        assert!(matches!(l.driving_point(0.5), Err(DeterminantError::TooLarge { .. })));
     }
 
     #[test]
     fn large_integers_need_many_primes() {
-        // Diagonal entries of 400 bits: the determinant has 1 200.
         let big = BigInt::from(3).pow(250u32);
-        let mut m = SymmetricPolyMatrix::zeros(3);
+        let mut l = Laplacian::new(3);
         for i in 0..3 {
-            m.add(i, i, &ZPoly::new(vec![big.clone(), BigInt::from(i as i64 + 1)]));
+            let y = RationalFn::new(ZPoly::new(vec![big.clone(), BigInt::from(i + 1)]), poly(&[1, 7])).unwrap();
+            l.add_edge(i as usize, None, y);
         }
-        m.add(0, 2, &poly(&[-7, 0, 1]));
-        let dense: Vec<Vec<ZPoly>> = (0..3)
-            .map(|i| {
-                (0..3).map(|j| m.entries.get(&(i.min(j), i.max(j))).cloned().unwrap_or_else(ZPoly::zero)).collect()
-            })
-            .collect();
-        let d = m.determinants(f64::INFINITY).unwrap();
-        assert_eq!(d.whole, det(&dense));
-        let lead: Vec<Vec<ZPoly>> = dense[..2].iter().map(|r| r[..2].to_vec()).collect();
-        assert_eq!(d.leading, det(&lead));
+        l.add_edge(0, Some(2), ratio(&[7, 0, 1], &[3, 1]));
+        l.add_edge(1, Some(2), RationalFn::new(ZPoly::constant(big.clone()), poly(&[0, 1])).unwrap());
+        assert_eq!(l.driving_point(f64::INFINITY).unwrap(), by_cofactors(&l));
     }
 
     proptest! {
-        /// Reduced Laplacians of random weighted graphs (positive definite at s > 0),
-        /// against cofactor expansion.
+        /// Random graphs with positive-real weights (so definite at s > 0), against cofactor
+        /// expansion in rational functions.
         #[test]
         fn agrees_with_cofactor_expansion(
-            n in 1usize..6,
-            edges in prop::collection::vec((0usize..7, 0usize..7, 0i64..1_000_000_000_000, 0i64..1000, 0i64..1000), 1..14),
+            n in 1usize..5,
+            edges in prop::collection::vec((0usize..6, 0usize..6, prop::collection::vec(1i64..1_000_000, 4), 0..3usize), 1..10),
         ) {
-            // Node n is the ground; every node is tied to it so the matrix is definite.
-            let mut m = SymmetricPolyMatrix::zeros(n);
+            // Row n stands for the ground; every row is tied to it so the matrix is definite.
+            let mut l = Laplacian::new(n);
             for i in 0..n {
-                m.add(i, i, &poly(&[1, 1]));
+                l.add_edge(i, None, ratio(&[1, 1], &[1]));
             }
-            for (a, b, k, c, bb) in edges {
+            for (a, b, c, shape) in edges {
                 let (a, b) = (a % (n + 1), b % (n + 1));
                 if a == b {
                     continue;
                 }
-                let y = poly(&[k, c, bb]);
-                for x in [a, b] {
-                    if x < n {
-                        m.add(x, x, &y);
-                    }
-                }
-                if a < n && b < n {
-                    m.add(a, b, &y.neg());
-                }
+                let y = match shape {
+                    0 => ratio(&[c[0], c[1], c[2]], &[0, 1]), // k/s + c + b·s
+                    1 => ratio(&[c[0], c[1]], &[c[2], c[3]]),
+                    _ => ratio(&[c[0]], &[0, 1]),
+                };
+                let (a, b) = if a == n { (b, None) } else if b == n { (a, None) } else { (a, Some(b)) };
+                l.add_edge(a, b, y);
             }
-            let dense: Vec<Vec<ZPoly>> = (0..n)
-                .map(|i| (0..n).map(|j| m.entries.get(&(i.min(j), i.max(j))).cloned().unwrap_or_else(ZPoly::zero)).collect())
-                .collect();
-            let d = m.determinants(f64::INFINITY).unwrap();
-            prop_assert_eq!(&d.whole, &det(&dense));
-            let lead: Vec<Vec<ZPoly>> = dense[..n - 1].iter().map(|r| r[..n - 1].to_vec()).collect();
-            prop_assert_eq!(&d.leading, &det(&lead));
+            prop_assert_eq!(l.driving_point(f64::INFINITY).unwrap(), by_cofactors(&l));
         }
     }
 }

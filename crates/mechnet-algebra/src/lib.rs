@@ -4,8 +4,8 @@
 //! * [`RationalFn`]: an exact rational function `N(s)/D(s)` kept in lowest terms.
 //! * [`MPoly`]: sparse polynomials in `s` and named parameters with integer coefficients.
 //! * [`SymbolicFn`]: a ratio of two [`MPoly`] with the cheap common factors cancelled.
-//! * [`SymmetricPolyMatrix`]: sparse symmetric matrices of [`ZPoly`], with exact determinants
-//!   found modulo primes.
+//! * [`Laplacian`]: sparse graph Laplacians with [`RationalFn`] weights, whose driving-point
+//!   function is found modulo primes.
 //!
 //! Nothing here knows about networks: the types are plain algebra, and every operation is exact.
 
@@ -23,7 +23,7 @@ mod symbolic;
 mod zpoly;
 
 pub use decimal::{DecimalError, MAX_DECIMAL_EXPONENT, in_range, parse_decimal};
-pub use determinant::{DeterminantError, Determinants, SymmetricPolyMatrix};
+pub use determinant::{DeterminantError, Laplacian};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
 pub use qmat::{Mat, QMat, Scalar};

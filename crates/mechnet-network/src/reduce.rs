@@ -14,16 +14,16 @@ use std::cmp::Reverse;
 use std::collections::{BTreeMap, BinaryHeap};
 
 use mechnet_algebra::{
-    BigInt, BigRational, DeterminantError, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit,
-    SymmetricPolyMatrix, ZPoly,
+    BigInt, BigRational, DeterminantError, Laplacian, MAX_VARS, MPoly, Mono, RationalFn, SymbolicFn, SymbolicLimit,
+    ZPoly,
 };
 use mechnet_syntax::limits::MAX_MODULAR_OPERATIONS;
 use mechnet_syntax::{Code, Diagnostic};
 use num_integer::Integer;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Zero};
 use serde::Serialize;
 
-use crate::ir::{Element, ElementKind, ElementValue, Network, Parameter, PolyTerm};
+use crate::ir::{Element, ElementValue, Network, Parameter, PolyTerm};
 
 /// How a network reduced.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize, schemars::JsonSchema)]
@@ -142,7 +142,8 @@ pub fn reduce(
     }
     let sub = |name: &str| subs.iter().find(|(n, _)| *n == name).map(|(_, r)| *r).expect("collected");
     let by_elimination = || eliminate(network, |e| Ok::<_, Singular>(exact_weight(e, parameters, &sub)));
-    let Ok((exact, mut structure, _)) = by_determinants(network, parameters)?.map_or_else(by_elimination, Ok) else {
+    let Ok((exact, mut structure, _)) = by_determinants(network, parameters, &sub)?.map_or_else(by_elimination, Ok)
+    else {
         return Err(Diagnostic::new(
             Code::DisconnectedTerminals,
             format!("the admittance of `{}` is undefined: its elements cancel to a short circuit", network.name),
@@ -286,29 +287,21 @@ fn symbolic<'r>(
     Ok(SymbolicAdmittance { function, symbols: used.iter().map(|&i| parameters[i].name.clone()).collect() })
 }
 
-/// Q(s) of a network that is not series-parallel and whose elements are springs, dampers
-/// and inerters of positive value, from its nodal matrix: with the bottom terminal's row
-/// last and the top's removed, the matrix M = s·Y(s) has polynomial entries k + c·s + b·s²
-/// and Q = det M / (s · det M'), M' without the bottom's row. Both determinants are found
-/// modulo primes ([`mechnet_algebra::SymmetricPolyMatrix`]) with rows in the order node
-/// elimination would take them, so that the fill is as small. Kron elimination of such a
-/// network carries fractions as long as the answer through every fill-in entry; this carries
-/// none. `None` when the network is not of that kind (it is then reduced by elimination);
-/// an error when the determinants would take more than
+/// Q(s) of a network that is not series-parallel, none of whose elements is zero, from its
+/// nodal matrix: with the top terminal's row removed and the bottom's last,
+/// Q = det Y / det Y′, Y′ without the bottom's row. [`Laplacian::driving_point`] finds it
+/// modulo primes, with rows in the order node elimination would take them, so that the fill
+/// is as small. Kron elimination of such a network carries fractions as long as the answer
+/// through every fill-in entry; this carries none. `None` when the network is
+/// series-parallel, has a zero element, or its minors vanish (it is then reduced by
+/// elimination); an error when it would take more than
 /// [`MAX_MODULAR_OPERATIONS`](mechnet_syntax::limits::MAX_MODULAR_OPERATIONS).
-fn by_determinants(
+fn by_determinants<'r>(
     network: &Network,
     parameters: &[Parameter],
+    sub: &impl Fn(&str) -> &'r Reduction,
 ) -> Result<Option<(RationalFn, Structure, Vec<usize>)>, Diagnostic> {
     let (top, bottom) = (network.top.index(), network.bottom.index());
-    let mut denominators = BigInt::one();
-    for e in network.graph.edge_weights() {
-        let positive = e.si_value(parameters).is_some_and(|v| v.is_positive());
-        if !matches!(e.kind, ElementKind::Spring | ElementKind::Damper | ElementKind::Inerter) || !positive {
-            return Ok(None);
-        }
-        denominators = denominators.lcm(e.si_value(parameters).expect("checked").denom());
-    }
     let Ok((connected, structure, order)) = eliminate(network, |_| Ok::<_, Singular>(Present(true))) else {
         return Ok(None);
     };
@@ -331,28 +324,25 @@ fn by_determinants(
     for (i, &v) in rows.iter().enumerate() {
         row[v] = i;
     }
-    let mut matrix = SymmetricPolyMatrix::zeros(rows.len());
+    let mut nodal = Laplacian::new(rows.len());
     for e in network.graph.raw_edges() {
         let (a, b) = (e.source().index(), e.target().index());
-        if a == b {
+        if a == b || !reached[a] {
             continue;
         }
-        let value = e.weight.si_value(parameters).expect("checked") * BigRational::from_integer(denominators.clone());
-        let y = ZPoly::monomial(value.to_integer(), (e.weight.s_power() + 1) as usize);
-        for x in [a, b] {
-            if x != top {
-                matrix.add(row[x], row[x], &y);
-            }
+        let y = exact_weight(&e.weight, parameters, sub);
+        if y.is_zero() {
+            return Ok(None);
         }
-        if a != top && b != top {
-            matrix.add(row[a], row[b], &y.neg());
+        match (a == top, b == top) {
+            (false, false) => nodal.add_edge(row[a], Some(row[b]), y),
+            (true, false) => nodal.add_edge(row[b], None, y),
+            (false, true) => nodal.add_edge(row[a], None, y),
+            (true, true) => {}
         }
     }
-    match matrix.determinants(MAX_MODULAR_OPERATIONS) {
-        Ok(d) => {
-            let q = RationalFn::new(d.whole, d.leading.scale(&denominators).shift_up(1));
-            Ok(q.map(|q| (q, structure, order)))
-        }
+    match nodal.driving_point(MAX_MODULAR_OPERATIONS) {
+        Ok(q) => Ok(Some((q, structure, order))),
         Err(DeterminantError::Singular) => Ok(None),
         Err(DeterminantError::TooLarge { bits, .. }) => Err(Diagnostic::new(
             Code::Limit,
@@ -558,11 +548,12 @@ mod tests {
     /// Q(s) by determinants and by Kron elimination, which must agree exactly.
     fn both(src: &str) -> (Option<RationalFn>, RationalFn) {
         let (network, parameters) = lowered(src);
-        let by_determinants = by_determinants(&network, &parameters).unwrap().map(|(q, structure, _)| {
-            assert_eq!(structure, Structure::General);
-            q
-        });
         let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
+        let by_determinants =
+            by_determinants(&network, &parameters, &no_subnetworks).unwrap().map(|(q, structure, _)| {
+                assert_eq!(structure, Structure::General);
+                q
+            });
         let (kron, ..) = eliminate(&network, |e| Ok::<_, Singular>(exact_weight(e, &parameters, &no_subnetworks)))
             .expect("not singular");
         (by_determinants, kron)
@@ -612,17 +603,25 @@ mod tests {
 
     #[test]
     fn other_networks_are_left_to_elimination() {
-        // Series-parallel, a zero value, a rational admittance.
+        // Series-parallel, and a zero value.
         for src in [
             "network n = spring(1 kN/m) | damper(2 N*s/m) -- inerter(3 kg)\n",
             "network n {\n  terminals a, b\n  spring(1 kN/m) a x\n  spring(0 N/m) a y\n  spring(3 kN/m) x y\n  \
              spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n",
-            "network n {\n  terminals a, b\n  admittance((s + 1) / (s + 2)) a x\n  spring(2 kN/m) a y\n  \
-             spring(3 kN/m) x y\n  spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n",
         ] {
             let (network, parameters) = lowered(src);
-            assert!(by_determinants(&network, &parameters).unwrap().is_none(), "{src}");
+            let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
+            assert!(by_determinants(&network, &parameters, &no_subnetworks).unwrap().is_none(), "{src}");
         }
+    }
+
+    #[test]
+    fn bridges_of_given_admittances_by_determinants_are_bridges_by_elimination() {
+        let src = "network n {\n  terminals a, b\n  admittance((s + 1) / (s + 2)) a x\n  spring(2 kN/m) a y\n  \
+                   admittance((3*s^2 + 1) / (s^2 + 5*s + 7)) x y\n  inerter(4 kg) x b\n  \
+                   admittance(1 / (s + 3)) y b\n  damper(1.5 N*s/m) a b\n}\n";
+        let (q, kron) = both(src);
+        assert_eq!(q, Some(kron));
     }
 
     #[test]
@@ -630,7 +629,8 @@ mod tests {
         let kinds = ["spring(20 kN/m)", "damper(1.2 kN*s/m)", "inerter(15 kg)"];
         let (network, parameters) = lowered(&grid(60, |i| kinds[i % 3].to_owned()));
         let started = std::time::Instant::now();
-        let refused = by_determinants(&network, &parameters).unwrap_err();
+        let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
+        let refused = by_determinants(&network, &parameters, &no_subnetworks).unwrap_err();
         assert_eq!(refused.code, Code::Limit);
         assert!(refused.message.contains("too large to compute"), "{}", refused.message);
         // Refused from the estimate, before any elimination (a generous bound for debug builds).
