@@ -21,6 +21,7 @@ use mechnet_syntax::limits::MAX_MODULAR_OPERATIONS;
 use mechnet_syntax::{Code, Diagnostic};
 use num_integer::Integer;
 use num_traits::{One, Zero};
+use petgraph::visit::EdgeRef;
 use serde::Serialize;
 
 use crate::ir::{Element, ElementValue, Network, Parameter, PolyTerm};
@@ -287,14 +288,14 @@ fn symbolic<'r>(
     Ok(SymbolicAdmittance { function, symbols: used.iter().map(|&i| parameters[i].name.clone()).collect() })
 }
 
-/// Q(s) of a network that is not series-parallel, none of whose elements is zero, from its
-/// nodal matrix: with the top terminal's row removed and the bottom's last,
+/// Q(s) of a network that is not series-parallel, from its nodal matrix: with the top terminal's row removed and the bottom's last,
 /// Q = det Y / det Y′, Y′ without the bottom's row. [`Laplacian::driving_point`] finds it
 /// modulo primes, with rows in the order node elimination would take them, so that the fill
 /// is as small. Kron elimination of such a network carries fractions as long as the answer
-/// through every fill-in entry; this carries none. `None` when the network is
-/// series-parallel, has a zero element, or its minors vanish (it is then reduced by
-/// elimination); an error when it would take more than
+/// through every fill-in entry; this carries none. Zero elements are open circuits. `None`
+/// when the network is series-parallel, its terminals are not joined by nonzero elements, or
+/// its minors vanish (it is then reduced by elimination); an error when it would take more
+/// than
 /// [`MAX_MODULAR_OPERATIONS`](mechnet_syntax::limits::MAX_MODULAR_OPERATIONS).
 fn by_determinants<'r>(
     network: &Network,
@@ -302,22 +303,32 @@ fn by_determinants<'r>(
     sub: &impl Fn(&str) -> &'r Reduction,
 ) -> Result<Option<(RationalFn, Structure, Vec<usize>)>, Diagnostic> {
     let (top, bottom) = (network.top.index(), network.bottom.index());
-    let Ok((connected, structure, order)) = eliminate(network, |_| Ok::<_, Singular>(Present(true))) else {
+    let weights: Vec<RationalFn> = network.graph.edge_weights().map(|e| exact_weight(e, parameters, sub)).collect();
+    // The order and structure elimination would find: it treats zero elements as open, and
+    // so does this pattern.
+    let Ok((connected, structure, order)) =
+        eliminate(network, |e| Ok::<_, Singular>(Present(!exact_weight(e, parameters, sub).is_zero())))
+    else {
         return Ok(None);
     };
     if structure == Structure::SeriesParallel || !connected.0 {
         return Ok(None);
     }
-    // The rows: nodes joined to the terminals, in elimination order, the bottom last.
+    // The rows: nodes joined to the terminals by nonzero elements, in elimination order, the
+    // bottom last.
     let mut reached = vec![false; network.graph.node_count()];
     let mut stack = vec![network.top];
     reached[top] = true;
     while let Some(v) = stack.pop() {
-        for u in network.graph.neighbors(v) {
-            if !std::mem::replace(&mut reached[u.index()], true) {
+        for e in network.graph.edges(v) {
+            let u = if e.source() == v { e.target() } else { e.source() };
+            if !weights[e.id().index()].is_zero() && !std::mem::replace(&mut reached[u.index()], true) {
                 stack.push(u);
             }
         }
+    }
+    if !reached[bottom] {
+        return Ok(None);
     }
     let mut row = vec![usize::MAX; reached.len()];
     let rows: Vec<usize> = order.iter().copied().filter(|&v| reached[v]).chain([bottom]).collect();
@@ -325,14 +336,10 @@ fn by_determinants<'r>(
         row[v] = i;
     }
     let mut nodal = Laplacian::new(rows.len());
-    for e in network.graph.raw_edges() {
+    for (e, y) in network.graph.raw_edges().iter().zip(weights) {
         let (a, b) = (e.source().index(), e.target().index());
-        if a == b || !reached[a] {
+        if a == b || y.is_zero() || !reached[a] {
             continue;
-        }
-        let y = exact_weight(&e.weight, parameters, sub);
-        if y.is_zero() {
-            return Ok(None);
         }
         match (a == top, b == top) {
             (false, false) => nodal.add_edge(row[a], Some(row[b]), y),
@@ -546,16 +553,17 @@ mod tests {
     }
 
     /// Q(s) by determinants and by Kron elimination, which must agree exactly.
+    /// Both also find the same structure and order.
     fn both(src: &str) -> (Option<RationalFn>, RationalFn) {
         let (network, parameters) = lowered(src);
         let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
-        let by_determinants =
-            by_determinants(&network, &parameters, &no_subnetworks).unwrap().map(|(q, structure, _)| {
-                assert_eq!(structure, Structure::General);
-                q
-            });
-        let (kron, ..) = eliminate(&network, |e| Ok::<_, Singular>(exact_weight(e, &parameters, &no_subnetworks)))
-            .expect("not singular");
+        let (kron, structure, order) =
+            eliminate(&network, |e| Ok::<_, Singular>(exact_weight(e, &parameters, &no_subnetworks)))
+                .expect("not singular");
+        let by_determinants = by_determinants(&network, &parameters, &no_subnetworks).unwrap().map(|(q, s, o)| {
+            assert_eq!((s, &o), (structure, &order));
+            q
+        });
         (by_determinants, kron)
     }
 
@@ -603,15 +611,30 @@ mod tests {
 
     #[test]
     fn other_networks_are_left_to_elimination() {
-        // Series-parallel, and a zero value.
+        // Series-parallel, and a bridge cut by zero elements.
         for src in [
             "network n = spring(1 kN/m) | damper(2 N*s/m) -- inerter(3 kg)\n",
             "network n {\n  terminals a, b\n  spring(1 kN/m) a x\n  spring(0 N/m) a y\n  spring(3 kN/m) x y\n  \
-             spring(4 kN/m) x b\n  spring(5 kN/m) y b\n}\n",
+             spring(0 N/m) x b\n  spring(0 N/m) y b\n}\n",
         ] {
             let (network, parameters) = lowered(src);
             let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
             assert!(by_determinants(&network, &parameters, &no_subnetworks).unwrap().is_none(), "{src}");
+        }
+    }
+
+    #[test]
+    fn zero_elements_are_open_by_determinants_as_by_elimination() {
+        // A zero spring in a bridge, and one that leaves a node joined by zeros alone.
+        for src in [
+            "network n {\n  terminals a, b\n  spring(1 kN/m) a x\n  spring(0 N/m) a y\n  spring(3 kN/m) x y\n  \
+             spring(4 kN/m) x b\n  spring(5 kN/m) y b\n  damper(2 N*s/m) a b\n  inerter(3 kg) x z\n  \
+             spring(6 kN/m) z y\n  spring(7 kN/m) z b\n}\n",
+            "network n {\n  terminals a, b\n  spring(1 kN/m) a x\n  spring(2 kN/m) a y\n  spring(3 kN/m) x y\n  \
+             spring(4 kN/m) x b\n  spring(5 kN/m) y b\n  spring(0 N/m) x z\n  damper(0 N*s/m) z b\n}\n",
+        ] {
+            let (q, kron) = both(src);
+            assert_eq!(q, Some(kron), "{src}");
         }
     }
 
