@@ -18,7 +18,7 @@
 use std::collections::HashMap;
 
 use num_bigint::BigInt;
-use num_traits::{One, Signed};
+use num_traits::{One, Signed, Zero};
 use rayon::prelude::*;
 
 use crate::modular::{Crt, Field, primes};
@@ -54,6 +54,20 @@ impl Laplacian {
         let n = self.n;
         if n == 0 {
             return Err(DeterminantError::Singular);
+        }
+        // det L / det L′ is homogeneous of degree one in the weights, so a factor common to
+        // every numerator is taken out first: round values share one (20 kN/m and 24 kN/m,
+        // 4000), and each row's integers are that much shorter.
+        let common = self.edges.iter().fold(BigInt::zero(), |g, (_, _, y)| crate::integer::gcd(&g, &y.num().content()));
+        if common > BigInt::one() {
+            let edges = self.edges.iter().map(|(a, b, y)| {
+                let y = RationalFn::new(y.num().div_exact_integer(&common), y.den().clone())
+                    .expect("a nonzero denominator");
+                (*a, *b, y)
+            });
+            let reduced = Laplacian { n, edges: edges.collect() }.driving_point(max_operations)?;
+            let factor = RationalFn::new(ZPoly::constant(common), ZPoly::constant(BigInt::one())).expect("nonzero");
+            return Ok(reduced.mul(&factor));
         }
         // The row scales and the rows of diag(r)·L, as integer polynomials.
         let mut scale = vec![ZPoly::constant(BigInt::one()); n];
@@ -464,6 +478,12 @@ mod tests {
         l.add_edge(0, Some(1), ratio(&[3], &[0, 1]));
         l.add_edge(1, None, ratio(&[5], &[0, 1]));
         assert_eq!(l.driving_point(f64::INFINITY).unwrap(), ratio(&[31], &[0, 5])); // 5 + 2·3/5
+        // With a factor common to every weight, taken out and put back.
+        let mut l = Laplacian::new(2);
+        l.add_edge(0, None, ratio(&[2000], &[0, 1]));
+        l.add_edge(0, Some(1), ratio(&[3000, 6000], &[0, 7]));
+        l.add_edge(1, None, ratio(&[5000], &[0, 1]));
+        assert_eq!(l.driving_point(f64::INFINITY).unwrap(), by_cofactors(&l));
     }
 
     #[test]
@@ -495,21 +515,24 @@ mod tests {
         fn agrees_with_cofactor_expansion(
             n in 1usize..5,
             edges in prop::collection::vec((0usize..6, 0usize..6, prop::collection::vec(1i64..1_000_000, 4), 0..3usize), 1..10),
+            factor in 1i64..1000,
         ) {
             // Row n stands for the ground; every row is tied to it so the matrix is definite.
+            // Every numerator is a multiple of `factor`.
             let mut l = Laplacian::new(n);
             for i in 0..n {
-                l.add_edge(i, None, ratio(&[1, 1], &[1]));
+                l.add_edge(i, None, ratio(&[factor, factor], &[1]));
             }
             for (a, b, c, shape) in edges {
                 let (a, b) = (a % (n + 1), b % (n + 1));
                 if a == b {
                     continue;
                 }
+                let f = factor;
                 let y = match shape {
-                    0 => ratio(&[c[0], c[1], c[2]], &[0, 1]), // k/s + c + b·s
-                    1 => ratio(&[c[0], c[1]], &[c[2], c[3]]),
-                    _ => ratio(&[c[0]], &[0, 1]),
+                    0 => ratio(&[f * c[0], f * c[1], f * c[2]], &[0, 1]), // k/s + c + b·s
+                    1 => ratio(&[f * c[0], f * c[1]], &[c[2], c[3]]),
+                    _ => ratio(&[f * c[0]], &[0, 1]),
                 };
                 let (a, b) = if a == n { (b, None) } else if b == n { (a, None) } else { (a, Some(b)) };
                 l.add_edge(a, b, y);

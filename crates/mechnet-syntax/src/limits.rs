@@ -13,8 +13,8 @@ pub const MAX_DIAGNOSTICS: usize = 100;
 pub const MAX_ELEMENTS: usize = 100_000;
 /// Most products modulo a prime the exact Q(s) of one netlist that is not series-parallel
 /// may take, estimated before any is done: about two minutes on two cores (3·10⁸ a second
-/// were measured). A 60 × 60 grid of springs needs 2.4·10⁹ (4.3 s), a 20 × 20 grid of
-/// mixed elements about 3·10⁹ (9.5 s).
+/// were measured): a 60 × 60 grid of springs takes 2.0 s, a 20 × 20 grid of mixed elements
+/// 7.9 s.
 pub const MAX_MODULAR_OPERATIONS: f64 = 4e10;
 /// Most elements all of a file's networks may hold together, named networks counted once
 /// (each is shared, not copied): what reducing them all costs.
