@@ -303,17 +303,20 @@ fn by_determinants<'r>(
     sub: &impl Fn(&str) -> &'r Reduction,
 ) -> Result<Option<(RationalFn, Structure, Vec<usize>)>, Diagnostic> {
     let (top, bottom) = (network.top.index(), network.bottom.index());
-    let weights: Vec<RationalFn> = network.graph.edge_weights().map(|e| exact_weight(e, parameters, sub)).collect();
     // The order and structure elimination would find: it treats zero elements as open, and
     // so does this pattern.
-    let Ok((connected, structure, order)) =
-        eliminate(network, |e| Ok::<_, Singular>(Present(!exact_weight(e, parameters, sub).is_zero())))
-    else {
+    let open = |e: &Element| match (&e.value, e.si_value(parameters)) {
+        (ElementValue::Network { name, .. }, _) => sub(name).admittance.exact.is_zero(),
+        (_, Some(v)) => v.is_zero(),
+        (_, None) => exact_weight(e, parameters, sub).is_zero(),
+    };
+    let Ok((connected, structure, order)) = eliminate(network, |e| Ok::<_, Singular>(Present(!open(e)))) else {
         return Ok(None);
     };
     if structure == Structure::SeriesParallel || !connected.0 {
         return Ok(None);
     }
+    let weights: Vec<RationalFn> = network.graph.edge_weights().map(|e| exact_weight(e, parameters, sub)).collect();
     // The rows: nodes joined to the terminals by nonzero elements, in elimination order, the
     // bottom last.
     let mut reached = vec![false; network.graph.node_count()];
