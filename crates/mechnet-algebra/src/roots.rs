@@ -129,14 +129,13 @@ impl ZPoly {
     /// Sign changes in the coefficient sequence (of p(−s) when `reflected`), zeros skipped:
     /// Descartes' bound on the positive (negative) roots.
     fn sign_changes(&self, reflected: bool) -> usize {
-        let signs: Vec<bool> = self
-            .coeffs()
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| !c.is_zero())
-            .map(|(k, c)| c.is_positive() != (reflected && k % 2 == 1))
-            .collect();
-        signs.windows(2).filter(|w| w[0] != w[1]).count()
+        sign_variations(
+            self.coeffs()
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| !c.is_zero())
+                .map(|(k, c)| c.is_positive() != (reflected && k % 2 == 1)),
+        )
     }
 
     /// The sign (−1, 0, 1) at a rational point, from the integer b^n·p(a/b) (b > 0).
@@ -226,15 +225,14 @@ impl ZPoly {
         }
         let seq = self.sturm_sequence();
         let changes = |at: Option<&BigRational>, positive: bool| {
-            let signs: Vec<i32> = seq
-                .iter()
-                .map(|p| match at {
-                    Some(x) => p.sign_at(x),
-                    None => p.sign_at_infinity(positive),
-                })
-                .filter(|&s| s != 0)
-                .collect();
-            signs.windows(2).filter(|w| w[0] != w[1]).count()
+            sign_variations(
+                seq.iter()
+                    .map(|p| match at {
+                        Some(x) => p.sign_at(x),
+                        None => p.sign_at_infinity(positive),
+                    })
+                    .filter(|&s| s != 0),
+            )
         };
         changes(lo, false).saturating_sub(changes(hi, true))
     }
@@ -257,7 +255,7 @@ impl ZPoly {
             // The roots in (0, 1) of p are those in (0, ∞) of (x + 1)^n·p(1/(x + 1)).
             let mut image: Vec<BigInt> = p.iter().rev().cloned().collect();
             taylor_shift_one(&mut image);
-            match sign_variations(&image) {
+            match sign_variations(image.iter().filter(|c| !c.is_zero()).map(Signed::is_positive)) {
                 0 => continue,
                 1 => {
                     count += 1;
@@ -304,9 +302,9 @@ impl ZPoly {
     }
 }
 
-/// Sign changes in a coefficient sequence, zeros skipped.
-fn sign_variations(c: &[BigInt]) -> usize {
-    let signs: Vec<bool> = c.iter().filter(|x| !x.is_zero()).map(Signed::is_positive).collect();
+/// Sign changes in a sequence of signs (zeros already left out).
+fn sign_variations<T: PartialEq>(signs: impl Iterator<Item = T>) -> usize {
+    let signs: Vec<T> = signs.collect();
     signs.windows(2).filter(|w| w[0] != w[1]).count()
 }
 

@@ -556,10 +556,14 @@ mod tests {
     }
 
     /// Q(s) by determinants and by Kron elimination, which must agree exactly.
+    /// The named networks of a file that has none.
+    fn no_subnetworks(_: &str) -> &'static Reduction {
+        unreachable!("no named networks")
+    }
+
     /// Both also find the same structure and order.
     fn both(src: &str) -> (Option<RationalFn>, RationalFn) {
         let (network, parameters) = lowered(src);
-        let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
         let (kron, structure, order) =
             eliminate(&network, |e| Ok::<_, Singular>(exact_weight(e, &parameters, &no_subnetworks)))
                 .expect("not singular");
@@ -621,7 +625,6 @@ mod tests {
              spring(0 N/m) x b\n  spring(0 N/m) y b\n}\n",
         ] {
             let (network, parameters) = lowered(src);
-            let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
             assert!(by_determinants(&network, &parameters, &no_subnetworks).unwrap().is_none(), "{src}");
         }
     }
@@ -655,7 +658,6 @@ mod tests {
         let kinds = ["spring(20 kN/m)", "damper(1.2 kN*s/m)", "inerter(15 kg)"];
         let (network, parameters) = lowered(&grid(60, |i| kinds[i % 3].to_owned()));
         let started = std::time::Instant::now();
-        let no_subnetworks = |_: &str| -> &Reduction { unreachable!("no named networks") };
         let refused = by_determinants(&network, &parameters, &no_subnetworks).unwrap_err();
         assert_eq!(refused.code, Code::Limit);
         assert!(refused.message.contains("too large to compute"), "{}", refused.message);
