@@ -7,8 +7,9 @@ use mechnet::{AnalyzeOptions, SimulateOptions, analyze, run_checks, simulate};
 
 fn module_and_sources(src: &str) -> (mechnet::Module, mechnet::Program) {
     let car = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/car.mnet")).unwrap();
-    let program = mechnet::Program::load("candidate.mnet", src.to_owned(), &mut |path: &str| {
-        if path == "car.mnet" { Ok(car.clone()) } else { Err(format!("no {path}")) }
+    let root = mechnet::Loaded::new("candidate.mnet", src.to_owned());
+    let program = mechnet::Program::load("candidate.mnet", root, &mut |path: &str| {
+        if path == "car.mnet" { Ok(mechnet::Loaded::new(path, car.clone())) } else { Err(format!("no {path}")) }
     });
     let module = mechnet::compile_program(&program, &Default::default())
         .unwrap_or_else(|d| panic!("{}", mechnet::render_in(&d, &program.sources)));

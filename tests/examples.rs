@@ -27,8 +27,11 @@ fn check(what: &str, src: &str) {
 
 /// Compiles `src` with the files it imports and names read from `dir`.
 fn check_in(what: &str, src: &str, dir: &Path) {
-    let program = mechnet::Program::load("<example>", src.to_owned(), &mut |path: &str| {
-        std::fs::read_to_string(dir.join(path)).map_err(|e| format!("{what}: {path}: {e}"))
+    let root = mechnet::Loaded::new("<example>", src.to_owned());
+    let program = mechnet::Program::load("<example>", root, &mut |path: &str| {
+        std::fs::read_to_string(dir.join(path))
+            .map(|text| mechnet::Loaded::new(path, text))
+            .map_err(|e| format!("{what}: {path}: {e}"))
     });
     if let Err(d) = mechnet::compile_program(&program, &mechnet::CompileOptions::default()) {
         panic!("{what} does not compile:\n{}", mechnet::render_in(&d, &program.sources));

@@ -47,9 +47,10 @@ fn every_bundled_network_matches_ngspice() {
     for file in ["networks/fsae.mnet", "networks/bridges.mnet", "networks/layouts.mnet", "networks/units.mnet"] {
         let text = std::fs::read_to_string(root.join(file)).unwrap();
         let dir = root.join(file).parent().unwrap().to_owned();
-        let program = mechnet::Program::load(file, text, &mut |p: &str| {
+        let program = mechnet::Program::load(file, mechnet::Loaded::new(file, text), &mut |p: &str| {
             std::fs::read_to_string(root.join(p))
                 .or_else(|_| std::fs::read_to_string(dir.join(p)))
+                .map(|text| mechnet::Loaded::new(p, text))
                 .map_err(|e| e.to_string())
         });
         let m = mechnet::compile_program(&program, &Default::default()).unwrap();

@@ -1,9 +1,10 @@
 //! `mechnet check`: every file given compiled and its checks run, reported as test runners
 //! report (text), as JSON, as JUnit XML and as GitHub workflow commands.
 
+use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program};
+use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program, escape_name};
 use rayon::prelude::*;
 
 /// How deep `mechnet check DIR` looks for `.mnet` files.
@@ -71,9 +72,49 @@ fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) -> Result<(), String> 
     Ok(())
 }
 
-/// Compiles each file and runs its checks, files in parallel.
+/// Compiles each file and runs its checks, files in parallel. A file given twice (or under two
+/// spellings) is checked once; each check is reported once, in the file that declares it: a
+/// check of an imported file that is itself checked belongs to that file's report, and one of
+/// an imported file that is not gets a report of its own, under that file's path.
 pub fn run(files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
-    files.par_iter().map(|f| run_file(f, overrides)).collect()
+    let mut outcomes: Vec<FileOutcome> = files.par_iter().map(|f| run_file(f, overrides)).collect();
+    let mut checked: HashSet<String> = HashSet::new();
+    outcomes.retain(|o| o.program.as_ref().is_none_or(|p| checked.insert(p.sources.files[0].identity.clone())));
+    // The imported files not checked themselves, each with the outcome that reports it first.
+    let mut imported: Vec<(usize, String, FileOutcome)> = Vec::new();
+    for (index, o) in outcomes.iter_mut().enumerate() {
+        let Some(program) = &o.program else { continue };
+        for c in std::mem::take(&mut o.checks) {
+            let Some(file) = program.sources.file_at(c.span.start) else { continue };
+            if std::ptr::eq(file, &program.sources.files[0]) {
+                o.checks.push(c);
+                continue;
+            }
+            if checked.contains(&file.identity) {
+                continue; // run, and reported, in that file's own report
+            }
+            match imported.iter_mut().find(|(_, identity, _)| *identity == file.identity) {
+                Some((by, _, report)) if *by == index => report.checks.push(c),
+                Some(_) => {} // reported by an earlier importer
+                None => {
+                    imported.push((
+                        index,
+                        file.identity.clone(),
+                        FileOutcome {
+                            path: file.path.clone(),
+                            program: Some(program.clone()),
+                            errors: Vec::new(),
+                            warnings: Vec::new(),
+                            checks: vec![c],
+                        },
+                    ));
+                }
+            }
+        }
+    }
+    let imported: Vec<FileOutcome> = imported.into_iter().map(|(.., o)| o).collect();
+    outcomes.extend(imported);
+    outcomes
 }
 
 fn run_file(path: &Path, overrides: &[Override]) -> FileOutcome {
@@ -137,14 +178,15 @@ pub fn text(outcomes: &[FileOutcome]) -> String {
     for o in outcomes {
         if !o.compiled() {
             let n = o.errors.iter().filter(|d| d.is_error()).count();
-            out.push_str(&format!("{} ... does not compile ({n} error{})\n", o.path, if n == 1 { "" } else { "s" }));
+            let path = escape_name(&o.path);
+            out.push_str(&format!("{path} ... does not compile ({n} error{})\n", if n == 1 { "" } else { "s" }));
             continue;
         }
         if o.checks.is_empty() {
-            out.push_str(&format!("{} ... compiled, no checks\n", o.path));
+            out.push_str(&format!("{} ... compiled, no checks\n", escape_name(&o.path)));
             continue;
         }
-        out.push_str(&format!("{}\n", o.path));
+        out.push_str(&format!("{}\n", escape_name(&o.path)));
         for c in &o.checks {
             out.push_str(&format!("check {} ... {}\n", c.name, if c.passed { "ok" } else { "FAILED" }));
             for a in c.assertions.iter().filter(|a| !a.passed) {
@@ -291,9 +333,15 @@ pub fn github(outcomes: &[FileOutcome]) -> String {
     out
 }
 
-/// A workflow command's data, escaped as GitHub's runner reads it.
+/// A workflow command's data, escaped as GitHub's runner reads it; other control characters
+/// (an ESC) are written as their Unicode escapes.
 fn data(text: &str) -> String {
-    text.replace('%', "%25").replace('\r', "%0D").replace('\n', "%0A")
+    let escaped = text.replace('%', "%25").replace('\r', "%0D").replace('\n', "%0A");
+    let mut out = String::with_capacity(escaped.len());
+    for c in escaped.chars() {
+        if c.is_control() { out.extend(c.escape_unicode()) } else { out.push(c) }
+    }
+    out
 }
 
 /// A workflow command's property value, escaped.

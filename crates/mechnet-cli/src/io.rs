@@ -1,19 +1,83 @@
-//! Files and standard streams, guarded: reads are capped in bytes and in time whatever the
-//! metadata says (devices, FIFOs), output files are replaced atomically and never over an
-//! input, and a failed write to standard output is an error, not a panic.
+//! Files and standard streams, guarded: reads stay inside the project root and are capped in
+//! bytes and in time whatever the metadata says (devices, FIFOs), output files are replaced
+//! atomically and never over an input or a special file, and a failed write to standard
+//! output is an error, not a panic.
 
 use std::io::{ErrorKind, Read, Write};
-use std::path::{Path, PathBuf};
-use std::sync::mpsc;
-use std::time::Duration;
+use std::path::{Component, Path, PathBuf};
+use std::sync::{Mutex, mpsc};
+use std::time::{Duration, Instant};
 
-/// How long a read may wait for data: a FIFO without a writer, or a stalled device, is refused
-/// after this rather than waited on forever.
+use mechnet::escape_name;
+
+/// How long the reads of one run may wait for data altogether: a FIFO without a writer, or a
+/// stalled device, is refused once this is spent rather than waited on forever.
 pub const READ_TIMEOUT: Duration = Duration::from_secs(10);
 
+/// What is left of [`READ_TIMEOUT`] for this run.
+static WAIT_LEFT: Mutex<Duration> = Mutex::new(READ_TIMEOUT);
+
+/// The folder a run may read from: every import and table, and every file a folder given to
+/// `check` holds, must lie inside it once symbolic links are resolved.
+pub struct Root {
+    /// Canonical.
+    dir: PathBuf,
+}
+
+/// Files whose presence marks a project's root folder.
+const ROOT_MARKERS: [&str; 2] = [".git", "mechnet.toml"];
+
+impl Root {
+    /// The root of the file at `path`: `explicit` (`--root`) when given, else the nearest
+    /// folder above it that holds `.git` or `mechnet.toml`, else the current folder when the
+    /// file lies inside it, else the file's own folder. Standard input (`-`) is in the current
+    /// folder.
+    pub fn of(path: &Path, explicit: Option<&Path>) -> Result<Root, String> {
+        if let Some(dir) = explicit {
+            let dir =
+                dir.canonicalize().map_err(|e| format!("--root {}: {e}", escape_name(&dir.display().to_string())))?;
+            return Ok(Root { dir });
+        }
+        let current =
+            std::env::current_dir().and_then(|d| d.canonicalize()).map_err(|e| format!("the current folder: {e}"))?;
+        let folder = match path.parent() {
+            _ if path == Path::new("-") => current.clone(),
+            Some(p) if !p.as_os_str().is_empty() => p.canonicalize().unwrap_or_else(|_| current.clone()),
+            _ => current.clone(),
+        };
+        if let Some(marked) = folder.ancestors().find(|d| ROOT_MARKERS.iter().any(|m| d.join(m).exists())) {
+            return Ok(Root { dir: marked.to_owned() });
+        }
+        Ok(Root { dir: if folder.starts_with(&current) { current } else { folder } })
+    }
+
+    /// The canonical path of the regular file at `path` if it lies inside the root and outside
+    /// any `.git` folder, or why not (naming the path, never anything the file holds).
+    pub fn admit(&self, path: &Path) -> Result<PathBuf, String> {
+        let canonical = path.canonicalize().map_err(|e| e.to_string())?;
+        let Ok(inside) = canonical.strip_prefix(&self.dir) else {
+            return Err(format!(
+                "it lies outside the project root {}; mechnet reads only files inside the root (the nearest folder above the checked file holding .git or mechnet.toml, else the current folder), and `--root DIR` widens it",
+                escape_name(&self.dir.display().to_string())
+            ));
+        };
+        if inside.components().any(|c| c == Component::Normal(".git".as_ref())) {
+            return Err("it lies inside a .git folder, which mechnet never reads".into());
+        }
+        let meta = std::fs::metadata(&canonical).map_err(|e| e.to_string())?;
+        if meta.is_dir() {
+            return Err("it is a directory".into());
+        }
+        if !meta.is_file() {
+            return Err("it is not a regular file (a pipe, socket or device); imports and tables must be files".into());
+        }
+        Ok(canonical)
+    }
+}
+
 /// At most `limit` bytes of the file at `path`, or why not. The open and the read run on a
-/// helper thread, so a read that blocks (a FIFO with no writer) ends in an error after
-/// [`READ_TIMEOUT`]; the cap counts bytes read, so `/dev/zero` ends too.
+/// helper thread, so a read that blocks (a FIFO with no writer) ends in an error once the
+/// run's [`READ_TIMEOUT`] is spent; the cap counts bytes read, so `/dev/zero` ends too.
 pub fn read_capped(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
     let (send, receive) = mpsc::channel();
     let owned = path.to_owned();
@@ -21,10 +85,20 @@ pub fn read_capped(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
         // The receiver may have given up waiting; nothing is left to tell then.
         let _ = send.send(read_at_most(&owned, limit));
     });
-    match receive.recv_timeout(READ_TIMEOUT) {
+    // Reads run on several threads (`check`); each may wait for what is left, and spends what
+    // it waited.
+    let left = *WAIT_LEFT.lock().unwrap_or_else(|e| e.into_inner());
+    let clock = Instant::now();
+    let received = receive.recv_timeout(left);
+    let waited = clock.elapsed();
+    {
+        let mut left = WAIT_LEFT.lock().unwrap_or_else(|e| e.into_inner());
+        *left = left.saturating_sub(waited);
+    }
+    match received {
         Ok(result) => result,
         Err(_) => Err(format!(
-            "reading it did not finish within {} s; is it a pipe or device that nothing writes to?",
+            "reading it did not finish within the {} s a run may wait for its files; is it a pipe or device that nothing writes to?",
             READ_TIMEOUT.as_secs()
         )),
     }
@@ -43,31 +117,54 @@ fn read_at_most(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
     Ok(bytes)
 }
 
-/// Writes `contents` to `path` by way of a temporary file in the same folder and a rename, so
-/// a failed write leaves the old file whole; refuses a path that is one of `inputs`.
+/// Writes `contents` to `path`, refusing a path that is one of `inputs` however either is
+/// spelt. `-` is standard output. A regular file (or a symbolic link to one: the file it points
+/// to) is replaced by way of a temporary file with a random name, created anew in the same
+/// folder, and a rename, so a failed write leaves the old file whole; a device or a FIFO is
+/// written in place, never replaced.
 pub fn write_output(path: &Path, contents: &[u8], inputs: &[PathBuf]) -> Result<(), String> {
-    let shown = path.display();
+    let shown = escape_name(&path.display().to_string());
+    if path == Path::new("-") {
+        let mut out = std::io::stdout().lock();
+        return out.write_all(contents).and_then(|()| out.flush()).map_err(|e| format!("cannot write {shown}: {e}"));
+    }
     let target = comparable(path);
     if inputs.iter().any(|input| comparable(input) == target) {
         return Err(format!("{shown} is an input of this run; choose another file to write"));
     }
+    if let Ok(meta) = std::fs::metadata(path)
+        && !meta.is_file()
+    {
+        if meta.is_dir() {
+            return Err(format!("{shown} is a directory"));
+        }
+        // A device, a FIFO or a socket: written as it is.
+        return std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|mut f| f.write_all(contents).and_then(|()| f.flush()))
+            .map_err(|e| format!("cannot write {shown}: {e}"));
+    }
+    // A symbolic link to a regular file keeps pointing at it: the file it names is replaced.
+    let path = if path.symlink_metadata().is_ok_and(|m| m.file_type().is_symlink()) { target.as_path() } else { path };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
     let name = path.file_name().ok_or_else(|| format!("{shown} names no file"))?;
-    let temporary = dir.join(format!(".{}.{}.tmp", name.to_string_lossy(), std::process::id()));
-    let written = std::fs::File::create(&temporary).and_then(|mut f| {
-        f.write_all(contents)?;
-        f.sync_all()
-    });
-    match written.and_then(|()| std::fs::rename(&temporary, path)) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            // The temporary file is ours and incomplete; the old output is untouched.
-            let _ = std::fs::remove_file(&temporary);
-            Err(format!("cannot write {shown}: {e}"))
-        }
+    let written = tempfile::Builder::new()
+        .prefix(&format!(".{}.", name.to_string_lossy()))
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .and_then(|mut f| {
+            f.write_all(contents)?;
+            f.as_file().sync_all()?;
+            Ok(f)
+        });
+    // On failure the temporary file, ours and incomplete, is removed; the old output is whole.
+    match written.and_then(|f| f.persist(path).map_err(|e| e.error)) {
+        Ok(_) => Ok(()),
+        Err(e) => Err(format!("cannot write {shown}: {e}")),
     }
 }
 

@@ -23,6 +23,10 @@ struct Cli {
     /// `--deny warnings`: treat warnings (implausible values) as errors, exit 2.
     #[arg(long, global = true, value_name = "warnings", value_parser = ["warnings"])]
     deny: Option<String>,
+    /// The folder imports and tables must lie in (default: the nearest folder above each
+    /// file holding `.git` or `mechnet.toml`, else the current folder).
+    #[arg(long, global = true, value_name = "DIR")]
+    root: Option<PathBuf>,
 }
 
 #[derive(Subcommand)]
@@ -299,7 +303,7 @@ impl Failure {
 
 /// How a file is named in messages: standard input (`-`) as `<stdin>`.
 fn shown(path: &Path) -> String {
-    if path == Path::new("-") { "<stdin>".to_owned() } else { path.display().to_string() }
+    if path == Path::new("-") { "<stdin>".to_owned() } else { mechnet::escape_name(&path.display().to_string()) }
 }
 
 /// The errors of a run, and the files their spans point into when they point anywhere.
@@ -340,9 +344,13 @@ impl Errors {
 /// Whether `--deny warnings` was given; set once, at start.
 static DENY_WARNINGS: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
 
+/// `--root DIR`, when given; set once, at start.
+static ROOT: std::sync::OnceLock<Option<PathBuf>> = std::sync::OnceLock::new();
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     DENY_WARNINGS.get_or_init(|| cli.deny.is_some());
+    ROOT.get_or_init(|| cli.root.clone());
     let json = match &cli.command {
         Command::Compile(args) => args.json,
         Command::Analyze(args) => args.json,
@@ -393,38 +401,39 @@ fn main() -> ExitCode {
     }
 }
 
-/// Reads a source file, refusing what is too large or not UTF-8 text.
-fn read_source(path: &Path) -> Result<String, Failure> {
+/// Reads a source file, refusing what is too large, not UTF-8 text, or outside `root`: a
+/// regular file must lie inside it; a stream given by name (a FIFO, `/dev/stdin`) is read as
+/// it is.
+fn read_source(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, Failure> {
     let help = format!(
         "mechnet reads UTF-8 network files of at most {} bytes",
         mechnet::stages::syntax::limits::MAX_SOURCE_BYTES
     );
-    let bytes = read_source_bytes(path)
-        .map_err(|why| Failure::io(format!("cannot read {}: {why}", shown(path)), help.clone()))?;
-    String::from_utf8(bytes).map_err(|e| {
-        // Shown with the invalid bytes replaced, and located at the first of them (the text
-        // before it is unchanged by the replacement).
-        let at = e.utf8_error().valid_up_to();
-        let text = String::from_utf8_lossy(e.as_bytes()).into_owned();
-        let (line, column) = mechnet::line_and_column(&text, at);
-        let d = mechnet::Diagnostic::new(
-            mechnet::Code::Io,
-            format!("{} is not UTF-8 text: an invalid byte at line {line}, column {column}", shown(path)),
-            mechnet::Span::new(at, at + '\u{fffd}'.len_utf8()),
-            "not UTF-8",
-        )
-        .with_help(format!("save the file as UTF-8; {help}"));
-        Failure::at(vec![d], &mechnet::Sources::single(&shown(path), &text))
-    })
+    let cannot = |why: String| Failure::io(format!("cannot read {}: {why}", shown(path)), help.clone());
+    if path == Path::new("-") {
+        let bytes = io::read_stdin_capped(mechnet::stages::syntax::limits::MAX_SOURCE_BYTES).map_err(cannot)?;
+        let text = utf8(bytes).map_err(cannot)?;
+        return Ok(mechnet::Loaded::new("<stdin>", text));
+    }
+    let stream = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+    let (read_from, identity) = if stream {
+        (path.to_owned(), shown(path))
+    } else {
+        let canonical = root.admit(path).map_err(cannot)?;
+        let identity = canonical.display().to_string();
+        (canonical, identity)
+    };
+    let bytes = io::read_capped(&read_from, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES).map_err(cannot)?;
+    Ok(mechnet::Loaded { identity, text: utf8(bytes).map_err(cannot)? })
 }
 
-/// The bytes of the source file, `-` meaning standard input.
-fn read_source_bytes(path: &Path) -> Result<Vec<u8>, String> {
-    if path == Path::new("-") {
-        io::read_stdin_capped(mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
-    } else {
-        io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
-    }
+/// Bytes as text, or where the first byte that is not UTF-8 lies (never what the file holds).
+fn utf8(bytes: Vec<u8>) -> Result<String, String> {
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = std::str::from_utf8(&e.as_bytes()[..e.utf8_error().valid_up_to()]).expect("valid up to here");
+        let (line, column) = mechnet::line_and_column(valid, valid.len());
+        format!("it is not UTF-8 text (an invalid byte at line {line}, column {column})")
+    })
 }
 
 /// A diagnostic about the program, as bad input.
@@ -435,8 +444,14 @@ fn rendered(d: mechnet::Diagnostic, program: &mechnet::Program) -> Failure {
 /// Reads the source file at `path` and every file it imports or names (a relative path is
 /// relative to the folder of the file that names it), each capped and checked as UTF-8.
 fn load(path: &Path) -> Result<mechnet::Program, Failure> {
-    let text = read_source(path)?;
-    Ok(mechnet::Program::load(&shown(path), text, &mut |p: &str| read_text(Path::new(p))))
+    let explicit = ROOT.get().and_then(Option::as_deref);
+    let root = io::Root::of(path, explicit).map_err(|why| {
+        Failure::io(format!("cannot find the project root of {}: {why}", shown(path)), "pass --root DIR")
+    })?;
+    let source = read_source(path, &root)?;
+    // The path as it is, to resolve imports against; every report escapes it when shown.
+    let name = if path == Path::new("-") { "<stdin>".to_owned() } else { path.display().to_string() };
+    Ok(mechnet::Program::load(&name, source, &mut |p: &str| read_text(Path::new(p), &root)))
 }
 
 /// Compiles a program, printing its warnings.
@@ -458,20 +473,17 @@ fn warn(warnings: &[mechnet::Diagnostic], sources: &mechnet::Sources) -> Result<
     Ok(())
 }
 
-/// A file's text, within the source size limit.
-fn read_text(path: &Path) -> Result<String, String> {
-    let bytes = io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)?;
-    String::from_utf8(bytes).map_err(|e| {
-        let valid = std::str::from_utf8(&e.as_bytes()[..e.utf8_error().valid_up_to()]).expect("valid up to here");
-        let (line, column) = mechnet::line_and_column(valid, valid.len());
-        format!("it is not UTF-8 text (an invalid byte at line {line}, column {column})")
-    })
+/// A file an import or a table names: inside `root`, within the source size limit, UTF-8.
+fn read_text(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, String> {
+    let canonical = root.admit(path)?;
+    let bytes = io::read_capped(&canonical, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)?;
+    Ok(mechnet::Loaded { identity: canonical.display().to_string(), text: utf8(bytes)? })
 }
 
 /// The files a run reads: the source and the files it imports and names, which no output
-/// may replace.
+/// may replace (every output flag of every command is checked against them).
 fn inputs(path: &Path, program: &mechnet::Program) -> Vec<PathBuf> {
-    std::iter::once(path.to_owned()).chain(program.paths().into_iter().skip(1).map(PathBuf::from)).collect()
+    std::iter::once(path.to_owned()).chain(program.identities().into_iter().skip(1).map(PathBuf::from)).collect()
 }
 
 /// Writes an output file a flag names, never over one of `inputs`.
@@ -993,7 +1005,8 @@ fn check_files(args: &CheckArgs) -> Result<String, Failure> {
     let github = args.format == "github";
     io::write_stderr(&check::diagnostics_text(&outcomes));
     if let Some(path) = &args.junit {
-        let inputs: Vec<PathBuf> = files.clone();
+        let read = outcomes.iter().filter_map(|o| o.program.as_ref()).flat_map(|p| p.identities()).map(PathBuf::from);
+        let inputs: Vec<PathBuf> = files.iter().cloned().chain(read).collect();
         write_file("junit", path, check::junit(&outcomes).as_bytes(), &inputs)?;
     }
     let out = match (args.json, github) {

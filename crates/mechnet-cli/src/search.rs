@@ -8,7 +8,7 @@ use mechnet::search::{SearchOptions, SearchReport};
 use mechnet::stages::algebra::display;
 use mechnet::{CompileOptions, Override};
 
-use crate::{Failure, compile_source, load, parse_override, write_file};
+use crate::{Failure, compile_source, io, load, parse_override, write_file};
 
 #[derive(Args)]
 pub(crate) struct SearchArgs {
@@ -104,9 +104,9 @@ pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
         let image = mechnet_plot::pareto(&report.searches[0], crate::plot_format(path)?).map_err(|e| {
             Failure::request(format!("--plot: {e}"), "give the search a constraint: the front is drawn against it")
         })?;
-        write_file("plot", path, &image, std::slice::from_ref(&args.file))?;
+        write_file("plot", path, &image, &crate::inputs(&args.file, &program))?;
     }
-    finish(&report, args.json, args.csv.as_ref(), std::slice::from_ref(&args.file))
+    finish(&report, args.json, args.csv.as_ref(), &crate::inputs(&args.file, &program))
 }
 
 /// Candidates done, the best objective so far and the time left, redrawn a few times a second.
@@ -122,8 +122,9 @@ fn progress_bar() -> indicatif::ProgressBar {
 pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
     let mut reports = Vec::new();
     for path in &args.files {
-        let text = crate::read_text(path)
-            .map_err(|why| Failure::io(format!("cannot read {}: {why}", path.display()), "give readable files"))?;
+        let text = io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
+            .and_then(crate::utf8)
+            .map_err(|why| Failure::io(format!("cannot read {}: {why}", crate::shown(path)), "give readable files"))?;
         let report = SearchReport::from_json(&text).map_err(|e| {
             Failure::request(
                 format!("{}: {e}", path.display()),

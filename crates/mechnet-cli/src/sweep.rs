@@ -40,13 +40,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<String, Failure> {
     let options = SweepOptions { sweeps: args.sweeps.clone(), threads: args.threads };
     let report = mechnet::sweep::sweep(&module, &options).map_err(|d| crate::rendered(d, &program))?;
     if let Some(path) = &args.csv {
-        write_file("csv", path, csv(&report.sweeps[0]).as_bytes(), std::slice::from_ref(&args.file))?;
+        write_file("csv", path, csv(&report.sweeps[0]).as_bytes(), &crate::inputs(&args.file, &program))?;
     }
     if let Some(path) = &args.plot {
         let image = mechnet_plot::sweep(&report.sweeps[0], crate::plot_format(path)?).map_err(|e| {
             Failure::request(format!("--plot: {e}"), "plot a sweep of one parameter, or of two on a grid")
         })?;
-        write_file("plot", path, &image, std::slice::from_ref(&args.file))?;
+        write_file("plot", path, &image, &crate::inputs(&args.file, &program))?;
     }
     Ok(if args.json { serde_json::to_string_pretty(&report).expect("reports serialise") + "\n" } else { text(&report) })
 }

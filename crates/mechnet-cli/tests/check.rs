@@ -15,6 +15,9 @@ fn run(args: &[&str]) -> (Option<i32>, String, String) {
 fn folder(name: &str, files: &[(&str, &str)]) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("mechnet-check-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
+    // A project: its root is marked, so imports may reach across its folders.
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("mechnet.toml"), "").unwrap();
     for (path, text) in files {
         let p = dir.join(path);
         std::fs::create_dir_all(p.parent().unwrap()).unwrap();

@@ -56,14 +56,19 @@ fn endless_devices_are_refused_at_the_size_cap() {
         assert_eq!(out.status.code(), Some(2), "{device}: {err}");
         assert!(err.contains("longer than"), "{device}: {err}");
     }
-    // As a logged road's table too.
+    // As a logged road's table: outside the project, and, with the root widened to hold it,
+    // not a file.
     let dir = scratch("device-table");
     let file = dir.join("road.mnet");
     std::fs::write(&file, "road r = table(\"/dev/zero\")\n").unwrap();
     let out = mechnet().arg("compile").arg(&file).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("cannot read `/dev/zero`") && err.contains("longer than"), "{err}");
+    assert!(err.contains("cannot read `/dev/zero`") && err.contains("outside the project root"), "{err}");
+    let out = mechnet().args(["compile", "--root", "/"]).arg(&file).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot read `/dev/zero`") && err.contains("not a regular file"), "{err}");
 }
 
 #[test]
@@ -229,8 +234,10 @@ fn a_file_that_is_not_utf8_is_located_by_line_and_column() {
     let out = mechnet().args(["compile", file.to_str().unwrap(), "--json"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("line 2, column 26") && err.contains("latin1.mnet:2:26"), "{err}");
+    // Its path and the position, never its text.
+    assert!(err.contains("latin1.mnet: it is not UTF-8 text (an invalid byte at line 2, column 26)"), "{err}");
+    assert!(!err.contains("network a") && !err.contains("sum"), "{err}");
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!((v["diagnostics"][0]["line"].as_u64(), v["diagnostics"][0]["column"].as_u64()), (Some(2), Some(26)));
+    assert!(v["diagnostics"][0]["message"].as_str().unwrap().contains("line 2, column 26"), "{v}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -3,6 +3,9 @@
 /// Most rows a table may have.
 pub const MAX_TABLE_ROWS: usize = 10_000_000;
 
+/// Most characters of a bad row a message quotes.
+const MAX_QUOTED: usize = 24;
+
 /// Parses a `time,displacement` table: one sample per line, in seconds and metres, times
 /// strictly increasing. Columns are separated by a comma, a semicolon, a tab or spaces; blank
 /// lines and `#` comments are skipped, and a first line that is not numbers is a header.
@@ -24,8 +27,18 @@ pub fn parse_table(text: &str) -> Result<Vec<(f64, f64)>, String> {
         let numbers = match numbers {
             Some(n) => n,
             None if first => continue, // a header
+            // A bad row is quoted, cut short, only after a good one: a file that is no table
+            // at all (a secret someone names) is never echoed.
+            None if samples.is_empty() => {
+                return Err(format!(
+                    "line {line_no}: expected two numbers (time, displacement); this is not a table (its text is not shown)"
+                ));
+            }
             None => {
-                let shown: String = line.chars().take(40).collect();
+                let mut shown: String = line.chars().take(MAX_QUOTED).collect();
+                if line.chars().count() > MAX_QUOTED {
+                    shown.push('…');
+                }
                 return Err(format!("line {line_no}: expected two numbers (time, displacement), found `{shown}`"));
             }
         };
@@ -74,5 +87,15 @@ mod tests {
         assert!(parse_table("0,0,1\n").unwrap_err().contains("found 3"));
         assert!(parse_table("t,z\n0,0\n").unwrap_err().contains("at least two"));
         assert!(parse_table("0,0\n1,inf\n").unwrap_err().contains("finite"));
+    }
+
+    #[test]
+    fn quotes_a_bad_row_only_after_a_good_one_and_cut_short() {
+        // /etc/passwd's shape: a "header", then a row that is not numbers.
+        let passwd = "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1:daemon:/usr/sbin:/usr/sbin/nologin\n";
+        let e = parse_table(passwd).unwrap_err();
+        assert!(!e.contains("daemon") && e.contains("not a table"), "{e}");
+        let e = parse_table("0,0\n1,TOKEN=ghp_0123456789abcdefghijklmnop\n").unwrap_err();
+        assert!(e.ends_with("found `1,TOKEN=ghp_0123456789ab…`"), "{e}");
     }
 }

@@ -83,15 +83,17 @@ fn compile(
 #[pyfunction]
 #[pyo3(signature = (path, set = None))]
 fn load(py: Python<'_>, path: &str, set: Option<HashMap<String, Bound<'_, PyAny>>>) -> PyResult<Module> {
-    let read = |p: &str| -> Result<String, String> {
+    // A file is known by its canonical path, so two spellings of it are one file.
+    let read = |p: &str| -> Result<mechnet::Loaded, String> {
         let meta = std::fs::metadata(p).map_err(|e| e.to_string())?;
         if meta.len() > mechnet::stages::syntax::limits::MAX_SOURCE_BYTES as u64 {
             return Err(format!("it is longer than {} bytes", mechnet::stages::syntax::limits::MAX_SOURCE_BYTES));
         }
-        std::fs::read_to_string(p).map_err(|e| e.to_string())
+        let identity = std::fs::canonicalize(p).map_err(|e| e.to_string())?.display().to_string();
+        Ok(mechnet::Loaded { identity, text: std::fs::read_to_string(p).map_err(|e| e.to_string())? })
     };
-    let text = read(path).map_err(|e| PyValueError::new_err(format!("cannot read {path}: {e}")))?;
-    let program = mechnet::Program::load(path, text, &mut |p: &str| read(p));
+    let root = read(path).map_err(|e| PyValueError::new_err(format!("cannot read {path}: {e}")))?;
+    let program = mechnet::Program::load(path, root, &mut |p: &str| read(p));
     compile_program(py, program, overrides(set)?)
 }
 

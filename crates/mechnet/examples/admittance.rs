@@ -4,10 +4,14 @@
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = std::env::args().nth(1).unwrap_or_else(|| "networks/fsae.mnet".into());
-    let text = std::fs::read_to_string(&path)?;
-    // Imports and tables are read relative to the file that names them.
-    let program =
-        mechnet::Program::load(&path, text, &mut |p: &str| std::fs::read_to_string(p).map_err(|e| e.to_string()));
+    // Imports and tables are read relative to the file that names them; a file is known by its
+    // canonical path, so two spellings of it are one file.
+    let mut read = |p: &str| -> Result<mechnet::Loaded, String> {
+        let identity = std::fs::canonicalize(p).map_err(|e| e.to_string())?.display().to_string();
+        Ok(mechnet::Loaded { identity, text: std::fs::read_to_string(p).map_err(|e| e.to_string())? })
+    };
+    let root = read(&path)?;
+    let program = mechnet::Program::load(&path, root, &mut read);
     let module = mechnet::compile_program(&program, &mechnet::CompileOptions::default())
         .map_err(|d| mechnet::render_in(&d, &program.sources))?;
     for n in &module.networks {

@@ -56,7 +56,7 @@ pub use optimization::{
     VariableReport, optimize, optimize_module, optimize_program,
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
-pub use sources::{MAX_FILES, Program, SourceFile, Sources};
+pub use sources::{Loaded, MAX_FILES, MAX_PROGRAM_BYTES, Program, SourceFile, Sources, escape_name};
 pub use values::ValueError;
 
 /// Each stage's own crate, for what the API above does not cover: the parser and its AST

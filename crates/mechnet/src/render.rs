@@ -19,7 +19,7 @@ pub fn render_diagnostics(diagnostics: &[Diagnostic], name: &str, source: &str) 
 /// Renders diagnostics whose spans point into any file of `sources`, each with its file's
 /// name, line and caret; one inside an imported file also shows the `import` that brought it.
 pub fn render_in(diagnostics: &[Diagnostic], sources: &crate::Sources) -> String {
-    let names: Vec<String> = sources.files.iter().map(|f| escape_controls(&f.path)).collect();
+    let names: Vec<String> = sources.files.iter().map(|f| crate::escape_name(&f.path)).collect();
     // Lines too long to echo are cut around the spans shown on them, so such a file's text is
     // built per diagnostic, and once otherwise.
     let shared: Vec<Option<Printable>> = sources
@@ -41,7 +41,7 @@ pub fn render_in(diagnostics: &[Diagnostic], sources: &crate::Sources) -> String
             && let Some(at) = sources.files[file].imported_at
             && let Some((importer, range)) = sources.locate(at)
         {
-            let message = format!("`{}` is imported here", sources.files[file].path);
+            let message = format!("`{}` is imported here", crate::escape_name(&sources.files[file].path));
             labels.push((index_of(sources, importer), range, escape_controls(&message), false));
         }
         let mut own: Vec<Option<Printable>> = (0..sources.files.len()).map(|_| None).collect();

@@ -10,20 +10,73 @@ use mechnet_syntax::{Code, Diagnostic, Span, ast};
 
 use crate::Files;
 
-/// Most files a program may read (imports and tables together).
+/// Most files a program may import.
 pub const MAX_FILES: usize = 256;
+
+/// Most bytes the files of one program may hold together: one file's limit, so that no set of
+/// imports costs more memory than the largest single file.
+pub const MAX_PROGRAM_BYTES: usize = mechnet_syntax::limits::MAX_SOURCE_BYTES;
+
+/// A file as a program's reader gives it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Loaded {
+    /// What names the file however its path is spelt (relative, absolute, through a symlink):
+    /// its canonical path for a reader of the file system. Files are told apart by it.
+    pub identity: String,
+    /// Its text.
+    pub text: String,
+}
+
+impl Loaded {
+    /// A file whose path is its identity.
+    pub fn new(path: &str, text: String) -> Loaded {
+        Loaded { identity: path.to_owned(), text }
+    }
+}
 
 /// One file of a program.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SourceFile {
     /// Its path: the root's as given, an import's resolved against its importer's folder.
     pub path: String,
-    /// Its text.
+    /// What names it however its path is spelt ([`Loaded::identity`]).
+    pub identity: String,
+    /// Its text: empty for a file that is not `.mnet` text, which is reported by position and
+    /// never quoted.
     pub text: String,
     /// The offset of its first byte in the program's spans.
     pub base: u32,
     /// The `import` line that first brought it in (`None` for the root).
     pub imported_at: Option<Span>,
+    /// The offset of each line's first byte in `text`, so a position costs a binary search.
+    line_starts: Vec<usize>,
+}
+
+impl SourceFile {
+    fn new(path: &str, file: Loaded, base: u32, imported_at: Option<Span>) -> SourceFile {
+        let Loaded { identity, text } = file;
+        let line_starts = line_starts(&text);
+        SourceFile { path: path.to_owned(), identity, text, base, imported_at, line_starts }
+    }
+
+    /// The 1-based line and column (in characters) of a byte offset into its text, as
+    /// [`crate::line_and_column`] gives them, found in time logarithmic in the file's length.
+    pub fn line_and_column(&self, offset: usize) -> (usize, usize) {
+        if self.line_starts.last().is_some_and(|&last| last > self.text.len()) {
+            return crate::line_and_column(&self.text, offset); // its text was changed
+        }
+        let mut at = offset.min(self.text.len());
+        while !self.text.is_char_boundary(at) {
+            at -= 1;
+        }
+        let line = self.line_starts.partition_point(|&start| start <= at);
+        let start = self.line_starts[line - 1];
+        (line, self.text[start..at].chars().count() + 1)
+    }
+}
+
+fn line_starts(text: &str) -> Vec<usize> {
+    std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect()
 }
 
 /// Every file a program reads, each at its own range of span offsets.
@@ -37,14 +90,14 @@ impl Sources {
     /// One file, `text`, named `path`.
     pub fn single(path: &str, text: &str) -> Sources {
         let mut s = Sources::default();
-        s.push(path, text.to_owned(), None);
+        s.push(path, Loaded::new(path, text.to_owned()), None);
         s
     }
 
-    fn push(&mut self, path: &str, text: String, imported_at: Option<Span>) -> u32 {
+    fn push(&mut self, path: &str, file: Loaded, imported_at: Option<Span>) -> u32 {
         // One offset of gap after each file, so that an end-of-file span names its file.
         let base = self.files.last().map_or(0, |f| f.base + f.text.len() as u32 + 1);
-        self.files.push(SourceFile { path: path.to_owned(), text, base, imported_at });
+        self.files.push(SourceFile::new(path, file, base, imported_at));
         base
     }
 
@@ -71,7 +124,7 @@ impl Sources {
     /// The file, 1-based line and column (in characters) where `span` starts.
     pub fn position(&self, span: Span) -> Option<(&str, usize, usize)> {
         let (f, r) = self.locate(span)?;
-        let (line, column) = crate::line_and_column(&f.text, r.start);
+        let (line, column) = f.line_and_column(r.start);
         Some((f.path.as_str(), line, column))
     }
 }
@@ -85,23 +138,30 @@ pub struct Program {
     pub(crate) tree: ast::File,
     pub(crate) diagnostics: Vec<Diagnostic>,
     pub(crate) tables: Files,
+    /// The identities of the tables read, in order.
+    table_identities: Vec<String>,
+    /// Bytes read so far, against [`MAX_PROGRAM_BYTES`].
+    bytes: usize,
 }
 
 impl Program {
     /// The program of `text` alone, named `<input>`: imports and tables are looked up in
     /// `files` by their path relative to it.
     pub fn from_text(text: &str, files: &Files) -> Program {
-        Program::load("<input>", text.to_owned(), &mut |path| {
-            files.get(path).cloned().ok_or_else(|| "no such file was given".to_owned())
+        Program::load("<input>", Loaded::new("<input>", text.to_owned()), &mut |path| {
+            files
+                .get(path)
+                .map(|text| Loaded::new(path, text.clone()))
+                .ok_or_else(|| "no such file was given".to_owned())
         })
     }
 
-    /// The program whose root file is `path` with text `text`; `read` gives the text of every
-    /// other file it needs (imports, tables), by the path resolved against the folder of the
-    /// file that names it, or why it cannot.
-    pub fn load(path: &str, text: String, read: &mut dyn FnMut(&str) -> Result<String, String>) -> Program {
+    /// The program whose root file is `path`, read as `root`; `read` gives every other file it
+    /// needs (imports, tables), by the path resolved against the folder of the file that names
+    /// it, or why it cannot. A file is read once however many spellings reach it.
+    pub fn load(path: &str, root: Loaded, read: &mut dyn FnMut(&str) -> Result<Loaded, String>) -> Program {
         let mut p = Program::default();
-        p.add(path, text, None, read, &mut Vec::new());
+        p.add(path, root, None, read, &mut Vec::new());
         p
     }
 
@@ -115,17 +175,49 @@ impl Program {
         self.sources.files.iter().map(|f| f.path.clone()).chain(self.tables.keys().cloned()).collect()
     }
 
+    /// The identities of every file read ([`Loaded::identity`]): sources, then tables.
+    pub fn identities(&self) -> Vec<String> {
+        self.sources.files.iter().map(|f| f.identity.clone()).chain(self.table_identities.iter().cloned()).collect()
+    }
+
     fn add(
         &mut self,
         path: &str,
-        text: String,
+        file: Loaded,
         imported_at: Option<Span>,
-        read: &mut dyn FnMut(&str) -> Result<String, String>,
+        read: &mut dyn FnMut(&str) -> Result<Loaded, String>,
         stack: &mut Vec<String>,
     ) {
-        let base = self.sources.push(path, text, imported_at);
+        let identity = file.identity.clone();
+        let budget_left = MAX_PROGRAM_BYTES.saturating_sub(self.bytes);
+        if file.text.len() > budget_left {
+            let at = imported_at.unwrap_or(Span::new(0, 0));
+            self.diagnostics.push(
+                Diagnostic::new(
+                    Code::Limit,
+                    format!(
+                        "the files of a program hold at most {MAX_PROGRAM_BYTES} bytes together; `{}` would pass that",
+                        escape_name(path)
+                    ),
+                    at,
+                    "this file",
+                )
+                .with_help("split the project into programs that each import less"),
+            );
+            return;
+        }
+        self.bytes += file.text.len();
+        let base = self.sources.push(path, file, imported_at);
         let index = self.sources.files.len() - 1;
         let parsed = mechnet_syntax::parse_at(&self.sources.files[index].text, base as usize);
+        if let Some(problem) = not_mnet_text(&self.sources.files[index].text, &parsed.diagnostics, base) {
+            // Its text is kept from every report: the position is all that is said.
+            self.sources.files[index] =
+                SourceFile::new(path, Loaded { identity, text: String::new() }, base, imported_at);
+            let span = imported_at.unwrap_or(Span::new(base as usize, base as usize));
+            self.diagnostics.push(problem.diagnostic(path, span));
+            return;
+        }
         self.diagnostics.extend(parsed.diagnostics);
         let mut tree = parsed.tree;
         let folder = folder_of(path);
@@ -137,8 +229,9 @@ impl Program {
                 let resolved = resolve(&folder, table);
                 if !self.tables.contains_key(&resolved) {
                     match read(&resolved) {
-                        Ok(text) => {
-                            self.tables.insert(resolved.clone(), text);
+                        Ok(loaded) => {
+                            self.table_identities.push(loaded.identity);
+                            self.tables.insert(resolved.clone(), loaded.text);
                         }
                         Err(why) => self.diagnostics.push(unreadable(table, &resolved, *span, &why)),
                     }
@@ -146,25 +239,9 @@ impl Program {
                 *table = resolved;
             }
         }
-        stack.push(path.to_owned());
+        stack.push(identity);
         for import in &tree.imports {
             let resolved = resolve(&folder, &import.path);
-            if let Some(at) = stack.iter().position(|p| *p == resolved) {
-                let cycle: Vec<&str> = stack[at..].iter().map(String::as_str).chain([resolved.as_str()]).collect();
-                self.diagnostics.push(
-                    Diagnostic::new(
-                        Code::ReferenceCycle,
-                        format!("a cycle of imports: {}", cycle.join(" → ")),
-                        import.path_span,
-                        "imports a file that imports this one",
-                    )
-                    .with_help("move what both files need into a third file that both import"),
-                );
-                continue;
-            }
-            if self.sources.files.iter().any(|f| f.path == resolved) {
-                continue; // imported along another path: one file
-            }
             if self.sources.files.len() >= MAX_FILES {
                 self.diagnostics.push(
                     Diagnostic::new(
@@ -177,10 +254,31 @@ impl Program {
                 );
                 break;
             }
-            match read(&resolved) {
-                Ok(text) => self.add(&resolved, text, Some(import.span), read, stack),
-                Err(why) => self.diagnostics.push(unreadable(&import.path, &resolved, import.path_span, &why)),
+            let loaded = match read(&resolved) {
+                Ok(loaded) => loaded,
+                Err(why) => {
+                    self.diagnostics.push(unreadable(&import.path, &resolved, import.path_span, &why));
+                    continue;
+                }
+            };
+            if let Some(at) = stack.iter().position(|p| *p == loaded.identity) {
+                let shown: Vec<String> =
+                    stack[at..].iter().map(|id| self.shown_path(id)).chain([escape_name(&resolved)]).collect();
+                self.diagnostics.push(
+                    Diagnostic::new(
+                        Code::ReferenceCycle,
+                        format!("a cycle of imports: {}", shown.join(" → ")),
+                        import.path_span,
+                        "imports a file that imports this one",
+                    )
+                    .with_help("move what both files need into a third file that both import"),
+                );
+                continue;
             }
+            if self.sources.files.iter().any(|f| f.identity == loaded.identity) {
+                continue; // imported along another path, or spelt another way: one file
+            }
+            self.add(&resolved, loaded, Some(import.span), read, stack);
         }
         stack.pop();
         // An imported file's declarations come before its importer's, as if written there.
@@ -188,9 +286,81 @@ impl Program {
         self.tree.broken.extend(tree.broken);
         self.tree.imports.extend(tree.imports);
     }
+
+    /// The path a file of this program was read by, shown.
+    fn shown_path(&self, identity: &str) -> String {
+        let path = self.sources.files.iter().find(|f| f.identity == identity).map_or(identity, |f| f.path.as_str());
+        escape_name(path)
+    }
+}
+
+/// Why a file is not `.mnet` text, where.
+struct NotMnetText {
+    what: &'static str,
+    line: usize,
+    column: usize,
+}
+
+impl NotMnetText {
+    fn diagnostic(&self, path: &str, span: Span) -> Diagnostic {
+        let NotMnetText { what, line, column } = self;
+        Diagnostic::new(
+            Code::Io,
+            format!("`{}` is not .mnet text: {what} at line {line}, column {column}", escape_name(path)),
+            span,
+            "this file",
+        )
+        .with_help(
+            "name a .mnet file here; a file that is not .mnet text is reported by position only, and its text is never shown",
+        )
+    }
+}
+
+/// A NUL byte anywhere, or a first line (of more than blanks and a comment) that does not
+/// begin a declaration, says the text is not a `.mnet` file: a binary, `/proc` data, a secret
+/// someone points an `import` at. A typo later in that line is an ordinary error, shown.
+/// `diagnostics` are the parser's, at offsets from `base`.
+fn not_mnet_text(text: &str, diagnostics: &[Diagnostic], base: u32) -> Option<NotMnetText> {
+    if let Some(at) = text.find('\0') {
+        let (line, column) = crate::line_and_column(text, at);
+        return Some(NotMnetText { what: "a NUL byte", line, column });
+    }
+    // Where the first line that holds more than blanks and a comment begins.
+    let mut offset = 0;
+    let first = text.split_inclusive('\n').find_map(|l| {
+        let start = offset;
+        offset += l.len();
+        let content = l.split('#').next().unwrap_or("");
+        let blank = content.len() - content.trim_start().len();
+        (!content.trim().is_empty()).then_some(start + blank)
+    })?;
+    let refused = diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .filter_map(Diagnostic::span)
+        .any(|s| s.start.checked_sub(base) == Some(first as u32));
+    refused.then(|| {
+        let (line, column) = crate::line_and_column(text, first);
+        NotMnetText { what: "no declaration begins", line, column }
+    })
+}
+
+/// A file name as it may be shown in a terminal or a log: every control character (a line
+/// break or an ESC among them) written as an escape, so a name cannot start a line of its own.
+pub fn escape_name(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}') {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 fn unreadable(written: &str, resolved: &str, span: Span, why: &str) -> Diagnostic {
+    let (written, resolved) = (escape_name(written), escape_name(resolved));
     Diagnostic::new(Code::Io, format!("cannot read `{written}` ({resolved}): {why}"), span, "this file").with_help(
         format!(
             "a relative path is relative to the folder of the file that names it; mechnet reads UTF-8 files of at most {} bytes",
