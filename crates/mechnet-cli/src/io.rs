@@ -219,3 +219,24 @@ pub fn read_stdin_capped(limit: usize) -> Result<Vec<u8>, String> {
     }
     Ok(bytes)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_planted_link_at_a_guessable_temporary_name_is_never_followed() {
+        let dir = std::env::temp_dir().join(format!("mechnet-io-planted-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let victim = dir.join("victim.txt");
+        std::fs::write(&victim, "precious").unwrap();
+        // The name the temporary file once had: `.NAME.PID.tmp`.
+        let guess = dir.join(format!(".out.xml.{}.tmp", std::process::id()));
+        std::os::unix::fs::symlink(&victim, &guess).unwrap();
+        write_output(&dir.join("out.xml"), b"report", &[]).unwrap();
+        assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+        assert_eq!(std::fs::read_to_string(dir.join("out.xml")).unwrap(), "report");
+        assert!(std::fs::symlink_metadata(&guess).unwrap().file_type().is_symlink());
+    }
+}
