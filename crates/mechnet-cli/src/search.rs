@@ -17,7 +17,7 @@ pub(crate) struct SearchArgs {
     /// A search to run (repeatable; default: all of them).
     #[arg(long = "study", value_name = "NAME")]
     searches: Vec<String>,
-    /// Worker threads (default: one per core); the results do not depend on it.
+    /// Worker threads (default: one per core; at most 256); the results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
     /// Evaluate one deterministic share of the candidates, `I/N` (1-based); `mechnet merge`

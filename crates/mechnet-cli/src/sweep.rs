@@ -16,7 +16,7 @@ pub(crate) struct SweepArgs {
     /// A sweep to run (repeatable; default: all of them).
     #[arg(long = "study", value_name = "NAME")]
     sweeps: Vec<String>,
-    /// Worker threads (default: one per core); the rows do not depend on it.
+    /// Worker threads (default: one per core; at most 256); the rows do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
     /// Write the rows as CSV to this file (one file: the first sweep's, or the one asked for).

@@ -53,6 +53,18 @@ fn the_bundled_search_ranks_and_its_shards_merge_into_the_same_result() {
     assert!(err.contains("merge needs each of 1/N"), "{err}");
     let (code, _, err) = run(&["search", "networks/search.mnet", "--shard", "4/3"]);
     assert_eq!(code, Some(2), "{err}");
+
+    // The last shard of a search with a changed constraint is another search's: refused.
+    let text = std::fs::read_to_string(root().join("networks/search.mnet")).unwrap();
+    let changed = dir.join("changed.mnet");
+    std::fs::write(&changed, text.replace("J3 <= 1.0 * J3(car)", "J3 <= 0.99 * J3(car)")).unwrap();
+    let (code, other, err) = run(&["search", changed.to_str().unwrap(), "--json", "--shard", "3/3"]);
+    assert_eq!(code, Some(0), "{err}");
+    let other_path = dir.join("other.json");
+    std::fs::write(&other_path, other).unwrap();
+    let (code, _, err) = run(&["merge", &files[0], &files[1], other_path.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("search `best_strut` differs between the results"), "{err}");
 }
 
 #[test]

@@ -299,3 +299,63 @@ fn imports_of_fifos_are_refused_at_once() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert_eq!(err.matches("not a regular file").count(), 6, "{err}");
 }
+
+/// `mechnet ARGS` in `dir`, ended (and failed) if it runs past a minute: these inputs once took
+/// minutes, and now take well under a second.
+fn run_bounded(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = mechnet().current_dir(dir).args(args).timeout(std::time::Duration::from_secs(60)).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn cost_grows_with_the_input_not_faster() {
+    let car = std::fs::read_to_string(root().join("networks/car.mnet")).unwrap();
+    let mut chain = format!("{car}vehicle v0 = fsae_quarter {{ }}\n");
+    chain.extend((1..20_000).map(|i| format!("vehicle v{i} = v{} {{ }}\n", i - 1)));
+    let mut cycle = car.clone();
+    cycle.extend((0..4000).map(|i| format!("vehicle w{i} = w{} {{ }}\n", (i + 1) % 4000)));
+    let assertions: String = (0..50_000).map(|_| "  static_stiffness(base) == 24 kN/m ± 1 %\n").collect();
+    let dir = workspace(
+        "cost",
+        &[
+            ("chain.mnet", &chain),
+            ("cycle.mnet", &cycle),
+            ("many.mnet", &format!("{car}check many {{\n{assertions}}}\n")),
+        ],
+    );
+    let project = dir.join("project");
+    // A chain of 20 000 derived vehicles (a 1 MB file) once took over a minute.
+    let (code, out, err) = run_bounded(&project, &["list", "chain.mnet"]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(out.contains("v19999"), "{out}");
+    // A cycle of 4 000 is one diagnostic, naming the cycle by its ends.
+    let (code, _, err) = run_bounded(&project, &["list", "cycle.mnet"]);
+    assert_eq!(code, Some(2));
+    assert_eq!(err.matches("error[reference-cycle]").count(), 1, "{err}");
+    assert!(err.contains("w0 → w1 → w2 → w3 → w4 → … 3991 more … → w3996"), "{err}");
+    // 50 000 assertions in one check once took 22 s.
+    let (code, out, err) = run_bounded(&project, &["check", "many.mnet"]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    // A thread count nobody can start is clamped.
+    let (code, _, err) = run_bounded(&root(), &["sweep", "networks/sweep.mnet", "--threads", "99999999999"]);
+    assert_eq!(code, Some(0), "{err}");
+}
+
+#[test]
+fn the_files_of_a_program_share_one_size_budget() {
+    // Two files of 9 MiB (comments, cheap to parse): together past the 16 MiB a program reads.
+    let line = format!("#{}\n", "x".repeat(1000));
+    let big: String = line.repeat(9 * 1024 * 1024 / line.len());
+    let dir = workspace(
+        "budget",
+        &[("a.mnet", "import \"one.mnet\"\nimport \"two.mnet\"\n"), ("one.mnet", &big), ("two.mnet", &big)],
+    );
+    let (code, _, err) = run_bounded(&dir.join("project"), &["compile", "a.mnet"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("error[limit]") && err.contains("at most 16777216 bytes together"), "{err}");
+    assert!(err.contains("a.mnet:2:1"), "located at the import that passes it: {err}");
+}

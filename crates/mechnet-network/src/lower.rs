@@ -8,7 +8,7 @@ mod sweep;
 
 pub use study::MAX_RSM_VARIABLES;
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use mechnet_algebra::BigRational;
 use mechnet_syntax::ast::{self, ElementKind as AstKind, Expr, ExprKind, Item, NetworkBody, Value};
@@ -118,6 +118,23 @@ impl Kind {
     }
 }
 
+/// A derived vehicle's fields: its base's, each replaced by a field of its own with the same
+/// key, then its own others in order (its own repeats are kept, to be reported).
+fn over(mut fields: Vec<ast::Field>, own: &[ast::Field]) -> Vec<ast::Field> {
+    let mut replaced = vec![false; fields.len()];
+    for f in own {
+        let slot = (0..replaced.len()).find(|&i| !replaced[i] && fields[i].key.name == f.key.name);
+        match slot {
+            Some(i) => {
+                fields[i] = f.clone();
+                replaced[i] = true;
+            }
+            None => fields.push(f.clone()),
+        }
+    }
+    fields
+}
+
 fn quantity_name(kind: AstKind) -> &'static str {
     match kind {
         AstKind::Spring => "stiffness",
@@ -141,6 +158,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         unit_overrides: Vec::new(),
         warned: std::collections::HashSet::new(),
         negative: std::collections::HashSet::new(),
+        derived: HashMap::new(),
     };
     l.declare();
     l.apply_overrides(overrides);
@@ -263,6 +281,8 @@ struct Lowerer<'a> {
     warned: std::collections::HashSet<Span>,
     /// Parameters (by declaration) already reported as negative element values.
     negative: std::collections::HashSet<Span>,
+    /// Each derived vehicle's model and fields, by the span of its name ([`Lowerer::derivation`]).
+    derived: HashMap<Span, Option<(ast::Ident, Vec<ast::Field>)>>,
 }
 
 impl<'a> Lowerer<'a> {
@@ -1337,44 +1357,73 @@ impl Lowerer<'_> {
 
     /// A vehicle declared from another (`vehicle b = a { strut = s }`), as the model keyword
     /// and the fields of the chain it derives from, each field it gives replacing its base's;
-    /// `None` after reporting a cycle, or when a base failed (reported at the base).
+    /// `None` after reporting a cycle, or when a base failed (reported at the base). Each
+    /// vehicle's derivation is found once and kept, so a chain of n costs n, not n².
     fn derivation(&mut self, v: &ast::Vehicle) -> Option<(ast::Ident, Vec<ast::Field>)> {
         let file = self.file;
+        // The chain from `v` down to a model, a vehicle derived before, or a cycle; `base` is
+        // the derivation of what the chain's last vehicle derives from.
         let mut chain: Vec<&ast::Vehicle> = vec![v];
-        let mut current = v;
-        while VehicleModel::from_keyword(&current.model.name).is_none() {
+        let mut on_chain: HashSet<Span> = HashSet::from([v.name.span]);
+        let mut base = loop {
+            let current = *chain.last().expect("never empty");
+            if let Some(done) = self.derived.get(&current.name.span) {
+                chain.pop();
+                break done.clone();
+            }
+            if VehicleModel::from_keyword(&current.model.name).is_some() {
+                break Some((current.model.clone(), Vec::new()));
+            }
             let Some((Entry::Vehicle(j), _)) = self.names.get(current.model.name.as_str()).copied() else {
                 // Not a vehicle: the unknown model is reported at the declaration that names it.
-                return (chain.len() == 1).then(|| (v.model.clone(), v.fields.clone()));
-            };
-            let Item::Vehicle(base) = &file.items[j] else { unreachable!("a vehicle entry is a vehicle item") };
-            if chain.iter().any(|c| std::ptr::eq(*c, base)) {
-                let names: Vec<&str> =
-                    chain.iter().map(|c| c.name.name.as_str()).chain([base.name.name.as_str()]).collect();
-                self.diags.push(
-                    Diagnostic::new(
-                        Code::ReferenceCycle,
-                        format!("vehicle `{}` derives from itself: {}", v.name.name, names.join(" → ")),
-                        v.model.span,
-                        "derived from here",
-                    )
-                    .with_help("derive each vehicle from a model (`quarter_car`, …) or from a vehicle that does not lead back to it"),
-                );
-                return None;
-            }
-            chain.push(base);
-            current = base;
-        }
-        let mut fields: Vec<(usize, ast::Field)> = Vec::new();
-        for (depth, decl) in chain.iter().enumerate().rev() {
-            for f in &decl.fields {
-                match fields.iter_mut().find(|(d, g)| *d != depth && g.key.name == f.key.name) {
-                    Some(slot) => *slot = (depth, f.clone()),
-                    None => fields.push((depth, f.clone())),
+                if chain.len() == 1 {
+                    return Some((v.model.clone(), v.fields.clone()));
                 }
+                break None;
+            };
+            let Item::Vehicle(next) = &file.items[j] else { unreachable!("a vehicle entry is a vehicle item") };
+            if !on_chain.insert(next.name.span) {
+                self.report_derivation_cycle(&chain, next);
+                break None;
             }
+            chain.push(next);
+        };
+        // Each vehicle of the chain over its base, deepest first, each kept.
+        while let Some(decl) = chain.pop() {
+            base = base.map(|(model, fields)| (model, over(fields, &decl.fields)));
+            self.derived.insert(decl.name.span, base.clone());
         }
-        Some((current.model.clone(), fields.into_iter().map(|(_, f)| f).collect()))
+        base
+    }
+
+    /// One diagnostic for a cycle of derived vehicles, at the first of the cycle that `chain`
+    /// (ending at the vehicle that derives from `back`) reaches.
+    fn report_derivation_cycle(&mut self, chain: &[&ast::Vehicle], back: &ast::Vehicle) {
+        let at = chain.iter().position(|c| c.name.span == back.name.span).expect("on the chain");
+        let cycle: Vec<&str> =
+            chain[at..].iter().map(|c| c.name.name.as_str()).chain([back.name.name.as_str()]).collect();
+        // A long cycle is named by its ends.
+        let shown = if cycle.len() > 12 {
+            let hidden = cycle.len() - 10;
+            format!("{} → … {hidden} more … → {}", cycle[..5].join(" → "), cycle[cycle.len() - 5..].join(" → "))
+        } else {
+            cycle.join(" → ")
+        };
+        self.diags.push(
+            Diagnostic::new(
+                Code::ReferenceCycle,
+                format!("vehicle `{}` derives from itself: {shown}", back.name.name),
+                back.model.span,
+                "derived from here",
+            )
+            .with_help(
+                "derive each vehicle from a model (`quarter_car`, …) or from a vehicle that does not lead back to it",
+            ),
+        );
+        // Every vehicle of the cycle has failed, and is not reported again.
+        for c in &chain[at..] {
+            self.derived.insert(c.name.span, None);
+        }
     }
 
     fn vehicle(&mut self, declared: &ast::Vehicle) -> Option<Vehicle> {

@@ -75,6 +75,10 @@ pub struct SearchResult {
     pub seconds: f64,
     /// How many of the best are reported.
     pub keep: usize,
+    /// What identifies the search run: a hash of the lowered search and of every value it
+    /// reads (the vehicle, the limits, the baseline), so shards of different searches never
+    /// merge.
+    pub identity: String,
     /// The shards merged into this result, `[i, n]` each (empty: an unsharded run).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub shards: Vec<[usize; 2]>,
@@ -207,9 +211,15 @@ pub fn search(module: &Module, options: &SearchOptions) -> Result<SearchReport, 
     Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
 }
 
-/// A pool of `threads` workers (`None`: one per core), for searches and sweeps.
+/// Most worker threads a search or a sweep starts, whatever is asked: more than cores gain
+/// nothing, and a huge count would only exhaust the process.
+pub const MAX_THREADS: usize = 256;
+
+/// A pool of `threads` workers (`None`: one per core; at most [`MAX_THREADS`]), for searches
+/// and sweeps.
 pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, Diagnostic> {
-    rayon::ThreadPoolBuilder::new().num_threads(threads.unwrap_or(0)).build().map_err(|e| {
+    let threads = threads.map_or(0, |n| n.min(MAX_THREADS));
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| {
         Diagnostic::unlocated(Code::BadRequest, format!("cannot start the worker threads: {e}"))
             .with_help("ask for fewer with `--threads N`")
     })
@@ -255,7 +265,8 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
     for (name, parts) in by_name {
         let first = parts[0];
         let same = |p: &&SearchResult| {
-            p.vehicle == first.vehicle
+            p.identity == first.identity
+                && p.vehicle == first.vehicle
                 && p.enumerated == first.enumerated
                 && p.candidates == first.candidates
                 && p.keep == first.keep
@@ -279,6 +290,7 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
         let pareto: Vec<ParetoPoint> = parts.iter().flat_map(|p| p.pareto.iter().cloned()).collect();
         searches.push(SearchResult {
             name,
+            identity: first.identity.clone(),
             vehicle: first.vehicle.clone(),
             enumerated: first.enumerated,
             candidates: first.candidates,
@@ -337,6 +349,36 @@ struct Outcome {
     values: Vec<f64>,
     feasible: bool,
     evaluations: usize,
+}
+
+/// [`SearchResult::identity`]: FNV-1a over the search and its vehicle as lowered (without
+/// the spans, which move with edits that change nothing), the limits and the baseline.
+fn identity(
+    search: &Search,
+    base: &crate::CompiledVehicle,
+    limits: &[(Option<f64>, Option<f64>)],
+    baseline: f64,
+) -> String {
+    let text = format!("{search:?}\n{:?}\n{limits:?}\n{:x}", base.vehicle, baseline.to_bits());
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for byte in without_spans(&text).bytes() {
+        hash = (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{hash:016x}")
+}
+
+/// `text` (a `Debug` form) with every `Span { … }` taken out.
+fn without_spans(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(at) = rest.find("Span {") {
+        out.push_str(&rest[..at]);
+        rest = &rest[at..];
+        let end = rest.find('}').map_or(rest.len(), |i| i + 1);
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
 }
 
 fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<SearchResult, Diagnostic> {
@@ -442,6 +484,7 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     };
     Ok(SearchResult {
         name: search.name.clone(),
+        identity: identity(search, base, &limits, baseline),
         vehicle: search.vehicle.clone(),
         enumerated,
         candidates,
