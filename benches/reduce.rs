@@ -362,3 +362,25 @@ mod sweep {
         bencher.bench(|| sweep(&m, &SweepOptions::default()).unwrap());
     }
 }
+
+/// `mechnet list` of a chain of N vehicles each derived from the one before: each derivation
+/// is found once, so the cost grows as N.
+#[divan::bench(args = [1000, 4000, 20000], sample_count = 5)]
+fn derived_vehicle_chain(bencher: divan::Bencher, n: usize) {
+    let mut src = String::from(
+        "network base = spring(24 kN/m) | damper(1200 N*s/m)\n\
+         vehicle v0 = quarter_car {\n  sprung_mass = 63 kg\n  unsprung_mass = 12 kg\n  tyre_stiffness = 70 kN/m\n  strut = base\n}\n",
+    );
+    src.extend((1..n).map(|i| format!("vehicle v{i} = v{} {{ }}\n", i - 1)));
+    bencher.bench(|| mechnet::list(divan::black_box(&src), &CompileOptions::default()).unwrap());
+}
+
+/// `mechnet check` of one check of N assertions: positions by a line index, so linear in N.
+#[divan::bench(args = [5000, 50000], sample_count = 5)]
+fn many_assertions(bencher: divan::Bencher, n: usize) {
+    let assertions: String = (0..n).map(|_| "  static_stiffness(base) == 24 kN/m ± 1 %\n").collect();
+    let src = format!("network base = spring(24 kN/m) | damper(1200 N*s/m)\ncheck many {{\n{assertions}}}\n");
+    let program = mechnet::Program::from_text(&src, &mechnet::Files::new());
+    let module = mechnet::compile_program(&program, &CompileOptions::default()).unwrap();
+    bencher.bench(|| mechnet::run_checks(&module, &program.sources));
+}
