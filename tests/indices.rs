@@ -113,7 +113,7 @@ fn unbounded_rms_is_refused_with_the_reason() {
     // The body follows the road's height at rest: its displacement's RMS under white road
     // velocity grows without bound.
     let e = white_road_rms(ss, ss.output("zs").unwrap(), &[vec![Wheel::undelayed(0)]], 5e-7, 25.0).unwrap_err();
-    assert!(e.contains("follows the road's height"), "{e}");
+    assert!(e.to_string().contains("follows the road's height"), "{e}");
 }
 
 /// E[y²]/(2πκV)² for one side of the road feeding `wheels` (input, delay in s) of `ss`, by the
@@ -167,7 +167,7 @@ fn a_rear_wheel_delayed_by_the_wheelbase_equals_the_frequency_domain_integral() 
     // The heave follows the road at rest from both wheels together: unbounded.
     let sides = [vec![Wheel { input: front, delay: 0.0 }, Wheel { input: rear, delay: 0.062 }]];
     let e = white_road_rms(ss, ss.output("z").unwrap(), &sides, kappa, speed).unwrap_err();
-    assert!(e.contains("follows the road's height"), "{e}");
+    assert!(e.to_string().contains("follows the road's height"), "{e}");
 }
 
 #[test]

@@ -19,12 +19,17 @@
 //! = c (P − E P Eᵀ) cᵀ + 2G·c A⁻¹(E − I) β + G² L, with E = e^{AL}.
 //! Every Lyapunov equation is (I ⊗ A + A ⊗ I) vec P = −vec(β βᵀ), one LU factorisation for all.
 //! The only errors are floating-point rounding in the LU solve and in e^{AL} (scaling and
-//! squaring on the balanced matrix, refused past [`crate::MAX_STEP_NORM`]).
+//! squaring on the balanced matrix, refused past [`crate::MAX_STEP_NORM`]). The model is
+//! balanced first; the Kronecker operator's condition number is kept below
+//! [`crate::MAX_LYAPUNOV_CONDITION`] and each variance's cancellation below
+//! [`crate::simulate::MAX_CANCELLATION`], else the RMS is refused as `numeric` (the facade then
+//! solves a model without delays exactly, [`crate::exact_white_road_variances`]).
 
 use mechnet_vehicle::StateSpace;
 use nalgebra::{DMatrix, DVector};
 
-use crate::numeric::exponential;
+use crate::numeric::{MAX_LYAPUNOV_CONDITION, NumericError, balance, exponential};
+use crate::simulate::MAX_CANCELLATION;
 
 /// A wheel on a side of the road: the model input it is, and how long after the side's first
 /// wheel it sees the road, in seconds.
@@ -73,53 +78,105 @@ pub fn follows_road_at_rest(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>]) -> 
     })
 }
 
+/// Why a white-road RMS was not computed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RmsError {
+    /// The RMS is unbounded (the model is not stable, or the output follows the road at
+    /// rest); the message says why.
+    #[error("{0}")]
+    Unbounded(String),
+    /// A wheel's delay is negative or not finite.
+    #[error("a wheel's delay behind the front one is {0} s; it must be finite and ≥ 0")]
+    Delay(f64),
+    /// f64 cannot compute it faithfully.
+    #[error(transparent)]
+    Numeric(#[from] NumericError),
+}
+
 /// RMS of output `y` under a white road velocity of roughness `kappa` (m³/cycle, two-sided) at
 /// `speed` (m/s) on each of `sides`, independent of one another. Fails when the RMS is
-/// unbounded or a delay is negative or not finite.
-pub fn white_road_rms(ss: &StateSpace, y: usize, sides: &[Vec<Wheel>], kappa: f64, speed: f64) -> Result<f64, String> {
+/// unbounded, a delay is negative or not finite, or f64 cannot solve it to seven digits.
+pub fn white_road_rms(
+    ss: &StateSpace,
+    y: usize,
+    sides: &[Vec<Wheel>],
+    kappa: f64,
+    speed: f64,
+) -> Result<f64, RmsError> {
     Ok(white_road_rms_of(ss, &[y], sides, kappa, speed)?[0])
 }
 
+/// The model in balanced coordinates x̃ = D⁻¹x (A ↦ D⁻¹AD, B ↦ D⁻¹B, C ↦ CD), in which the
+/// Lyapunov operator is best conditioned; every quantity of [`white_road_rms_of`] is the same
+/// in either coordinates.
+fn balanced(ss: &StateSpace) -> Result<[DMatrix<f64>; 3], NumericError> {
+    let mut a = ss.a.clone();
+    let d = balance(&mut a)?;
+    let mut b = ss.b.clone();
+    let mut c = ss.c.clone();
+    for (i, di) in d.iter().enumerate() {
+        b.row_mut(i).unscale_mut(*di);
+        c.column_mut(i).scale_mut(*di);
+    }
+    Ok([a, b, c])
+}
+
+/// Refuses a variance lost to cancellation: `terms` bounds the size of what was added up.
+fn check_cancellation(ss: &StateSpace, y: usize, variance: f64, terms: f64) -> Result<(), NumericError> {
+    if terms > MAX_CANCELLATION * variance.max(0.0) || !variance.is_finite() {
+        let ratio = terms / variance.max(f64::MIN_POSITIVE);
+        return Err(NumericError::Cancellation { output: ss.outputs[y].clone(), ratio });
+    }
+    Ok(())
+}
+
 /// [`white_road_rms`] of each output of `ys`, in order, sharing the gramians (they depend on
-/// the road, not on the output).
+/// the road, not on the output). The model is balanced first, and the Lyapunov operator's
+/// condition number and each variance's cancellation are checked against f64's precision.
 pub fn white_road_rms_of(
     ss: &StateSpace,
     ys: &[usize],
     sides: &[Vec<Wheel>],
     kappa: f64,
     speed: f64,
-) -> Result<Vec<f64>, String> {
+) -> Result<Vec<f64>, RmsError> {
     let n = ss.a.nrows();
-    let a_inv = ss.a.clone().try_inverse().ok_or_else(|| {
+    if ss.a.clone().try_inverse().is_none() {
         let name = ys.first().map_or("an output", |&y| ss.outputs[y].as_str());
-        format!("the model has a pole at s = 0, so `{name}` has no stationary RMS under a random road")
-    })?;
+        return Err(RmsError::Unbounded(format!(
+            "the model has a pole at s = 0, so `{name}` has no stationary RMS under a random road"
+        )));
+    }
     for &y in ys {
         let name = &ss.outputs[y];
         if follows_road_at_rest(ss, y, sides) {
-            return Err(format!(
+            return Err(RmsError::Unbounded(format!(
                 "`{name}` follows the road's height at rest: it keeps a value when a side of the road is raised and held, and a white road velocity lets that height wander without bound, so its RMS is unbounded"
-            ));
+            )));
         }
         if sides.iter().flatten().any(|w| ss.d_dot[(y, w.input)] != 0.0) {
-            return Err(format!(
+            return Err(RmsError::Unbounded(format!(
                 "`{name}` responds to the road's rate directly (tyre damping with an inerter), so its RMS under white road velocity is unbounded"
-            ));
+            )));
         }
     }
-    let lyapunov = Lyapunov::new(&ss.a)?;
-    let cs: Vec<DVector<f64>> = ys.iter().map(|&y| ss.c.row(y).transpose()).collect();
+    if let Some(w) = sides.iter().flatten().find(|w| !(w.delay.is_finite() && w.delay >= 0.0)) {
+        return Err(RmsError::Delay(w.delay));
+    }
+    let [a, b, c] = balanced(ss)?;
+    let a_inv = a.clone().try_inverse().ok_or(NumericError::OutOfRange)?;
+    let lyapunov = Lyapunov::new(&a)?;
+    let cs: Vec<DVector<f64>> = ys.iter().map(|&y| c.row(y).transpose()).collect();
+    let abs_cs: Vec<DVector<f64>> = cs.iter().map(|c| c.abs()).collect();
     let mut variance = vec![0.0; ys.len()];
+    let mut terms = vec![0.0; ys.len()];
     for side in sides {
         let mut wheels = side.clone();
-        if let Some(w) = wheels.iter().find(|w| !(w.delay.is_finite() && w.delay >= 0.0)) {
-            return Err(format!("a wheel's delay behind the front one is {} s; it must be finite and ≥ 0", w.delay));
-        }
         wheels.sort_by(|p, q| p.delay.total_cmp(&q.delay));
         let mut beta = DVector::<f64>::zeros(n);
         let mut gain = vec![0.0; ys.len()];
         for (j, w) in wheels.iter().enumerate() {
-            beta += &a_inv * ss.b.column(w.input);
+            beta += &a_inv * b.column(w.input);
             for (g, &y) in gain.iter_mut().zip(ys) {
                 *g += raw_static_gain(ss, w.input, y).map_or(0.0, |(g, _)| g);
             }
@@ -127,22 +184,29 @@ pub fn white_road_rms_of(
             match wheels.get(j + 1).map(|next| next.delay - w.delay) {
                 // The tail, after the last wheel: its constant is 0 (checked above).
                 None => {
-                    for (v, c) in variance.iter_mut().zip(&cs) {
+                    for ((v, t), (c, ac)) in variance.iter_mut().zip(&mut terms).zip(cs.iter().zip(&abs_cs)) {
                         *v += c.dot(&(&p * c));
+                        *t += ac.dot(&(p.abs() * ac));
                     }
                 }
                 Some(length) if length > 0.0 => {
-                    let e = exponential(&(&ss.a * length)).map_err(|e| e.to_string())?;
+                    let e = exponential(&(&a * length))?;
                     let decayed = &p - &e * &p * e.transpose();
                     let drift = &a_inv * ((&e * &beta) - &beta);
-                    for ((v, c), g) in variance.iter_mut().zip(&cs).zip(&gain) {
+                    let parts = variance.iter_mut().zip(&mut terms).zip(cs.iter().zip(&abs_cs)).zip(&gain);
+                    for (((v, t), (c, ac)), g) in parts {
                         *v += c.dot(&(&decayed * c)) + 2.0 * g * c.dot(&drift) + g * g * length;
+                        let size = p.abs() + (&e * &p * e.transpose()).abs();
+                        *t += ac.dot(&(size * ac)) + 2.0 * (g * c.dot(&drift)).abs() + g * g * length;
                     }
                     beta = &e * beta;
                 }
                 Some(_) => {} // two wheels at once
             }
         }
+    }
+    for ((&y, &v), &t) in ys.iter().zip(&variance).zip(&terms) {
+        check_cancellation(ss, y, v, t)?;
     }
     let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
     Ok(variance.into_iter().map(|v| scale * v.max(0.0).sqrt()).collect())
@@ -155,7 +219,9 @@ struct Lyapunov {
 }
 
 impl Lyapunov {
-    fn new(a: &DMatrix<f64>) -> Result<Lyapunov, String> {
+    /// The factorisation, refused when the operator is singular or its condition number
+    /// ‖K‖₁‖K⁻¹‖₁ exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot hold seven digits of P).
+    fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
         // Column-major vec: (I ⊗ A) and (A ⊗ I).
         let mut k = DMatrix::<f64>::zeros(n * n, n * n);
@@ -167,18 +233,20 @@ impl Lyapunov {
                 }
             }
         }
-        let lu = k.lu();
-        if !lu.is_invertible() {
-            return Err("the Lyapunov equation is singular: the model is not stable".into());
+        let norm = |m: &DMatrix<f64>| m.column_iter().map(|c| c.lp_norm(1)).fold(0.0, f64::max);
+        let lu = k.clone().lu();
+        let condition = lu.try_inverse().map_or(f64::INFINITY, |inv| norm(&k) * norm(&inv));
+        if condition.is_nan() || condition > MAX_LYAPUNOV_CONDITION {
+            return Err(NumericError::IllConditionedLyapunov { condition });
         }
         Ok(Lyapunov { n, lu })
     }
 
     /// P with A P + P Aᵀ + β βᵀ = 0.
-    fn gramian(&self, beta: &DVector<f64>) -> Result<DMatrix<f64>, String> {
+    fn gramian(&self, beta: &DVector<f64>) -> Result<DMatrix<f64>, NumericError> {
         let n = self.n;
         let rhs = DVector::from_iterator(n * n, (0..n * n).map(|k| -beta[k % n] * beta[k / n]));
-        let p = self.lu.solve(&rhs).ok_or("the Lyapunov equation is singular: the model is not stable")?;
+        let p = self.lu.solve(&rhs).ok_or(NumericError::OutOfRange)?;
         Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
     }
 }

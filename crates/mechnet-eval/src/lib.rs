@@ -7,6 +7,7 @@
 
 mod certify;
 mod indices;
+mod lyapunov;
 mod numeric;
 mod positive_real;
 mod response;
@@ -14,8 +15,9 @@ mod simulate;
 mod stability;
 
 pub use certify::{POLE_TOLERANCE, inclusion_radii};
-pub use indices::{Wheel, follows_road_at_rest, static_gain, white_road_rms, white_road_rms_of};
-pub use numeric::{MAX_STEP_NORM, NumericError};
+pub use indices::{RmsError, Wheel, follows_road_at_rest, static_gain, white_road_rms, white_road_rms_of};
+pub use lyapunov::{MAX_EXACT_STATES, exact_white_road_variances};
+pub use numeric::{MAX_LYAPUNOV_CONDITION, MAX_STEP_NORM, MIN_RESOLVED_DAMPING, NumericError};
 pub use positive_real::{PositiveReal, Witness, positive_real};
 pub use response::{Peak, Response, frequency_response, peak_gain};
 pub use simulate::{InputFn, OutputHistory, Simulation, Summary, simulate};

@@ -50,6 +50,24 @@ pub enum NumericError {
         /// max Σ|terms| / max |value| over the run.
         ratio: f64,
     },
+    /// A white-road Lyapunov equation whose operator f64 cannot invert to seven digits.
+    #[error(
+        "f64 cannot solve the white-road Lyapunov equation: its condition number is {condition:.1e} after balancing, above the {MAX_LYAPUNOV_CONDITION:e} at which f64 keeps seven digits (a nearly undamped mode, or a strut far stiffer than the tyre)"
+    )]
+    IllConditionedLyapunov {
+        /// ‖K‖₁‖K⁻¹‖₁ of the balanced Kronecker operator K = I ⊗ A + A ⊗ I.
+        condition: f64,
+    },
+    /// A resonance too narrow for f64 and the peak finder to locate.
+    #[error(
+        "the resonance at {hz:.4} Hz has a damping ratio of {damping:.1e}, below the {MIN_RESOLVED_DAMPING:e} that the peak finder resolves in f64, so its peak gain cannot be computed"
+    )]
+    UnresolvedResonance {
+        /// Its frequency |p|/2π.
+        hz: f64,
+        /// Its damping ratio −Re p/|p|.
+        damping: f64,
+    },
     /// A frequency response could not be evaluated at a frequency.
     #[error("the response {input}:{output} cannot be evaluated in f64 at {hz} Hz")]
     Response {
@@ -65,6 +83,16 @@ pub enum NumericError {
 /// ‖A·h‖₁ of the balanced step matrix above which the matrix exponential is refused: its
 /// rounding error grows like ε·‖A·h‖, so this keeps about seven digits.
 pub const MAX_STEP_NORM: f64 = 1e9;
+
+/// Largest condition number ‖K‖₁‖K⁻¹‖₁ of a Lyapunov operator K accepted in f64: the
+/// solution's relative error is bounded by about ε times it, so this keeps seven digits, as
+/// [`MAX_STEP_NORM`] does for the exponential.
+pub const MAX_LYAPUNOV_CONDITION: f64 = 1e9;
+
+/// Smallest damping ratio of a resonance whose peak gain is computed: the golden-section search
+/// ends within about 10⁻¹⁰ of the peak's frequency and the response's solve loses ε/ζ, so a
+/// resonance this wide keeps five digits of its peak.
+pub const MIN_RESOLVED_DAMPING: f64 = 1e-8;
 
 /// The power of two nearest below the largest |entry|, so that dividing by it brings every
 /// entry to at most 2 in magnitude; `None` for a non-finite entry, `Some(1)` for a zero matrix.

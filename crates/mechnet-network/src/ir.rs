@@ -1083,8 +1083,8 @@ impl NetworkProperty {
 pub enum ModalProperty {
     /// `least_damping(V)`: the smallest damping ratio −Re p/|p| of its poles.
     LeastDamping,
-    /// `natural_frequency(V)`: the lowest undamped frequency |p|/2π of its oscillatory poles
-    /// (of every nonzero pole when none oscillates), Hz.
+    /// `natural_frequency(V)`: the lowest undamped frequency |p|/2π of its oscillatory poles,
+    /// Hz; refused when every pole is real (an overdamped car has no natural frequency).
     NaturalFrequency,
     /// `stability_margin(V)`: −max Re p, 1/s (negative when unstable).
     StabilityMargin,

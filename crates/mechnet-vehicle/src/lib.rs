@@ -975,6 +975,29 @@ pub fn exact_state_matrix(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn
     Ok(assemble(&mech, &outputs)?.a)
 }
 
+/// The same model's A, B, C and D in exact rationals, for measures that f64 cannot resolve.
+#[derive(Clone, Debug)]
+pub struct ExactStateSpace {
+    /// State matrix, n × n.
+    pub a: QMat,
+    /// Input matrix, n × m.
+    pub b: QMat,
+    /// Output matrix, p × n.
+    pub c: QMat,
+    /// Feedthrough, p × m.
+    pub d: QMat,
+}
+
+/// The same model as [`build`]'s, in exact rationals.
+pub fn exact_state_space(
+    vehicle: &Vehicle,
+    strut: &impl Fn(&str) -> RationalFn,
+) -> Result<ExactStateSpace, CodegenError> {
+    let (mech, outputs) = mechanics::<BigRational>(vehicle, strut)?;
+    let m = assemble(&mech, &outputs)?;
+    Ok(ExactStateSpace { a: m.a, b: m.b, c: m.c, d: m.d })
+}
+
 /// The SI unit of a model output, by name, for table and CSV headers and plot axes:
 /// `m`, `m/s^2`, `rad`, `rad/s^2`, `N` (`None` for a name no model has).
 pub fn output_unit(name: &str) -> Option<&'static str> {

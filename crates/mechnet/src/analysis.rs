@@ -219,16 +219,43 @@ pub(crate) fn white_rms_of(
 ) -> Result<Vec<f64>, Diagnostic> {
     let names: Vec<String> = outputs.iter().map(|&y| format!("`{}`", v.model.outputs[y])).collect();
     require_asymptotically_stable(v, &format!("the white-road RMS of {} is", names.join(", ")))?;
-    mechnet_eval::white_road_rms_of(&v.model, outputs, &road_sides(v, speed), kappa, speed).map_err(|e| {
-        at_vehicle(
+    let sides = road_sides(v, speed);
+    match mechnet_eval::white_road_rms_of(&v.model, outputs, &sides, kappa, speed) {
+        Ok(rms) => Ok(rms),
+        Err(mechnet_eval::RmsError::Numeric(e)) => {
+            exact_white_rms(v, outputs, &sides, kappa, speed).ok_or_else(|| numeric_error(v, &e))
+        }
+        Err(e) => Err(at_vehicle(
             v,
             Code::NotStable,
-            e,
+            e.to_string(),
             "ask for an output that returns to zero when a side of the road is raised and held: an acceleration, \
              or a travel or tyre load of a car that a raised side lifts without loading (a full car whose front and \
              rear tracks differ takes a warp load from a raised side, so its tyre loads have no white-road RMS)",
-        )
-    })
+        )),
+    }
+}
+
+/// The white-road RMS of each of `outputs` from the exact state space, for a model f64 cannot
+/// solve: `None` when a wheel is delayed behind another (the exact route has no exponential)
+/// or the model is too large for it ([`mechnet_eval::MAX_EXACT_STATES`]).
+fn exact_white_rms(
+    v: &CompiledVehicle,
+    outputs: &[usize],
+    sides: &[Vec<mechnet_eval::Wheel>],
+    kappa: f64,
+    speed: f64,
+) -> Option<Vec<f64>> {
+    if sides.iter().flatten().any(|w| w.delay != 0.0) || v.model.a.nrows() > mechnet_eval::MAX_EXACT_STATES {
+        return None;
+    }
+    let exact = v.exact_state_space();
+    let inputs: Vec<Vec<usize>> = sides.iter().map(|side| side.iter().map(|w| w.input).collect()).collect();
+    let variances = mechnet_eval::exact_white_road_variances(&exact.a, &exact.b, &exact.c, outputs, &inputs)?;
+    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    let rms: Vec<f64> =
+        variances.iter().map(|p| scale * mechnet_algebra::display::f64_from_rational(p).max(0.0).sqrt()).collect();
+    rms.iter().all(|r| r.is_finite()).then_some(rms)
 }
 
 /// J1 (RMS body acceleration) and J3 (RMS dynamic tyre load of the left, or only, wheel).
@@ -308,6 +335,51 @@ pub fn default_responses(v: &CompiledVehicle) -> Vec<(String, String)> {
     v.vehicle.model.description().responses.iter().map(|(a, b)| ((*a).to_owned(), (*b).to_owned())).collect()
 }
 
+/// Refuses a response f64 got wrong: NaN at a frequency, or an unbounded gain or NaN peak of a
+/// stable model (which has no pole on the axis).
+fn check_response(v: &CompiledVehicle, exact: &StabilityReport, response: &Response) -> Result<(), Diagnostic> {
+    let stable = exact.stability == Stability::Stable;
+    let wrong = |m: f64| m.is_nan() || (stable && m.is_infinite());
+    let at = response.magnitude.iter().position(|&m| wrong(m)).map(|i| response.hz[i]);
+    let at = at.or_else(|| response.peak.filter(|p| wrong(p.magnitude) || p.db.is_nan()).map(|p| p.hz));
+    match at {
+        Some(hz) => {
+            let (input, output) = (response.input.clone(), response.output.clone());
+            Err(numeric_error(v, &mechnet_eval::NumericError::Response { input, output, hz }))
+        }
+        None => Ok(()),
+    }
+}
+
+/// Drops the peak of a stable model's response over a resonance too narrow to locate
+/// ([`require_resolved_peak`]), saying why in its notes: the gains on the grid still hold.
+fn omit_unresolved_peak(v: &CompiledVehicle, exact: &StabilityReport, poles: &[Pole], response: &mut Response) {
+    let positive = response.hz.iter().copied().filter(|f| *f > 0.0 && f.is_finite());
+    let (from, to) = positive.fold((f64::INFINITY, 0.0f64), |(lo, hi), f| (lo.min(f), hi.max(f)));
+    if exact.stability == Stability::Stable
+        && response.peak.is_some()
+        && let Err(d) = require_resolved_peak(v, poles, from, to)
+    {
+        response.peak = None;
+        response.notes.push(format!("no peak: {}", d.message));
+    }
+}
+
+/// Refuses a peak gain over [`from`, `to`] Hz when a resonance there (or within a grid step of
+/// it) has a damping ratio below [`mechnet_eval::MIN_RESOLVED_DAMPING`]: its peak is narrower
+/// than the peak finder and f64 resolve.
+pub(crate) fn require_resolved_peak(v: &CompiledVehicle, poles: &[Pole], from: f64, to: f64) -> Result<(), Diagnostic> {
+    let near = |hz: f64| hz >= from * 0.98 && hz <= to * 1.02;
+    for p in poles.iter().filter(|p| p.im > 0.0) {
+        let modulus = p.re.hypot(p.im);
+        let (hz, damping) = (modulus / (2.0 * std::f64::consts::PI), -p.re / modulus);
+        if near(hz) && damping < mechnet_eval::MIN_RESOLVED_DAMPING {
+            return Err(numeric_error(v, &mechnet_eval::NumericError::UnresolvedResonance { hz, damping }));
+        }
+    }
+    Ok(())
+}
+
 /// Analyses a module. Fails when a vehicle or a response does not exist (`bad-request`), or
 /// when f64 cannot evaluate a vehicle faithfully (`numeric`, located at the vehicle).
 pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, Diagnostic> {
@@ -359,15 +431,9 @@ pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeRepor
                     )
                 }));
             };
-            let response = frequency_response(ss, u, y, &options.grid.0).with_peak(ss, u, y);
-            if let Some(i) = response.magnitude.iter().position(|m| m.is_nan()) {
-                let e = mechnet_eval::NumericError::Response {
-                    input: input.clone(),
-                    output: output.clone(),
-                    hz: options.grid.0[i],
-                };
-                return Err(numeric_error(v, &e));
-            }
+            let mut response = frequency_response(ss, u, y, &options.grid.0).with_peak(ss, u, y);
+            omit_unresolved_peak(v, &detail, &poles, &mut response);
+            check_response(v, &detail, &response)?;
             responses.push(response);
         }
         let struts = v

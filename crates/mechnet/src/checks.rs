@@ -364,13 +364,14 @@ fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, S
             nonzero.iter().map(|p| -p.re / modulus(p)).min_by(f64::total_cmp).ok_or_else(none)
         }
         ModalProperty::NaturalFrequency => {
-            let oscillating: Vec<&&mechnet_eval::Pole> = nonzero.iter().filter(|p| p.im != 0.0).collect();
-            let pool: Vec<f64> = if oscillating.is_empty() {
-                nonzero.iter().map(|p| modulus(p)).collect()
-            } else {
-                oscillating.iter().map(|p| modulus(p)).collect()
-            };
-            pool.into_iter().min_by(f64::total_cmp).map(|w| w / (2.0 * std::f64::consts::PI)).ok_or_else(none)
+            // A real pole is a decay, not a frequency: with no oscillating pole there is none.
+            let oscillating = nonzero.iter().filter(|p| p.im != 0.0).map(|p| modulus(p));
+            oscillating.min_by(f64::total_cmp).map(|w| w / (2.0 * std::f64::consts::PI)).ok_or_else(|| {
+                format!(
+                    "vehicle `{}` has no oscillating pole (every pole is real: the car is overdamped), so it has no natural frequency",
+                    v.vehicle.name
+                )
+            })
         }
         ModalProperty::StabilityMargin => {
             poles.iter().map(|p| -p.re).min_by(f64::total_cmp).ok_or_else(|| "the model has no states".to_owned())

@@ -143,6 +143,12 @@ impl CompiledVehicle {
             .expect("the f64 model of the same vehicle was built")
     }
 
+    /// The model's A, B, C and D in exact rationals (built on demand).
+    pub fn exact_state_space(&self) -> mechnet_vehicle::ExactStateSpace {
+        mechnet_vehicle::exact_state_space(&self.vehicle, &|name: &str| self.strut(name).clone())
+            .expect("the f64 model of the same vehicle was built")
+    }
+
     /// The exact admittance of its strut network `name`.
     ///
     /// # Panics

@@ -292,6 +292,9 @@ pub(crate) fn measure_values(
             roads.push(road);
         }
     }
+    if !roads.is_empty() && (settings.dt.is_nan() || settings.dt > settings.until) {
+        return Err(format!("the step {} s is longer than the horizon {} s", settings.dt, settings.until));
+    }
     for name in roads {
         let road = module.road(name).ok_or_else(|| format!("no road named `{name}`"))?;
         let wanted: Vec<(usize, Statistic, usize)> = measures
@@ -347,7 +350,7 @@ pub(crate) fn measure_values(
     for (k, m) in measures.iter().enumerate() {
         if let MeasureKind::BandPeak { input, output, from_hz, to_hz } = &m.kind {
             let (u, y) = (ss.input(input).expect("checked"), ss.output(output).expect("checked"));
-            values[k] = band_peak(v, u, y, *from_hz, *to_hz);
+            values[k] = band_peak(v, m, u, y, *from_hz, *to_hz)?;
         }
         if !values[k].is_finite() {
             return Err(format!("`{m}` is not finite here"));
@@ -356,9 +359,15 @@ pub(crate) fn measure_values(
     Ok(values)
 }
 
-/// max |T(j2πf)| over f in [from, to]: the one peak finder `analyze` uses too.
-fn band_peak(v: &CompiledVehicle, u: usize, y: usize, from: f64, to: f64) -> f64 {
-    mechnet_eval::peak_gain(&v.model, u, y, from, to).magnitude
+/// max |T(j2πf)| over f in [from, to]: the one peak finder `analyze` uses too. Refused for a
+/// model that is not asymptotically stable (it has no steady-state response: an undamped mode
+/// rings for ever, an unstable one grows) and over a resonance too narrow to locate.
+fn band_peak(v: &CompiledVehicle, m: &Measure, u: usize, y: usize, from: f64, to: f64) -> Result<f64, String> {
+    crate::analysis::require_asymptotically_stable(v, &format!("`{m}` (a steady-state frequency response) is"))
+        .map_err(|d| d.message)?;
+    let (_, poles) = crate::analysis::certify(v).map_err(|d| d.message)?;
+    crate::analysis::require_resolved_peak(v, &poles, from, to).map_err(|d| d.message)?;
+    Ok(mechnet_eval::peak_gain(&v.model, u, y, from, to).magnitude)
 }
 
 /// The study's measures at parameter values: the module re-evaluated there for the study's

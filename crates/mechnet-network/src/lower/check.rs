@@ -289,6 +289,18 @@ impl Lowerer<'_> {
                 }
                 *settings.slot(&key.name).expect("a listed setting") = v;
             }
+            if settings.dt > settings.until {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        format!("the step {} s is longer than the horizon {} s", settings.dt, settings.until),
+                        m.span,
+                        "here",
+                    )
+                    .with_help("choose a step shorter than the horizon, e.g. `dt = 1 ms`"),
+                );
+                return None;
+            }
             if settings.until / settings.dt > 1e7 {
                 self.diags.push(
                     Diagnostic::new(Code::BadValue, "more than 10 000 000 steps", m.span, "here")

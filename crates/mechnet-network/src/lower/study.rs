@@ -140,6 +140,9 @@ impl Lowerer<'_> {
         if !(until > 0.0 && dt > 0.0 && until / dt <= 1e7) {
             bad(self, span_of("dt"), "the horizon and step must be positive, with at most 10 000 000 steps");
         }
+        if dt > until {
+            bad(self, span_of("dt"), &format!("the step {dt} s is longer than the horizon {until} s"));
+        }
         if !(roughness > 0.0 && speed > 0.0) {
             bad(self, span_of("roughness"), "roughness and speed must be positive");
         }
