@@ -1,7 +1,7 @@
 //! `mechnet check`: every file given compiled and its checks run, reported as test runners
 //! report (text), as JSON, as JUnit XML and as GitHub workflow commands.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program, escape_name};
@@ -53,10 +53,13 @@ pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
 
 fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) -> Result<(), String> {
     if depth > MAX_DEPTH {
-        return Err(format!("{} is nested more than {MAX_DEPTH} folders deep", dir.display()));
+        return Err(format!(
+            "{} is nested more than {MAX_DEPTH} folders deep",
+            escape_name(&dir.display().to_string())
+        ));
     }
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map_err(|e| format!("cannot read the folder {}: {e}", dir.display()))?
+        .map_err(|e| format!("cannot read the folder {}: {e}", escape_name(&dir.display().to_string())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .collect();
     entries.sort();
@@ -73,80 +76,105 @@ fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) -> Result<(), String> 
 }
 
 /// Compiles each file and runs its checks, files in parallel. A file given twice (or under two
-/// spellings) is checked once; each check is reported once, in the file that declares it: a
-/// check of an imported file that is itself checked belongs to that file's report, and one of
-/// an imported file that is not gets a report of its own, under that file's path.
+/// spellings) is checked once; each check runs once, in the file that declares it: a check of
+/// an imported file that is itself checked belongs to that file's report, and one of an
+/// imported file that is not is run by the first file given that imports it, and reported
+/// under its own path.
 pub fn run(files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
-    let mut outcomes: Vec<FileOutcome> = files.par_iter().map(|f| run_file(f, overrides)).collect();
+    // Read every file first, so that who runs an imported file's checks is known, and fixed
+    // by the order of the files given.
+    let loaded: Vec<(String, Result<Program, Vec<Diagnostic>>)> = files
+        .par_iter()
+        .map(|f| (f.display().to_string(), crate::load(f).map_err(crate::Failure::diagnostics)))
+        .collect();
     let mut checked: HashSet<String> = HashSet::new();
-    outcomes.retain(|o| o.program.as_ref().is_none_or(|p| checked.insert(p.sources.files[0].identity.clone())));
-    // The imported files not checked themselves, each with the outcome that reports it first.
-    let mut imported: Vec<(usize, String, FileOutcome)> = Vec::new();
-    for (index, o) in outcomes.iter_mut().enumerate() {
-        let Some(program) = &o.program else { continue };
-        for c in std::mem::take(&mut o.checks) {
-            let Some(file) = program.sources.file_at(c.span.start) else { continue };
-            if std::ptr::eq(file, &program.sources.files[0]) {
-                o.checks.push(c);
-                continue;
-            }
-            if checked.contains(&file.identity) {
-                continue; // run, and reported, in that file's own report
-            }
-            match imported.iter_mut().find(|(_, identity, _)| *identity == file.identity) {
-                Some((by, _, report)) if *by == index => report.checks.push(c),
-                Some(_) => {} // reported by an earlier importer
-                None => {
-                    imported.push((
-                        index,
-                        file.identity.clone(),
-                        FileOutcome {
-                            path: file.path.clone(),
-                            program: Some(program.clone()),
-                            errors: Vec::new(),
-                            warnings: Vec::new(),
-                            checks: vec![c],
-                        },
-                    ));
-                }
+    let loaded: Vec<_> = loaded
+        .into_iter()
+        .filter(|(_, p)| p.as_ref().map_or(true, |p| checked.insert(p.sources.files[0].identity.clone())))
+        .collect();
+    let mut owner: HashMap<String, usize> = HashMap::new();
+    for (index, (_, program)) in loaded.iter().enumerate() {
+        for f in program.iter().flat_map(|p| &p.sources.files[1..]) {
+            if !checked.contains(&f.identity) {
+                owner.entry(f.identity.clone()).or_insert(index);
             }
         }
     }
-    let imported: Vec<FileOutcome> = imported.into_iter().map(|(.., o)| o).collect();
-    outcomes.extend(imported);
-    outcomes
+    let runs: Vec<Vec<FileOutcome>> = loaded
+        .into_par_iter()
+        .enumerate()
+        .map(|(index, (path, program))| match program {
+            Err(errors) => vec![FileOutcome { path, program: None, errors, warnings: Vec::new(), checks: Vec::new() }],
+            Ok(program) => run_file(path, program, overrides, &|file| owner.get(file) == Some(&index)),
+        })
+        .collect();
+    runs.into_iter().flatten().collect()
 }
 
-fn run_file(path: &Path, overrides: &[Override]) -> FileOutcome {
-    let shown = path.display().to_string();
-    let program = match crate::load(path) {
-        Ok(p) => p,
-        Err(failure) => {
-            return FileOutcome {
-                path: shown,
-                program: None,
-                errors: failure.diagnostics(),
+/// Compiles one program and runs the checks its root file declares, and those of the imported
+/// files `runs_imported` accepts (by identity), each of those reported under its own path.
+fn run_file(
+    path: String,
+    program: Program,
+    overrides: &[Override],
+    runs_imported: &dyn Fn(&str) -> bool,
+) -> Vec<FileOutcome> {
+    let options = CompileOptions { overrides: overrides.to_vec(), ..Default::default() };
+    let module = match mechnet::compile_program(&program, &options) {
+        Err(errors) => {
+            return vec![FileOutcome {
+                path,
+                program: Some(program),
+                errors,
                 warnings: Vec::new(),
                 checks: Vec::new(),
-            };
+            }];
         }
+        Ok(module) => module,
     };
-    let options = CompileOptions { overrides: overrides.to_vec(), ..Default::default() };
-    match mechnet::compile_program(&program, &options) {
-        Err(errors) => {
-            FileOutcome { path: shown, program: Some(program), errors, warnings: Vec::new(), checks: Vec::new() }
-        }
-        Ok(module) => {
-            let deny = crate::DENY_WARNINGS.get().copied().unwrap_or(false);
-            let (errors, warnings) = if deny {
-                (module.warnings.iter().cloned().map(Diagnostic::denied).collect(), Vec::new())
-            } else {
-                (Vec::new(), module.warnings.clone())
-            };
-            let checks = if errors.is_empty() { mechnet::run_checks(&module, &program.sources) } else { Vec::new() };
-            FileOutcome { path: shown, program: Some(program), errors, warnings, checks }
+    let deny = crate::DENY_WARNINGS.get().copied().unwrap_or(false);
+    let (errors, warnings) = if deny {
+        (module.warnings.iter().cloned().map(Diagnostic::denied).collect(), Vec::new())
+    } else {
+        (Vec::new(), module.warnings.clone())
+    };
+    if !errors.is_empty() {
+        return vec![FileOutcome { path, program: Some(program), errors, warnings, checks: Vec::new() }];
+    }
+    // The file (by index in the program's sources) that declares a check.
+    let declared_in = |span: mechnet::Span| {
+        program
+            .sources
+            .file_at(span.start)
+            .map_or(0, |f| program.sources.files.iter().position(|g| std::ptr::eq(g, f)).expect("one of them"))
+    };
+    let keep = |c: &mechnet::Check| {
+        let file = declared_in(c.span);
+        file == 0 || runs_imported(&program.sources.files[file].identity)
+    };
+    let mut by_file: Vec<Vec<CheckReport>> = vec![Vec::new(); program.sources.files.len()];
+    for c in mechnet::run_checks_where(&module, &program.sources, &keep) {
+        by_file[declared_in(c.span)].push(c);
+    }
+    let mut outcomes = Vec::new();
+    for (file, checks) in by_file.into_iter().enumerate() {
+        if file == 0 {
+            outcomes.push(FileOutcome {
+                path: path.clone(),
+                program: None,
+                errors: Vec::new(),
+                warnings: warnings.clone(),
+                checks,
+            });
+        } else if !checks.is_empty() {
+            let path = program.sources.files[file].path.clone();
+            outcomes.push(FileOutcome { path, program: None, errors: Vec::new(), warnings: Vec::new(), checks });
         }
     }
+    for o in &mut outcomes {
+        o.program = Some(program.clone());
+    }
+    outcomes
 }
 
 /// (passed, failed) checks over every file.

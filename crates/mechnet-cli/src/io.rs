@@ -29,41 +29,39 @@ const ROOT_MARKERS: [&str; 2] = [".git", "mechnet.toml"];
 
 impl Root {
     /// The root of the file at `path`: `explicit` (`--root`) when given, else the nearest
-    /// folder above it that holds `.git` or `mechnet.toml`, else the current folder when the
-    /// file lies inside it, else the file's own folder. Standard input (`-`) is in the current
-    /// folder.
+    /// folder above it (as written, before links are resolved, so a linked folder does not
+    /// move it) that holds `.git` or `mechnet.toml`, else the current folder when the file lies
+    /// inside it and it is not `/`, else the file's own folder. Standard input (`-`) is in the
+    /// current folder.
     pub fn of(path: &Path, explicit: Option<&Path>) -> Result<Root, String> {
+        if let Some(root) = Root::marked(path, explicit)? {
+            return Ok(root);
+        }
+        let current = current_dir()?;
+        let folder = match lexical_folder(path, &current) {
+            folder if folder == current => current.clone(),
+            folder => folder.canonicalize().unwrap_or(folder),
+        };
+        let inside = folder.starts_with(&current) && current.parent().is_some();
+        Ok(Root { dir: if inside { current } else { folder } })
+    }
+
+    /// `explicit`, or the nearest marked folder above `path`; `None` when it lies in no project.
+    fn marked(path: &Path, explicit: Option<&Path>) -> Result<Option<Root>, String> {
         if let Some(dir) = explicit {
             let dir =
                 dir.canonicalize().map_err(|e| format!("--root {}: {e}", escape_name(&dir.display().to_string())))?;
-            return Ok(Root { dir });
+            return Ok(Some(Root { dir }));
         }
-        let current =
-            std::env::current_dir().and_then(|d| d.canonicalize()).map_err(|e| format!("the current folder: {e}"))?;
-        let folder = match path.parent() {
-            _ if path == Path::new("-") => current.clone(),
-            Some(p) if !p.as_os_str().is_empty() => p.canonicalize().unwrap_or_else(|_| current.clone()),
-            _ => current.clone(),
-        };
-        if let Some(marked) = folder.ancestors().find(|d| ROOT_MARKERS.iter().any(|m| d.join(m).exists())) {
-            return Ok(Root { dir: marked.to_owned() });
-        }
-        Ok(Root { dir: if folder.starts_with(&current) { current } else { folder } })
+        let folder = lexical_folder(path, &current_dir()?);
+        let marked = folder.ancestors().find(|d| ROOT_MARKERS.iter().any(|m| d.join(m).exists()));
+        Ok(marked.map(|d| Root { dir: d.canonicalize().unwrap_or_else(|_| d.to_owned()) }))
     }
 
     /// The canonical path of the regular file at `path` if it lies inside the root and outside
     /// any `.git` folder, or why not (naming the path, never anything the file holds).
     pub fn admit(&self, path: &Path) -> Result<PathBuf, String> {
-        let canonical = path.canonicalize().map_err(|e| e.to_string())?;
-        let Ok(inside) = canonical.strip_prefix(&self.dir) else {
-            return Err(format!(
-                "it lies outside the project root {}; mechnet reads only files inside the root (the nearest folder above the checked file holding .git or mechnet.toml, else the current folder), and `--root DIR` widens it",
-                escape_name(&self.dir.display().to_string())
-            ));
-        };
-        if inside.components().any(|c| c == Component::Normal(".git".as_ref())) {
-            return Err("it lies inside a .git folder, which mechnet never reads".into());
-        }
+        let canonical = self.inside(path)?;
         let meta = std::fs::metadata(&canonical).map_err(|e| e.to_string())?;
         if meta.is_dir() {
             return Err("it is a directory".into());
@@ -73,21 +71,88 @@ impl Root {
         }
         Ok(canonical)
     }
+
+    /// The canonical path of `path` if it lies inside the root and outside any `.git` folder.
+    fn inside(&self, path: &Path) -> Result<PathBuf, String> {
+        let canonical = path.canonicalize().map_err(|e| e.to_string())?;
+        let Ok(inside) = canonical.strip_prefix(&self.dir) else {
+            return Err(format!(
+                "it lies outside the project root {}; mechnet reads only files inside the root (the nearest folder above the checked file holding .git or mechnet.toml, else the current folder), and `--root DIR` widens it",
+                escape_name(&self.dir.display().to_string())
+            ));
+        };
+        if inside.components().any(|c| c.as_os_str().to_string_lossy().eq_ignore_ascii_case(".git")) {
+            return Err("it lies inside a .git folder, which mechnet never reads".into());
+        }
+        Ok(canonical)
+    }
 }
 
-/// At most `limit` bytes of the file at `path`, or why not. The open and the read run on a
-/// helper thread, so a read that blocks (a FIFO with no writer) ends in an error once the
-/// run's [`READ_TIMEOUT`] is spent; the cap counts bytes read, so `/dev/zero` ends too.
+/// Why a symbolic link at `path` may not be followed: it lies inside a project (a folder
+/// holding `.git` or `mechnet.toml`, or `--root`), where anyone who commits may have put it,
+/// and leads outside that project or into `.git`. A link elsewhere (`/dev/stdout`) is the
+/// caller's own and followed.
+pub fn committed_link_escapes(path: &Path, explicit: Option<&Path>) -> Option<String> {
+    if !path.symlink_metadata().is_ok_and(|m| m.file_type().is_symlink()) {
+        return None;
+    }
+    let root = Root::marked(path, explicit).ok()??;
+    match root.inside(path) {
+        Ok(_) => None,
+        // A dangling link inside the project points nowhere anyone may write through.
+        Err(why) => Some(format!("it is a symbolic link inside the project, and the file it names: {why}")),
+    }
+}
+
+/// The folder of `path`, absolute, with `.` and `..` taken out as written.
+fn lexical_folder(path: &Path, current: &Path) -> PathBuf {
+    if path == Path::new("-") {
+        return current.to_owned();
+    }
+    let absolute = current.join(path);
+    let mut out = PathBuf::new();
+    for c in absolute.parent().unwrap_or(current).components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                out.pop();
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn current_dir() -> Result<PathBuf, String> {
+    std::env::current_dir().and_then(|d| d.canonicalize()).map_err(|e| format!("the current folder: {e}"))
+}
+
+/// At most `limit` bytes of the file at `path`, or why not; the cap counts bytes read, so
+/// `/dev/zero` ends too. A regular file is read here; anything else (a FIFO, a device) on a
+/// helper thread, so a read that blocks ends in an error once the run's [`READ_TIMEOUT`] is
+/// spent, and none is started after that.
 pub fn read_capped(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
+    if std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return read_at_most(path, limit);
+    }
+    let timed_out = || {
+        format!(
+            "reading it did not finish within the {} s a run may wait for its streams; is it a pipe or device that nothing writes to?",
+            READ_TIMEOUT.as_secs()
+        )
+    };
+    // Streams may be read on several threads (`check`); each waits for what is left of the
+    // run's budget, and spends what it waited.
+    let left = *WAIT_LEFT.lock().unwrap_or_else(|e| e.into_inner());
+    if left.is_zero() {
+        return Err(timed_out());
+    }
     let (send, receive) = mpsc::channel();
     let owned = path.to_owned();
     std::thread::spawn(move || {
         // The receiver may have given up waiting; nothing is left to tell then.
         let _ = send.send(read_at_most(&owned, limit));
     });
-    // Reads run on several threads (`check`); each may wait for what is left, and spends what
-    // it waited.
-    let left = *WAIT_LEFT.lock().unwrap_or_else(|e| e.into_inner());
     let clock = Instant::now();
     let received = receive.recv_timeout(left);
     let waited = clock.elapsed();
@@ -95,13 +160,7 @@ pub fn read_capped(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
         let mut left = WAIT_LEFT.lock().unwrap_or_else(|e| e.into_inner());
         *left = left.saturating_sub(waited);
     }
-    match received {
-        Ok(result) => result,
-        Err(_) => Err(format!(
-            "reading it did not finish within the {} s a run may wait for its files; is it a pipe or device that nothing writes to?",
-            READ_TIMEOUT.as_secs()
-        )),
-    }
+    received.unwrap_or_else(|_| Err(timed_out()))
 }
 
 fn read_at_most(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
@@ -122,7 +181,10 @@ fn read_at_most(path: &Path, limit: usize) -> Result<Vec<u8>, String> {
 /// to) is replaced by way of a temporary file with a random name, created anew in the same
 /// folder, and a rename, so a failed write leaves the old file whole; a device or a FIFO is
 /// written in place, never replaced.
-pub fn write_output(path: &Path, contents: &[u8], inputs: &[PathBuf]) -> Result<(), String> {
+///
+/// A symbolic link committed inside the project is followed only to a file inside it (and not
+/// inside `.git`): a pull request cannot aim a report at a file of the runner's.
+pub fn write_output(path: &Path, contents: &[u8], inputs: &[PathBuf], root: Option<&Path>) -> Result<(), String> {
     let shown = escape_name(&path.display().to_string());
     if path == Path::new("-") {
         let mut out = std::io::stdout().lock();
@@ -131,6 +193,9 @@ pub fn write_output(path: &Path, contents: &[u8], inputs: &[PathBuf]) -> Result<
     let target = comparable(path);
     if inputs.iter().any(|input| comparable(input) == target) {
         return Err(format!("{shown} is an input of this run; choose another file to write"));
+    }
+    if let Some(why) = committed_link_escapes(path, root) {
+        return Err(format!("{shown}: {why}; remove the link or choose another path"));
     }
     if let Ok(meta) = std::fs::metadata(path)
         && !meta.is_file()
@@ -152,12 +217,21 @@ pub fn write_output(path: &Path, contents: &[u8], inputs: &[PathBuf]) -> Result<
         _ => Path::new("."),
     };
     let name = path.file_name().ok_or_else(|| format!("{shown} names no file"))?;
+    // The replaced file's permissions are kept; a new file gets the usual rw-r--r--, not the
+    // temporary file's owner-only mode.
+    #[cfg(unix)]
+    let permissions = std::fs::metadata(path).map(|m| m.permissions()).unwrap_or_else(|_| {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::Permissions::from_mode(0o644)
+    });
     let written = tempfile::Builder::new()
         .prefix(&format!(".{}.", name.to_string_lossy()))
         .suffix(".tmp")
         .tempfile_in(dir)
         .and_then(|mut f| {
             f.write_all(contents)?;
+            #[cfg(unix)]
+            f.as_file().set_permissions(permissions)?;
             f.as_file().sync_all()?;
             Ok(f)
         });
@@ -234,7 +308,7 @@ mod tests {
         // The name the temporary file once had: `.NAME.PID.tmp`.
         let guess = dir.join(format!(".out.xml.{}.tmp", std::process::id()));
         std::os::unix::fs::symlink(&victim, &guess).unwrap();
-        write_output(&dir.join("out.xml"), b"report", &[]).unwrap();
+        write_output(&dir.join("out.xml"), b"report", &[], None).unwrap();
         assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
         assert_eq!(std::fs::read_to_string(dir.join("out.xml")).unwrap(), "report");
         assert!(std::fs::symlink_metadata(&guess).unwrap().file_type().is_symlink());

@@ -415,7 +415,10 @@ fn read_source(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, Failure>
         let text = utf8(bytes).map_err(cannot)?;
         return Ok(mechnet::Loaded::new("<stdin>", text));
     }
-    let stream = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir());
+    // A stream given by name; a link to one committed in the project is confined as any file.
+    let explicit = ROOT.get().and_then(Option::as_deref);
+    let stream = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
+        && io::committed_link_escapes(path, explicit).is_none();
     let (read_from, identity) = if stream {
         (path.to_owned(), shown(path))
     } else {
@@ -488,7 +491,7 @@ fn inputs(path: &Path, program: &mechnet::Program) -> Vec<PathBuf> {
 
 /// Writes an output file a flag names, never over one of `inputs`.
 fn write_file(flag: &str, path: &Path, contents: &[u8], inputs: &[PathBuf]) -> Result<(), Failure> {
-    io::write_output(path, contents, inputs).map_err(|why| {
+    io::write_output(path, contents, inputs, ROOT.get().and_then(Option::as_deref)).map_err(|why| {
         Failure::io(format!("--{flag}: {why}"), "choose a path in a writable folder that is not an input")
     })
 }
@@ -501,7 +504,7 @@ fn compile(args: &CompileArgs) -> Result<String, Failure> {
         if !declared.contains(wanted) {
             let names: Vec<String> = declared.iter().map(|n| format!("`{n}`")).collect();
             return Err(Failure::request(
-                format!("--network {wanted}: no network named `{wanted}` in {}", args.file.display()),
+                format!("--network {wanted}: no network named `{wanted}` in {}", shown(&args.file)),
                 format!("its networks are {}", names.join(", ")),
             ));
         }

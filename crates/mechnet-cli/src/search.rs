@@ -127,7 +127,7 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
             .map_err(|why| Failure::io(format!("cannot read {}: {why}", crate::shown(path)), "give readable files"))?;
         let report = SearchReport::from_json(&text).map_err(|e| {
             Failure::request(
-                format!("{}: {e}", path.display()),
+                format!("{}: {e}", crate::shown(path)),
                 "give the JSON each `mechnet search --shard I/N --json` run printed",
             )
         })?;

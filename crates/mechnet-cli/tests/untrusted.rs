@@ -79,6 +79,20 @@ fn imports_and_tables_outside_the_root_are_refused_by_path() {
     let (code, out, err) = run_in(&dir.join("project"), &["check", ".", "--format", "github"]);
     assert_eq!(code, Some(2));
     assert!(!out.contains(SECRET) && !err.contains(SECRET), "{out}{err}");
+    // A folder given to `check` that is a link out of the project is not a way out.
+    std::os::unix::fs::symlink(dir.join("outside"), dir.join("project/linked")).unwrap();
+    let (code, out, err) = run_in(&dir.join("project"), &["check", "linked"]);
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(err.contains("outside the project root"), "{err}");
+    // Without a marked root, the current folder `/` is no root: the file's folder is.
+    let loose = std::env::temp_dir().join(format!("mechnet-loose-{}", std::process::id()));
+    std::fs::create_dir_all(&loose).unwrap();
+    let file = loose.join("a.mnet");
+    std::fs::write(&file, format!("import \"{}\"\n", dir.join("outside/valid.mnet").display())).unwrap();
+    let (code, _, err) = run_in(Path::new("/"), &["compile", file.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("outside the project root"), "{err}");
+    std::fs::remove_dir_all(&loose).unwrap();
     // `--root` widens the root deliberately.
     let (code, out, err) = run_in(&dir.join("project"), &["compile", "parent.mnet", "--root", ".."]);
     assert_eq!(code, Some(0), "{out}{err}");
@@ -100,7 +114,11 @@ fn files_that_are_not_mnet_text_are_located_never_quoted() {
         ],
     );
     std::fs::write(dir.join("project/blob.bin"), format!("param\0{SECRET}").as_bytes()).unwrap();
-    assert_refused(&dir, "env.mnet", "`.env` is not .mnet text: no declaration begins at line 1, column 1");
+    assert_refused(
+        &dir,
+        "env.mnet",
+        "`.env` is not .mnet text: it is not a .mnet file, and does not parse at line 1, column 1",
+    );
     assert_refused(&dir, "git.mnet", "inside a .git folder");
     assert_refused(&dir, "nul.mnet", "`blob.bin` is not .mnet text: a NUL byte at line 1, column 6");
     assert_refused(&dir, "table.mnet", "this is not a table (its text is not shown)");
@@ -109,11 +127,25 @@ fn files_that_are_not_mnet_text_are_located_never_quoted() {
     assert_eq!(code, Some(2));
     let quoted = format!("found `1,{}…`", &format!("{SECRET}{SECRET}")[..22]);
     assert!(err.contains(&quoted) && !err.contains(&format!("{SECRET}{SECRET}")), "{err}");
-    // A typo later in a first line is an ordinary error, shown with its caret.
-    std::fs::write(dir.join("project/typo.mnet"), "network y = spring(1 kN/m) | dampr(3)\n").unwrap();
+    // A `.mnet` file's typo, even in its first word, is an ordinary error, shown with its caret.
+    std::fs::write(dir.join("project/typo.mnet"), "netwrk y = spring(1 kN/m) | dampr(3)\n").unwrap();
     let (code, _, err) = run_in(&dir.join("project"), &["compile", "typo.mnet"]);
     assert_eq!(code, Some(2));
-    assert!(err.contains("dampr") && err.contains("typo.mnet:1:"), "{err}");
+    assert!(err.contains("netwrk") && err.contains("typo.mnet:1:1"), "{err}");
+    // A file that is not `.mnet` is judged by what it is, not by the name of a link to it; one
+    // whose first line happens to begin a declaration is refused too.
+    std::fs::write(dir.join("project/config.py"), format!("import os\nTOKEN = \"{SECRET}\"\n")).unwrap();
+    std::os::unix::fs::symlink("config.py", dir.join("project/config.mnet")).unwrap();
+    std::fs::write(dir.join("project/py.mnet"), "import \"config.mnet\"\n").unwrap();
+    assert_refused(
+        &dir,
+        "py.mnet",
+        "is not .mnet text: it is not a .mnet file, and does not parse at line 1, column 8",
+    );
+    // A byte-order mark changes nothing.
+    std::fs::write(dir.join("project/bom.env"), format!("\u{feff}GITHUB_TOKEN={SECRET}\n")).unwrap();
+    std::fs::write(dir.join("project/bom.mnet"), "import \"bom.env\"\n").unwrap();
+    assert_refused(&dir, "bom.mnet", "is not .mnet text");
 }
 
 #[test]
@@ -180,24 +212,33 @@ fn devices_fifos_and_links_are_written_in_place() {
         &[("s.mnet", "network a = spring(1 kN/m)\ncheck c {\n  static_stiffness(a) == 1 kN/m ± 1 %\n}\n")],
     );
     let project = dir.join("project");
-    // A symbolic link to a device stays a link, and the device a device.
-    std::os::unix::fs::symlink("/dev/null", project.join("null.xml")).unwrap();
-    let (code, out, err) = run_in(&project, &["check", "s.mnet", "--junit", "null.xml"]);
-    assert_eq!(code, Some(0), "{out}{err}");
-    assert!(std::fs::symlink_metadata(project.join("null.xml")).unwrap().file_type().is_symlink());
-    use std::os::unix::fs::FileTypeExt;
-    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
-    // A FIFO is written into, not replaced.
-    let fifo = project.join("pipe.xml");
+    // A FIFO (or a device) given by name is written into, not replaced.
+    let fifo = dir.join("outside/pipe.xml");
     assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
     let reader = {
         let fifo = fifo.clone();
         std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
     };
-    let (code, out, err) = run_in(&project, &["check", "s.mnet", "--junit", "pipe.xml"]);
+    let (code, out, err) = run_in(&project, &["check", "s.mnet", "--junit", fifo.to_str().unwrap()]);
     assert_eq!(code, Some(0), "{out}{err}");
     assert!(reader.join().unwrap().contains("<testsuites"));
+    use std::os::unix::fs::FileTypeExt;
     assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+    // A link committed in the project is not followed out of it, to a device or a file.
+    std::os::unix::fs::symlink("/dev/null", project.join("null.xml")).unwrap();
+    std::fs::write(dir.join("outside/victim"), "precious").unwrap();
+    std::os::unix::fs::symlink(dir.join("outside/victim"), project.join("report.xml")).unwrap();
+    for link in ["null.xml", "report.xml"] {
+        let (code, _, err) = run_in(&project, &["check", "s.mnet", "--junit", link]);
+        assert_eq!(code, Some(2), "{link}: {err}");
+        assert!(
+            err.contains("a symbolic link inside the project") && err.contains("outside the project root"),
+            "{err}"
+        );
+        assert!(std::fs::symlink_metadata(project.join(link)).unwrap().file_type().is_symlink());
+    }
+    assert_eq!(std::fs::read_to_string(dir.join("outside/victim")).unwrap(), "precious");
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
     // A link to a regular file keeps pointing at it; the file is replaced.
     std::fs::write(project.join("real.xml"), "old").unwrap();
     std::os::unix::fs::symlink("real.xml", project.join("alias.xml")).unwrap();
@@ -205,6 +246,11 @@ fn devices_fifos_and_links_are_written_in_place() {
     assert_eq!(code, Some(0));
     assert!(std::fs::symlink_metadata(project.join("alias.xml")).unwrap().file_type().is_symlink());
     assert!(std::fs::read_to_string(project.join("real.xml")).unwrap().contains("<testsuites"));
+    // A new report is readable by others, as files a tool writes are (rw-r--r--).
+    use std::os::unix::fs::PermissionsExt;
+    let (code, ..) = run_in(&project, &["check", "s.mnet", "--junit", "new.xml"]);
+    assert_eq!(code, Some(0));
+    assert_eq!(std::fs::metadata(project.join("new.xml")).unwrap().permissions().mode() & 0o777, 0o644);
     // `-` is standard output.
     let (code, out, _) = run_in(&project, &["check", "s.mnet", "--junit", "-"]);
     assert_eq!(code, Some(0));
@@ -343,6 +389,51 @@ fn cost_grows_with_the_input_not_faster() {
     // A thread count nobody can start is clamped.
     let (code, _, err) = run_bounded(&root(), &["sweep", "networks/sweep.mnet", "--threads", "99999999999"]);
     assert_eq!(code, Some(0), "{err}");
+}
+
+#[test]
+fn a_program_reads_a_path_once_and_at_most_256_paths() {
+    let many: String = "import \"b.mnet\"\n".repeat(60_000);
+    // `d` and `e` link to `.`: every `d/…/e/b.mnet` is another path to one file (with fewer
+    // links than the system follows).
+    let path = |n: usize, file: &str| format!("{}{}{file}", "d/".repeat(n % 20), "e/".repeat(n / 20));
+    let spellings: String = (1..300).map(|n| format!("import \"{}\"\n", path(n, "b.mnet"))).collect();
+    let tables: String = (0..300).map(|n| format!("road r{n} = table(\"{}\")\n", path(n, "t.csv"))).collect();
+    let dir = workspace(
+        "reads",
+        &[
+            ("b.mnet", "network b = spring(1 kN/m)\n"),
+            ("t.csv", "0,0\n1,0\n"),
+            ("many.mnet", &many),
+            ("spellings.mnet", &spellings),
+            ("tables.mnet", &tables),
+        ],
+    );
+    let project = dir.join("project");
+    std::os::unix::fs::symlink(".", project.join("d")).unwrap();
+    std::os::unix::fs::symlink(".", project.join("e")).unwrap();
+    let (code, out, err) = run_bounded(&project, &["compile", "many.mnet"]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    for file in ["spellings.mnet", "tables.mnet"] {
+        let (code, _, err) = run_bounded(&project, &["compile", file]);
+        assert_eq!(code, Some(2), "{err}");
+        assert!(err.contains("a program reads at most 256 files") && !err.contains("symbolic links"), "{file}: {err}");
+    }
+}
+
+#[test]
+fn a_vehicle_derived_from_a_broken_one_leaves_the_error_at_the_base() {
+    let dir = workspace(
+        "derived",
+        &[(
+            "a.mnet",
+            "network n = spring(1 kN/m)\nvehicle c = b { strut = n }\n\
+             vehicle b = quarter_cr {\n  sprung_mass = 63 kg\n  unsprung_mass = 12 kg\n  tyre_stiffness = 70 kN/m\n  strut = n\n}\n",
+        )],
+    );
+    let (code, _, err) = run_in(&dir.join("project"), &["compile", "a.mnet"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("no vehicle model named `quarter_cr`"), "{err}");
 }
 
 #[test]

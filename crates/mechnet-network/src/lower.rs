@@ -1130,7 +1130,7 @@ impl Lowerer<'_> {
                 };
                 let Some(text) = self.files.get(path) else {
                     self.diags.push(
-                        Diagnostic::new(Code::Io, format!("the file `{path}` was not read"), *span, "not read")
+                        Diagnostic::new(Code::Io, format!("the file `{}` was not read", mechnet_syntax::escape_name(path)), *span, "not read")
                             .with_help("the command line reads it relative to the .mnet file; a library caller passes its text in `CompileOptions::files`"),
                     );
                     return None;
@@ -1142,8 +1142,13 @@ impl Lowerer<'_> {
                     }
                     Err(why) => {
                         self.diags.push(
-                            Diagnostic::new(Code::BadValue, format!("{path}: {why}"), *span, "in this file")
-                                .with_help("a table has a time column (s, increasing) and a displacement column (m)"),
+                            Diagnostic::new(
+                                Code::BadValue,
+                                format!("{}: {why}", mechnet_syntax::escape_name(path)),
+                                *span,
+                                "in this file",
+                            )
+                            .with_help("a table has a time column (s, increasing) and a displacement column (m)"),
                         );
                         return None;
                     }
@@ -1375,10 +1380,12 @@ impl Lowerer<'_> {
                 break Some((current.model.clone(), Vec::new()));
             }
             let Some((Entry::Vehicle(j), _)) = self.names.get(current.model.name.as_str()).copied() else {
-                // Not a vehicle: the unknown model is reported at the declaration that names it.
+                // Not a vehicle: the unknown model is reported at the declaration that names it,
+                // so that one is not kept as failed (its derivers are).
                 if chain.len() == 1 {
                     return Some((v.model.clone(), v.fields.clone()));
                 }
+                chain.pop();
                 break None;
             };
             let Item::Vehicle(next) = &file.items[j] else { unreachable!("a vehicle entry is a vehicle item") };

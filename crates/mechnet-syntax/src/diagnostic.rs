@@ -197,3 +197,17 @@ impl Diagnostic {
 
 /// A diagnostic is an error value, so library callers can propagate it with `?`.
 impl std::error::Error for Diagnostic {}
+
+/// A file name as it may be shown in a terminal or a log: every control character (a line
+/// break or an ESC among them) written as an escape, so a name cannot start a line of its own.
+pub fn escape_name(name: &str) -> String {
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
+        if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}') {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}

@@ -10,7 +10,7 @@ pub mod limits;
 mod parser;
 mod span;
 
-pub use diagnostic::{Code, Diagnostic, Label, Severity};
+pub use diagnostic::{Code, Diagnostic, Label, Severity, escape_name};
 pub use parser::{Parsed, parse, parse_at, parse_quantity};
 pub use span::Span;
 

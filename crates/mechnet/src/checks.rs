@@ -106,8 +106,14 @@ pub(crate) fn validate(check: &Check, vehicles: &[CompiledVehicle], roads: &[cra
 
 /// Runs every check of `module`; `sources` gives lines and the assertions' text.
 pub fn run_checks(module: &Module, sources: &Sources) -> Vec<CheckReport> {
+    run_checks_where(module, sources, &|_| true)
+}
+
+/// [`run_checks`] of the checks `keep` accepts only (those a file declares, say); the others
+/// are not run.
+pub fn run_checks_where(module: &Module, sources: &Sources, keep: &dyn Fn(&Check) -> bool) -> Vec<CheckReport> {
     let mut cache: HashMap<String, Result<f64, String>> = HashMap::new();
-    module.checks.iter().map(|c| run_check(module, sources, c, &mut cache)).collect()
+    module.checks.iter().filter(|c| keep(c)).map(|c| run_check(module, sources, c, &mut cache)).collect()
 }
 
 fn line_of(sources: &Sources, span: Span) -> usize {

@@ -33,7 +33,7 @@ pub use analysis::{
     default_responses,
 };
 pub use build::NetworkSpec;
-pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks};
+pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks, run_checks_where};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
 // Exact numbers and polynomials: Q(s) and its coefficients.
 pub use mechnet_algebra::{BigInt, BigRational, RationalFn, ZPoly};
@@ -49,14 +49,14 @@ pub use mechnet_network::{
     Search, SearchConstraint, Statistic, Structure, Study, Sweep, SweepAxis, SymbolicAdmittance, Tolerance, Variable,
     Vehicle, VehicleModel, display_rational,
 };
-pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span};
+pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span, escape_name};
 pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
 pub use optimization::{
     DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
     VariableReport, optimize, optimize_module, optimize_program,
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
-pub use sources::{Loaded, MAX_FILES, MAX_PROGRAM_BYTES, Program, SourceFile, Sources, escape_name};
+pub use sources::{Loaded, MAX_FILES, MAX_PROGRAM_BYTES, Program, SourceFile, Sources};
 pub use values::ValueError;
 
 /// Each stage's own crate, for what the API above does not cover: the parser and its AST

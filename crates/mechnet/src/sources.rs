@@ -6,11 +6,11 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use mechnet_syntax::{Code, Diagnostic, Span, ast};
+use mechnet_syntax::{Code, Diagnostic, Span, ast, escape_name};
 
 use crate::Files;
 
-/// Most files a program may import.
+/// Most files a program may read: imports and tables, each spelling of a path counted.
 pub const MAX_FILES: usize = 256;
 
 /// Most bytes the files of one program may hold together: one file's limit, so that no set of
@@ -50,28 +50,30 @@ pub struct SourceFile {
     pub imported_at: Option<Span>,
     /// The offset of each line's first byte in `text`, so a position costs a binary search.
     line_starts: Vec<usize>,
+    /// The length of the text `line_starts` was built from.
+    indexed_len: usize,
 }
 
 impl SourceFile {
     fn new(path: &str, file: Loaded, base: u32, imported_at: Option<Span>) -> SourceFile {
         let Loaded { identity, text } = file;
         let line_starts = line_starts(&text);
-        SourceFile { path: path.to_owned(), identity, text, base, imported_at, line_starts }
+        let indexed_len = text.len();
+        SourceFile { path: path.to_owned(), identity, text, base, imported_at, line_starts, indexed_len }
     }
 
     /// The 1-based line and column (in characters) of a byte offset into its text, as
     /// [`crate::line_and_column`] gives them, found in time logarithmic in the file's length.
     pub fn line_and_column(&self, offset: usize) -> (usize, usize) {
-        if self.line_starts.last().is_some_and(|&last| last > self.text.len()) {
-            return crate::line_and_column(&self.text, offset); // its text was changed
-        }
         let mut at = offset.min(self.text.len());
         while !self.text.is_char_boundary(at) {
             at -= 1;
         }
         let line = self.line_starts.partition_point(|&start| start <= at);
-        let start = self.line_starts[line - 1];
-        (line, self.text[start..at].chars().count() + 1)
+        match self.text.get(self.line_starts[line - 1]..at) {
+            Some(before) if self.indexed_len == self.text.len() => (line, before.chars().count() + 1),
+            _ => crate::line_and_column(&self.text, offset), // its text was changed since
+        }
     }
 }
 
@@ -142,6 +144,16 @@ pub struct Program {
     table_identities: Vec<String>,
     /// Bytes read so far, against [`MAX_PROGRAM_BYTES`].
     bytes: usize,
+    /// Every path read (resolved), with the identity of what it named.
+    read_paths: std::collections::HashMap<String, String>,
+}
+
+/// A file [`Program::fetch`] found.
+enum Fetched {
+    /// A path read before: the identity of its file.
+    Known(String),
+    /// A file read now.
+    New(Loaded),
 }
 
 impl Program {
@@ -189,28 +201,14 @@ impl Program {
         stack: &mut Vec<String>,
     ) {
         let identity = file.identity.clone();
-        let budget_left = MAX_PROGRAM_BYTES.saturating_sub(self.bytes);
-        if file.text.len() > budget_left {
-            let at = imported_at.unwrap_or(Span::new(0, 0));
-            self.diagnostics.push(
-                Diagnostic::new(
-                    Code::Limit,
-                    format!(
-                        "the files of a program hold at most {MAX_PROGRAM_BYTES} bytes together; `{}` would pass that",
-                        escape_name(path)
-                    ),
-                    at,
-                    "this file",
-                )
-                .with_help("split the project into programs that each import less"),
-            );
+        if let Err(d) = self.spend(file.text.len(), path, imported_at.unwrap_or(Span::new(0, 0))) {
+            self.diagnostics.push(d);
             return;
         }
-        self.bytes += file.text.len();
         let base = self.sources.push(path, file, imported_at);
         let index = self.sources.files.len() - 1;
         let parsed = mechnet_syntax::parse_at(&self.sources.files[index].text, base as usize);
-        if let Some(problem) = not_mnet_text(&self.sources.files[index].text, &parsed.diagnostics, base) {
+        if let Some(problem) = not_mnet_text(&identity, &self.sources.files[index].text, &parsed.diagnostics, base) {
             // Its text is kept from every report: the position is all that is said.
             self.sources.files[index] =
                 SourceFile::new(path, Loaded { identity, text: String::new() }, base, imported_at);
@@ -227,14 +225,16 @@ impl Program {
                 && let Some((table, span)) = &mut r.path
             {
                 let resolved = resolve(&folder, table);
-                if !self.tables.contains_key(&resolved) {
-                    match read(&resolved) {
-                        Ok(loaded) => {
+                match self.fetch(table, &resolved, *span, read) {
+                    Err(d) => self.diagnostics.push(d),
+                    Ok(Fetched::Known(_)) => {}
+                    Ok(Fetched::New(loaded)) => match self.spend(loaded.text.len(), &resolved, *span) {
+                        Err(d) => self.diagnostics.push(d),
+                        Ok(()) => {
                             self.table_identities.push(loaded.identity);
                             self.tables.insert(resolved.clone(), loaded.text);
                         }
-                        Err(why) => self.diagnostics.push(unreadable(table, &resolved, *span, &why)),
-                    }
+                    },
                 }
                 *table = resolved;
             }
@@ -242,26 +242,19 @@ impl Program {
         stack.push(identity);
         for import in &tree.imports {
             let resolved = resolve(&folder, &import.path);
-            if self.sources.files.len() >= MAX_FILES {
-                self.diagnostics.push(
-                    Diagnostic::new(
-                        Code::Limit,
-                        format!("a program reads at most {MAX_FILES} files"),
-                        import.path_span,
-                        "one file too many",
-                    )
-                    .with_help("import fewer files"),
-                );
-                break;
-            }
-            let loaded = match read(&resolved) {
-                Ok(loaded) => loaded,
-                Err(why) => {
-                    self.diagnostics.push(unreadable(&import.path, &resolved, import.path_span, &why));
+            let (identity, loaded) = match self.fetch(&import.path, &resolved, import.path_span, read) {
+                Err(d) => {
+                    let limit = d.code == Code::Limit;
+                    self.diagnostics.push(d);
+                    if limit {
+                        break;
+                    }
                     continue;
                 }
+                Ok(Fetched::Known(identity)) => (identity, None),
+                Ok(Fetched::New(loaded)) => (loaded.identity.clone(), Some(loaded)),
             };
-            if let Some(at) = stack.iter().position(|p| *p == loaded.identity) {
+            if let Some(at) = stack.iter().position(|p| *p == identity) {
                 let shown: Vec<String> =
                     stack[at..].iter().map(|id| self.shown_path(id)).chain([escape_name(&resolved)]).collect();
                 self.diagnostics.push(
@@ -275,16 +268,68 @@ impl Program {
                 );
                 continue;
             }
-            if self.sources.files.iter().any(|f| f.identity == loaded.identity) {
-                continue; // imported along another path, or spelt another way: one file
+            match loaded {
+                // Imported along another path, or spelt another way: one file.
+                _ if self.sources.files.iter().any(|f| f.identity == identity) => {}
+                Some(loaded) => self.add(&resolved, loaded, Some(import.span), read, stack),
+                None => {}
             }
-            self.add(&resolved, loaded, Some(import.span), read, stack);
         }
         stack.pop();
         // An imported file's declarations come before its importer's, as if written there.
         self.tree.items.extend(tree.items);
         self.tree.broken.extend(tree.broken);
         self.tree.imports.extend(tree.imports);
+    }
+
+    /// The file at `resolved` (`written` resolved against its naming file's folder):
+    /// read through `read`, or known when this program read that path before. Every read,
+    /// whatever it turns out to be, counts against [`MAX_FILES`], so no file can make the
+    /// program read without end.
+    fn fetch(
+        &mut self,
+        written: &str,
+        resolved: &str,
+        at: Span,
+        read: &mut dyn FnMut(&str) -> Result<Loaded, String>,
+    ) -> Result<Fetched, Diagnostic> {
+        if let Some(identity) = self.read_paths.get(resolved) {
+            return Ok(Fetched::Known(identity.clone()));
+        }
+        if self.read_paths.len() >= MAX_FILES {
+            return Err(Diagnostic::new(
+                Code::Limit,
+                format!("a program reads at most {MAX_FILES} files (imports and tables, each spelling counted)"),
+                at,
+                "one file too many",
+            )
+            .with_help("import fewer files, each under one spelling"));
+        }
+        let loaded = read(resolved);
+        let identity = loaded.as_ref().map_or_else(|_| format!("<unread {resolved}>"), |l| l.identity.clone());
+        self.read_paths.insert(resolved.to_owned(), identity);
+        match loaded {
+            Ok(loaded) => Ok(Fetched::New(loaded)),
+            Err(why) => Err(unreadable(written, resolved, at, &why)),
+        }
+    }
+
+    /// Counts `bytes` of the file `path` against [`MAX_PROGRAM_BYTES`], or refuses at `at`.
+    fn spend(&mut self, bytes: usize, path: &str, at: Span) -> Result<(), Diagnostic> {
+        if bytes > MAX_PROGRAM_BYTES.saturating_sub(self.bytes) {
+            return Err(Diagnostic::new(
+                Code::Limit,
+                format!(
+                    "the files of a program hold at most {MAX_PROGRAM_BYTES} bytes together; `{}` would pass that",
+                    escape_name(path)
+                ),
+                at,
+                "this file",
+            )
+            .with_help("split the project into programs that each import less"));
+        }
+        self.bytes += bytes;
+        Ok(())
     }
 
     /// The path a file of this program was read by, shown.
@@ -316,47 +361,28 @@ impl NotMnetText {
     }
 }
 
-/// A NUL byte anywhere, or a first line (of more than blanks and a comment) that does not
-/// begin a declaration, says the text is not a `.mnet` file: a binary, `/proc` data, a secret
-/// someone points an `import` at. A typo later in that line is an ordinary error, shown.
+/// Whether a file is not `.mnet` text: a NUL byte anywhere; or, for a file whose name (its
+/// identity: the canonical path, so a link named `x.mnet` counts by what it points to) does not
+/// end in `.mnet` (and is no caller's `<stdin>` or `<input>`), any syntax error at all — an `.env` file, a config, a secret someone points
+/// an `import` at. A `.mnet` file with a typo keeps its ordinary, quoted diagnostics.
 /// `diagnostics` are the parser's, at offsets from `base`.
-fn not_mnet_text(text: &str, diagnostics: &[Diagnostic], base: u32) -> Option<NotMnetText> {
+fn not_mnet_text(identity: &str, text: &str, diagnostics: &[Diagnostic], base: u32) -> Option<NotMnetText> {
     if let Some(at) = text.find('\0') {
         let (line, column) = crate::line_and_column(text, at);
         return Some(NotMnetText { what: "a NUL byte", line, column });
     }
-    // Where the first line that holds more than blanks and a comment begins.
-    let mut offset = 0;
-    let first = text.split_inclusive('\n').find_map(|l| {
-        let start = offset;
-        offset += l.len();
-        let content = l.split('#').next().unwrap_or("");
-        let blank = content.len() - content.trim_start().len();
-        (!content.trim().is_empty()).then_some(start + blank)
-    })?;
-    let refused = diagnostics
+    // A caller's own text (`<stdin>`, `<input>`) is `.mnet` text by its word.
+    if identity.ends_with(".mnet") || identity.starts_with('<') {
+        return None;
+    }
+    let at = diagnostics
         .iter()
         .filter(|d| d.is_error())
         .filter_map(Diagnostic::span)
-        .any(|s| s.start.checked_sub(base) == Some(first as u32));
-    refused.then(|| {
-        let (line, column) = crate::line_and_column(text, first);
-        NotMnetText { what: "no declaration begins", line, column }
-    })
-}
-
-/// A file name as it may be shown in a terminal or a log: every control character (a line
-/// break or an ESC among them) written as an escape, so a name cannot start a line of its own.
-pub fn escape_name(name: &str) -> String {
-    let mut out = String::with_capacity(name.len());
-    for c in name.chars() {
-        if c.is_control() || matches!(c, '\u{2028}' | '\u{2029}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}') {
-            out.extend(c.escape_unicode());
-        } else {
-            out.push(c);
-        }
-    }
-    out
+        .map(|s| s.start.saturating_sub(base) as usize)
+        .min()?;
+    let (line, column) = crate::line_and_column(text, at);
+    Some(NotMnetText { what: "it is not a .mnet file, and does not parse", line, column })
 }
 
 fn unreadable(written: &str, resolved: &str, span: Span, why: &str) -> Diagnostic {

@@ -77,7 +77,8 @@ pub struct SearchResult {
     pub keep: usize,
     /// What identifies the search run: a hash of the lowered search and of every value it
     /// reads (the vehicle, the limits, the baseline), so shards of different searches never
-    /// merge.
+    /// merge. Empty in a result written before it existed, which `merge` refuses.
+    #[serde(default)]
     pub identity: String,
     /// The shards merged into this result, `[i, n]` each (empty: an unsharded run).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -274,6 +275,11 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
                 && p.baseline.to_bits() == first.baseline.to_bits()
                 && p.pareto_measure == first.pareto_measure
         };
+        if parts.iter().any(|p| p.identity.is_empty()) {
+            return Err(MergeError::Mismatch(format!(
+                "search `{name}`: a result without the identity of its search (written by an earlier mechnet); run its shards again"
+            )));
+        }
         if !parts.iter().all(same) {
             return Err(MergeError::Mismatch(format!("search `{name}` differs between the results")));
         }
