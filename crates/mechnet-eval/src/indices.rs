@@ -220,7 +220,10 @@ struct Lyapunov {
 
 impl Lyapunov {
     /// The factorisation, refused when the operator is singular or its condition number
-    /// ‖K‖₁‖K⁻¹‖₁ exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot hold seven digits of P).
+    /// exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot hold seven digits of P). The number
+    /// is bounded without inverting K (n⁶): ‖K‖₂ ≤ 2‖A‖₂, and for a stable A, ‖K⁻¹‖₂ = ‖H‖₂
+    /// where A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov
+    /// equation", SIAM J. Control Optim. 26, 1988) — one more solve with the same factors.
     fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
         // Column-major vec: (I ⊗ A) and (A ⊗ I).
@@ -233,13 +236,22 @@ impl Lyapunov {
                 }
             }
         }
-        let norm = |m: &DMatrix<f64>| m.column_iter().map(|c| c.lp_norm(1)).fold(0.0, f64::max);
-        let lu = k.clone().lu();
-        let condition = lu.try_inverse().map_or(f64::INFINITY, |inv| norm(&k) * norm(&inv));
+        let lyapunov = Lyapunov { n, lu: k.lu() };
+        let identity = DVector::from_iterator(n * n, (0..n * n).map(|k| if k % n == k / n { -1.0 } else { 0.0 }));
+        let h = lyapunov.lu.solve(&identity).map(|h| DMatrix::from_column_slice(n, n, h.as_slice()));
+        let condition = match h {
+            Some(h) => {
+                let h = (&h + h.transpose()) * 0.5;
+                let h_norm = h.symmetric_eigenvalues().iter().fold(0.0f64, |m, e| m.max(e.abs()));
+                let a_norm = a.singular_values().max();
+                2.0 * a_norm * h_norm
+            }
+            None => f64::INFINITY,
+        };
         if condition.is_nan() || condition > MAX_LYAPUNOV_CONDITION {
             return Err(NumericError::IllConditionedLyapunov { condition });
         }
-        Ok(Lyapunov { n, lu })
+        Ok(lyapunov)
     }
 
     /// P with A P + P Aᵀ + β βᵀ = 0.
