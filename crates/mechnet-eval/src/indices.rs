@@ -223,7 +223,8 @@ impl Lyapunov {
     /// exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot hold seven digits of P). The number
     /// is bounded without inverting K (n⁶): ‖K‖₂ ≤ 2‖A‖₂, and for a stable A, ‖K⁻¹‖₂ = ‖H‖₂
     /// where A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov
-    /// equation", SIAM J. Control Optim. 26, 1988) — one more solve with the same factors.
+    /// equation", SIAM J. Control Optim. 26, 1988) — one more solve with the same factors;
+    /// the bound taken is 2‖A‖_F trace H.
     fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
         // Column-major vec: (I ⊗ A) and (A ⊗ I).
@@ -239,14 +240,11 @@ impl Lyapunov {
         let lyapunov = Lyapunov { n, lu: k.lu() };
         let identity = DVector::from_iterator(n * n, (0..n * n).map(|k| if k % n == k / n { -1.0 } else { 0.0 }));
         let h = lyapunov.lu.solve(&identity).map(|h| DMatrix::from_column_slice(n, n, h.as_slice()));
+        // ‖A‖₂ ≤ ‖A‖_F, and H is positive definite for a stable A, so ‖H‖₂ ≤ trace H: an
+        // over-estimate by at most n^1.5, cheap beside a decomposition of either.
         let condition = match h {
-            Some(h) => {
-                let h = (&h + h.transpose()) * 0.5;
-                let h_norm = h.symmetric_eigenvalues().iter().fold(0.0f64, |m, e| m.max(e.abs()));
-                let a_norm = a.singular_values().max();
-                2.0 * a_norm * h_norm
-            }
-            None => f64::INFINITY,
+            Some(h) if h.trace() > 0.0 => 2.0 * a.norm() * h.trace(),
+            _ => f64::INFINITY,
         };
         if condition.is_nan() || condition > MAX_LYAPUNOV_CONDITION {
             return Err(NumericError::IllConditionedLyapunov { condition });

@@ -55,7 +55,8 @@ pub enum NumericError {
         "f64 cannot solve the white-road Lyapunov equation: its condition number is {condition:.1e} after balancing, above the {MAX_LYAPUNOV_CONDITION:e} at which f64 keeps seven digits (a nearly undamped mode, or a strut far stiffer than the tyre)"
     )]
     IllConditionedLyapunov {
-        /// The bound 2‖A‖₂‖H‖₂ (A H + H Aᵀ = −I) on κ₂ of the balanced Kronecker operator K = I ⊗ A + A ⊗ I.
+        /// The bound 2‖A‖_F trace H (A H + H Aᵀ = −I) on κ₂ of the balanced Kronecker operator
+        /// K = I ⊗ A + A ⊗ I.
         condition: f64,
     },
     /// A resonance too narrow for f64 and the peak finder to locate.
@@ -84,7 +85,8 @@ pub enum NumericError {
 /// rounding error grows like ε·‖A·h‖, so this keeps about seven digits.
 pub const MAX_STEP_NORM: f64 = 1e9;
 
-/// Largest condition number κ₂(K) (bounded as 2‖A‖₂‖H‖₂) of a Lyapunov operator K accepted in f64: the
+/// Largest condition number κ₂(K) (bounded as 2‖A‖_F trace H) of a Lyapunov operator K
+/// accepted in f64: the
 /// solution's relative error is bounded by about ε times it, so this keeps seven digits, as
 /// [`MAX_STEP_NORM`] does for the exponential.
 pub const MAX_LYAPUNOV_CONDITION: f64 = 1e9;
