@@ -3,6 +3,7 @@
 
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program, escape_name};
 use rayon::prelude::*;
@@ -15,7 +16,7 @@ pub struct FileOutcome {
     /// As given or found.
     pub path: String,
     /// What was read (absent when the file itself could not be read).
-    pub program: Option<Program>,
+    pub program: Option<Arc<Program>>,
     /// Errors that kept it from compiling (empty when it compiled).
     pub errors: Vec<Diagnostic>,
     /// Warnings of a file that compiled.
@@ -120,6 +121,8 @@ fn run_file(
     runs_imported: &dyn Fn(&str) -> bool,
 ) -> Vec<FileOutcome> {
     let options = CompileOptions { overrides: overrides.to_vec(), ..Default::default() };
+    // Shared by the reports of its files, never copied (a program may be megabytes).
+    let program = Arc::new(program);
     let module = match mechnet::compile_program(&program, &options) {
         Err(errors) => {
             return vec![FileOutcome {
@@ -172,7 +175,7 @@ fn run_file(
         }
     }
     for o in &mut outcomes {
-        o.program = Some(program.clone());
+        o.program = Some(Arc::clone(&program));
     }
     outcomes
 }

@@ -287,6 +287,9 @@ struct Lowerer<'a> {
 
 impl<'a> Lowerer<'a> {
     fn declare(&mut self) {
+        // Reserved exactly: a file may be a million parameters, and a doubled vector's slack
+        // would be a third of its memory.
+        self.params.reserve_exact(self.file.items.iter().filter(|i| matches!(i, Item::Param(_))).count());
         for (index, item) in self.file.items.iter().enumerate() {
             let name = item.name();
             if let Some((_, first)) = self.names.get(name.name.as_str()) {

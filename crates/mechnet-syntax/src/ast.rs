@@ -91,8 +91,9 @@ pub struct Param {
     pub name: Ident,
     /// Its value.
     pub value: Quantity,
-    /// Optional bounds, used by optimisation studies.
-    pub bounds: Option<Bounds>,
+    /// Optional bounds, used by optimisation studies (boxed: most parameters have none, and a
+    /// file of a million parameters is mostly this struct).
+    pub bounds: Option<Box<Bounds>>,
     /// The whole declaration.
     pub span: Span,
 }

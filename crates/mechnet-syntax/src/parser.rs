@@ -511,7 +511,7 @@ impl<'s> Parser<'s> {
                 let (k, _) = self.expect_punct(ws(k), "..", "between the lower and upper bound")?;
                 let (k, upper) = self.quantity(ws(k), "an upper bound after `..`")?;
                 let span = self.span(j, k);
-                (k, Some(Bounds { lower, upper, span }))
+                (k, Some(Box::new(Bounds { lower, upper, span })))
             }
             None => (i, None),
         };
