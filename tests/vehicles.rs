@@ -320,6 +320,70 @@ fn state_space_matrices_equal_the_second_order_model() {
     }
 }
 
+/// The same over every vehicle of the bundled files — every model (quarter, half, pitch and
+/// full car, anti-roll bars and inerter struts among them) — with the tyre damping that
+/// gives the models their input-rate feedthrough D₁, every input to every output.
+#[test]
+fn every_models_state_space_equals_its_second_order_model_on_every_channel() {
+    let fsae = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
+    let full = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae_full.mnet")).unwrap();
+    let mut models = std::collections::BTreeSet::new();
+    let mut channels = 0;
+    for (file, src) in [("fsae.mnet", fsae), ("fsae_full.mnet", full)] {
+        // Tyre damping on every vehicle that takes it: the road's rate then reaches outputs.
+        // Each vehicle declared from a model gets every tyre damping its model takes.
+        let mut damped = String::new();
+        for line in src.lines() {
+            damped.push_str(line);
+            damped.push('\n');
+            let words: Vec<&str> = line.split_whitespace().collect();
+            if let ["vehicle", _, "=", keyword, "{"] = words[..]
+                && let Some(model) = mechnet::VehicleModel::from_keyword(keyword)
+            {
+                for field in ["tyre_damping", "front_tyre_damping", "rear_tyre_damping"] {
+                    if model.description().field(field).is_some() {
+                        damped.push_str(&format!("  {field} = 200 N*s/m\n"));
+                    }
+                }
+            }
+        }
+        for src in [src, damped] {
+            let m = compile(&src);
+            for v in &m.vehicles {
+                models.insert(v.vehicle.model.keyword());
+                let ss = &v.model;
+                let n = ss.a.nrows();
+                for s in [Complex64::new(0.5, 3.0), Complex64::new(0.0, 2.0 * std::f64::consts::PI * 30.0)] {
+                    let mut sia = ss.a.map(|x| Complex64::new(-x, 0.0));
+                    for i in 0..n {
+                        sia[(i, i)] += s;
+                    }
+                    let lu = sia.lu();
+                    let direct: Vec<Vec<Complex64>> =
+                        (0..ss.inputs.len()).map(|u| ss.dynamics.transfer(s, u).unwrap()).collect();
+                    for (u, direct_u) in direct.iter().enumerate() {
+                        let x = lu.solve(&ss.b.column(u).map(|x| Complex64::new(x, 0.0))).unwrap();
+                        for (y, want) in direct_u.iter().enumerate() {
+                            let h: Complex64 = (0..n).map(|j| x[j] * ss.c[(y, j)]).sum::<Complex64>()
+                                + ss.d[(y, u)]
+                                + s * ss.d_dot[(y, u)];
+                            // Relative to the gain, or, where the gain is zero (a heave input
+                            // seen in roll), to the output's largest gain from any input.
+                            let scale = direct.iter().map(|d| d[y].norm()).fold(0.0, f64::max);
+                            let (i, o, name) = (&ss.inputs[u], &ss.outputs[y], &v.vehicle.name);
+                            let close = (h - want).norm() <= 1e-8 * want.norm().max(1e-6 * scale);
+                            assert!(close, "{file} {name} {i}→{o} at {s}: {h} vs {want}");
+                            channels += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(models.len(), 4, "every model: {models:?}");
+    assert!(channels > 1000, "{channels}");
+}
+
 #[test]
 fn struts_that_cannot_make_a_model_are_diagnosed() {
     let vehicle = |strut: &str| {

@@ -26,7 +26,7 @@ pub use decimal::{DecimalError, MAX_DECIMAL_EXPONENT, in_range, parse_decimal};
 pub use determinant::{DeterminantError, Laplacian};
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
-pub use qmat::{Mat, QMat, Scalar};
+pub use qmat::{Mat, QMat, Scalar, ShapeError};
 pub use ratfn::RationalFn;
 pub use symbolic::SymbolicFn;
 pub use zpoly::ZPoly;

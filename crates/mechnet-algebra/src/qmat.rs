@@ -65,6 +65,17 @@ impl Scalar for f64 {
     }
 }
 
+/// Two matrices an operation needs of one shape are not: a bug in the code that built them,
+/// never a property of the input.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("internal error: a {}×{} matrix combined with a {}×{} one", left.0, left.1, right.0, right.1)]
+pub struct ShapeError {
+    /// Rows and columns of the left operand.
+    pub left: (usize, usize),
+    /// Rows and columns of the right operand.
+    pub right: (usize, usize),
+}
+
 /// A dense `rows × cols` matrix, row-major.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct Mat<T> {
@@ -129,15 +140,27 @@ impl<T: Scalar> Mat<T> {
         out
     }
 
-    /// `self + c · other`.
-    pub fn add_scaled(&self, other: &Mat<T>, c: &T) -> Mat<T> {
+    /// `self + c · other`, or a [`ShapeError`] when their shapes differ (a bug in the caller:
+    /// a debug build stops there).
+    pub fn add_scaled(&self, other: &Mat<T>, c: &T) -> Result<Mat<T>, ShapeError> {
+        self.same_shape(other)?;
         let mut out = self.clone();
         for (o, x) in out.data.iter_mut().zip(&other.data) {
             if !x.is_zero() {
                 *o += x.clone() * c.clone();
             }
         }
-        out
+        Ok(out)
+    }
+
+    /// `Ok` when `other` has this matrix's shape.
+    pub fn same_shape(&self, other: &Mat<T>) -> Result<(), ShapeError> {
+        if (self.rows, self.cols) == (other.rows, other.cols) {
+            return Ok(());
+        }
+        let e = ShapeError { left: (self.rows, self.cols), right: (other.rows, other.cols) };
+        debug_assert!(false, "{e}");
+        Err(e)
     }
 
     /// `c · self`.

@@ -38,6 +38,10 @@ pub enum CodegenError {
         /// max|M|·max|M⁻¹| in f64 (infinite when f64 finds M singular).
         condition: f64,
     },
+    /// A model's matrices or an output's coefficients do not have the shapes its description
+    /// gives: a bug in the model's code, reported rather than computed past.
+    #[error("{0} (in the model's assembly: please report it)")]
+    Shape(#[from] mechnet_algebra::ShapeError),
 }
 
 impl CodegenError {
@@ -55,6 +59,11 @@ impl CodegenError {
                 Code::Numeric,
                 "no f64 model for this vehicle",
                 "check the masses and inertances for a wrong exponent or unit",
+            ),
+            CodegenError::Shape(_) => (
+                Code::Numeric,
+                "no model for this vehicle",
+                "this is a fault in mechnet, not in the file: please report it with the file",
             ),
         };
         Diagnostic::new(code, self.to_string(), at, label).with_help(help)
@@ -472,7 +481,7 @@ fn mechanics<T: Scalar>(
                     u: vec![q(-1), q(0)],
                     strut: None,
                 },
-                strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force"),
+                strut_force(&mech, 0, "strut_force"),
             ];
             Ok((mech, outputs))
         }
@@ -565,8 +574,8 @@ fn mechanics<T: Scalar>(
                     u: vec![q(0), q(-1), q(0), q(0)],
                     strut: None,
                 },
-                strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force_left"),
-                strut_force(&mech.mounts[1], 1, &mech.mounts, "strut_force_right"),
+                strut_force(&mech, 0, "strut_force_left"),
+                strut_force(&mech, 1, "strut_force_right"),
             ];
             Ok((mech, outputs))
         }
@@ -623,8 +632,8 @@ fn mechanics<T: Scalar>(
                 output("travel_rear", vec![q(1), -b.clone(), q(0), q(-1)], zero(), zero()),
                 output("tyre_front", unit(2), zero(), vec![q(-1), q(0), q(0), q(0)]),
                 output("tyre_rear", unit(3), zero(), vec![q(0), q(-1), q(0), q(0)]),
-                strut_force(&mech.mounts[0], 0, &mech.mounts, "strut_force_front"),
-                strut_force(&mech.mounts[1], 1, &mech.mounts, "strut_force_rear"),
+                strut_force(&mech, 0, "strut_force_front"),
+                strut_force(&mech, 1, "strut_force_rear"),
             ];
             Ok((mech, outputs))
         }
@@ -742,7 +751,7 @@ fn mechanics<T: Scalar>(
                 outputs.push(output(corner_names[c][2], unit(w), zero(), road));
             }
             for (c, names) in corner_names.iter().enumerate() {
-                outputs.push(strut_force(&mech.mounts[c], c, &mech.mounts, names[3]));
+                outputs.push(strut_force(&mech, c, names[3]));
             }
             Ok((mech, outputs))
         }
@@ -764,8 +773,10 @@ impl<T: Scalar> OutputDef<T> {
     }
 }
 
-/// F = b∞ δ̈ + c∞ δ̇ + k∞ δ + C ξ for mount `index`.
-fn strut_force<T: Scalar>(m: &Mount<T>, index: usize, all: &[Mount<T>], name: &'static str) -> OutputDef<T> {
+/// F = b∞ δ̈ + c∞ δ̇ + k∞ δ + C ξ for mount `index` of `mech`, whose inputs it takes (none
+/// directly: the body loads reach it through the accelerations).
+fn strut_force<T: Scalar>(mech: &Mechanics<T>, index: usize, name: &'static str) -> OutputDef<T> {
+    let (m, all) = (&mech.mounts[index], &mech.mounts);
     let scale = |c: &T| m.l.iter().map(|x| x.clone() * c.clone()).collect::<Vec<_>>();
     let mut xi = Vec::new();
     for (i, other) in all.iter().enumerate() {
@@ -775,16 +786,25 @@ fn strut_force<T: Scalar>(m: &Mount<T>, index: usize, all: &[Mount<T>], name: &'
             xi.extend(std::iter::repeat_n(q(0), other.model.c.len()));
         }
     }
-    let inputs = if all.len() == 1 { 2 } else { 4 };
     OutputDef {
         name,
         x: scale(&m.model.poly[0]),
         v: scale(&m.model.poly[1]),
         acc: scale(&m.model.poly[2]),
         xi,
-        u: vec![q(0); inputs],
+        u: vec![q(0); mech.inputs.len()],
         strut: Some(index),
     }
+}
+
+/// `Ok` when a row of `len` coefficients has the `want` a model's shape gives it.
+fn row_length(len: usize, want: usize) -> Result<(), mechnet_algebra::ShapeError> {
+    if len == want {
+        return Ok(());
+    }
+    let e = mechnet_algebra::ShapeError { left: (1, len), right: (1, want) };
+    debug_assert!(false, "{e}");
+    Err(e)
 }
 
 fn diag<T: Scalar>(d: &[T]) -> Mat<T> {
@@ -837,9 +857,9 @@ fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<
                 llt.set(i, j, mount.l[i].clone() * mount.l[j].clone());
             }
         }
-        stiffness = stiffness.add_scaled(&llt, &cv(&mount.model.poly[0]));
-        damping = damping.add_scaled(&llt, &cv(&mount.model.poly[1]));
-        mass = mass.add_scaled(&llt, &cv(&mount.model.poly[2]));
+        stiffness = stiffness.add_scaled(&llt, &cv(&mount.model.poly[0]))?;
+        damping = damping.add_scaled(&llt, &cv(&mount.model.poly[1]))?;
+        mass = mass.add_scaled(&llt, &cv(&mount.model.poly[2]))?;
         // Generalized force −Lᵀ·(C ξ).
         for i in 0..n {
             for (k, ck) in mount.model.c.iter().enumerate() {
@@ -851,7 +871,7 @@ fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<
     let minv = mass.inverse().ok_or_else(|| CodegenError::SingularMass(mech.mounts[0].label.clone()))?;
     let w = minv.mul(&cm(&mech.e1));
     let minus = -T::one();
-    let e_eff = cm(&mech.e0).add_scaled(&damping.mul(&w), &minus);
+    let e_eff = cm(&mech.e0).add_scaled(&damping.mul(&w), &minus)?;
     let ns = 2 * n + m_total;
     let mut a: Mat<T> = Mat::zeros(ns, ns);
     a.set_block(0, n, &Mat::identity(n));
@@ -879,6 +899,14 @@ fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<
     let mg = minv.mul(&g);
     let me = minv.mul(&e_eff);
     for (r, o) in outputs.iter().enumerate() {
+        // Each output's rows have the model's shape, whichever branch below reads them.
+        row_length(o.x.len(), n)?;
+        row_length(o.v.len(), n)?;
+        row_length(o.acc.len(), n)?;
+        row_length(o.u.len(), nu)?;
+        if !o.xi.is_empty() {
+            row_length(o.xi.len(), m_total)?;
+        }
         if o.acc.iter().all(Zero::is_zero) && o.v.iter().all(Zero::is_zero) {
             // Positions and strut states only: the rows are the output's own coefficients.
             for (j, x) in o.x.iter().enumerate() {
@@ -893,16 +921,16 @@ fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<
             continue;
         }
         let acc = cr(&o.acc);
-        let x = cr(&o.x).add_scaled(&acc.mul(&mk), &minus);
-        let v = cr(&o.v).add_scaled(&acc.mul(&mc), &minus);
+        let x = cr(&o.x).add_scaled(&acc.mul(&mk), &minus)?;
+        let v = cr(&o.v).add_scaled(&acc.mul(&mc), &minus)?;
         let xi_row = if o.xi.is_empty() { Mat::zeros(1, m_total) } else { cr(&o.xi) };
-        let xi = xi_row.add_scaled(&acc.mul(&mg), &T::one());
+        let xi = xi_row.add_scaled(&acc.mul(&mg), &T::one())?;
         c.set_block(r, 0, &x);
         c.set_block(r, n, &v);
         if m_total > 0 {
             c.set_block(r, 2 * n, &xi);
         }
-        let du = cr(&o.u).add_scaled(&cr(&o.v).mul(&w), &T::one()).add_scaled(&acc.mul(&me), &T::one());
+        let du = cr(&o.u).add_scaled(&cr(&o.v).mul(&w), &T::one())?.add_scaled(&acc.mul(&me), &T::one())?;
         d.set_block(r, 0, &du);
         d_dot.set_block(r, 0, &acc.mul(&w));
     }
