@@ -116,3 +116,28 @@ fn quarter_cars_match_ngspice() {
         }
     }
 }
+
+/// A deck exported without `--wrdata` and run as it is (`ngspice -b deck.cir`) prints its
+/// sweep: one row a frequency, 20 a decade over 0.1–100 Hz, with the frequency first.
+#[test]
+#[ignore = "needs ngspice, which .ci/run installs"]
+fn a_deck_run_as_it_is_prints_its_sweep() {
+    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
+    let m = support::compile(&src);
+    let deck = mechnet::export::network_spice(&m, "series", &mechnet::export::Analysis::default()).unwrap();
+    let path = std::env::temp_dir().join(format!("mechnet-deck-{}.cir", std::process::id()));
+    std::fs::write(&path, deck).unwrap();
+    let out = std::process::Command::new("ngspice").arg("-b").arg(&path).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<f64> = text
+        .lines()
+        .filter_map(|l| {
+            let mut fields = l.split_whitespace();
+            fields.next()?.parse::<usize>().ok()?;
+            fields.next()?.parse::<f64>().ok()
+        })
+        .collect();
+    assert_eq!(rows.len(), 61, "{text}");
+    assert!((rows[0] - 0.1).abs() < 1e-9 && (rows[60] - 100.0).abs() < 1e-6, "{rows:?}");
+    std::fs::remove_file(&path).unwrap();
+}

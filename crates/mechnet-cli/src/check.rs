@@ -39,7 +39,8 @@ impl FileOutcome {
 }
 
 /// The `.mnet` files named by `paths`: a file as it is, a folder's files at any depth, each
-/// folder's entries in sorted order.
+/// folder's entries in sorted order. A file found under `.` is named without the `./`, as
+/// the repository names it (GitHub's annotations need the path from the root).
 pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let mut out = Vec::new();
     for p in paths {
@@ -49,7 +50,7 @@ pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
             out.push(p.clone());
         }
     }
-    Ok(out)
+    Ok(out.into_iter().map(|p| p.strip_prefix(".").map(Path::to_path_buf).unwrap_or(p)).collect())
 }
 
 fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) -> Result<(), String> {

@@ -141,16 +141,25 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
 /// The report as text or JSON, the ranking as CSV when asked; exit 1 when a search found no
 /// feasible candidate.
 fn finish(report: &SearchReport, json: bool, csv: Option<&PathBuf>, inputs: &[PathBuf]) -> Result<String, Failure> {
-    if let Some(path) = csv {
-        write_file("csv", path, ranking_csv(report).as_bytes(), inputs)?;
-    }
-    let out = if json { serde_json::to_string_pretty(report).expect("reports serialise") + "\n" } else { text(report) };
+    // `--csv -` writes the CSV to standard output, and nothing else there.
+    let out = match csv {
+        Some(path) if path.as_os_str() == "-" => ranking_csv(report),
+        Some(path) => {
+            write_file("csv", path, ranking_csv(report).as_bytes(), inputs)?;
+            report_text(report, json)
+        }
+        None => report_text(report, json),
+    };
     let complete = report.searches.iter().all(|s| s.shards.is_empty());
     if complete && report.searches.iter().any(|s| s.ranking.is_empty()) {
         Err(Failure::CheckFailed(out))
     } else {
         Ok(out)
     }
+}
+
+fn report_text(report: &SearchReport, json: bool) -> String {
+    if json { serde_json::to_string_pretty(report).expect("reports serialise") + "\n" } else { text(report) }
 }
 
 fn text(report: &SearchReport) -> String {

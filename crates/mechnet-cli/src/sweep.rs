@@ -39,8 +39,23 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<String, Failure> {
     let module = compile_source(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
     let options = SweepOptions { sweeps: args.sweeps.clone(), threads: args.threads };
     let report = mechnet::sweep::sweep(&module, &options).map_err(|d| crate::rendered(d, &program))?;
+    // One file holds one sweep: with several, say which rather than write the first.
+    if report.sweeps.len() > 1
+        && let Some(flag) = [("csv", &args.csv), ("plot", &args.plot)].iter().find(|(_, p)| p.is_some()).map(|f| f.0)
+    {
+        let names: Vec<String> = report.sweeps.iter().map(|s| format!("`{}`", s.name)).collect();
+        return Err(Failure::request(
+            format!("--{flag} writes one sweep, and this run has {}: {}", names.len(), names.join(", ")),
+            "choose one with `--study NAME`",
+        ));
+    }
     if let Some(path) = &args.csv {
-        write_file("csv", path, csv(&report.sweeps[0]).as_bytes(), &crate::inputs(&args.file, &program))?;
+        let rows = csv(&report.sweeps[0]);
+        // `--csv -` writes the CSV to standard output, and nothing else there.
+        if path.as_os_str() == "-" {
+            return Ok(rows);
+        }
+        write_file("csv", path, rows.as_bytes(), &crate::inputs(&args.file, &program))?;
     }
     if let Some(path) = &args.plot {
         let image = mechnet_plot::sweep(&report.sweeps[0], crate::plot_format(path)?).map_err(|e| {

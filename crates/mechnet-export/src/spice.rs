@@ -95,8 +95,15 @@ pub fn quarter_car_netlist<'a>(
 
 fn control(out: &mut String, a: &Analysis, vectors: &str) {
     let _ = writeln!(out, ".control\nset wr_vecnames\nac dec {} {:e} {:e}", a.per_decade, a.from_hz, a.to_hz);
-    if let Some(file) = &a.output {
-        let _ = writeln!(out, "wrdata {file} {vectors}");
+    // Written to a file when one is named; shown otherwise, so a deck run as it is
+    // (`ngspice -b deck.cir`) prints its sweep.
+    match &a.output {
+        Some(file) => {
+            let _ = writeln!(out, "wrdata {file} {vectors}");
+        }
+        None => {
+            let _ = writeln!(out, "print {vectors}");
+        }
     }
     out.push_str(".endc\n.end\n");
 }

@@ -18,7 +18,7 @@ pub struct Listing {
     pub vehicles: Vec<ListedVehicle>,
     /// Every road.
     pub roads: Vec<ListedKind>,
-    /// Every study.
+    /// Every study: `optimize`, `search` and `sweep` blocks, in that order.
     pub studies: Vec<ListedKind>,
     /// Every check.
     pub checks: Vec<ListedKind>,
@@ -66,7 +66,7 @@ pub struct ListedKind {
     /// Its name.
     pub name: String,
     /// A road's profile (`step`, `bump`, `table`, `random`, `flat`, or `sides` when the
-    /// wheels differ); `optimize` for a study.
+    /// wheels differ); `optimize`, `search` or `sweep` for a study.
     pub kind: &'static str,
 }
 
@@ -117,7 +117,10 @@ pub fn list_program(program: &crate::Program, options: &CompileOptions) -> Resul
                 kind: if r.left == r.right { r.left.keyword() } else { "sides" },
             })
             .collect(),
-        studies: lowered.studies.iter().map(|s| ListedKind { name: s.name.clone(), kind: "optimize" }).collect(),
+        studies: (lowered.studies.iter().map(|s| ListedKind { name: s.name.clone(), kind: "optimize" }))
+            .chain(lowered.searches.iter().map(|s| ListedKind { name: s.name.clone(), kind: "search" }))
+            .chain(lowered.sweeps.iter().map(|s| ListedKind { name: s.name.clone(), kind: "sweep" }))
+            .collect(),
         checks: lowered.checks.iter().map(|c| ListedKind { name: c.name.clone(), kind: "check" }).collect(),
     })
 }
