@@ -49,8 +49,8 @@ fn check_measures_equal_the_commands_own_numbers() {
             AnalyzeOptions { vehicles: vec!["s5_q".into()], white_road: Some((kappa, speed)), ..Default::default() };
         analyze(&m, &o).unwrap().vehicles[0].indices.clone().unwrap()
     };
-    close(lhs[0], indices(5e-7, 25.0).j1, "J1 at the default settings");
-    close(lhs[1], indices(2e-7, 15.0).j3, "J3 with its settings");
+    close(lhs[0], indices(5e-7, 25.0).j1.unwrap(), "J1 at the default settings");
+    close(lhs[1], indices(2e-7, 15.0).j3.unwrap(), "J3 with its settings");
     // Time measures as `simulate` reports them.
     let sim = |until: f64, dt: f64, output: &str| {
         let o = SimulateOptions {

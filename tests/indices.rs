@@ -206,11 +206,18 @@ fn full_car_indices_take_the_wheelbase_delay_on_each_track() {
 
     // The bundled car's front (1.22 m) and rear (1.18 m) tracks differ, so raising the left
     // side and holding it twists the body against the four corners (a warp load at rest): the
-    // tyre load's white-road RMS is unbounded, and J3 is refused with that reason.
+    // tyre load's white-road RMS is unbounded, and J3 is reported so, with that reason, beside
+    // a J1 that is finite and equal to the quadrature's.
     let m = compile(&src);
-    let unequal = mechnet::analyze(&m, &options).unwrap_err();
-    assert!(unequal.message.contains("follows the road's height at rest"), "{unequal}");
-    assert!(unequal.help.as_deref().unwrap_or("").contains("tracks differ"), "{unequal:?}");
+    let report = mechnet::analyze(&m, &options).unwrap();
+    let unequal = report.vehicles[0].indices.as_ref().unwrap();
+    assert_eq!(unequal.j3, None);
+    assert_eq!(unequal.unbounded.len(), 1, "{unequal:?}");
+    assert_eq!(unequal.unbounded[0].index, "J3");
+    assert!(unequal.unbounded[0].reason.contains("follows the road's height at rest"), "{unequal:?}");
+    let j1 = by_quadrature(&m.vehicle("fsae_inerter").unwrap().model, "z_acc");
+    let got = unequal.j1.unwrap();
+    assert!((got - j1).abs() < 1e-4 * j1, "J1 {got} vs {j1}");
 
     // With equal tracks a raised side tilts the body without loading the tyres.
     let m = compile(&src.replace("rear_track          = 1.18 m", "rear_track          = 1.22 m"));
@@ -218,10 +225,11 @@ fn full_car_indices_take_the_wheelbase_delay_on_each_track() {
     let indices = report.vehicles[0].indices.as_ref().unwrap();
     let ss = &m.vehicle("fsae_inerter").unwrap().model;
     let j1 = by_quadrature(ss, "z_acc");
-    assert!((indices.j1 - j1).abs() < 1e-4 * j1, "J1 {} vs {j1}", indices.j1);
+    let (got1, got3) = (indices.j1.unwrap(), indices.j3.unwrap());
+    assert!((got1 - j1).abs() < 1e-4 * j1, "J1 {got1} vs {j1}");
     let kt = 90e3; // fsae_full.mnet's tyre stiffness
     let j3 = kt * by_quadrature(ss, "tyre_fl");
-    assert!((indices.j3 - j3).abs() < 1e-4 * j3, "J3 {} vs {j3}", indices.j3);
+    assert!((got3 - j3).abs() < 1e-4 * j3, "J3 {got3} vs {j3}");
 
     // Without the delay J1 differs by far more than the tolerance: the test sees the delay.
     let i = |name: &str| Wheel::undelayed(ss.input(name).unwrap());

@@ -20,7 +20,7 @@ fn cars(struts: &[(&str, &str)], tail: &str) -> String {
 fn indices(m: &mechnet::Module, car: &str) -> (f64, f64) {
     let o = AnalyzeOptions { vehicles: vec![car.into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
     let i = analyze(m, &o).unwrap().vehicles[0].indices.clone().unwrap();
-    (i.j1, i.j3)
+    (i.j1.unwrap(), i.j3.unwrap())
 }
 
 fn close(a: f64, b: f64, what: &str) {

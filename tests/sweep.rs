@@ -42,8 +42,9 @@ fn each_row_is_the_file_compiled_at_its_point() {
             AnalyzeOptions { vehicles: vec!["new".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
         let indices = mechnet::analyze(&compiled, &options).unwrap().vehicles[0].indices.clone().unwrap();
         let v = row.values.as_ref().unwrap();
-        assert!((v[0] - indices.j1).abs() <= 1e-12 * indices.j1, "{:?}: {} vs {}", row.at, v[0], indices.j1);
-        assert!((v[1] - indices.j3).abs() <= 1e-12 * indices.j3, "{:?}: {} vs {}", row.at, v[1], indices.j3);
+        let (j1, j3) = (indices.j1.unwrap(), indices.j3.unwrap());
+        assert!((v[0] - j1).abs() <= 1e-12 * j1, "{:?}: {} vs {j1}", row.at, v[0]);
+        assert!((v[1] - j3).abs() <= 1e-12 * j3, "{:?}: {} vs {j3}", row.at, v[1]);
         assert!(row.stable);
     }
     // The thread count does not change a row.

@@ -665,13 +665,19 @@ fn analyze(args: &AnalyzeArgs) -> Result<String, Failure> {
             out.push_str(&format!("  strut {}{side}: {}\n", s.name, verdict_text(&s.verdict)));
         }
         if let Some(ix) = &v.indices {
+            let shown = |x: Option<f64>, unit: &str| {
+                x.map_or("unbounded".to_owned(), |x| format!("{} {unit}", display::engineering(x)))
+            };
             out.push_str(&format!(
-                "  white road (κ = {} m³/cycle, V = {} m/s): J1 = {} m/s² (RMS body acceleration), J3 = {} N (RMS dynamic tyre load)\n",
+                "  white road (κ = {} m³/cycle, V = {} m/s): J1 = {} (RMS body acceleration), J3 = {} (RMS dynamic tyre load)\n",
                 display::engineering(ix.kappa),
                 display::engineering(ix.speed),
-                display::engineering(ix.j1),
-                display::engineering(ix.j3)
+                shown(ix.j1, "m/s²"),
+                shown(ix.j3, "N")
             ));
+            for u in &ix.unbounded {
+                out.push_str(&format!("    {} is unbounded: {}\n", u.index, u.reason));
+            }
         }
         out.push_str("  poles (1/s)                       frequency   damping ratio\n");
         for p in v.poles.iter().filter(|p| p.im >= 0.0) {

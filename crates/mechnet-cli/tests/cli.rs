@@ -831,7 +831,12 @@ fn the_full_car_runs_through_analyze_and_simulate() {
         .args(["analyze", "networks/fsae_full.mnet", "--vehicle", "fsae", "--roughness", "5e-7", "--speed", "25"])
         .output()
         .unwrap();
-    assert_eq!(j.status.code(), Some(2));
+    // Its tracks differ, so its tyre loads have no white-road RMS: J3 is reported unbounded,
+    // with the reason, beside J1 (1.31653 m/s², as `check` computes it).
+    let text = String::from_utf8_lossy(&j.stdout);
+    assert_eq!(j.status.code(), Some(0), "{text}");
+    assert!(text.contains("J1 = 1.317 m/s²") && text.contains("J3 = unbounded"), "{text}");
+    assert!(text.contains("J3 is unbounded: vehicle `fsae`: `tyre_fl` follows the road's height at rest"), "{text}");
 }
 
 #[test]

@@ -29,7 +29,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..Default::default()
     };
     for v in mechnet::analyze(&module, &options)?.vehicles {
-        let j1 = v.indices.as_ref().expect("asked for").j1;
+        // J1 of a quarter car is bounded: an acceleration returns to zero under a held road.
+        let j1 = v.indices.as_ref().and_then(|ix| ix.j1).expect("asked for, and bounded");
         println!("{}: {} ({} states), J1 = {j1:.4} m/s^2", v.name, v.stability, v.states);
         for p in &v.poles {
             println!("    pole {:.4} {:+.4}j", p.re, p.im);

@@ -25,8 +25,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let b = 1.0 + 59.0 * f64::from(i) / 12.0;
         let at = module.with_values(&[("b", b)])?;
         let report = mechnet::analyze(&at, &request)?;
-        let j1 = report.vehicles[0].indices.as_ref().expect("asked for").j1;
-        println!("{b},{j1}");
+        match report.vehicles[0].indices.as_ref().and_then(|ix| ix.j1) {
+            Some(j1) => println!("{b},{j1}"),
+            None => println!("{b},unbounded"),
+        }
     }
     Ok(())
 }

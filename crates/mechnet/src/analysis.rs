@@ -117,12 +117,26 @@ pub struct Indices {
     pub kappa: f64,
     /// Speed, m/s.
     pub speed: f64,
-    /// Ride comfort: RMS body acceleration, m/s².
-    #[serde(rename = "J1")]
-    pub j1: f64,
-    /// Tyre grip: RMS dynamic tyre load kt·(zu − zr), N (the left wheel of a half car).
-    #[serde(rename = "J3")]
-    pub j3: f64,
+    /// Ride comfort: RMS body acceleration, m/s²; absent when unbounded (see `unbounded`).
+    #[serde(rename = "J1", skip_serializing_if = "Option::is_none")]
+    pub j1: Option<f64>,
+    /// Tyre grip: RMS dynamic tyre load kt·(zu − zr), N (the left wheel of a half car);
+    /// absent when unbounded.
+    #[serde(rename = "J3", skip_serializing_if = "Option::is_none")]
+    pub j3: Option<f64>,
+    /// Each index that has no finite value, and why (an output that follows the road at rest,
+    /// such as a full car's tyre deflection under a warp load when its tracks differ).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unbounded: Vec<UnboundedIndex>,
+}
+
+/// An index with no finite white-road value.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct UnboundedIndex {
+    /// `J1` or `J3`.
+    pub index: &'static str,
+    /// Why it is unbounded.
+    pub reason: String,
 }
 
 /// The sides of the road under a vehicle at `speed` (m/s), each with the wheels it feeds and
@@ -259,9 +273,22 @@ fn exact_white_rms(
 }
 
 /// J1 (RMS body acceleration) and J3 (RMS dynamic tyre load of the left, or only, wheel).
+/// A car that is not asymptotically stable has neither, an error; an index whose output alone
+/// is unbounded is reported as such beside the other.
 pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
     require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
-    Ok(Indices { kappa, speed, j1: j1(v, kappa, speed)?, j3: j3(v, kappa, speed)? })
+    let mut unbounded = Vec::new();
+    let mut bounded = |index: &'static str, value: Result<f64, Diagnostic>| match value {
+        Ok(x) => Ok(Some(x)),
+        Err(d) if d.code == Code::NotStable => {
+            unbounded.push(UnboundedIndex { index, reason: d.message });
+            Ok(None)
+        }
+        Err(d) => Err(d),
+    };
+    let j1 = bounded("J1", j1(v, kappa, speed))?;
+    let j3 = bounded("J3", j3(v, kappa, speed))?;
+    Ok(Indices { kappa, speed, j1, j3, unbounded })
 }
 
 /// J1: the RMS of the acceleration the model's description names, under a white road.
