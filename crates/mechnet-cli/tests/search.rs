@@ -108,3 +108,31 @@ fn sweeps_and_searches_plot_as_svg() {
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("one varied parameter, or two on a grid"), "{err}");
 }
+
+/// A constraint a search reports as met is met as a `check` evaluates it: every ranked
+/// network, put in the car, passes `J3 <= 1.0 * J3(car)` (ranks at the limit once broke it by
+/// the optimiser's tolerance, and such a check failed).
+#[test]
+fn every_ranked_candidate_passes_a_check_of_the_searchs_constraint() {
+    let (code, json, err) = run(&["search", "networks/search.mnet", "--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let ranking = v["searches"][0]["ranking"].as_array().unwrap();
+    let mut src = String::from("import \"search.mnet\"\n");
+    let mut assertions = String::new();
+    for r in ranking {
+        let (i, network) = (r["rank"].as_u64().unwrap(), r["network"].as_str().unwrap());
+        src.push_str(&format!("network n{i} = {network}\nvehicle c{i} = car {{ strut = n{i} }}\n"));
+        assertions.push_str(&format!("  J3(c{i}, speed = 25 m/s) <= 1.0 * J3(car, speed = 25 m/s)\n"));
+    }
+    src.push_str(&format!("check ranked {{\n{assertions}}}\n"));
+    let dir = std::env::temp_dir().join(format!("mechnet-ranked-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("mechnet.toml"), "").unwrap();
+    std::fs::copy(root().join("networks/search.mnet"), dir.join("search.mnet")).unwrap();
+    std::fs::write(dir.join("ranked.mnet"), src).unwrap();
+    let (code, out, err) = run(&["check", dir.join("ranked.mnet").to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert_eq!(ranking.len(), 10);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -114,7 +114,7 @@ pub fn direct(
     let margins = problem.margins(&first[1..]).len();
     let margin = |k: usize| {
         let values_at = &values_at;
-        move |xi: &[f64], _: &mut ()| values_at(xi).map_or(-1e6, |v| problem.margins(&v[1..])[k])
+        move |xi: &[f64], _: &mut ()| values_at(xi).map_or(-1e6, |v| problem.target_margins(&v[1..])[k])
     };
     let constraints: Vec<_> = (0..margins).map(margin).collect();
     let bounds = vec![(-1.0, 1.0); n];
@@ -216,7 +216,9 @@ mod tests {
         assert!(r.feasible);
         // On the line x₀ + x₁ = 2.5 (a fine scan along it gives x₀ = 2.241271, f = −1.775054).
         assert!((r.best.x[0] - 2.241271).abs() < 1e-4, "{:?}", r.best.x);
-        assert!((r.best.values[0] + 1.775054).abs() < 1e-6 && r.best.values[1] <= 2.5 + 1e-6);
+        // Just inside the limit (the direct method aims FEASIBILITY_TOLERANCE inside it), so
+        // the point is feasible exactly.
+        assert!((r.best.values[0] + 1.775054).abs() < 1e-5 && r.best.values[1] <= 2.5, "{:?}", r.best.values);
         // Reproducible.
         let again = direct(&problem, &[0.5, 1.5], &mut model, &DirectOptions::default()).unwrap();
         assert_eq!(r.best.x, again.best.x);

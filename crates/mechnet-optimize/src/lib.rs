@@ -23,7 +23,9 @@ pub use surface::{Surface, Term};
 
 use serde::Serialize;
 
-/// Violations below this, relative to the size of each limit, count as feasible.
+/// How far inside each limit, relative to its size, the optimisers aim: they meet their own
+/// constraints to about this, so a point they accept lies inside the limit itself, where a
+/// `check` of the same limit passes. Feasibility is decided exactly ([`Problem::feasible`]).
 pub const FEASIBILITY_TOLERANCE: f64 = 1e-6;
 
 /// The design space and the limits on the constrained measures.
@@ -115,9 +117,15 @@ impl Problem {
         self.margins(&values[1..]).iter().fold(0.0f64, |v, &c| if c.is_nan() { f64::INFINITY } else { v.max(-c) })
     }
 
-    /// Whether the values satisfy every limit (within [`FEASIBILITY_TOLERANCE`]).
+    /// Whether the values satisfy every limit, exactly as a `check` of it decides.
     pub fn feasible(&self, values: &[f64]) -> bool {
-        self.violation(values) <= FEASIBILITY_TOLERANCE
+        self.violation(values) <= 0.0
+    }
+
+    /// The margins an optimiser keeps ≥ 0: [`Problem::margins`] less
+    /// [`FEASIBILITY_TOLERANCE`], so that meeting them to its own tolerance lands inside.
+    pub fn target_margins(&self, measures: &[f64]) -> Vec<f64> {
+        self.margins(measures).into_iter().map(|c| c - FEASIBILITY_TOLERANCE).collect()
     }
 
     /// Whether `a` is better than `b`: feasible before infeasible, then the lower objective
