@@ -146,15 +146,24 @@ impl Module {
         Ok((v.positive_real, v.describe()))
     }
 
-    /// (A, B, C, D, states, inputs, outputs) of a vehicle's minimal model, rows of lists.
+    /// (A, B, C, D, D₁, states, inputs, outputs) of a vehicle's minimal model, rows of lists;
+    /// D₁ is the input-rate feedthrough (y = C x + D u + D₁ u̇).
     #[allow(clippy::type_complexity)]
     fn state_space(
         &self,
         vehicle: &str,
-    ) -> PyResult<(Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<Vec<f64>>, Vec<String>, Vec<String>, Vec<String>)>
-    {
+    ) -> PyResult<(
+        Vec<Vec<f64>>,
+        Vec<Vec<f64>>,
+        Vec<Vec<f64>>,
+        Vec<Vec<f64>>,
+        Vec<Vec<f64>>,
+        Vec<String>,
+        Vec<String>,
+        Vec<String>,
+    )> {
         let r = mechnet::StateSpaceReport::new(&self.vehicle(vehicle)?.model);
-        Ok((r.a, r.b, r.c, r.d, r.states, r.inputs, r.outputs))
+        Ok((r.a, r.b, r.c, r.d, r.d_dot, r.states, r.inputs, r.outputs))
     }
 
     /// (re, im) of the response `input` → `output` at each frequency in `hz`.

@@ -155,3 +155,35 @@ def test_search_shards_on_a_dask_cluster_merge_into_the_unsharded_result():
 
     assert comparable(merged) == comparable(whole)
     assert merged["searches"][0]["ranking"][0]["rank"] == 1
+
+
+def test_a_rate_feedthrough_is_kept_whole_or_refused_by_name():
+    # Tyre damping with an inerter strut: the body acceleration responds to the road's rate.
+    src = """
+network parallel = spring(24 kN/m) | damper(1200 N*s/m) | inerter(20 kg)
+vehicle q = quarter_car {
+  sprung_mass    = 63 kg
+  unsprung_mass  = 12 kg
+  tyre_stiffness = 70 kN/m
+  tyre_damping   = 300 N*s/m
+  strut          = parallel
+}
+"""
+    car = mechnet.compile(src).vehicle("q")
+    with pytest.raises(ValueError, match=r"zr -> zs_acc \(D1 = "):
+        car.state_space()
+    with pytest.raises(ValueError, match="state_space_with_rate"):
+        car.to_control()
+    a, b, c, d, d1 = car.state_space_with_rate()
+    u, y = car.inputs.index("zr"), car.outputs.index("zs_acc")
+    s = 2j * np.pi * 5.0
+    whole = (c @ np.linalg.solve(s * np.eye(len(a)) - a, b) + d + s * d1)[y, u]
+    # An independent solve of the two masses: (ms s² + Q s) zs = Q s zu, and the wheel's
+    # balance with the tyre (kt + ct s) (zr − zu), Q(s) = k/s + c + b s.
+    ms, mu, kt, ct = 63.0, 12.0, 70e3, 300.0
+    q = 24e3 / s + 1200.0 + 20.0 * s
+    m = np.array([[ms * s**2 + q * s, -q * s], [-q * s, mu * s**2 + q * s + kt + ct * s]])
+    zs, _ = np.linalg.solve(m, np.array([0.0, kt + ct * s]))
+    assert abs(whole - s**2 * zs) < 1e-9 * abs(s**2 * zs)
+    h = car.frequency_response("zr", "zs_acc", [5.0])[0]
+    assert abs(h - whole) < 1e-9 * abs(whole)

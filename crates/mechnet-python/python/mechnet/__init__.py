@@ -9,7 +9,8 @@ models around them.
     H = car.frequency_response("zr", "zs_acc", hz=np.logspace(0, 1.3, 200))
     sim = m.simulate("series_quarter", road="hump", until=6.0, dt=1e-3)
     m.check()                                        # the file's checks, as `mechnet check` reports them
-    sys = car.to_control()                           # a python-control StateSpace
+    sys = car.to_control()                           # a python-control StateSpace; D1 (tyre damping
+                                                     # with an inerter) is refused by name: state_space_with_rate()
 
 Bad input raises :class:`CompileError`, whose ``diagnostics`` lists each error as a dict
 (``code``, ``message``, ``file``, ``line``, ``column`` (1-based), ``help``, ``rendered``).
@@ -84,20 +85,43 @@ class Vehicle:
     def __init__(self, module: "Module", name: str):
         self.name = name
         self._module = module
-        a, b, c, d, self.states, self.inputs, self.outputs = module._native.state_space(name)
-        n = len(self.states)
+        a, b, c, d, d1, self.states, self.inputs, self.outputs = module._native.state_space(name)
+        n, p, m = len(self.states), len(self.outputs), len(self.inputs)
         self._abcd = (
             np.asarray(a, dtype=float).reshape(n, n),
-            np.asarray(b, dtype=float).reshape(n, len(self.inputs)),
-            np.asarray(c, dtype=float).reshape(len(self.outputs), n),
-            np.asarray(d, dtype=float).reshape(len(self.outputs), len(self.inputs)),
+            np.asarray(b, dtype=float).reshape(n, m),
+            np.asarray(c, dtype=float).reshape(p, n),
+            np.asarray(d, dtype=float).reshape(p, m),
         )
+        self._d1 = np.asarray(d1, dtype=float).reshape(p, m)
         poles, self.stability = module._native.poles(name)
         self.poles = np.array([complex(re, im) for re, im in poles])
 
     def state_space(self):
-        """(A, B, C, D) as numpy arrays, in the order of ``states``, ``inputs``, ``outputs``."""
+        """(A, B, C, D) as numpy arrays, in the order of ``states``, ``inputs``, ``outputs``.
+
+        Raises ``ValueError`` when an output responds to an input's *rate* (tyre damping with
+        an inerter: y = C x + D u + D₁ u̇), which no (A, B, C, D) holds; the error names each
+        such channel. ``state_space_with_rate()`` gives the whole model, D₁ included."""
+        self._refuse_rate_feedthrough("state_space()")
         return tuple(m.copy() for m in self._abcd)
+
+    def state_space_with_rate(self):
+        """(A, B, C, D, D₁): the model y = C x + D u + D₁ u̇ whole, H(s) = C(sI − A)⁻¹B + D + s·D₁."""
+        return tuple(m.copy() for m in self._abcd) + (self._d1.copy(),)
+
+    def _refuse_rate_feedthrough(self, what: str) -> None:
+        rows, cols = np.nonzero(self._d1)
+        if len(rows) == 0:
+            return
+        channels = ", ".join(
+            f"{self.inputs[j]} -> {self.outputs[i]} (D1 = {self._d1[i, j]:.6g})" for i, j in zip(rows, cols)
+        )
+        raise ValueError(
+            f"{what}: vehicle {self.name!r} has outputs that respond to the rate of an input, "
+            f"which a proper (A, B, C, D) model cannot hold: {channels}; use state_space_with_rate() "
+            "for the whole model (H(s) = C(sI - A)^-1 B + D + s D1), or frequency_response()"
+        )
 
     def frequency_response(self, input: str, output: str, hz) -> np.ndarray:
         """The complex response from ``input`` to ``output`` at each frequency in ``hz``."""
@@ -105,10 +129,13 @@ class Vehicle:
         return np.asarray(re) + 1j * np.asarray(im)
 
     def to_control(self):
-        """A python-control ``StateSpace`` with the same matrices and names."""
+        """A python-control ``StateSpace`` with the same matrices and names. Raises
+        ``ValueError`` naming each channel that responds to an input's rate (D₁ ≠ 0), which a
+        python-control ``StateSpace`` cannot hold, rather than return a different system."""
         import control
 
-        a, b, c, d = self.state_space()
+        self._refuse_rate_feedthrough("to_control()")
+        a, b, c, d = self._abcd
         return control.ss(a, b, c, d, states=list(self.states), inputs=list(self.inputs), outputs=list(self.outputs))
 
     def __repr__(self) -> str:
