@@ -237,3 +237,31 @@ fn full_car_indices_take_the_wheelbase_delay_on_each_track() {
     let undelayed = white_road_rms(ss, ss.output("z_acc").unwrap(), &together, kappa, speed).unwrap();
     assert!((undelayed - j1).abs() > 1e-2 * j1, "{undelayed} vs {j1}");
 }
+
+/// A strut without static stiffness (`damper | inerter`) leaves the body's height free: the
+/// model has a pole at s = 0, but no acceleration sees it and the tyre load does not either,
+/// so J1 and J3 are finite — computed on each channel's minimal realisation, exactly, and equal
+/// to a quadrature of |T(jω)/jω|² from the two-mass equations (scipy, relative 1e-13, with the
+/// 1/ω² tail an inerter's direct coupling leaves taken in closed form).
+#[test]
+fn a_strut_without_static_stiffness_has_finite_indices() {
+    let src = "network ds = damper(4 kN*s/m) | inerter(10 kg)\n\
+               vehicle q = quarter_car {\n  sprung_mass = 63 kg\n  unsprung_mass = 12 kg\n  tyre_stiffness = 70 kN/m\n  strut = ds\n}\n";
+    let m = support::compile(src);
+    let options =
+        mechnet::AnalyzeOptions { vehicles: vec!["q".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
+    let report = mechnet::analyze(&m, &options).unwrap();
+    assert_eq!(report.vehicles[0].stability, "marginally stable");
+    let ix = report.vehicles[0].indices.as_ref().unwrap();
+    assert!(ix.unbounded.is_empty(), "{ix:?}");
+    let (j1, j3) = (ix.j1.unwrap(), ix.j3.unwrap());
+    assert!((j1 - 4.216141719351461).abs() < 1e-9 * j1, "J1 {j1}");
+    assert!((j3 - 326.013802696185).abs() < 1e-9 * j3, "J3 {j3}");
+    // The body's height itself still has no RMS: it wanders with the road.
+    let check = "check h {\n  white_rms(q, zs) <= 1 m\n}\n";
+    let full = format!("{src}{check}");
+    let m2 = support::compile(&full);
+    let reports = mechnet::run_checks(&m2, &mechnet::Program::from_text(&full, &Default::default()).sources);
+    assert!(!reports[0].passed, "{:?}", reports[0].assertions);
+    assert!(reports[0].assertions[0].message.contains("unbounded"), "{:?}", reports[0].assertions);
+}

@@ -104,6 +104,29 @@ impl<T: Scalar> Mat<T> {
         m
     }
 
+    /// The matrix with these rows (each as long as the first).
+    pub fn from_rows(rows: &[Vec<T>]) -> Mat<T> {
+        let cols = rows.first().map_or(0, Vec::len);
+        debug_assert!(rows.iter().all(|r| r.len() == cols), "rows of one length");
+        Mat { rows: rows.len(), cols, data: rows.iter().flat_map(|r| r.iter().cloned()).collect() }
+    }
+
+    /// The matrix with these columns (each as long as the first).
+    pub fn from_columns(columns: &[Vec<T>]) -> Mat<T> {
+        Mat::from_rows(columns).transpose()
+    }
+
+    /// The transpose.
+    pub fn transpose(&self) -> Mat<T> {
+        let mut t = Mat::zeros(self.cols, self.rows);
+        for i in 0..self.rows {
+            for j in 0..self.cols {
+                t.set(j, i, self.get(i, j).clone());
+            }
+        }
+        t
+    }
+
     /// Entry `(i, j)`.
     pub fn get(&self, i: usize, j: usize) -> &T {
         &self.data[i * self.cols + j]

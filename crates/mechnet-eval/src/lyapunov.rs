@@ -49,6 +49,104 @@ pub fn exact_white_road_variances(
     Some(variances)
 }
 
+/// A minimal realisation (A_c, b_c, c_c) of the channel c (sI − A)⁻¹ b (`b` one column, `c`
+/// one row), exactly: the part of the model that `c` sees and `b` reaches (Kalman's
+/// decomposition, by Krylov sequences). A mode the channel does not see — the body's height
+/// over a strut without static stiffness, seen by no acceleration — is gone, so the channel's
+/// poles are those of A_c. The observable part is in observer form (rows c, cA, …, cA^{k−1},
+/// whose span A keeps), then its reachable part in controller form (columns b, Ab, …).
+pub fn minimal_channel(a: &QMat, b: &QMat, c: &QMat) -> (QMat, QMat, QMat) {
+    let n = a.rows;
+    let row = |m: &QMat, i: usize| (0..m.cols).map(|j| m.get(i, j).clone()).collect::<Vec<_>>();
+    let col = |m: &QMat, j: usize| (0..m.rows).map(|i| m.get(i, j).clone()).collect::<Vec<_>>();
+    // Observable part: R = [c; cA; …] until cA^k depends on the rows before, cA^k = Σ αᵢ cAⁱ.
+    let mut rows: Vec<Vec<BigRational>> = vec![row(c, 0)];
+    let alpha = loop {
+        let last = QMat::from_rows(&rows[rows.len() - 1..]).mul(a);
+        let next = row(&last, 0);
+        match combination(&rows, &next) {
+            Some(alpha) => break alpha,
+            None if rows.len() < n => rows.push(next),
+            None => unreachable!("n + 1 vectors of length n are dependent"),
+        }
+    };
+    let k = rows.len();
+    // R A = A_o R: a shift, with the dependence in the last row; b_o = R b, c_o = e₀.
+    let a_o = companion_rows(&alpha);
+    let b_o = QMat::from_rows(&rows).mul(b);
+    // Reachable part of (A_o, b_o): K = [b_o, A_o b_o, …] until A_o^m b_o = Σ γᵢ A_oⁱ b_o.
+    let mut cols: Vec<Vec<BigRational>> = vec![col(&b_o, 0)];
+    let gamma = loop {
+        let next = col(&a_o.mul(&QMat::from_columns(&cols[cols.len() - 1..])), 0);
+        match combination(&cols, &next) {
+            Some(gamma) => break gamma,
+            None if cols.len() < k => cols.push(next),
+            None => unreachable!("k + 1 vectors of length k are dependent"),
+        }
+    };
+    // A_o K = K A_c: a shift down, with the dependence in the last column; b_c = e₀, c_c = c_o K.
+    let a_c = companion_rows(&gamma).transpose();
+    let m = cols.len();
+    let mut b_c = QMat::zeros(m, 1);
+    b_c.set(0, 0, BigRational::one());
+    let k_mat = QMat::from_columns(&cols);
+    let c_c = QMat::from_rows(&[(0..m).map(|j| k_mat.get(0, j).clone()).collect()]);
+    (a_c, b_c, c_c)
+}
+
+/// The k × k matrix with ones on its superdiagonal and `alpha` as its last row: the map a
+/// Krylov basis of rows obeys.
+fn companion_rows(alpha: &[BigRational]) -> QMat {
+    let k = alpha.len();
+    let mut m = QMat::zeros(k, k);
+    for i in 0..k.saturating_sub(1) {
+        m.set(i, i + 1, BigRational::one());
+    }
+    for (j, x) in alpha.iter().enumerate() {
+        m.set(k - 1, j, x.clone());
+    }
+    m
+}
+
+/// The coefficients α with `v` = Σ αᵢ `basis`ᵢ, or `None` when `v` is independent of the
+/// basis (which is independent itself), by exact elimination.
+fn combination(basis: &[Vec<BigRational>], v: &[BigRational]) -> Option<Vec<BigRational>> {
+    let (k, n) = (basis.len(), v.len());
+    // Columns: the basis vectors, then v; rows: the n coordinates.
+    let mut m: Vec<Vec<BigRational>> =
+        (0..n).map(|i| basis.iter().map(|b| b[i].clone()).chain([v[i].clone()]).collect()).collect();
+    let mut pivots = Vec::new();
+    let mut r = 0;
+    for j in 0..k {
+        let Some(p) = (r..n).find(|&i| !m[i][j].is_zero()) else { continue };
+        m.swap(r, p);
+        let inv = BigRational::one() / m[r][j].clone();
+        for x in m[r].iter_mut() {
+            *x *= inv.clone();
+        }
+        let pivot = m[r].clone();
+        for (i, row) in m.iter_mut().enumerate() {
+            if i != r && !row[j].is_zero() {
+                let f = row[j].clone();
+                for (x, p) in row.iter_mut().zip(&pivot) {
+                    *x -= p.clone() * f.clone();
+                }
+            }
+        }
+        pivots.push(j);
+        r += 1;
+    }
+    // Consistent exactly when no row left below the pivots holds a nonzero right side.
+    if (r..n).any(|i| !m[i][k].is_zero()) {
+        return None;
+    }
+    let mut alpha = vec![BigRational::zero(); k];
+    for (i, &j) in pivots.iter().enumerate() {
+        alpha[j] = m[i][k].clone();
+    }
+    Some(alpha)
+}
+
 /// The position of Pᵢⱼ = Pⱼᵢ among the unknowns (upper triangle, row by row).
 fn index(i: usize, j: usize) -> usize {
     let (i, j) = (i.min(j), i.max(j));

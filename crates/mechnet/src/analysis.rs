@@ -232,8 +232,13 @@ pub(crate) fn white_rms_of(
     speed: f64,
 ) -> Result<Vec<f64>, Diagnostic> {
     let names: Vec<String> = outputs.iter().map(|&y| format!("`{}`", v.model.outputs[y])).collect();
-    require_asymptotically_stable(v, &format!("the white-road RMS of {} is", names.join(", ")))?;
     let sides = road_sides(v, speed);
+    if let Err(not_stable) = require_asymptotically_stable(v, &format!("the white-road RMS of {} is", names.join(", ")))
+    {
+        // A mode the road does not reach, or these outputs do not see (the body's height
+        // over a strut without static stiffness, seen by no acceleration), bounds nothing.
+        return channel_white_rms(v, outputs, &sides, kappa, speed).unwrap_or(Err(not_stable));
+    }
     match mechnet_eval::white_road_rms_of(&v.model, outputs, &sides, kappa, speed) {
         Ok(rms) => Ok(rms),
         Err(mechnet_eval::RmsError::Numeric(e)) => {
@@ -248,6 +253,76 @@ pub(crate) fn white_rms_of(
              rear tracks differ takes a warp load from a raised side, so its tyre loads have no white-road RMS)",
         )),
     }
+}
+
+/// The white-road RMS of each of `outputs` of a model that is not asymptotically stable, from
+/// the minimal realisation of each channel (road side → output), exactly: a channel whose own
+/// poles are all in the open left half-plane has a finite RMS though the model has a pole on
+/// the axis that the channel does not see. `None` where this route does not apply (a wheel
+/// delayed behind another, a feedthrough, more than [`mechnet_eval::MAX_EXACT_STATES`]
+/// states); an error naming the channel where it is unbounded indeed.
+fn channel_white_rms(
+    v: &CompiledVehicle,
+    outputs: &[usize],
+    sides: &[Vec<mechnet_eval::Wheel>],
+    kappa: f64,
+    speed: f64,
+) -> Option<Result<Vec<f64>, Diagnostic>> {
+    // A response to the road's rate (D₁) is unbounded whatever the poles; the f64 route says so.
+    let rate = |y: usize| sides.iter().flatten().any(|w| v.model.d_dot[(y, w.input)] != 0.0);
+    if sides.iter().flatten().any(|w| w.delay != 0.0)
+        || v.model.a.nrows() > mechnet_eval::MAX_EXACT_STATES
+        || outputs.iter().any(|&y| rate(y))
+    {
+        return None;
+    }
+    let exact = v.exact_state_space();
+    let n = exact.a.rows;
+    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    let mut rms = Vec::with_capacity(outputs.len());
+    for &y in outputs {
+        let name = &v.model.outputs[y];
+        let c = mechnet_algebra::QMat::from_rows(&[(0..n).map(|j| exact.c.get(y, j).clone()).collect()]);
+        let mut variance = mechnet_algebra::BigRational::from_integer(0.into());
+        for side in sides {
+            let mut b = mechnet_algebra::QMat::zeros(n, 1);
+            for w in side {
+                for i in 0..n {
+                    b.add_at(i, 0, exact.b.get(i, w.input));
+                }
+            }
+            let d = side
+                .iter()
+                .fold(mechnet_algebra::BigRational::from_integer(0.into()), |d, w| d + exact.d.get(y, w.input));
+            let (a_c, b_c, c_c) = mechnet_eval::minimal_channel(&exact.a, &b, &c);
+            let channel = mechnet_eval::stability(&a_c);
+            if channel.stability != Stability::Stable {
+                return Some(Err(at_vehicle(
+                    v,
+                    Code::NotStable,
+                    format!(
+                        "the white-road RMS of `{name}` is unbounded: the road reaches it through a mode that is not damped ({})",
+                        channel.cause
+                    ),
+                    "a stationary RMS needs every pole the road excites and the output sees in the open left half-plane: give the strut or the tyre damping",
+                )));
+            }
+            // T(0) = D − c A⁻¹ b: an output that keeps a value under a held road has no RMS;
+            // with T(0) = 0, T(s)/s = c (sI − A)⁻¹ A⁻¹ b, D absorbed.
+            let at_rest = d - c_c.mul(&a_c.inverse()?).mul(&b_c).get(0, 0).clone();
+            if !num_traits::Zero::is_zero(&at_rest) {
+                return Some(Err(at_vehicle(
+                    v,
+                    Code::NotStable,
+                    format!("`{name}` follows the road's height at rest, so its white-road RMS is unbounded"),
+                    "ask for an output that returns to zero when a side of the road is raised and held",
+                )));
+            }
+            variance += mechnet_eval::exact_white_road_variances(&a_c, &b_c, &c_c, &[0], &[vec![0]])?.remove(0);
+        }
+        rms.push(scale * mechnet_algebra::display::f64_from_rational(&variance).max(0.0).sqrt());
+    }
+    Some(Ok(rms))
 }
 
 /// The white-road RMS of each of `outputs` from the exact state space, for a model f64 cannot
@@ -276,13 +351,23 @@ fn exact_white_rms(
 /// A car that is not asymptotically stable has neither, an error; an index whose output alone
 /// is unbounded is reported as such beside the other.
 pub(crate) fn white_indices(v: &CompiledVehicle, kappa: f64, speed: f64) -> Result<Indices, Diagnostic> {
-    require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
+    // Poles the indices' channels do not see are left to them (`white_rms_of`: a strut
+    // without static stiffness); a pole in the right half-plane bounds nothing.
+    let stability = certify(v)?.0.stability;
+    if stability == Stability::Unstable {
+        require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are")?;
+    }
     let mut unbounded = Vec::new();
+    // Of a stable car, an index whose output alone is unbounded is listed; of a marginal one,
+    // an index that the undamped mode reaches is an error, as the car's.
     let mut bounded = |index: &'static str, value: Result<f64, Diagnostic>| match value {
         Ok(x) => Ok(Some(x)),
-        Err(d) if d.code == Code::NotStable => {
+        Err(d) if d.code == Code::NotStable && stability == Stability::Stable => {
             unbounded.push(UnboundedIndex { index, reason: d.message });
             Ok(None)
+        }
+        Err(d) if d.code == Code::NotStable => {
+            require_asymptotically_stable(v, "J1 and J3 (RMS responses to a random road) are").and(Err(d))
         }
         Err(d) => Err(d),
     };
