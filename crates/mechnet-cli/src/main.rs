@@ -62,6 +62,55 @@ enum Command {
     Sweep(sweep::SweepArgs),
 }
 
+/// What `export --to` writes.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum ExportTo {
+    /// A SPICE netlist.
+    Spice,
+    /// A MATLAB/Octave script.
+    Matlab,
+    /// The state space as JSON.
+    Json,
+}
+
+impl ExportTo {
+    /// As written on the command line.
+    fn name(self) -> &'static str {
+        match self {
+            ExportTo::Spice => "spice",
+            ExportTo::Matlab => "matlab",
+            ExportTo::Json => "json",
+        }
+    }
+}
+
+/// How `check` reports besides its text.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum CheckFormat {
+    /// As test runners print.
+    Text,
+    /// GitHub workflow commands too.
+    Github,
+}
+
+/// `optimize --method`: a study method, as the library names them.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum MethodArg {
+    /// The paper's response surfaces.
+    Rsm,
+    /// Multi-start COBYLA on the true model.
+    Direct,
+}
+
+impl MethodArg {
+    fn method(self) -> mechnet::Method {
+        match self {
+            MethodArg::Rsm => mechnet::Method::Rsm,
+            MethodArg::Direct => mechnet::Method::Direct,
+        }
+    }
+}
+
 #[derive(Args)]
 struct ExportArgs {
     file: PathBuf,
@@ -72,8 +121,8 @@ struct ExportArgs {
     #[arg(long)]
     vehicle: Option<String>,
     /// What to write.
-    #[arg(long, value_parser = ["spice", "matlab", "json"])]
-    to: String,
+    #[arg(long, value_enum)]
+    to: ExportTo,
     /// The SPICE AC sweep, `LO:HI` in Hz (20 points a decade).
     #[arg(long, default_value = "0.1:100")]
     hz: String,
@@ -96,8 +145,8 @@ struct CheckArgs {
     #[arg(long, value_name = "FILE.xml")]
     junit: Option<PathBuf>,
     /// `github`: print GitHub workflow commands (`::error file=…,line=…::…`) for each failure.
-    #[arg(long, value_parser = ["text", "github"], default_value = "text")]
-    format: String,
+    #[arg(long, value_enum, default_value_t = CheckFormat::Text)]
+    format: CheckFormat,
     /// Set a parameter in every file, e.g. `--set k=25kN/m`.
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
@@ -123,8 +172,8 @@ struct OptimizeArgs {
     #[arg(long = "study", value_name = "NAME")]
     studies: Vec<String>,
     /// Use this method instead of each study's own.
-    #[arg(long, value_parser = ["rsm", "direct"])]
-    method: Option<String>,
+    #[arg(long, value_enum)]
+    method: Option<MethodArg>,
     /// Override a parameter's value (repeatable); a varied parameter starts from it.
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
     overrides: Vec<Override>,
@@ -358,7 +407,7 @@ fn main() -> ExitCode {
         Command::Optimize(args) => args.json,
         Command::List(args) => args.json,
         Command::Check(args) => args.json,
-        Command::Export(args) => args.to == "json",
+        Command::Export(args) => args.to == ExportTo::Json,
         Command::Search(args) => args.json,
         Command::Merge(args) => args.json,
         Command::Sweep(args) => args.json,
@@ -952,10 +1001,8 @@ fn numeric_text(a: &mechnet::Admittance) -> String {
 fn optimize(args: &OptimizeArgs) -> Result<String, Failure> {
     let program = load(&args.file)?;
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
-    let request = mechnet::OptimizeOptions {
-        studies: args.studies.clone(),
-        method: args.method.as_deref().map(|m| if m == "rsm" { mechnet::Method::Rsm } else { mechnet::Method::Direct }),
-    };
+    let request =
+        mechnet::OptimizeOptions { studies: args.studies.clone(), method: args.method.map(MethodArg::method) };
     let report = mechnet::optimize_program(&program, &options, &request).map_err(|e| match e {
         mechnet::OptimizeError::Diagnostics(d) => Failure::at(d, &program.sources),
         mechnet::OptimizeError::Request(d) => Failure::at(vec![d], &program.sources),
@@ -984,17 +1031,21 @@ fn export(args: &ExportArgs) -> Result<String, Failure> {
         .filter(|(a, b)| *a > 0.0 && a < b && b.is_finite())
         .ok_or_else(|| Failure::request(format!("--hz {}: not LO:HI", args.hz), "write e.g. `--hz 0.1:100` (Hz)"))?;
     let analysis = mechnet::export::Analysis { from_hz: lo, to_hz: hi, per_decade: 20, output: args.wrdata.clone() };
-    let exported = match (&args.network, &args.vehicle, args.to.as_str()) {
-        (Some(n), _, "spice") => mechnet::export::network_spice(&module, n, &analysis),
-        (Some(_), _, _) => {
+    let exported = match (&args.network, &args.vehicle, args.to) {
+        (Some(n), _, ExportTo::Spice) => mechnet::export::network_spice(&module, n, &analysis),
+        (Some(_), _, to) => {
             return Err(Failure::request(
-                format!("--network exports to SPICE only, not {}", args.to),
+                format!("--network exports to SPICE only, not {}", to.name()),
                 "use `--to spice`, or export a vehicle with `--vehicle NAME --to matlab|json`",
             ));
         }
-        (None, Some(v), "spice") => mechnet::export::vehicle(&module, v, mechnet::export::Target::Spice, &analysis),
-        (None, Some(v), "matlab") => mechnet::export::vehicle(&module, v, mechnet::export::Target::Matlab, &analysis),
-        (None, Some(v), _) => mechnet::export::state_space(&module, v)
+        (None, Some(v), ExportTo::Spice) => {
+            mechnet::export::vehicle(&module, v, mechnet::export::Target::Spice, &analysis)
+        }
+        (None, Some(v), ExportTo::Matlab) => {
+            mechnet::export::vehicle(&module, v, mechnet::export::Target::Matlab, &analysis)
+        }
+        (None, Some(v), ExportTo::Json) => mechnet::export::state_space(&module, v)
             .map(|doc| serde_json::to_string_pretty(&doc).expect("exports serialise") + "\n"),
         (None, None, _) => unreachable!("clap requires --network or --vehicle"),
     };
@@ -1011,7 +1062,7 @@ fn check_files(args: &CheckArgs) -> Result<String, Failure> {
         ));
     }
     let outcomes = check::run(&files, &args.overrides);
-    let github = args.format == "github";
+    let github = args.format == CheckFormat::Github;
     io::write_stderr(&check::diagnostics_text(&outcomes));
     if let Some(path) = &args.junit {
         let read = outcomes.iter().filter_map(|o| o.program.as_ref()).flat_map(|p| p.identities()).map(PathBuf::from);
