@@ -4,7 +4,7 @@
 //! output is an error, not a panic.
 
 use std::io::{ErrorKind, Read, Write};
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 use std::sync::{Mutex, mpsc};
 use std::time::{Duration, Instant};
 
@@ -110,17 +110,7 @@ fn lexical_folder(path: &Path, current: &Path) -> PathBuf {
         return current.to_owned();
     }
     let absolute = current.join(path);
-    let mut out = PathBuf::new();
-    for c in absolute.parent().unwrap_or(current).components() {
-        match c {
-            Component::CurDir => {}
-            Component::ParentDir => {
-                out.pop();
-            }
-            c => out.push(c),
-        }
-    }
-    out
+    mechnet::lexically_normal(absolute.parent().unwrap_or(current))
 }
 
 fn current_dir() -> Result<PathBuf, String> {

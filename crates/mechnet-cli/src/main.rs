@@ -468,15 +468,11 @@ fn read_source(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, Failure>
     let explicit = ROOT.get().and_then(Option::as_deref);
     let stream = std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
         && io::committed_link_escapes(path, explicit).is_none();
-    let (read_from, identity) = if stream {
-        (path.to_owned(), shown(path))
-    } else {
-        let canonical = root.admit(path).map_err(cannot)?;
-        let identity = canonical.display().to_string();
-        (canonical, identity)
-    };
-    let bytes = io::read_capped(&read_from, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES).map_err(cannot)?;
-    Ok(mechnet::Loaded { identity, text: utf8(bytes).map_err(cannot)? })
+    if !stream {
+        return read_text(path, root).map_err(cannot);
+    }
+    let bytes = io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES).map_err(cannot)?;
+    Ok(mechnet::Loaded { identity: shown(path), text: utf8(bytes).map_err(cannot)? })
 }
 
 /// Bytes as text, or where the first byte that is not UTF-8 lies (never what the file holds).
@@ -525,7 +521,8 @@ fn warn(warnings: &[mechnet::Diagnostic], sources: &mechnet::Sources) -> Result<
     Ok(())
 }
 
-/// A file an import or a table names: inside `root`, within the source size limit, UTF-8.
+/// A regular file the run reads (the source, an import, a table): inside `root`, within the
+/// source size limit, UTF-8, known by its canonical path.
 fn read_text(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, String> {
     let canonical = root.admit(path)?;
     let bytes = io::read_capped(&canonical, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)?;

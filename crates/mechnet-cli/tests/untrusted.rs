@@ -32,12 +32,12 @@ fn workspace(name: &str, files: &[(&str, &str)]) -> PathBuf {
 
 /// Exit code, standard output and standard error of `mechnet ARGS` run in `dir`.
 fn run_in(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
-    let out = mechnet().current_dir(dir).args(args).output().unwrap();
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    outcome(mechnet().current_dir(dir).args(args).output().unwrap())
+}
+
+fn outcome(out: std::process::Output) -> (Option<i32>, String, String) {
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (out.status.code(), text(&out.stdout), text(&out.stderr))
 }
 
 fn assert_refused(dir: &Path, file: &str, why: &str) {
@@ -349,12 +349,7 @@ fn imports_of_fifos_are_refused_at_once() {
 /// `mechnet ARGS` in `dir`, ended (and failed) if it runs past a minute: these inputs once took
 /// minutes, and now take well under a second.
 fn run_bounded(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
-    let out = mechnet().current_dir(dir).args(args).timeout(std::time::Duration::from_secs(60)).output().unwrap();
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    outcome(mechnet().current_dir(dir).args(args).timeout(std::time::Duration::from_secs(60)).output().unwrap())
 }
 
 #[test]

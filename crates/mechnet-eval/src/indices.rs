@@ -208,8 +208,14 @@ pub fn white_road_rms_of(
     for ((&y, &v), &t) in ys.iter().zip(&variance).zip(&terms) {
         check_cancellation(ss, y, v, t)?;
     }
-    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    let scale = white_road_scale(kappa, speed);
     Ok(variance.into_iter().map(|v| scale * v.max(0.0).sqrt()).collect())
+}
+
+/// RMS(y) = 2π·√(κV)·‖T(s)/s‖₂: the factor from a variance ‖T/s‖₂² to the RMS under a white
+/// road velocity of roughness `kappa` at `speed` (docs/evaluation.md, "Scaling").
+pub fn white_road_scale(kappa: f64, speed: f64) -> f64 {
+    2.0 * std::f64::consts::PI * (kappa * speed).sqrt()
 }
 
 /// The Lyapunov operator P ↦ A P + P Aᵀ as an LU factorisation of I ⊗ A + A ⊗ I.

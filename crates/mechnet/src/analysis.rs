@@ -278,7 +278,7 @@ fn channel_white_rms(
     }
     let exact = v.exact_state_space();
     let n = exact.a.rows;
-    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    let scale = mechnet_eval::white_road_scale(kappa, speed);
     let mut rms = Vec::with_capacity(outputs.len());
     for &y in outputs {
         let name = &v.model.outputs[y];
@@ -341,7 +341,7 @@ fn exact_white_rms(
     let exact = v.exact_state_space();
     let inputs: Vec<Vec<usize>> = sides.iter().map(|side| side.iter().map(|w| w.input).collect()).collect();
     let variances = mechnet_eval::exact_white_road_variances(&exact.a, &exact.b, &exact.c, outputs, &inputs)?;
-    let scale = 2.0 * std::f64::consts::PI * (kappa * speed).sqrt();
+    let scale = mechnet_eval::white_road_scale(kappa, speed);
     let rms: Vec<f64> =
         variances.iter().map(|p| scale * mechnet_algebra::display::f64_from_rational(p).max(0.0).sqrt()).collect();
     rms.iter().all(|r| r.is_finite()).then_some(rms)

@@ -56,7 +56,7 @@ pub use optimization::{
     VariableReport, optimize, optimize_module, optimize_program,
 };
 pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
-pub use sources::{Loaded, MAX_FILES, MAX_PROGRAM_BYTES, Program, SourceFile, Sources};
+pub use sources::{Loaded, MAX_FILES, MAX_PROGRAM_BYTES, Program, SourceFile, Sources, lexically_normal};
 pub use values::ValueError;
 
 /// Each stage's own crate, for what the API above does not cover: the parser and its AST

@@ -182,11 +182,6 @@ impl Program {
         self.tree.items.iter().filter(|i| matches!(i, ast::Item::Network(_))).map(|i| i.name().name.clone()).collect()
     }
 
-    /// Paths of every file read: sources and tables.
-    pub fn paths(&self) -> Vec<String> {
-        self.sources.files.iter().map(|f| f.path.clone()).chain(self.tables.keys().cloned()).collect()
-    }
-
     /// The identities of every file read ([`Loaded::identity`]): sources, then tables.
     pub fn identities(&self) -> Vec<String> {
         self.sources.files.iter().map(|f| f.identity.clone()).chain(self.table_identities.iter().cloned()).collect()
@@ -406,9 +401,14 @@ fn folder_of(path: &str) -> PathBuf {
 /// `path` against `folder`, with `.` and `..` taken out where they can be (lexically: one
 /// file has one spelling however it is reached).
 fn resolve(folder: &Path, path: &str) -> String {
-    let joined = folder.join(path);
+    lexically_normal(&folder.join(path)).to_string_lossy().into_owned()
+}
+
+/// `path` with `.` taken out, and each `..` with the name before it, as written (links are
+/// not followed); a leading `..` stays.
+pub fn lexically_normal(path: &Path) -> PathBuf {
     let mut out: Vec<Component> = Vec::new();
-    for c in joined.components() {
+    for c in path.components() {
         match c {
             Component::CurDir => {}
             Component::ParentDir if matches!(out.last(), Some(Component::Normal(_))) => {
@@ -417,8 +417,7 @@ fn resolve(folder: &Path, path: &str) -> String {
             c => out.push(c),
         }
     }
-    let p: PathBuf = out.iter().collect();
-    p.to_string_lossy().into_owned()
+    out.iter().collect()
 }
 
 #[cfg(test)]
