@@ -5,6 +5,7 @@ use mechnet_syntax::Span;
 use num_traits::{Signed, Zero};
 use petgraph::graph::{NodeIndex, UnGraph};
 
+use crate::handle::{InputId, NetworkId, OutputId, RoadId, VehicleId};
 use crate::units::Dimension;
 
 /// A declared parameter, its value in SI units.
@@ -144,7 +145,7 @@ impl Element {
 }
 
 /// Which vehicle model; each is described in [`crate::models`].
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum VehicleModel {
     /// Body and one wheel.
     QuarterCar,
@@ -606,7 +607,7 @@ pub struct Sweep {
     /// The declaration.
     pub span: Span,
     /// The vehicle measured.
-    pub vehicle: String,
+    pub vehicle: VehicleId,
     /// The varied parameters, in order.
     pub axes: Vec<SweepAxis>,
     /// `Some(n)`: n points of a Latin hypercube over the axes' ranges instead of the grid.
@@ -641,7 +642,7 @@ pub struct Search {
     /// The declaration.
     pub span: Span,
     /// The vehicle whose struts are replaced by each candidate.
-    pub vehicle: String,
+    pub vehicle: VehicleId,
     /// Most elements of each kind (spring, damper, inerter), and in all.
     pub limits: ElementLimits,
     /// The range of each kind's values, SI: spring, damper, inerter.
@@ -681,8 +682,8 @@ pub struct ElementLimits {
 pub struct SearchConstraint {
     /// The measure, and its limits (factors when `relative_to` is given).
     pub constraint: Constraint,
-    /// The vehicle whose measure the limits multiply.
-    pub relative_to: Option<String>,
+    /// The vehicle whose measure the limits multiply, and that measure resolved on its model.
+    pub relative_to: Option<(VehicleId, Measure)>,
 }
 
 /// An optimisation study: vary some parameters of a vehicle within bounds to minimise one
@@ -694,7 +695,7 @@ pub struct Study {
     /// The declaration.
     pub span: Span,
     /// The vehicle whose parameters are varied.
-    pub vehicle: String,
+    pub vehicle: VehicleId,
     /// The design variables.
     pub vary: Vec<Variable>,
     /// What to minimise.
@@ -743,13 +744,15 @@ pub struct Constraint {
     pub dimension: Option<Dimension>,
 }
 
-/// Something measured on a vehicle model.
+/// Something measured on a vehicle model, its outputs, inputs and road resolved.
 #[derive(Clone, PartialEq, Debug)]
 pub struct Measure {
     /// What.
     pub kind: MeasureKind,
     /// Where it is written.
     pub span: Span,
+    /// How reports name it, e.g. `peak(zs_acc, hump)`.
+    pub text: String,
 }
 
 /// The kinds of [`Measure`].
@@ -760,9 +763,9 @@ pub enum MeasureKind {
         /// Which statistic.
         statistic: Statistic,
         /// The output.
-        output: String,
+        output: OutputId,
         /// The road.
-        road: String,
+        road: RoadId,
     },
     /// Ride comfort: RMS body acceleration under a white road velocity.
     J1,
@@ -771,14 +774,14 @@ pub enum MeasureKind {
     /// RMS of any output under a white road velocity.
     WhiteRms {
         /// The output.
-        output: String,
+        output: OutputId,
     },
     /// The largest gain |T(j2πf)| of a transfer path over a band of frequencies.
     BandPeak {
         /// The input.
-        input: String,
+        input: InputId,
         /// The output.
-        output: String,
+        output: OutputId,
         /// Lower end, Hz.
         from_hz: f64,
         /// Upper end, Hz.
@@ -811,17 +814,27 @@ impl Statistic {
     }
 }
 
+impl Measure {
+    /// The measure `kind` written at `span`, named with the names of `roads`.
+    pub fn new(kind: MeasureKind, span: Span, roads: &[Road]) -> Measure {
+        let text = match &kind {
+            MeasureKind::Time { statistic, output, road } => {
+                format!("{}({}, {})", statistic.keyword(), output.name(), roads[road.index()].name)
+            }
+            MeasureKind::J1 => "J1".to_owned(),
+            MeasureKind::J3 => "J3".to_owned(),
+            MeasureKind::WhiteRms { output } => format!("white_rms({})", output.name()),
+            MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
+                format!("band_peak({}:{}, {from_hz} Hz .. {to_hz} Hz)", input.name(), output.name())
+            }
+        };
+        Measure { kind, span, text }
+    }
+}
+
 impl std::fmt::Display for Measure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match &self.kind {
-            MeasureKind::Time { statistic, output, road } => write!(f, "{}({output}, {road})", statistic.keyword()),
-            MeasureKind::J1 => write!(f, "J1"),
-            MeasureKind::J3 => write!(f, "J3"),
-            MeasureKind::WhiteRms { output } => write!(f, "white_rms({output})"),
-            MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
-                write!(f, "band_peak({input}:{output}, {from_hz} Hz .. {to_hz} Hz)")
-            }
-        }
+        f.write_str(&self.text)
     }
 }
 
@@ -891,20 +904,28 @@ impl Study {
 }
 
 impl MeasureKind {
+    /// The SI unit its values are printed in: its output's own (`m/s^2`), a gain's as output
+    /// over input (`(m/s^2)/m`).
+    pub fn unit(&self) -> String {
+        match self {
+            MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => output.description().unit.to_owned(),
+            MeasureKind::BandPeak { input, output, .. } => {
+                crate::models::gain_unit(output.description().unit, input.description().unit())
+            }
+            MeasureKind::J1 | MeasureKind::J3 => self.dimension().si_unit(),
+        }
+    }
+
     /// The dimension of its value, where one is defined (a gain's is the output's over the
     /// input's).
-    pub fn dimension(&self) -> Option<Dimension> {
-        let output = |name: &str| crate::models::any_output(name).map(|o| o.dimension);
+    pub fn dimension(&self) -> Dimension {
         match self {
-            MeasureKind::Time { output: o, .. } | MeasureKind::WhiteRms { output: o } => output(o),
-            MeasureKind::J1 => Some(Dimension::new(0, 1, -2)),
-            MeasureKind::J3 => Some(Dimension::FORCE),
-            MeasureKind::BandPeak { input, output: o, .. } => {
-                let input = crate::models::any_input(input)
-                    .map(|i| i.feed.dimension())
-                    .or_else(|| crate::models::any_mode(input).map(|_| Dimension::LENGTH))?;
-                let o = output(o)?;
-                Some(Dimension::new(o.mass - input.mass, o.length - input.length, o.time - input.time))
+            MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => output.description().dimension,
+            MeasureKind::J1 => Dimension::new(0, 1, -2),
+            MeasureKind::J3 => Dimension::FORCE,
+            MeasureKind::BandPeak { input, output, .. } => {
+                let (i, o) = (input.description().feed.dimension(), output.description().dimension);
+                Dimension::new(o.mass - i.mass, o.length - i.length, o.time - i.time)
             }
         }
     }
@@ -936,12 +957,12 @@ pub enum AssertionKind {
     /// `positive_real(NETWORK)`, decided exactly.
     PositiveReal {
         /// The network.
-        network: String,
+        network: NetworkId,
     },
     /// `stable(VEHICLE)`, decided exactly.
     Stable {
         /// The vehicle.
-        vehicle: String,
+        vehicle: VehicleId,
     },
     /// `LHS OP RHS [± TOLERANCE]`.
     Compare {
@@ -1003,7 +1024,7 @@ pub enum CheckMeasure {
     /// A study's measure on a vehicle, with its settings.
     Vehicle {
         /// The vehicle.
-        vehicle: String,
+        vehicle: VehicleId,
         /// The measure.
         measure: Measure,
         /// Its settings.
@@ -1012,21 +1033,21 @@ pub enum CheckMeasure {
     /// A property of a network's admittance or topology.
     Network {
         /// The network.
-        network: String,
+        network: NetworkId,
         /// Which.
         property: NetworkProperty,
     },
     /// A property of a vehicle's poles.
     Modal {
         /// The vehicle.
-        vehicle: String,
+        vehicle: VehicleId,
         /// Which.
         property: ModalProperty,
     },
 }
 
 /// Properties of a network a check can measure.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum NetworkProperty {
     /// `elements(N)`: how many springs, dampers and inerters it holds, named networks expanded.
     Elements,
@@ -1079,7 +1100,7 @@ impl NetworkProperty {
 }
 
 /// Properties of a vehicle's poles a check can measure.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub enum ModalProperty {
     /// `least_damping(V)`: the smallest damping ratio −Re p/|p| of its poles.
     LeastDamping,

@@ -8,6 +8,7 @@
 //! Architecture invariant: a [`Network`] is never mutated after lowering; everything derived
 //! from it (its [`Reduction`]) is a separate value.
 
+mod handle;
 mod ir;
 mod lower;
 pub mod models;
@@ -16,6 +17,7 @@ mod suggest;
 mod table;
 pub mod units;
 
+pub use handle::{Handle, InputId, NetworkId, OutputId, RoadId, VehicleId};
 pub use ir::{
     Assertion, AssertionKind, BumpShape, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
     ElementValue, FieldSource, FieldValueError, Form, ISO_8608_GD, Measure, MeasureKind, MeasureSettings, Method,

@@ -159,6 +159,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         warned: std::collections::HashSet::new(),
         negative: std::collections::HashSet::new(),
         derived: HashMap::new(),
+        network_ids: HashMap::new(),
     };
     l.declare();
     l.apply_overrides(overrides);
@@ -186,6 +187,10 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
             l.lowered.insert(item, net);
         }
     }
+    // Each lowered network's handle: its place among them in source order.
+    let mut items: Vec<usize> = l.lowered.keys().copied().collect();
+    items.sort_unstable();
+    l.network_ids = items.into_iter().enumerate().map(|(id, item)| (item, crate::handle::NetworkId::new(id))).collect();
     let vehicles: Vec<Vehicle> = file
         .items
         .iter()
@@ -283,6 +288,8 @@ struct Lowerer<'a> {
     negative: std::collections::HashSet<Span>,
     /// Each derived vehicle's model and fields, by the span of its name ([`Lowerer::derivation`]).
     derived: HashMap<Span, Option<(ast::Ident, Vec<ast::Field>)>>,
+    /// Each lowered network's handle, by item index (set once every network is lowered).
+    network_ids: HashMap<usize, crate::handle::NetworkId>,
 }
 
 impl<'a> Lowerer<'a> {

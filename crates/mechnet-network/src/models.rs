@@ -496,6 +496,12 @@ impl Model {
     }
 }
 
+/// The unit of a gain from an input in `input` to an output in `output`: `m/m`, `(m/s^2)/m`.
+pub fn gain_unit(output: &str, input: &str) -> String {
+    let wrap = |u: &str| if u.contains('/') { format!("({u})") } else { u.to_owned() };
+    format!("{}/{}", wrap(output), wrap(input))
+}
+
 /// The output of any model named `name` (outputs of the same name mean the same in every
 /// model), for units in tables and plots.
 pub fn any_output(name: &str) -> Option<&'static Output> {

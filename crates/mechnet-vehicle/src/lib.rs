@@ -1042,9 +1042,7 @@ pub fn input_unit(name: &str) -> Option<&'static str> {
 
 /// The unit of a frequency response from `input` to `output`: `m/m`, `(m/s^2)/m`.
 pub fn response_unit(input: &str, output: &str) -> String {
-    let (o, i) = (output_unit(output).unwrap_or("SI"), input_unit(input).unwrap_or("SI"));
-    let wrap = |u: &str| if u.contains('/') { format!("({u})") } else { u.to_owned() };
-    format!("{}/{}", wrap(o), wrap(i))
+    mechnet_network::models::gain_unit(output_unit(output).unwrap_or("SI"), input_unit(input).unwrap_or("SI"))
 }
 
 /// The physical dimension of a model output, by name (`None` for a name no model has).

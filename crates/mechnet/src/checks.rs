@@ -5,7 +5,9 @@
 use std::collections::HashMap;
 use std::time::Instant;
 
-use mechnet_network::{AssertionKind, Check, CheckMeasure, ModalProperty, NetworkProperty, Operand, OperandValue};
+use mechnet_network::{
+    AssertionKind, Check, CheckMeasure, ModalProperty, NetworkId, NetworkProperty, Operand, OperandValue, VehicleId,
+};
 use mechnet_syntax::ast::CompareOp;
 use mechnet_syntax::{Diagnostic, Span};
 use serde::Serialize;
@@ -82,18 +84,16 @@ pub struct CheckFileReport {
 }
 
 /// Checks the measures of `check` against the vehicles they measure, as a study's are checked
-/// (outputs, inputs, roads, unbounded white-road RMS): errors found before anything runs.
+/// (roads, unbounded white-road RMS): errors found before anything runs.
 pub(crate) fn validate(check: &Check, vehicles: &[CompiledVehicle], roads: &[crate::Road]) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     for a in &check.assertions {
         let AssertionKind::Compare { lhs, rhs, .. } = &a.kind else { continue };
         for side in [lhs, rhs] {
-            if let OperandValue::Measure(CheckMeasure::Vehicle { vehicle, measure, settings }) = &side.value
-                && let Some(v) = vehicles.iter().find(|v| &v.vehicle.name == vehicle)
-            {
-                out.extend(crate::optimization::check_measures(
+            if let OperandValue::Measure(CheckMeasure::Vehicle { vehicle, measure, settings }) = &side.value {
+                out.extend(crate::measure::check_measures(
                     &[measure],
-                    v,
+                    &vehicles[vehicle.index()],
                     roads,
                     settings.dt,
                     (measure.span, "this measure's step"),
@@ -112,7 +112,7 @@ pub fn run_checks(module: &Module, sources: &Sources) -> Vec<CheckReport> {
 /// [`run_checks`] of the checks `keep` accepts only (those a file declares, say); the others
 /// are not run.
 pub fn run_checks_where(module: &Module, sources: &Sources, keep: &dyn Fn(&Check) -> bool) -> Vec<CheckReport> {
-    let mut cache: HashMap<String, Result<f64, String>> = HashMap::new();
+    let mut cache: HashMap<Key, Result<f64, String>> = HashMap::new();
     module.checks.iter().filter(|c| keep(c)).map(|c| run_check(module, sources, c, &mut cache)).collect()
 }
 
@@ -124,7 +124,7 @@ fn run_check(
     module: &Module,
     sources: &Sources,
     check: &Check,
-    cache: &mut HashMap<String, Result<f64, String>>,
+    cache: &mut HashMap<Key, Result<f64, String>>,
 ) -> CheckReport {
     let clock = Instant::now();
     let assertions: Vec<AssertionReport> = check
@@ -156,19 +156,21 @@ fn run_check(
 
 type Assessed = (bool, Option<f64>, Option<f64>, String, String);
 
-fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Result<f64, String>>) -> Assessed {
+fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<Key, Result<f64, String>>) -> Assessed {
     match kind {
         AssertionKind::PositiveReal { network } => {
-            let n = module.network(network).expect("a checked network is compiled");
+            let n = compiled(module, *network);
             let verdict = mechnet_eval::positive_real(&n.reduction.admittance.exact);
-            (verdict.positive_real, None, None, String::new(), format!("network `{network}` is {}", verdict.describe()))
+            let message = format!("network `{}` is {}", n.network.name, verdict.describe());
+            (verdict.positive_real, None, None, String::new(), message)
         }
         AssertionKind::Stable { vehicle } => {
-            let v = module.vehicle(vehicle).expect("a checked vehicle is compiled");
+            let v = &module[*vehicle];
             match certify(v) {
                 Ok((exact, poles)) => {
                     let stable = exact.stability == Stability::Stable;
-                    let mut message = format!("vehicle `{vehicle}` is {} ({})", exact.stability.as_str(), exact.cause);
+                    let name = &v.vehicle.name;
+                    let mut message = format!("vehicle `{name}` is {} ({})", exact.stability.as_str(), exact.cause);
                     if !stable && let Some(p) = poles.iter().max_by(|a, b| a.re.total_cmp(&b.re)) {
                         let sign = if p.im < 0.0 { '-' } else { '+' };
                         message.push_str(&format!(
@@ -214,7 +216,7 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
             };
             let mut expected = match rhs.value {
                 OperandValue::Constant(_) => format!("{} {}", op.symbol(), constant(r)),
-                OperandValue::Measure(_) => format!("{} {} = {}", op.symbol(), side_text(rhs), shown(r)),
+                OperandValue::Measure(_) => format!("{} {} = {}", op.symbol(), side_text(module, rhs), shown(r)),
             };
             if let Some(t) = tolerance {
                 expected.push_str(&match t {
@@ -222,7 +224,13 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
                     mechnet_network::Tolerance::Absolute(a) => format!(" ± {}", constant(*a)),
                 });
             }
-            (passed, Some(l), Some(r), unit.clone(), format!("{} = {}, expected {expected}", side_text(lhs), shown(l)))
+            (
+                passed,
+                Some(l),
+                Some(r),
+                unit.clone(),
+                format!("{} = {}, expected {expected}", side_text(module, lhs), shown(l)),
+            )
         }
     }
 }
@@ -231,75 +239,83 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<String, Res
 /// over input (`(m/s^2)/m`), `Hz` for a frequency.
 fn unit_of(m: &CheckMeasure) -> String {
     match m {
-        CheckMeasure::Vehicle { measure, .. } => measure_unit(&measure.kind),
+        CheckMeasure::Vehicle { measure, .. } => measure.kind.unit(),
         CheckMeasure::Network { property, .. } => property.dimension().si_unit(),
         CheckMeasure::Modal { property, .. } => property.unit().to_owned(),
     }
 }
 
-/// The SI unit of a vehicle measure's values.
-pub(crate) fn measure_unit(kind: &crate::MeasureKind) -> String {
-    use crate::MeasureKind;
-    match kind {
-        MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => {
-            crate::output_unit(output).unwrap_or("").to_owned()
-        }
-        MeasureKind::BandPeak { input, output, .. } => crate::response_unit(input, output),
-        kind => kind.dimension().map(|d| d.si_unit()).unwrap_or_default(),
-    }
-}
-
 /// How a side is named in a message.
-fn side_text(o: &Operand) -> String {
+fn side_text(module: &Module, o: &Operand) -> String {
     let base = match &o.value {
         OperandValue::Constant(c) => return format!("{}", o.factor * c),
-        OperandValue::Measure(CheckMeasure::Vehicle { vehicle, measure, .. }) => match measure.to_string() {
-            m if m.contains('(') => m.replacen('(', &format!("({vehicle}, "), 1),
-            m => format!("{m}({vehicle})"),
-        },
-        OperandValue::Measure(CheckMeasure::Network { network, property }) => match property {
-            NetworkProperty::Count(k) => format!("count({network}, {})", k.keyword()),
-            p => format!("{}({network})", p.keyword()),
-        },
+        OperandValue::Measure(CheckMeasure::Vehicle { vehicle, measure, .. }) => {
+            let vehicle = &module[*vehicle].vehicle.name;
+            match measure.to_string() {
+                m if m.contains('(') => m.replacen('(', &format!("({vehicle}, "), 1),
+                m => format!("{m}({vehicle})"),
+            }
+        }
+        OperandValue::Measure(CheckMeasure::Network { network, property }) => {
+            let network = &compiled(module, *network).network.name;
+            match property {
+                NetworkProperty::Count(k) => format!("count({network}, {})", k.keyword()),
+                p => format!("{}({network})", p.keyword()),
+            }
+        }
         OperandValue::Measure(CheckMeasure::Modal { vehicle, property }) => {
-            format!("{}({vehicle})", property.keyword())
+            format!("{}({})", property.keyword(), module[*vehicle].vehicle.name)
         }
     };
     if o.factor == 1.0 { base } else { format!("{} * {base}", o.factor) }
 }
 
 /// A side's value, SI: its factor times its measure (each measure evaluated once per run).
-fn value(module: &Module, o: &Operand, cache: &mut HashMap<String, Result<f64, String>>) -> Result<f64, String> {
+fn value(module: &Module, o: &Operand, cache: &mut HashMap<Key, Result<f64, String>>) -> Result<f64, String> {
     let m = match &o.value {
         OperandValue::Constant(c) => return Ok(o.factor * c),
         OperandValue::Measure(m) => m,
     };
     let key = match m {
-        CheckMeasure::Vehicle { vehicle, measure, settings } => format!("{vehicle}|{measure}|{settings:?}"),
-        CheckMeasure::Network { network, property } => format!("{network}|{property:?}"),
-        CheckMeasure::Modal { vehicle, property } => format!("{vehicle}|{property:?}"),
+        CheckMeasure::Vehicle { vehicle, measure, settings } => {
+            let settings = [settings.until, settings.dt, settings.roughness, settings.speed].map(f64::to_bits);
+            Key::Vehicle(*vehicle, measure.text.clone(), settings)
+        }
+        CheckMeasure::Network { network, property } => Key::Network(*network, *property),
+        CheckMeasure::Modal { vehicle, property } => Key::Modal(*vehicle, *property),
     };
     let v = cache.entry(key).or_insert_with(|| measure(module, m)).clone()?;
     Ok(o.factor * v)
 }
 
+/// What a check measures, once per run: equal keys measure the same.
+#[derive(PartialEq, Eq, Hash)]
+enum Key {
+    /// A vehicle, a measure as written, and its settings' bits.
+    Vehicle(VehicleId, String, [u64; 4]),
+    Network(NetworkId, NetworkProperty),
+    Modal(VehicleId, ModalProperty),
+}
+
+/// A network a check names: compiled, since checks run on modules compiled with every network.
+fn compiled(module: &Module, id: NetworkId) -> &crate::CompiledNetwork {
+    module.compiled(id).expect("a module whose checks run reduces every network")
+}
+
 fn measure(module: &Module, m: &CheckMeasure) -> Result<f64, String> {
     match m {
         CheckMeasure::Vehicle { vehicle, measure, settings } => {
-            let v = module.vehicle(vehicle).expect("a checked vehicle is compiled");
-            let values = crate::optimization::measure_values(&[measure], *settings, module, v)?;
-            Ok(values[0])
+            let values = crate::measure::measure_values(&[measure], *settings, &module.roads, &module[*vehicle]);
+            Ok(values.map_err(|e| e.to_string())?[0])
         }
-        CheckMeasure::Network { network, property } => network_property(module, network, *property),
-        CheckMeasure::Modal { vehicle, property } => {
-            let v = module.vehicle(vehicle).expect("a checked vehicle is compiled");
-            modal_property(v, *property)
-        }
+        CheckMeasure::Network { network, property } => network_property(module, *network, *property),
+        CheckMeasure::Modal { vehicle, property } => modal_property(&module[*vehicle], *property),
     }
 }
 
-fn network_property(module: &Module, network: &str, property: NetworkProperty) -> Result<f64, String> {
-    let n = module.network(network).expect("a checked network is compiled");
+fn network_property(module: &Module, id: NetworkId, property: NetworkProperty) -> Result<f64, String> {
+    let n = compiled(module, id);
+    let network = n.network.name.as_str();
     let q = &n.reduction.admittance.exact;
     let (num, den) = (q.num().coeffs(), q.den().coeffs());
     let ratio = |a: &mechnet_algebra::BigInt, b: &mechnet_algebra::BigInt| {

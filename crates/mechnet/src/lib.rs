@@ -19,6 +19,7 @@ mod build;
 mod checks;
 pub mod export;
 mod listing;
+mod measure;
 mod optimization;
 mod render;
 pub mod report;
@@ -35,6 +36,7 @@ pub use analysis::{
 pub use build::NetworkSpec;
 pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks, run_checks_where};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
+pub use measure::MeasureError;
 // Exact numbers and polynomials: Q(s) and its coefficients.
 pub use mechnet_algebra::{BigInt, BigRational, RationalFn, ZPoly};
 // Verdicts, poles and responses, as the stages compute them.
@@ -44,10 +46,10 @@ pub use mechnet_eval::{
 // The lowered program a module holds.
 pub use mechnet_network::{
     Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
-    ElementValue, FieldSource, FieldValueError, Files, Form, Measure, MeasureKind, MeasureSettings, Method,
-    ModalProperty, Network, NetworkProperty, Operand, OperandValue, Override, Parameter, Reduction, Road, RoadProfile,
-    Search, SearchConstraint, Statistic, Structure, Study, Sweep, SweepAxis, SymbolicAdmittance, Tolerance, Variable,
-    Vehicle, VehicleModel, display_rational,
+    ElementValue, FieldSource, FieldValueError, Files, Form, InputId, Measure, MeasureKind, MeasureSettings, Method,
+    ModalProperty, Network, NetworkId, NetworkProperty, Operand, OperandValue, OutputId, Override, Parameter,
+    Reduction, Road, RoadId, RoadProfile, Search, SearchConstraint, Statistic, Structure, Study, Sweep, SweepAxis,
+    SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleId, VehicleModel, display_rational,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span, escape_name};
 pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
@@ -180,6 +182,8 @@ pub struct Module {
     /// Warnings (`implausible` values), in source order: the module compiled, but these
     /// are probably mistakes.
     pub warnings: Vec<Diagnostic>,
+    /// Where each lowered network (by [`NetworkId`]) is in `networks`, if it was reduced.
+    pub(crate) network_places: Vec<Option<usize>>,
     /// What [`Module::with_values`] needs beyond the above.
     pub(crate) context: std::sync::Arc<values::Context>,
 }
@@ -203,6 +207,29 @@ impl Module {
     /// The study with this name.
     pub fn study(&self, name: &str) -> Option<&Study> {
         self.studies.iter().find(|s| s.name == name)
+    }
+
+    /// The network a handle refers to, if it was reduced ([`CompileOptions::networks`] may
+    /// leave some out).
+    pub fn compiled(&self, id: NetworkId) -> Option<&CompiledNetwork> {
+        self.network_places.get(id.index()).copied().flatten().map(|i| &self.networks[i])
+    }
+}
+
+impl std::ops::Index<VehicleId> for Module {
+    type Output = CompiledVehicle;
+
+    /// The vehicle a handle refers to: every vehicle of a compiled module was built.
+    fn index(&self, id: VehicleId) -> &CompiledVehicle {
+        &self.vehicles[id.index()]
+    }
+}
+
+impl std::ops::Index<RoadId> for Module {
+    type Output = Road;
+
+    fn index(&self, id: RoadId) -> &Road {
+        &self.roads[id.index()]
     }
 }
 
@@ -341,8 +368,10 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     };
     let (mut reduced, order, failed) = reduce_networks(&lowered.networks, &lowered.parameters, reduce_options, &wanted);
     diagnostics.extend(failed);
-    for network in lowered.networks.iter().filter(|n| wanted(n)) {
+    let mut network_places = vec![None; lowered.networks.len()];
+    for (i, network) in lowered.networks.iter().enumerate().filter(|(_, n)| wanted(n)) {
         if let Some(reduction) = reduced.remove(&network.name) {
+            network_places[i] = Some(networks.len());
             networks.push(CompiledNetwork { network: network.clone(), reduction });
         }
     }
@@ -366,22 +395,23 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             Err(e) => diagnostics.push(e.diagnostic(vehicle.span)),
         }
     }
-    for study in &lowered.studies {
-        if let Some(v) = vehicles.iter().find(|v| v.vehicle.name == study.vehicle) {
-            diagnostics.extend(optimization::check_study(study, v, &lowered.roads));
+    // Every vehicle was built, or the module fails: handles index `vehicles` from here.
+    if vehicles.len() == lowered.vehicles.len() {
+        let vehicle = |id: VehicleId| &vehicles[id.index()];
+        for study in &lowered.studies {
+            diagnostics.extend(optimization::check_study(study, vehicle(study.vehicle), &lowered.roads));
         }
-    }
-    for check in &lowered.checks {
-        diagnostics.extend(checks::validate(check, &vehicles, &lowered.roads));
-    }
-    for s in &lowered.searches {
-        diagnostics.extend(search::validate(s, &vehicles, &lowered.roads));
-    }
-    for s in &lowered.sweeps {
-        if let Some(v) = vehicles.iter().find(|v| v.vehicle.name == s.vehicle) {
+        for check in &lowered.checks {
+            diagnostics.extend(checks::validate(check, &vehicles, &lowered.roads));
+        }
+        for s in &lowered.searches {
+            diagnostics.extend(search::validate(s, &vehicles, &lowered.roads));
+        }
+        for s in &lowered.sweeps {
             let measures: Vec<&Measure> = s.measures.iter().collect();
             let step = (s.span, "this sweep's step");
-            diagnostics.extend(optimization::check_measures(&measures, v, &lowered.roads, s.settings.dt, step));
+            let v = vehicle(s.vehicle);
+            diagnostics.extend(measure::check_measures(&measures, v, &lowered.roads, s.settings.dt, step));
         }
     }
     diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
@@ -396,6 +426,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             searches: lowered.searches,
             sweeps: lowered.sweeps,
             warnings: diagnostics,
+            network_places,
             context: std::sync::Arc::new(context),
         })
     } else {

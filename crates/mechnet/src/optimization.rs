@@ -3,12 +3,12 @@
 
 use std::time::Instant;
 
-use mechnet_network::{Measure, MeasureKind, Method, Statistic, Study};
+use mechnet_network::{Measure, Method, Study};
 use mechnet_optimize::{DirectOptions, Point, Problem, Start};
 use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
-use crate::simulation::{RoadFeeds, breaks};
+use crate::measure::{MeasureError, check_measures, measure_values};
 use crate::{CompileOptions, CompiledVehicle, Module};
 
 /// Which studies to run, and how.
@@ -153,221 +153,19 @@ pub struct DirectReport {
     pub starts: Vec<Start>,
 }
 
-/// Checks a study against its vehicle's model: every output and input it names exists, and
-/// each limit is written in the dimension of its measure.
+/// Checks a study's measures against its vehicle (lowering resolved their outputs and checked
+/// their limits' dimensions).
 pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Road]) -> Vec<Diagnostic> {
     let measures: Vec<&Measure> =
         std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
-    let mut out = check_measures(&measures, v, roads, study.dt, (study.span, "this study's step"));
-    for c in &study.constraints {
-        let want = c.measure.kind.dimension();
-        if let (Some(want), Some(got)) = (want, c.dimension)
-            && want != got
-        {
-            out.push(
-                Diagnostic::new(
-                    Code::WrongDimension,
-                    format!("`{}` is {}, but its limits are {}", c.measure, want.describe(), got.describe()),
-                    c.measure.span,
-                    format!("limits should be {}", want.describe()),
-                )
-                .with_help("write the limits in units of the measured quantity"),
-            );
-        }
-    }
-    out
-}
-
-/// Checks measures against the vehicle they measure: every output and input they name
-/// exists, every road fits, no white-road RMS is unbounded; a simulation step too long for
-/// the vehicle's fastest mode is a warning at `step` (a span and its label).
-pub(crate) fn check_measures(
-    measures: &[&Measure],
-    v: &CompiledVehicle,
-    roads: &[crate::Road],
-    dt: f64,
-    step: (crate::Span, &str),
-) -> Vec<Diagnostic> {
-    let ss = &v.model;
-    let vehicle = &v.vehicle.name;
-    let mut out = Vec::new();
-    if measures.iter().any(|m| matches!(m.kind, MeasureKind::Time { .. }))
-        && let Ok((_, poles)) = crate::analysis::certify(v)
-        && let Some(w) = crate::simulation::step_warning(v, &poles, dt)
-    {
-        out.push(Diagnostic { labels: vec![crate::Label { span: step.0, message: step.1.into() }], ..w });
-    }
-    for &m in measures {
-        if let MeasureKind::Time { road, .. } = &m.kind
-            && let Some(road) = roads.iter().find(|r| &r.name == road)
-            && let Err(d) = crate::simulation::road_fits(v, road)
-        {
-            out.push(d.with_label(m.span, "in this measure"));
-        }
-        let j3 = v.vehicle.model.description().j3;
-        let white_output = match &m.kind {
-            MeasureKind::WhiteRms { output } => Some(output.as_str()),
-            MeasureKind::J3 => Some(j3),
-            _ => None,
-        };
-        if let Some(output) = white_output
-            && let Some(y) = ss.output(output)
-            && crate::analysis::follows_road_at_rest(v, y)
-        {
-            out.push(
-                Diagnostic::new(
-                    Code::NotStable,
-                    format!(
-                        "`{output}` follows the road's height at rest, so its RMS under a white road velocity is unbounded{}",
-                        if matches!(m.kind, MeasureKind::J3) { " (J3 is the RMS load of that tyre)" } else { "" }
-                    ),
-                    m.span,
-                    "unbounded",
-                )
-                .with_help(
-                    "take the white-road RMS of an output that returns to 0 at rest: an acceleration, a travel, a tyre load \
-                     (a full car whose front and rear tracks differ takes a warp load at rest, so its tyre loads have none)",
-                ),
-            );
-        }
-        let (outputs, input): (Vec<&str>, Option<&str>) = match &m.kind {
-            MeasureKind::Time { output, .. } | MeasureKind::WhiteRms { output } => (vec![output], None),
-            MeasureKind::BandPeak { input, output, .. } => (vec![output], Some(input)),
-            MeasureKind::J1 | MeasureKind::J3 => (vec![], None),
-        };
-        for o in outputs {
-            if ss.output(o).is_none() {
-                out.push(
-                    Diagnostic::new(
-                        Code::UndefinedName,
-                        format!("vehicle `{vehicle}` ({}) has no output `{o}`", v.vehicle.model.keyword()),
-                        m.span,
-                        "unknown output",
-                    )
-                    .with_help(format!("its outputs are {}", ss.outputs.join(", "))),
-                );
-            }
-        }
-        if let Some(i) = input
-            && ss.input(i).is_none()
-        {
-            out.push(
-                Diagnostic::new(
-                    Code::UndefinedName,
-                    format!("vehicle `{vehicle}` has no input `{i}`"),
-                    m.span,
-                    "unknown input",
-                )
-                .with_help(format!("its inputs are {}", ss.inputs.join(", "))),
-            );
-        }
-    }
-    out
+    check_measures(&measures, v, roads, study.dt, (study.span, "this study's step"))
 }
 
 /// The study's measures on one model: the objective, then each constraint's.
-fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f64>, String> {
+fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f64>, MeasureError> {
     let measures: Vec<&Measure> =
         std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
-    measure_values(&measures, study.settings(), module, v)
-}
-
-/// The values of `measures` on vehicle `v` with `settings`: one simulation per road for the
-/// time measures, and each white-road or frequency measure computed directly. Studies and
-/// checks both measure with this.
-pub(crate) fn measure_values(
-    measures: &[&Measure],
-    settings: crate::MeasureSettings,
-    module: &Module,
-    v: &CompiledVehicle,
-) -> Result<Vec<f64>, String> {
-    let ss = &v.model;
-    let mut values = vec![f64::NAN; measures.len()];
-    // Time measures: one simulation per road, with every output that road needs.
-    let mut roads: Vec<&str> = Vec::new();
-    for m in measures {
-        if let MeasureKind::Time { road, .. } = &m.kind
-            && !roads.contains(&road.as_str())
-        {
-            roads.push(road);
-        }
-    }
-    if !roads.is_empty() && (settings.dt.is_nan() || settings.dt > settings.until) {
-        return Err(format!("the step {} s is longer than the horizon {} s", settings.dt, settings.until));
-    }
-    for name in roads {
-        let road = module.road(name).ok_or_else(|| format!("no road named `{name}`"))?;
-        let wanted: Vec<(usize, Statistic, usize)> = measures
-            .iter()
-            .enumerate()
-            .filter_map(|(k, m)| match &m.kind {
-                MeasureKind::Time { statistic, output, road } if road == name => {
-                    Some((k, *statistic, ss.output(output).expect("checked at compile time")))
-                }
-                _ => None,
-            })
-            .collect();
-        let outputs: Vec<usize> = wanted.iter().map(|w| w.2).collect();
-        let feeds = RoadFeeds::new(v, road);
-        let input = |t: f64, right: bool, out: &mut [f64]| feeds.at(t, right, out);
-        let sim =
-            mechnet_eval::simulate(ss, &input, &breaks(v, road), settings.until, settings.dt, &outputs, None, false)
-                .map_err(|e| crate::analysis::numeric_error(v, &e).message)?;
-        for ((k, statistic, _), history) in wanted.iter().zip(&sim.outputs) {
-            let s = &history.summary;
-            values[*k] = match statistic {
-                Statistic::Peak => s.peak,
-                Statistic::Max => s.max,
-                Statistic::Min => s.min,
-                Statistic::Rms => s.rms,
-            };
-        }
-    }
-    // White-road measures: one RMS each (J3 scaled by its tyre's stiffness), all from one
-    // stability verdict and one set of gramians.
-    let described = v.vehicle.model.description();
-    let white: Vec<(usize, usize, f64)> = measures
-        .iter()
-        .enumerate()
-        .filter_map(|(k, m)| match &m.kind {
-            MeasureKind::J1 => Some((k, ss.output(described.j1).expect("a model output"), 1.0)),
-            MeasureKind::J3 => {
-                let kt = mechnet_algebra::display::f64_from_rational(v.vehicle.quantity(described.j3_stiffness));
-                Some((k, ss.output(described.j3).expect("a model output"), kt))
-            }
-            MeasureKind::WhiteRms { output } => Some((k, ss.output(output).expect("checked"), 1.0)),
-            _ => None,
-        })
-        .collect();
-    if !white.is_empty() {
-        let outputs: Vec<usize> = white.iter().map(|w| w.1).collect();
-        let rms =
-            crate::analysis::white_rms_of(v, &outputs, settings.roughness, settings.speed).map_err(|d| d.message)?;
-        for ((k, _, scale), r) in white.iter().zip(rms) {
-            values[*k] = scale * r;
-        }
-    }
-    for (k, m) in measures.iter().enumerate() {
-        if let MeasureKind::BandPeak { input, output, from_hz, to_hz } = &m.kind {
-            let (u, y) = (ss.input(input).expect("checked"), ss.output(output).expect("checked"));
-            values[k] = band_peak(v, m, u, y, *from_hz, *to_hz)?;
-        }
-        if !values[k].is_finite() {
-            return Err(format!("`{m}` is not finite here"));
-        }
-    }
-    Ok(values)
-}
-
-/// max |T(j2πf)| over f in [from, to]: the one peak finder `analyze` uses too. Refused for a
-/// model that is not asymptotically stable (it has no steady-state response: an undamped mode
-/// rings for ever, an unstable one grows) and over a resonance too narrow to locate.
-fn band_peak(v: &CompiledVehicle, m: &Measure, u: usize, y: usize, from: f64, to: f64) -> Result<f64, String> {
-    crate::analysis::require_asymptotically_stable(v, &format!("`{m}` (a steady-state frequency response) is"))
-        .map_err(|d| d.message)?;
-    let (_, poles) = crate::analysis::certify(v).map_err(|d| d.message)?;
-    crate::analysis::require_resolved_peak(v, &poles, from, to).map_err(|d| d.message)?;
-    Ok(mechnet_eval::peak_gain(&v.model, u, y, from, to).magnitude)
+    measure_values(&measures, study.settings(), &module.roads, v)
 }
 
 /// The study's measures at parameter values: the module re-evaluated there for the study's
@@ -387,9 +185,8 @@ impl<'a> Model<'a> {
     /// The measures at `x` (SI values of the varied parameters).
     fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, String> {
         let values: Vec<(&str, f64)> = self.names.iter().map(String::as_str).zip(x.iter().copied()).collect();
-        let module = self.module.at_values(&values, Some(&self.study.vehicle)).map_err(|e| e.to_string())?;
-        let vehicle = module.vehicle(&self.study.vehicle).ok_or("the vehicle is gone")?;
-        measure(self.study, &module, vehicle)
+        let module = self.module.at_values(&values, Some(self.study.vehicle)).map_err(|e| e.to_string())?;
+        measure(self.study, &module, &module[self.study.vehicle]).map_err(|e| e.to_string())
     }
 }
 
@@ -609,7 +406,7 @@ fn run(module: &Module, study: &Study, method: Method) -> Result<StudyReport, Di
     let feasible = problem.feasible(&optimum.values);
     Ok(StudyReport {
         study: study.name.clone(),
-        vehicle: study.vehicle.clone(),
+        vehicle: module[study.vehicle].vehicle.name.clone(),
         method: method.keyword(),
         variables,
         objective,

@@ -119,14 +119,15 @@ fn run(module: &Module, sweep: &Sweep) -> SweepResult {
         .into_par_iter()
         .map(|at| {
             let values: Vec<(&str, f64)> = names.iter().copied().zip(at.iter().copied()).collect();
-            let point = module.at_values(&values, Some(&sweep.vehicle));
+            let point = module.at_values(&values, Some(sweep.vehicle));
             let measured = point.map_err(|e| e.to_string()).and_then(|m| {
-                let v = m.vehicle(&sweep.vehicle).expect("the sweep's vehicle");
+                let v = &m[sweep.vehicle];
                 let stable = stable(v).map_err(|d| d.message)?;
                 if !stable {
                     return Ok((false, None));
                 }
-                crate::optimization::measure_values(&measures, sweep.settings, &m, v).map(|x| (true, Some(x)))
+                let values = crate::measure::measure_values(&measures, sweep.settings, &m.roads, v);
+                values.map(|x| (true, Some(x))).map_err(|e| e.to_string())
             });
             match measured {
                 Ok((stable, values)) => {
@@ -145,14 +146,10 @@ fn run(module: &Module, sweep: &Sweep) -> SweepResult {
             Column { name: p.name.clone(), unit: p.dimension.map(|d| d.si_unit()).unwrap_or_default() }
         })
         .collect();
-    let measure_columns = sweep
-        .measures
-        .iter()
-        .map(|m| Column { name: m.to_string(), unit: crate::checks::measure_unit(&m.kind) })
-        .collect();
+    let measure_columns = sweep.measures.iter().map(|m| Column { name: m.to_string(), unit: m.kind.unit() }).collect();
     SweepResult {
         name: sweep.name.clone(),
-        vehicle: sweep.vehicle.clone(),
+        vehicle: module[sweep.vehicle].vehicle.name.clone(),
         parameters,
         measures: measure_columns,
         design: if sweep.samples.is_some() { "latin_hypercube" } else { "grid" },

@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 
 use mechnet_algebra::BigRational;
-use mechnet_network::{FieldValueError, Network, Override, ReduceOptions, Reduction};
+use mechnet_network::{FieldValueError, Network, Override, ReduceOptions, Reduction, VehicleId};
 use mechnet_syntax::{Diagnostic, ast};
 use num_traits::ToPrimitive;
 
@@ -155,9 +155,10 @@ impl Module {
         self.at_values(values, None)
     }
 
-    /// [`Module::with_values`] for vehicle `only` (when given): the module returned has that
-    /// vehicle alone and the networks it uses.
-    pub(crate) fn at_values(&self, values: &[(&str, f64)], only: Option<&str>) -> Result<Module, ValueError> {
+    /// [`Module::with_values`] for vehicle `only` (when given): in the module returned, that
+    /// vehicle and the networks it uses are at the new values; the other vehicles are kept as
+    /// they were, so handles still index them, and the networks it does not use are left out.
+    pub(crate) fn at_values(&self, values: &[(&str, f64)], only: Option<VehicleId>) -> Result<Module, ValueError> {
         let mut parameters = self.parameters.clone();
         let mut changed = vec![false; parameters.len()];
         for &(name, value) in values {
@@ -180,10 +181,9 @@ impl Module {
             }
         }
         let context = &*self.context;
-        let vehicles: Vec<&CompiledVehicle> =
-            self.vehicles.iter().filter(|v| only.is_none_or(|name| v.vehicle.name == name)).collect();
+        let rebuilt_here = |i: usize| only.is_none_or(|id| id.index() == i);
         let needed: Vec<&str> = match only {
-            Some(_) => vehicles.iter().flat_map(|v| v.vehicle.networks()).collect(),
+            Some(id) => self[id].vehicle.networks(),
             None => self.networks.iter().map(|n| n.network.name.as_str()).collect(),
         };
 
@@ -226,10 +226,16 @@ impl Module {
             }
             redone.insert(&network.name, reduction);
         }
-        let networks: Vec<CompiledNetwork> = self
-            .networks
+        let kept_places: Vec<usize> =
+            (0..self.networks.len()).filter(|&i| needed.contains(&self.networks[i].network.name.as_str())).collect();
+        let mut moved = vec![None; self.networks.len()];
+        for (new, &old) in kept_places.iter().enumerate() {
+            moved[old] = Some(new);
+        }
+        let network_places = self.network_places.iter().map(|place| place.and_then(|p| moved[p])).collect();
+        let networks: Vec<CompiledNetwork> = kept_places
             .iter()
-            .filter(|n| needed.contains(&n.network.name.as_str()))
+            .map(|&i| &self.networks[i])
             .map(|n| match redone.get(n.network.name.as_str()) {
                 Some(r) => CompiledNetwork { network: n.network.clone(), reduction: r.clone() },
                 None => n.clone(),
@@ -237,8 +243,12 @@ impl Module {
             .collect();
 
         // Vehicles: built again when a field or a strut changed.
-        let mut rebuilt = Vec::with_capacity(vehicles.len());
-        for compiled in vehicles {
+        let mut rebuilt = Vec::with_capacity(self.vehicles.len());
+        for (i, compiled) in self.vehicles.iter().enumerate() {
+            if !rebuilt_here(i) {
+                rebuilt.push(compiled.clone()); // kept as it was: not asked for
+                continue;
+            }
             let vehicle = compiled.vehicle.rebind(&parameters)?;
             let struts_changed = vehicle.networks().iter().any(|n| redone.contains_key(n));
             if !struts_changed && vehicle.quantities == compiled.vehicle.quantities {
@@ -286,6 +296,7 @@ impl Module {
             searches: self.searches.clone(),
             sweeps: self.sweeps.clone(),
             warnings: self.warnings.clone(),
+            network_places,
             context: self.context.clone(),
         })
     }

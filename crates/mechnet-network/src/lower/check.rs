@@ -8,6 +8,7 @@ use mechnet_syntax::{Code, Diagnostic};
 use num_traits::ToPrimitive;
 
 use super::{Entry, Kind, Lowerer};
+use crate::handle::{NetworkId, VehicleId};
 use crate::ir::{
     Assertion, AssertionKind, Check, CheckMeasure, ElementKind, MeasureSettings, ModalProperty, NetworkProperty,
     Operand, OperandValue, Road, Tolerance, Vehicle,
@@ -63,7 +64,7 @@ impl Lowerer<'_> {
                 );
                 return None;
             };
-            let kind = self.predicate(m)?;
+            let kind = self.predicate(m, vehicles)?;
             return Some(Assertion { kind, span: a.span });
         };
         if let Some(m) = predicate {
@@ -141,7 +142,7 @@ impl Lowerer<'_> {
     }
 
     /// `positive_real(NETWORK)` or `stable(VEHICLE)`.
-    fn predicate(&mut self, m: &MeasureCall) -> Option<AssertionKind> {
+    fn predicate(&mut self, m: &MeasureCall, vehicles: &[Vehicle]) -> Option<AssertionKind> {
         let network = m.name.name == "positive_real";
         let [CallArg::Name(id)] = &m.args[..] else {
             return self.wrong_arguments(m, if network { "positive_real(strut)" } else { "stable(car)" });
@@ -154,10 +155,9 @@ impl Lowerer<'_> {
             return None;
         }
         if network {
-            self.network_name(id)?;
-            Some(AssertionKind::PositiveReal { network: id.name.clone() })
+            Some(AssertionKind::PositiveReal { network: self.network_name(id)? })
         } else {
-            Some(AssertionKind::Stable { vehicle: self.vehicle_name(id)? })
+            Some(AssertionKind::Stable { vehicle: self.vehicle_name(id, vehicles)? })
         }
     }
 
@@ -170,9 +170,9 @@ impl Lowerer<'_> {
     }
 
     /// A network of this file that lowered; `None` after reporting what it is instead.
-    fn network_name(&mut self, id: &ast::Ident) -> Option<()> {
+    fn network_name(&mut self, id: &ast::Ident) -> Option<NetworkId> {
         match self.names.get(id.name.as_str()) {
-            Some((Entry::Network(i), _)) => self.lowered.contains_key(i).then_some(()), // else reported there
+            Some((Entry::Network(i), _)) => self.network_ids.get(i).copied(), // else reported there
             _ => {
                 let help = "name a network declared in this file";
                 self.misnamed(id, Kind::Network, help.into(), |_| help.into());
@@ -181,10 +181,11 @@ impl Lowerer<'_> {
         }
     }
 
-    /// A vehicle of this file (reported when it is not one).
-    fn vehicle_name(&mut self, id: &ast::Ident) -> Option<String> {
+    /// A vehicle of this file that lowered (reported when it is not one; one that failed to
+    /// lower was reported there).
+    fn vehicle_name(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> Option<VehicleId> {
         match self.names.get(id.name.as_str()) {
-            Some((Entry::Vehicle(_), _)) => Some(id.name.clone()),
+            Some((Entry::Vehicle(_), _)) => vehicles.iter().position(|v| v.name == id.name).map(VehicleId::new),
             _ => {
                 let help = "name a vehicle declared in this file";
                 self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
@@ -246,10 +247,7 @@ impl Lowerer<'_> {
             let Some(vehicle) = first else {
                 return self.wrong_arguments(m, &format!("{name}(car, …): the vehicle first"));
             };
-            let vehicle = self.vehicle_name(vehicle)?;
-            if !vehicles.iter().any(|v| v.name == vehicle) {
-                return None; // the vehicle failed to lower: reported there
-            }
+            let vehicle = self.vehicle_name(vehicle, vehicles)?;
             let mut settings = MeasureSettings::DEFAULT;
             let mut positional = Vec::new();
             for arg in &m.args[1..] {
@@ -314,8 +312,9 @@ impl Lowerer<'_> {
             } else {
                 TermHead::Call(m.name.clone(), positional)
             };
-            let measure = self.measure(&StudyTerm { head, limit: None, span: m.span }, roads)?;
-            let dimension = measure.kind.dimension();
+            let on = Some(&vehicles[vehicle.index()]);
+            let measure = self.measure(&StudyTerm { head, limit: None, span: m.span }, roads, on)?;
+            let dimension = Some(measure.kind.dimension());
             return Some((CheckMeasure::Vehicle { vehicle, measure, settings }, dimension));
         }
         if NetworkProperty::is_keyword(name) {
@@ -335,18 +334,14 @@ impl Lowerer<'_> {
                 let example = if name == "count" { "count(strut, inerter)".into() } else { format!("{name}(strut)") };
                 return self.wrong_arguments(m, &example);
             };
-            self.network_name(network)?;
-            let dimension = property.dimension();
-            return Some((CheckMeasure::Network { network: network.name.clone(), property }, Some(dimension)));
+            let network = self.network_name(network)?;
+            return Some((CheckMeasure::Network { network, property }, Some(property.dimension())));
         }
         if let Some(property) = ModalProperty::from_keyword(name) {
             let (Some(vehicle), 1) = (first, m.args.len()) else {
                 return self.wrong_arguments(m, &format!("{name}(car)"));
             };
-            let vehicle = self.vehicle_name(vehicle)?;
-            if !vehicles.iter().any(|v| v.name == vehicle) {
-                return None;
-            }
+            let vehicle = self.vehicle_name(vehicle, vehicles)?;
             return Some((CheckMeasure::Modal { vehicle, property }, Some(property.dimension())));
         }
         let help = suggest(name, every_measure(), || {

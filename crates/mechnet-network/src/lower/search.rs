@@ -53,10 +53,8 @@ impl Lowerer<'_> {
         let objective_field = self.required_field(&fields, s, "the search", ("minimize", "J1"));
         ok &= [vehicle_field, elements_field, values_field, objective_field].iter().all(Option::is_some);
 
-        let vehicle = vehicle_field.and_then(|f| self.single_name(f));
-        if let Some(id) = &vehicle {
-            ok &= self.known_vehicle(id, vehicles);
-        }
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
+        let on = vehicle.map(|v| &vehicles[v.index()]);
 
         // `elements = spring <= 2, damper <= 2, inerter <= 1, total <= 5`
         let mut limits = ElementLimits { spring: 0, damper: 0, inerter: 0, total: 0 };
@@ -195,7 +193,7 @@ impl Lowerer<'_> {
         }
 
         let objective = objective_field.and_then(|f| match &f.terms[..] {
-            [term] if term.limit.is_none() => self.measure(term, roads),
+            [term] if term.limit.is_none() => self.measure(term, roads, on),
             _ => {
                 self.diags.push(
                     Diagnostic::new(Code::Syntax, "a search minimises one measure, without a limit", f.span, "here")
@@ -207,7 +205,7 @@ impl Lowerer<'_> {
 
         let mut constraints = Vec::new();
         for term in fields.get("subject_to").map_or(&[][..], |f| &f.terms[..]) {
-            match self.search_constraint(term, vehicles, roads) {
+            match self.search_constraint(term, vehicles, roads, on) {
                 Some(c) => constraints.push(c),
                 None => ok = false,
             }
@@ -247,7 +245,7 @@ impl Lowerer<'_> {
         Some(Search {
             name: s.name.name.clone(),
             span: s.span,
-            vehicle: vehicle.name,
+            vehicle,
             limits,
             ranges,
             static_stiffness,
@@ -266,12 +264,14 @@ impl Lowerer<'_> {
         term: &StudyTerm,
         vehicles: &[Vehicle],
         roads: &[Road],
+        on: Option<&Vehicle>,
     ) -> Option<SearchConstraint> {
         let Some(Limit::Relative { at_most, factor, reference }) = &term.limit else {
-            let constraint = self.constraint(term, roads)?;
+            let constraint = self.constraint(term, roads, on)?;
             return Some(SearchConstraint { constraint, relative_to: None });
         };
-        let measure: Measure = self.measure(&StudyTerm { limit: None, ..term.clone() }, roads)?;
+        let unlimited = StudyTerm { limit: None, ..term.clone() };
+        let measure: Measure = self.measure(&unlimited, roads, on)?;
         // The reference is the same measure with the vehicle as its first argument.
         let vehicle = match (reference, &term.head) {
             (TermHead::Call(name, args), head) if head_name(head) == Some(&name.name) => match &args[..] {
@@ -293,9 +293,8 @@ impl Lowerer<'_> {
             );
             return None;
         };
-        if !self.known_vehicle(&vehicle, vehicles) {
-            return None;
-        }
+        let other = self.known_vehicle(&vehicle, vehicles)?;
+        let other_measure = self.measure(&unlimited, roads, Some(&vehicles[other.index()]))?;
         let f = self.value_in(factor, Dimension::NONE)?;
         if !(f > 0.0 && f.is_finite()) {
             self.diags.push(
@@ -307,7 +306,7 @@ impl Lowerer<'_> {
         let (lower, upper) = if *at_most { (None, Some(f)) } else { (Some(f), None) };
         Some(SearchConstraint {
             constraint: Constraint { measure, lower, upper, dimension: None },
-            relative_to: Some(vehicle.name),
+            relative_to: Some((other, other_measure)),
         })
     }
 

@@ -8,6 +8,7 @@ use mechnet_syntax::{Code, Diagnostic, Span};
 use num_traits::ToPrimitive;
 
 use super::{Entry, Kind, Lowerer};
+use crate::handle::{InputId, OutputId, RoadId, VehicleId};
 use crate::ir::{Constraint, Measure, MeasureKind, Method, Road, Statistic, Study, Variable, Vehicle};
 use crate::suggest::suggest;
 use crate::units::Dimension;
@@ -34,10 +35,8 @@ impl Lowerer<'_> {
         let vary_field = self.required_field(&fields, s, "the study", ("vary", "k, c"));
         let objective_field = self.required_field(&fields, s, "the study", ("minimize", "peak(zs, hump)"));
 
-        let vehicle = vehicle_field.and_then(|f| self.single_name(f));
-        if let Some(vehicle) = &vehicle {
-            ok &= self.known_vehicle(vehicle, vehicles);
-        }
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
+        let on = vehicle.map(|v| &vehicles[v.index()]);
 
         let method = match fields.get("method").map(|f| self.single_name(f)) {
             None => Method::Direct,
@@ -106,12 +105,12 @@ impl Lowerer<'_> {
                 );
                 return None;
             }
-            self.measure(objective_term, roads)
+            self.measure(objective_term, roads, on)
         });
 
         let mut constraints = Vec::new();
         for term in fields.get("subject_to").map_or(&[][..], |f| &f.terms[..]) {
-            if let Some(c) = self.constraint(term, roads) {
+            if let Some(c) = self.constraint(term, roads, on) {
                 constraints.push(c);
             } else {
                 ok = false;
@@ -158,7 +157,7 @@ impl Lowerer<'_> {
         Some(Study {
             name: s.name.name.clone(),
             span: s.span,
-            vehicle: vehicle.name,
+            vehicle,
             vary,
             objective,
             constraints,
@@ -236,20 +235,20 @@ impl Lowerer<'_> {
 
     /// Whether `id` names a vehicle that resolved; a name that is no vehicle is reported (one
     /// that failed to resolve was reported where it is declared).
-    pub(super) fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> bool {
-        if vehicles.iter().any(|v| v.name == id.name) {
-            return true;
+    pub(super) fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> Option<VehicleId> {
+        if let Some(i) = vehicles.iter().position(|v| v.name == id.name) {
+            return Some(VehicleId::new(i));
         }
         if !matches!(self.names.get(id.name.as_str()), Some((Entry::Vehicle(_), _))) {
             let help = "name a vehicle declared in this file";
             self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
         }
-        false
+        None
     }
 
     /// A constraint: a measure with its limits.
-    pub(super) fn constraint(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Constraint> {
-        let measure = self.measure(term, roads);
+    pub(super) fn constraint(&mut self, term: &StudyTerm, roads: &[Road], on: Option<&Vehicle>) -> Option<Constraint> {
+        let measure = self.measure(term, roads, on);
         let Some(limit) = &term.limit else {
             self.diags.push(
                 Diagnostic::new(Code::MissingField, "a constraint needs a limit", term.span, "no limit")
@@ -295,7 +294,23 @@ impl Lowerer<'_> {
             );
             return None;
         }
-        Some(Constraint { measure: measure?, lower, upper, dimension })
+        let measure = measure?;
+        let want = measure.kind.dimension();
+        if let Some(got) = dimension
+            && want != got
+        {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::WrongDimension,
+                    format!("`{measure}` is {}, but its limits are {}", want.describe(), got.describe()),
+                    measure.span,
+                    format!("limits should be {}", want.describe()),
+                )
+                .with_help("write the limits in units of the measured quantity"),
+            );
+            return None;
+        }
+        Some(Constraint { measure, lower, upper, dimension })
     }
 
     /// A field that must be one bare name.
@@ -416,8 +431,9 @@ impl Lowerer<'_> {
     }
 
     /// A measure: `peak|max|min|rms(OUTPUT, ROAD)`, `J1`, `J3`, `white_rms(OUTPUT)` or
-    /// `band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)`.
-    pub(super) fn measure(&mut self, term: &StudyTerm, roads: &[Road]) -> Option<Measure> {
+    /// `band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)`, its outputs and input resolved on vehicle
+    /// `on`'s model (`None`: the vehicle did not resolve; the measure is only checked).
+    pub(super) fn measure(&mut self, term: &StudyTerm, roads: &[Road], on: Option<&Vehicle>) -> Option<Measure> {
         let unknown = |this: &mut Self, id: &ast::Ident| {
             let help = suggest(&id.name, MEASURES, || {
                 "the measures are peak, max, min and rms (OUTPUT, ROAD), J1, J3, white_rms(OUTPUT) and band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)".to_owned()
@@ -457,20 +473,21 @@ impl Lowerer<'_> {
                     let [CallArg::Name(output), CallArg::Name(road)] = &args[..] else {
                         return misuse(self, &format!("{}(zs, hump)", id.name));
                     };
-                    if !roads.iter().any(|r| r.name == road.name) {
+                    let Some(r) = roads.iter().position(|r| r.name == road.name) else {
                         if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_), _))) {
                             let help = "name a road declared in this file";
                             self.misnamed(road, Kind::Road, help.into(), |_| help.into());
                         }
                         return None;
-                    }
-                    MeasureKind::Time { statistic, output: output.name.clone(), road: road.name.clone() }
+                    };
+                    let output = self.output(output, on, term.span)?;
+                    MeasureKind::Time { statistic, output, road: RoadId::new(r) }
                 }
                 "white_rms" => {
                     let [CallArg::Name(output)] = &args[..] else {
                         return misuse(self, "white_rms(travel)");
                     };
-                    MeasureKind::WhiteRms { output: output.name.clone() }
+                    MeasureKind::WhiteRms { output: self.output(output, on, term.span)? }
                 }
                 "band_peak" => {
                     let [CallArg::Path(input, output), CallArg::Range(lo, hi)] = &args[..] else {
@@ -505,17 +522,51 @@ impl Lowerer<'_> {
                         );
                         return None;
                     }
-                    MeasureKind::BandPeak {
-                        input: input.name.clone(),
-                        output: output.name.clone(),
-                        from_hz: ends[0],
-                        to_hz: ends[1],
-                    }
+                    let (output, input) = (self.output(output, on, term.span), self.input(input, on, term.span));
+                    MeasureKind::BandPeak { input: input?, output: output?, from_hz: ends[0], to_hz: ends[1] }
                 }
                 _ => return unknown(self, id),
             },
         };
-        Some(Measure { kind, span: term.span })
+        Some(Measure::new(kind, term.span, roads))
+    }
+
+    /// The output `id` of vehicle `on`'s model, reported at `span` when it has none.
+    fn output(&mut self, id: &ast::Ident, on: Option<&Vehicle>, span: Span) -> Option<OutputId> {
+        let vehicle = on?;
+        let found = OutputId::of(vehicle.model, &id.name);
+        if found.is_none() {
+            let outputs: Vec<&str> = vehicle.model.description().outputs.iter().map(|o| o.name).collect();
+            self.diags.push(
+                Diagnostic::new(
+                    Code::UndefinedName,
+                    format!("vehicle `{}` ({}) has no output `{}`", vehicle.name, vehicle.model.keyword(), id.name),
+                    span,
+                    "unknown output",
+                )
+                .with_help(format!("its outputs are {}", outputs.join(", "))),
+            );
+        }
+        found
+    }
+
+    /// The input `id` of vehicle `on`'s model, reported at `span` when it has none.
+    fn input(&mut self, id: &ast::Ident, on: Option<&Vehicle>, span: Span) -> Option<InputId> {
+        let vehicle = on?;
+        let found = InputId::of(vehicle.model, &id.name);
+        if found.is_none() {
+            let inputs: Vec<&str> = vehicle.model.description().inputs.iter().map(|i| i.name).collect();
+            self.diags.push(
+                Diagnostic::new(
+                    Code::UndefinedName,
+                    format!("vehicle `{}` has no input `{}`", vehicle.name, id.name),
+                    span,
+                    "unknown input",
+                )
+                .with_help(format!("its inputs are {}", inputs.join(", "))),
+            );
+        }
+        found
     }
 
     /// A setting given as one quantity of dimension `need` (or a plain number), else `default`.

@@ -23,10 +23,8 @@ impl Lowerer<'_> {
         let vary_field = self.required_field(&fields, s, "the sweep", ("vary", "k 20 kN/m .. 28 kN/m by 0.5 kN/m"));
         let measure_field = self.required_field(&fields, s, "the sweep", ("measure", "J1, J3"));
         ok &= [vehicle_field, vary_field, measure_field].iter().all(Option::is_some);
-        let vehicle = vehicle_field.and_then(|f| self.single_name(f));
-        if let Some(id) = &vehicle {
-            ok &= self.known_vehicle(id, vehicles);
-        }
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
+        let on = vehicle.map(|v| &vehicles[v.index()]);
 
         let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
             this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
@@ -187,7 +185,7 @@ impl Lowerer<'_> {
                 ok = false;
                 continue;
             }
-            match self.measure(term, roads) {
+            match self.measure(term, roads, on) {
                 Some(m) => measures.push(m),
                 None => ok = false,
             }
@@ -198,7 +196,7 @@ impl Lowerer<'_> {
         Some(Sweep {
             name: s.name.name.clone(),
             span: s.span,
-            vehicle: vehicle.name,
+            vehicle,
             axes,
             samples: samples.map(|n| n as usize),
             seed: seed as u64,

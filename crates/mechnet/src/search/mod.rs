@@ -164,23 +164,19 @@ pub fn candidates(search: &Search) -> (usize, Vec<Shape>) {
 /// Checks a search against its vehicles at compile time: its measures exist on the vehicle
 /// (and on each vehicle a relative limit names).
 pub(crate) fn validate(search: &Search, vehicles: &[CompiledVehicle], roads: &[crate::Road]) -> Vec<Diagnostic> {
-    let Some(v) = vehicles.iter().find(|v| v.vehicle.name == search.vehicle) else {
-        return Vec::new(); // its failure was reported there
-    };
+    let v = &vehicles[search.vehicle.index()];
     let measures: Vec<&Measure> =
         std::iter::once(&search.objective).chain(search.constraints.iter().map(|c| &c.constraint.measure)).collect();
     let step = (search.span, "this search's step");
-    let mut out = crate::optimization::check_measures(&measures, v, roads, search.settings.dt, step);
-    for c in &search.constraints {
-        if let Some(other) = c.relative_to.as_ref().and_then(|n| vehicles.iter().find(|v| &v.vehicle.name == n)) {
-            out.extend(crate::optimization::check_measures(
-                &[&c.constraint.measure],
-                other,
-                roads,
-                search.settings.dt,
-                step,
-            ));
-        }
+    let mut out = crate::measure::check_measures(&measures, v, roads, search.settings.dt, step);
+    for (other, measure) in search.constraints.iter().filter_map(|c| c.relative_to.as_ref()) {
+        out.extend(crate::measure::check_measures(
+            &[measure],
+            &vehicles[other.index()],
+            roads,
+            search.settings.dt,
+            step,
+        ));
     }
     out
 }
@@ -394,20 +390,22 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
         Diagnostic::new(Code::BadValue, format!("search `{}`: {e}", search.name), search.span, "this search")
             .with_help("the vehicle with its own strut must have every measure the search takes")
     };
-    let base = module.vehicle(&search.vehicle).expect("checked at compile time");
+    let base = &module[search.vehicle];
     let measures: Vec<&Measure> =
         std::iter::once(&search.objective).chain(search.constraints.iter().map(|c| &c.constraint.measure)).collect();
-    let baseline = crate::optimization::measure_values(&measures[..1], search.settings, module, base).map_err(fail)?[0];
+    let baseline = crate::measure::measure_values(&measures[..1], search.settings, &module.roads, base)
+        .map_err(|e| fail(e.to_string()))?[0];
     // Each limit, a relative one times its vehicle's measure.
     let mut limits = Vec::new();
     let mut texts = Vec::new();
     for c in &search.constraints {
         let scale = match &c.relative_to {
             None => 1.0,
-            Some(v) => {
-                let other = module.vehicle(v).expect("checked at compile time");
-                crate::optimization::measure_values(&[&c.constraint.measure], search.settings, module, other)
-                    .map_err(|e| fail(format!("`{}` of vehicle `{v}`: {e}", c.constraint.measure)))?[0]
+            Some((other, measure)) => {
+                let other = &module[*other];
+                crate::measure::measure_values(&[measure], search.settings, &module.roads, other)
+                    .map_err(|e| fail(format!("`{}` of vehicle `{}`: {e}", c.constraint.measure, other.vehicle.name)))?
+                    [0]
             }
         };
         let (lo, hi) = (c.constraint.lower.map(|l| l * scale), c.constraint.upper.map(|u| u * scale));
@@ -491,7 +489,7 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     Ok(SearchResult {
         name: search.name.clone(),
         identity: identity(search, base, &limits, baseline),
-        vehicle: search.vehicle.clone(),
+        vehicle: base.vehicle.name.clone(),
         enumerated,
         candidates,
         evaluated,
@@ -549,7 +547,7 @@ fn optimise(
         const NAME: &str = "candidate";
         let q = shape.spec(&v).compile(NAME).map_err(|d| d.message)?.reduction.admittance.exact;
         let vehicle = module.with_strut(base, &base.vehicle.name, NAME, q).map_err(|e| e.to_string())?;
-        crate::optimization::measure_values(measures, search.settings, module, &vehicle)
+        crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle).map_err(|e| e.to_string())
     };
     let start: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (l + u)).collect();
     let options = DirectOptions {
