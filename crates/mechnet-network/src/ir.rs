@@ -704,14 +704,8 @@ pub struct Study {
     pub constraints: Vec<Constraint>,
     /// How to search.
     pub method: Method,
-    /// Simulation horizon for time-domain measures, s.
-    pub until: f64,
-    /// Simulation step, s.
-    pub dt: f64,
-    /// Road roughness κ for `J1`, `J3` and `white_rms`, m³/cycle (two-sided, Smith & Wang).
-    pub roughness: f64,
-    /// Speed for the white-road measures, m/s.
-    pub speed: f64,
+    /// The settings of its measures.
+    pub settings: MeasureSettings,
     /// Seed of the direct method's random starts.
     pub seed: u64,
     /// Number of starts of the direct method (the declared values first).
@@ -802,18 +796,6 @@ pub enum Statistic {
     Rms,
 }
 
-impl Statistic {
-    /// The word used in the language.
-    pub fn keyword(self) -> &'static str {
-        match self {
-            Statistic::Peak => "peak",
-            Statistic::Max => "max",
-            Statistic::Min => "min",
-            Statistic::Rms => "rms",
-        }
-    }
-}
-
 impl Measure {
     /// The measure `kind` written at `span`, named with the names of `roads`.
     pub fn new(kind: MeasureKind, span: Span, roads: &[Road]) -> Measure {
@@ -821,11 +803,11 @@ impl Measure {
             MeasureKind::Time { statistic, output, road } => {
                 format!("{}({}, {})", statistic.keyword(), output.name(), roads[road.index()].name)
             }
-            MeasureKind::J1 => "J1".to_owned(),
-            MeasureKind::J3 => "J3".to_owned(),
-            MeasureKind::WhiteRms { output } => format!("white_rms({})", output.name()),
+            MeasureKind::J1 | MeasureKind::J3 => kind.description().keyword.to_owned(),
+            MeasureKind::WhiteRms { output } => format!("{}({})", kind.description().keyword, output.name()),
             MeasureKind::BandPeak { input, output, from_hz, to_hz } => {
-                format!("band_peak({}:{}, {from_hz} Hz .. {to_hz} Hz)", input.name(), output.name())
+                let keyword = kind.description().keyword;
+                format!("{keyword}({}:{}, {from_hz} Hz .. {to_hz} Hz)", input.name(), output.name())
             }
         };
         Measure { kind, span, text }
@@ -893,13 +875,6 @@ impl MeasureSettings {
             "speed" => Some(&mut self.speed),
             _ => None,
         }
-    }
-}
-
-impl Study {
-    /// Its measures' settings.
-    pub fn settings(&self) -> MeasureSettings {
-        MeasureSettings { until: self.until, dt: self.dt, roughness: self.roughness, speed: self.speed }
     }
 }
 

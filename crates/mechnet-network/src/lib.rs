@@ -11,6 +11,7 @@
 mod handle;
 mod ir;
 mod lower;
+pub mod measures;
 pub mod models;
 mod reduce;
 mod suggest;

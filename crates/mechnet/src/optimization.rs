@@ -158,14 +158,14 @@ pub struct DirectReport {
 pub(crate) fn check_study(study: &Study, v: &CompiledVehicle, roads: &[crate::Road]) -> Vec<Diagnostic> {
     let measures: Vec<&Measure> =
         std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
-    check_measures(&measures, v, roads, study.dt, (study.span, "this study's step"))
+    check_measures(&measures, v, roads, study.settings.dt, (study.span, "this study's step"))
 }
 
 /// The study's measures on one model: the objective, then each constraint's.
 fn measure(study: &Study, module: &Module, v: &CompiledVehicle) -> Result<Vec<f64>, MeasureError> {
     let measures: Vec<&Measure> =
         std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure)).collect();
-    measure_values(&measures, study.settings(), &module.roads, v)
+    measure_values(&measures, study.settings, &module.roads, v)
 }
 
 /// The study's measures at parameter values: the module re-evaluated there for the study's

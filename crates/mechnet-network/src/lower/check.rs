@@ -13,17 +13,15 @@ use crate::ir::{
     Assertion, AssertionKind, Check, CheckMeasure, ElementKind, MeasureSettings, ModalProperty, NetworkProperty,
     Operand, OperandValue, Road, Tolerance, Vehicle,
 };
+use crate::measures::MeasureDescription;
 use crate::suggest::suggest;
 use crate::units::Dimension;
-
-/// The measures a study names, which a check takes with the vehicle first.
-const VEHICLE_MEASURES: [&str; 8] = ["peak", "max", "min", "rms", "J1", "J3", "white_rms", "band_peak"];
 
 /// Every name a check can call, for suggestions.
 fn every_measure() -> impl Iterator<Item = &'static str> {
     ["positive_real", "stable"]
         .into_iter()
-        .chain(VEHICLE_MEASURES)
+        .chain(MeasureDescription::keywords())
         .chain(NetworkProperty::KEYWORDS)
         .chain(ModalProperty::KEYWORDS)
 }
@@ -243,7 +241,8 @@ impl Lowerer<'_> {
             Some(CallArg::Name(id)) => Some(id),
             _ => None,
         };
-        if VEHICLE_MEASURES.contains(&name) {
+        // The measures a study names, which a check takes with the vehicle first.
+        if MeasureDescription::find(name).is_some() {
             let Some(vehicle) = first else {
                 return self.wrong_arguments(m, &format!("{name}(car, …): the vehicle first"));
             };

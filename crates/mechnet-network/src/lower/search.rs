@@ -211,18 +211,15 @@ impl Lowerer<'_> {
             }
         }
 
+        let settings = self.measure_settings(&fields).unwrap_or_else(|| {
+            ok = false;
+            MeasureSettings::DEFAULT
+        });
         let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
             this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
                 ok = false;
                 default
             })
-        };
-        let d = MeasureSettings::DEFAULT;
-        let settings = MeasureSettings {
-            until: setting(self, "until", Dimension::TIME, d.until, "5 s"),
-            dt: setting(self, "dt", Dimension::TIME, d.dt, "1 ms"),
-            roughness: setting(self, "roughness", Dimension::new(0, 3, 0), d.roughness, "5e-7 m^3"),
-            speed: setting(self, "speed", Dimension::VELOCITY, d.speed, "25 m/s"),
         };
         let keep = setting(self, "keep", Dimension::NONE, 20.0, "20");
         let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");

@@ -9,16 +9,14 @@ use num_traits::ToPrimitive;
 
 use super::{Entry, Kind, Lowerer};
 use crate::handle::{InputId, OutputId, RoadId, VehicleId};
-use crate::ir::{Constraint, Measure, MeasureKind, Method, Road, Statistic, Study, Variable, Vehicle};
+use crate::ir::{Constraint, Measure, MeasureKind, MeasureSettings, Method, Road, Study, Variable, Vehicle};
+use crate::measures::{Family, MeasureDescription};
 use crate::suggest::suggest;
 use crate::units::Dimension;
 
 /// The fields a study takes.
 const FIELDS: [&str; 11] =
     ["vehicle", "vary", "minimize", "subject_to", "method", "until", "dt", "roughness", "speed", "seed", "starts"];
-
-/// The measures, for suggestions.
-const MEASURES: [&str; 8] = ["peak", "max", "min", "rms", "J1", "J3", "white_rms", "band_peak"];
 
 /// Most design variables the L27(3^13) array can take.
 pub const MAX_RSM_VARIABLES: usize = 13;
@@ -117,16 +115,17 @@ impl Lowerer<'_> {
             }
         }
 
+        let settings = self.measure_settings(&fields).unwrap_or_else(|| {
+            ok = false;
+            MeasureSettings::DEFAULT
+        });
+        let MeasureSettings { until, dt, roughness, speed } = settings;
         let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
             this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
                 ok = false;
                 default
             })
         };
-        let until = setting(self, "until", Dimension::TIME, 5.0, "5 s");
-        let dt = setting(self, "dt", Dimension::TIME, 1e-3, "1 ms");
-        let roughness = setting(self, "roughness", Dimension::new(0, 3, 0), 5e-7, "5e-7 m^3");
-        let speed = setting(self, "speed", Dimension::VELOCITY, 25.0, "25 m/s");
         let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");
         let starts = setting(self, "starts", Dimension::NONE, 8.0, "8");
         let mut bad = |this: &mut Self, span: Span, what: &str| {
@@ -162,10 +161,7 @@ impl Lowerer<'_> {
             objective,
             constraints,
             method,
-            until,
-            dt,
-            roughness,
-            speed,
+            settings,
             seed: seed as u64,
             starts: starts as usize,
         })
@@ -435,8 +431,8 @@ impl Lowerer<'_> {
     /// `on`'s model (`None`: the vehicle did not resolve; the measure is only checked).
     pub(super) fn measure(&mut self, term: &StudyTerm, roads: &[Road], on: Option<&Vehicle>) -> Option<Measure> {
         let unknown = |this: &mut Self, id: &ast::Ident| {
-            let help = suggest(&id.name, MEASURES, || {
-                "the measures are peak, max, min and rms (OUTPUT, ROAD), J1, J3, white_rms(OUTPUT) and band_peak(INPUT:OUTPUT, LO Hz .. HI Hz)".to_owned()
+            let help = suggest(&id.name, MeasureDescription::keywords(), || {
+                format!("the measures are {}", MeasureDescription::listing())
             });
             this.diags.push(
                 Diagnostic::new(Code::UndefinedName, format!("no measure `{}`", id.name), id.span, "unknown")
@@ -451,10 +447,9 @@ impl Lowerer<'_> {
             );
             None
         };
-        let kind = match &term.head {
-            TermHead::Name(id) if id.name == "J1" => MeasureKind::J1,
-            TermHead::Name(id) if id.name == "J3" => MeasureKind::J3,
-            TermHead::Name(id) => return unknown(self, id),
+        let (id, args): (&ast::Ident, &[CallArg]) = match &term.head {
+            TermHead::Name(id) => (id, &[]),
+            TermHead::Call(id, args) => (id, args),
             TermHead::Quantity(q) => {
                 self.diags.push(
                     Diagnostic::new(Code::WrongKind, "expected a measure, found a value", q.span, "a value")
@@ -462,71 +457,71 @@ impl Lowerer<'_> {
                 );
                 return None;
             }
-            TermHead::Call(id, args) => match id.name.as_str() {
-                "peak" | "max" | "min" | "rms" => {
-                    let statistic = match id.name.as_str() {
-                        "peak" => Statistic::Peak,
-                        "max" => Statistic::Max,
-                        "min" => Statistic::Min,
-                        _ => Statistic::Rms,
-                    };
-                    let [CallArg::Name(output), CallArg::Name(road)] = &args[..] else {
-                        return misuse(self, &format!("{}(zs, hump)", id.name));
-                    };
-                    let Some(r) = roads.iter().position(|r| r.name == road.name) else {
-                        if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_), _))) {
-                            let help = "name a road declared in this file";
-                            self.misnamed(road, Kind::Road, help.into(), |_| help.into());
-                        }
-                        return None;
-                    };
-                    let output = self.output(output, on, term.span)?;
-                    MeasureKind::Time { statistic, output, road: RoadId::new(r) }
-                }
-                "white_rms" => {
-                    let [CallArg::Name(output)] = &args[..] else {
-                        return misuse(self, "white_rms(travel)");
-                    };
-                    MeasureKind::WhiteRms { output: self.output(output, on, term.span)? }
-                }
-                "band_peak" => {
-                    let [CallArg::Path(input, output), CallArg::Range(lo, hi)] = &args[..] else {
-                        return misuse(self, "band_peak(zr:zs_acc, 1 Hz .. 20 Hz)");
-                    };
-                    let mut ends = [0.0; 2];
-                    for (end, q) in ends.iter_mut().zip([lo, hi]) {
-                        let (v, d) = self.resolve(q)?;
-                        if d.is_some_and(|d| d != FREQUENCY) {
-                            self.diags.push(
-                                Diagnostic::new(
-                                    Code::WrongDimension,
-                                    "a band is in frequencies",
-                                    q.span,
-                                    "not a frequency",
-                                )
-                                .with_help("write the band in Hz, e.g. `1 Hz .. 20 Hz`"),
-                            );
-                            return None;
-                        }
-                        *end = v.to_f64().unwrap_or(f64::NAN);
+        };
+        let Some(described) = MeasureDescription::find(&id.name) else {
+            return unknown(self, id);
+        };
+        let bare = matches!(term.head, TermHead::Name(_));
+        let kind = match described.family {
+            Family::J1 | Family::J3 if !bare => return misuse(self, described.example),
+            Family::J1 => MeasureKind::J1,
+            Family::J3 => MeasureKind::J3,
+            Family::Time(statistic) => {
+                let [CallArg::Name(output), CallArg::Name(road)] = args else {
+                    return misuse(self, described.example);
+                };
+                let Some(r) = roads.iter().position(|r| r.name == road.name) else {
+                    if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_), _))) {
+                        let help = "name a road declared in this file";
+                        self.misnamed(road, Kind::Road, help.into(), |_| help.into());
                     }
-                    if !(ends[0] > 0.0 && ends[0] < ends[1] && ends[1].is_finite()) {
+                    return None;
+                };
+                let output = self.output(output, on, term.span)?;
+                MeasureKind::Time { statistic, output, road: RoadId::new(r) }
+            }
+            Family::WhiteRms => {
+                let [CallArg::Name(output)] = args else {
+                    return misuse(self, described.example);
+                };
+                MeasureKind::WhiteRms { output: self.output(output, on, term.span)? }
+            }
+            Family::BandPeak => {
+                let [CallArg::Path(input, output), CallArg::Range(lo, hi)] = args else {
+                    return misuse(self, described.example);
+                };
+                let mut ends = [0.0; 2];
+                for (end, q) in ends.iter_mut().zip([lo, hi]) {
+                    let (v, d) = self.resolve(q)?;
+                    if d.is_some_and(|d| d != FREQUENCY) {
                         self.diags.push(
                             Diagnostic::new(
-                                Code::BadValue,
-                                "the band must run from a positive frequency upwards",
-                                term.span,
-                                "here",
+                                Code::WrongDimension,
+                                "a band is in frequencies",
+                                q.span,
+                                "not a frequency",
                             )
-                            .with_help("write e.g. `1 Hz .. 20 Hz`"),
+                            .with_help("write the band in Hz, e.g. `1 Hz .. 20 Hz`"),
                         );
                         return None;
                     }
-                    let (output, input) = (self.output(output, on, term.span), self.input(input, on, term.span));
-                    MeasureKind::BandPeak { input: input?, output: output?, from_hz: ends[0], to_hz: ends[1] }
+                    *end = v.to_f64().unwrap_or(f64::NAN);
                 }
-                _ => return unknown(self, id),
-            },
+                if !(ends[0] > 0.0 && ends[0] < ends[1] && ends[1].is_finite()) {
+                    self.diags.push(
+                        Diagnostic::new(
+                            Code::BadValue,
+                            "the band must run from a positive frequency upwards",
+                            term.span,
+                            "here",
+                        )
+                        .with_help("write e.g. `1 Hz .. 20 Hz`"),
+                    );
+                    return None;
+                }
+                let (output, input) = (self.output(output, on, term.span), self.input(input, on, term.span));
+                MeasureKind::BandPeak { input: input?, output: output?, from_hz: ends[0], to_hz: ends[1] }
+            }
         };
         Some(Measure::new(kind, term.span, roads))
     }
@@ -567,6 +562,21 @@ impl Lowerer<'_> {
             );
         }
         found
+    }
+
+    /// The measure settings of a block's fields ([`MeasureSettings::FIELDS`]), each not given
+    /// at its default; `None` when one is written wrongly (reported).
+    pub(super) fn measure_settings(&mut self, fields: &HashMap<&str, &ast::StudyField>) -> Option<MeasureSettings> {
+        let mut settings = MeasureSettings::DEFAULT;
+        let mut ok = true;
+        for (key, need, example) in MeasureSettings::FIELDS {
+            let slot = settings.slot(key).expect("a listed setting");
+            match self.setting(fields, key, need, *slot, example) {
+                Some(v) => *settings.slot(key).expect("a listed setting") = v,
+                None => ok = false,
+            }
+        }
+        ok.then_some(settings)
     }
 
     /// A setting given as one quantity of dimension `need` (or a plain number), else `default`.

@@ -26,6 +26,10 @@ impl Lowerer<'_> {
         let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
         let on = vehicle.map(|v| &vehicles[v.index()]);
 
+        let settings = self.measure_settings(&fields).unwrap_or_else(|| {
+            ok = false;
+            MeasureSettings::DEFAULT
+        });
         let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
             this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
                 ok = false;
@@ -34,13 +38,6 @@ impl Lowerer<'_> {
         };
         let samples = fields.contains_key("samples").then(|| setting(self, "samples", Dimension::NONE, 100.0, "2000"));
         let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");
-        let d = MeasureSettings::DEFAULT;
-        let settings = MeasureSettings {
-            until: setting(self, "until", Dimension::TIME, d.until, "5 s"),
-            dt: setting(self, "dt", Dimension::TIME, d.dt, "1 ms"),
-            roughness: setting(self, "roughness", Dimension::new(0, 3, 0), d.roughness, "5e-7 m^3"),
-            speed: setting(self, "speed", Dimension::VELOCITY, d.speed, "25 m/s"),
-        };
 
         let mut axes: Vec<SweepAxis> = Vec::new();
         for term in vary_field.map_or(&[][..], |f| &f.terms[..]) {
