@@ -5,7 +5,7 @@ use std::cell::RefCell;
 use cobyla::{RhoBeg, StopTols};
 use serde::Serialize;
 
-use crate::{Evaluate, Point, Problem};
+use crate::{Evaluate, OptimizeError, Point, Problem};
 
 /// How [`direct`] searches.
 #[derive(Clone, Debug)]
@@ -53,23 +53,23 @@ pub struct DirectOutcome {
 }
 
 /// What the callbacks share: the model, the last point evaluated and the best so far.
-struct State<'e, 'a> {
-    evaluate: &'e mut Evaluate<'a>,
+struct State<'e, 'a, E> {
+    evaluate: &'e mut Evaluate<'a, E>,
     last: Option<(Vec<f64>, Vec<f64>)>,
     best: Option<Point>,
     count: usize,
-    error: Option<String>,
+    error: Option<E>,
 }
 
 /// Minimises the true objective within the bounds subject to the limits: COBYLA, from
 /// `start` and then from `options.starts − 1` points of a Latin hypercube drawn from
 /// `options.seed`, each in coded variables; returns the best point evaluated by any start.
-pub fn direct(
+pub fn direct<E: std::error::Error + Clone>(
     problem: &Problem,
     start: &[f64],
-    evaluate: &mut Evaluate,
+    evaluate: &mut Evaluate<E>,
     options: &DirectOptions,
-) -> Result<DirectOutcome, String> {
+) -> Result<DirectOutcome, OptimizeError<E>> {
     problem.check()?;
     let n = problem.dimension();
     let mut starts_coded = vec![problem.to_coded(start).iter().map(|v| v.clamp(-1.0, 1.0)).collect::<Vec<f64>>()];
@@ -80,7 +80,7 @@ pub fn direct(
     let first = {
         let mut s = state.borrow_mut();
         let x = problem.from_coded(&starts_coded[0]);
-        (s.evaluate)(&x).map_err(|e| format!("at the start {x:?}: {e}"))?
+        (s.evaluate)(&x).map_err(|source| OptimizeError::Model { at: "the start", x: x.clone(), source })?
     };
     let f_scale = if first[0].abs() > 0.0 { first[0].abs() } else { 1.0 };
 
@@ -140,11 +140,7 @@ pub fn direct(
         );
         let s = state.borrow();
         let Some(reached) = s.best.clone() else {
-            return Err(format!(
-                "the model could not be evaluated near the start {:?}: {}",
-                problem.from_coded(from),
-                s.error.clone().unwrap_or_default()
-            ));
+            return Err(OptimizeError::NothingNear { x: problem.from_coded(from), source: s.error.clone() });
         };
         starts.push(Start {
             from: problem.from_coded(from),
@@ -207,7 +203,7 @@ mod tests {
     fn finds_a_constrained_minimum_of_a_multimodal_function() {
         // Two basins; the deeper one is at x ≈ (2.5, 0.5) but x₀ + x₁ ≤ 2.5 cuts it to the edge.
         let problem = Problem { lower: vec![0.0, 0.0], upper: vec![4.0, 2.0], limits: vec![(None, Some(2.5))] };
-        let mut model = |x: &[f64]| -> Result<Vec<f64>, String> {
+        let mut model = |x: &[f64]| -> Result<Vec<f64>, std::fmt::Error> {
             let f = -(-((x[0] - 2.5).powi(2) + (x[1] - 0.5).powi(2))).exp() * 2.0
                 - (-((x[0] - 0.5).powi(2) + (x[1] - 1.5).powi(2))).exp();
             Ok(vec![f, x[0] + x[1]])

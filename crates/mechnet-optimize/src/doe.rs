@@ -38,13 +38,13 @@ pub fn l27() -> [[u8; 13]; 27] {
 }
 
 /// The design for `n` variables: the columns used and the 27 runs in coded levels −1, 0, 1.
-pub fn l27_design(n: usize) -> Result<(Vec<usize>, Vec<Vec<f64>>), String> {
+pub fn l27_design(n: usize) -> Option<(Vec<usize>, Vec<Vec<f64>>)> {
     if n == 0 || n > 13 {
-        return Err(format!("the L27 design takes 1 to 13 variables, not {n}"));
+        return None;
     }
     let columns = L27_ASSIGNMENT[..n].to_vec();
     let runs = l27().iter().map(|row| columns.iter().map(|&c| row[c - 1] as f64 - 1.0).collect()).collect();
-    Ok((columns, runs))
+    Some((columns, runs))
 }
 
 #[cfg(test)]

@@ -40,8 +40,53 @@ pub struct Problem {
 }
 
 /// The model: at a point, the objective followed by each constrained measure, or why it
-/// cannot be evaluated there.
-pub type Evaluate<'a> = dyn FnMut(&[f64]) -> Result<Vec<f64>, String> + 'a;
+/// cannot be evaluated there (the caller's error `E`).
+pub type Evaluate<'a, E> = dyn FnMut(&[f64]) -> Result<Vec<f64>, E> + 'a;
+
+/// Why an optimisation failed; `E` is the model's own error.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum OptimizeError<E: std::error::Error> {
+    /// No variables, or bounds in a different number.
+    #[error("an optimisation needs at least one variable, each with two bounds")]
+    NoVariables,
+    /// A variable's bounds are not a finite interval.
+    #[error("the bounds {lower} .. {upper} are not a finite interval")]
+    Bounds {
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+    /// More variables than the L27 array has columns.
+    #[error("the L27 design takes 1 to 13 variables, not {0}")]
+    DesignSize(usize),
+    /// The design cannot estimate the surface's terms.
+    #[error("the design cannot estimate a quadratic with {terms} terms in {variables} variables")]
+    Underdetermined {
+        /// Terms of the quadratic.
+        terms: usize,
+        /// Variables.
+        variables: usize,
+    },
+    /// The model failed at a point the method must evaluate.
+    #[error("at {at} {x:?}: {source}")]
+    Model {
+        /// Which point: `the start`, `the design point`, `the surfaces' optimum`.
+        at: &'static str,
+        /// The point.
+        x: Vec<f64>,
+        /// Why.
+        source: E,
+    },
+    /// No point near a start could be evaluated.
+    #[error("the model could not be evaluated near the start {x:?}{}", .source.as_ref().map(|e| format!(": {e}")).unwrap_or_default())]
+    NothingNear {
+        /// The start.
+        x: Vec<f64>,
+        /// The first failure there.
+        source: Option<E>,
+    },
+}
 
 /// A point of the design space and the model's values there (objective first).
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
@@ -59,13 +104,13 @@ impl Problem {
     }
 
     /// Checks that the bounds are finite and ordered.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check<E: std::error::Error>(&self) -> Result<(), OptimizeError<E>> {
         if self.lower.is_empty() || self.lower.len() != self.upper.len() {
-            return Err("an optimisation needs at least one variable, each with two bounds".into());
+            return Err(OptimizeError::NoVariables);
         }
-        for (l, u) in self.lower.iter().zip(&self.upper) {
-            if !(l.is_finite() && u.is_finite() && l < u) {
-                return Err(format!("the bounds {l} .. {u} are not a finite interval"));
+        for (&lower, &upper) in self.lower.iter().zip(&self.upper) {
+            if !(lower.is_finite() && upper.is_finite() && lower < upper) {
+                return Err(OptimizeError::Bounds { lower, upper });
             }
         }
         Ok(())
@@ -165,14 +210,18 @@ pub struct RsmOutcome {
 /// all two-factor interactions when the design can estimate them, i.e. up to four variables;
 /// pure quadratic otherwise), SQP on the surfaces from the centre and from the best run, and
 /// the true model at the surfaces' optimum.
-pub fn rsm(problem: &Problem, evaluate: &mut Evaluate) -> Result<RsmOutcome, String> {
+pub fn rsm<E: std::error::Error>(
+    problem: &Problem,
+    evaluate: &mut Evaluate<E>,
+) -> Result<RsmOutcome, OptimizeError<E>> {
     problem.check()?;
     let n = problem.dimension();
-    let (columns, coded) = l27_design(n)?;
+    let (columns, coded) = l27_design(n).ok_or(OptimizeError::DesignSize(n))?;
     let mut design = Vec::with_capacity(coded.len());
     for xi in &coded {
         let x = problem.from_coded(xi);
-        let values = evaluate(&x).map_err(|e| format!("at the design point {x:?}: {e}"))?;
+        let values =
+            evaluate(&x).map_err(|source| OptimizeError::Model { at: "the design point", x: x.clone(), source })?;
         design.push(Point { x, values });
     }
     let interactions = n <= 4;
@@ -180,7 +229,11 @@ pub fn rsm(problem: &Problem, evaluate: &mut Evaluate) -> Result<RsmOutcome, Str
     let mut surfaces = Vec::with_capacity(measures);
     for m in 0..measures {
         let y: Vec<f64> = design.iter().map(|p| p.values[m]).collect();
-        surfaces.push(Surface::fit(&coded, &y, interactions)?);
+        let fitted = Surface::fit(&coded, &y, interactions);
+        surfaces.push(
+            fitted
+                .ok_or(OptimizeError::Underdetermined { terms: Surface::terms(n, interactions).len(), variables: n })?,
+        );
     }
     let constraints: Vec<Constrained> = surfaces[1..]
         .iter()
@@ -206,7 +259,8 @@ pub fn rsm(problem: &Problem, evaluate: &mut Evaluate) -> Result<RsmOutcome, Str
     let run = best.expect("two runs");
     let x = problem.from_coded(&run.x);
     let predicted = Point { x: x.clone(), values: predicted_at(&run.x) };
-    let values = evaluate(&x).map_err(|e| format!("at the surfaces' optimum {x:?}: {e}"))?;
+    let values =
+        evaluate(&x).map_err(|source| OptimizeError::Model { at: "the surfaces' optimum", x: x.clone(), source })?;
     Ok(RsmOutcome {
         columns,
         evaluations: design.len() + 1,

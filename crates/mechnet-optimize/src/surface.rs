@@ -64,25 +64,25 @@ impl Surface {
         t
     }
 
-    /// The least-squares quadratic through `(points, y)`; fails when the design cannot
+    /// The least-squares quadratic through `(points, y)`; `None` when the design cannot
     /// estimate every term.
-    pub fn fit(points: &[Vec<f64>], y: &[f64], interactions: bool) -> Result<Surface, String> {
+    pub fn fit(points: &[Vec<f64>], y: &[f64], interactions: bool) -> Option<Surface> {
         let n = points.first().map_or(0, Vec::len);
         let terms = Surface::terms(n, interactions);
         let m = DMatrix::from_fn(points.len(), terms.len(), |r, c| terms[c].value(&points[r]));
         let svd = m.clone().svd(true, true);
         let (largest, smallest) = (svd.singular_values.max(), svd.singular_values.min());
         if points.len() < terms.len() || smallest <= 1e-10 * largest {
-            return Err(format!("the design cannot estimate a quadratic with {} terms in {n} variables", terms.len()));
+            return None;
         }
         let rhs = DVector::from_column_slice(y);
-        let beta = svd.solve(&rhs, 0.0).map_err(|e| e.to_string())?;
+        let beta = svd.solve(&rhs, 0.0).ok()?;
         let fitted = &m * &beta;
         let mean = y.iter().sum::<f64>() / y.len() as f64;
         let total: f64 = y.iter().map(|v| (v - mean).powi(2)).sum();
         let residual: f64 = y.iter().zip(fitted.iter()).map(|(v, f)| (v - f).powi(2)).sum();
         let r_squared = if total > 0.0 { 1.0 - residual / total } else { 1.0 };
-        Ok(Surface { terms, coefficients: beta.iter().copied().collect(), r_squared })
+        Some(Surface { terms, coefficients: beta.iter().copied().collect(), r_squared })
     }
 
     /// q(ξ).
@@ -179,6 +179,6 @@ mod tests {
     fn five_variables_cannot_carry_every_interaction() {
         let (_, points) = l27_design(5).unwrap();
         let y = vec![0.0; 27];
-        assert!(Surface::fit(&points, &y, true).is_err());
+        assert!(Surface::fit(&points, &y, true).is_none());
     }
 }

@@ -112,7 +112,7 @@ pub fn run_checks(module: &Module, sources: &Sources) -> Vec<CheckReport> {
 /// [`run_checks`] of the checks `keep` accepts only (those a file declares, say); the others
 /// are not run.
 pub fn run_checks_where(module: &Module, sources: &Sources, keep: &dyn Fn(&Check) -> bool) -> Vec<CheckReport> {
-    let mut cache: HashMap<Key, Result<f64, String>> = HashMap::new();
+    let mut cache: HashMap<Key, Result<f64, CheckError>> = HashMap::new();
     module.checks.iter().filter(|c| keep(c)).map(|c| run_check(module, sources, c, &mut cache)).collect()
 }
 
@@ -124,7 +124,7 @@ fn run_check(
     module: &Module,
     sources: &Sources,
     check: &Check,
-    cache: &mut HashMap<Key, Result<f64, String>>,
+    cache: &mut HashMap<Key, Result<f64, CheckError>>,
 ) -> CheckReport {
     let clock = Instant::now();
     let assertions: Vec<AssertionReport> = check
@@ -156,7 +156,7 @@ fn run_check(
 
 type Assessed = (bool, Option<f64>, Option<f64>, String, String);
 
-fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<Key, Result<f64, String>>) -> Assessed {
+fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<Key, Result<f64, CheckError>>) -> Assessed {
     match kind {
         AssertionKind::PositiveReal { network } => {
             let n = compiled(module, *network);
@@ -195,7 +195,7 @@ fn assess(module: &Module, kind: &AssertionKind, cache: &mut HashMap<Key, Result
             let (l, r) = (value(module, lhs, cache), value(module, rhs, cache));
             let (l, r) = match (l, r) {
                 (Ok(l), Ok(r)) => (l, r),
-                (Err(e), _) | (_, Err(e)) => return (false, None, None, unit, e),
+                (Err(e), _) | (_, Err(e)) => return (false, None, None, unit, e.to_string()),
             };
             let allowance = tolerance.map_or(0.0, |t| t.allowance(r));
             let passed = match op {
@@ -271,7 +271,7 @@ fn side_text(module: &Module, o: &Operand) -> String {
 }
 
 /// A side's value, SI: its factor times its measure (each measure evaluated once per run).
-fn value(module: &Module, o: &Operand, cache: &mut HashMap<Key, Result<f64, String>>) -> Result<f64, String> {
+fn value(module: &Module, o: &Operand, cache: &mut HashMap<Key, Result<f64, CheckError>>) -> Result<f64, CheckError> {
     let m = match &o.value {
         OperandValue::Constant(c) => return Ok(o.factor * c),
         OperandValue::Measure(m) => m,
@@ -288,6 +288,34 @@ fn value(module: &Module, o: &Operand, cache: &mut HashMap<Key, Result<f64, Stri
     Ok(o.factor * v)
 }
 
+/// Why a check's measure has no value.
+#[derive(Clone, Debug, thiserror::Error)]
+enum CheckError {
+    /// A vehicle measure has none.
+    #[error(transparent)]
+    Measure(#[from] crate::MeasureError),
+    /// The vehicle's poles could not be certified.
+    #[error("{}", .0.message)]
+    Refused(Box<Diagnostic>),
+    /// The network has a double pole at 0.
+    #[error("`{0}` has no finite static stiffness (a double pole at s = 0)")]
+    NoStaticStiffness(String),
+    /// The network grows faster than s.
+    #[error("`{0}` grows faster than s at high frequency; it has no inertance")]
+    NoInertance(String),
+    /// Every pole of the vehicle is at 0.
+    #[error("vehicle `{0}` has no pole away from s = 0")]
+    NoPoles(String),
+    /// Every pole of the vehicle is real.
+    #[error(
+        "vehicle `{0}` has no oscillating pole (every pole is real: the car is overdamped), so it has no natural frequency"
+    )]
+    Overdamped(String),
+    /// The model has no states.
+    #[error("the model has no states")]
+    NoStates,
+}
+
 /// What a check measures, once per run: equal keys measure the same.
 #[derive(PartialEq, Eq, Hash)]
 enum Key {
@@ -302,18 +330,18 @@ fn compiled(module: &Module, id: NetworkId) -> &crate::CompiledNetwork {
     module.compiled(id).expect("a module whose checks run reduces every network")
 }
 
-fn measure(module: &Module, m: &CheckMeasure) -> Result<f64, String> {
+fn measure(module: &Module, m: &CheckMeasure) -> Result<f64, CheckError> {
     match m {
         CheckMeasure::Vehicle { vehicle, measure, settings } => {
             let values = crate::measure::measure_values(&[measure], *settings, &module.roads, &module[*vehicle]);
-            Ok(values.map_err(|e| e.to_string())?[0])
+            Ok(values?[0])
         }
         CheckMeasure::Network { network, property } => network_property(module, *network, *property),
         CheckMeasure::Modal { vehicle, property } => modal_property(&module[*vehicle], *property),
     }
 }
 
-fn network_property(module: &Module, id: NetworkId, property: NetworkProperty) -> Result<f64, String> {
+fn network_property(module: &Module, id: NetworkId, property: NetworkProperty) -> Result<f64, CheckError> {
     let n = compiled(module, id);
     let network = n.network.name.as_str();
     let q = &n.reduction.admittance.exact;
@@ -329,13 +357,13 @@ fn network_property(module: &Module, id: NetworkId, property: NetworkProperty) -
         NetworkProperty::StaticStiffness => match (den.first(), den.get(1)) {
             (Some(d0), _) if *d0 != zero => Ok(0.0),
             (_, Some(d1)) if *d1 != zero => Ok(ratio(num.first().unwrap_or(&zero), d1)),
-            _ => Err(format!("`{network}` has no finite static stiffness (a double pole at s = 0)")),
+            _ => Err(CheckError::NoStaticStiffness(network.to_owned())),
         },
         // lim s→∞ of N/(s·D).
         NetworkProperty::Inertance => match (num.len(), den.len()) {
             (n, d) if n <= d => Ok(0.0),
             (n, d) if n == d + 1 => Ok(ratio(&num[n - 1], &den[d - 1])),
-            _ => Err(format!("`{network}` grows faster than s at high frequency; it has no inertance")),
+            _ => Err(CheckError::NoInertance(network.to_owned())),
         },
     }
 }
@@ -373,14 +401,14 @@ fn count(module: &Module, root: &str, kind: Option<ElementKind>) -> usize {
     memo.get(root).copied().unwrap_or(0)
 }
 
-fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, String> {
+fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, CheckError> {
     if property == ModalProperty::States {
         return Ok(v.model.a.nrows() as f64);
     }
-    let (_, poles) = certify(v).map_err(|d| d.message)?;
+    let (_, poles) = certify(v).map_err(|d| CheckError::Refused(Box::new(d)))?;
     let nonzero: Vec<&mechnet_eval::Pole> = poles.iter().filter(|p| p.re != 0.0 || p.im != 0.0).collect();
     let modulus = |p: &mechnet_eval::Pole| p.re.hypot(p.im);
-    let none = || format!("vehicle `{}` has no pole away from s = 0", v.vehicle.name);
+    let none = || CheckError::NoPoles(v.vehicle.name.clone());
     match property {
         ModalProperty::LeastDamping => {
             nonzero.iter().map(|p| -p.re / modulus(p)).min_by(f64::total_cmp).ok_or_else(none)
@@ -388,15 +416,13 @@ fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, S
         ModalProperty::NaturalFrequency => {
             // A real pole is a decay, not a frequency: with no oscillating pole there is none.
             let oscillating = nonzero.iter().filter(|p| p.im != 0.0).map(|p| modulus(p));
-            oscillating.min_by(f64::total_cmp).map(|w| w / (2.0 * std::f64::consts::PI)).ok_or_else(|| {
-                format!(
-                    "vehicle `{}` has no oscillating pole (every pole is real: the car is overdamped), so it has no natural frequency",
-                    v.vehicle.name
-                )
-            })
+            let lowest = oscillating.min_by(f64::total_cmp);
+            lowest
+                .map(|w| w / (2.0 * std::f64::consts::PI))
+                .ok_or_else(|| CheckError::Overdamped(v.vehicle.name.clone()))
         }
         ModalProperty::StabilityMargin => {
-            poles.iter().map(|p| -p.re).min_by(f64::total_cmp).ok_or_else(|| "the model has no states".to_owned())
+            poles.iter().map(|p| -p.re).min_by(f64::total_cmp).ok_or(CheckError::NoStates)
         }
         ModalProperty::States => unreachable!("answered above"),
     }

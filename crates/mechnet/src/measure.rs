@@ -30,6 +30,17 @@ pub enum MeasureError {
     },
 }
 
+/// Why the model has no value at a point of a study or a sweep.
+#[derive(Clone, Debug, thiserror::Error)]
+pub enum PointError {
+    /// The module cannot be evaluated at the point's values.
+    #[error(transparent)]
+    Values(#[from] crate::ValueError),
+    /// A measure has no value there.
+    #[error(transparent)]
+    Measure(#[from] MeasureError),
+}
+
 impl From<Diagnostic> for MeasureError {
     fn from(d: Diagnostic) -> MeasureError {
         MeasureError::Refused(Box::new(d))

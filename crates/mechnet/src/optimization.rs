@@ -8,7 +8,7 @@ use mechnet_optimize::{DirectOptions, Point, Problem, Start};
 use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
-use crate::measure::{MeasureError, check_measures, measure_values};
+use crate::measure::{MeasureError, PointError, check_measures, measure_values};
 use crate::{CompileOptions, CompiledVehicle, Module};
 
 /// Which studies to run, and how.
@@ -183,10 +183,10 @@ impl<'a> Model<'a> {
     }
 
     /// The measures at `x` (SI values of the varied parameters).
-    fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, String> {
+    fn evaluate(&self, x: &[f64]) -> Result<Vec<f64>, PointError> {
         let values: Vec<(&str, f64)> = self.names.iter().map(String::as_str).zip(x.iter().copied()).collect();
-        let module = self.module.at_values(&values, Some(self.study.vehicle)).map_err(|e| e.to_string())?;
-        measure(self.study, &module, &module[self.study.vehicle]).map_err(|e| e.to_string())
+        let module = self.module.at_values(&values, Some(self.study.vehicle))?;
+        Ok(measure(self.study, &module, &module[self.study.vehicle])?)
     }
 }
 
@@ -329,7 +329,10 @@ fn run(module: &Module, study: &Study, method: Method) -> Result<StudyReport, Di
                 Ok(r) => r,
                 // The L27 design evaluates every variable at both of its bounds: when it fails,
                 // a bound where the model does not exist is named, at the variable.
-                Err(e) => return Err(bound_without_model(study, &model, &problem, &start).unwrap_or_else(|| fail(e))),
+                Err(e) => {
+                    let at_bound = bound_without_model(study, &model, &problem, &start);
+                    return Err(at_bound.unwrap_or_else(|| fail(e.to_string())));
+                }
             };
             let names: Vec<String> = model.names.clone();
             let measures = std::iter::once(&study.objective).chain(study.constraints.iter().map(|c| &c.measure));
@@ -354,7 +357,7 @@ fn run(module: &Module, study: &Study, method: Method) -> Result<StudyReport, Di
         }
         Method::Direct => {
             let o = DirectOptions { starts: study.starts, seed: study.seed, ..DirectOptions::default() };
-            let r = mechnet_optimize::direct(&problem, &start, &mut evaluate, &o).map_err(fail)?;
+            let r = mechnet_optimize::direct(&problem, &start, &mut evaluate, &o).map_err(|e| fail(e.to_string()))?;
             // The start itself competes when it lies in the box: a start that cannot be improved
             // is the answer.
             let inside = start.iter().zip(problem.lower.iter().zip(&problem.upper)).all(|(x, (l, u))| l <= x && x <= u);

@@ -506,6 +506,23 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     })
 }
 
+/// Why a candidate has no model at a point of its values.
+#[derive(Clone, Debug, thiserror::Error)]
+enum CandidateError {
+    /// Scaling the springs to the static stiffness pushed one outside its range.
+    #[error("a spring outside its range at this static stiffness")]
+    SpringOutOfRange,
+    /// The network does not reduce.
+    #[error("{}", .0.message)]
+    Network(#[from] Box<Diagnostic>),
+    /// The vehicle's model cannot be built with it.
+    #[error(transparent)]
+    Model(#[from] mechnet_vehicle::CodegenError),
+    /// A measure has no value.
+    #[error(transparent)]
+    Measure(#[from] crate::MeasureError),
+}
+
 /// The candidate's values optimised for the objective under the limits (COBYLA from several
 /// starts, in the logarithms of the values); `None` when no point within the ranges gives
 /// a model with every measure.
@@ -524,7 +541,7 @@ fn optimise(
         upper: kinds.iter().map(|&k| range(k).1.ln()).collect(),
         limits: limits.to_vec(),
     };
-    let values_at = |x: &[f64]| -> Result<Vec<f64>, String> {
+    let values_at = |x: &[f64]| -> Result<Vec<f64>, CandidateError> {
         let mut v: Vec<f64> = x.iter().map(|l| l.exp()).collect();
         if let Some((target, _)) = search.static_stiffness {
             // The static stiffness is homogeneous of degree one in the springs: scaling them
@@ -535,19 +552,19 @@ fn optimise(
                     *value *= scale;
                     let (lo, hi) = range(k);
                     if !(*value >= lo * (1.0 - 1e-12) && *value <= hi * (1.0 + 1e-12)) {
-                        return Err("a spring outside its range at this static stiffness".into());
+                        return Err(CandidateError::SpringOutOfRange);
                     }
                 }
             }
         }
         Ok(v)
     };
-    let mut evaluate = |x: &[f64]| -> Result<Vec<f64>, String> {
+    let mut evaluate = |x: &[f64]| -> Result<Vec<f64>, CandidateError> {
         let v = values_at(x)?;
         const NAME: &str = "candidate";
-        let q = shape.spec(&v).compile(NAME).map_err(|d| d.message)?.reduction.admittance.exact;
-        let vehicle = module.with_strut(base, &base.vehicle.name, NAME, q).map_err(|e| e.to_string())?;
-        crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle).map_err(|e| e.to_string())
+        let q = shape.spec(&v).compile(NAME).map_err(Box::new)?.reduction.admittance.exact;
+        let vehicle = module.with_strut(base, &base.vehicle.name, NAME, q)?;
+        Ok(crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle)?)
     };
     let start: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (l + u)).collect();
     let options = DirectOptions {
