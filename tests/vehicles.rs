@@ -5,7 +5,7 @@ mod support;
 
 use mechnet::stages::algebra::{BigInt, ZPoly};
 use mechnet::stages::eval::{Stability, Witness, certified_poles, frequency_response, poles, positive_real, stability};
-use mechnet::{AnalyzeOptions, FrequencyGrid};
+use mechnet::{AnalyzeOptions, FrequencyGrid, GridError, Spacing};
 use num_complex::Complex64;
 use proptest::prelude::*;
 use support::{compile, rel_err};
@@ -191,14 +191,21 @@ fn unknown_responses_name_the_vehicle_and_its_signals() {
 
 #[test]
 fn frequency_grids() {
-    assert_eq!(FrequencyGrid::parse("1,2,5,10", false).unwrap().0, vec![1.0, 2.0, 5.0, 10.0]);
-    let g = FrequencyGrid::parse("1:20:200", false).unwrap().0;
+    assert_eq!(FrequencyGrid::list(vec![1.0, 2.0, 5.0, 10.0]).unwrap().0, vec![1.0, 2.0, 5.0, 10.0]);
+    let g = FrequencyGrid::range(1.0, 20.0, 200, Spacing::Linear).unwrap().0;
     assert_eq!((g.len(), g[0], g[199]), (200, 1.0, 20.0));
-    let g = FrequencyGrid::parse("0.1:100:400", true).unwrap().0;
+    let g = FrequencyGrid::range(0.1, 100.0, 400, Spacing::Log).unwrap().0;
     assert_eq!(g.len(), 400);
     assert!((g[0] - 0.1).abs() < 1e-15 && (g[399] - 100.0).abs() < 1e-9);
-    assert!(FrequencyGrid::parse("20:1:10", false).is_err());
-    assert!(FrequencyGrid::parse("0:10:5", true).is_err());
+    assert_eq!(FrequencyGrid::default(), FrequencyGrid::range(0.5, 50.0, 200, Spacing::Log).unwrap());
+    assert_eq!(FrequencyGrid::range(20.0, 1.0, 10, Spacing::Linear), Err(GridError::Order { lo: 20.0, hi: 1.0 }));
+    assert_eq!(FrequencyGrid::range(0.0, 10.0, 5, Spacing::Log), Err(GridError::LogFromZero));
+    assert_eq!(FrequencyGrid::range(1.0, 10.0, 1, Spacing::Linear), Err(GridError::Count(1)));
+    assert_eq!(FrequencyGrid::range(1.0, 10.0, 100_001, Spacing::Log), Err(GridError::Count(100_001)));
+    assert_eq!(FrequencyGrid::range(-1.0, 10.0, 5, Spacing::Linear), Err(GridError::Frequency(-1.0)));
+    assert_eq!(FrequencyGrid::list(vec![1.0, f64::INFINITY]), Err(GridError::Frequency(f64::INFINITY)));
+    assert!(matches!(FrequencyGrid::list(vec![f64::NAN]), Err(GridError::Frequency(x)) if x.is_nan()));
+    assert_eq!(FrequencyGrid::list(Vec::new()), Err(GridError::Empty));
 }
 
 // ---- random passive struts ----

@@ -5,24 +5,93 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use clap::Args;
 use mechnet::{CheckReport, CompileOptions, Diagnostic, LocatedDiagnostic, Override, Program, escape_name};
 use rayon::prelude::*;
+
+use crate::context::{Context, Errors, Failure};
+use crate::flags::parse_override;
+use crate::io;
+
+/// How `check` reports besides its text.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum CheckFormat {
+    /// As test runners print.
+    Text,
+    /// GitHub workflow commands too.
+    Github,
+}
+
+#[derive(Args)]
+pub(crate) struct CheckArgs {
+    /// Files, or folders searched for `.mnet` files.
+    #[arg(required = true, value_name = "PATH")]
+    paths: Vec<PathBuf>,
+    /// Print a JSON report instead of text.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Also write a JUnit XML report to this file.
+    #[arg(long, value_name = "FILE.xml")]
+    junit: Option<PathBuf>,
+    /// `github`: print GitHub workflow commands (`::error file=…,line=…::…`) for each failure.
+    #[arg(long, value_enum, default_value_t = CheckFormat::Text)]
+    format: CheckFormat,
+    /// Set a parameter in every file, e.g. `--set k=25kN/m`.
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = parse_override)]
+    overrides: Vec<Override>,
+}
+
+/// Runs `mechnet check`: exit 1 when a check fails, 2 when a file does not compile.
+pub(crate) fn check(cx: &Context, args: &CheckArgs) -> Result<String, Failure> {
+    let files = files(&args.paths).map_err(|why| Failure::io(why, "give files or folders that can be read"))?;
+    if files.is_empty() {
+        let given: Vec<String> = args.paths.iter().map(|p| p.display().to_string()).collect();
+        return Err(Failure::request(
+            format!("no .mnet file in {}", given.join(", ")),
+            "give a network file, or a folder that holds some",
+        ));
+    }
+    let outcomes = run(cx, &files, &args.overrides);
+    let workflow = args.format == CheckFormat::Github;
+    io::write_stderr(&diagnostics_text(&outcomes));
+    if let Some(path) = &args.junit {
+        let read = outcomes.iter().filter_map(|o| o.program.as_ref()).flat_map(|p| p.identities()).map(PathBuf::from);
+        let inputs: Vec<PathBuf> = files.iter().cloned().chain(read).collect();
+        cx.write_file("junit", path, junit(&outcomes).as_bytes(), &inputs)?;
+    }
+    let out = match (args.json, workflow) {
+        (true, g) => {
+            if g {
+                io::write_stderr(&github(&outcomes));
+            }
+            json(&outcomes)
+        }
+        (false, true) => github(&outcomes) + &text(&outcomes),
+        (false, false) => text(&outcomes),
+    };
+    let (_, failed) = counts(&outcomes);
+    if outcomes.iter().any(|o| !o.errors.is_empty()) {
+        // The diagnostics were printed above.
+        return Err(Failure::BadInputAfter(out, Errors::none()));
+    }
+    if failed > 0 { Err(Failure::CheckFailed(out)) } else { Ok(out) }
+}
 
 /// How deep `mechnet check DIR` looks for `.mnet` files.
 const MAX_DEPTH: usize = 32;
 
 /// One file's outcome.
-pub struct FileOutcome {
+struct FileOutcome {
     /// As given or found.
-    pub path: String,
+    path: String,
     /// What was read (absent when the file itself could not be read).
-    pub program: Option<Arc<Program>>,
+    program: Option<Arc<Program>>,
     /// Errors that kept it from compiling (empty when it compiled).
-    pub errors: Vec<Diagnostic>,
+    errors: Vec<Diagnostic>,
     /// Warnings of a file that compiled.
-    pub warnings: Vec<Diagnostic>,
+    warnings: Vec<Diagnostic>,
     /// Its checks' outcomes.
-    pub checks: Vec<CheckReport>,
+    checks: Vec<CheckReport>,
 }
 
 impl FileOutcome {
@@ -41,7 +110,7 @@ impl FileOutcome {
 /// The `.mnet` files named by `paths`: a file as it is, a folder's files at any depth, each
 /// folder's entries in sorted order. A file found under `.` is named without the `./`, as
 /// the repository names it (GitHub's annotations need the path from the root).
-pub fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
+fn files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let mut out = Vec::new();
     for p in paths {
         if p.is_dir() {
@@ -82,13 +151,11 @@ fn walk(dir: &Path, depth: usize, out: &mut Vec<PathBuf>) -> Result<(), String> 
 /// an imported file that is itself checked belongs to that file's report, and one of an
 /// imported file that is not is run by the first file given that imports it, and reported
 /// under its own path.
-pub fn run(files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
+fn run(cx: &Context, files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
     // Read every file first, so that who runs an imported file's checks is known, and fixed
     // by the order of the files given.
-    let loaded: Vec<(String, Result<Program, Vec<Diagnostic>>)> = files
-        .par_iter()
-        .map(|f| (f.display().to_string(), crate::load(f).map_err(crate::Failure::diagnostics)))
-        .collect();
+    let loaded: Vec<(String, Result<Program, Vec<Diagnostic>>)> =
+        files.par_iter().map(|f| (f.display().to_string(), cx.load(f).map_err(Failure::diagnostics))).collect();
     let mut checked: HashSet<String> = HashSet::new();
     let loaded: Vec<_> = loaded
         .into_iter()
@@ -107,7 +174,7 @@ pub fn run(files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
         .enumerate()
         .map(|(index, (path, program))| match program {
             Err(errors) => vec![FileOutcome { path, program: None, errors, warnings: Vec::new(), checks: Vec::new() }],
-            Ok(program) => run_file(path, program, overrides, &|file| owner.get(file) == Some(&index)),
+            Ok(program) => run_file(cx, path, program, overrides, &|file| owner.get(file) == Some(&index)),
         })
         .collect();
     runs.into_iter().flatten().collect()
@@ -116,6 +183,7 @@ pub fn run(files: &[PathBuf], overrides: &[Override]) -> Vec<FileOutcome> {
 /// Compiles one program and runs the checks its root file declares, and those of the imported
 /// files `runs_imported` accepts (by identity), each of those reported under its own path.
 fn run_file(
+    cx: &Context,
     path: String,
     program: Program,
     overrides: &[Override],
@@ -136,8 +204,7 @@ fn run_file(
         }
         Ok(module) => module,
     };
-    let deny = crate::DENY_WARNINGS.get().copied().unwrap_or(false);
-    let (errors, warnings) = if deny {
+    let (errors, warnings) = if cx.deny_warnings() {
         (module.warnings.iter().cloned().map(Diagnostic::denied).collect(), Vec::new())
     } else {
         (Vec::new(), module.warnings.clone())
@@ -182,14 +249,14 @@ fn run_file(
 }
 
 /// (passed, failed) checks over every file.
-pub fn counts(outcomes: &[FileOutcome]) -> (usize, usize) {
+fn counts(outcomes: &[FileOutcome]) -> (usize, usize) {
     let all = outcomes.iter().flat_map(|o| &o.checks);
     let passed = all.clone().filter(|c| c.passed).count();
     (passed, all.count() - passed)
 }
 
 /// The diagnostics of every file, rendered for a terminal.
-pub fn diagnostics_text(outcomes: &[FileOutcome]) -> String {
+fn diagnostics_text(outcomes: &[FileOutcome]) -> String {
     let mut out = String::new();
     for o in outcomes {
         let shown: Vec<Diagnostic> = o.errors.iter().chain(&o.warnings).cloned().collect();
@@ -205,7 +272,7 @@ pub fn diagnostics_text(outcomes: &[FileOutcome]) -> String {
 }
 
 /// As test runners print it.
-pub fn text(outcomes: &[FileOutcome]) -> String {
+fn text(outcomes: &[FileOutcome]) -> String {
     let mut out = String::new();
     for o in outcomes {
         if !o.compiled() {
@@ -232,7 +299,7 @@ pub fn text(outcomes: &[FileOutcome]) -> String {
 }
 
 /// `{"schema": "mechnet/1", "passed", "failed", "files": [...]}`.
-pub fn json(outcomes: &[FileOutcome]) -> String {
+fn json(outcomes: &[FileOutcome]) -> String {
     let (passed, failed) = counts(outcomes);
     let files = outcomes
         .iter()
@@ -249,7 +316,7 @@ pub fn json(outcomes: &[FileOutcome]) -> String {
 
 /// JUnit XML: a `testsuite` per file, a `testcase` per check (a `failure` for each failed
 /// one), and for a file that does not compile one `testcase` named `compile` with an `error`.
-pub fn junit(outcomes: &[FileOutcome]) -> String {
+fn junit(outcomes: &[FileOutcome]) -> String {
     let mut suites = String::new();
     let (mut tests, mut failures, mut errors, mut total_time) = (0, 0, 0, 0.0);
     for o in outcomes {
@@ -331,7 +398,7 @@ fn xml(text: &str) -> String {
 
 /// GitHub workflow commands: `::error file=…,line=…,col=…,title=…::message`, one for each
 /// failing assertion and each diagnostic, so each shows on its line of the change.
-pub fn github(outcomes: &[FileOutcome]) -> String {
+fn github(outcomes: &[FileOutcome]) -> String {
     let mut out = String::new();
     let mut line = |kind: &str, file: &str, at: Option<(usize, usize)>, title: &str, message: &str| {
         let mut props = format!("file={}", property(file));

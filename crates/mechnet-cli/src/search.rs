@@ -8,7 +8,9 @@ use mechnet::search::{SearchOptions, SearchReport};
 use mechnet::stages::algebra::display;
 use mechnet::{CompileOptions, Override};
 
-use crate::{Failure, compile_source, io, load, parse_override, write_file};
+use crate::context::{Context, Failure, inputs, rendered, shown, utf8};
+use crate::flags::{self, parse_override};
+use crate::io;
 
 #[derive(Args)]
 pub(crate) struct SearchArgs {
@@ -62,9 +64,9 @@ fn parse_shard(text: &str) -> Result<(usize, usize), String> {
     }
 }
 
-pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
-    let program = load(&args.file)?;
-    let module = compile_source(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+pub(crate) fn search(cx: &Context, args: &SearchArgs) -> Result<String, Failure> {
+    let program = cx.load(&args.file)?;
+    let module = cx.compile(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
     // A progress bar on a terminal, on standard error; none for JSON or a pipe.
     use std::io::IsTerminal;
     let bar = (!args.json && !args.count && std::io::stdout().is_terminal() && std::io::stderr().is_terminal())
@@ -89,7 +91,7 @@ pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
-    let report = result.map_err(|d| crate::rendered(d, &program))?;
+    let report = result.map_err(|d| rendered(d, &program))?;
     if args.count {
         let lines: Vec<String> = report
             .searches
@@ -101,12 +103,12 @@ pub(crate) fn search(args: &SearchArgs) -> Result<String, Failure> {
         return Ok(lines.concat());
     }
     if let Some(path) = &args.plot {
-        let image = mechnet_plot::pareto(&report.searches[0], crate::plot_format(path)?).map_err(|e| {
+        let image = mechnet_plot::pareto(&report.searches[0], flags::plot_format(path)?).map_err(|e| {
             Failure::request(format!("--plot: {e}"), "give the search a constraint: the front is drawn against it")
         })?;
-        write_file("plot", path, &image, &crate::inputs(&args.file, &program))?;
+        cx.write_file("plot", path, &image, &inputs(&args.file, &program))?;
     }
-    finish(&report, args.json, args.csv.as_ref(), &crate::inputs(&args.file, &program))
+    finish(cx, &report, args.json, args.csv.as_ref(), &inputs(&args.file, &program))
 }
 
 /// Candidates done, the best objective so far and the time left, redrawn a few times a second.
@@ -119,15 +121,15 @@ fn progress_bar() -> indicatif::ProgressBar {
     bar
 }
 
-pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
+pub(crate) fn merge(cx: &Context, args: &MergeArgs) -> Result<String, Failure> {
     let mut reports = Vec::new();
     for path in &args.files {
         let text = io::read_capped(path, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
-            .and_then(crate::utf8)
-            .map_err(|why| Failure::io(format!("cannot read {}: {why}", crate::shown(path)), "give readable files"))?;
+            .and_then(utf8)
+            .map_err(|why| Failure::io(format!("cannot read {}: {why}", shown(path)), "give readable files"))?;
         let report = SearchReport::from_json(&text).map_err(|e| {
             Failure::request(
-                format!("{}: {e}", crate::shown(path)),
+                format!("{}: {e}", shown(path)),
                 "give the JSON each `mechnet search --shard I/N --json` run printed",
             )
         })?;
@@ -135,17 +137,23 @@ pub(crate) fn merge(args: &MergeArgs) -> Result<String, Failure> {
     }
     let merged = mechnet::search::merge(&reports)
         .map_err(|e| Failure::request(e.to_string(), "give every shard's result once: 1/N, 2/N, … N/N"))?;
-    finish(&merged, args.json, args.csv.as_ref(), &args.files)
+    finish(cx, &merged, args.json, args.csv.as_ref(), &args.files)
 }
 
 /// The report as text or JSON, the ranking as CSV when asked; exit 1 when a search found no
 /// feasible candidate.
-fn finish(report: &SearchReport, json: bool, csv: Option<&PathBuf>, inputs: &[PathBuf]) -> Result<String, Failure> {
+fn finish(
+    cx: &Context,
+    report: &SearchReport,
+    json: bool,
+    csv: Option<&PathBuf>,
+    inputs: &[PathBuf],
+) -> Result<String, Failure> {
     // `--csv -` writes the CSV to standard output, and nothing else there.
     let out = match csv {
         Some(path) if path.as_os_str() == "-" => ranking_csv(report),
         Some(path) => {
-            write_file("csv", path, ranking_csv(report).as_bytes(), inputs)?;
+            cx.write_file("csv", path, ranking_csv(report).as_bytes(), inputs)?;
             report_text(report, json)
         }
         None => report_text(report, json),

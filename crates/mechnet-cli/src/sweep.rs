@@ -7,7 +7,8 @@ use mechnet::stages::algebra::display;
 use mechnet::sweep::{SweepOptions, SweepReport, SweepResult};
 use mechnet::{CompileOptions, Override};
 
-use crate::{Failure, compile_source, load, parse_override, write_file};
+use crate::context::{Context, Failure, inputs, rendered};
+use crate::flags::{self, parse_override};
 
 #[derive(Args)]
 pub(crate) struct SweepArgs {
@@ -34,11 +35,11 @@ pub(crate) struct SweepArgs {
     pub(crate) json: bool,
 }
 
-pub(crate) fn sweep(args: &SweepArgs) -> Result<String, Failure> {
-    let program = load(&args.file)?;
-    let module = compile_source(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
+pub(crate) fn sweep(cx: &Context, args: &SweepArgs) -> Result<String, Failure> {
+    let program = cx.load(&args.file)?;
+    let module = cx.compile(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
     let options = SweepOptions { sweeps: args.sweeps.clone(), threads: args.threads };
-    let report = mechnet::sweep::sweep(&module, &options).map_err(|d| crate::rendered(d, &program))?;
+    let report = mechnet::sweep::sweep(&module, &options).map_err(|d| rendered(d, &program))?;
     // One file holds one sweep: with several, say which rather than write the first.
     if report.sweeps.len() > 1
         && let Some(flag) = [("csv", &args.csv), ("plot", &args.plot)].iter().find(|(_, p)| p.is_some()).map(|f| f.0)
@@ -55,13 +56,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<String, Failure> {
         if path.as_os_str() == "-" {
             return Ok(rows);
         }
-        write_file("csv", path, rows.as_bytes(), &crate::inputs(&args.file, &program))?;
+        cx.write_file("csv", path, rows.as_bytes(), &inputs(&args.file, &program))?;
     }
     if let Some(path) = &args.plot {
-        let image = mechnet_plot::sweep(&report.sweeps[0], crate::plot_format(path)?).map_err(|e| {
+        let image = mechnet_plot::sweep(&report.sweeps[0], flags::plot_format(path)?).map_err(|e| {
             Failure::request(format!("--plot: {e}"), "plot a sweep of one parameter, or of two on a grid")
         })?;
-        write_file("plot", path, &image, &crate::inputs(&args.file, &program))?;
+        cx.write_file("plot", path, &image, &inputs(&args.file, &program))?;
     }
     Ok(if args.json { serde_json::to_string_pretty(&report).expect("reports serialise") + "\n" } else { text(&report) })
 }

@@ -14,43 +14,87 @@ use crate::{CompiledVehicle, Module, StateSpace};
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrequencyGrid(pub Vec<f64>);
 
+/// How a range's points are spaced between its ends.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spacing {
+    /// Equal steps in Hz.
+    Linear,
+    /// Equal ratios: evenly spaced on a logarithmic axis.
+    Log,
+}
+
+/// Why a frequency grid cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GridError {
+    /// A point that is not finite or lies below 0 Hz.
+    #[error("{0} is not a frequency in Hz (finite, at least 0)")]
+    Frequency(f64),
+    /// A list with no points.
+    #[error("a frequency list needs at least one point")]
+    Empty,
+    /// A range with fewer than 2 or more than [`FrequencyGrid::MAX_POINTS`] points.
+    #[error("a range has 2 to {max} points, not {0}", max = FrequencyGrid::MAX_POINTS)]
+    Count(usize),
+    /// A range whose low end is not below its high end.
+    #[error("a range runs from a lower to a higher frequency, not from {lo} Hz to {hi} Hz")]
+    Order {
+        /// The low end, Hz.
+        lo: f64,
+        /// The high end, Hz.
+        hi: f64,
+    },
+    /// A logarithmic range that starts at 0 Hz.
+    #[error("a logarithmic range starts above 0 Hz")]
+    LogFromZero,
+}
+
 impl FrequencyGrid {
-    /// `1,2,5,10` (a list) or `1:20:200` (200 points from 1 to 20 Hz, both included);
-    /// `log` spaces a range logarithmically.
-    pub fn parse(text: &str, log: bool) -> Result<FrequencyGrid, String> {
-        let num = |t: &str| -> Result<f64, String> {
-            let v: f64 = t.trim().parse().map_err(|_| format!("`{t}` is not a frequency in Hz"))?;
-            if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(format!("`{t}` is not a frequency in Hz")) }
-        };
-        let parts: Vec<&str> = text.split(':').collect();
-        let grid = match parts.as_slice() {
-            [lo, hi, count] => {
-                let (lo, hi) = (num(lo)?, num(hi)?);
-                let count: usize = count.trim().parse().map_err(|_| format!("`{count}` is not a number of points"))?;
-                if !(2..=100_000).contains(&count) || hi <= lo {
-                    return Err("a range is LOW:HIGH:COUNT with LOW < HIGH and 2 to 100000 points".into());
-                }
-                if log && lo <= 0.0 {
-                    return Err("a logarithmic range starts above 0 Hz".into());
-                }
-                (0..count)
-                    .map(|i| {
-                        let t = i as f64 / (count - 1) as f64;
-                        if log { lo * (hi / lo).powf(t) } else { lo + (hi - lo) * t }
-                    })
-                    .collect()
+    /// The most points a range may have.
+    pub const MAX_POINTS: usize = 100_000;
+
+    /// A frequency a grid may hold: finite and at least 0 Hz.
+    pub fn point(hz: f64) -> Result<f64, GridError> {
+        if hz.is_finite() && hz >= 0.0 { Ok(hz) } else { Err(GridError::Frequency(hz)) }
+    }
+
+    /// The given frequencies, in the given order.
+    pub fn list(points: Vec<f64>) -> Result<FrequencyGrid, GridError> {
+        if points.is_empty() {
+            return Err(GridError::Empty);
+        }
+        for &hz in &points {
+            FrequencyGrid::point(hz)?;
+        }
+        Ok(FrequencyGrid(points))
+    }
+
+    /// `count` points from `lo` to `hi` Hz, both included, spaced by `spacing`.
+    pub fn range(lo: f64, hi: f64, count: usize, spacing: Spacing) -> Result<FrequencyGrid, GridError> {
+        let (lo, hi) = (FrequencyGrid::point(lo)?, FrequencyGrid::point(hi)?);
+        if !(2..=FrequencyGrid::MAX_POINTS).contains(&count) {
+            return Err(GridError::Count(count));
+        }
+        if hi <= lo {
+            return Err(GridError::Order { lo, hi });
+        }
+        if spacing == Spacing::Log && lo <= 0.0 {
+            return Err(GridError::LogFromZero);
+        }
+        let points = (0..count).map(|i| {
+            let t = i as f64 / (count - 1) as f64;
+            match spacing {
+                Spacing::Linear => lo + (hi - lo) * t,
+                Spacing::Log => lo * (hi / lo).powf(t),
             }
-            [_] if !log => text.split(',').map(num).collect::<Result<Vec<_>, _>>()?,
-            _ => return Err(format!("`{text}` is not a frequency list (1,2,5) or range (1:20:200)")),
-        };
-        Ok(FrequencyGrid(grid))
+        });
+        Ok(FrequencyGrid(points.collect()))
     }
 }
 
 impl Default for FrequencyGrid {
     /// 200 points from 0.5 to 50 Hz, log-spaced.
     fn default() -> Self {
-        FrequencyGrid::parse("0.5:50:200", true).expect("valid")
+        FrequencyGrid::range(0.5, 50.0, 200, Spacing::Log).expect("valid")
     }
 }
 

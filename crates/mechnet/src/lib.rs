@@ -30,8 +30,8 @@ pub mod sweep;
 mod values;
 
 pub use analysis::{
-    AnalyzeOptions, AnalyzeReport, FrequencyGrid, Indices, NetworkVerdict, StateSpaceReport, UnboundedIndex,
-    VehicleReport, analyze, default_responses,
+    AnalyzeOptions, AnalyzeReport, FrequencyGrid, GridError, Indices, NetworkVerdict, Spacing, StateSpaceReport,
+    UnboundedIndex, VehicleReport, analyze, default_responses,
 };
 pub use build::NetworkSpec;
 pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks, run_checks_where};
