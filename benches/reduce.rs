@@ -216,7 +216,7 @@ fn quarter_car_simulate_5s_1khz(bencher: divan::Bencher) {
         outputs: vec!["zs".into()],
         histories: true,
     };
-    bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
+    bencher.bench(|| m.simulate(&options).unwrap());
 }
 
 /// The ride-comfort index J1 of the quarter car (Lyapunov), in process.
@@ -241,7 +241,10 @@ const PAPER_HALF: &str = include_str!("../networks/paper/half.mnet");
 fn paper_study(name: &str) -> mechnet::OptimizeReport {
     let src = if name.starts_with("qc") { PAPER_QUARTER } else { PAPER_HALF };
     let request = mechnet::OptimizeOptions { studies: vec![name.into()], method: None };
-    mechnet::optimize(divan::black_box(src), &CompileOptions::default(), &request).unwrap()
+    mechnet::compile(divan::black_box(src), &CompileOptions::default())
+        .expect("the file compiles")
+        .optimize(&request)
+        .unwrap()
 }
 
 const FSAE_FULL: &str = include_str!("../networks/fsae_full.mnet");
@@ -284,7 +287,7 @@ mod full_car {
             outputs: vec!["z".into(), "roll".into()],
             histories: false,
         };
-        bencher.bench(|| mechnet::simulate(&m, &options).unwrap());
+        bencher.bench(|| m.simulate(&options).unwrap());
     }
 
     /// J1 under a white road on both sides, the rear wheels delayed by the wheelbase at 20 m/s:
@@ -314,7 +317,7 @@ mod full_car {
 
 /// Topology search: every network of the limits, each optimised for J1 under a J3 limit.
 mod search {
-    use mechnet::search::{SearchOptions, search};
+    use mechnet::search::SearchOptions;
 
     fn module(limits: &str) -> mechnet::Module {
         let text = include_str!("../networks/search.mnet")
@@ -326,27 +329,27 @@ mod search {
     #[divan::bench(sample_count = 3, sample_size = 1)]
     fn five_elements(bencher: divan::Bencher) {
         let m = module("spring <= 2, damper <= 2, inerter <= 2, total <= 5");
-        bencher.bench(|| search(&m, &SearchOptions::default()).unwrap());
+        bencher.bench(|| m.search(&SearchOptions::default()).unwrap());
     }
 
     /// One candidate's share: the 4-element search on one thread, per candidate.
     #[divan::bench(sample_count = 5, sample_size = 1)]
     fn four_elements_one_thread(bencher: divan::Bencher) {
         let m = module("spring <= 2, damper <= 1, inerter <= 1, total <= 4");
-        bencher.bench(|| search(&m, &SearchOptions { threads: Some(1), ..Default::default() }).unwrap());
+        bencher.bench(|| m.search(&SearchOptions { threads: Some(1), ..Default::default() }).unwrap());
     }
 
     /// Enumerating and pruning every network of at most 7 elements.
     #[divan::bench(sample_count = 5, sample_size = 1)]
     fn enumerate_seven(bencher: divan::Bencher) {
         let m = module("spring <= 7, damper <= 7, inerter <= 7, total <= 7");
-        bencher.bench(|| mechnet::search::candidates(&m.searches[0]));
+        bencher.bench(|| mechnet::search::candidates(&m.searches()[0]));
     }
 }
 
 /// Parameter sweeps: J1 and J3 at 2 000 points of the quarter car.
 mod sweep {
-    use mechnet::sweep::{SweepOptions, sweep};
+    use mechnet::sweep::SweepOptions;
 
     /// A 40 × 50 grid of the spring and the inertance (docs/benchmarks.md: < 0.2 s).
     #[divan::bench(sample_count = 10, sample_size = 1)]
@@ -358,8 +361,8 @@ mod sweep {
             )
             .replace("measure = J1, J3, peak(zs, hump), band_peak(zr:zs_acc, 1 Hz .. 4 Hz)", "measure = J1, J3");
         let m = mechnet::compile(&text, &Default::default()).unwrap();
-        assert_eq!(m.sweeps[0].axes.iter().map(|a| a.values.len()).product::<usize>(), 2000);
-        bencher.bench(|| sweep(&m, &SweepOptions::default()).unwrap());
+        assert_eq!(m.sweeps()[0].axes.iter().map(|a| a.values.len()).product::<usize>(), 2000);
+        bencher.bench(|| m.sweep(&SweepOptions::default()).unwrap());
     }
 }
 
@@ -382,5 +385,5 @@ fn many_assertions(bencher: divan::Bencher, n: usize) {
     let src = format!("network base = spring(24 kN/m) | damper(1200 N*s/m)\ncheck many {{\n{assertions}}}\n");
     let program = mechnet::Program::from_text(&src, &mechnet::Files::new());
     let module = mechnet::compile_program(&program, &CompileOptions::default()).unwrap();
-    bencher.bench(|| mechnet::run_checks(&module, &program.sources));
+    bencher.bench(|| module.check());
 }

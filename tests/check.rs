@@ -3,7 +3,7 @@
 
 mod support;
 
-use mechnet::{AnalyzeOptions, SimulateOptions, analyze, run_checks, simulate};
+use mechnet::{AnalyzeOptions, SimulateOptions};
 
 fn module_and_sources(src: &str) -> (mechnet::Module, mechnet::Program) {
     let car = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/car.mnet")).unwrap();
@@ -36,8 +36,8 @@ check values {\n\
 
 #[test]
 fn check_measures_equal_the_commands_own_numbers() {
-    let (m, program) = module_and_sources(CANDIDATE);
-    let reports = run_checks(&m, &program.sources);
+    let (m, _) = module_and_sources(CANDIDATE);
+    let reports = m.check();
     let lhs: Vec<f64> = reports[0].assertions.iter().map(|a| a.lhs.unwrap()).collect();
     assert!(reports[0].passed, "{:?}", reports[0]);
     let close =
@@ -47,7 +47,7 @@ fn check_measures_equal_the_commands_own_numbers() {
     let indices = |kappa: f64, speed: f64| {
         let o =
             AnalyzeOptions { vehicles: vec!["s5_q".into()], white_road: Some((kappa, speed)), ..Default::default() };
-        analyze(&m, &o).unwrap().vehicles[0].indices.clone().unwrap()
+        m.analyze(&o).unwrap().vehicles[0].indices.clone().unwrap()
     };
     close(lhs[0], indices(5e-7, 25.0).j1.unwrap(), "J1 at the default settings");
     close(lhs[1], indices(2e-7, 15.0).j3.unwrap(), "J3 with its settings");
@@ -61,7 +61,7 @@ fn check_measures_equal_the_commands_own_numbers() {
             outputs: vec![output.into()],
             histories: false,
         };
-        simulate(&m, &o).unwrap().simulations[0].outputs[0].summary.clone()
+        m.simulate(&o).unwrap().simulations[0].outputs[0].summary.clone()
     };
     close(lhs[2], sim(5.0, 1e-3, "zs").peak, "peak(zs, hump)");
     close(lhs[3], sim(3.0, 5e-4, "travel").rms, "rms(travel, hump) with until and dt");
@@ -78,7 +78,7 @@ fn check_measures_equal_the_commands_own_numbers() {
     close(lhs[5], 30e3, "static stiffness");
     assert_eq!((lhs[6], lhs[7]), (0.0, 3.0));
     // The poles' properties from the certified poles `analyze` prints.
-    let report = analyze(&m, &AnalyzeOptions { vehicles: vec!["s5_q".into()], ..Default::default() }).unwrap();
+    let report = m.analyze(&AnalyzeOptions { vehicles: vec!["s5_q".into()], ..Default::default() }).unwrap();
     let poles = &report.vehicles[0].poles;
     let zeta = poles.iter().map(|p| -p.re / p.re.hypot(p.im)).fold(f64::INFINITY, f64::min);
     close(lhs[8], zeta, "least damping");
@@ -94,8 +94,8 @@ fn a_measure_on_both_sides_is_one_number_and_verdicts_are_the_exact_ones() {
     let src = "import \"car.mnet\"\n\
                network bad = admittance((s^2 - 2*s + 400) / (s + 1))\n\
                check twice {\n  positive_real(bad)\n  J1(fsae_quarter) <= 0.97 * J1(fsae_quarter)\n  J1(fsae_quarter) >= 1 m/s^2\n}\n";
-    let (m, program) = module_and_sources(src);
-    let r = &run_checks(&m, &program.sources)[0];
+    let (m, _) = module_and_sources(src);
+    let r = &m.check()[0];
     assert!(!r.passed);
     let verdict = mechnet::stages::eval::positive_real(&m.network("bad").unwrap().reduction.admittance.exact);
     assert!(!verdict.positive_real);

@@ -45,10 +45,10 @@ fn half(fields: &str) -> String {
 fn analyze(src: String, white_road: bool) -> Result<mechnet::AnalyzeReport, Diagnostic> {
     within(20, &src.clone(), move || {
         let m = compile(&src);
-        let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+        let vehicles: Vec<String> = m.vehicles().iter().map(|v| v.vehicle.name.clone()).collect();
         let options =
             AnalyzeOptions { vehicles, white_road: white_road.then_some((5e-7, 25.0)), ..AnalyzeOptions::default() };
-        mechnet::analyze(&m, &options)
+        m.analyze(&options)
     })
 }
 
@@ -56,9 +56,9 @@ fn simulate(src: String, road: &str) -> Result<mechnet::SimulationReport, Diagno
     let road = road.to_owned();
     within(20, &src.clone(), move || {
         let m = compile(&src);
-        let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+        let vehicles: Vec<String> = m.vehicles().iter().map(|v| v.vehicle.name.clone()).collect();
         let options = SimulateOptions { vehicles, road, until: 5.0, dt: 1e-3, outputs: Vec::new(), histories: true };
-        mechnet::simulate(&m, &options)
+        m.simulate(&options)
     })
 }
 
@@ -185,7 +185,7 @@ fn ambiguous_roads_and_struts_are_errors_with_help() {
         outputs: vec![],
         histories: true,
     };
-    assert_eq!(mechnet::simulate(&m, &options).expect_err("dt > until").code, Code::BadRequest);
+    assert_eq!(m.simulate(&options).expect_err("dt > until").code, Code::BadRequest);
 }
 
 #[test]
@@ -222,7 +222,7 @@ fn settling_is_measured_against_the_predicted_steady_state_whatever_the_horizon(
             outputs: vec!["zs".into()],
             histories: true,
         };
-        let s = mechnet::simulate(&m, &options).unwrap().simulations[0].outputs[0].summary.clone();
+        let s = m.simulate(&options).unwrap().simulations[0].outputs[0].summary.clone();
         // The body settles at the step's height, 0.05 m.
         assert!((s.steady_state.unwrap() - 0.05).abs() < 1e-12, "{s:?}");
         s.settling_time
@@ -245,7 +245,7 @@ fn settling_is_measured_against_the_predicted_steady_state_whatever_the_horizon(
         outputs: vec![],
         histories: true,
     };
-    let s = &mechnet::simulate(&m, &options).unwrap().simulations[0].outputs[0].summary;
+    let s = &m.simulate(&options).unwrap().simulations[0].outputs[0].summary;
     assert_eq!((s.steady_state, s.settling_time), (None, None));
 }
 
@@ -269,7 +269,7 @@ fn summaries_stream_and_histories_are_kept_only_when_asked_for() {
             outputs: vec![],
             histories,
         };
-        mechnet::simulate(&m, &options).unwrap()
+        m.simulate(&options).unwrap()
     };
     let (kept, streamed) = (run(true), run(false));
     assert_eq!(kept.t.len(), 20_001);
@@ -351,7 +351,7 @@ fn a_netlist_too_large_for_its_exact_admittance_is_refused_at_once() {
     let kinds = ["spring(20 kN/m)", "damper(1.2 kN*s/m)", "inerter(15 kg)"];
     let grid = move |n: usize| support::grid_netlist(n, |i| kinds[i % 3].to_owned());
     let solved = within(60, "a 7 × 7 mixed grid", move || compile(&grid(7)));
-    assert_eq!(solved.networks[0].reduction.structure, mechnet::Structure::General);
+    assert_eq!(solved.networks()[0].reduction.structure, mechnet::Structure::General);
     let src = grid(60);
     let d = within(20, "a 60 × 60 mixed grid", move || mechnet::compile(&src, &CompileOptions::default()))
         .expect_err("over the limit");

@@ -46,7 +46,7 @@ fn nesting_of_256_levels_compiles_and_10000_is_refused() {
     let nested = |n: usize| format!("param k = 24 kN/m\nnetwork n = {}spring(k){}\n", "(\n".repeat(n), "\n)".repeat(n));
     for depth in [256, 512] {
         let m = compile(&nested(depth), &CompileOptions::default()).unwrap();
-        assert_eq!(m.networks[0].network.element_count(), 1);
+        assert_eq!(m.networks()[0].network.element_count(), 1);
     }
     let deep = "param k = 24 kN/m\nnetwork n = ".to_owned()
         + &"parallel(\n".repeat(10_000)
@@ -85,7 +85,7 @@ fn long_chains_of_references_and_long_series_compile() {
         src.push_str(&format!("network n{i} = n{}\n", i - 1));
     }
     let m = compile(&src, &CompileOptions { numeric_only: true, ..Default::default() }).unwrap();
-    assert_eq!(m.networks.len(), 5000);
+    assert_eq!(m.networks().len(), 5000);
     // 2^14 springs of 1 N/m in series: 1/16384 N/m.
     let mut src = String::from("network n0 = spring(1)\n");
     for i in 1..=14 {
@@ -123,7 +123,7 @@ fn a_parameter_without_a_unit_has_the_dimension_of_its_first_use() {
     // One use, or several that agree, compile; the dimension shows in the module.
     let src = "param x = 1000\nnetwork a = spring(x) | spring(x)\n";
     let m = compile(src, &CompileOptions::default()).unwrap();
-    assert_eq!(m.parameters[0].dimension, Some(mechnet::stages::network::units::Dimension::STIFFNESS));
+    assert_eq!(m.parameters()[0].dimension, Some(mechnet::stages::network::units::Dimension::STIFFNESS));
     // Two dimensions are an error at the second use (the fixture `unitless-parameter`).
     let two = "param x = 1000\nnetwork a = spring(x) | damper(x)\n";
     let d = errors_of(two);
@@ -163,12 +163,12 @@ fn an_empty_file_is_an_error_and_a_byte_order_mark_is_skipped() {
 fn implausible_values_compile_with_warnings() {
     let m = compile("param k = 24\nnetwork a = spring(k) | spring(k) | inerter(200000)\n", &CompileOptions::default())
         .unwrap();
-    let codes: Vec<(Code, mechnet::Severity)> = m.warnings.iter().map(|d| (d.code, d.severity)).collect();
+    let codes: Vec<(Code, mechnet::Severity)> = m.warnings().iter().map(|d| (d.code, d.severity)).collect();
     // One warning for the parameter (not one per use), one for the inerter.
-    assert_eq!(codes, [(Code::Implausible, mechnet::Severity::Warning); 2], "{:?}", m.warnings);
+    assert_eq!(codes, [(Code::Implausible, mechnet::Severity::Warning); 2], "{:?}", m.warnings());
     for fine in ["spring(1 kN/m)", "spring(1e9 N/m)", "spring(0) | spring(2 kN/m)", "inerter(1 g)", "inerter(100000)"] {
         let m = compile(&format!("network a = {fine}\n"), &CompileOptions::default()).unwrap();
-        assert!(m.warnings.is_empty(), "{fine}: {:?}", m.warnings);
+        assert!(m.warnings().is_empty(), "{fine}: {:?}", m.warnings());
     }
     // With an error as well, warnings are reported alongside it.
     let d = errors_of("param k = 24\nnetwork a = spring(k) | damper(q)\n");

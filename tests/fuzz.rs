@@ -72,9 +72,9 @@ const TOKENS: &[&str] = &[
 fn compile_and_analyze(src: &str) {
     compile_and_render(src);
     if let Ok(m) = mechnet::compile(src, &mechnet::CompileOptions::default()) {
-        let vehicles = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+        let vehicles = m.vehicles().iter().map(|v| v.vehicle.name.clone()).collect();
         let options = mechnet::AnalyzeOptions { vehicles, ..Default::default() };
-        let _ = mechnet::analyze(&m, &options);
+        let _ = m.analyze(&options);
     }
 }
 
@@ -166,11 +166,11 @@ fn every_subcommand(src: String, optimize: bool) {
     let files = support::files_for(&src);
     let options = mechnet::CompileOptions { files, ..Default::default() };
     let Ok(m) = mechnet::compile(&src, &options) else { return };
-    let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+    let vehicles: Vec<String> = m.vehicles().iter().map(|v| v.vehicle.name.clone()).collect();
     let analyze =
         mechnet::AnalyzeOptions { vehicles: vehicles.clone(), white_road: Some((5e-7, 25.0)), ..Default::default() };
-    let _ = mechnet::analyze(&m, &analyze);
-    for road in &m.roads {
+    let _ = m.analyze(&analyze);
+    for road in m.roads() {
         let simulate = mechnet::SimulateOptions {
             vehicles: vehicles.clone(),
             road: road.name.clone(),
@@ -179,10 +179,10 @@ fn every_subcommand(src: String, optimize: bool) {
             outputs: vec![],
             histories: false,
         };
-        let _ = mechnet::simulate(&m, &simulate);
+        let _ = m.simulate(&simulate);
     }
-    if optimize && !m.studies.is_empty() {
-        let _ = mechnet::optimize(&src, &options, &mechnet::OptimizeOptions::default());
+    if optimize && !m.studies().is_empty() {
+        let _ = m.optimize(&mechnet::OptimizeOptions::default());
     }
 }
 

@@ -107,17 +107,17 @@ fn run(files: &BTreeMap<String, String>) {
             return;
         }
     };
-    let checks = mechnet::run_checks(&module, &program.sources);
-    assert_eq!(checks.len(), module.checks.len());
-    if !module.sweeps.is_empty() {
+    let checks = module.check();
+    assert_eq!(checks.len(), module.checks().len());
+    if !module.sweeps().is_empty() {
         let options = mechnet::sweep::SweepOptions { sweeps: Vec::new(), threads: Some(1) };
-        if let Err(d) = mechnet::sweep::sweep(&module, &options) {
+        if let Err(d) = module.sweep(&options) {
             assert!(mechnet::render_in(&[d], &program.sources).contains("error["));
         }
     }
-    if !module.searches.is_empty() {
+    if !module.searches().is_empty() {
         let options = mechnet::search::SearchOptions { threads: Some(1), ..Default::default() };
-        match mechnet::search::search(&module, &options) {
+        match module.search(&options) {
             Ok(report) => {
                 for s in &report.searches {
                     assert!(s.ranking.iter().all(|r| r.objective.is_finite()), "a ranked objective is a number");

@@ -3,8 +3,8 @@
 
 mod support;
 
+use mechnet::SimulateOptions;
 use mechnet::stages::eval::{Wheel, frequency_response, white_road_rms};
-use mechnet::{SimulateOptions, simulate};
 use support::compile;
 
 /// Smith & Wang's quarter car (ms 250 kg, mu 35 kg, kt 150 kN/m) with a conventional strut,
@@ -48,18 +48,16 @@ fn lyapunov_matches_a_long_simulation_over_an_iso_road() {
         let ss = &m.vehicle(car).unwrap().model;
         let lyapunov = white_road_rms(ss, ss.output(out).unwrap(), &[vec![Wheel::undelayed(0)]], kappa, speed).unwrap();
         let dt = 2e-3;
-        let r = simulate(
-            &m,
-            &SimulateOptions {
+        let r = m
+            .simulate(&SimulateOptions {
                 vehicles: vec![car.into()],
                 road: "r".into(),
                 until: period + 5.0,
                 dt,
                 outputs: vec![out.into()],
                 histories: true,
-            },
-        )
-        .unwrap();
+            })
+            .unwrap();
         // RMS over one whole period of the road, after the start-up transient.
         let y = &r.simulations[0].outputs[0].y;
         let skip = (5.0 / dt) as usize;
@@ -209,7 +207,7 @@ fn full_car_indices_take_the_wheelbase_delay_on_each_track() {
     // tyre load's white-road RMS is unbounded, and J3 is reported so, with that reason, beside
     // a J1 that is finite and equal to the quadrature's.
     let m = compile(&src);
-    let report = mechnet::analyze(&m, &options).unwrap();
+    let report = m.analyze(&options).unwrap();
     let unequal = report.vehicles[0].indices.as_ref().unwrap();
     assert_eq!(unequal.j3, None);
     assert_eq!(unequal.unbounded.len(), 1, "{unequal:?}");
@@ -221,7 +219,7 @@ fn full_car_indices_take_the_wheelbase_delay_on_each_track() {
 
     // With equal tracks a raised side tilts the body without loading the tyres.
     let m = compile(&src.replace("rear_track          = 1.18 m", "rear_track          = 1.22 m"));
-    let report = mechnet::analyze(&m, &options).unwrap();
+    let report = m.analyze(&options).unwrap();
     let indices = report.vehicles[0].indices.as_ref().unwrap();
     let ss = &m.vehicle("fsae_inerter").unwrap().model;
     let j1 = by_quadrature(ss, "z_acc");
@@ -250,7 +248,7 @@ fn a_strut_without_static_stiffness_has_finite_indices() {
     let m = support::compile(src);
     let options =
         mechnet::AnalyzeOptions { vehicles: vec!["q".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
-    let report = mechnet::analyze(&m, &options).unwrap();
+    let report = m.analyze(&options).unwrap();
     assert_eq!(report.vehicles[0].stability, "marginally stable");
     let ix = report.vehicles[0].indices.as_ref().unwrap();
     assert!(ix.unbounded.is_empty(), "{ix:?}");
@@ -261,7 +259,7 @@ fn a_strut_without_static_stiffness_has_finite_indices() {
     let check = "check h {\n  white_rms(q, zs) <= 1 m\n}\n";
     let full = format!("{src}{check}");
     let m2 = support::compile(&full);
-    let reports = mechnet::run_checks(&m2, &mechnet::Program::from_text(&full, &Default::default()).sources);
+    let reports = m2.check();
     assert!(!reports[0].passed, "{:?}", reports[0].assertions);
     assert!(reports[0].assertions[0].message.contains("unbounded"), "{:?}", reports[0].assertions);
 }

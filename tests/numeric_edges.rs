@@ -4,7 +4,7 @@
 
 mod support;
 
-use mechnet::{AnalyzeOptions, analyze, run_checks};
+use mechnet::AnalyzeOptions;
 
 /// A quarter car file with each strut `name = network` as vehicle `name`.
 fn cars(struts: &[(&str, &str)], tail: &str) -> String {
@@ -19,7 +19,7 @@ fn cars(struts: &[(&str, &str)], tail: &str) -> String {
 
 fn indices(m: &mechnet::Module, car: &str) -> (f64, f64) {
     let o = AnalyzeOptions { vehicles: vec![car.into()], white_road: Some((5e-7, 25.0)), ..Default::default() };
-    let i = analyze(m, &o).unwrap().vehicles[0].indices.clone().unwrap();
+    let i = m.analyze(&o).unwrap().vehicles[0].indices.clone().unwrap();
     (i.j1.unwrap(), i.j3.unwrap())
 }
 
@@ -53,7 +53,7 @@ fn j1_and_j3_of_a_tiny_damper_and_a_stiff_spring_match_a_high_precision_solve() 
     let check = "check micro_j {\n J1(micro) >= 0 m/s^2\n J3(micro) >= 0 N\n}\n";
     let full = src + check;
     let m = support::compile(&full);
-    let report = run_checks(&m, &mechnet::Program::from_text(&full, &Default::default()).sources);
+    let report = m.check();
     let lhs: Vec<f64> = report[0].assertions.iter().map(|a| a.lhs.unwrap()).collect();
     close(lhs[0], 5.18228389781e81, "micro J1");
     close(lhs[0], 1638782059.87 * 1e145f64.sqrt(), "micro J1, closed form");
@@ -64,7 +64,7 @@ fn j1_and_j3_of_a_tiny_damper_and_a_stiff_spring_match_a_high_precision_solve() 
 fn a_check_on_a_tiny_dampers_j1_fails() {
     let src = cars(&[("tiny", "spring(24 kN/m) | damper(1e-15 N*s/m)")], "check ride { J1(tiny) <= 1 m/s^2 }\n");
     let m = support::compile(&src);
-    let report = run_checks(&m, &mechnet::Program::from_text(&src, &Default::default()).sources);
+    let report = m.check();
     assert!(!report[0].passed, "{:?}", report[0]);
 }
 
@@ -76,10 +76,10 @@ fn responses_f64_cannot_represent_are_refused_and_narrow_peaks_omitted() {
     );
     let m = support::compile(&src);
     let o = AnalyzeOptions { vehicles: vec!["micro".into()], ..Default::default() };
-    let e = analyze(&m, &o).unwrap_err();
+    let e = m.analyze(&o).unwrap_err();
     assert_eq!(e.code.as_str(), "numeric", "{e:?}");
     let o = AnalyzeOptions { vehicles: vec!["tiny".into()], ..Default::default() };
-    let r = analyze(&m, &o).unwrap();
+    let r = m.analyze(&o).unwrap();
     for response in &r.vehicles[0].responses {
         assert!(response.peak.is_none(), "{response:?}");
         assert!(response.notes.iter().any(|n| n.contains("damping ratio")), "{:?}", response.notes);
@@ -95,7 +95,7 @@ fn band_peak_of_an_undamped_or_barely_damped_car_does_not_pass() {
          check t { band_peak(tiny, zr:zs_acc, 1 Hz .. 20 Hz) <= 1e30 }\n",
     );
     let m = support::compile(&src);
-    let report = run_checks(&m, &mechnet::Program::from_text(&src, &Default::default()).sources);
+    let report = m.check();
     assert!(!report[0].passed && report[0].assertions[0].message.contains("marginally stable"), "{:?}", report[0]);
     assert!(!report[1].passed && report[1].assertions[0].message.contains("damping ratio"), "{:?}", report[1]);
 }
@@ -119,6 +119,6 @@ fn natural_frequency_of_a_car_with_only_real_poles_is_refused() {
         vehicle o = quarter_car { sprung_mass = 63 kg, unsprung_mass = 12 kg, tyre_stiffness = 70 kN/m, tyre_damping = 20 kN*s/m, strut = s }\n\
         check f { natural_frequency(o) >= 0 Hz }\n";
     let m = support::compile(src);
-    let report = run_checks(&m, &mechnet::Program::from_text(src, &Default::default()).sources);
+    let report = m.check();
     assert!(!report[0].passed && report[0].assertions[0].message.contains("no oscillating pole"), "{:?}", report[0]);
 }

@@ -42,7 +42,9 @@ fn the_exported_models_have_mechnets_poles_and_responses() {
         (&planar, "base_pitch", "zr_front", "pitch"),
         (&whole, "fsae_inerter", "zr_fl", "z"),
     ] {
-        let script = mechnet::export::vehicle(m, car, mechnet::export::Target::Matlab, &Default::default()).unwrap();
+        let script = m
+            .export(mechnet::export::Exported::Vehicle(car), mechnet::export::Target::Matlab, &Default::default())
+            .unwrap();
         let ss = &m.vehicle(car).unwrap().model;
         // Poles: eig(A) against mechnet's certified poles, matched by nearest.
         let ours = mechnet::stages::eval::poles(ss).unwrap();

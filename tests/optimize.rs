@@ -18,7 +18,8 @@ fn compile(src: &str, overrides: &[(&str, f64)]) -> Module {
 
 fn study(src: &str, name: &str) -> StudyReport {
     let request = OptimizeOptions { studies: vec![name.into()], method: None };
-    let report = mechnet::optimize(src, &CompileOptions::default(), &request).unwrap();
+    let report =
+        mechnet::compile(src, &CompileOptions::default()).expect("the file compiles").optimize(&request).unwrap();
     report.studies.into_iter().next().unwrap()
 }
 
@@ -32,7 +33,7 @@ fn peaks(module: &Module, vehicle: &str, road: &str, outputs: &[&str]) -> Vec<f6
         outputs: outputs.iter().map(|s| (*s).to_owned()).collect(),
         histories: true,
     };
-    let report = mechnet::simulate(module, &options).unwrap();
+    let report = module.simulate(&options).unwrap();
     report.simulations[0].outputs.iter().map(|o| o.summary.peak).collect()
 }
 
@@ -141,7 +142,12 @@ fn studies_are_reproducible_and_a_method_can_be_overridden() {
     let src = paper("half.mnet");
     let run = |method| {
         let request = OptimizeOptions { studies: vec!["hc_rsm".into()], method };
-        mechnet::optimize(&src, &CompileOptions::default(), &request).unwrap().studies.remove(0)
+        mechnet::compile(&src, &CompileOptions::default())
+            .expect("the file compiles")
+            .optimize(&request)
+            .unwrap()
+            .studies
+            .remove(0)
     };
     let (a, b) = (run(None), run(None));
     assert_eq!(optimum(&a), optimum(&b));
@@ -155,8 +161,8 @@ fn studies_are_reproducible_and_a_method_can_be_overridden() {
 fn unknown_studies_and_files_without_studies_are_request_errors() {
     let src = paper("half.mnet");
     let request = OptimizeOptions { studies: vec!["nope".into()], method: None };
-    match mechnet::optimize(&src, &CompileOptions::default(), &request) {
-        Err(mechnet::OptimizeError::Request(d)) => {
+    match mechnet::compile(&src, &CompileOptions::default()).expect("the file compiles").optimize(&request) {
+        Err(d) => {
             assert_eq!(
                 d.to_string(),
                 "error[bad-request]: no study named `nope`\n  = help: its studies are `hc_rsm`, `hc_direct`"
@@ -165,8 +171,11 @@ fn unknown_studies_and_files_without_studies_are_request_errors() {
         other => panic!("{other:?}"),
     }
     let bare = "param k = 24 kN/m\nnetwork n = spring(k)\n";
-    match mechnet::optimize(bare, &CompileOptions::default(), &OptimizeOptions::default()) {
-        Err(mechnet::OptimizeError::Request(d)) => assert_eq!(d.message, "the file declares no `optimize` study"),
+    match mechnet::compile(bare, &CompileOptions::default())
+        .expect("the file compiles")
+        .optimize(&OptimizeOptions::default())
+    {
+        Err(d) => assert_eq!(d.message, "the file declares no `optimize` study"),
         other => panic!("{other:?}"),
     }
 }
@@ -183,7 +192,10 @@ const SMALL: &str = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\n\
                      road hump = step(height = 0.05 m, at = 1 s)\n";
 
 fn run(src: &str, method: Option<mechnet::Method>) -> mechnet::OptimizeReport {
-    mechnet::optimize(src, &CompileOptions::default(), &OptimizeOptions { studies: vec![], method }).unwrap()
+    mechnet::compile(src, &CompileOptions::default())
+        .expect("the file compiles")
+        .optimize(&OptimizeOptions { studies: vec![], method })
+        .unwrap()
 }
 
 #[test]
@@ -289,11 +301,11 @@ fn a_study_step_too_long_for_the_fastest_mode_warns_at_the_study() {
     let src = paper("quarter.mnet").replace("  method     = rsm\n}", "  method     = rsm\n  dt         = 50 ms\n}");
     assert!(src.contains("dt         = 50 ms"));
     let m = mechnet::compile(&src, &CompileOptions::default()).unwrap();
-    let w: Vec<_> = m.warnings.iter().filter(|d| d.code == mechnet::Code::Implausible).collect();
-    assert_eq!(w.len(), 1, "{:?}", m.warnings);
+    let w: Vec<_> = m.warnings().iter().filter(|d| d.code == mechnet::Code::Implausible).collect();
+    assert_eq!(w.len(), 1, "{:?}", m.warnings());
     let study = m.study("qc_rsm").unwrap();
     assert_eq!(w[0].span(), Some(study.span));
     assert!(w[0].message.contains("fastest mode"), "{}", w[0].message);
     // The paper's own steps are fine.
-    assert!(mechnet::compile(&paper("quarter.mnet"), &CompileOptions::default()).unwrap().warnings.is_empty());
+    assert!(mechnet::compile(&paper("quarter.mnet"), &CompileOptions::default()).unwrap().warnings().is_empty());
 }

@@ -135,7 +135,7 @@ fn to_q(p: &mechnet::stages::algebra::ZPoly) -> Vec<BigRational> {
 /// Checks shared by trees and netlists: sign of coefficients, and the symbolic form
 /// substituted with the parameter values equals the exact form, as rational functions.
 fn check_algebra(m: &mechnet::Module, params: &[String]) -> Result<(), TestCaseError> {
-    let a = &m.networks[0].reduction.admittance;
+    let a = &m.networks()[0].reduction.admittance;
     let nonneg = |p: &mechnet::stages::algebra::ZPoly| p.coeffs().iter().all(|c| *c >= 0.into());
     prop_assert!(nonneg(a.exact.num()) && nonneg(a.exact.den()), "negative coefficient in {:?}", a.exact);
     let sym = a.symbolic.clone().unwrap().unwrap();
@@ -164,7 +164,7 @@ proptest! {
     ) {
         let src = file(&params, &format!("network n = {}\n", source(&t)));
         let m = compile(&src);
-        let q = &m.networks[0].reduction.admittance.exact;
+        let q = &m.networks()[0].reduction.admittance.exact;
         for (re, im) in points {
             let s = Complex64::new(re, im);
             let (got, want) = (q.eval(s), eval_tree(&t, &params, s));
@@ -173,7 +173,7 @@ proptest! {
         let s = BigRational::new(rational_s.0.into(), rational_s.1.into());
         prop_assert_eq!(q.eval_exact(&s).unwrap(), eval_tree_exact(&t, &params, &s), "{}", src);
         check_algebra(&m, &params)?;
-        prop_assert_eq!(m.networks[0].reduction.structure, mechnet::Structure::SeriesParallel);
+        prop_assert_eq!(m.networks()[0].reduction.structure, mechnet::Structure::SeriesParallel);
     }
 
     /// With every parameter used once and no literals, the symbolic form is in lowest terms:
@@ -190,7 +190,7 @@ proptest! {
         let params: Vec<String> = (0..12u64).map(|i| format!("{}.{:04}", 1009 + 7919 * i * i + 104_729 * i, (97 + 389 * i) % 9973)).collect();
         let src = file(&params, &format!("network n = {}\n", source(&t)));
         let m = compile(&src);
-        let a = &m.networks[0].reduction.admittance;
+        let a = &m.networks()[0].reduction.admittance;
         let sym = a.symbolic.clone().unwrap().unwrap();
         let s_degree = |p: &MPoly| p.leading().map(|(m, _)| m.s_power() as usize);
         prop_assert_eq!(s_degree(&sym.function.num), a.exact.num().degree(), "{}", src);
@@ -241,7 +241,7 @@ proptest! {
         }
         src.push_str(&body);
         let m = compile(&src);
-        let q = &m.networks[0].reduction.admittance.exact;
+        let q = &m.networks()[0].reduction.admittance.exact;
         for (re, im) in points {
             let s = Complex64::new(re, im);
             let ys: Vec<(usize, usize, Complex64)> = branches
@@ -280,7 +280,7 @@ fn large_grid_netlists_match_a_nodal_solve() {
             }
         }
         let m = compile(&(src + "}\n"));
-        let network = &m.networks[0];
+        let network = &m.networks()[0];
         assert_eq!(network.reduction.structure, mechnet::Structure::General);
         let q = &network.reduction.admittance.exact;
         for s in [0.5, 3.0, 40.0] {

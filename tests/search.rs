@@ -5,7 +5,7 @@
 
 use mechnet::NetworkSpec as N;
 use mechnet::search::topology::{Kind, Shape};
-use mechnet::search::{SearchOptions, SearchReport, merge, search};
+use mechnet::search::{SearchOptions, SearchReport, merge};
 use mechnet::stages::eval::{Wheel, white_road_rms};
 
 /// Smith & Wang's quarter car (2004): ms = 250 kg, mu = 35 kg, kt = 150 kN/m.
@@ -23,7 +23,7 @@ const K: f64 = 60e3;
 
 fn run(search_block: &str, options: &SearchOptions) -> SearchReport {
     let module = mechnet::compile(&format!("{CAR}{search_block}"), &Default::default()).unwrap();
-    search(&module, options).unwrap()
+    module.search(options).unwrap()
 }
 
 #[test]
@@ -49,7 +49,7 @@ fn the_spring_damper_optimum_is_the_closed_form() {
 
 /// J1 (up to its constant factor) of the car with `strut`, for the grid refinement.
 fn j1(module: &mut mechnet::Module, strut: &N) -> f64 {
-    let n = module.networks.len();
+    let n = module.networks().len();
     let name = format!("s{n}");
     module.add_network(&name, strut).unwrap();
     let v = module.add_vehicle_with_strut(&format!("v{n}"), "car", &name).unwrap();
@@ -154,7 +154,7 @@ fn smith_and_wang_layouts_are_candidates_and_the_search_beats_them() {
     let (enumerated, candidates) = mechnet::search::candidates(&mechnet::compile(&format!(
         "{CAR}search sw {{\n  vehicle = car\n  elements = spring <= 2, damper <= 1, inerter <= 1\n  \
          values = spring 10 kN/m .. 1000 kN/m, damper 300 N*s/m .. 30 kN*s/m, inerter 1 kg .. 500 kg\n  minimize = J1\n}}\n"
-    ), &Default::default()).unwrap().searches[0]);
+    ), &Default::default()).unwrap().searches()[0]);
     assert_eq!((enumerated, candidates.len()), (result.enumerated, result.candidates));
     let mut best_layout = f64::INFINITY;
     for (name, shape, build, bounds) in &layouts {

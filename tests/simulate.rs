@@ -5,7 +5,7 @@
 
 mod support;
 
-use mechnet::{SimulateOptions, simulate};
+use mechnet::SimulateOptions;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use support::compile;
@@ -46,18 +46,16 @@ fn check(vehicle: &str, road_src: &str, output: &str, input: &dyn Fn(f64) -> Vec
     let src = format!("{FILE}\n{road_src}\n");
     let m = compile(&src);
     let (dt, until) = (1e-3, 3.0);
-    let r = simulate(
-        &m,
-        &SimulateOptions {
+    let r = m
+        .simulate(&SimulateOptions {
             vehicles: vec![vehicle.into()],
             road: "r".into(),
             until,
             dt,
             outputs: vec![output.into()],
             histories: true,
-        },
-    )
-    .unwrap();
+        })
+        .unwrap();
     let got = &r.simulations[0].outputs[0];
     let ss = &m.vehicle(vehicle).unwrap().model;
     let truth = rk4(ss, input, dt, 3000, 20, ss.output(output).unwrap());
@@ -98,18 +96,16 @@ fn smooth_bumps_follow_the_continuous_response() {
     let src =
         format!("{FILE}\nroad r = bump(height = 0.05 m, length = 0.6 m, speed = 10 m/s, at = 1 s, shape = cosine)\n");
     let m = compile(&src);
-    let r = simulate(
-        &m,
-        &SimulateOptions {
+    let r = m
+        .simulate(&SimulateOptions {
             vehicles: vec!["base_quarter".into()],
             road: "r".into(),
             until: 3.0,
             dt: 1e-3,
             outputs: vec!["zs".into()],
             histories: true,
-        },
-    )
-    .unwrap();
+        })
+        .unwrap();
     let road = m.road("r").unwrap().left.clone();
     let ss = &m.vehicle("base_quarter").unwrap().model;
     let truth = rk4(ss, &|t| vec![road.height_at(t), 0.0], 1e-3, 3000, 20, 0);
@@ -125,18 +121,16 @@ fn smooth_bumps_follow_the_continuous_response() {
 fn final_values_and_summaries() {
     let m = compile(FILE);
     let sim = |v: &str, road: &str, o: &str| {
-        let r = simulate(
-            &m,
-            &SimulateOptions {
+        let r = m
+            .simulate(&SimulateOptions {
                 vehicles: vec![v.into()],
                 road: road.into(),
                 until: 6.0,
                 dt: 1e-3,
                 outputs: vec![o.into()],
                 histories: true,
-            },
-        )
-        .unwrap();
+            })
+            .unwrap();
         r.simulations[0].outputs[0].clone()
     };
     // A held step lifts the body by its height, and tilts the half car by H/(2a).
@@ -164,8 +158,8 @@ fn bad_requests_are_named() {
         outputs: vec![o.into()],
         histories: true,
     };
-    assert!(simulate(&m, &opts("nope", "zs")).unwrap_err().to_string().contains("no road named `nope`"));
-    assert!(simulate(&m, &opts("hump", "roll")).unwrap_err().to_string().contains("has no output `roll`"));
+    assert!(m.simulate(&opts("nope", "zs")).unwrap_err().to_string().contains("no road named `nope`"));
+    assert!(m.simulate(&opts("hump", "roll")).unwrap_err().to_string().contains("has no output `roll`"));
 }
 
 #[test]
@@ -211,18 +205,16 @@ fn iso8608_roads_have_the_class_variance_and_are_reproducible() {
 fn vehicles_run_over_random_roads() {
     let src = format!("{FILE}\nroad r = iso8608(class = C, speed = 20 m/s, duration = 10 s, seed = 7)\n");
     let m = compile(&src);
-    let r = simulate(
-        &m,
-        &SimulateOptions {
+    let r = m
+        .simulate(&SimulateOptions {
             vehicles: vec!["base_quarter".into(), "parallel_quarter".into()],
             road: "r".into(),
             until: 10.0,
             dt: 1e-3,
             outputs: vec!["zs_acc".into()],
             histories: true,
-        },
-    )
-    .unwrap();
+        })
+        .unwrap();
     for s in &r.simulations {
         let o = &s.outputs[0];
         assert!(o.summary.rms > 0.1 && o.summary.rms < 100.0, "{}: {}", s.vehicle, o.summary.rms);
@@ -257,7 +249,7 @@ fn logged_tables_are_linear_between_samples_and_integrated_exactly() {
             outputs: vec!["zs".into()],
             histories: true,
         };
-        let got = &simulate(&m, &options).unwrap().simulations[0].outputs[0];
+        let got = &m.simulate(&options).unwrap().simulations[0].outputs[0];
         let ss = &m.vehicle(v).unwrap().model;
         let truth = rk4(ss, &|t| vec![ramp(t), 0.0], dt, 3000, 20, ss.output("zs").unwrap());
         for (k, (a, b)) in got.y.iter().zip(&truth).enumerate() {
@@ -341,7 +333,7 @@ fn simulated_step(vehicle: &str, output: &str) -> Vec<f64> {
         outputs: vec![output.into()],
         histories: true,
     };
-    simulate(&m, &options).unwrap().simulations[0].outputs[0].y.clone()
+    m.simulate(&options).unwrap().simulations[0].outputs[0].y.clone()
 }
 
 #[test]
@@ -448,7 +440,7 @@ fn step_responses_match_an_adaptive_integrator_at_tight_tolerance() {
             outputs: vec![output.into()],
             histories: true,
         };
-        let got = simulate(&m, &options).unwrap().simulations[0].outputs[0].clone();
+        let got = m.simulate(&options).unwrap().simulations[0].outputs[0].clone();
         let ss = &m.vehicle(vehicle).unwrap().model;
         let u = |t: f64| if t >= 1.0 { height.clone() } else { vec![0.0; height.len()] };
         let truth = dopri45(ss, &u, 1e-3, 3000, ss.output(output).unwrap());
@@ -478,7 +470,7 @@ fn a_pitch_cars_rear_wheel_meets_the_road_a_wheelbase_later() {
         outputs: outputs.clone(),
         histories: true,
     };
-    let report = mechnet::simulate(&m, &request).unwrap();
+    let report = m.simulate(&request).unwrap();
     // The same simulation with the inputs built here: the bump under the front wheel, and
     // under the rear one (0.84 + 0.71) m / 10 m/s = 0.155 s later (the road is flat before).
     let v = m.vehicle("base_pitch").unwrap();
@@ -523,7 +515,7 @@ fn a_road_given_in_time_says_how_late_the_rear_wheels_meet_it() {
             outputs: vec!["tyre_rl".into(), "tyre_fl".into()],
             histories: true,
         };
-        mechnet::simulate(&m, &options).unwrap()
+        m.simulate(&options).unwrap()
     };
     let (now, later) = (run("step_now"), run("step_rear"));
     // The rear road steps at 0.5 s, or 0.3 s later: until then the rear tyre of the delayed

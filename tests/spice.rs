@@ -54,9 +54,13 @@ fn every_bundled_network_matches_ngspice() {
                 .map_err(|e| e.to_string())
         });
         let m = mechnet::compile_program(&program, &Default::default()).unwrap();
-        for n in &m.networks {
+        for n in m.networks() {
             let analysis = mechnet::export::Analysis::default();
-            let Ok(netlist) = mechnet::export::network_spice(&m, &n.network.name, &analysis) else {
+            let Ok(netlist) = m.export(
+                mechnet::export::Exported::Network(&n.network.name),
+                mechnet::export::Target::Spice,
+                &analysis,
+            ) else {
                 // An `admittance(…)` element has no circuit element: refused, not mistranslated.
                 assert!(
                     n.network.graph.edge_weights().any(|e| e.kind == mechnet::ElementKind::Admittance)
@@ -98,7 +102,9 @@ fn quarter_cars_match_ngspice() {
         + "vehicle ratio_q = series_quarter { motion_ratio = 0.8, tyre_damping = 150 N*s/m }\n";
     let m = support::compile(&src.replace("table(\"kerb.csv\")", "flat"));
     for car in ["base_quarter", "parallel_quarter", "series_quarter", "ratio_q"] {
-        let netlist = mechnet::export::vehicle(&m, car, mechnet::export::Target::Spice, &Default::default()).unwrap();
+        let netlist = m
+            .export(mechnet::export::Exported::Vehicle(car), mechnet::export::Target::Spice, &Default::default())
+            .unwrap();
         let rows = ngspice(&netlist, car, "v(body) v(wheel)");
         let ss = &m.vehicle(car).unwrap().model;
         let hz: Vec<f64> = rows.iter().map(|r| r.0).collect();
@@ -124,7 +130,13 @@ fn quarter_cars_match_ngspice() {
 fn a_deck_run_as_it_is_prints_its_sweep() {
     let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/networks/fsae.mnet")).unwrap();
     let m = support::compile(&src);
-    let deck = mechnet::export::network_spice(&m, "series", &mechnet::export::Analysis::default()).unwrap();
+    let deck = m
+        .export(
+            mechnet::export::Exported::Network("series"),
+            mechnet::export::Target::Spice,
+            &mechnet::export::Analysis::default(),
+        )
+        .unwrap();
     let path = std::env::temp_dir().join(format!("mechnet-deck-{}.cir", std::process::id()));
     std::fs::write(&path, deck).unwrap();
     let out = std::process::Command::new("ngspice").arg("-b").arg(&path).output().unwrap();

@@ -43,7 +43,7 @@ fn compiled(values: &[(&str, f64)]) -> Module {
 }
 
 fn assert_same(a: &Module, b: &Module, what: &str) {
-    for n in &b.networks {
+    for n in b.networks() {
         let other = a.network(&n.network.name).unwrap();
         assert_eq!(
             other.reduction.admittance.exact, n.reduction.admittance.exact,
@@ -51,7 +51,7 @@ fn assert_same(a: &Module, b: &Module, what: &str) {
             n.network.name
         );
     }
-    for v in &b.vehicles {
+    for v in b.vehicles() {
         let other = a.vehicle(&v.vehicle.name).unwrap();
         assert_eq!(other.vehicle.quantities, v.vehicle.quantities, "{what}: vehicle {}", v.vehicle.name);
         let (x, y) = (&other.model, &v.model);
@@ -59,7 +59,7 @@ fn assert_same(a: &Module, b: &Module, what: &str) {
             assert_eq!(m, n, "{what}: the model of {}", v.vehicle.name);
         }
     }
-    assert_eq!(a.roads, b.roads, "{what}: roads");
+    assert_eq!(a.roads(), b.roads(), "{what}: roads");
 }
 
 #[test]
@@ -102,7 +102,8 @@ fn the_roll_stiffness_follows_the_track() {
     let wider = base.with_values(&[("tf", 1.5), ("arb", 9e3)]).unwrap();
     assert!((rate(&wider) - 2.0 * 9e3 / (1.5 * 1.5)).abs() < 1e-9);
     // A fallback follows the field it falls back on.
-    let v = &base.with_values(&[("kt", 175e3)]).unwrap().vehicles[1].vehicle;
+    let stiffer = base.with_values(&[("kt", 175e3)]).unwrap();
+    let v = &stiffer.vehicles()[1].vehicle;
     assert_eq!(v.quantity("front_tyre_stiffness"), v.quantity("rear_tyre_stiffness"));
     assert_eq!(mechnet::stages::algebra::display::f64_from_rational(v.quantity("rear_tyre_stiffness")), 175e3);
 }
@@ -134,7 +135,10 @@ fn the_optimiser_evaluates_without_lowering_again() {
     // An optimisation study over a road parameter and a vehicle field: its optimum is where a
     // brute-force scan of compiled modules puts it.
     let src = format!("{SRC}optimize s {{\n  vehicle = q\n  vary = c\n  minimize = J1\n  method = direct\n}}\n");
-    let report = mechnet::optimize(&src, &CompileOptions::default(), &mechnet::OptimizeOptions::default()).unwrap();
+    let report = mechnet::compile(&src, &CompileOptions::default())
+        .expect("the file compiles")
+        .optimize(&mechnet::OptimizeOptions::default())
+        .unwrap();
     let study = &report.studies[0];
     let best = study.variables[0].optimum;
     let j1 = |c: f64| {

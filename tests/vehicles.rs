@@ -184,7 +184,7 @@ fn unknown_responses_name_the_vehicle_and_its_signals() {
         white_road: None,
         state_space: false,
     };
-    let e = mechnet::analyze(&m, &o).unwrap_err().to_string();
+    let e = m.analyze(&o).unwrap_err().to_string();
     assert!(e.contains("vehicle `q` (quarter_car) has no response zr:roll"), "{e}");
     assert!(e.contains("zs_acc") && e.contains("fs"), "{e}");
 }
@@ -356,7 +356,7 @@ fn every_models_state_space_equals_its_second_order_model_on_every_channel() {
         }
         for src in [src, damped] {
             let m = compile(&src);
-            for v in &m.vehicles {
+            for v in m.vehicles() {
                 models.insert(v.vehicle.model.keyword());
                 let ss = &v.model;
                 let n = ss.a.nrows();
@@ -418,7 +418,7 @@ fn each_model_builds_exactly_the_signals_its_description_names() {
     let modules: Vec<mechnet::Module> =
         ["fsae.mnet", "fsae_full.mnet"].iter().map(|f| mechnet::compile(&read(f), &options).unwrap()).collect();
     let mut seen = Vec::new();
-    for v in modules.iter().flat_map(|m| &m.vehicles) {
+    for v in modules.iter().flat_map(|m| m.vehicles()) {
         let d = v.vehicle.model.description();
         fn names(xs: &[String]) -> Vec<&str> {
             xs.iter().map(String::as_str).collect()

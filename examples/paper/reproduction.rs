@@ -42,7 +42,7 @@ fn simulate(module: &Module, vehicles: &[&str], road: &str, outputs: &[&str]) ->
         outputs: outputs.iter().map(|s| (*s).to_owned()).collect(),
         histories: true,
     };
-    mechnet::simulate(module, &options).expect("the paper's vehicles simulate")
+    module.simulate(&options).expect("the paper's vehicles simulate")
 }
 
 /// The file with a road `ramp` added: from 0 at 1 s up to `height` at 1 s + `rise`, then held
@@ -83,7 +83,8 @@ fn peak(module: &Module, vehicle: &str, road: &str, output: &str) -> f64 {
 
 fn run_study(src: &str, name: &str) -> StudyReport {
     let request = OptimizeOptions { studies: vec![name.into()], method: None };
-    mechnet::optimize(src, &CompileOptions::default(), &request).expect("the paper's studies run").studies.remove(0)
+    let module = mechnet::compile(src, &CompileOptions::default()).expect("the paper's files compile");
+    module.optimize(&request).expect("the paper's studies run").studies.remove(0)
 }
 
 fn optimum(s: &StudyReport) -> Vec<(&str, f64)> {
@@ -419,7 +420,7 @@ fn quarter_car(paper: &Paper, md: &mut String, figures: &mut Vec<(String, String
         white_road: None,
         state_space: false,
     };
-    let report = mechnet::analyze(m, &options).expect("analysis");
+    let report = m.analyze(&options).expect("analysis");
     figures.push(("fig08-zr-zs-acc.svg".into(), mechnet_plot::bode_svg(&report.vehicles).expect("plot")));
     md.push_str(
         "Figures: [13](figures/fig13-zs-acc.svg) body acceleration and [14](figures/fig14-zs.svg) \

@@ -91,7 +91,7 @@ pub(crate) fn analyze(cx: &Context, args: &AnalyzeArgs) -> Result<String, Failur
         white_road,
         state_space: args.state_space,
     };
-    let report = mechnet::analyze(&module, &options).map_err(|d| rendered(d, &program))?;
+    let report = module.analyze(&options).map_err(|d| rendered(d, &program))?;
     if let Some(path) = &args.plot {
         let format = flags::plot_format(path)?;
         let image = mechnet_plot::bode(&report.vehicles, format).map_err(|e| {
@@ -107,9 +107,9 @@ pub(crate) fn analyze(cx: &Context, args: &AnalyzeArgs) -> Result<String, Failur
     for n in &report.networks {
         out.push_str(&format!("  {:width$}  {}\n", n.name, n.verdict.describe()));
     }
-    if args.vehicles.is_empty() && !module.vehicles.is_empty() {
+    if args.vehicles.is_empty() && !module.vehicles().is_empty() {
         let names: Vec<String> =
-            module.vehicles.iter().map(|v| format!("{} ({})", v.vehicle.name, v.vehicle.model.keyword())).collect();
+            module.vehicles().iter().map(|v| format!("{} ({})", v.vehicle.name, v.vehicle.model.keyword())).collect();
         out.push_str(&format!("\nvehicles: {}\n  analyse one with --vehicle NAME (repeatable)\n", names.join(", ")));
     }
     for v in &report.vehicles {

@@ -205,9 +205,9 @@ fn run_file(
         Ok(module) => module,
     };
     let (errors, warnings) = if cx.deny_warnings() {
-        (module.warnings.iter().cloned().map(Diagnostic::denied).collect(), Vec::new())
+        (module.warnings().iter().cloned().map(Diagnostic::denied).collect(), Vec::new())
     } else {
-        (Vec::new(), module.warnings.clone())
+        (Vec::new(), module.warnings().to_vec())
     };
     if !errors.is_empty() {
         return vec![FileOutcome { path, program: Some(program), errors, warnings, checks: Vec::new() }];
@@ -224,7 +224,7 @@ fn run_file(
         file == 0 || runs_imported(&program.sources.files[file].identity)
     };
     let mut by_file: Vec<Vec<CheckReport>> = vec![Vec::new(); program.sources.files.len()];
-    for c in mechnet::run_checks_where(&module, &program.sources, &keep) {
+    for c in module.check_where(&keep) {
         by_file[declared_in(c.span)].push(c);
     }
     let mut outcomes = Vec::new();

@@ -55,7 +55,7 @@ pub(crate) fn compile(cx: &Context, args: &CompileArgs) -> Result<String, Failur
         return Ok(serde_json::to_string_pretty(&report).expect("reports serialise") + "\n");
     }
     let mut out = String::new();
-    for n in module.networks.iter().filter(|n| args.networks.is_empty() || args.networks.contains(&n.network.name)) {
+    for n in module.networks().iter().filter(|n| args.networks.is_empty() || args.networks.contains(&n.network.name)) {
         out.push_str(&network_text(n));
     }
     Ok(out)

@@ -76,7 +76,7 @@ impl Context {
         options: CompileOptions,
     ) -> Result<mechnet::Module, Failure> {
         let module = mechnet::compile_program(program, &options).map_err(|d| Failure::at(d, &program.sources))?;
-        self.warn(&module.warnings, &program.sources)?;
+        self.warn(module.warnings(), &program.sources)?;
         Ok(module)
     }
 

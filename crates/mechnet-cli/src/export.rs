@@ -73,7 +73,9 @@ pub(crate) fn export(cx: &Context, args: &ExportArgs) -> Result<String, Failure>
         .ok_or_else(|| Failure::request(format!("--hz {}: not LO:HI", args.hz), "write e.g. `--hz 0.1:100` (Hz)"))?;
     let analysis = mechnet::export::Analysis { from_hz: lo, to_hz: hi, per_decade: 20, output: args.wrdata.clone() };
     let exported = match (&args.network, &args.vehicle, args.to) {
-        (Some(n), _, ExportTo::Spice) => mechnet::export::network_spice(&module, n, &analysis),
+        (Some(n), _, ExportTo::Spice) => {
+            module.export(mechnet::export::Exported::Network(n), mechnet::export::Target::Spice, &analysis)
+        }
         (Some(_), _, to) => {
             return Err(Failure::request(
                 format!("--network exports to SPICE only, not {}", to.name()),
@@ -81,10 +83,10 @@ pub(crate) fn export(cx: &Context, args: &ExportArgs) -> Result<String, Failure>
             ));
         }
         (None, Some(v), ExportTo::Spice) => {
-            mechnet::export::vehicle(&module, v, mechnet::export::Target::Spice, &analysis)
+            module.export(mechnet::export::Exported::Vehicle(v), mechnet::export::Target::Spice, &analysis)
         }
         (None, Some(v), ExportTo::Matlab) => {
-            mechnet::export::vehicle(&module, v, mechnet::export::Target::Matlab, &analysis)
+            module.export(mechnet::export::Exported::Vehicle(v), mechnet::export::Target::Matlab, &analysis)
         }
         (None, Some(v), ExportTo::Json) => mechnet::export::state_space(&module, v)
             .map(|doc| serde_json::to_string_pretty(&doc).expect("exports serialise") + "\n"),

@@ -53,10 +53,8 @@ pub(crate) fn optimize(cx: &Context, args: &OptimizeArgs) -> Result<String, Fail
     let options = CompileOptions { overrides: args.overrides.clone(), ..Default::default() };
     let request =
         mechnet::OptimizeOptions { studies: args.studies.clone(), method: args.method.map(MethodArg::method) };
-    let report = mechnet::optimize_program(&program, &options, &request).map_err(|e| match e {
-        mechnet::OptimizeError::Diagnostics(d) => Failure::at(d, &program.sources),
-        mechnet::OptimizeError::Request(d) => Failure::at(vec![d], &program.sources),
-    })?;
+    let module = mechnet::compile_program(&program, &options).map_err(|d| Failure::at(d, &program.sources))?;
+    let report = module.optimize(&request).map_err(|d| Failure::at(vec![d], &program.sources))?;
     cx.warn(&report.warnings, &program.sources)?;
     let out = if args.json {
         serde_json::to_string_pretty(&report).expect("reports serialise") + "\n"

@@ -87,7 +87,7 @@ pub(crate) fn search(cx: &Context, args: &SearchArgs) -> Result<String, Failure>
         count_only: args.count,
         progress,
     };
-    let result = mechnet::search::search(&module, &options);
+    let result = module.search(&options);
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }

@@ -70,7 +70,7 @@ pub(crate) fn simulate(cx: &Context, args: &SimulateArgs) -> Result<String, Fail
         outputs: args.outputs.clone(),
         histories: args.histories || args.csv.is_some() || args.plot.is_some(),
     };
-    let report = mechnet::simulate(&module, &options).map_err(|d| rendered(d, &program))?;
+    let report = module.simulate(&options).map_err(|d| rendered(d, &program))?;
     cx.warn(&report.warnings, &program.sources)?;
     if let Some(path) = &args.plot {
         let format = flags::plot_format(path)?;

@@ -39,7 +39,7 @@ pub(crate) fn sweep(cx: &Context, args: &SweepArgs) -> Result<String, Failure> {
     let program = cx.load(&args.file)?;
     let module = cx.compile(&program, CompileOptions { overrides: args.overrides.clone(), ..Default::default() })?;
     let options = SweepOptions { sweeps: args.sweeps.clone(), threads: args.threads };
-    let report = mechnet::sweep::sweep(&module, &options).map_err(|d| rendered(d, &program))?;
+    let report = module.sweep(&options).map_err(|d| rendered(d, &program))?;
     // One file holds one sweep: with several, say which rather than write the first.
     if report.sweeps.len() > 1
         && let Some(flag) = [("csv", &args.csv), ("plot", &args.plot)].iter().find(|(_, p)| p.is_some()).map(|f| f.0)

@@ -109,13 +109,13 @@ fn bad_request(d: mechnet::Diagnostic) -> PyErr {
 impl Module {
     fn vehicle(&self, name: &str) -> PyResult<&mechnet::CompiledVehicle> {
         self.module.vehicle(name).ok_or_else(|| {
-            not_found("vehicle", name, self.module.vehicles.iter().map(|v| v.vehicle.name.clone()).collect())
+            not_found("vehicle", name, self.module.vehicles().iter().map(|v| v.vehicle.name.clone()).collect())
         })
     }
 
     fn network(&self, name: &str) -> PyResult<&mechnet::CompiledNetwork> {
         self.module.network(name).ok_or_else(|| {
-            not_found("network", name, self.module.networks.iter().map(|n| n.network.name.clone()).collect())
+            not_found("network", name, self.module.networks().iter().map(|n| n.network.name.clone()).collect())
         })
     }
 }
@@ -124,12 +124,12 @@ impl Module {
 impl Module {
     /// The networks' names, in the file's order.
     fn networks(&self) -> Vec<String> {
-        self.module.networks.iter().map(|n| n.network.name.clone()).collect()
+        self.module.networks().iter().map(|n| n.network.name.clone()).collect()
     }
 
     /// The vehicles' names.
     fn vehicles(&self) -> Vec<String> {
-        self.module.vehicles.iter().map(|v| v.vehicle.name.clone()).collect()
+        self.module.vehicles().iter().map(|v| v.vehicle.name.clone()).collect()
     }
 
     /// (num, den, symbolic): Q(s)'s coefficients ascending in s, den monic, and its symbolic form.
@@ -195,7 +195,7 @@ impl Module {
     fn poles(&self, vehicle: &str) -> PyResult<(Vec<(f64, f64)>, String)> {
         let options = mechnet::AnalyzeOptions { vehicles: vec![vehicle.to_owned()], ..Default::default() };
         self.vehicle(vehicle)?;
-        let report = mechnet::analyze(&self.module, &options).map_err(bad_request)?;
+        let report = self.module.analyze(&options).map_err(bad_request)?;
         let v = &report.vehicles[0];
         Ok((v.poles.iter().map(|p| (p.re, p.im)).collect(), v.stability.to_owned()))
     }
@@ -220,7 +220,7 @@ impl Module {
             histories: true,
         };
         let module = &self.module;
-        let report = py.detach(|| mechnet::simulate(module, &options)).map_err(bad_request)?;
+        let report = py.detach(|| module.simulate(&options)).map_err(bad_request)?;
         Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
@@ -233,7 +233,7 @@ impl Module {
         match result {
             Ok(m) => Ok(Module { module: Arc::new(m), sources: self.sources.clone() }),
             Err(mechnet::ValueError::UnknownParameter(name)) => {
-                Err(not_found("parameter", &name, self.module.parameters.iter().map(|p| p.name.clone()).collect()))
+                Err(not_found("parameter", &name, self.module.parameters().iter().map(|p| p.name.clone()).collect()))
             }
             Err(e) => Err(PyValueError::new_err(e.to_string())),
         }
@@ -243,12 +243,9 @@ impl Module {
     #[pyo3(signature = (studies = None))]
     fn optimize(&self, py: Python<'_>, studies: Option<Vec<String>>) -> PyResult<String> {
         let request = mechnet::OptimizeOptions { studies: studies.unwrap_or_default(), ..Default::default() };
-        let (module, sources) = (&self.module, &self.sources);
-        match py.detach(|| mechnet::optimize_module(module, sources, &request)) {
-            Ok(report) => Ok(serde_json::to_string(&report).expect("reports serialise")),
-            Err(mechnet::OptimizeError::Request(d)) => Err(bad_request(d)),
-            Err(mechnet::OptimizeError::Diagnostics(d)) => Err(diagnostics_error(py, &d, sources)),
-        }
+        let module = &self.module;
+        let report = py.detach(|| module.optimize(&request)).map_err(bad_request)?;
+        Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
     /// The file's searches (or those named) as `mechnet search --json` reports them: all
@@ -269,14 +266,14 @@ impl Module {
             progress: None,
         };
         let module = &self.module;
-        let report = py.detach(|| mechnet::search::search(module, &options)).map_err(bad_request)?;
+        let report = py.detach(|| module.search(&options)).map_err(bad_request)?;
         Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
     /// The file's checks as `mechnet check --json` reports them (one file's `checks`).
     fn check(&self, py: Python<'_>) -> String {
-        let (module, sources) = (&self.module, &self.sources);
-        let reports = py.detach(|| mechnet::run_checks(module, sources));
+        let module = &self.module;
+        let reports = py.detach(|| module.check());
         serde_json::to_string(&reports).expect("reports serialise")
     }
 }

@@ -14,7 +14,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let program = mechnet::Program::load(&path, root, &mut read);
     let module = mechnet::compile_program(&program, &mechnet::CompileOptions::default())
         .map_err(|d| mechnet::render_in(&d, &program.sources))?;
-    for n in &module.networks {
+    for n in module.networks() {
         let q = &n.reduction.admittance;
         let symbolic = q.symbolic.as_ref().and_then(|s| s.as_ref().ok()).map_or("—".to_owned(), |s| s.display());
         let (num, den) = q.exact.coefficients_f64();

@@ -28,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         white_road: Some((5e-7, 25.0)),
         ..Default::default()
     };
-    for v in mechnet::analyze(&module, &options)?.vehicles {
+    for v in module.analyze(&options)?.vehicles {
         // J1 of a quarter car is bounded: an acceleration returns to zero under a held road.
         let j1 = v.indices.as_ref().and_then(|ix| ix.j1).expect("asked for, and bounded");
         println!("{}: {} ({} states), J1 = {j1:.4} m/s^2", v.name, v.stability, v.states);

@@ -24,7 +24,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for i in 0..=12 {
         let b = 1.0 + 59.0 * f64::from(i) / 12.0;
         let at = module.with_values(&[("b", b)])?;
-        let report = mechnet::analyze(&at, &request)?;
+        let report = at.analyze(&request)?;
         match report.vehicles[0].indices.as_ref().and_then(|ix| ix.j1) {
             Some(j1) => println!("{b},{j1}"),
             None => println!("{b},unbounded"),

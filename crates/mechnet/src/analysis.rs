@@ -538,7 +538,7 @@ pub(crate) fn require_resolved_peak(v: &CompiledVehicle, poles: &[Pole], from: f
 
 /// Analyses a module. Fails when a vehicle or a response does not exist (`bad-request`), or
 /// when f64 cannot evaluate a vehicle faithfully (`numeric`, located at the vehicle).
-pub fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, Diagnostic> {
+pub(crate) fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<AnalyzeReport, Diagnostic> {
     let verdict = |name: &str| -> NetworkVerdict {
         let n = module.network(name).expect("a strut of a compiled vehicle is compiled");
         NetworkVerdict { name: name.to_owned(), side: None, verdict: positive_real(&n.reduction.admittance.exact) }

@@ -104,14 +104,9 @@ pub(crate) fn validate(check: &Check, vehicles: &[CompiledVehicle], roads: &[cra
     out
 }
 
-/// Runs every check of `module`; `sources` gives lines and the assertions' text.
-pub fn run_checks(module: &Module, sources: &Sources) -> Vec<CheckReport> {
-    run_checks_where(module, sources, &|_| true)
-}
-
-/// [`run_checks`] of the checks `keep` accepts only (those a file declares, say); the others
-/// are not run.
-pub fn run_checks_where(module: &Module, sources: &Sources, keep: &dyn Fn(&Check) -> bool) -> Vec<CheckReport> {
+/// Runs the checks of `module` that `keep` accepts; `sources` give lines and the assertions'
+/// text.
+pub(crate) fn run_checks_where(module: &Module, sources: &Sources, keep: &dyn Fn(&Check) -> bool) -> Vec<CheckReport> {
     let mut cache: HashMap<Key, Result<f64, CheckError>> = HashMap::new();
     module.checks.iter().filter(|c| keep(c)).map(|c| run_check(module, sources, c, &mut cache)).collect()
 }

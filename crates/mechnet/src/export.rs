@@ -8,13 +8,35 @@ pub use mechnet_export::Analysis;
 
 use crate::{Code, Diagnostic, Module, StateSpaceReport};
 
-/// What to export a vehicle as.
+/// What to export as.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Target {
-    /// A SPICE netlist (quarter cars), with an `.ac` analysis of its road responses.
+    /// A SPICE netlist (a network, or a quarter car), with an `.ac` analysis.
     Spice,
-    /// A MATLAB/Octave script building its `ss` model.
+    /// A MATLAB/Octave script building a vehicle's `ss` model.
     Matlab,
+    /// A vehicle's model as JSON ([`StateSpaceExport`]).
+    Json,
+}
+
+impl Target {
+    /// The target's name, as `--to` takes it.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            Target::Spice => "spice",
+            Target::Matlab => "matlab",
+            Target::Json => "json",
+        }
+    }
+}
+
+/// What is exported: a network or a vehicle of the module, by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Exported<'a> {
+    /// A network (SPICE only).
+    Network(&'a str),
+    /// A vehicle.
+    Vehicle(&'a str),
 }
 
 /// `{"schema", "vehicle", "model", "state_space": {...}}`: a vehicle's model as JSON.
@@ -41,8 +63,26 @@ fn refused(e: ExportError) -> Diagnostic {
     Diagnostic::unlocated(Code::BadRequest, e.to_string()).with_help(help)
 }
 
+/// `what` exported as `target`: the text `mechnet export` writes.
+pub(crate) fn export(
+    module: &Module,
+    what: Exported,
+    target: Target,
+    analysis: &Analysis,
+) -> Result<String, Diagnostic> {
+    match (what, target) {
+        (Exported::Network(n), Target::Spice) => network_spice(module, n, analysis),
+        (Exported::Network(_), to) => Err(Diagnostic::unlocated(
+            Code::BadRequest,
+            format!("a network exports to SPICE only, not {}", to.keyword()),
+        )
+        .with_help("export the vehicle it is a strut of to MATLAB or JSON")),
+        (Exported::Vehicle(v), target) => vehicle(module, v, target, analysis),
+    }
+}
+
 /// Network `name` as a SPICE netlist whose AC analysis gives Q(j2πf) = 1 / V(top).
-pub fn network_spice(module: &Module, name: &str, analysis: &Analysis) -> Result<String, Diagnostic> {
+fn network_spice(module: &Module, name: &str, analysis: &Analysis) -> Result<String, Diagnostic> {
     let n = module.network(name).ok_or_else(|| {
         crate::not_declared(("network", "networks"), name, module.networks.iter().map(|n| n.network.name.as_str()))
     })?;
@@ -68,7 +108,7 @@ pub fn state_space(module: &Module, name: &str) -> Result<StateSpaceExport, Diag
 }
 
 /// Vehicle `name` exported as `target`.
-pub fn vehicle(module: &Module, name: &str, target: Target, analysis: &Analysis) -> Result<String, Diagnostic> {
+fn vehicle(module: &Module, name: &str, target: Target, analysis: &Analysis) -> Result<String, Diagnostic> {
     let v = find(module, name)?;
     match target {
         Target::Spice => {
@@ -76,5 +116,9 @@ pub fn vehicle(module: &Module, name: &str, target: Target, analysis: &Analysis)
             mechnet_export::quarter_car_netlist(&v.vehicle, &lookup, &module.parameters, analysis).map_err(refused)
         }
         Target::Matlab => Ok(mechnet_export::state_space_script(name, v.vehicle.model.keyword(), &v.model)),
+        Target::Json => {
+            let doc = state_space(module, name)?;
+            Ok(serde_json::to_string_pretty(&doc).expect("exports serialise") + "\n")
+        }
     }
 }

@@ -31,10 +31,10 @@ mod values;
 
 pub use analysis::{
     AnalyzeOptions, AnalyzeReport, FrequencyGrid, GridError, Indices, NetworkVerdict, Spacing, StateSpaceReport,
-    UnboundedIndex, VehicleReport, analyze, default_responses,
+    UnboundedIndex, VehicleReport, default_responses,
 };
 pub use build::NetworkSpec;
-pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport, run_checks, run_checks_where};
+pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
 pub use measure::MeasureError;
 // Exact numbers and polynomials: Q(s) and its coefficients.
@@ -54,10 +54,9 @@ pub use mechnet_network::{
 pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span, escape_name};
 pub use mechnet_vehicle::{CodegenError, StateSpace, input_unit, output_unit, response_unit};
 pub use optimization::{
-    DirectReport, MeasureReport, OptimizeError, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport,
-    VariableReport, optimize, optimize_module, optimize_program,
+    DirectReport, MeasureReport, OptimizeOptions, OptimizeReport, RsmReport, StudyReport, SurfaceReport, VariableReport,
 };
-pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation, simulate};
+pub use simulation::{SimulateOptions, SimulationReport, VehicleSimulation};
 pub use sources::{Loaded, MAX_FILES, MAX_PROGRAM_BYTES, Program, SourceFile, Sources, lexically_normal};
 pub use values::ValueError;
 
@@ -164,24 +163,26 @@ impl CompiledVehicle {
 #[derive(Clone, Debug)]
 pub struct Module {
     /// The parameters, with overrides applied.
-    pub parameters: Vec<Parameter>,
+    pub(crate) parameters: Vec<Parameter>,
     /// Every network, in source order.
-    pub networks: Vec<CompiledNetwork>,
+    pub(crate) networks: Vec<CompiledNetwork>,
     /// Every vehicle, in source order.
-    pub vehicles: Vec<CompiledVehicle>,
+    pub(crate) vehicles: Vec<CompiledVehicle>,
     /// Every road, in source order.
-    pub roads: Vec<Road>,
+    pub(crate) roads: Vec<Road>,
     /// Every optimisation study, in source order.
-    pub studies: Vec<Study>,
+    pub(crate) studies: Vec<Study>,
     /// Every check, in source order.
-    pub checks: Vec<Check>,
+    pub(crate) checks: Vec<Check>,
     /// Every network search, in source order.
-    pub searches: Vec<Search>,
+    pub(crate) searches: Vec<Search>,
     /// Every parameter sweep, in source order.
-    pub sweeps: Vec<Sweep>,
+    pub(crate) sweeps: Vec<Sweep>,
     /// Warnings (`implausible` values), in source order: the module compiled, but these
     /// are probably mistakes.
-    pub warnings: Vec<Diagnostic>,
+    pub(crate) warnings: Vec<Diagnostic>,
+    /// The files it was compiled from, to locate what its runs report.
+    pub(crate) sources: std::sync::Arc<Sources>,
     /// Where each lowered network (by [`NetworkId`]) is in `networks`, if it was reduced.
     pub(crate) network_places: Vec<Option<usize>>,
     /// What [`Module::with_values`] needs beyond the above.
@@ -189,6 +190,103 @@ pub struct Module {
 }
 
 impl Module {
+    /// The parameters, with overrides applied, in source order.
+    pub fn parameters(&self) -> &[Parameter] {
+        &self.parameters
+    }
+
+    /// The networks reduced (every network, unless [`CompileOptions::networks`] picked some),
+    /// in source order.
+    pub fn networks(&self) -> &[CompiledNetwork] {
+        &self.networks
+    }
+
+    /// Every vehicle, in source order; a [`VehicleId`] indexes them (`module[id]`).
+    pub fn vehicles(&self) -> &[CompiledVehicle] {
+        &self.vehicles
+    }
+
+    /// Every road, in source order; a [`RoadId`] indexes them.
+    pub fn roads(&self) -> &[Road] {
+        &self.roads
+    }
+
+    /// Every optimisation study, in source order.
+    pub fn studies(&self) -> &[Study] {
+        &self.studies
+    }
+
+    /// Every check, in source order.
+    pub fn checks(&self) -> &[Check] {
+        &self.checks
+    }
+
+    /// Every network search, in source order.
+    pub fn searches(&self) -> &[Search] {
+        &self.searches
+    }
+
+    /// Every parameter sweep, in source order.
+    pub fn sweeps(&self) -> &[Sweep] {
+        &self.sweeps
+    }
+
+    /// Warnings (`implausible` values), in source order: the module compiled, but these are
+    /// probably mistakes.
+    pub fn warnings(&self) -> &[Diagnostic] {
+        &self.warnings
+    }
+
+    /// Verdicts, poles, responses and indices (`mechnet analyze`).
+    pub fn analyze(&self, options: &AnalyzeOptions) -> Result<AnalyzeReport, Diagnostic> {
+        analysis::analyze(self, options)
+    }
+
+    /// Time responses over a road (`mechnet simulate`).
+    pub fn simulate(&self, options: &SimulateOptions) -> Result<SimulationReport, Diagnostic> {
+        simulation::simulate(self, options)
+    }
+
+    /// Runs the studies asked for, or all (`mechnet optimize`).
+    pub fn optimize(&self, options: &OptimizeOptions) -> Result<OptimizeReport, Diagnostic> {
+        optimization::optimize_module(self, &self.sources, options)
+    }
+
+    /// Runs every check (`mechnet check`).
+    pub fn check(&self) -> Vec<CheckReport> {
+        checks::run_checks_where(self, &self.sources, &|_| true)
+    }
+
+    /// [`Module::check`] of the checks `keep` accepts only (those a file declares, say).
+    pub fn check_where(&self, keep: &dyn Fn(&Check) -> bool) -> Vec<CheckReport> {
+        checks::run_checks_where(self, &self.sources, keep)
+    }
+
+    /// The files it was compiled from, each at its range of span offsets.
+    pub fn sources(&self) -> &Sources {
+        &self.sources
+    }
+
+    /// Runs the sweeps asked for, or all (`mechnet sweep`).
+    pub fn sweep(&self, options: &sweep::SweepOptions) -> Result<sweep::SweepReport, Diagnostic> {
+        sweep::sweep(self, options)
+    }
+
+    /// Runs the network searches asked for, or all (`mechnet search`).
+    pub fn search(&self, options: &search::SearchOptions) -> Result<search::SearchReport, Diagnostic> {
+        search::search(self, options)
+    }
+
+    /// A network or vehicle as SPICE, MATLAB or JSON text (`mechnet export`).
+    pub fn export(
+        &self,
+        what: export::Exported,
+        target: export::Target,
+        analysis: &export::Analysis,
+    ) -> Result<String, Diagnostic> {
+        export::export(self, what, target, analysis)
+    }
+
     /// The network with this name.
     pub fn network(&self, name: &str) -> Option<&CompiledNetwork> {
         self.networks.iter().find(|n| n.network.name == name)
@@ -426,6 +524,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             searches: lowered.searches,
             sweeps: lowered.sweeps,
             warnings: diagnostics,
+            sources: std::sync::Arc::new(program.sources.clone()),
             network_places,
             context: std::sync::Arc::new(context),
         })

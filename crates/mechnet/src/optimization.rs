@@ -9,7 +9,7 @@ use mechnet_syntax::{Code, Diagnostic};
 use serde::Serialize;
 
 use crate::measure::{MeasureError, PointError, check_measures, measure_values};
-use crate::{CompileOptions, CompiledVehicle, Module};
+use crate::{CompiledVehicle, Module};
 
 /// Which studies to run, and how.
 #[derive(Clone, Debug, Default)]
@@ -190,45 +190,22 @@ impl<'a> Model<'a> {
     }
 }
 
-/// Runs the file's studies (or those asked for). `options` must be the ones the file was
-/// compiled with (overrides and files); the file is compiled first, so a bad file fails with
-/// its diagnostics before anything is optimised.
-pub fn optimize(
-    source: &str,
-    options: &CompileOptions,
-    request: &OptimizeOptions,
-) -> Result<OptimizeReport, OptimizeError> {
-    optimize_program(&crate::Program::from_text(source, &options.files), options, request)
-}
-
-/// Runs a program's studies, as [`optimize`] does.
-pub fn optimize_program(
-    program: &crate::Program,
-    options: &CompileOptions,
-    request: &OptimizeOptions,
-) -> Result<OptimizeReport, OptimizeError> {
-    let module = crate::compile_program(program, options).map_err(OptimizeError::Diagnostics)?;
-    optimize_module(&module, &program.sources, request)
-}
-
 /// Runs the studies of a compiled module (those asked for, or all); `sources` are the files it
 /// was compiled from, to locate the errors of studies that fail.
-pub fn optimize_module(
+pub(crate) fn optimize_module(
     module: &Module,
     sources: &crate::Sources,
     request: &OptimizeOptions,
-) -> Result<OptimizeReport, OptimizeError> {
+) -> Result<OptimizeReport, Diagnostic> {
     for wanted in &request.studies {
         if module.study(wanted).is_none() {
             let declared = module.studies.iter().map(|s| s.name.as_str());
-            return Err(OptimizeError::Request(crate::not_declared(("study", "studies"), wanted, declared)));
+            return Err(crate::not_declared(("study", "studies"), wanted, declared));
         }
     }
     if module.studies.is_empty() {
-        return Err(OptimizeError::Request(
-            Diagnostic::unlocated(Code::BadRequest, "the file declares no `optimize` study")
-                .with_help("declare one: `optimize NAME { vehicle = …, vary = …, minimize = … }` (docs/language.md)"),
-        ));
+        return Err(Diagnostic::unlocated(Code::BadRequest, "the file declares no `optimize` study")
+            .with_help("declare one: `optimize NAME { vehicle = …, vary = …, minimize = … }` (docs/language.md)"));
     }
     let (mut studies, mut errors) = (Vec::new(), Vec::new());
     for study in module.studies.iter().filter(|s| request.studies.is_empty() || request.studies.contains(&s.name)) {
@@ -245,17 +222,6 @@ pub fn optimize_module(
         located_errors,
         warnings: module.warnings.clone(),
     })
-}
-
-/// Why optimisation could not run.
-#[derive(Clone, Debug, thiserror::Error)]
-pub enum OptimizeError {
-    /// The file does not compile.
-    #[error("the file does not compile ({} errors; the first: {})", .0.len(), .0.first().map_or(String::new(), ToString::to_string))]
-    Diagnostics(Vec<Diagnostic>),
-    /// The request names no study of the file, or the file has none.
-    #[error("{0}")]
-    Request(Diagnostic),
 }
 
 /// The first varied parameter with a bound at which (the others at their starts) the model

@@ -153,7 +153,7 @@ pub(crate) fn breaks(v: &CompiledVehicle, road: &Road) -> Vec<f64> {
 
 /// Simulates each vehicle over the road from rest. Fails when the request names what the
 /// module lacks (`bad-request`) or f64 cannot simulate a vehicle faithfully (`numeric`).
-pub fn simulate(module: &Module, options: &SimulateOptions) -> Result<SimulationReport, Diagnostic> {
+pub(crate) fn simulate(module: &Module, options: &SimulateOptions) -> Result<SimulationReport, Diagnostic> {
     let request = |message: String, help: String| Diagnostic::unlocated(Code::BadRequest, message).with_help(help);
     let road = module.road(&options.road).ok_or_else(|| {
         crate::not_declared(("road", "roads"), &options.road, module.roads.iter().map(|r| r.name.as_str()))

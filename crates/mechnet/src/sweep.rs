@@ -75,7 +75,7 @@ pub struct Row {
 }
 
 /// Runs the module's sweeps (or those asked for).
-pub fn sweep(module: &Module, options: &SweepOptions) -> Result<SweepReport, Diagnostic> {
+pub(crate) fn sweep(module: &Module, options: &SweepOptions) -> Result<SweepReport, Diagnostic> {
     for wanted in &options.sweeps {
         if !module.sweeps.iter().any(|s| &s.name == wanted) {
             let declared = module.sweeps.iter().map(|s| s.name.as_str());

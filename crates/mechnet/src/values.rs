@@ -296,6 +296,7 @@ impl Module {
             searches: self.searches.clone(),
             sweeps: self.sweeps.clone(),
             warnings: self.warnings.clone(),
+            sources: self.sources.clone(),
             network_places,
             context: self.context.clone(),
         })

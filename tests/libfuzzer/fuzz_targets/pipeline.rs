@@ -14,13 +14,13 @@ fuzz_target!(|bytes: &[u8]| {
             return;
         }
     };
-    let vehicles: Vec<String> = m.vehicles.iter().map(|v| v.vehicle.name.clone()).collect();
+    let vehicles: Vec<String> = m.vehicles().iter().map(|v| v.vehicle.name.clone()).collect();
     let analyze =
         mechnet::AnalyzeOptions { vehicles: vehicles.clone(), white_road: Some((5e-7, 25.0)), ..Default::default() };
-    if let Err(d) = mechnet::analyze(&m, &analyze) {
+    if let Err(d) = m.analyze(&analyze) {
         assert!(mechnet::render_diagnostics(&[d], "fuzz.mnet", &src).contains("error["));
     }
-    for road in &m.roads {
+    for road in m.roads() {
         let simulate = mechnet::SimulateOptions {
             vehicles: vehicles.clone(),
             road: road.name.clone(),
@@ -29,6 +29,6 @@ fuzz_target!(|bytes: &[u8]| {
             outputs: vec![],
             histories: false,
         };
-        let _ = mechnet::simulate(&m, &simulate);
+        let _ = m.simulate(&simulate);
     }
 });

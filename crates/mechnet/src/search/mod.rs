@@ -182,7 +182,7 @@ pub(crate) fn validate(search: &Search, vehicles: &[CompiledVehicle], roads: &[c
 }
 
 /// Runs the module's searches (or those asked for).
-pub fn search(module: &Module, options: &SearchOptions) -> Result<SearchReport, Diagnostic> {
+pub(crate) fn search(module: &Module, options: &SearchOptions) -> Result<SearchReport, Diagnostic> {
     for wanted in &options.searches {
         if !module.searches.iter().any(|s| &s.name == wanted) {
             let declared = module.searches.iter().map(|s| s.name.as_str());
