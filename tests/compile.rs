@@ -181,3 +181,18 @@ fn literal_values_and_units_enter_exactly() {
     assert_eq!(num[2], 0.5);
     assert_eq!(den, vec![0.0, 1.0]);
 }
+
+#[test]
+fn a_module_compiled_for_some_networks_still_reduces_the_networks_its_checks_name() {
+    // `bad` is not asked for, but a check names it: its verdict must still be decided (the
+    // numerator's negative s term makes Re Q(jω) < 0 near 52 Hz), not a missing network.
+    let src = "network good = spring(24 kN/m) | damper(1200 N*s/m)\n\
+               network bad = admittance((s^2 - 2*s + 400) / (s + 1))\n\
+               check c {\n  positive_real(bad)\n  static_stiffness(good) == 24 kN/m ± 0.1 %\n}\n";
+    let options = mechnet::CompileOptions { networks: vec!["good".into()], ..Default::default() };
+    let m = mechnet::compile(src, &options).unwrap();
+    let r = &m.check()[0];
+    assert!(!r.assertions[0].passed, "{:?}", r.assertions[0]);
+    assert!(r.assertions[0].message.contains("NOT positive-real"), "{}", r.assertions[0].message);
+    assert!(r.assertions[1].passed && (r.assertions[1].lhs.unwrap() - 24e3).abs() < 1e-9, "{:?}", r.assertions[1]);
+}

@@ -425,6 +425,24 @@ pub(crate) fn reduce_networks(
     (done, order, diagnostics)
 }
 
+/// The networks a check names (its verdicts and network properties).
+fn checked_networks(check: &Check) -> impl Iterator<Item = NetworkId> + '_ {
+    check.assertions.iter().flat_map(|a| {
+        let sides: Vec<&Operand> = match &a.kind {
+            AssertionKind::PositiveReal { network } => return vec![*network],
+            AssertionKind::Stable { .. } => Vec::new(),
+            AssertionKind::Compare { lhs, rhs, .. } => vec![lhs, rhs],
+        };
+        sides
+            .into_iter()
+            .filter_map(|o| match &o.value {
+                OperandValue::Measure(CheckMeasure::Network { network, .. }) => Some(*network),
+                _ => None,
+            })
+            .collect()
+    })
+}
+
 /// The program lowered, with every diagnostic of reading, parsing and lowering (an empty file
 /// is one).
 pub(crate) fn parse_and_lower(
@@ -459,8 +477,10 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     let reduce_options =
         mechnet_network::ReduceOptions { symbolic: !options.numeric_only, ..mechnet_network::ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
-    // Networks asked for, and the struts of every vehicle.
-    let struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.networks()).collect();
+    // Networks asked for, the struts of every vehicle, and every network a check names.
+    let mut struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.networks()).collect();
+    struts
+        .extend(lowered.checks.iter().flat_map(checked_networks).map(|id| lowered.networks[id.index()].name.as_str()));
     let wanted = |n: &Network| {
         options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
     };
