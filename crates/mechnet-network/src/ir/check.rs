@@ -1,0 +1,232 @@
+//! Checks: assertions about networks and vehicles, and the properties they compare.
+
+use mechnet_syntax::Span;
+
+use super::{ElementKind, Measure, MeasureSettings};
+use crate::handle::{NetworkId, VehicleId};
+use crate::units::Dimension;
+
+/// A `check`: assertions about the file's networks and vehicles.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Check {
+    /// Its name.
+    pub name: String,
+    /// The declaration.
+    pub span: Span,
+    /// Its assertions, in order.
+    pub assertions: Vec<Assertion>,
+}
+
+/// One line of a check.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Assertion {
+    /// What it asserts.
+    pub kind: AssertionKind,
+    /// The line.
+    pub span: Span,
+}
+
+/// The kinds of [`Assertion`].
+#[derive(Clone, PartialEq, Debug)]
+pub enum AssertionKind {
+    /// `positive_real(NETWORK)`, decided exactly.
+    PositiveReal {
+        /// The network.
+        network: NetworkId,
+    },
+    /// `stable(VEHICLE)`, decided exactly.
+    Stable {
+        /// The vehicle.
+        vehicle: VehicleId,
+    },
+    /// `LHS OP RHS [± TOLERANCE]`.
+    Compare {
+        /// The left side.
+        lhs: Box<Operand>,
+        /// The operator.
+        op: mechnet_syntax::ast::CompareOp,
+        /// The right side.
+        rhs: Box<Operand>,
+        /// For `==`: how far apart the sides may be.
+        tolerance: Option<Tolerance>,
+        /// The dimension both sides share, where known.
+        dimension: Option<Dimension>,
+    },
+}
+
+/// How far apart the sides of `==` may be.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub enum Tolerance {
+    /// A fraction of the right side's magnitude (`± 1 %` is 0.01).
+    Relative(f64),
+    /// An absolute amount, SI.
+    Absolute(f64),
+}
+
+impl Tolerance {
+    /// The allowed |lhs − rhs| for a right side `rhs`.
+    pub fn allowance(self, rhs: f64) -> f64 {
+        match self {
+            Tolerance::Relative(f) => f * rhs.abs(),
+            Tolerance::Absolute(a) => a,
+        }
+    }
+}
+
+/// A side of a comparison: `factor × value`.
+#[derive(Clone, PartialEq, Debug)]
+pub struct Operand {
+    /// The plain-number factor before `*` (1 without one).
+    pub factor: f64,
+    /// What is scaled.
+    pub value: OperandValue,
+    /// Where it is written.
+    pub span: Span,
+}
+
+/// What an [`Operand`] scales.
+#[derive(Clone, PartialEq, Debug)]
+pub enum OperandValue {
+    /// A number, SI.
+    Constant(f64),
+    /// A measure.
+    Measure(CheckMeasure),
+}
+
+/// Something a check measures.
+#[derive(Clone, PartialEq, Debug)]
+pub enum CheckMeasure {
+    /// A study's measure on a vehicle, with its settings.
+    Vehicle {
+        /// The vehicle.
+        vehicle: VehicleId,
+        /// The measure.
+        measure: Measure,
+        /// Its settings.
+        settings: MeasureSettings,
+    },
+    /// A property of a network's admittance or topology.
+    Network {
+        /// The network.
+        network: NetworkId,
+        /// Which.
+        property: NetworkProperty,
+    },
+    /// A property of a vehicle's poles.
+    Modal {
+        /// The vehicle.
+        vehicle: VehicleId,
+        /// Which.
+        property: ModalProperty,
+    },
+}
+
+/// Properties of a network a check can measure.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum NetworkProperty {
+    /// `elements(N)`: how many springs, dampers and inerters it holds, named networks expanded.
+    Elements,
+    /// `count(N, KIND)`: how many of one kind.
+    Count(ElementKind),
+    /// `static_stiffness(N)`: lim s→0 of s·Q(s), N/m.
+    StaticStiffness,
+    /// `inertance(N)`: lim s→∞ of Q(s)/s, kg (the inertance seen at high frequency).
+    Inertance,
+}
+
+impl NetworkProperty {
+    /// Every property's keyword.
+    pub const KEYWORDS: [&'static str; 4] = ["elements", "count", "static_stiffness", "inertance"];
+
+    /// The property named `keyword`, with `kind` the element kind `count` takes.
+    pub fn from_keyword(keyword: &str, kind: Option<ElementKind>) -> Option<NetworkProperty> {
+        Some(match (keyword, kind) {
+            ("elements", None) => NetworkProperty::Elements,
+            ("count", Some(k)) => NetworkProperty::Count(k),
+            ("static_stiffness", None) => NetworkProperty::StaticStiffness,
+            ("inertance", None) => NetworkProperty::Inertance,
+            _ => return None,
+        })
+    }
+
+    /// Its keyword (`count` for every kind it counts).
+    pub fn keyword(self) -> &'static str {
+        match self {
+            NetworkProperty::Elements => "elements",
+            NetworkProperty::Count(_) => "count",
+            NetworkProperty::StaticStiffness => "static_stiffness",
+            NetworkProperty::Inertance => "inertance",
+        }
+    }
+
+    /// Whether `keyword` names a network property.
+    pub fn is_keyword(keyword: &str) -> bool {
+        Self::KEYWORDS.contains(&keyword)
+    }
+
+    /// The dimension of its value.
+    pub fn dimension(self) -> Dimension {
+        match self {
+            NetworkProperty::Elements | NetworkProperty::Count(_) => Dimension::NONE,
+            NetworkProperty::StaticStiffness => Dimension::STIFFNESS,
+            NetworkProperty::Inertance => Dimension::MASS,
+        }
+    }
+}
+
+/// Properties of a vehicle's poles a check can measure.
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
+pub enum ModalProperty {
+    /// `least_damping(V)`: the smallest damping ratio −Re p/|p| of its poles.
+    LeastDamping,
+    /// `natural_frequency(V)`: the lowest undamped frequency |p|/2π of its oscillatory poles,
+    /// Hz; refused when every pole is real (an overdamped car has no natural frequency).
+    NaturalFrequency,
+    /// `stability_margin(V)`: −max Re p, 1/s (negative when unstable).
+    StabilityMargin,
+    /// `states(V)`: the number of states of its minimal model.
+    States,
+}
+
+impl ModalProperty {
+    /// Every property's keyword.
+    pub const KEYWORDS: [&'static str; 4] = ["least_damping", "natural_frequency", "stability_margin", "states"];
+
+    /// The property named `keyword`.
+    pub fn from_keyword(keyword: &str) -> Option<ModalProperty> {
+        Some(match keyword {
+            "least_damping" => ModalProperty::LeastDamping,
+            "natural_frequency" => ModalProperty::NaturalFrequency,
+            "stability_margin" => ModalProperty::StabilityMargin,
+            "states" => ModalProperty::States,
+            _ => return None,
+        })
+    }
+
+    /// Its keyword.
+    pub fn keyword(self) -> &'static str {
+        match self {
+            ModalProperty::LeastDamping => "least_damping",
+            ModalProperty::NaturalFrequency => "natural_frequency",
+            ModalProperty::StabilityMargin => "stability_margin",
+            ModalProperty::States => "states",
+        }
+    }
+
+    /// The unit its value is printed in.
+    pub fn unit(self) -> &'static str {
+        match self {
+            ModalProperty::LeastDamping | ModalProperty::States => "",
+            ModalProperty::NaturalFrequency => "Hz",
+            ModalProperty::StabilityMargin => "1/s",
+        }
+    }
+
+    /// The dimension of its value.
+    pub fn dimension(self) -> Dimension {
+        match self {
+            ModalProperty::LeastDamping | ModalProperty::States => Dimension::NONE,
+            ModalProperty::NaturalFrequency | ModalProperty::StabilityMargin => Dimension::new(0, 0, -1),
+        }
+    }
+}

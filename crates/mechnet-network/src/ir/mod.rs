@@ -1,0 +1,18 @@
+//! The IR lowering produces: parameters, networks, vehicles and roads, and the studies,
+//! sweeps, searches and checks over them.
+
+mod check;
+mod measure;
+mod network;
+mod road;
+mod study;
+mod vehicle;
+
+pub use check::{
+    Assertion, AssertionKind, Check, CheckMeasure, ModalProperty, NetworkProperty, Operand, OperandValue, Tolerance,
+};
+pub use measure::{Measure, MeasureKind, MeasureSettings, Statistic};
+pub use network::{Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm};
+pub use road::{BumpShape, ISO_8608_GD, Road, RoadProfile};
+pub use study::{Constraint, ElementLimits, Method, Search, SearchConstraint, Study, Sweep, SweepAxis, Variable};
+pub use vehicle::{FieldSource, FieldValueError, Vehicle, VehicleModel};

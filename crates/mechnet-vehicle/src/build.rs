@@ -1,0 +1,76 @@
+//! Building a vehicle's model: in f64 with its conditioning checked, or in exact rationals.
+
+use mechnet_algebra::{BigRational, Mat, QMat, RationalFn};
+use mechnet_network::Vehicle;
+
+use crate::assemble::assemble;
+use crate::matrix::to_dmatrix;
+use crate::mechanics::mechanics;
+use crate::{CodegenError, Dynamics, ExactStateSpace, StateSpace};
+
+/// The largest condition number of the mass matrix accepted for an f64 model: its inverse then
+/// keeps about four digits, and the pole certificate checks the rest.
+pub const MAX_MASS_CONDITION: f64 = 1e12;
+
+/// Builds the state-space model of a vehicle (in f64); `strut` gives each strut network's
+/// exact Q(s).
+pub fn build(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<StateSpace, CodegenError> {
+    let (mech, outputs) = mechanics::<f64>(vehicle, &strut)?;
+    // Whether the mass matrix (with the struts' b∞) is singular is an exact question: when
+    // rounding could hide it (a large condition number), decide it in exact rationals.
+    let n = mech.coords.len();
+    let mut mass = mech.mass.clone();
+    for mount in &mech.mounts {
+        for i in 0..n {
+            for j in 0..n {
+                mass.add_at(i, j, &(mount.l[i] * mount.l[j] * mount.model.poly[2]));
+            }
+        }
+    }
+    let norm = |m: &Mat<f64>| m.entries().iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let condition = mass.inverse().map_or(f64::INFINITY, |inv| norm(&mass) * norm(&inv));
+    if condition.is_nan() || condition >= 1e10 {
+        exact_state_matrix(vehicle, &strut)?;
+        // Regular, exactly: whether f64 can still use it is a question of its conditioning.
+        if condition.is_nan() || condition >= MAX_MASS_CONDITION {
+            return Err(CodegenError::IllConditionedMass { condition });
+        }
+    }
+    let m = assemble(&mech, &outputs)?;
+    let dynamics = Dynamics {
+        mass: mech.mass.clone(),
+        damping: mech.damping.clone(),
+        stiffness: mech.stiffness.clone(),
+        e0: mech.e0.clone(),
+        e1: mech.e1.clone(),
+        struts: mech.mounts.iter().map(|m| (m.l.clone(), m.model.z.0.clone(), m.model.z.1.clone())).collect(),
+        outputs: outputs.iter().map(|o| ([o.x.clone(), o.v.clone(), o.acc.clone(), o.u.clone()], o.strut)).collect(),
+    };
+    Ok(StateSpace {
+        dynamics,
+        a: to_dmatrix(&m.a),
+        b: to_dmatrix(&m.b),
+        c: to_dmatrix(&m.c),
+        d: to_dmatrix(&m.d),
+        d_dot: to_dmatrix(&m.d_dot),
+        states: m.states,
+        inputs: mech.inputs.iter().map(|s| (*s).to_owned()).collect(),
+        outputs: outputs.iter().map(|o| o.name.to_owned()).collect(),
+    })
+}
+
+/// The same model's state matrix in exact rationals, for exact verdicts.
+pub fn exact_state_matrix(vehicle: &Vehicle, strut: &impl Fn(&str) -> RationalFn) -> Result<QMat, CodegenError> {
+    let (mech, outputs) = mechanics::<BigRational>(vehicle, strut)?;
+    Ok(assemble(&mech, &outputs)?.a)
+}
+
+/// The same model as [`build`]'s, in exact rationals.
+pub fn exact_state_space(
+    vehicle: &Vehicle,
+    strut: &impl Fn(&str) -> RationalFn,
+) -> Result<ExactStateSpace, CodegenError> {
+    let (mech, outputs) = mechanics::<BigRational>(vehicle, strut)?;
+    let m = assemble(&mech, &outputs)?;
+    Ok(ExactStateSpace { a: m.a, b: m.b, c: m.c, d: m.d })
+}
