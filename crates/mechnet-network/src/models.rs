@@ -60,10 +60,8 @@ pub struct Field {
     pub name: &'static str,
     /// What it holds.
     pub kind: FieldKind,
-    /// Its value when not given (a decimal in SI); `None`: the field is required (a strut
-    /// position's field is required unless its fallback is given); `Some("")`: it may be left
-    /// out, and then has no value (it only stands in for the fields that fall back on it).
-    pub default: Option<&'static str>,
+    /// What it is when not given (after its fallback).
+    pub default: FieldDefault,
     /// A field whose value this one takes when it is not given (`tyre_stiffness` for
     /// `front_tyre_stiffness`), before its default.
     pub fallback: Option<&'static str>,
@@ -71,6 +69,26 @@ pub struct Field {
     /// roll stiffness (N*m/rad) given instead is converted, K = 2·K_φ / t² (so that the bar's
     /// roll stiffness 2·(t/2)²·K is K_φ).
     pub roll_track: Option<&'static str>,
+}
+
+/// What a vehicle field is when a declaration leaves it out (and it has no fallback given).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum FieldDefault {
+    /// It must be given (a strut position's field unless its fallback is given).
+    Required,
+    /// This value, a decimal in SI; a field whose default is 0 (tyre damping, an anti-roll
+    /// bar) may be 0, the others must be positive.
+    Value(&'static str),
+    /// It may be left out, and then has no value: it only stands in for the fields that fall
+    /// back on it (`tyre_stiffness` for each axle's).
+    Unset,
+}
+
+impl FieldDefault {
+    /// Whether a value of 0 is allowed: the field's default is 0.
+    pub fn allows_zero(self) -> bool {
+        self == FieldDefault::Value("0")
+    }
 }
 
 /// What a vehicle field holds.
@@ -193,23 +211,29 @@ const fn force(name: &'static str) -> Output {
     Output { name, dimension: Dimension::FORCE, unit: "N" }
 }
 
-const fn quantity(name: &'static str, dimension: Dimension, default: Option<&'static str>) -> Field {
+const fn quantity(name: &'static str, dimension: Dimension, default: FieldDefault) -> Field {
     Field { name, kind: FieldKind::Quantity(dimension), default, fallback: None, roll_track: None }
 }
 
 const fn quantity_or(name: &'static str, dimension: Dimension, fallback: &'static str) -> Field {
-    Field { name, kind: FieldKind::Quantity(dimension), default: None, fallback: Some(fallback), roll_track: None }
+    Field {
+        name,
+        kind: FieldKind::Quantity(dimension),
+        default: FieldDefault::Required,
+        fallback: Some(fallback),
+        roll_track: None,
+    }
 }
 
 const fn strut(name: &'static str) -> Field {
-    Field { name, kind: FieldKind::Strut, default: None, fallback: None, roll_track: None }
+    Field { name, kind: FieldKind::Strut, default: FieldDefault::Required, fallback: None, roll_track: None }
 }
 
 const fn roll_rate(name: &'static str, track: &'static str) -> Field {
     Field {
         name,
         kind: FieldKind::Quantity(Dimension::STIFFNESS),
-        default: Some("0"),
+        default: FieldDefault::Value("0"),
         fallback: None,
         roll_track: Some(track),
     }
@@ -224,12 +248,12 @@ pub const QUARTER_CAR: Model = Model {
     keyword: "quarter_car",
     summary: "body and one wheel",
     fields: &[
-        quantity("sprung_mass", Dimension::MASS, None),
-        quantity("unsprung_mass", Dimension::MASS, None),
-        quantity("tyre_stiffness", Dimension::STIFFNESS, None),
-        quantity("tyre_damping", Dimension::DAMPING, Some("0")),
+        quantity("sprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("unsprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("tyre_stiffness", Dimension::STIFFNESS, FieldDefault::Required),
+        quantity("tyre_damping", Dimension::DAMPING, FieldDefault::Value("0")),
         strut("strut"),
-        quantity("motion_ratio", Dimension::NONE, Some("1")),
+        quantity("motion_ratio", Dimension::NONE, FieldDefault::Value("1")),
     ],
     struts: &[StrutPosition { side: None, field: "strut", fallback: None, overrides: false }],
     coordinates: &["zs", "zu"],
@@ -258,16 +282,16 @@ pub const HALF_CAR: Model = Model {
     keyword: "half_car",
     summary: "roll plane: body heave and roll, two wheels",
     fields: &[
-        quantity("body_mass", Dimension::MASS, None),
-        quantity("roll_inertia", Dimension::MOMENT_OF_INERTIA, None),
-        quantity("half_track", Dimension::LENGTH, None),
-        quantity("unsprung_mass", Dimension::MASS, None),
-        quantity("tyre_stiffness", Dimension::STIFFNESS, None),
-        quantity("tyre_damping", Dimension::DAMPING, Some("0")),
+        quantity("body_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("roll_inertia", Dimension::MOMENT_OF_INERTIA, FieldDefault::Required),
+        quantity("half_track", Dimension::LENGTH, FieldDefault::Required),
+        quantity("unsprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("tyre_stiffness", Dimension::STIFFNESS, FieldDefault::Required),
+        quantity("tyre_damping", Dimension::DAMPING, FieldDefault::Value("0")),
         strut("strut"),
         strut("strut_left"),
         strut("strut_right"),
-        quantity("motion_ratio", Dimension::NONE, Some("1")),
+        quantity("motion_ratio", Dimension::NONE, FieldDefault::Value("1")),
     ],
     struts: &[
         StrutPosition { side: Some("left"), field: "strut_left", fallback: Some("strut"), overrides: false },
@@ -309,20 +333,20 @@ pub const PITCH_CAR: Model = Model {
     keyword: "pitch_car",
     summary: "pitch plane: body heave and pitch, a front and a rear axle",
     fields: &[
-        quantity("body_mass", Dimension::MASS, None),
-        quantity("pitch_inertia", Dimension::MOMENT_OF_INERTIA, None),
-        quantity("front_axle", Dimension::LENGTH, None),
-        quantity("rear_axle", Dimension::LENGTH, None),
-        quantity("front_unsprung_mass", Dimension::MASS, None),
-        quantity("rear_unsprung_mass", Dimension::MASS, None),
-        quantity("front_tyre_stiffness", Dimension::STIFFNESS, None),
-        quantity("rear_tyre_stiffness", Dimension::STIFFNESS, None),
-        quantity("front_tyre_damping", Dimension::DAMPING, Some("0")),
-        quantity("rear_tyre_damping", Dimension::DAMPING, Some("0")),
+        quantity("body_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("pitch_inertia", Dimension::MOMENT_OF_INERTIA, FieldDefault::Required),
+        quantity("front_axle", Dimension::LENGTH, FieldDefault::Required),
+        quantity("rear_axle", Dimension::LENGTH, FieldDefault::Required),
+        quantity("front_unsprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("rear_unsprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("front_tyre_stiffness", Dimension::STIFFNESS, FieldDefault::Required),
+        quantity("rear_tyre_stiffness", Dimension::STIFFNESS, FieldDefault::Required),
+        quantity("front_tyre_damping", Dimension::DAMPING, FieldDefault::Value("0")),
+        quantity("rear_tyre_damping", Dimension::DAMPING, FieldDefault::Value("0")),
         strut("front_strut"),
         strut("rear_strut"),
-        quantity("front_motion_ratio", Dimension::NONE, Some("1")),
-        quantity("rear_motion_ratio", Dimension::NONE, Some("1")),
+        quantity("front_motion_ratio", Dimension::NONE, FieldDefault::Value("1")),
+        quantity("rear_motion_ratio", Dimension::NONE, FieldDefault::Value("1")),
     ],
     struts: &[
         StrutPosition { side: Some("front"), field: "front_strut", fallback: None, overrides: false },
@@ -365,28 +389,28 @@ pub const FULL_CAR: Model = Model {
     keyword: "full_car",
     summary: "body heave, pitch and roll, four wheels, anti-roll bars",
     fields: &[
-        quantity("body_mass", Dimension::MASS, None),
-        quantity("pitch_inertia", Dimension::MOMENT_OF_INERTIA, None),
-        quantity("roll_inertia", Dimension::MOMENT_OF_INERTIA, None),
-        quantity("front_axle", Dimension::LENGTH, None),
-        quantity("rear_axle", Dimension::LENGTH, None),
-        quantity("front_track", Dimension::LENGTH, None),
-        quantity("rear_track", Dimension::LENGTH, None),
-        quantity("front_unsprung_mass", Dimension::MASS, None),
-        quantity("rear_unsprung_mass", Dimension::MASS, None),
-        quantity("tyre_stiffness", Dimension::STIFFNESS, Some("")),
+        quantity("body_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("pitch_inertia", Dimension::MOMENT_OF_INERTIA, FieldDefault::Required),
+        quantity("roll_inertia", Dimension::MOMENT_OF_INERTIA, FieldDefault::Required),
+        quantity("front_axle", Dimension::LENGTH, FieldDefault::Required),
+        quantity("rear_axle", Dimension::LENGTH, FieldDefault::Required),
+        quantity("front_track", Dimension::LENGTH, FieldDefault::Required),
+        quantity("rear_track", Dimension::LENGTH, FieldDefault::Required),
+        quantity("front_unsprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("rear_unsprung_mass", Dimension::MASS, FieldDefault::Required),
+        quantity("tyre_stiffness", Dimension::STIFFNESS, FieldDefault::Unset),
         quantity_or("front_tyre_stiffness", Dimension::STIFFNESS, "tyre_stiffness"),
         quantity_or("rear_tyre_stiffness", Dimension::STIFFNESS, "tyre_stiffness"),
-        quantity("front_tyre_damping", Dimension::DAMPING, Some("0")),
-        quantity("rear_tyre_damping", Dimension::DAMPING, Some("0")),
+        quantity("front_tyre_damping", Dimension::DAMPING, FieldDefault::Value("0")),
+        quantity("rear_tyre_damping", Dimension::DAMPING, FieldDefault::Value("0")),
         strut("front_strut"),
         strut("rear_strut"),
         strut("strut_fl"),
         strut("strut_fr"),
         strut("strut_rl"),
         strut("strut_rr"),
-        quantity("front_motion_ratio", Dimension::NONE, Some("1")),
-        quantity("rear_motion_ratio", Dimension::NONE, Some("1")),
+        quantity("front_motion_ratio", Dimension::NONE, FieldDefault::Value("1")),
+        quantity("rear_motion_ratio", Dimension::NONE, FieldDefault::Value("1")),
         roll_rate("front_anti_roll", "front_track"),
         roll_rate("rear_anti_roll", "rear_track"),
     ],

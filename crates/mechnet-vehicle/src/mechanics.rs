@@ -276,13 +276,14 @@ pub(crate) fn mechanics<T: Scalar>(
             };
             // The corners in the description's order, with their wheel coordinate.
             let corners = [(true, false, 3), (true, true, 4), (false, false, 5), (false, true, 6)];
-            let axle = |front: bool, what: &str| field(&format!("{}_{what}", if front { "front" } else { "rear" }));
+            // A corner's field: its axle's of the (front, rear) pair.
+            let axle = |front: bool, (f, r): (&str, &str)| field(if front { f } else { r });
             let mut mass = vec![cv(field("body_mass")), cv(field("pitch_inertia")), cv(field("roll_inertia"))];
             let (mut kt, mut ct) = (vec![q(0); 3], vec![q(0); 3]);
             for &(front, _, _) in &corners {
-                mass.push(cv(axle(front, "unsprung_mass")));
-                kt.push(cv(axle(front, "tyre_stiffness")));
-                ct.push(cv(axle(front, "tyre_damping")));
+                mass.push(cv(axle(front, ("front_unsprung_mass", "rear_unsprung_mass"))));
+                kt.push(cv(axle(front, ("front_tyre_stiffness", "rear_tyre_stiffness"))));
+                ct.push(cv(axle(front, ("front_tyre_damping", "rear_tyre_damping"))));
             }
             // u = (zr_fl, zr_fr, zr_rl, zr_rr, fs, mp, ms): each road under its corner, the
             // loads on heave, pitch and roll.
@@ -317,7 +318,11 @@ pub(crate) fn mechanics<T: Scalar>(
                 let shared = (0..c).find(|&d| vehicle.struts[d] == *network && corners[d].0 == front);
                 let model = match shared {
                     Some(d) => mech.mounts[d].model.clone(),
-                    None => StrutModel::new(network, &strut(network), axle(front, "motion_ratio"))?,
+                    None => StrutModel::new(
+                        network,
+                        &strut(network),
+                        axle(front, ("front_motion_ratio", "rear_motion_ratio")),
+                    )?,
                 };
                 mech.mounts.push(Mount { l: mount_l(front, right, w), model, label: labels[c].into() });
             }

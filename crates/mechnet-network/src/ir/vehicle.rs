@@ -113,7 +113,7 @@ impl Vehicle {
                     }
                     _ => continue,
                 };
-                let zero_allowed = description.field(field).is_some_and(|f| f.default == Some("0"));
+                let zero_allowed = description.field(field).is_some_and(|f| f.default.allows_zero());
                 if value.is_negative() || (!zero_allowed && value.is_zero()) {
                     return Err(FieldValueError {
                         vehicle: self.name.clone(),

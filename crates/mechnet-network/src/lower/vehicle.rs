@@ -10,7 +10,7 @@ use num_traits::Signed;
 
 use super::{Entry, Kind, Lowerer};
 use crate::ir::{FieldSource, Vehicle, VehicleModel};
-use crate::models::{Field, FieldKind, StrutPosition};
+use crate::models::{Field, FieldDefault, FieldKind, StrutPosition};
 use crate::suggest::suggest;
 use crate::units::{Dimension, resolve_quantity};
 
@@ -242,7 +242,7 @@ impl Lowerer<'_> {
                     }
                 }
                 // A field whose default is 0 (tyre damping) may be 0; the others must be positive.
-                FieldKind::Quantity(need) => match self.field_quantity(f, need, default == Some("0")) {
+                FieldKind::Quantity(need) => match self.field_quantity(f, need, default.allows_zero()) {
                     Some(x) => {
                         if let Some(i) = parameter_of(self, f) {
                             sources.insert(name, FieldSource::Parameter(i));
@@ -302,11 +302,11 @@ impl Lowerer<'_> {
                 continue;
             }
             match (kind, default) {
-                (FieldKind::Quantity(_), Some("")) => {} // optional: only a fallback for others
-                (FieldKind::Quantity(_), Some(d)) => {
+                (FieldKind::Quantity(_), FieldDefault::Unset) => {} // only a fallback for others
+                (FieldKind::Quantity(_), FieldDefault::Value(d)) => {
                     quantities.insert(name, mechnet_algebra::parse_decimal(d).expect("default"));
                 }
-                (FieldKind::Quantity(_), None) | (FieldKind::Strut, None) => {
+                (_, FieldDefault::Required) => {
                     if ok {
                         let or = fallback.map_or(String::new(), |f| format!(" (or `{f}`)"));
                         self.diags.push(
@@ -321,7 +321,7 @@ impl Lowerer<'_> {
                         ok = false;
                     }
                 }
-                (FieldKind::Strut, Some(_)) => {}
+                (FieldKind::Strut, _) => {}
             }
         }
         // Each position's network: its own field, else its fallback.
