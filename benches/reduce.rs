@@ -291,7 +291,8 @@ mod full_car {
     }
 
     /// J1 under a white road on both sides, the rear wheels delayed by the wheelbase at 20 m/s:
-    /// a 196 × 196 Lyapunov factorisation, three gramians per side and e^(Aτ).
+    /// one real Schur form of the 14 × 14 state matrix (Bartels–Stewart), two gramians per side
+    /// and e^(Aτ).
     #[divan::bench]
     fn j1_wheelbase_delay(bencher: divan::Bencher) {
         use mechnet::stages::eval::Wheel;

@@ -5,6 +5,8 @@ mod support;
 use std::collections::HashMap;
 
 use num_complex::Complex64;
+use rand_core::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 use support::{compile, element, eval_symbolic, nodal_admittance, rel_err};
 
 fn fsae() -> mechnet::Module {
@@ -103,13 +105,8 @@ fn bridge_matches_hand_derivation_and_nodal_solve() {
     let sym = bridge.reduction.admittance.symbolic.clone().unwrap().unwrap();
     // Symbolically: at random parameter values (not just the file's), symbolic Q equals the
     // hand formula.
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut rand = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Pcg64Mcg::seed_from_u64(1);
+    let mut rand = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     for _ in 0..50 {
         let vals = HashMap::from([
             ("k", 1e3 + 1e5 * rand()),

@@ -7,6 +7,8 @@ use mechnet::NetworkSpec as N;
 use mechnet::search::topology::{Kind, Shape};
 use mechnet::search::{SearchOptions, SearchReport, merge};
 use mechnet::stages::eval::{Wheel, white_road_rms};
+use rand_core::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 
 /// Smith & Wang's quarter car (2004): ms = 250 kg, mu = 35 kg, kt = 150 kN/m.
 const CAR: &str = "\
@@ -184,15 +186,12 @@ fn sorted(mut v: Vec<Shape>) -> Vec<Shape> {
 fn every_candidate_is_positive_real() {
     let l = [2, 2, 2];
     let shapes = mechnet::search::topology::shapes_within(l, 5);
-    let mut seed = 7u64;
+    let mut rng = Pcg64Mcg::seed_from_u64(7);
     for shape in shapes.iter().filter(|s| !s.has_like_pair()) {
         let values: Vec<f64> = shape
             .leaves()
             .iter()
-            .map(|_| {
-                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                10f64.powf(1.0 + 4.0 * (seed >> 11) as f64 / (1u64 << 53) as f64)
-            })
+            .map(|_| 10f64.powf(1.0 + 4.0 * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64))
             .collect();
         let q = shape.spec(&values).compile("x").unwrap().reduction.admittance.exact;
         assert!(mechnet::positive_real(&q).positive_real, "{}", shape.mnet(Some(&values)));

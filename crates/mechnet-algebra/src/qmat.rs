@@ -315,6 +315,8 @@ impl QMat {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand_core::{Rng, SeedableRng};
+    use rand_pcg::Pcg64Mcg;
 
     fn q(n: i64) -> BigRational {
         BigRational::from_integer(n.into())
@@ -355,18 +357,16 @@ mod tests {
 
     #[test]
     fn hessenberg_characteristic_polynomial_matches_faddeev_leverrier() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rng = Pcg64Mcg::seed_from_u64(1);
         for n in 1..9 {
             for sparse in [false, true] {
                 let mut a = QMat::zeros(n, n);
                 for i in 0..n {
                     for j in 0..n {
-                        seed ^= seed << 13;
-                        seed ^= seed >> 7;
-                        seed ^= seed << 17;
-                        let v = (seed % 19) as i64 - 9;
-                        if !sparse || seed.is_multiple_of(3) {
-                            a.set(i, j, BigRational::new(v.into(), ((seed >> 8) % 5 + 1).into()));
+                        let word = rng.next_u64();
+                        let v = (word % 19) as i64 - 9;
+                        if !sparse || word.is_multiple_of(3) {
+                            a.set(i, j, BigRational::new(v.into(), ((word >> 8) % 5 + 1).into()));
                         }
                     }
                 }

@@ -401,11 +401,9 @@ mod tests {
 
     #[test]
     fn sturm_counts_match_known_roots_and_descartes_shortcuts_agree() {
-        let mut state = 0x2545_F491_4F6C_DD1Du64;
-        let mut next = |m: u64| {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            ((state >> 33) % m) as i64
-        };
+        use rand_core::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+        let mut next = |m: u64| ((rng.next_u64() >> 33) % m) as i64;
         for _ in 0..300 {
             // Known real roots (some repeated) times a factor without real roots.
             let count = 1 + next(6) as usize;

@@ -17,18 +17,19 @@
 //! and its RMS is unbounded), and the tail contributes c Pₙ cᵀ with A P + P Aᵀ + β βᵀ = 0.
 //! A segment of length L contributes ∫₀ᴸ (C e^{As} β + G)² ds
 //! = c (P − E P Eᵀ) cᵀ + 2G·c A⁻¹(E − I) β + G² L, with E = e^{AL}.
-//! Every Lyapunov equation is (I ⊗ A + A ⊗ I) vec P = −vec(β βᵀ), one LU factorisation for all.
-//! The only errors are floating-point rounding in the LU solve and in e^{AL} (scaling and
+//! Every Lyapunov equation is solved by Bartels–Stewart on one real Schur form of A, shared by
+//! all (O(n³) each, where the n² × n² Kronecker system I ⊗ A + A ⊗ I would cost O(n⁶)).
+//! The only errors are floating-point rounding in the Schur solve and in e^{AL} (scaling and
 //! squaring on the balanced matrix, refused past [`crate::MAX_STEP_NORM`]). The model is
-//! balanced first; the Kronecker operator's condition number is kept below
+//! balanced first; the Lyapunov operator's condition number is kept below
 //! [`crate::MAX_LYAPUNOV_CONDITION`] and each variance's cancellation below
 //! [`crate::simulate::MAX_CANCELLATION`], else the RMS is refused as `numeric` (the facade then
 //! solves a model without delays exactly, [`crate::exact_white_road_variances`]).
 
 use mechnet_vehicle::StateSpace;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DMatrixView, DVector, Matrix2, Matrix4, Vector4};
 
-use crate::numeric::{MAX_LYAPUNOV_CONDITION, NumericError, balance, exponential};
+use crate::numeric::{MAX_LYAPUNOV_CONDITION, NumericError, balance, exponential, real_schur};
 use crate::simulate::MAX_CANCELLATION;
 
 /// A wheel on a side of the road: the model input it is, and how long after the side's first
@@ -218,38 +219,44 @@ pub fn white_road_scale(kappa: f64, speed: f64) -> f64 {
     2.0 * std::f64::consts::PI * (kappa * speed).sqrt()
 }
 
-/// The Lyapunov operator P ↦ A P + P Aᵀ as an LU factorisation of I ⊗ A + A ⊗ I.
+/// The Lyapunov operator P ↦ A P + P Aᵀ on A's real Schur form A = U T Uᵀ (U orthogonal, T
+/// quasi-upper-triangular), inverted by Bartels–Stewart: A P + P Aᵀ = −Q becomes
+/// T X + X Tᵀ = −Uᵀ Q U, solved block by block over T's diagonal, and P = U X Uᵀ.
 struct Lyapunov {
-    n: usize,
-    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    /// U.
+    schur_vectors: DMatrix<f64>,
+    /// T.
+    schur_form: DMatrix<f64>,
+    /// T's diagonal blocks in order, each its first row and its size: 1 for a real
+    /// eigenvalue, 2 for a complex pair.
+    blocks: Vec<(usize, usize)>,
 }
 
 impl Lyapunov {
-    /// The factorisation, refused when the operator is singular or its condition number
-    /// exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot hold seven digits of P). The number
-    /// is bounded without inverting K (n⁶): ‖K‖₂ ≤ 2‖A‖₂, and for a stable A, ‖K⁻¹‖₂ = ‖H‖₂
-    /// where A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov
-    /// equation", SIAM J. Control Optim. 26, 1988) — one more solve with the same factors;
-    /// the bound taken is 2‖A‖_F trace H.
+    /// The Schur form, refused when the QR iteration does not converge, or when the operator is
+    /// singular or its condition number exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot
+    /// hold seven digits of P). The number is bounded without forming the n² × n² operator
+    /// K = I ⊗ A + A ⊗ I: ‖K‖₂ ≤ 2‖A‖₂, and for a stable A, ‖K⁻¹‖₂ = ‖H‖₂ where
+    /// A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov equation",
+    /// SIAM J. Control Optim. 26, 1988) — one more solve on the same Schur form; the bound
+    /// taken is 2‖A‖_F trace H.
     fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
-        // Column-major vec: (I ⊗ A) and (A ⊗ I).
-        let mut k = DMatrix::<f64>::zeros(n * n, n * n);
-        for i in 0..n {
-            for j in 0..n {
-                for l in 0..n {
-                    k[(j * n + i, j * n + l)] += a[(i, l)];
-                    k[(j * n + i, l * n + i)] += a[(j, l)];
-                }
-            }
+        let (schur_vectors, schur_form) = real_schur(a.clone())?.unpack();
+        let mut blocks = Vec::new();
+        let mut first = 0;
+        while first < n {
+            let size = if first + 1 < n && schur_form[(first + 1, first)] != 0.0 { 2 } else { 1 };
+            blocks.push((first, size));
+            first += size;
         }
-        let lyapunov = Lyapunov { n, lu: k.lu() };
-        let identity = DVector::from_iterator(n * n, (0..n * n).map(|k| if k % n == k / n { -1.0 } else { 0.0 }));
-        let h = lyapunov.lu.solve(&identity).map(|h| DMatrix::from_column_slice(n, n, h.as_slice()));
+        let lyapunov = Lyapunov { schur_vectors, schur_form, blocks };
+        // Uᵀ(−I)U = −I, and trace H = trace(U X Uᵀ) = trace X.
+        let h = lyapunov.solve_schur(&-DMatrix::<f64>::identity(n, n));
         // ‖A‖₂ ≤ ‖A‖_F, and H is positive definite for a stable A, so ‖H‖₂ ≤ trace H: an
         // over-estimate by at most n^1.5, cheap beside a decomposition of either.
         let condition = match h {
-            Some(h) if h.trace() > 0.0 => 2.0 * a.norm() * h.trace(),
+            Ok(h) if h.trace() > 0.0 => 2.0 * a.norm() * h.trace(),
             _ => f64::INFINITY,
         };
         if condition.is_nan() || condition > MAX_LYAPUNOV_CONDITION {
@@ -260,9 +267,210 @@ impl Lyapunov {
 
     /// P with A P + P Aᵀ + β βᵀ = 0.
     fn gramian(&self, beta: &DVector<f64>) -> Result<DMatrix<f64>, NumericError> {
-        let n = self.n;
+        let u = &self.schur_vectors;
+        let w = u.tr_mul(beta);
+        let x = self.solve_schur(&DMatrix::from_fn(w.len(), w.len(), |i, j| -w[i] * w[j]))?;
+        let mut p = u * x * u.transpose();
+        for i in 0..p.nrows() {
+            for j in 0..i {
+                let mean = 0.5 * (p[(i, j)] + p[(j, i)]);
+                (p[(i, j)], p[(j, i)]) = (mean, mean);
+            }
+        }
+        Ok(p)
+    }
+
+    /// X with T X + X Tᵀ = C, for a symmetric C (so X is symmetric). Block (i, j) of the
+    /// equation reads Tᵢᵢ Xᵢⱼ + Xᵢⱼ Tⱼⱼᵀ = Cᵢⱼ − Σ_{k>i} Tᵢₖ Xₖⱼ − Σ_{k>j} Xᵢₖ Tⱼₖᵀ: the block
+    /// columns are solved from the last to the first, each from its diagonal block up, every
+    /// block entering the sums being one already solved or its mirror. Refused as singular
+    /// when a block's eigenvalues and another's sum to 0.
+    fn solve_schur(&self, c: &DMatrix<f64>) -> Result<DMatrix<f64>, NumericError> {
+        let t = &self.schur_form;
+        let n = t.nrows();
+        let mut x = DMatrix::<f64>::zeros(n, n);
+        for (column, &(j, q)) in self.blocks.iter().enumerate().rev() {
+            for &(i, p) in self.blocks[..=column].iter().rev() {
+                let mut rhs = Matrix2::zeros();
+                for r in 0..p {
+                    for s in 0..q {
+                        let below: f64 = (i + p..n).map(|k| t[(i + r, k)] * x[(k, j + s)]).sum();
+                        let right: f64 = (j + q..n).map(|k| x[(i + r, k)] * t[(j + s, k)]).sum();
+                        rhs[(r, s)] = c[(i + r, j + s)] - below - right;
+                    }
+                }
+                let block = small_sylvester(&t.view((i, i), (p, p)), &t.view((j, j), (q, q)), &rhs)?;
+                for r in 0..p {
+                    for s in 0..q {
+                        x[(i + r, j + s)] = block[(r, s)];
+                        x[(j + s, i + r)] = block[(r, s)];
+                    }
+                }
+            }
+        }
+        Ok(x)
+    }
+}
+
+/// Y (p × q, the top-left of the result) with Tᵢ Y + Y Tⱼᵀ = R for diagonal blocks Tᵢ (p × p)
+/// and Tⱼ (q × q) of sizes 1 or 2, solved directly: a division, a 2 × 2 system
+/// (Tᵢ + tⱼ I) y = r or (Tⱼ + tᵢ I) yᵀ = rᵀ, or the 4 × 4 Kronecker system
+/// (I ⊗ Tᵢ + Tⱼ ⊗ I) vec Y = vec R, by LU with partial pivoting (whose growth is at most 8 at
+/// this size). Singular when an eigenvalue of Tᵢ and one of Tⱼ sum to 0.
+fn small_sylvester(
+    ti: &DMatrixView<f64>,
+    tj: &DMatrixView<f64>,
+    rhs: &Matrix2<f64>,
+) -> Result<Matrix2<f64>, NumericError> {
+    let singular = || NumericError::IllConditionedLyapunov { condition: f64::INFINITY };
+    let shifted = |t: &DMatrixView<f64>, shift: f64| t.fixed_view::<2, 2>(0, 0) + Matrix2::from_diagonal_element(shift);
+    let mut y = Matrix2::zeros();
+    match (ti.nrows(), tj.nrows()) {
+        (1, 1) => {
+            let sum = ti[(0, 0)] + tj[(0, 0)];
+            if sum == 0.0 {
+                return Err(singular());
+            }
+            y[(0, 0)] = rhs[(0, 0)] / sum;
+        }
+        (2, 1) => {
+            let column = shifted(ti, tj[(0, 0)]).lu().solve(&rhs.column(0).into_owned()).ok_or_else(singular)?;
+            y.set_column(0, &column);
+        }
+        (1, 2) => {
+            let row = shifted(tj, ti[(0, 0)]).lu().solve(&rhs.row(0).transpose()).ok_or_else(singular)?;
+            y.set_row(0, &row.transpose());
+        }
+        _ => {
+            // Column-major vec: entry (r, s) of Y is unknown 2s + r.
+            let kronecker = Matrix4::from_fn(|row, col| {
+                let ((r, s), (r2, s2)) = ((row % 2, row / 2), (col % 2, col / 2));
+                (if s == s2 { ti[(r, r2)] } else { 0.0 }) + (if r == r2 { tj[(s, s2)] } else { 0.0 })
+            });
+            let vec_y = kronecker.lu().solve(&Vector4::from_column_slice(rhs.as_slice())).ok_or_else(singular)?;
+            y.copy_from_slice(vec_y.as_slice());
+        }
+    }
+    Ok(y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_core::{Rng, SeedableRng};
+    use rand_pcg::Pcg64Mcg;
+
+    /// Uniform in [lo, hi), from the top 53 bits of a random word.
+    fn uniform(rng: &mut Pcg64Mcg, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+    }
+
+    /// The reference: P from the n² × n² Kronecker system (I ⊗ A + A ⊗ I) vec P = −vec(β βᵀ).
+    fn kronecker_gramian(a: &DMatrix<f64>, beta: &DVector<f64>) -> DMatrix<f64> {
+        let n = a.nrows();
+        let mut k = DMatrix::<f64>::zeros(n * n, n * n);
+        for i in 0..n {
+            for j in 0..n {
+                for l in 0..n {
+                    k[(j * n + i, j * n + l)] += a[(i, l)];
+                    k[(j * n + i, l * n + i)] += a[(j, l)];
+                }
+            }
+        }
         let rhs = DVector::from_iterator(n * n, (0..n * n).map(|k| -beta[k % n] * beta[k / n]));
-        let p = self.lu.solve(&rhs).ok_or(NumericError::OutOfRange)?;
-        Ok(DMatrix::from_column_slice(n, n, p.as_slice()))
+        let p = k.lu().solve(&rhs).expect("a stable A");
+        DMatrix::from_column_slice(n, n, p.as_slice())
+    }
+
+    /// A stable n × n matrix S D S⁻¹: D block diagonal with real eigenvalues, complex pairs
+    /// σ ± jω, repeated eigenvalues and defective (Jordan) pairs, S an orthogonal matrix times
+    /// scales in [½, 2], so that the Schur form meets every kind of block.
+    fn random_stable(rng: &mut Pcg64Mcg, n: usize) -> DMatrix<f64> {
+        let mut d = DMatrix::<f64>::zeros(n, n);
+        let mut k = 0;
+        let mut last_real = -1.0;
+        while k < n {
+            let kind = uniform(rng, 0.0, 4.0) as usize;
+            if k + 1 < n && kind < 2 {
+                let sigma = uniform(rng, -2.0, -0.5);
+                if kind == 0 {
+                    let omega = uniform(rng, 0.5, 3.0);
+                    d[(k, k)] = sigma;
+                    d[(k + 1, k + 1)] = sigma;
+                    d[(k, k + 1)] = omega;
+                    d[(k + 1, k)] = -omega;
+                } else {
+                    d[(k, k)] = sigma;
+                    d[(k + 1, k + 1)] = sigma;
+                    d[(k, k + 1)] = 1.0;
+                }
+                k += 2;
+            } else {
+                // Half the real eigenvalues repeat the one before.
+                if kind == 2 {
+                    last_real = uniform(rng, -2.0, -0.5);
+                }
+                d[(k, k)] = last_real;
+                k += 1;
+            }
+        }
+        let q = DMatrix::from_fn(n, n, |_, _| uniform(rng, -1.0, 1.0)).qr().q();
+        let s = q * DMatrix::from_diagonal(&DVector::from_fn(n, |_, _| uniform(rng, 0.5, 2.0)));
+        let s_inv = s.clone().try_inverse().unwrap();
+        s * d * s_inv
+    }
+
+    #[test]
+    fn bartels_stewart_agrees_with_the_kronecker_solve() {
+        let mut rng = Pcg64Mcg::seed_from_u64(1);
+        let mut blocks = [0usize; 3];
+        for n in 1..=14 {
+            for _ in 0..20 {
+                let a = random_stable(&mut rng, n);
+                let beta = DVector::from_fn(n, |_, _| uniform(&mut rng, -1.0, 1.0));
+                let lyapunov = Lyapunov::new(&a).unwrap_or_else(|e| panic!("n = {n}: {e} for {a}"));
+                for &(_, size) in &lyapunov.blocks {
+                    blocks[size] += 1;
+                }
+                let p = lyapunov.gramian(&beta).unwrap();
+                let forcing = &beta * beta.transpose();
+                let residual = (&a * &p + &p * a.transpose() + &forcing).norm() / forcing.norm();
+                assert!(residual < 1e-12, "n = {n}: residual {residual:e}");
+                let reference = kronecker_gramian(&a, &beta);
+                let difference = (&p - &reference).norm() / reference.norm();
+                assert!(difference < 1e-12, "n = {n}: {difference:e} from the Kronecker solve");
+                assert_eq!(p, p.transpose());
+            }
+        }
+        assert!(blocks[1] > 50 && blocks[2] > 50, "real and complex blocks met: {blocks:?}");
+    }
+
+    #[test]
+    fn a_damped_oscillators_gramian_has_its_closed_form() {
+        // ẍ + 2ζω ẋ + ω² x = w: P = diag(1/(4ζω³), 1/(4ζω)).
+        for (zeta, omega) in [(0.3, 2.0), (0.05, 7.0), (2.0, 0.5)] {
+            let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -omega * omega, -2.0 * zeta * omega]);
+            let p = Lyapunov::new(&a).unwrap().gramian(&DVector::from_column_slice(&[0.0, 1.0])).unwrap();
+            let expected = [1.0 / (4.0 * zeta * omega.powi(3)), 0.0, 0.0, 1.0 / (4.0 * zeta * omega)];
+            for (got, want) in p.iter().zip(expected) {
+                assert!((got - want).abs() < 1e-14 * expected[0].max(expected[3]), "{p} against {expected:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_singular_or_nearly_singular_operator_is_ill_conditioned_not_unstable() {
+        let singular = NumericError::IllConditionedLyapunov { condition: f64::INFINITY };
+        // Eigenvalues ±j (a 2 × 2 block with λ + λ̄ = 0), and −1 with 1 (two 1 × 1 blocks).
+        let undamped = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
+        assert_eq!(Lyapunov::new(&undamped).err(), Some(singular.clone()));
+        let saddle = DMatrix::from_diagonal(&DVector::from_column_slice(&[-1.0, 1.0]));
+        assert_eq!(Lyapunov::new(&saddle).err(), Some(singular));
+        // ζ = 10⁻¹²: solvable, but f64 keeps no seven digits of it.
+        let nearly = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, -2e-12]);
+        match Lyapunov::new(&nearly) {
+            Err(NumericError::IllConditionedLyapunov { condition }) => assert!(condition > 1e11, "{condition:e}"),
+            other => panic!("{:?}", other.err()),
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! White-road variances in exact rationals, for models whose Lyapunov equation f64 cannot
 //! solve to the digits it prints: a nearly undamped mode (a 10⁻¹⁵ N·s/m damper) or a strut
-//! far stiffer than the tyre puts eigenvalue sums λᵢ + λⱼ near 0, and the Kronecker operator's
+//! far stiffer than the tyre puts eigenvalue sums λᵢ + λⱼ near 0, and the Lyapunov operator's
 //! condition number beyond 1/ε. The exact state space has no such trouble: P is found by
 //! fraction-free (Bareiss) elimination of the n(n+1)/2 equations of the symmetric P.
 

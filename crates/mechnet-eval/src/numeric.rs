@@ -55,8 +55,9 @@ pub enum NumericError {
         "f64 cannot solve the white-road Lyapunov equation: its condition number is {condition:.1e} after balancing, above the {MAX_LYAPUNOV_CONDITION:e} at which f64 keeps seven digits (a nearly undamped mode, or a strut far stiffer than the tyre)"
     )]
     IllConditionedLyapunov {
-        /// The bound 2‖A‖_F trace H (A H + H Aᵀ = −I) on κ₂ of the balanced Kronecker operator
-        /// K = I ⊗ A + A ⊗ I.
+        /// The bound 2‖A‖_F trace H (A H + H Aᵀ = −I) on κ₂ of the balanced Lyapunov operator
+        /// P ↦ A P + P Aᵀ (the Kronecker matrix K = I ⊗ A + A ⊗ I); infinite when it is
+        /// singular (λᵢ + λⱼ = 0).
         condition: f64,
     },
     /// A resonance too narrow for f64 and the peak finder to locate.
@@ -131,13 +132,22 @@ pub(crate) fn eigenvalues(a: &DMatrix<f64>) -> Result<Vec<Complex64>, NumericErr
     let scale = power_of_two_scale(a)?;
     let mut scaled = a / scale;
     nalgebra::linalg::balancing::balance_parlett_reinsch(&mut scaled);
-    let schur = nalgebra::linalg::Schur::try_new(scaled, f64::EPSILON, 10_000).ok_or(NumericError::NoConvergence)?;
+    let schur = real_schur(scaled)?;
     let mut e: Vec<Complex64> = schur.complex_eigenvalues().iter().map(|z| z * scale).collect();
     if e.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
         return Err(NumericError::OutOfRange);
     }
     e.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
     Ok(e)
+}
+
+/// The real Schur form of `a` (nalgebra's Francis double-shift QR iteration), capped at 10 000
+/// iterations. A subdiagonal entry is deflated below 8ε(|tₘₘ| + |tₙₙ|): at ε itself the
+/// iteration stalls on repeated eigenvalues, whose subdiagonal entries stop shrinking at
+/// rounding level (about 1 random matrix in 130 with repeated eigenvalues, of 1 to 14 rows),
+/// and 8ε perturbs `a` by far less than the seven digits every result keeps.
+pub(crate) fn real_schur(a: DMatrix<f64>) -> Result<nalgebra::linalg::Schur<f64, nalgebra::Dyn>, NumericError> {
+    nalgebra::linalg::Schur::try_new(a, 8.0 * f64::EPSILON, 10_000).ok_or(NumericError::NoConvergence)
 }
 
 /// exp(F), computed on the balanced D⁻¹FD and transformed back; refused when F is not finite,

@@ -3,6 +3,8 @@
 use std::cell::RefCell;
 
 use cobyla::{RhoBeg, StopTols};
+use rand_core::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 use serde::Serialize;
 
 use crate::{Evaluate, OptimizeError, Point, Problem};
@@ -161,15 +163,11 @@ pub fn direct<E: std::error::Error + Clone>(
 
 /// `count` points of a Latin hypercube in [−1, 1]ⁿ: each variable's range cut into `count`
 /// strata, each stratum used once, the pairing and the place within each stratum drawn from a
-/// seeded xorshift64* generator.
+/// PCG generator (`Pcg64Mcg`) seeded with `seed`.
 pub fn latin_hypercube(n: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    let mut uniform = move || {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    // The top 53 bits of a random word, uniform in [0, 1).
+    let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
     let mut points = vec![vec![0.0; n]; count];
     for j in 0..n {
         let mut strata: Vec<usize> = (0..count).collect();

@@ -2,6 +2,8 @@
 //! random profile.
 
 use mechnet_syntax::Span;
+use rand_core::{Rng, SeedableRng};
+use rand_pcg::Pcg64Mcg;
 
 /// The shape of a bump.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -173,19 +175,15 @@ pub const ISO_8608_GD: [(char, f64); 8] = [
 impl RoadProfile {
     /// An ISO 8608 road of class `gd` (Gd(n₀) in m³) driven at `speed` for `duration`, by
     /// harmonic superposition: Gd(n) = Gd(n₀)·(n/n₀)⁻² at the multiples of Δn = 1/(V·duration)
-    /// in 0.011 … 2.83 cycles/m (so the road repeats after `duration`), aᵢ = √(2·Gd(nᵢ)·Δn), phases uniform from a seeded generator,
-    /// so that the profile's variance is Σ aᵢ²/2 ≈ ∫ Gd(n) dn.
+    /// in 0.011 … 2.83 cycles/m (so the road repeats after `duration`), aᵢ = √(2·Gd(nᵢ)·Δn),
+    /// phases uniform from a PCG generator (`Pcg64Mcg`) seeded with `seed`, so that the
+    /// profile's variance is Σ aᵢ²/2 ≈ ∫ Gd(n) dn.
     pub fn iso8608(gd: f64, speed: f64, duration: f64, seed: u64) -> RoadProfile {
         let dn = 1.0 / (speed * duration);
         let (n_min, n_max) = (0.011f64.max(dn), 2.83);
-        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-        let mut uniform = move || {
-            // xorshift64*: a small, well-distributed generator, reproducible from the seed.
-            state ^= state >> 12;
-            state ^= state << 25;
-            state ^= state >> 27;
-            (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = Pcg64Mcg::seed_from_u64(seed);
+        // The top 53 bits of a random word, uniform in [0, 1).
+        let mut uniform = move || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
         // Whole multiples of Δn, so the profile repeats exactly over the duration.
         let (first, last) = ((n_min / dn).ceil() as usize, (n_max / dn).floor() as usize);
         let harmonics = (first..=last.max(first))
