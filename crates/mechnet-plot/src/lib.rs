@@ -9,6 +9,73 @@ use mechnet::VehicleReport;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+/// Why a figure cannot be drawn.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum PlotError {
+    /// The file name asks for neither SVG nor PNG.
+    #[error("{} is neither .svg nor .png; name the plot FILE.svg or FILE.png", .0.display())]
+    Format(std::path::PathBuf),
+    /// Frequencies too far apart, or too extreme, for a log axis.
+    #[error(
+        "frequencies from {lo:e} to {hi:e} Hz cannot be drawn on a log axis; plot between {:e} and {:e} Hz",
+        LOG_AXIS_HZ.0,
+        LOG_AXIS_HZ.1
+    )]
+    LogAxis {
+        /// Lowest frequency, Hz.
+        lo: f64,
+        /// Highest frequency, Hz.
+        hi: f64,
+    },
+    /// Values that no linear axis holds.
+    #[error("values from {lo:e} to {hi:e} cannot be drawn on one axis")]
+    Axis {
+        /// Smallest value.
+        lo: f64,
+        /// Largest value.
+        hi: f64,
+    },
+    /// A panel that cannot be drawn, by its title.
+    #[error("{title}: {source}")]
+    Panel {
+        /// The panel's title.
+        title: String,
+        /// Why.
+        source: Box<PlotError>,
+    },
+    /// The analysis has no response.
+    #[error("there is no response to plot; choose a vehicle with --vehicle")]
+    NoResponse,
+    /// A response with no point a dB axis can show.
+    #[error(
+        "the response {input} → {output} has no point to draw on a dB axis above 0 Hz (its gain is 0 or unbounded at every frequency asked for)"
+    )]
+    NoPoint {
+        /// The input.
+        input: String,
+        /// The output.
+        output: String,
+    },
+    /// Nothing to draw: a simulation without outputs, a sweep without points, a search
+    /// without candidates or constraint; the reason.
+    #[error("{0}")]
+    Empty(&'static str),
+    /// A sweep over more than two parameters, or two not on a grid.
+    #[error("a sweep is plotted over one varied parameter, or two on a grid; write the CSV for more")]
+    Dimensions,
+    /// The bundled font could not be read.
+    #[error("the bundled font could not be read")]
+    Font,
+    /// The drawing or encoding backend failed.
+    #[error("{0}")]
+    Drawing(String),
+}
+
+/// A backend's error, as a [`PlotError`].
+fn drawing(e: impl std::fmt::Display) -> PlotError {
+    PlotError::Drawing(e.to_string())
+}
+
 /// The format a plot is written in, chosen by the file's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -20,11 +87,11 @@ pub enum Format {
 
 impl Format {
     /// `.svg` or `.png` (any case); anything else is refused.
-    pub fn from_path(path: &Path) -> Result<Format, String> {
+    pub fn from_path(path: &Path) -> Result<Format, PlotError> {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
             Some("svg") => Ok(Format::Svg),
             Some("png") => Ok(Format::Png),
-            _ => Err(format!("{} is neither .svg nor .png; name the plot FILE.svg or FILE.png", path.display())),
+            _ => Err(PlotError::Format(path.to_owned())),
         }
     }
 }
@@ -69,7 +136,7 @@ const LEGEND_WIDTH: u32 = 180;
 fn overlay<'a, DB, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     series: &[Vec<(f64, f64)>],
-) -> Result<(), String>
+) -> Result<(), PlotError>
 where
     DB: DrawingBackend + 'a,
     X: Ranged<ValueType = f64>,
@@ -77,27 +144,27 @@ where
 {
     for (i, points) in series.iter().enumerate() {
         let c = color(i);
-        chart.draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2))).map_err(|e| e.to_string())?;
+        chart.draw_series(LineSeries::new(points.iter().copied(), c.stroke_width(2))).map_err(drawing)?;
         if points.len() <= MARKED_POINTS {
-            chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(|e| e.to_string())?;
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, c.filled()))).map_err(drawing)?;
         }
     }
     Ok(())
 }
 
 /// The legend, in a strip of its own: a line of each series' colour and its name.
-fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, names: &[&str]) -> Result<(), String> {
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, names: &[&str]) -> Result<(), PlotError> {
     let font = ("sans-serif", 14).into_font();
     for (i, name) in names.iter().enumerate() {
         let y = 40 + 22 * i as i32;
         let c = color(i);
-        area.draw(&PathElement::new(vec![(8, y), (34, y)], c.stroke_width(3))).map_err(|e| e.to_string())?;
+        area.draw(&PathElement::new(vec![(8, y), (34, y)], c.stroke_width(3))).map_err(drawing)?;
         let shown: String = if name.chars().count() > 18 {
             name.chars().take(17).chain(std::iter::once('…')).collect()
         } else {
             (*name).to_owned()
         };
-        area.draw(&Text::new(shown, (40, y - 8), font.clone())).map_err(|e| e.to_string())?;
+        area.draw(&Text::new(shown, (40, y - 8), font.clone())).map_err(drawing)?;
     }
     Ok(())
 }
@@ -108,28 +175,21 @@ const LOG_AXIS_HZ: (f64, f64) = (1e-12, 1e12);
 
 /// A log axis from the decade at or below `lo` to the one at or above `hi` (at least one
 /// decade), or why the points cannot be drawn on one.
-fn log_axis(lo: f64, hi: f64) -> Result<(f64, f64), String> {
+fn log_axis(lo: f64, hi: f64) -> Result<(f64, f64), PlotError> {
     let (a, b) = (lo.log10().floor(), hi.log10().ceil().max(lo.log10().floor() + 1.0));
     let (from, to) = (10f64.powf(a), 10f64.powf(b));
     if !(from >= LOG_AXIS_HZ.0 && to <= LOG_AXIS_HZ.1 && b - a <= LOG_AXIS_DECADES) {
-        return Err(format!(
-            "frequencies from {lo:e} to {hi:e} Hz cannot be drawn on a log axis; plot between {:e} and {:e} Hz",
-            LOG_AXIS_HZ.0, LOG_AXIS_HZ.1
-        ));
+        return Err(PlotError::LogAxis { lo, hi });
     }
     Ok((from, to))
 }
 
 /// A linear axis around [lo, hi] with a margin, never empty: a flat series gets a margin of
 /// its own size (or `floor`).
-fn linear_axis(lo: f64, hi: f64, floor: f64) -> Result<(f64, f64), String> {
+fn linear_axis(lo: f64, hi: f64, floor: f64) -> Result<(f64, f64), PlotError> {
     let pad = ((hi - lo) * 0.08).max(0.05 * lo.abs().max(hi.abs())).max(floor);
     let (from, to) = (lo - pad, hi + pad);
-    if from.is_finite() && to.is_finite() && from < to {
-        Ok((from, to))
-    } else {
-        Err(format!("values from {lo:e} to {hi:e} cannot be drawn on one axis"))
-    }
+    if from.is_finite() && to.is_finite() && from < to { Ok((from, to)) } else { Err(PlotError::Axis { lo, hi }) }
 }
 
 /// A tick label as engineers write it: four significant digits (`display::significant`, the
@@ -172,25 +232,24 @@ fn extent(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 trait Figure {
     /// Width and height, px.
     fn size(&self) -> (u32, u32);
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError>;
 }
 
 /// The bundled font, registered once: the bitmap backend draws its glyphs, and both backends
 /// measure text with it to lay out labels (SVG text names the family and leaves the glyphs
 /// to the viewer).
-fn register_font() -> Result<(), String> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
+fn register_font() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<Result<(), PlotError>> = OnceLock::new();
     REGISTERED
         .get_or_init(|| {
             let bytes: &'static [u8] = include_bytes!("../fonts/DejaVuSans.ttf");
-            plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-                .map_err(|_| "the bundled font could not be read".to_owned())
+            plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| PlotError::Font)
         })
         .clone()
 }
 
 /// The figure encoded in `format`.
-fn encode(figure: &impl Figure, format: Format) -> Result<Vec<u8>, String> {
+fn encode(figure: &impl Figure, format: Format) -> Result<Vec<u8>, PlotError> {
     let (w, h) = figure.size();
     register_font()?;
     match format {
@@ -198,9 +257,9 @@ fn encode(figure: &impl Figure, format: Format) -> Result<Vec<u8>, String> {
             let mut svg = String::new();
             {
                 let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                root.fill(&WHITE).map_err(|e| e.to_string())?;
+                root.fill(&WHITE).map_err(drawing)?;
                 figure.draw(&root)?;
-                root.present().map_err(|e| e.to_string())?;
+                root.present().map_err(drawing)?;
             }
             Ok(svg.into_bytes())
         }
@@ -208,17 +267,17 @@ fn encode(figure: &impl Figure, format: Format) -> Result<Vec<u8>, String> {
             let mut rgb = vec![0u8; w as usize * h as usize * 3];
             {
                 let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-                root.fill(&WHITE).map_err(|e| e.to_string())?;
+                root.fill(&WHITE).map_err(drawing)?;
                 figure.draw(&root)?;
-                root.present().map_err(|e| e.to_string())?;
+                root.present().map_err(drawing)?;
             }
             let mut png = Vec::new();
             let mut encoder = png::Encoder::new(&mut png, w, h);
             encoder.set_color(png::ColorType::Rgb);
             encoder.set_depth(png::BitDepth::Eight);
-            let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
-            writer.write_image_data(&rgb).map_err(|e| e.to_string())?;
-            writer.finish().map_err(|e| e.to_string())?;
+            let mut writer = encoder.write_header().map_err(drawing)?;
+            writer.write_image_data(&rgb).map_err(drawing)?;
+            writer.finish().map_err(drawing)?;
             Ok(png)
         }
     }
@@ -233,7 +292,7 @@ struct Bode<'a> {
 }
 
 impl<'a> Bode<'a> {
-    fn new(vehicles: &'a [VehicleReport]) -> Result<Bode<'a>, String> {
+    fn new(vehicles: &'a [VehicleReport]) -> Result<Bode<'a>, PlotError> {
         let mut pairs: Vec<(String, String)> = Vec::new();
         for v in vehicles {
             for r in &v.responses {
@@ -244,7 +303,7 @@ impl<'a> Bode<'a> {
             }
         }
         if pairs.is_empty() {
-            return Err("there is no response to plot; choose a vehicle with --vehicle".into());
+            return Err(PlotError::NoResponse);
         }
         let mut panels = Vec::new();
         for (input, output) in pairs {
@@ -263,9 +322,7 @@ impl<'a> Bode<'a> {
                 })
                 .collect();
             if curves.iter().all(|(_, db, _)| Vec::is_empty(db)) {
-                return Err(format!(
-                    "the response {input} → {output} has no point to draw on a dB axis above 0 Hz (its gain is 0 or unbounded at every frequency asked for)"
-                ));
+                return Err(PlotError::NoPoint { input, output });
             }
             panels.push((input, output, curves));
         }
@@ -278,7 +335,7 @@ impl Figure for Bode<'_> {
         (1000, 520 * self.panels.len() as u32)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         for (panel, (input, output, curves)) in root.split_evenly((self.panels.len(), 1)).iter().zip(&self.panels) {
             let title = format!("{input} → {output}");
             let (width, height) = panel.dim_in_pixel();
@@ -287,14 +344,15 @@ impl Figure for Bode<'_> {
             let (lo, hi) = extent(curves.iter().flat_map(|(_, db, _)| db.iter().map(|p| p.0))).expect("checked");
             let (lo, hi) = log_axis(lo, hi)?;
             let (ymin, ymax) = extent(curves.iter().flat_map(|(_, db, _)| db.iter().map(|p| p.1))).expect("checked");
-            let (ymin, ymax) = linear_axis(ymin, ymax, 1.0).map_err(|e| format!("{title}: {e}"))?;
+            let (ymin, ymax) = linear_axis(ymin, ymax, 1.0)
+                .map_err(|e| PlotError::Panel { title: title.to_string(), source: Box::new(e) })?;
             let mut magnitude = ChartBuilder::on(&top)
                 .caption(&title, ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(30)
                 .y_label_area_size(70)
                 .build_cartesian_2d((lo..hi).log_scale(), ymin..ymax)
-                .map_err(|e| e.to_string())?;
+                .map_err(drawing)?;
             magnitude
                 .configure_mesh()
                 .x_label_formatter(&tick)
@@ -302,17 +360,18 @@ impl Figure for Bode<'_> {
                 .y_labels(8)
                 .y_desc(format!("|{output}/{input}| (dB re 1 {}/{})", unit(output), unit(input)))
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(drawing)?;
             overlay(&mut magnitude, &curves.iter().map(|(_, db, _)| db.clone()).collect::<Vec<_>>())?;
             let (pmin, pmax) =
                 extent(curves.iter().flat_map(|(_, _, p)| p.iter().map(|p| p.1))).unwrap_or((-90.0, 90.0));
-            let (pmin, pmax) = linear_axis(pmin, pmax, 5.0).map_err(|e| format!("{title}: {e}"))?;
+            let (pmin, pmax) = linear_axis(pmin, pmax, 5.0)
+                .map_err(|e| PlotError::Panel { title: title.to_string(), source: Box::new(e) })?;
             let mut phase = ChartBuilder::on(&bottom)
                 .margin(12)
                 .x_label_area_size(40)
                 .y_label_area_size(70)
                 .build_cartesian_2d((lo..hi).log_scale(), pmin..pmax)
-                .map_err(|e| e.to_string())?;
+                .map_err(drawing)?;
             phase
                 .configure_mesh()
                 .x_label_formatter(&tick)
@@ -321,7 +380,7 @@ impl Figure for Bode<'_> {
                 .x_desc("frequency (Hz)")
                 .y_desc("phase (°)")
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(drawing)?;
             overlay(&mut phase, &curves.iter().map(|(_, _, p)| p.clone()).collect::<Vec<_>>())?;
             legend(&key, &curves.iter().map(|(name, ..)| *name).collect::<Vec<_>>())?;
         }
@@ -330,12 +389,12 @@ impl Figure for Bode<'_> {
 }
 
 /// Bode plots (magnitude and phase) of every response of `vehicles`, in `format`.
-pub fn bode(vehicles: &[VehicleReport], format: Format) -> Result<Vec<u8>, String> {
+pub fn bode(vehicles: &[VehicleReport], format: Format) -> Result<Vec<u8>, PlotError> {
     encode(&Bode::new(vehicles)?, format)
 }
 
 /// [`bode`] as SVG text.
-pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, String> {
+pub fn bode_svg(vehicles: &[VehicleReport]) -> Result<String, PlotError> {
     Ok(String::from_utf8(bode(vehicles, Format::Svg)?).expect("SVG is text"))
 }
 
@@ -346,7 +405,7 @@ struct Histories<'a> {
 }
 
 impl<'a> Histories<'a> {
-    fn new(report: &'a mechnet::SimulationReport) -> Result<Histories<'a>, String> {
+    fn new(report: &'a mechnet::SimulationReport) -> Result<Histories<'a>, PlotError> {
         let mut names: Vec<String> = Vec::new();
         for s in &report.simulations {
             for o in &s.outputs {
@@ -356,7 +415,7 @@ impl<'a> Histories<'a> {
             }
         }
         if names.is_empty() || report.t.is_empty() {
-            return Err("there is nothing to plot".into());
+            return Err(PlotError::Empty("there is nothing to plot"));
         }
         Ok(Histories { report, names })
     }
@@ -367,7 +426,7 @@ impl Figure for Histories<'_> {
         (1000, 300 * self.names.len() as u32)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let report = self.report;
         let (t0, t1) = (report.t[0], *report.t.last().expect("samples"));
         let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
@@ -381,7 +440,8 @@ impl Figure for Histories<'_> {
                 })
                 .collect();
             let (lo, hi) = extent(series.iter().flat_map(|(_, p)| p.iter().map(|p| p.1))).unwrap_or((-1.0, 1.0));
-            let (lo, hi) = linear_axis(lo, hi, 1e-12).map_err(|e| format!("{name}: {e}"))?;
+            let (lo, hi) = linear_axis(lo, hi, 1e-12)
+                .map_err(|e| PlotError::Panel { title: name.to_string(), source: Box::new(e) })?;
             let (width, _) = panel.dim_in_pixel();
             let (chart_area, key) = panel.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
             let mut chart = ChartBuilder::on(&chart_area)
@@ -390,7 +450,7 @@ impl Figure for Histories<'_> {
                 .x_label_area_size(40)
                 .y_label_area_size(80)
                 .build_cartesian_2d(t0..t1, lo..hi)
-                .map_err(|e| e.to_string())?;
+                .map_err(drawing)?;
             chart
                 .configure_mesh()
                 .x_label_formatter(&tick)
@@ -398,7 +458,7 @@ impl Figure for Histories<'_> {
                 .x_desc("time (s)")
                 .y_desc(format!("{name} ({})", unit(name)))
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(drawing)?;
             overlay(&mut chart, &series.iter().map(|(_, p)| p.clone()).collect::<Vec<_>>())?;
             legend(&key, &series.iter().map(|(vehicle, _)| *vehicle).collect::<Vec<_>>())?;
         }
@@ -407,12 +467,12 @@ impl Figure for Histories<'_> {
 }
 
 /// Time histories of a simulation, in `format`.
-pub fn time(report: &mechnet::SimulationReport, format: Format) -> Result<Vec<u8>, String> {
+pub fn time(report: &mechnet::SimulationReport, format: Format) -> Result<Vec<u8>, PlotError> {
     encode(&Histories::new(report)?, format)
 }
 
 /// [`time`] as SVG text.
-pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, String> {
+pub fn time_svg(report: &mechnet::SimulationReport) -> Result<String, PlotError> {
     Ok(String::from_utf8(time(report, Format::Svg)?).expect("SVG is text"))
 }
 
@@ -428,7 +488,7 @@ impl Figure for SweepPlot<'_> {
         (1000, 320 * self.sweep.measures.len().max(1) as u32)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let s = self.sweep;
         let label = |c: &mechnet::sweep::Column| {
             if c.unit.is_empty() { c.name.clone() } else { format!("{} ({})", c.name, c.unit) }
@@ -436,7 +496,7 @@ impl Figure for SweepPlot<'_> {
         let panels = root.split_evenly((s.measures.len(), 1));
         for (j, (panel, measure)) in panels.iter().zip(&s.measures).enumerate() {
             let value = |r: &mechnet::sweep::Row| r.values.as_ref().map(|v| v[j]);
-            let (x0, x1) = extent(s.rows.iter().map(|r| r.at[0])).ok_or("the sweep has no points")?;
+            let (x0, x1) = extent(s.rows.iter().map(|r| r.at[0])).ok_or(PlotError::Empty("the sweep has no points"))?;
             let (x0, x1) = linear_axis(x0, x1, 1e-12)?;
             match s.parameters.len() {
                 1 => {
@@ -449,7 +509,7 @@ impl Figure for SweepPlot<'_> {
                         .x_label_area_size(40)
                         .y_label_area_size(80)
                         .build_cartesian_2d(x0..x1, lo..hi)
-                        .map_err(|e| e.to_string())?;
+                        .map_err(drawing)?;
                     chart
                         .configure_mesh()
                         .x_label_formatter(&tick)
@@ -457,7 +517,7 @@ impl Figure for SweepPlot<'_> {
                         .x_desc(label(&s.parameters[0]))
                         .y_desc(label(measure))
                         .draw()
-                        .map_err(|e| e.to_string())?;
+                        .map_err(drawing)?;
                     overlay(&mut chart, &[points])?;
                 }
                 2 if s.design == "grid" => {
@@ -478,7 +538,7 @@ impl Figure for SweepPlot<'_> {
                         .x_label_area_size(40)
                         .y_label_area_size(80)
                         .build_cartesian_2d(gx0..gx1, gy0..gy1)
-                        .map_err(|e| e.to_string())?;
+                        .map_err(drawing)?;
                     chart
                         .configure_mesh()
                         .disable_mesh()
@@ -487,7 +547,7 @@ impl Figure for SweepPlot<'_> {
                         .x_desc(label(&s.parameters[0]))
                         .y_desc(label(&s.parameters[1]))
                         .draw()
-                        .map_err(|e| e.to_string())?;
+                        .map_err(drawing)?;
                     let shade = |v: Option<f64>| match v {
                         Some(v) if hi > lo => heat((v - lo) / (hi - lo)),
                         Some(_) => heat(0.5),
@@ -500,22 +560,19 @@ impl Figure for SweepPlot<'_> {
                             let ((a, b), (c, d)) = (half(&xs, i), half(&ys, k));
                             Rectangle::new([(a, c), (b, d)], shade(value(r)).filled())
                         }))
-                        .map_err(|e| e.to_string())?;
+                        .map_err(drawing)?;
                     // The colour scale: low (dark) to high (light), with its ends.
                     let font = ("sans-serif", 14).into_font();
                     for step in 0..=10 {
                         let y = 40 + 18 * step;
                         let colour = heat(1.0 - f64::from(step) / 10.0);
-                        key.draw(&Rectangle::new([(8, y), (30, y + 18)], colour.filled()))
-                            .map_err(|e| e.to_string())?;
+                        key.draw(&Rectangle::new([(8, y), (30, y + 18)], colour.filled())).map_err(drawing)?;
                     }
-                    key.draw(&Text::new(tick(&hi), (36, 40), font.clone())).map_err(|e| e.to_string())?;
-                    key.draw(&Text::new(tick(&lo), (36, 40 + 18 * 10), font.clone())).map_err(|e| e.to_string())?;
+                    key.draw(&Text::new(tick(&hi), (36, 40), font.clone())).map_err(drawing)?;
+                    key.draw(&Text::new(tick(&lo), (36, 40 + 18 * 10), font.clone())).map_err(drawing)?;
                 }
                 _ => {
-                    return Err(
-                        "a sweep is plotted over one varied parameter, or two on a grid; write the CSV for more".into(),
-                    );
+                    return Err(PlotError::Dimensions);
                 }
             }
         }
@@ -543,7 +600,7 @@ fn heat(t: f64) -> RGBColor {
 }
 
 /// A sweep's measures over its varied parameters, in `format`.
-pub fn sweep(result: &mechnet::sweep::SweepResult, format: Format) -> Result<Vec<u8>, String> {
+pub fn sweep(result: &mechnet::sweep::SweepResult, format: Format) -> Result<Vec<u8>, PlotError> {
     encode(&SweepPlot { sweep: result }, format)
 }
 
@@ -558,15 +615,18 @@ impl Figure for Pareto<'_> {
         (1000, 600)
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let s = self.search;
-        let measure = s.pareto_measure.as_deref().ok_or("the search has no constraint: no Pareto front to plot")?;
+        let measure = s
+            .pareto_measure
+            .as_deref()
+            .ok_or(PlotError::Empty("the search has no constraint: no Pareto front to plot"))?;
         let ranked: Vec<(f64, f64)> =
             s.ranking.iter().filter_map(|r| Some((r.objective, r.constraints.first()?.value))).collect();
         let front: Vec<(f64, f64)> = s.pareto.iter().map(|p| (p.objective, p.measure)).collect();
         let all = || ranked.iter().chain(&front);
-        let (x0, x1) = extent(all().map(|p| p.0)).ok_or("the search has no candidate to plot")?;
-        let (y0, y1) = extent(all().map(|p| p.1)).ok_or("the search has no candidate to plot")?;
+        let (x0, x1) = extent(all().map(|p| p.0)).ok_or(PlotError::Empty("the search has no candidate to plot"))?;
+        let (y0, y1) = extent(all().map(|p| p.1)).ok_or(PlotError::Empty("the search has no candidate to plot"))?;
         let ((x0, x1), (y0, y1)) = (linear_axis(x0, x1, 1e-12)?, linear_axis(y0, y1, 1e-12)?);
         let mut chart = ChartBuilder::on(root)
             .caption(format!("search {}: {} against {measure}", s.name, s.objective), ("sans-serif", 18))
@@ -574,7 +634,7 @@ impl Figure for Pareto<'_> {
             .x_label_area_size(40)
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| e.to_string())?;
+            .map_err(drawing)?;
         chart
             .configure_mesh()
             .x_label_formatter(&tick)
@@ -582,16 +642,16 @@ impl Figure for Pareto<'_> {
             .x_desc(s.objective.clone())
             .y_desc(measure.to_owned())
             .draw()
-            .map_err(|e| e.to_string())?;
+            .map_err(drawing)?;
         let grey = RGBColor(150, 150, 150);
-        chart.draw_series(ranked.iter().map(|&p| Circle::new(p, 4, grey.filled()))).map_err(|e| e.to_string())?;
+        chart.draw_series(ranked.iter().map(|&p| Circle::new(p, 4, grey.filled()))).map_err(drawing)?;
         overlay(&mut chart, &[front])?;
         Ok(())
     }
 }
 
 /// A search's Pareto front and ranked candidates, in `format`.
-pub fn pareto(result: &mechnet::search::SearchResult, format: Format) -> Result<Vec<u8>, String> {
+pub fn pareto(result: &mechnet::search::SearchResult, format: Format) -> Result<Vec<u8>, PlotError> {
     encode(&Pareto { search: result }, format)
 }
 
