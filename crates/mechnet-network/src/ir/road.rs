@@ -213,3 +213,95 @@ pub struct Road {
     /// s; `None`: at the same time. Roads with a speed delay the rear by the wheelbase over it.
     pub rear_delay: Option<f64>,
 }
+
+/// A kind of road declaration, described once: its keyword, the arguments it takes, and how
+/// help writes it. Lowering checks, dispatches and suggests with [`ROAD_KINDS`].
+#[derive(Debug)]
+pub struct RoadKind {
+    /// The keyword, e.g. `bump`.
+    pub keyword: &'static str,
+    /// Which kind.
+    pub family: RoadFamily,
+    /// The named arguments it takes.
+    pub arguments: &'static [&'static str],
+    /// How help writes it, e.g. `step(height, at)`.
+    pub written: &'static str,
+}
+
+/// The kinds of road declaration.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum RoadFamily {
+    /// A level road.
+    Flat,
+    /// A step of a height at a time.
+    Step,
+    /// A bump of a height and length crossed at a speed.
+    Bump,
+    /// An ISO 8608 random road.
+    Iso8608,
+    /// A logged profile read from a file.
+    Table,
+    /// Two earlier roads, one under each side.
+    Sides,
+}
+
+/// Every kind of road declaration, in the order help lists them.
+pub const ROAD_KINDS: [RoadKind; 6] = [
+    RoadKind { keyword: "flat", family: RoadFamily::Flat, arguments: &[], written: "flat" },
+    RoadKind {
+        keyword: "step",
+        family: RoadFamily::Step,
+        arguments: &["height", "at", "wheelbase_delay"],
+        written: "step(height, at)",
+    },
+    RoadKind {
+        keyword: "bump",
+        family: RoadFamily::Bump,
+        arguments: &["height", "length", "speed", "at", "shape"],
+        written: "bump(height, length, speed, at, shape)",
+    },
+    RoadKind {
+        keyword: "iso8608",
+        family: RoadFamily::Iso8608,
+        arguments: &["class", "speed", "duration", "seed"],
+        written: "iso8608(class, speed, duration, seed)",
+    },
+    RoadKind { keyword: "table", family: RoadFamily::Table, arguments: &[], written: "table(\"FILE.csv\")" },
+    RoadKind {
+        keyword: "sides",
+        family: RoadFamily::Sides,
+        arguments: &["left", "right", "wheelbase_delay"],
+        written: "sides(left, right)",
+    },
+];
+
+impl RoadKind {
+    /// The kind named `keyword`.
+    pub fn find(keyword: &str) -> Option<&'static RoadKind> {
+        ROAD_KINDS.iter().find(|k| k.keyword == keyword)
+    }
+
+    /// Every kind as help writes it: `` `flat`, `step(height, at)`, …``.
+    pub fn listing() -> String {
+        ROAD_KINDS.iter().map(|k| format!("`{}`", k.written)).collect::<Vec<_>>().join(", ")
+    }
+}
+
+#[cfg(test)]
+mod kind_tests {
+    use super::*;
+
+    #[test]
+    fn each_road_kind_is_described_once_and_help_lists_them_all() {
+        for k in &ROAD_KINDS {
+            assert_eq!(ROAD_KINDS.iter().filter(|o| o.family == k.family).count(), 1, "{}", k.keyword);
+            assert_eq!(RoadKind::find(k.keyword).map(|f| f.family), Some(k.family));
+            assert!(k.written.starts_with(k.keyword), "{}", k.written);
+        }
+        assert_eq!(
+            RoadKind::listing(),
+            "`flat`, `step(height, at)`, `bump(height, length, speed, at, shape)`, \
+             `iso8608(class, speed, duration, seed)`, `table(\"FILE.csv\")`, `sides(left, right)`"
+        );
+    }
+}

@@ -7,14 +7,15 @@ use mechnet_syntax::ast::{self, Value};
 use mechnet_syntax::{Code, Diagnostic};
 
 use super::{Entry, Kind, Lowerer};
-use crate::ir::{BumpShape, Road, RoadProfile};
+use crate::ir::{BumpShape, ROAD_KINDS, Road, RoadFamily, RoadKind, RoadProfile};
 use crate::suggest::suggest;
 use crate::units::Dimension;
 
 impl Lowerer<'_> {
     /// A road declaration: a profile, or `sides(left = …, right = …)` of earlier roads.
     pub(super) fn road(&mut self, r: &ast::Road, earlier: &[Road]) -> Option<Road> {
-        let kinds = "`flat`, `step(height, at)`, `bump(height, length, speed, at, shape)`, `iso8608(class, speed, duration, seed)`, `table(\"FILE.csv\")`, `sides(left, right)`, or an earlier road";
+        let kinds = format!("{}, or an earlier road", RoadKind::listing());
+        let kind = RoadKind::find(&r.kind.name);
         let mut args: HashMap<&str, &Value> = HashMap::new();
         for (k, v) in &r.args {
             if args.insert(k.name.as_str(), v).is_some() {
@@ -31,16 +32,9 @@ impl Lowerer<'_> {
             }
         }
         // A road given in time (no speed) may say how long a rear wheel takes to reach it.
-        let allowed: &[&str] = match r.kind.name.as_str() {
-            "flat" => &[],
-            "step" => &["height", "at", "wheelbase_delay"],
-            "bump" => &["height", "length", "speed", "at", "shape"],
-            "sides" => &["left", "right", "wheelbase_delay"],
-            "iso8608" => &["class", "speed", "duration", "seed"],
-            _ => &[],
-        };
+        let allowed: &[&str] = kind.map_or(&[], |k| k.arguments);
         if let Some((_, span)) = &r.path
-            && r.kind.name != "table"
+            && kind.is_none_or(|k| k.family != RoadFamily::Table)
         {
             self.diags.push(
                 Diagnostic::new(Code::WrongKind, format!("`{}` does not read a file", r.kind.name), *span, "a path")
@@ -96,15 +90,15 @@ impl Lowerer<'_> {
                 }
             }
         };
-        let (left, right) = match r.kind.name.as_str() {
-            "flat" => (RoadProfile::Flat, RoadProfile::Flat),
-            "step" => {
+        let (left, right) = match kind.map(|k| k.family) {
+            Some(RoadFamily::Flat) => (RoadProfile::Flat, RoadProfile::Flat),
+            Some(RoadFamily::Step) => {
                 let height = self.road_quantity(r, &args, "height", Dimension::LENGTH, None)?;
                 let at = self.road_quantity(r, &args, "at", Dimension::TIME, Some(0.0))?;
                 let p = RoadProfile::Step { height, at };
                 (p.clone(), p)
             }
-            "bump" => {
+            Some(RoadFamily::Bump) => {
                 let height = self.road_quantity(r, &args, "height", Dimension::LENGTH, None)?;
                 let length = self.road_quantity(r, &args, "length", Dimension::LENGTH, None)?;
                 let speed = self.road_quantity(r, &args, "speed", Dimension::VELOCITY, None)?;
@@ -132,7 +126,7 @@ impl Lowerer<'_> {
                 let p = RoadProfile::Bump { height, length, speed, at, shape };
                 (p.clone(), p)
             }
-            "iso8608" => {
+            Some(RoadFamily::Iso8608) => {
                 let gd = match args.get("class") {
                     Some(Value::Name(id)) => crate::ISO_8608_GD
                         .iter()
@@ -166,7 +160,7 @@ impl Lowerer<'_> {
                 let p = RoadProfile::iso8608(gd, speed, duration, seed as u64);
                 (p.clone(), p)
             }
-            "table" => {
+            Some(RoadFamily::Table) => {
                 let Some((path, span)) = &r.path else {
                     self.diags.push(
                         Diagnostic::new(Code::MissingField, "`table` needs a file", r.kind.span, "no file")
@@ -200,19 +194,18 @@ impl Lowerer<'_> {
                     }
                 }
             }
-            "sides" => {
+            Some(RoadFamily::Sides) => {
                 let side = |this: &mut Self, key: &str| match args.get(key) {
                     Some(v) => road_named(this, v).map(|(l, _)| l),
                     None => Some(RoadProfile::Flat),
                 };
                 (side(self, "left")?, side(self, "right")?)
             }
-            other => match earlier.iter().find(|e| e.name == other) {
+            None => match earlier.iter().find(|e| e.name == r.kind.name) {
                 Some(e) if r.args.is_empty() => (e.left.clone(), e.right.clone()),
                 _ => {
-                    let help = suggest(other, ["flat", "step", "bump", "iso8608", "table", "sides"], || {
-                        format!("a road is {kinds}")
-                    });
+                    let other = r.kind.name.as_str();
+                    let help = suggest(other, ROAD_KINDS.iter().map(|k| k.keyword), || format!("a road is {kinds}"));
                     self.diags.push(
                         Diagnostic::new(
                             Code::UndefinedName,
