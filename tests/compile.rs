@@ -193,3 +193,18 @@ fn a_module_compiled_for_some_networks_still_reduces_the_networks_its_checks_nam
     assert!(r.assertions[0].message.contains("NOT positive-real"), "{}", r.assertions[0].message);
     assert!(r.assertions[1].passed && (r.assertions[1].lhs.unwrap() - 24e3).abs() < 1e-9, "{:?}", r.assertions[1]);
 }
+
+#[test]
+fn a_checked_count_reads_the_networks_it_names_when_only_some_are_compiled() {
+    // `outer` names `inner` (two dampers): counted through it, whatever is asked for.
+    let src = "network inner = damper(1 kN*s/m) | damper(2 kN*s/m)\n\
+               network outer = spring(24 kN/m) | inner\n\
+               network other = spring(1 kN/m)\n\
+               check c {\n  count(outer, damper) == 2 ± 0\n  elements(outer) == 3 ± 0\n}\n";
+    for networks in [vec![], vec!["other".to_owned()]] {
+        let options = mechnet::CompileOptions { networks: networks.clone(), ..Default::default() };
+        let r = &mechnet::compile(src, &options).unwrap().check()[0];
+        let values: Vec<f64> = r.assertions.iter().map(|a| a.lhs.unwrap()).collect();
+        assert_eq!(values, [2.0, 3.0], "asked for {networks:?}");
+    }
+}

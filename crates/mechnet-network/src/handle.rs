@@ -60,10 +60,11 @@ impl<T> Ord for Handle<T> {
     }
 }
 
+/// `#3`: the position alone (no type name, whose text the compiler does not promise, so that
+/// what hashes a lowered item's `Debug` is the same with every toolchain).
 impl<T> std::fmt::Debug for Handle<T> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let kind = std::any::type_name::<T>().rsplit("::").next().unwrap_or("T");
-        write!(f, "{kind}#{}", self.index)
+        write!(f, "#{}", self.index)
     }
 }
 
@@ -179,6 +180,6 @@ mod tests {
             assert_eq!(OutputId::of(model, "no_such_output"), None);
         }
         let h: VehicleId = Handle::new(3);
-        assert_eq!((h.index(), format!("{h:?}")), (3, "Vehicle#3".to_owned()));
+        assert_eq!((h.index(), format!("{h:?}")), (3, "#3".to_owned()));
     }
 }

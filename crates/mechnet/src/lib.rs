@@ -314,15 +314,23 @@ impl Module {
     }
 }
 
+/// `module[id]`: the vehicle a handle of this module's lowering refers to (every vehicle of a
+/// compiled module was built).
+///
+/// # Panics
+/// When the handle is from another module and beyond this one's vehicles.
 impl std::ops::Index<VehicleId> for Module {
     type Output = CompiledVehicle;
 
-    /// The vehicle a handle refers to: every vehicle of a compiled module was built.
     fn index(&self, id: VehicleId) -> &CompiledVehicle {
         &self.vehicles[id.index()]
     }
 }
 
+/// `module[id]`: the road a handle of this module's lowering refers to.
+///
+/// # Panics
+/// When the handle is from another module and beyond this one's roads.
 impl std::ops::Index<RoadId> for Module {
     type Output = Road;
 
@@ -479,8 +487,17 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     let mut networks = Vec::with_capacity(lowered.networks.len());
     // Networks asked for, the struts of every vehicle, and every network a check names.
     let mut struts: Vec<&str> = lowered.vehicles.iter().flat_map(|v| v.networks()).collect();
-    struts
-        .extend(lowered.checks.iter().flat_map(checked_networks).map(|id| lowered.networks[id.index()].name.as_str()));
+    // A checked network's count of elements reads the networks it names, so they are kept too.
+    let index: std::collections::HashMap<&str, usize> =
+        lowered.networks.iter().enumerate().map(|(i, n)| (n.name.as_str(), i)).collect();
+    let mut checked: Vec<usize> = lowered.checks.iter().flat_map(checked_networks).map(NetworkId::index).collect();
+    let mut seen = vec![false; lowered.networks.len()];
+    while let Some(i) = checked.pop() {
+        if !std::mem::replace(&mut seen[i], true) {
+            struts.push(&lowered.networks[i].name);
+            checked.extend(lowered.networks[i].subnetworks().iter().filter_map(|n| index.get(n).copied()));
+        }
+    }
     let wanted = |n: &Network| {
         options.networks.is_empty() || options.networks.contains(&n.name) || struts.contains(&n.name.as_str())
     };

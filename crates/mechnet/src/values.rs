@@ -292,7 +292,8 @@ impl Module {
             vehicles: rebuilt,
             roads,
             studies: self.studies.clone(),
-            checks: self.checks.clone(),
+            // Not every network is kept for one vehicle: such a module runs no checks.
+            checks: if only.is_some() { Vec::new() } else { self.checks.clone() },
             searches: self.searches.clone(),
             sweeps: self.sweeps.clone(),
             warnings: self.warnings.clone(),
