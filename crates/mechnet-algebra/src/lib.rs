@@ -4,6 +4,8 @@
 //! * [`RationalFn`]: an exact rational function `N(s)/D(s)` kept in lowest terms.
 //! * [`MPoly`]: sparse polynomials in `s` and named parameters with integer coefficients.
 //! * [`SymbolicFn`]: a ratio of two [`MPoly`] with the cheap common factors cancelled.
+//! * [`Dual`]: f64 values with their derivatives (forward mode), for gradients of anything
+//!   written over [`Scalar`].
 //! * [`Laplacian`]: sparse graph Laplacians with [`RationalFn`] weights, whose driving-point
 //!   function is found modulo primes.
 //!
@@ -11,6 +13,7 @@
 
 mod decimal;
 mod determinant;
+mod dual;
 pub mod display;
 mod integer;
 mod modular;
@@ -24,6 +27,7 @@ mod zpoly;
 
 pub use decimal::{DecimalError, MAX_DECIMAL_EXPONENT, MAX_FRACTION_DIGITS, in_range, parse_decimal};
 pub use determinant::{DeterminantError, Laplacian};
+pub use dual::Dual;
 pub use mono::{MAX_VARS, Mono};
 pub use mpoly::MPoly;
 pub use qmat::{Mat, QMat, Scalar, ShapeError};

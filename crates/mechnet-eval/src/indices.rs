@@ -27,7 +27,7 @@
 //! solves a model without delays exactly, [`crate::exact_white_road_variances`]).
 
 use mechnet_vehicle::StateSpace;
-use nalgebra::{DMatrix, DMatrixView, DVector, Matrix2, Matrix4, Vector4};
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix4, Vector4};
 
 use crate::numeric::{MAX_LYAPUNOV_CONDITION, NumericError, balance, exponential, real_schur};
 use crate::simulate::MAX_CANCELLATION;
@@ -86,6 +86,9 @@ pub enum RmsError {
     /// rest); the message says why.
     #[error("{0}")]
     Unbounded(String),
+    /// A route for undelayed wheels only was given a delayed one.
+    #[error("this route takes no wheel delayed behind another")]
+    Delayed,
     /// A wheel's delay is negative or not finite.
     #[error("a wheel's delay behind the front one is {0} s; it must be finite and ≥ 0")]
     Delay(f64),
@@ -222,7 +225,7 @@ pub fn white_road_scale(kappa: f64, speed: f64) -> f64 {
 /// The Lyapunov operator P ↦ A P + P Aᵀ on A's real Schur form A = U T Uᵀ (U orthogonal, T
 /// quasi-upper-triangular), inverted by Bartels–Stewart: A P + P Aᵀ = −Q becomes
 /// T X + X Tᵀ = −Uᵀ Q U, solved block by block over T's diagonal, and P = U X Uᵀ.
-struct Lyapunov {
+pub(crate) struct Lyapunov {
     /// U.
     schur_vectors: DMatrix<f64>,
     /// T.
@@ -240,7 +243,7 @@ impl Lyapunov {
     /// A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov equation",
     /// SIAM J. Control Optim. 26, 1988) — one more solve on the same Schur form; the bound
     /// taken is 2‖A‖_F trace H.
-    fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
+    pub(crate) fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
         let (schur_vectors, schur_form) = real_schur(a.clone())?.unpack();
         let mut blocks = Vec::new();
@@ -252,7 +255,7 @@ impl Lyapunov {
         }
         let lyapunov = Lyapunov { schur_vectors, schur_form, blocks };
         // Uᵀ(−I)U = −I, and trace H = trace(U X Uᵀ) = trace X.
-        let h = lyapunov.solve_schur(&-DMatrix::<f64>::identity(n, n));
+        let h = lyapunov.solve_schur(&-DMatrix::<f64>::identity(n, n), false);
         // ‖A‖₂ ≤ ‖A‖_F, and H is positive definite for a stable A, so ‖H‖₂ ≤ trace H: an
         // over-estimate by at most n^1.5, cheap beside a decomposition of either.
         let condition = match h {
@@ -265,41 +268,62 @@ impl Lyapunov {
         Ok(lyapunov)
     }
 
+    /// Whether every eigenvalue of A (of a block of T) has a negative real part.
+    pub(crate) fn stable(&self) -> bool {
+        let t = &self.schur_form;
+        self.blocks.iter().all(|&(i, size)| if size == 1 { t[(i, i)] < 0.0 } else { t[(i, i)] + t[(i + 1, i + 1)] < 0.0 })
+    }
+
+    /// P with A P + P Aᵀ + Q = 0, or with Aᵀ P + P A + Q = 0 (`adjoint`), for a symmetric Q:
+    /// Uᵀ(A P + P Aᵀ)U = T X + X Tᵀ and Uᵀ(Aᵀ P + P A)U = Tᵀ X + X T with X = Uᵀ P U.
+    pub(crate) fn solve(&self, q: &DMatrix<f64>, adjoint: bool) -> Result<DMatrix<f64>, NumericError> {
+        let u = &self.schur_vectors;
+        let x = self.solve_schur(&-(u.transpose() * q * u), adjoint)?;
+        Ok(symmetric(u * x * u.transpose()))
+    }
+
     /// P with A P + P Aᵀ + β βᵀ = 0.
     fn gramian(&self, beta: &DVector<f64>) -> Result<DMatrix<f64>, NumericError> {
         let u = &self.schur_vectors;
         let w = u.tr_mul(beta);
-        let x = self.solve_schur(&DMatrix::from_fn(w.len(), w.len(), |i, j| -w[i] * w[j]))?;
-        let mut p = u * x * u.transpose();
-        for i in 0..p.nrows() {
-            for j in 0..i {
-                let mean = 0.5 * (p[(i, j)] + p[(j, i)]);
-                (p[(i, j)], p[(j, i)]) = (mean, mean);
-            }
-        }
-        Ok(p)
+        let x = self.solve_schur(&DMatrix::from_fn(w.len(), w.len(), |i, j| -w[i] * w[j]), false)?;
+        Ok(symmetric(u * x * u.transpose()))
     }
 
-    /// X with T X + X Tᵀ = C, for a symmetric C (so X is symmetric). Block (i, j) of the
-    /// equation reads Tᵢᵢ Xᵢⱼ + Xᵢⱼ Tⱼⱼᵀ = Cᵢⱼ − Σ_{k>i} Tᵢₖ Xₖⱼ − Σ_{k>j} Xᵢₖ Tⱼₖᵀ: the block
-    /// columns are solved from the last to the first, each from its diagonal block up, every
-    /// block entering the sums being one already solved or its mirror. Refused as singular
-    /// when a block's eigenvalues and another's sum to 0.
-    fn solve_schur(&self, c: &DMatrix<f64>) -> Result<DMatrix<f64>, NumericError> {
+    /// X with T' X + X T'ᵀ = C for a symmetric C (so X is symmetric), T' the Schur form T
+    /// (`transposed` false) or its transpose. For T, block (i, j) of the equation reads
+    /// Tᵢᵢ Xᵢⱼ + Xᵢⱼ Tⱼⱼᵀ = Cᵢⱼ − Σ_{k>i} Tᵢₖ Xₖⱼ − Σ_{k>j} Xᵢₖ Tⱼₖᵀ: the block columns are
+    /// solved from the last to the first, each from its diagonal block up, every block
+    /// entering the sums being one already solved or its mirror. For Tᵀ, lower
+    /// quasi-triangular, the same runs the other way (sums over k < i and k < j, columns from
+    /// the first, each from its diagonal block down). Refused as singular when a block's
+    /// eigenvalues and another's sum to 0.
+    fn solve_schur(&self, c: &DMatrix<f64>, transposed: bool) -> Result<DMatrix<f64>, NumericError> {
         let t = &self.schur_form;
         let n = t.nrows();
+        let at = |r: usize, k: usize| if transposed { t[(k, r)] } else { t[(r, k)] };
+        let diagonal = |first: usize, size: usize| {
+            Matrix2::from_fn(|r, s| if r < size && s < size { at(first + r, first + s) } else { 0.0 })
+        };
+        // The columns of T' beside block (first, size) that the sums run over.
+        let beyond = |first: usize, size: usize| if transposed { 0..first } else { first + size..n };
         let mut x = DMatrix::<f64>::zeros(n, n);
-        for (column, &(j, q)) in self.blocks.iter().enumerate().rev() {
-            for &(i, p) in self.blocks[..=column].iter().rev() {
+        let count = self.blocks.len();
+        for step in 0..count {
+            let column = if transposed { step } else { count - 1 - step };
+            let (j, q) = self.blocks[column];
+            let rows = if transposed { count - column } else { column + 1 };
+            for row in (0..rows).map(|k| if transposed { column + k } else { column - k }) {
+                let (i, p) = self.blocks[row];
                 let mut rhs = Matrix2::zeros();
                 for r in 0..p {
                     for s in 0..q {
-                        let below: f64 = (i + p..n).map(|k| t[(i + r, k)] * x[(k, j + s)]).sum();
-                        let right: f64 = (j + q..n).map(|k| x[(i + r, k)] * t[(j + s, k)]).sum();
+                        let below: f64 = beyond(i, p).map(|k| at(i + r, k) * x[(k, j + s)]).sum();
+                        let right: f64 = beyond(j, q).map(|k| x[(i + r, k)] * at(j + s, k)).sum();
                         rhs[(r, s)] = c[(i + r, j + s)] - below - right;
                     }
                 }
-                let block = small_sylvester(&t.view((i, i), (p, p)), &t.view((j, j), (q, q)), &rhs)?;
+                let block = small_sylvester(&diagonal(i, p), p, &diagonal(j, q), q, &rhs)?;
                 for r in 0..p {
                     for s in 0..q {
                         x[(i + r, j + s)] = block[(r, s)];
@@ -312,20 +336,33 @@ impl Lyapunov {
     }
 }
 
-/// Y (p × q, the top-left of the result) with Tᵢ Y + Y Tⱼᵀ = R for diagonal blocks Tᵢ (p × p)
-/// and Tⱼ (q × q) of sizes 1 or 2, solved directly: a division, a 2 × 2 system
-/// (Tᵢ + tⱼ I) y = r or (Tⱼ + tᵢ I) yᵀ = rᵀ, or the 4 × 4 Kronecker system
+/// `p` made exactly symmetric (what rounding left of it, averaged).
+fn symmetric(mut p: DMatrix<f64>) -> DMatrix<f64> {
+    for i in 0..p.nrows() {
+        for j in 0..i {
+            let mean = 0.5 * (p[(i, j)] + p[(j, i)]);
+            (p[(i, j)], p[(j, i)]) = (mean, mean);
+        }
+    }
+    p
+}
+
+/// Y (p × q, the top-left of the result) with Tᵢ Y + Y Tⱼᵀ = R for diagonal blocks Tᵢ (p × p,
+/// the top-left of `ti`) and Tⱼ (q × q) of sizes 1 or 2, solved directly: a division, a 2 × 2
+/// system (Tᵢ + tⱼ I) y = r or (Tⱼ + tᵢ I) yᵀ = rᵀ, or the 4 × 4 Kronecker system
 /// (I ⊗ Tᵢ + Tⱼ ⊗ I) vec Y = vec R, by LU with partial pivoting (whose growth is at most 8 at
 /// this size). Singular when an eigenvalue of Tᵢ and one of Tⱼ sum to 0.
 fn small_sylvester(
-    ti: &DMatrixView<f64>,
-    tj: &DMatrixView<f64>,
+    ti: &Matrix2<f64>,
+    p: usize,
+    tj: &Matrix2<f64>,
+    q: usize,
     rhs: &Matrix2<f64>,
 ) -> Result<Matrix2<f64>, NumericError> {
     let singular = || NumericError::IllConditionedLyapunov { condition: f64::INFINITY };
-    let shifted = |t: &DMatrixView<f64>, shift: f64| t.fixed_view::<2, 2>(0, 0) + Matrix2::from_diagonal_element(shift);
+    let shifted = |t: &Matrix2<f64>, shift: f64| t + Matrix2::from_diagonal_element(shift);
     let mut y = Matrix2::zeros();
-    match (ti.nrows(), tj.nrows()) {
+    match (p, q) {
         (1, 1) => {
             let sum = ti[(0, 0)] + tj[(0, 0)];
             if sum == 0.0 {
@@ -440,6 +477,11 @@ mod tests {
                 let difference = (&p - &reference).norm() / reference.norm();
                 assert!(difference < 1e-12, "n = {n}: {difference:e} from the Kronecker solve");
                 assert_eq!(p, p.transpose());
+                // The adjoint, Aᵀ L + L A + β βᵀ = 0, on the same Schur form (transposed).
+                let l = lyapunov.solve(&forcing, true).unwrap();
+                let reference = kronecker_gramian(&a.transpose(), &beta);
+                let difference = (&l - &reference).norm() / reference.norm();
+                assert!(difference < 1e-12, "n = {n}: adjoint {difference:e} from the Kronecker solve");
             }
         }
         assert!(blocks[1] > 50 && blocks[2] > 50, "real and complex blocks met: {blocks:?}");

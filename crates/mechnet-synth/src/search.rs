@@ -105,33 +105,20 @@ const MAX_VALUES: usize = if BRIDGE_ELEMENTS > MAX_SEARCH_ELEMENTS { BRIDGE_ELEM
 
 /// A value and its derivatives with respect to the logarithms of a fit's values: forward-mode
 /// differentiation, so that one evaluation gives the fit's Jacobian exactly.
-#[derive(Clone, Copy)]
-struct Dual {
-    value: f64,
-    derivatives: [f64; MAX_VALUES],
-}
-
-impl Dual {
-    fn map(&self, other: &Dual, value: f64, f: impl Fn(f64, f64) -> f64) -> Dual {
-        Dual { value, derivatives: std::array::from_fn(|i| f(self.derivatives[i], other.derivatives[i])) }
-    }
-}
+type Dual = mechnet_algebra::Dual<MAX_VALUES>;
 
 impl crate::net::Arithmetic for Dual {
     fn plus(&self, other: &Dual) -> Dual {
-        self.map(other, self.value + other.value, |a, b| a + b)
+        *self + *other
     }
     fn times(&self, other: &Dual) -> Dual {
-        let (u, v) = (self.value, other.value);
-        self.map(other, u * v, |a, b| a * v + u * b)
+        *self * *other
     }
     fn over(&self, other: &Dual) -> Option<Dual> {
-        let (u, v) = (self.value, other.value);
-        (v != 0.0).then(|| self.map(other, u / v, |a, b| (a * v - u * b) / (v * v)))
+        (other.value != 0.0).then(|| *self / *other)
     }
     fn recip(&self) -> Option<Dual> {
-        let v = self.value;
-        (v != 0.0).then(|| Dual { value: 1.0 / v, derivatives: self.derivatives.map(|a| -a / (v * v)) })
+        (self.value != 0.0).then(|| Dual::recip(*self))
     }
 }
 
@@ -140,10 +127,8 @@ fn log_admittance(net: &Net, y: &[f64], s: f64) -> Option<(f64, [f64; MAX_VALUES
     let mut at = 0;
     let q = net.evaluate(&mut |kind, _| {
         let value = y[at].exp() * s.powi(kind.s_power());
-        let mut derivatives = [0.0; MAX_VALUES];
-        derivatives[at] = value;
         at += 1;
-        Dual { value, derivatives }
+        Dual::variable(value, at - 1, value)
     })?;
     (q.value > 0.0 && q.value.is_finite()).then(|| (q.value.ln(), q.derivatives.map(|d| d / q.value)))
 }

@@ -1,12 +1,12 @@
 //! Building a vehicle's model: in f64 with its conditioning checked, or in exact rationals.
 
-use mechnet_algebra::{BigRational, Mat, QMat, RationalFn};
+use mechnet_algebra::{BigRational, Mat, QMat, RationalFn, Scalar};
 use mechnet_network::{NetworkId, Vehicle};
 
 use crate::assemble::assemble;
 use crate::matrix::to_dmatrix;
-use crate::mechanics::mechanics;
-use crate::{CodegenError, Dynamics, ExactStateSpace, StateSpace};
+use crate::mechanics::{Mechanics, OutputDef, mechanics};
+use crate::{CodegenError, Dynamics, ExactStateSpace, Matrices, StateSpace};
 
 /// The largest condition number of the mass matrix accepted for an f64 model: its inverse then
 /// keeps about four digits, and the pole certificate checks the rest.
@@ -67,9 +67,22 @@ pub fn exact_state_matrix(vehicle: &Vehicle, struts: &(impl Struts + ?Sized)) ->
 
 /// The same model as [`build`]'s, in exact rationals.
 pub fn exact_state_space(vehicle: &Vehicle, struts: &(impl Struts + ?Sized)) -> Result<ExactStateSpace, CodegenError> {
-    let (mech, outputs) = mechanics::<BigRational>(vehicle, struts)?;
-    let m = assemble(&mech, &outputs)?;
-    Ok(ExactStateSpace { a: m.a, b: m.b, c: m.c, d: m.d })
+    matrices_in::<BigRational>(vehicle, struts)
+}
+
+/// The model's matrices in any field `T`, its struts' admittances given in it: the exact
+/// model, or the search's dual numbers (the value and gradient of every entry at once).
+pub fn matrices_in<T: Scalar>(
+    vehicle: &Vehicle,
+    struts: &(impl Admittances<T> + ?Sized),
+) -> Result<Matrices<T>, CodegenError> {
+    let (mech, outputs) = mechanics::<T>(vehicle, struts)?;
+    matrices(&mech, &outputs)
+}
+
+fn matrices<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>]) -> Result<Matrices<T>, CodegenError> {
+    let m = assemble(mech, outputs)?;
+    Ok(Matrices { a: m.a, b: m.b, c: m.c, d: m.d, d_dot: m.d_dot })
 }
 
 /// The networks a vehicle's struts and devices name, by handle: what building its model reads.
@@ -78,6 +91,29 @@ pub trait Struts {
     fn admittance(&self, id: NetworkId) -> &RationalFn;
     /// Its name, for messages.
     fn name(&self, id: NetworkId) -> &str;
+}
+
+/// The networks a vehicle's struts and devices name, each admittance Q(s) = N(s)/D(s) in
+/// field `T`: what the generic assembly reads. Every [`Struts`] gives its exact Q(s) in any
+/// field; a caller with Q(s) in no exact form (the topology search's dual numbers) gives its
+/// own.
+pub trait Admittances<T> {
+    /// Network `id`'s N and D, ascending coefficients, D's leading one not 0, without a
+    /// common factor s.
+    fn admittance_in(&self, id: NetworkId) -> (Vec<T>, Vec<T>);
+    /// Its name, for messages.
+    fn name(&self, id: NetworkId) -> &str;
+}
+
+impl<T: Scalar, S: Struts + ?Sized> Admittances<T> for S {
+    fn admittance_in(&self, id: NetworkId) -> (Vec<T>, Vec<T>) {
+        let q = self.admittance(id);
+        let coefficients = |c: &[mechnet_algebra::BigInt]| c.iter().map(T::from_integer).collect();
+        (coefficients(q.num().coeffs()), coefficients(q.den().coeffs()))
+    }
+    fn name(&self, id: NetworkId) -> &str {
+        Struts::name(self, id)
+    }
 }
 
 /// A network a vehicle's struts or devices name, with its exact admittance.

@@ -20,8 +20,8 @@ mod state_space;
 mod strut;
 mod units;
 
-pub use build::{MAX_MASS_CONDITION, Strut, Struts, build, exact_state_matrix, exact_state_space};
+pub use build::{Admittances, MAX_MASS_CONDITION, Strut, Struts, build, exact_state_matrix, exact_state_space, matrices_in};
 pub use dynamics::Dynamics;
 pub use error::CodegenError;
-pub use state_space::{ExactStateSpace, Matrix, StateSpace};
+pub use state_space::{ExactStateSpace, Matrices, Matrix, StateSpace};
 pub use units::{input_unit, output_dimension, output_unit, response_unit};

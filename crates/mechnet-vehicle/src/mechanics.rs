@@ -1,12 +1,12 @@
 //! Each vehicle model's equations: its second-order description M ẍ + C ẋ + K x = E₀ u + E₁ u̇
 //! with its struts, and its outputs, in any field.
 
-use mechnet_algebra::{BigRational, Mat, RationalFn, Scalar};
+use mechnet_algebra::{BigRational, Mat, Scalar};
 use mechnet_network::{Vehicle, VehicleModel};
 use num_traits::Zero;
 
 use crate::CodegenError;
-use crate::Struts;
+use crate::Admittances;
 use crate::matrix::{diag, from_rows, q, unit_vector};
 use crate::strut::{Mount, StrutModel};
 
@@ -37,7 +37,7 @@ pub(crate) struct Mechanics<T> {
 /// The vehicle's second-order description and its outputs, in field `T`.
 pub(crate) fn mechanics<T: Scalar>(
     vehicle: &Vehicle,
-    struts: &(impl Struts + ?Sized),
+    struts: &(impl Admittances<T> + ?Sized),
 ) -> Result<(Mechanics<T>, Vec<OutputDef<T>>), CodegenError> {
     let field = |name: &str| vehicle.quantity(name);
     let cv = |x: &BigRational| T::from_rational(x);
@@ -64,7 +64,7 @@ pub(crate) fn mechanics<T: Scalar>(
             };
             mech.mounts.push(Mount {
                 l: vec![q(-1), q(1)],
-                model: StrutModel::new(struts.name(only), struts.admittance(only), mr)?,
+                model: StrutModel::new(struts.name(only), struts.admittance_in(only), mr)?,
                 label: "strut".into(),
             });
             let zero = || vec![q(0); 2];
@@ -112,7 +112,7 @@ pub(crate) fn mechanics<T: Scalar>(
             };
             mech.mounts.push(Mount {
                 l: vec![q(-1), a.clone(), q(1), q(0)],
-                model: StrutModel::new(struts.name(left), struts.admittance(left), mr)?,
+                model: StrutModel::new(struts.name(left), struts.admittance_in(left), mr)?,
                 label: "strut_left".into(),
             });
             mech.mounts.push(Mount {
@@ -120,7 +120,7 @@ pub(crate) fn mechanics<T: Scalar>(
                 model: if right == left {
                     mech.mounts[0].model.clone()
                 } else {
-                    StrutModel::new(struts.name(right), struts.admittance(right), mr)?
+                    StrutModel::new(struts.name(right), struts.admittance_in(right), mr)?
                 },
                 label: "strut_right".into(),
             });
@@ -177,12 +177,12 @@ pub(crate) fn mechanics<T: Scalar>(
             };
             mech.mounts.push(Mount {
                 l: vec![q(-1), -a.clone(), q(1), q(0)],
-                model: StrutModel::new(struts.name(front), struts.admittance(front), field("front_motion_ratio"))?,
+                model: StrutModel::new(struts.name(front), struts.admittance_in(front), field("front_motion_ratio"))?,
                 label: "strut_front".into(),
             });
             mech.mounts.push(Mount {
                 l: vec![q(-1), b.clone(), q(0), q(1)],
-                model: StrutModel::new(struts.name(rear), struts.admittance(rear), field("rear_motion_ratio"))?,
+                model: StrutModel::new(struts.name(rear), struts.admittance_in(rear), field("rear_motion_ratio"))?,
                 label: "strut_rear".into(),
             });
             let (zero, unit) = (|| vec![q(0); 4], |i: usize| unit_vector(4, i));
@@ -265,7 +265,7 @@ pub(crate) fn mechanics<T: Scalar>(
                     Some(d) => mech.mounts[d].model.clone(),
                     None => StrutModel::new(
                         struts.name(network),
-                        struts.admittance(network),
+                        struts.admittance_in(network),
                         axle(front, ("front_motion_ratio", "rear_motion_ratio")),
                     )?,
                 };
@@ -285,10 +285,13 @@ pub(crate) fn mechanics<T: Scalar>(
                 // K/2 as an admittance: (K/2)/s for a rate, Q(s)/2 for a network (K = s·Q).
                 let half = BigRational::new(1.into(), 2.into());
                 let q_bar = match device {
-                    Some(&network) => struts.admittance(network).mul(&RationalFn::monomial(&half, 0)),
-                    None => RationalFn::monomial(&(rate * half), -1),
+                    Some(&network) => {
+                        let (n, d) = struts.admittance_in(network);
+                        (n.into_iter().map(|x| x * T::from_rational(&half)).collect(), d)
+                    }
+                    None => (vec![T::from_rational(&(rate * half))], vec![T::zero(), T::one()]),
                 };
-                let model = StrutModel::new(name, &q_bar, &BigRational::from_integer(1.into()))?;
+                let model = StrutModel::new(name, q_bar, &BigRational::from_integer(1.into()))?;
                 mech.mounts.push(Mount { l, model, label: name.into() });
             }
             let (zero, unit) = (|| vec![q(0); n], |i: usize| unit_vector(n, i));

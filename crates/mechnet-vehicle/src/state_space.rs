@@ -1,7 +1,7 @@
 //! The built models: a first-order `StateSpace` in f64 with named signals, and the same
 //! model's matrices in exact rationals.
 
-use mechnet_algebra::QMat;
+use mechnet_algebra::{BigRational, Mat};
 use nalgebra::DMatrix;
 
 use crate::Dynamics;
@@ -65,15 +65,21 @@ impl StateSpace {
     }
 }
 
-/// The same model's A, B, C and D in exact rationals, for measures that f64 cannot resolve.
+/// A model's matrices in field `T`: what the generic assembly gives before it becomes a
+/// [`StateSpace`] (f64, with names) — the exact model, or the topology search's dual numbers.
 #[derive(Clone, Debug)]
-pub struct ExactStateSpace {
+pub struct Matrices<T> {
     /// State matrix, n × n.
-    pub a: QMat,
+    pub a: Mat<T>,
     /// Input matrix, n × m.
-    pub b: QMat,
+    pub b: Mat<T>,
     /// Output matrix, p × n.
-    pub c: QMat,
+    pub c: Mat<T>,
     /// Feedthrough, p × m.
-    pub d: QMat,
+    pub d: Mat<T>,
+    /// Feedthrough of the inputs' rates, p × m (tyre damping with an inerter).
+    pub d_dot: Mat<T>,
 }
+
+/// The model in exact rationals, for exact verdicts.
+pub type ExactStateSpace = Matrices<BigRational>;

@@ -1,7 +1,8 @@
 //! Struts: a dynamic stiffness split into its polynomial part and a minimal realisation of
 //! the strictly proper rest, and where the strut acts between the coordinates.
 
-use mechnet_algebra::{BigRational, Mat, RationalFn, Scalar};
+use mechnet_algebra::{BigRational, Mat, Scalar};
+use num_traits::Zero;
 
 use crate::CodegenError;
 
@@ -19,13 +20,14 @@ pub(crate) struct StrutModel<T> {
 }
 
 impl<T: Scalar> StrutModel<T> {
-    /// Z = MR²·s·Q with Q = N/D in lowest terms: since gcd(N, D) = 1, s·N/D is in lowest terms
-    /// unless s divides D, and then N/(D/s) is. So no gcd is needed, in any field.
-    pub(crate) fn new(name: &str, q: &RationalFn, motion_ratio: &BigRational) -> Result<StrutModel<T>, CodegenError> {
+    /// Z = MR²·s·Q with Q = N/D (`q`: ascending coefficients, D's leading one not 0) in lowest
+    /// terms: since gcd(N, D) = 1, s·N/D is in lowest terms unless s divides D, and then
+    /// N/(D/s) is. So no gcd is needed, in any field. (The fast path's N and D need only have
+    /// no common factor s; another common factor would leave a stable mode unobserved.)
+    pub(crate) fn new(name: &str, q: (Vec<T>, Vec<T>), motion_ratio: &BigRational) -> Result<StrutModel<T>, CodegenError> {
         let mr2 = T::from_rational(&(motion_ratio * motion_ratio));
-        let coef = |c: &[mechnet_algebra::BigInt]| -> Vec<T> { c.iter().map(T::from_integer).collect() };
-        let (mut n, mut d) = (coef(q.num().coeffs()), coef(q.den().coeffs()));
-        if q.den().s_valuation() > 0 {
+        let (mut n, mut d) = q;
+        if d.first().is_some_and(Zero::is_zero) {
             d.remove(0);
         } else {
             n.insert(0, T::zero());

@@ -1,0 +1,171 @@
+//! White-road variances with their exact gradients, for optimisation loops: the model's
+//! matrices in dual numbers (the value and the derivative in each of `N` directions of every
+//! entry), one Schur form, one Lyapunov solve for the gramian and one adjoint solve per output.
+//!
+//! With β = Σ_sides βₛ βₛᵀ, βₛ = A⁻¹ Bₛ (the side's wheels' columns summed: no delays), the
+//! variance ‖T(s)/s‖₂² of output y = c x is v = c P cᵀ with A P + P Aᵀ + W = 0, W = Σ βₛ βₛᵀ
+//! (as [`crate::white_road_rms_of`] has it). Differentiating, and with the adjoint
+//! Aᵀ L + L A + cᵀc = 0:
+//! dv = 2 tr(L dA P) + 2 Σₛ βₛᵀ L dβₛ + 2 c P dcᵀ, dβₛ = A⁻¹(dBₛ − dA βₛ),
+//! and tr(L dA P) = Σⱼₖ dAⱼₖ (P L)ₖⱼ — so the whole gradient costs two solves, not one per
+//! direction. The gramian's checks are [`crate::white_road_rms_of`]'s: the Lyapunov operator's
+//! condition number, each variance's cancellation, a model stable by its Schur form, outputs
+//! that return to 0 at rest; a point that fails one is refused, never given a wrong number.
+
+use mechnet_algebra::Dual;
+use mechnet_vehicle::Matrices;
+use nalgebra::{DMatrix, DVector};
+
+use crate::indices::Lyapunov;
+use crate::simulate::MAX_CANCELLATION;
+use crate::{NumericError, RmsError, Wheel};
+
+/// The variance ‖T_{side → y}(s)/s‖₂², summed over `sides`, of each output of `ys` of
+/// `model`, with its derivatives in the directions `model`'s dual numbers carry. Wheels must
+/// be undelayed ([`RmsError::Delayed`] otherwise: [`crate::white_road_rms_of`] takes delays).
+pub fn white_road_variances<const N: usize>(
+    model: &Matrices<Dual<N>>,
+    ys: &[usize],
+    sides: &[Vec<Wheel>],
+) -> Result<Vec<Dual<N>>, RmsError> {
+    if sides.iter().flatten().any(|w| w.delay != 0.0) {
+        return Err(RmsError::Delayed);
+    }
+    let n = model.a.rows;
+    let value = |m: &mechnet_algebra::Mat<Dual<N>>, i: usize, j: usize| m.get(i, j).value;
+    let a = DMatrix::from_fn(n, n, |i, j| value(&model.a, i, j));
+    let lu = a.clone().lu();
+    if !lu.is_invertible() {
+        return Err(RmsError::Unbounded("the model has a pole at s = 0".into()));
+    }
+    // Each side's input column, with its derivatives, and βₛ = A⁻¹ Bₛ.
+    let column = |side: &[Wheel], k: Option<usize>| {
+        DVector::from_fn(n, |i, _| {
+            side.iter().map(|w| model.b.get(i, w.input)).map(|b| k.map_or(b.value, |k| b.derivatives[k])).sum()
+        })
+    };
+    let mut betas = Vec::with_capacity(sides.len());
+    for side in sides {
+        betas.push(lu.solve(&column(side, None)).ok_or(NumericError::OutOfRange)?);
+    }
+    for &y in ys {
+        for (side, beta) in sides.iter().zip(&betas) {
+            if side.iter().any(|w| !model.d_dot.get(y, w.input).value.eq(&0.0)) {
+                return Err(RmsError::Unbounded("an output responds to the road's rate directly".into()));
+            }
+            // The side's gain at 0 Hz, D − C A⁻¹ B, must vanish.
+            let d: f64 = side.iter().map(|w| value(&model.d, y, w.input)).sum();
+            let c_beta: f64 = (0..n).map(|j| value(&model.c, y, j) * beta[j]).sum();
+            let size = d.abs() + (0..n).map(|j| (value(&model.c, y, j) * beta[j]).abs()).sum::<f64>();
+            if (d - c_beta).abs() > 1e-9 * size.max(f64::MIN_POSITIVE) {
+                return Err(RmsError::Unbounded("an output follows the road's height at rest".into()));
+            }
+        }
+    }
+    let lyapunov = Lyapunov::new(&a)?;
+    if !lyapunov.stable() {
+        return Err(RmsError::Unbounded("the model is not asymptotically stable".into()));
+    }
+    let mut forcing = DMatrix::<f64>::zeros(n, n);
+    for beta in &betas {
+        forcing += beta * beta.transpose();
+    }
+    let p = lyapunov.solve(&forcing, false)?;
+    // dβₛ in each direction.
+    let d_betas: Vec<Vec<DVector<f64>>> = sides
+        .iter()
+        .zip(&betas)
+        .map(|(side, beta)| {
+            (0..N)
+                .map(|k| {
+                    let da_beta = DVector::from_fn(n, |i, _| (0..n).map(|j| model.a.get(i, j).derivatives[k] * beta[j]).sum());
+                    lu.solve(&(column(side, Some(k)) - da_beta)).unwrap_or_else(|| DVector::zeros(n))
+                })
+                .collect()
+        })
+        .collect();
+    let mut out = Vec::with_capacity(ys.len());
+    for &y in ys {
+        let c = DVector::from_fn(n, |j, _| value(&model.c, y, j));
+        let pc = &p * &c;
+        let variance = c.dot(&pc);
+        let terms = c.abs().dot(&(p.abs() * c.abs()));
+        if !variance.is_finite() || terms > MAX_CANCELLATION * variance.max(0.0) {
+            let ratio = terms / variance.max(f64::MIN_POSITIVE);
+            return Err(NumericError::Cancellation { output: format!("output {y}"), ratio }.into());
+        }
+        let l = lyapunov.solve(&(&c * c.transpose()), true)?;
+        let pl = &p * &l;
+        let derivatives = std::array::from_fn(|k| {
+            let mut trace = 0.0;
+            for i in 0..n {
+                for j in 0..n {
+                    let da = model.a.get(i, j).derivatives[k];
+                    if da != 0.0 {
+                        trace += da * pl[(j, i)];
+                    }
+                }
+            }
+            let forcing: f64 = betas.iter().zip(&d_betas).map(|(beta, d)| beta.dot(&(&l * &d[k]))).sum();
+            let output: f64 = (0..n).map(|j| model.c.get(y, j).derivatives[k] * pc[j]).sum();
+            2.0 * (trace + forcing + output)
+        });
+        out.push(Dual { value: variance, derivatives });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mechnet_algebra::Mat;
+
+    /// A damped oscillator ẍ + c ẋ + k x = k·u: its travel x − u and acceleration have
+    /// ‖T/s‖₂² in closed form ((b₁²a₀ + b₀²)/(2a₀a₁) for (b₁s + b₀)/(s² + a₁s + a₀)), and
+    /// their derivatives agree with central differences.
+    #[test]
+    fn variances_have_their_closed_forms_and_gradients_match_central_differences() {
+        // ẋ₁ = x₂, ẋ₂ = −k x₁ − c x₂ + k u; outputs x₁ − u (the travel) and −k x₁ − c x₂ + k u.
+        let model = |k: Dual<2>, c: Dual<2>| {
+            let (zero, one) = (Dual::<2>::constant(0.0), Dual::<2>::constant(1.0));
+            let mut a = Mat::zeros(2, 2);
+            a.set(0, 1, one);
+            a.set(1, 0, -k);
+            a.set(1, 1, -c);
+            let mut b = Mat::zeros(2, 1);
+            b.set(1, 0, k);
+            let mut cm = Mat::zeros(2, 2);
+            cm.set(0, 0, one);
+            cm.set(1, 0, -k);
+            cm.set(1, 1, -c);
+            let mut d = Mat::zeros(2, 1);
+            d.set(0, 0, -one);
+            d.set(1, 0, k);
+            Matrices { a, b, c: cm, d, d_dot: Mat::from_rows(&[vec![zero], vec![zero]]) }
+        };
+        let sides = [vec![Wheel::undelayed(0)]];
+        let at = |k: f64, c: f64| {
+            white_road_variances(&model(Dual::variable(k, 0, 1.0), Dual::variable(c, 1, 1.0)), &[0, 1], &sides).unwrap()
+        };
+        let (k, c) = (40.0, 3.0);
+        let v = at(k, c);
+        // Travel: T/s = −(s + c)/(s² + cs + k); acceleration: T/s = k s/(s² + cs + k).
+        let travel = (k + c * c) / (2.0 * k * c);
+        assert!((v[0].value - travel).abs() < 1e-12 * travel, "{} against {travel}", v[0].value);
+        let acceleration = k * k / (2.0 * c);
+        assert!((v[1].value - acceleration).abs() < 1e-12 * acceleration, "{}", v[1].value);
+        assert!((v[1].derivatives[0] - k / c).abs() < 1e-12 * k / c && (v[1].derivatives[1] + acceleration / c).abs() < 1e-9);
+        for (output, dual) in v.iter().enumerate() {
+            for (direction, h) in [(0, 1e-4 * k), (1, 1e-4 * c)] {
+                let (kp, cp, km, cm) =
+                    if direction == 0 { (k + h, c, k - h, c) } else { (k, c + h, k, c - h) };
+                let central = (at(kp, cp)[output].value - at(km, cm)[output].value) / (2.0 * h);
+                let exact = dual.derivatives[direction];
+                assert!(
+                    (central - exact).abs() <= 1e-7 * exact.abs().max(1e-12),
+                    "output {output}, direction {direction}: {exact} against {central}"
+                );
+            }
+        }
+    }
+}
