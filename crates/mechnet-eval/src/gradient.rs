@@ -8,17 +8,28 @@
 //! Aᵀ L + L A + cᵀc = 0:
 //! dv = 2 tr(L dA P) + 2 Σₛ βₛᵀ L dβₛ + 2 c P dcᵀ, dβₛ = A⁻¹(dBₛ − dA βₛ),
 //! and tr(L dA P) = Σⱼₖ dAⱼₖ (P L)ₖⱼ — so the whole gradient costs two solves, not one per
-//! direction. The gramian's checks are [`crate::white_road_rms_of`]'s: the Lyapunov operator's
+//! direction. The gramian's checks are [`crate::white_road_rms_of`]'s, looser for steering: the Lyapunov operator's
 //! condition number, each variance's cancellation, a model stable by its Schur form, outputs
 //! that return to 0 at rest; a point that fails one is refused, never given a wrong number.
 
-use mechnet_algebra::Dual;
+use mechnet_algebra::{Dual, Mat};
 use mechnet_vehicle::Matrices;
 use nalgebra::{DMatrix, DVector};
 
 use crate::indices::Lyapunov;
-use crate::simulate::MAX_CANCELLATION;
+use crate::numeric::balance;
 use crate::{NumericError, RmsError, Wheel};
+
+/// The largest condition number of the Lyapunov operator accepted here (where
+/// [`crate::MAX_LYAPUNOV_CONDITION`], 10⁹, guards a reported number): these variances steer
+/// an optimiser, whose optimum is measured again on the exact model before it is reported,
+/// and at 10¹³ f64 still keeps three digits of a far-off start's value — enough to leave it.
+pub const MAX_STEERING_CONDITION: f64 = 1e13;
+
+/// The largest ratio of a variance's terms to itself accepted here (where
+/// [`crate::simulate::MAX_CANCELLATION`], 10⁷, guards a reported number), for the same
+/// reason: 10¹¹ leaves five digits to steer by.
+pub const MAX_STEERING_CANCELLATION: f64 = 1e11;
 
 /// The variance ‖T_{side → y}(s)/s‖₂², summed over `sides`, of each output of `ys` of
 /// `model`, with its derivatives in the directions `model`'s dual numbers carry. Wheels must
@@ -32,8 +43,29 @@ pub fn white_road_variances<const N: usize>(
         return Err(RmsError::Delayed);
     }
     let n = model.a.rows;
-    let value = |m: &mechnet_algebra::Mat<Dual<N>>, i: usize, j: usize| m.get(i, j).value;
-    let a = DMatrix::from_fn(n, n, |i, j| value(&model.a, i, j));
+    let value = |m: &Mat<Dual<N>>, i: usize, j: usize| m.get(i, j).value;
+    let mut a = DMatrix::from_fn(n, n, |i, j| value(&model.a, i, j));
+    // Balanced coordinates x̃ = D⁻¹x (A ↦ D⁻¹AD, B ↦ D⁻¹B, C ↦ CD, D of powers of two, so
+    // exactly), where the Lyapunov operator is best conditioned; the variances are the same.
+    let scales = balance(&mut a)?;
+    let scaled = |m: &Mat<Dual<N>>, factor: &dyn Fn(usize, usize) -> f64| {
+        let mut out = m.clone();
+        for i in 0..m.rows {
+            for j in 0..m.cols {
+                let f = factor(i, j);
+                let x = m.get(i, j);
+                out.set(i, j, Dual { value: x.value * f, derivatives: x.derivatives.map(|d| d * f) });
+            }
+        }
+        out
+    };
+    let model = &Matrices {
+        a: scaled(&model.a, &|i, j| scales[j] / scales[i]),
+        b: scaled(&model.b, &|i, _| 1.0 / scales[i]),
+        c: scaled(&model.c, &|_, j| scales[j]),
+        d: model.d.clone(),
+        d_dot: model.d_dot.clone(),
+    };
     let lu = a.clone().lu();
     if !lu.is_invertible() {
         return Err(RmsError::Unbounded("the model has a pole at s = 0".into()));
@@ -62,7 +94,7 @@ pub fn white_road_variances<const N: usize>(
             }
         }
     }
-    let lyapunov = Lyapunov::new(&a)?;
+    let lyapunov = Lyapunov::new(&a, MAX_STEERING_CONDITION)?;
     if !lyapunov.stable() {
         return Err(RmsError::Unbounded("the model is not asymptotically stable".into()));
     }
@@ -90,7 +122,7 @@ pub fn white_road_variances<const N: usize>(
         let pc = &p * &c;
         let variance = c.dot(&pc);
         let terms = c.abs().dot(&(p.abs() * c.abs()));
-        if !variance.is_finite() || terms > MAX_CANCELLATION * variance.max(0.0) {
+        if !variance.is_finite() || terms > MAX_STEERING_CANCELLATION * variance.max(0.0) {
             let ratio = terms / variance.max(f64::MIN_POSITIVE);
             return Err(NumericError::Cancellation { output: format!("output {y}"), ratio }.into());
         }
@@ -118,7 +150,6 @@ pub fn white_road_variances<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mechnet_algebra::Mat;
 
     /// A damped oscillator ẍ + c ẋ + k x = k·u: its travel x − u and acceleration have
     /// ‖T/s‖₂² in closed form ((b₁²a₀ + b₀²)/(2a₀a₁) for (b₁s + b₀)/(s² + a₁s + a₀)), and

@@ -169,7 +169,7 @@ pub fn white_road_rms_of(
     }
     let [a, b, c] = balanced(ss)?;
     let a_inv = a.clone().try_inverse().ok_or(NumericError::OutOfRange)?;
-    let lyapunov = Lyapunov::new(&a)?;
+    let lyapunov = Lyapunov::new(&a, MAX_LYAPUNOV_CONDITION)?;
     let cs: Vec<DVector<f64>> = ys.iter().map(|&y| c.row(y).transpose()).collect();
     let abs_cs: Vec<DVector<f64>> = cs.iter().map(|c| c.abs()).collect();
     let mut variance = vec![0.0; ys.len()];
@@ -237,13 +237,14 @@ pub(crate) struct Lyapunov {
 
 impl Lyapunov {
     /// The Schur form, refused when the QR iteration does not converge, or when the operator is
-    /// singular or its condition number exceeds [`MAX_LYAPUNOV_CONDITION`] (then f64 cannot
+    /// singular or its condition number exceeds `max_condition` ([`MAX_LYAPUNOV_CONDITION`]
+    /// for a reported number: beyond it f64 cannot
     /// hold seven digits of P). The number is bounded without forming the n² × n² operator
     /// K = I ⊗ A + A ⊗ I: ‖K‖₂ ≤ 2‖A‖₂, and for a stable A, ‖K⁻¹‖₂ = ‖H‖₂ where
     /// A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov equation",
     /// SIAM J. Control Optim. 26, 1988) — one more solve on the same Schur form; the bound
     /// taken is 2‖A‖_F trace H.
-    pub(crate) fn new(a: &DMatrix<f64>) -> Result<Lyapunov, NumericError> {
+    pub(crate) fn new(a: &DMatrix<f64>, max_condition: f64) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
         let (schur_vectors, schur_form) = real_schur(a.clone())?.unpack();
         let mut blocks = Vec::new();
@@ -262,7 +263,7 @@ impl Lyapunov {
             Ok(h) if h.trace() > 0.0 => 2.0 * a.norm() * h.trace(),
             _ => f64::INFINITY,
         };
-        if condition.is_nan() || condition > MAX_LYAPUNOV_CONDITION {
+        if condition.is_nan() || condition > max_condition {
             return Err(NumericError::IllConditionedLyapunov { condition });
         }
         Ok(lyapunov)
@@ -465,7 +466,7 @@ mod tests {
             for _ in 0..20 {
                 let a = random_stable(&mut rng, n);
                 let beta = DVector::from_fn(n, |_, _| uniform(&mut rng, -1.0, 1.0));
-                let lyapunov = Lyapunov::new(&a).unwrap_or_else(|e| panic!("n = {n}: {e} for {a}"));
+                let lyapunov = Lyapunov::new(&a, MAX_LYAPUNOV_CONDITION).unwrap_or_else(|e| panic!("n = {n}: {e} for {a}"));
                 for &(_, size) in &lyapunov.blocks {
                     blocks[size] += 1;
                 }
@@ -492,7 +493,7 @@ mod tests {
         // ẍ + 2ζω ẋ + ω² x = w: P = diag(1/(4ζω³), 1/(4ζω)).
         for (zeta, omega) in [(0.3, 2.0), (0.05, 7.0), (2.0, 0.5)] {
             let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -omega * omega, -2.0 * zeta * omega]);
-            let p = Lyapunov::new(&a).unwrap().gramian(&DVector::from_column_slice(&[0.0, 1.0])).unwrap();
+            let p = Lyapunov::new(&a, MAX_LYAPUNOV_CONDITION).unwrap().gramian(&DVector::from_column_slice(&[0.0, 1.0])).unwrap();
             let expected = [1.0 / (4.0 * zeta * omega.powi(3)), 0.0, 0.0, 1.0 / (4.0 * zeta * omega)];
             for (got, want) in p.iter().zip(expected) {
                 assert!((got - want).abs() < 1e-14 * expected[0].max(expected[3]), "{p} against {expected:?}");
@@ -505,12 +506,12 @@ mod tests {
         let singular = NumericError::IllConditionedLyapunov { condition: f64::INFINITY };
         // Eigenvalues ±j (a 2 × 2 block with λ + λ̄ = 0), and −1 with 1 (two 1 × 1 blocks).
         let undamped = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
-        assert_eq!(Lyapunov::new(&undamped).err(), Some(singular.clone()));
+        assert_eq!(Lyapunov::new(&undamped, MAX_LYAPUNOV_CONDITION).err(), Some(singular.clone()));
         let saddle = DMatrix::from_diagonal(&DVector::from_column_slice(&[-1.0, 1.0]));
-        assert_eq!(Lyapunov::new(&saddle).err(), Some(singular));
+        assert_eq!(Lyapunov::new(&saddle, MAX_LYAPUNOV_CONDITION).err(), Some(singular));
         // ζ = 10⁻¹²: solvable, but f64 keeps no seven digits of it.
         let nearly = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, -2e-12]);
-        match Lyapunov::new(&nearly) {
+        match Lyapunov::new(&nearly, MAX_LYAPUNOV_CONDITION) {
             Err(NumericError::IllConditionedLyapunov { condition }) => assert!(condition > 1e11, "{condition:e}"),
             other => panic!("{:?}", other.err()),
         }

@@ -25,7 +25,7 @@ pub use ir::{
     ModalProperty, Network, NetworkProperty, Node, Operand, OperandValue, Parameter, PolyTerm, Road, RoadProfile,
     Search, SearchConstraint, Statistic, Study, Sweep, SweepAxis, Tolerance, Variable, Vehicle, VehicleModel,
 };
-pub use lower::{Files, Lowered, MAX_RSM_VARIABLES, Override, lower};
+pub use lower::{Files, Lowered, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, Subnetworks, SymbolicAdmittance, reduce};
 pub use table::{MAX_TABLE_ROWS, parse_table};
 

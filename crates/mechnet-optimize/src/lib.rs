@@ -7,16 +7,20 @@
 //! * [`direct`]: the true model, by COBYLA (linear approximations in a trust region; bounds
 //!   and inequality constraints) from several starts — the given one, then a seeded Latin
 //!   hypercube — so that the result is reproducible.
+//! * [`gradient`]: the same starts by SLSQP, for a model that gives its gradient too
+//!   ([`EvaluateGradient`]): a few dozen evaluations a start where COBYLA takes hundreds.
 //!
 //! Both work in coded variables ξ ∈ [−1, 1]ⁿ, ξ = (2x − (lo + hi)) / (hi − lo), so that every
 //! variable has the same scale whatever its unit.
 
 mod direct;
 mod doe;
+mod gradient;
 mod sqp;
 mod surface;
 
 pub use direct::{DirectOptions, DirectOutcome, Start, direct, latin_hypercube};
+pub use gradient::{Differentiated, EvaluateGradient, GradientOptions, gradient};
 pub use doe::{L27_ASSIGNMENT, l27, l27_design};
 pub use sqp::{Constrained, SqpOutcome, sqp};
 pub use surface::{Surface, Term};
@@ -130,7 +134,7 @@ impl Problem {
     }
 
     /// The scale a limit's violation is measured against.
-    fn limit_scale(&self, j: usize) -> f64 {
+    pub(crate) fn limit_scale(&self, j: usize) -> f64 {
         let (lo, hi) = self.limits[j];
         let s = lo.map_or(0.0, f64::abs).max(hi.map_or(0.0, f64::abs)).max(match (lo, hi) {
             (Some(l), Some(h)) => h - l,

@@ -152,19 +152,10 @@ pub(crate) fn measure_values(
     }
     // White-road measures: one RMS each (J3 scaled by its tyre's stiffness), all from one
     // stability verdict and one set of gramians.
-    let model = v.vehicle.model;
     let white: Vec<(usize, usize, f64)> = measures
         .iter()
         .enumerate()
-        .filter_map(|(k, m)| match m.kind {
-            MeasureKind::J1 => Some((k, model.j1_output().index(), 1.0)),
-            MeasureKind::J3 => {
-                let stiffness = v.vehicle.quantity(model.description().j3_stiffness);
-                Some((k, model.j3_output().index(), mechnet_algebra::display::f64_from_rational(stiffness)))
-            }
-            MeasureKind::WhiteRms { output } => Some((k, output.index(), 1.0)),
-            _ => None,
-        })
+        .filter_map(|(k, m)| white_output(m, v).map(|(output, scale)| (k, output, scale)))
         .collect();
     if !white.is_empty() {
         let outputs: Vec<usize> = white.iter().map(|w| w.1).collect();
@@ -182,6 +173,21 @@ pub(crate) fn measure_values(
         }
     }
     Ok(values)
+}
+
+/// A white-road measure's output (its row of the model) and the factor its RMS is
+/// multiplied by (J3's tyre stiffness, else 1); `None` for a measure of another kind.
+pub(crate) fn white_output(m: &Measure, v: &CompiledVehicle) -> Option<(usize, f64)> {
+    let model = v.vehicle.model;
+    match m.kind {
+        MeasureKind::J1 => Some((model.j1_output().index(), 1.0)),
+        MeasureKind::J3 => {
+            let stiffness = v.vehicle.quantity(model.description().j3_stiffness);
+            Some((model.j3_output().index(), mechnet_algebra::display::f64_from_rational(stiffness)))
+        }
+        MeasureKind::WhiteRms { output } => Some((output.index(), 1.0)),
+        _ => None,
+    }
 }
 
 /// max |T(j2πf)| over f in [from, to]: the one peak finder `analyze` uses too. Refused for a

@@ -12,6 +12,7 @@ mod study;
 mod sweep;
 mod vehicle;
 
+pub use search::MAX_SEARCH_ELEMENTS;
 pub use study::MAX_RSM_VARIABLES;
 
 use std::collections::HashMap;

@@ -2,6 +2,7 @@
 //! limits, pruned, each candidate's values optimised on the true model, ranked; sharded
 //! runs merge into the same ranking. docs/search.md describes the method.
 
+mod fast;
 pub mod topology;
 
 use std::time::Instant;
@@ -446,13 +447,16 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
         Some((i, n)) => all.into_iter().enumerate().filter(|(k, _)| k % n == i - 1).map(|(_, s)| s).collect(),
     };
     let evaluated = mine.len();
+    // The candidate is no network of the module: its handle is one past theirs.
+    let candidate = mechnet_network::NetworkId::new(module.arena.len());
+    let route = fast::FastRoute::new(base, search, &measures, candidate);
     use rayon::prelude::*;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let best = std::sync::Mutex::new(None::<f64>);
     let outcomes: Vec<Option<Outcome>> = mine
         .into_par_iter()
         .map(|shape| {
-            let outcome = optimise(module, base, search, &measures, &limits, shape);
+            let outcome = optimise(module, base, search, &measures, &limits, route.as_ref(), shape);
             if let Some(report) = &options.progress {
                 let mut best = best.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
                 if let Some(o) = outcome.as_ref().filter(|o| o.feasible) {
@@ -540,17 +544,22 @@ enum CandidateError {
     /// A measure has no value.
     #[error(transparent)]
     Measure(#[from] crate::MeasureError),
+    /// The fast route's white-road variances have no value.
+    #[error(transparent)]
+    Variance(#[from] mechnet_eval::RmsError),
 }
 
-/// The candidate's values optimised for the objective under the limits (COBYLA from several
-/// starts, in the logarithms of the values); `None` when no point within the ranges gives
-/// a model with every measure.
+/// The candidate's values optimised for the objective under the limits, in the logarithms of
+/// the values, from several starts: by SLSQP on the fast route's values and gradients when
+/// the search has one (its optimum measured again on the exact model), else by COBYLA on the
+/// exact model; `None` when no point within the ranges gives a model with every measure.
 fn optimise(
     module: &Module,
     base: &CompiledVehicle,
     search: &Search,
     measures: &[&Measure],
     limits: &[(Option<f64>, Option<f64>)],
+    route: Option<&fast::FastRoute>,
     shape: Shape,
 ) -> Option<Outcome> {
     let kinds = shape.leaves();
@@ -578,7 +587,6 @@ fn optimise(
         }
         Ok(v)
     };
-    // The candidate is no network of the module: its handle is one past theirs.
     let candidate = mechnet_network::NetworkId::new(module.arena.len());
     let mut evaluate = |x: &[f64]| -> Result<Vec<f64>, CandidateError> {
         let v = values_at(x)?;
@@ -589,6 +597,13 @@ fn optimise(
         Ok(crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle)?)
     };
     let start: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (l + u)).collect();
+    if let Some(route) = route {
+        let (x, evaluations) = optimise_with_gradients(route, search, &problem, &start, &shape)?;
+        // The optimum's numbers are the exact model's.
+        let values = evaluate(&x).ok()?;
+        let feasible = problem.feasible(&values);
+        return Some(Outcome { x: values_at(&x).ok()?, shape, values, feasible, evaluations: evaluations + 1 });
+    }
     let options = DirectOptions {
         starts: search.starts,
         seed: search.seed,
@@ -604,4 +619,164 @@ fn optimise(
         feasible: outcome.feasible,
         evaluations: outcome.evaluations,
     })
+}
+
+/// SLSQP from the search's starts on the fast route: the best point in the problem's
+/// variables (the logarithms of the values) and the evaluations it took.
+///
+/// A required static stiffness scales the springs as on the direct route, so the measures do
+/// not change when every spring's logarithm moves by one amount: a flat direction, in which
+/// a quasi-Newton method wanders. The first spring is therefore held at its box's centre and
+/// the others' boxes are widened by half their width each way, so that every ratio to it the
+/// ranges allow is reached; each scaled spring's range is then one more constraint, in its
+/// logarithm with its gradient, instead of a point refused.
+fn optimise_with_gradients(
+    route: &fast::FastRoute,
+    search: &Search,
+    problem: &Problem,
+    start: &[f64],
+    shape: &Shape,
+) -> Option<(Vec<f64>, usize)> {
+    let kinds = shape.leaves();
+    let springs: Vec<usize> = (0..kinds.len()).filter(|&i| kinds[i] == Kind::Spring).collect();
+    let spring_range = search.ranges[Kind::ALL.iter().position(|&j| j == Kind::Spring).expect("a kind")];
+    let scaled = search.static_stiffness.map(|(target, _)| target);
+    // The variables optimised, each its index in `x`; the held spring at its value.
+    let held = scaled.and(springs.first().copied());
+    let free: Vec<usize> = (0..kinds.len()).filter(|&i| Some(i) != held).collect();
+    let full = |y: &[f64]| -> Vec<f64> {
+        let mut x = start.to_vec();
+        for (&i, &yi) in free.iter().zip(y) {
+            x[i] = yi;
+        }
+        x
+    };
+    let (spring_lo, spring_hi) = (spring_range.0.ln(), spring_range.1.ln());
+    let widened = |i: usize| {
+        let (lo, hi) = (problem.lower[i], problem.upper[i]);
+        if held.is_some() && kinds[i] == Kind::Spring { (lo - 0.5 * (hi - lo), hi + 0.5 * (hi - lo)) } else { (lo, hi) }
+    };
+    let mut reduced = Problem {
+        lower: free.iter().map(|&i| widened(i).0).collect(),
+        upper: free.iter().map(|&i| widened(i).1).collect(),
+        limits: problem.limits.clone(),
+    };
+    if scaled.is_some() {
+        reduced.limits.extend(springs.iter().map(|_| (Some(spring_lo), Some(spring_hi))));
+    }
+    let mut evaluate = |y: &[f64]| -> Result<mechnet_optimize::Differentiated, CandidateError> {
+        let x = full(y);
+        let mut v: Vec<fast::Value> = x.iter().map(|l| fast::Value::constant(l.exp())).collect();
+        for (k, &i) in free.iter().enumerate() {
+            v[i] = fast::Value::variable(v[i].value, k, v[i].value);
+        }
+        if let Some(target) = scaled {
+            let scale = fast::Value::constant(target) / shape.static_stiffness(&v);
+            for &i in &springs {
+                v[i] *= scale;
+            }
+        }
+        let mut measured = route.measures(shape.admittance(&v))?;
+        if scaled.is_some() {
+            measured.extend(springs.iter().map(|&i| {
+                let s = v[i];
+                fast::Value { value: s.value.ln(), derivatives: s.derivatives.map(|d| d / s.value) }
+            }));
+        }
+        Ok(mechnet_optimize::Differentiated {
+            values: measured.iter().map(|m| m.value).collect(),
+            gradients: measured.iter().map(|m| m.derivatives[..y.len()].to_vec()).collect(),
+        })
+    };
+    let options = mechnet_optimize::GradientOptions {
+        starts: search.starts,
+        seed: search.seed,
+        evaluations_per_start: 40 * (1 + kinds.len()),
+        tolerance: 1e-10,
+    };
+    let start: Vec<f64> = free.iter().map(|&i| start[i]).collect();
+    if start.is_empty() {
+        // One spring and nothing else: the static stiffness fixes it.
+        return Some((full(&[]), 0));
+    }
+    let outcome = mechnet_optimize::gradient(&reduced, &start, &mut evaluate, &options).ok()?;
+    Some((full(&outcome.best.x), outcome.evaluations))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast route's J1 and J3 against the exact model's, and their gradients against
+    /// central differences, for every candidate of the bundled search at random values.
+    #[test]
+    fn the_fast_route_agrees_with_the_exact_model_and_its_gradients_with_differences() {
+        let module = crate::compile(include_str!("../../../../networks/search.mnet"), &Default::default()).unwrap();
+        let search = &module.searches[0];
+        let base = &module[search.vehicle];
+        let measures: Vec<&Measure> = std::iter::once(&search.objective)
+            .chain(search.constraints.iter().map(|c| &c.constraint.measure))
+            .collect();
+        let candidate = mechnet_network::NetworkId::new(module.arena.len());
+        let route = fast::FastRoute::new(base, search, &measures, candidate).expect("white-road measures");
+        let (_, shapes) = candidates(search);
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for shape in &shapes {
+            let kinds = shape.leaves();
+            let x: Vec<f64> = kinds
+                .iter()
+                .map(|&k| {
+                    let (lo, hi) = search.ranges[Kind::ALL.iter().position(|&j| j == k).unwrap()];
+                    (lo.ln() + (hi.ln() - lo.ln()) * uniform()).exp()
+                })
+                .collect();
+            let at = |x: &[f64]| {
+                let v: Vec<fast::Value> =
+                    x.iter().enumerate().map(|(i, &value)| fast::Value::variable(value, i, 1.0)).collect();
+                route.measures(shape.admittance(&v))
+            };
+            let Ok(fast) = at(&x) else { continue };
+            let strut = crate::Strut {
+                network: candidate,
+                name: "candidate".into(),
+                admittance: shape.spec(&x).compile("candidate").unwrap().reduction.admittance.exact,
+            };
+            let vehicle = Module::with_strut(base, "car", strut).unwrap();
+            let exact = crate::measure::measure_values(&measures, search.settings, &module.roads, &vehicle).unwrap();
+            for (f, e) in fast.iter().zip(&exact) {
+                assert!((f.value - e).abs() < 1e-9 * e, "{}: {} against {e}", shape.mnet(Some(&x)), f.value);
+            }
+            for i in 0..x.len() {
+                // A step of 10⁻³: the values carry rounding of up to ~10⁻¹⁰ of themselves
+                // (a stiff candidate's Lyapunov solve), which smaller steps amplify.
+                let h = 1e-3 * x[i];
+                let step = |sign: f64| {
+                    let mut y = x.clone();
+                    y[i] += sign * h;
+                    at(&y).unwrap()
+                };
+                let (up, down) = (step(1.0), step(-1.0));
+                for m in 0..fast.len() {
+                    let central = (up[m].value - down[m].value) / (2.0 * h);
+                    let exact = fast[m].derivatives[i];
+                    let size = fast[m].value / x[i];
+                    assert!(
+                        (central - exact).abs() < 1e-5 * exact.abs() + 1e-7 * size,
+                        "{}: ∂{}/∂x{i} = {exact} against {central}",
+                        shape.mnet(Some(&x)),
+                        measures[m]
+                    );
+                }
+            }
+            checked += 1;
+        }
+        assert!(checked >= 15, "{checked} candidates checked");
+    }
 }

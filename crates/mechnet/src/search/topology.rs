@@ -3,6 +3,8 @@
 
 use std::collections::HashMap;
 
+use mechnet_algebra::Scalar;
+
 use crate::NetworkSpec;
 
 /// The element kinds a shape is built of; their order is a search's ranges'.
@@ -181,24 +183,66 @@ impl Shape {
     }
 
     /// The static stiffness with `values` (in leaf order), N/m: springs in series and
-    /// parallel, dampers and inerters open.
-    pub fn static_stiffness(&self, values: &[f64]) -> f64 {
+    /// parallel, dampers and inerters open. In any field: f64, or dual numbers for its
+    /// gradient.
+    pub fn static_stiffness<T: Scalar>(&self, values: &[T]) -> T {
         let mut at = 0;
         self.stiffness(values, &mut at)
     }
 
-    fn stiffness(&self, values: &[f64], at: &mut usize) -> f64 {
+    fn stiffness<T: Scalar>(&self, values: &[T], at: &mut usize) -> T {
         match self {
             Shape::Leaf(k) => {
-                let v = values[*at];
+                let v = values[*at].clone();
                 *at += 1;
-                if *k == Kind::Spring { v } else { 0.0 }
+                if *k == Kind::Spring { v } else { T::zero() }
             }
             Shape::Series(parts) => {
-                let ks: Vec<f64> = parts.iter().map(|p| p.stiffness(values, at)).collect();
-                if ks.contains(&0.0) { 0.0 } else { 1.0 / ks.iter().map(|k| 1.0 / k).sum::<f64>() }
+                let ks: Vec<T> = parts.iter().map(|p| p.stiffness(values, at)).collect();
+                if ks.iter().any(T::is_zero) {
+                    T::zero()
+                } else {
+                    T::one() / ks.into_iter().fold(T::zero(), |sum, k| sum + T::one() / k)
+                }
             }
-            Shape::Parallel(parts) => parts.iter().map(|p| p.stiffness(values, at)).sum(),
+            Shape::Parallel(parts) => parts.iter().fold(T::zero(), |sum, p| sum + p.stiffness(values, at)),
+        }
+    }
+
+    /// Its admittance Q(s) = N(s)/D(s) with `values` (in leaf order, positive), in any field:
+    /// N and D ascending, with no common factor s and D's leading coefficient not 0 — what
+    /// [`mechnet_vehicle::Admittances`] asks. Every coefficient is a sum of products of
+    /// values with positive integer weights, so with positive values a zero coefficient is
+    /// zero for all values, and trimming exact zeros finds the true degrees. Other common
+    /// factors, which special values can make, are kept: this is the fast path's Q, whose
+    /// exact form the reduction gives.
+    pub fn admittance<T: Scalar>(&self, values: &[T]) -> (Vec<T>, Vec<T>) {
+        let mut at = 0;
+        self.polynomials(values, &mut at)
+    }
+
+    fn polynomials<T: Scalar>(&self, values: &[T], at: &mut usize) -> (Vec<T>, Vec<T>) {
+        match self {
+            Shape::Leaf(k) => {
+                let v = values[*at].clone();
+                *at += 1;
+                match k {
+                    Kind::Spring => (vec![v], vec![T::zero(), T::one()]),
+                    Kind::Damper => (vec![v], vec![T::one()]),
+                    Kind::Inerter => (vec![T::zero(), v], vec![T::one()]),
+                }
+            }
+            Shape::Series(parts) | Shape::Parallel(parts) => {
+                let series = matches!(self, Shape::Series(_));
+                let mut parts = parts.iter().map(|p| p.polynomials(values, at));
+                let first = parts.next().expect("two or more parts");
+                let (n, d) = parts.fold(first, |(n1, d1), (n2, d2)| {
+                    // In parallel N₁/D₁ + N₂/D₂; in series the same of the impedances D/N.
+                    let cross = add(&mul(&n1, &d2), &mul(&n2, &d1));
+                    if series { (mul(&n1, &n2), cross) } else { (cross, mul(&d1, &d2)) }
+                });
+                trimmed(n, d)
+            }
         }
     }
 
@@ -251,6 +295,41 @@ impl Shape {
             }
         }
     }
+}
+
+/// The product of two polynomials (ascending coefficients).
+fn mul<T: Scalar>(a: &[T], b: &[T]) -> Vec<T> {
+    let mut out = vec![T::zero(); a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x.clone() * y.clone();
+        }
+    }
+    out
+}
+
+/// The sum of two polynomials.
+fn add<T: Scalar>(a: &[T], b: &[T]) -> Vec<T> {
+    let (long, short) = if a.len() >= b.len() { (a, b) } else { (b, a) };
+    let mut out = long.to_vec();
+    for (o, x) in out.iter_mut().zip(short) {
+        *o += x.clone();
+    }
+    out
+}
+
+/// N and D without their zero leading coefficients and common factors s.
+fn trimmed<T: Scalar>(mut n: Vec<T>, mut d: Vec<T>) -> (Vec<T>, Vec<T>) {
+    for p in [&mut n, &mut d] {
+        while p.len() > 1 && p.last().is_some_and(T::is_zero) {
+            p.pop();
+        }
+    }
+    while n.len() > 1 && d.len() > 1 && n[0].is_zero() && d[0].is_zero() {
+        n.remove(0);
+        d.remove(0);
+    }
+    (n, d)
 }
 
 #[cfg(test)]
