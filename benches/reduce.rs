@@ -234,6 +234,40 @@ fn quarter_car_j1_index(bencher: divan::Bencher) {
     });
 }
 
+/// The search's fast route on the quarter car, from its strut's Q(s): the model assembled in
+/// dual numbers of `D` directions (0: values alone) and J1 and J3 with their gradients by the
+/// adjoint Lyapunov equation (`mechnet search`'s evaluation in its optimisation loop).
+mod fast_route {
+    use mechnet::stages::algebra::{Dual, Scalar};
+    use mechnet::stages::eval::{Wheel, white_road_variances};
+    use mechnet::stages::vehicle::matrices_in;
+
+    fn j1_j3<const D: usize>(bencher: divan::Bencher) {
+        let m = mechnet::compile(super::QUARTER, &mechnet::CompileOptions::default()).unwrap();
+        let v = m.vehicle("q").unwrap();
+        let outputs = [v.model.output("zs_acc").unwrap(), v.model.output("tyre").unwrap()];
+        let q = v.struts[0].admittance.clone();
+        let id = v.struts[0].network;
+        let sides = [vec![Wheel::undelayed(0)]];
+        bencher.bench(|| {
+            let strut = mechnet::Strut { network: id, name: "q".into(), admittance: q.clone() };
+            let model = matrices_in::<Dual<D>>(&v.vehicle, [strut].as_slice()).unwrap();
+            white_road_variances(&model, &outputs, &sides).unwrap()
+        });
+        let _ = Dual::<D>::from_i64(0);
+    }
+
+    #[divan::bench]
+    fn quarter_car_values(bencher: divan::Bencher) {
+        j1_j3::<0>(bencher);
+    }
+
+    #[divan::bench]
+    fn quarter_car_gradients_in_4(bencher: divan::Bencher) {
+        j1_j3::<4>(bencher);
+    }
+}
+
 const PAPER_QUARTER: &str = include_str!("../networks/paper/quarter.mnet");
 const PAPER_HALF: &str = include_str!("../networks/paper/half.mnet");
 

@@ -56,6 +56,8 @@ impl<const N: usize> Sub for Dual<N> {
     }
 }
 
+// The product and quotient rules mix the operations, as calculus does.
+#[allow(clippy::suspicious_arithmetic_impl)]
 impl<const N: usize> Mul for Dual<N> {
     type Output = Dual<N>;
     fn mul(self, other: Dual<N>) -> Dual<N> {
@@ -64,6 +66,7 @@ impl<const N: usize> Mul for Dual<N> {
     }
 }
 
+#[allow(clippy::suspicious_arithmetic_impl)]
 impl<const N: usize> Div for Dual<N> {
     type Output = Dual<N>;
     fn div(self, other: Dual<N>) -> Dual<N> {

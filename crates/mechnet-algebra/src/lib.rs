@@ -13,8 +13,8 @@
 
 mod decimal;
 mod determinant;
-mod dual;
 pub mod display;
+mod dual;
 mod integer;
 mod modular;
 mod mono;

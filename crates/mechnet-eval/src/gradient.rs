@@ -7,10 +7,11 @@
 //! (as [`crate::white_road_rms_of`] has it). Differentiating, and with the adjoint
 //! Aᵀ L + L A + cᵀc = 0:
 //! dv = 2 tr(L dA P) + 2 Σₛ βₛᵀ L dβₛ + 2 c P dcᵀ, dβₛ = A⁻¹(dBₛ − dA βₛ),
-//! and tr(L dA P) = Σⱼₖ dAⱼₖ (P L)ₖⱼ — so the whole gradient costs two solves, not one per
-//! direction. The gramian's checks are [`crate::white_road_rms_of`]'s, looser for steering: the Lyapunov operator's
-//! condition number, each variance's cancellation, a model stable by its Schur form, outputs
-//! that return to 0 at rest; a point that fails one is refused, never given a wrong number.
+//! with tr(L dA P) = Σⱼₖ dAⱼₖ (P L)ₖⱼ and βₛᵀ L dβₛ = zₛᵀ(dBₛ − dA βₛ), zₛ = A⁻ᵀ L βₛ — so
+//! the whole gradient costs two Lyapunov solves and a triangular pair per side, not a solve
+//! per direction. The checks are [`crate::white_road_rms_of`]'s, looser for steering
+//! ([`MAX_STEERING_CANCELLATION`]): a model stable by its Schur form, outputs that return to 0
+//! at rest, each variance's cancellation; a point that fails one is refused.
 
 use mechnet_algebra::{Dual, Mat};
 use mechnet_vehicle::Matrices;
@@ -20,15 +21,13 @@ use crate::indices::Lyapunov;
 use crate::numeric::balance;
 use crate::{NumericError, RmsError, Wheel};
 
-/// The largest condition number of the Lyapunov operator accepted here (where
-/// [`crate::MAX_LYAPUNOV_CONDITION`], 10⁹, guards a reported number): these variances steer
-/// an optimiser, whose optimum is measured again on the exact model before it is reported,
-/// and at 10¹³ f64 still keeps three digits of a far-off start's value — enough to leave it.
-pub const MAX_STEERING_CONDITION: f64 = 1e13;
-
-/// The largest ratio of a variance's terms to itself accepted here (where
-/// [`crate::simulate::MAX_CANCELLATION`], 10⁷, guards a reported number), for the same
-/// reason: 10¹¹ leaves five digits to steer by.
+/// The largest ratio of a variance's terms to itself accepted here, where
+/// [`crate::simulate::MAX_CANCELLATION`] (10⁷) guards a reported number: these variances steer
+/// an optimiser, whose optimum is measured again on the exact model before it is reported, and
+/// 10¹¹ leaves five digits to steer by. For the same reason the Lyapunov operator's condition
+/// number is not estimated (that costs a solve of its own): a model near an undamped mode,
+/// where it grows, has variances so large that the optimiser leaves it, and one not stable at
+/// all is refused by its Schur form.
 pub const MAX_STEERING_CANCELLATION: f64 = 1e11;
 
 /// The variance ‖T_{side → y}(s)/s‖₂², summed over `sides`, of each output of `ys` of
@@ -70,15 +69,11 @@ pub fn white_road_variances<const N: usize>(
     if !lu.is_invertible() {
         return Err(RmsError::Unbounded("the model has a pole at s = 0".into()));
     }
-    // Each side's input column, with its derivatives, and βₛ = A⁻¹ Bₛ.
-    let column = |side: &[Wheel], k: Option<usize>| {
-        DVector::from_fn(n, |i, _| {
-            side.iter().map(|w| model.b.get(i, w.input)).map(|b| k.map_or(b.value, |k| b.derivatives[k])).sum()
-        })
-    };
+    // βₛ = A⁻¹ Bₛ, Bₛ the side's input columns summed.
     let mut betas = Vec::with_capacity(sides.len());
     for side in sides {
-        betas.push(lu.solve(&column(side, None)).ok_or(NumericError::OutOfRange)?);
+        let column = DVector::from_fn(n, |i, _| side.iter().map(|w| value(&model.b, i, w.input)).sum());
+        betas.push(lu.solve(&column).ok_or(NumericError::OutOfRange)?);
     }
     for &y in ys {
         for (side, beta) in sides.iter().zip(&betas) {
@@ -94,28 +89,13 @@ pub fn white_road_variances<const N: usize>(
             }
         }
     }
-    let lyapunov = Lyapunov::new(&a, MAX_STEERING_CONDITION)?;
+    let lyapunov = Lyapunov::new(&a, None)?;
     if !lyapunov.stable() {
         return Err(RmsError::Unbounded("the model is not asymptotically stable".into()));
     }
-    let mut forcing = DMatrix::<f64>::zeros(n, n);
-    for beta in &betas {
-        forcing += beta * beta.transpose();
-    }
-    let p = lyapunov.solve(&forcing, false)?;
-    // dβₛ in each direction.
-    let d_betas: Vec<Vec<DVector<f64>>> = sides
-        .iter()
-        .zip(&betas)
-        .map(|(side, beta)| {
-            (0..N)
-                .map(|k| {
-                    let da_beta = DVector::from_fn(n, |i, _| (0..n).map(|j| model.a.get(i, j).derivatives[k] * beta[j]).sum());
-                    lu.solve(&(column(side, Some(k)) - da_beta)).unwrap_or_else(|| DVector::zeros(n))
-                })
-                .collect()
-        })
-        .collect();
+    let p = lyapunov.solve_outer(&betas, false)?;
+    // Aᵀ's factors, for zₛ = A⁻ᵀ L βₛ: βₛᵀ L dβₛ = zₛᵀ(dBₛ − dA βₛ), no solve per direction.
+    let lu_transposed = a.transpose().lu();
     let mut out = Vec::with_capacity(ys.len());
     for &y in ys {
         let c = DVector::from_fn(n, |j, _| value(&model.c, y, j));
@@ -126,21 +106,36 @@ pub fn white_road_variances<const N: usize>(
             let ratio = terms / variance.max(f64::MIN_POSITIVE);
             return Err(NumericError::Cancellation { output: format!("output {y}"), ratio }.into());
         }
-        let l = lyapunov.solve(&(&c * c.transpose()), true)?;
-        let pl = &p * &l;
-        let derivatives = std::array::from_fn(|k| {
-            let mut trace = 0.0;
-            for i in 0..n {
-                for j in 0..n {
-                    let da = model.a.get(i, j).derivatives[k];
+        let l = lyapunov.solve_outer(std::slice::from_ref(&c), true)?;
+        let zs: Vec<DVector<f64>> = betas
+            .iter()
+            .map(|beta| lu_transposed.solve(&(&l * beta)).ok_or(NumericError::OutOfRange))
+            .collect::<Result<_, _>>()?;
+        // dv = 2 Σⱼₖ dAⱼₖ Gⱼₖ + 2 Σₛ zₛᵀ dBₛ + 2 (P c)ᵀ dc, with Gⱼₖ = (P L)ₖⱼ − Σₛ zₛⱼ βₛₖ.
+        let mut g = DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            for k in 0..n {
+                let pl: f64 = (0..n).map(|m| p[(k, m)] * l[(m, j)]).sum();
+                g[(j, k)] = pl - zs.iter().zip(&betas).map(|(z, beta)| z[j] * beta[k]).sum::<f64>();
+            }
+        }
+        let derivatives = std::array::from_fn(|d| {
+            let mut total = 0.0;
+            for j in 0..n {
+                for k in 0..n {
+                    let da = model.a.get(j, k).derivatives[d];
                     if da != 0.0 {
-                        trace += da * pl[(j, i)];
+                        total += da * g[(j, k)];
                     }
                 }
+                total += model.c.get(y, j).derivatives[d] * pc[j];
             }
-            let forcing: f64 = betas.iter().zip(&d_betas).map(|(beta, d)| beta.dot(&(&l * &d[k]))).sum();
-            let output: f64 = (0..n).map(|j| model.c.get(y, j).derivatives[k] * pc[j]).sum();
-            2.0 * (trace + forcing + output)
+            for (side, z) in sides.iter().zip(&zs) {
+                for w in side {
+                    total += (0..n).map(|j| z[j] * model.b.get(j, w.input).derivatives[d]).sum::<f64>();
+                }
+            }
+            2.0 * total
         });
         out.push(Dual { value: variance, derivatives });
     }
@@ -185,11 +180,13 @@ mod tests {
         assert!((v[0].value - travel).abs() < 1e-12 * travel, "{} against {travel}", v[0].value);
         let acceleration = k * k / (2.0 * c);
         assert!((v[1].value - acceleration).abs() < 1e-12 * acceleration, "{}", v[1].value);
-        assert!((v[1].derivatives[0] - k / c).abs() < 1e-12 * k / c && (v[1].derivatives[1] + acceleration / c).abs() < 1e-9);
+        assert!(
+            (v[1].derivatives[0] - k / c).abs() < 1e-12 * k / c
+                && (v[1].derivatives[1] + acceleration / c).abs() < 1e-9
+        );
         for (output, dual) in v.iter().enumerate() {
             for (direction, h) in [(0, 1e-4 * k), (1, 1e-4 * c)] {
-                let (kp, cp, km, cm) =
-                    if direction == 0 { (k + h, c, k - h, c) } else { (k, c + h, k, c - h) };
+                let (kp, cp, km, cm) = if direction == 0 { (k + h, c, k - h, c) } else { (k, c + h, k, c - h) };
                 let central = (at(kp, cp)[output].value - at(km, cm)[output].value) / (2.0 * h);
                 let exact = dual.derivatives[direction];
                 assert!(

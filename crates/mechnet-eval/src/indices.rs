@@ -169,7 +169,7 @@ pub fn white_road_rms_of(
     }
     let [a, b, c] = balanced(ss)?;
     let a_inv = a.clone().try_inverse().ok_or(NumericError::OutOfRange)?;
-    let lyapunov = Lyapunov::new(&a, MAX_LYAPUNOV_CONDITION)?;
+    let lyapunov = Lyapunov::new(&a, Some(MAX_LYAPUNOV_CONDITION))?;
     let cs: Vec<DVector<f64>> = ys.iter().map(|&y| c.row(y).transpose()).collect();
     let abs_cs: Vec<DVector<f64>> = cs.iter().map(|c| c.abs()).collect();
     let mut variance = vec![0.0; ys.len()];
@@ -238,13 +238,13 @@ pub(crate) struct Lyapunov {
 impl Lyapunov {
     /// The Schur form, refused when the QR iteration does not converge, or when the operator is
     /// singular or its condition number exceeds `max_condition` ([`MAX_LYAPUNOV_CONDITION`]
-    /// for a reported number: beyond it f64 cannot
+    /// for a reported number; `None`: not checked, which saves a solve): beyond it f64 cannot
     /// hold seven digits of P). The number is bounded without forming the n² × n² operator
     /// K = I ⊗ A + A ⊗ I: ‖K‖₂ ≤ 2‖A‖₂, and for a stable A, ‖K⁻¹‖₂ = ‖H‖₂ where
     /// A H + H Aᵀ = −I (Hewer & Kenney, "The sensitivity of the stable Lyapunov equation",
     /// SIAM J. Control Optim. 26, 1988) — one more solve on the same Schur form; the bound
     /// taken is 2‖A‖_F trace H.
-    pub(crate) fn new(a: &DMatrix<f64>, max_condition: f64) -> Result<Lyapunov, NumericError> {
+    pub(crate) fn new(a: &DMatrix<f64>, max_condition: Option<f64>) -> Result<Lyapunov, NumericError> {
         let n = a.nrows();
         let (schur_vectors, schur_form) = real_schur(a.clone())?.unpack();
         let mut blocks = Vec::new();
@@ -255,6 +255,7 @@ impl Lyapunov {
             first += size;
         }
         let lyapunov = Lyapunov { schur_vectors, schur_form, blocks };
+        let Some(max_condition) = max_condition else { return Ok(lyapunov) };
         // Uᵀ(−I)U = −I, and trace H = trace(U X Uᵀ) = trace X.
         let h = lyapunov.solve_schur(&-DMatrix::<f64>::identity(n, n), false);
         // ‖A‖₂ ≤ ‖A‖_F, and H is positive definite for a stable A, so ‖H‖₂ ≤ trace H: an
@@ -272,15 +273,47 @@ impl Lyapunov {
     /// Whether every eigenvalue of A (of a block of T) has a negative real part.
     pub(crate) fn stable(&self) -> bool {
         let t = &self.schur_form;
-        self.blocks.iter().all(|&(i, size)| if size == 1 { t[(i, i)] < 0.0 } else { t[(i, i)] + t[(i + 1, i + 1)] < 0.0 })
+        self.blocks
+            .iter()
+            .all(|&(i, size)| if size == 1 { t[(i, i)] < 0.0 } else { t[(i, i)] + t[(i + 1, i + 1)] < 0.0 })
     }
 
-    /// P with A P + P Aᵀ + Q = 0, or with Aᵀ P + P A + Q = 0 (`adjoint`), for a symmetric Q:
-    /// Uᵀ(A P + P Aᵀ)U = T X + X Tᵀ and Uᵀ(Aᵀ P + P A)U = Tᵀ X + X T with X = Uᵀ P U.
-    pub(crate) fn solve(&self, q: &DMatrix<f64>, adjoint: bool) -> Result<DMatrix<f64>, NumericError> {
+    /// P with A P + P Aᵀ + Q = 0, or with Aᵀ P + P A + Q = 0 (`adjoint`), for Q = Σ vₖ vₖᵀ:
+    /// Uᵀ(A P + P Aᵀ)U = T X + X Tᵀ and Uᵀ(Aᵀ P + P A)U = Tᵀ X + X T with X = Uᵀ P U, and
+    /// Uᵀ Q U = Σ (Uᵀvₖ)(Uᵀvₖ)ᵀ costs n² a term; the product back, U X Uᵀ, is written out for
+    /// these small sizes.
+    pub(crate) fn solve_outer(&self, vs: &[DVector<f64>], adjoint: bool) -> Result<DMatrix<f64>, NumericError> {
         let u = &self.schur_vectors;
-        let x = self.solve_schur(&-(u.transpose() * q * u), adjoint)?;
-        Ok(symmetric(u * x * u.transpose()))
+        let n = u.nrows();
+        let mut forcing = DMatrix::<f64>::zeros(n, n);
+        for v in vs {
+            let w = u.tr_mul(v);
+            for j in 0..n {
+                for i in 0..n {
+                    forcing[(i, j)] -= w[i] * w[j];
+                }
+            }
+        }
+        let x = self.solve_schur(&forcing, adjoint)?;
+        // U X Uᵀ, symmetric: its upper triangle from (U X) Uᵀ, mirrored.
+        let mut ux = DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            for k in 0..n {
+                let xkj = x[(k, j)];
+                for i in 0..n {
+                    ux[(i, j)] += u[(i, k)] * xkj;
+                }
+            }
+        }
+        let mut p = DMatrix::<f64>::zeros(n, n);
+        for j in 0..n {
+            for i in 0..=j {
+                let value: f64 = (0..n).map(|k| ux[(i, k)] * u[(j, k)]).sum();
+                p[(i, j)] = value;
+                p[(j, i)] = value;
+            }
+        }
+        Ok(p)
     }
 
     /// P with A P + P Aᵀ + β βᵀ = 0.
@@ -466,7 +499,8 @@ mod tests {
             for _ in 0..20 {
                 let a = random_stable(&mut rng, n);
                 let beta = DVector::from_fn(n, |_, _| uniform(&mut rng, -1.0, 1.0));
-                let lyapunov = Lyapunov::new(&a, MAX_LYAPUNOV_CONDITION).unwrap_or_else(|e| panic!("n = {n}: {e} for {a}"));
+                let lyapunov =
+                    Lyapunov::new(&a, Some(MAX_LYAPUNOV_CONDITION)).unwrap_or_else(|e| panic!("n = {n}: {e} for {a}"));
                 for &(_, size) in &lyapunov.blocks {
                     blocks[size] += 1;
                 }
@@ -479,7 +513,7 @@ mod tests {
                 assert!(difference < 1e-12, "n = {n}: {difference:e} from the Kronecker solve");
                 assert_eq!(p, p.transpose());
                 // The adjoint, Aᵀ L + L A + β βᵀ = 0, on the same Schur form (transposed).
-                let l = lyapunov.solve(&forcing, true).unwrap();
+                let l = lyapunov.solve_outer(std::slice::from_ref(&beta), true).unwrap();
                 let reference = kronecker_gramian(&a.transpose(), &beta);
                 let difference = (&l - &reference).norm() / reference.norm();
                 assert!(difference < 1e-12, "n = {n}: adjoint {difference:e} from the Kronecker solve");
@@ -493,7 +527,10 @@ mod tests {
         // ẍ + 2ζω ẋ + ω² x = w: P = diag(1/(4ζω³), 1/(4ζω)).
         for (zeta, omega) in [(0.3, 2.0), (0.05, 7.0), (2.0, 0.5)] {
             let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -omega * omega, -2.0 * zeta * omega]);
-            let p = Lyapunov::new(&a, MAX_LYAPUNOV_CONDITION).unwrap().gramian(&DVector::from_column_slice(&[0.0, 1.0])).unwrap();
+            let p = Lyapunov::new(&a, Some(MAX_LYAPUNOV_CONDITION))
+                .unwrap()
+                .gramian(&DVector::from_column_slice(&[0.0, 1.0]))
+                .unwrap();
             let expected = [1.0 / (4.0 * zeta * omega.powi(3)), 0.0, 0.0, 1.0 / (4.0 * zeta * omega)];
             for (got, want) in p.iter().zip(expected) {
                 assert!((got - want).abs() < 1e-14 * expected[0].max(expected[3]), "{p} against {expected:?}");
@@ -506,12 +543,12 @@ mod tests {
         let singular = NumericError::IllConditionedLyapunov { condition: f64::INFINITY };
         // Eigenvalues ±j (a 2 × 2 block with λ + λ̄ = 0), and −1 with 1 (two 1 × 1 blocks).
         let undamped = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, 0.0]);
-        assert_eq!(Lyapunov::new(&undamped, MAX_LYAPUNOV_CONDITION).err(), Some(singular.clone()));
+        assert_eq!(Lyapunov::new(&undamped, Some(MAX_LYAPUNOV_CONDITION)).err(), Some(singular.clone()));
         let saddle = DMatrix::from_diagonal(&DVector::from_column_slice(&[-1.0, 1.0]));
-        assert_eq!(Lyapunov::new(&saddle, MAX_LYAPUNOV_CONDITION).err(), Some(singular));
+        assert_eq!(Lyapunov::new(&saddle, Some(MAX_LYAPUNOV_CONDITION)).err(), Some(singular));
         // ζ = 10⁻¹²: solvable, but f64 keeps no seven digits of it.
         let nearly = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -1.0, -2e-12]);
-        match Lyapunov::new(&nearly, MAX_LYAPUNOV_CONDITION) {
+        match Lyapunov::new(&nearly, Some(MAX_LYAPUNOV_CONDITION)) {
             Err(NumericError::IllConditionedLyapunov { condition }) => assert!(condition > 1e11, "{condition:e}"),
             other => panic!("{:?}", other.err()),
         }

@@ -16,10 +16,10 @@ mod simulate;
 mod stability;
 
 pub use certify::{POLE_TOLERANCE, inclusion_radii};
+pub use gradient::{MAX_STEERING_CANCELLATION, white_road_variances};
 pub use indices::{
     RmsError, Wheel, follows_road_at_rest, static_gain, white_road_rms, white_road_rms_of, white_road_scale,
 };
-pub use gradient::{MAX_STEERING_CANCELLATION, MAX_STEERING_CONDITION, white_road_variances};
 pub use lyapunov::{MAX_EXACT_STATES, exact_white_road_variances, minimal_channel};
 pub use numeric::{MAX_LYAPUNOV_CONDITION, MAX_STEP_NORM, MIN_RESOLVED_DAMPING, NumericError};
 pub use positive_real::{PositiveReal, Witness, positive_real, real_part_nonnegative, real_part_polynomial};

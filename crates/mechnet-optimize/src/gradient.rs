@@ -159,7 +159,7 @@ pub fn gradient<E: std::error::Error + Clone>(
                     // tolerance, and an active constraint met to rounding is above 0 half the
                     // time: within [`ACTIVE`] of the boundary it is on it. The margin is
                     // [`crate::FEASIBILITY_TOLERANCE`] inside the limit, so the limit holds.
-                    let violation = -problem.target_margins(&d.values[1..])[k];
+                    let violation = -problem.target_margin(&d.values[1..], k);
                     if violation > 0.0 && violation <= ACTIVE { 0.0 } else { violation }
                 }
                 None => {

@@ -20,8 +20,8 @@ mod sqp;
 mod surface;
 
 pub use direct::{DirectOptions, DirectOutcome, Start, direct, latin_hypercube};
-pub use gradient::{Differentiated, EvaluateGradient, GradientOptions, gradient};
 pub use doe::{L27_ASSIGNMENT, l27, l27_design};
+pub use gradient::{Differentiated, EvaluateGradient, GradientOptions, gradient};
 pub use sqp::{Constrained, SqpOutcome, sqp};
 pub use surface::{Surface, Term};
 
@@ -158,6 +158,21 @@ impl Problem {
             }
         }
         out
+    }
+
+    /// The `k`-th of [`Problem::target_margins`] alone.
+    pub fn target_margin(&self, measures: &[f64], k: usize) -> f64 {
+        let mut at = 0;
+        for (j, &(lo, hi)) in self.limits.iter().enumerate() {
+            for (bound, sign) in [(lo, 1.0), (hi, -1.0)] {
+                let Some(bound) = bound else { continue };
+                if at == k {
+                    return sign * (measures[j] - bound) / self.limit_scale(j) - FEASIBILITY_TOLERANCE;
+                }
+                at += 1;
+            }
+        }
+        f64::NAN
     }
 
     /// Largest relative violation of the limits by these values (objective first); 0 when

@@ -20,7 +20,9 @@ mod state_space;
 mod strut;
 mod units;
 
-pub use build::{Admittances, MAX_MASS_CONDITION, Strut, Struts, build, exact_state_matrix, exact_state_space, matrices_in};
+pub use build::{
+    Admittances, MAX_MASS_CONDITION, Strut, Struts, build, exact_state_matrix, exact_state_space, matrices_in,
+};
 pub use dynamics::Dynamics;
 pub use error::CodegenError;
 pub use state_space::{ExactStateSpace, Matrices, Matrix, StateSpace};

@@ -5,8 +5,8 @@ use mechnet_algebra::{BigRational, Mat, Scalar};
 use mechnet_network::{Vehicle, VehicleModel};
 use num_traits::Zero;
 
-use crate::CodegenError;
 use crate::Admittances;
+use crate::CodegenError;
 use crate::matrix::{diag, from_rows, q, unit_vector};
 use crate::strut::{Mount, StrutModel};
 

@@ -24,7 +24,11 @@ impl<T: Scalar> StrutModel<T> {
     /// terms: since gcd(N, D) = 1, s·N/D is in lowest terms unless s divides D, and then
     /// N/(D/s) is. So no gcd is needed, in any field. (The fast path's N and D need only have
     /// no common factor s; another common factor would leave a stable mode unobserved.)
-    pub(crate) fn new(name: &str, q: (Vec<T>, Vec<T>), motion_ratio: &BigRational) -> Result<StrutModel<T>, CodegenError> {
+    pub(crate) fn new(
+        name: &str,
+        q: (Vec<T>, Vec<T>),
+        motion_ratio: &BigRational,
+    ) -> Result<StrutModel<T>, CodegenError> {
         let mr2 = T::from_rational(&(motion_ratio * motion_ratio));
         let (mut n, mut d) = q;
         if d.first().is_some_and(Zero::is_zero) {

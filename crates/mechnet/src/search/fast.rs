@@ -12,11 +12,18 @@ use mechnet_vehicle::Admittances;
 
 use crate::CompiledVehicle;
 
-/// A value and its derivatives with respect to each element value of a candidate.
-pub(crate) type Value = Dual<MAX_SEARCH_ELEMENTS>;
+/// Q(s) = N/D, ascending coefficients, in dual numbers of `D` directions.
+type Polynomials<const D: usize> = (Vec<Dual<D>>, Vec<Dual<D>>);
 
-/// Q(s) = N/D, ascending coefficients.
-type Polynomials = (Vec<Value>, Vec<Value>);
+/// The most directions a candidate's gradient has: one per element value.
+pub(crate) const MAX_DIRECTIONS: usize = MAX_SEARCH_ELEMENTS;
+
+/// A device's handle, name and Q(s) = N/D (ascending f64 coefficients).
+struct Device {
+    network: NetworkId,
+    name: String,
+    q: (Vec<f64>, Vec<f64>),
+}
 
 /// What the candidates of one search share on the fast route.
 pub(crate) struct FastRoute {
@@ -24,8 +31,8 @@ pub(crate) struct FastRoute {
     vehicle: Vehicle,
     /// The candidate's handle (one past the module's networks).
     candidate: NetworkId,
-    /// The vehicle's devices (anti-roll bars that are networks): handle, name, Q(s).
-    devices: Vec<(NetworkId, String, Polynomials)>,
+    /// The vehicle's devices (anti-roll bars that are networks).
+    devices: Vec<Device>,
     /// Each measure's output, in the search's order (objective first).
     outputs: Vec<usize>,
     /// Each measure's RMS per √variance: its own factor times 2π√(κV).
@@ -58,47 +65,54 @@ impl FastRoute {
             .iter()
             .filter(|s| vehicle.devices.values().any(|&d| d == s.network))
             .map(|s| {
-                let constants = |c: &[mechnet_algebra::BigInt]| c.iter().map(Value::from_integer).collect();
+                let constants = |c: &[mechnet_algebra::BigInt]| c.iter().map(f64::from_integer).collect();
                 let q = &s.admittance;
-                (s.network, s.name.clone(), (constants(q.num().coeffs()), constants(q.den().coeffs())))
+                Device {
+                    network: s.network,
+                    name: s.name.clone(),
+                    q: (constants(q.num().coeffs()), constants(q.den().coeffs())),
+                }
             })
             .collect();
         Some(FastRoute { vehicle, candidate, devices, outputs, factors, sides })
     }
 
-    /// Each measure, with its derivatives, of the vehicle whose struts have admittance `q`.
-    pub(crate) fn measures(&self, q: Polynomials) -> Result<Vec<Value>, super::CandidateError> {
+    /// Each measure, with its derivatives in `D` directions, of the vehicle whose struts
+    /// have admittance `q` (`D` as small as the candidate allows: every direction costs in
+    /// every operation).
+    pub(crate) fn measures<const D: usize>(&self, q: Polynomials<D>) -> Result<Vec<Dual<D>>, super::CandidateError> {
         let struts = CandidateStruts { route: self, strut: q };
         let model = mechnet_vehicle::matrices_in(&self.vehicle, &struts)?;
         let variances = mechnet_eval::white_road_variances(&model, &self.outputs, &self.sides)?;
-        Ok(variances.into_iter().zip(&self.factors).map(|(v, &factor)| sqrt(v) * Value::constant(factor)).collect())
+        Ok(variances.into_iter().zip(&self.factors).map(|(v, &factor)| sqrt(v) * Dual::constant(factor)).collect())
     }
 }
 
 /// √v with its derivatives.
-fn sqrt(v: Value) -> Value {
+fn sqrt<const D: usize>(v: Dual<D>) -> Dual<D> {
     let root = v.value.max(0.0).sqrt();
-    Value { value: root, derivatives: v.derivatives.map(|d| 0.5 * d / root) }
+    Dual { value: root, derivatives: v.derivatives.map(|d| 0.5 * d / root) }
 }
 
 /// The candidate's Q(s) and the devices', by handle, for the generic assembly.
-struct CandidateStruts<'a> {
+struct CandidateStruts<'a, const D: usize> {
     route: &'a FastRoute,
-    strut: Polynomials,
+    strut: Polynomials<D>,
 }
 
-impl Admittances<Value> for CandidateStruts<'_> {
-    fn admittance_in(&self, id: NetworkId) -> Polynomials {
+impl<const D: usize> Admittances<Dual<D>> for CandidateStruts<'_, D> {
+    fn admittance_in(&self, id: NetworkId) -> Polynomials<D> {
         if id == self.route.candidate {
             return self.strut.clone();
         }
-        let device = self.route.devices.iter().find(|d| d.0 == id).expect("a device of the vehicle");
-        device.2.clone()
+        let device = self.route.devices.iter().find(|d| d.network == id).expect("a device of the vehicle");
+        let constants = |c: &[f64]| c.iter().map(|&x| Dual::constant(x)).collect();
+        (constants(&device.q.0), constants(&device.q.1))
     }
 
     fn name(&self, id: NetworkId) -> &str {
-        match self.route.devices.iter().find(|d| d.0 == id) {
-            Some(device) => &device.1,
+        match self.route.devices.iter().find(|d| d.network == id) {
+            Some(device) => &device.name,
             None => "candidate",
         }
     }

@@ -7,6 +7,7 @@ pub mod topology;
 
 use std::time::Instant;
 
+use mechnet_algebra::Dual;
 use mechnet_network::{Measure, Search};
 use mechnet_optimize::{DirectOptions, Problem};
 use mechnet_syntax::{Code, Diagnostic};
@@ -621,6 +622,47 @@ fn optimise(
     })
 }
 
+/// A candidate on the fast route, with the search's spring scaling.
+struct Candidate<'a> {
+    route: &'a fast::FastRoute,
+    shape: &'a Shape,
+    /// The static stiffness required.
+    scaled: Option<f64>,
+    /// Which values are springs.
+    springs: &'a [usize],
+    /// Which values are optimised, in order (one spring is held when the stiffness is).
+    free: &'a [usize],
+}
+
+impl Candidate<'_> {
+    /// The measures at the logarithms `x` of the values (each scaled spring's logarithm after
+    /// them when the stiffness is required), with their gradients in the free values'
+    /// logarithms, in dual numbers of `D` ≥ `free.len()` directions.
+    fn measures<const D: usize>(&self, x: &[f64]) -> Result<mechnet_optimize::Differentiated, CandidateError> {
+        let mut v: Vec<Dual<D>> = x.iter().map(|l| Dual::constant(l.exp())).collect();
+        for (k, &i) in self.free.iter().enumerate() {
+            v[i] = Dual::variable(v[i].value, k, v[i].value);
+        }
+        if let Some(target) = self.scaled {
+            let scale = Dual::constant(target) / self.shape.static_stiffness(&v);
+            for &i in self.springs {
+                v[i] *= scale;
+            }
+        }
+        let mut measured = self.route.measures(self.shape.admittance(&v))?;
+        if self.scaled.is_some() {
+            measured.extend(self.springs.iter().map(|&i| {
+                let s = v[i];
+                Dual { value: s.value.ln(), derivatives: s.derivatives.map(|d| d / s.value) }
+            }));
+        }
+        Ok(mechnet_optimize::Differentiated {
+            values: measured.iter().map(|m| m.value).collect(),
+            gradients: measured.iter().map(|m| m.derivatives[..self.free.len()].to_vec()).collect(),
+        })
+    }
+}
+
 /// SLSQP from the search's starts on the fast route: the best point in the problem's
 /// variables (the logarithms of the values) and the evaluations it took.
 ///
@@ -664,29 +706,14 @@ fn optimise_with_gradients(
     if scaled.is_some() {
         reduced.limits.extend(springs.iter().map(|_| (Some(spring_lo), Some(spring_hi))));
     }
+    let at = Candidate { route, shape, scaled, springs: &springs, free: &free };
     let mut evaluate = |y: &[f64]| -> Result<mechnet_optimize::Differentiated, CandidateError> {
         let x = full(y);
-        let mut v: Vec<fast::Value> = x.iter().map(|l| fast::Value::constant(l.exp())).collect();
-        for (k, &i) in free.iter().enumerate() {
-            v[i] = fast::Value::variable(v[i].value, k, v[i].value);
+        match free.len() {
+            0..=2 => at.measures::<2>(&x),
+            3..=4 => at.measures::<4>(&x),
+            _ => at.measures::<{ fast::MAX_DIRECTIONS }>(&x),
         }
-        if let Some(target) = scaled {
-            let scale = fast::Value::constant(target) / shape.static_stiffness(&v);
-            for &i in &springs {
-                v[i] *= scale;
-            }
-        }
-        let mut measured = route.measures(shape.admittance(&v))?;
-        if scaled.is_some() {
-            measured.extend(springs.iter().map(|&i| {
-                let s = v[i];
-                fast::Value { value: s.value.ln(), derivatives: s.derivatives.map(|d| d / s.value) }
-            }));
-        }
-        Ok(mechnet_optimize::Differentiated {
-            values: measured.iter().map(|m| m.value).collect(),
-            gradients: measured.iter().map(|m| m.derivatives[..y.len()].to_vec()).collect(),
-        })
     };
     let options = mechnet_optimize::GradientOptions {
         starts: search.starts,
@@ -738,8 +765,8 @@ mod tests {
                 })
                 .collect();
             let at = |x: &[f64]| {
-                let v: Vec<fast::Value> =
-                    x.iter().enumerate().map(|(i, &value)| fast::Value::variable(value, i, 1.0)).collect();
+                let v: Vec<Dual<{ fast::MAX_DIRECTIONS }>> =
+                    x.iter().enumerate().map(|(i, &value)| Dual::variable(value, i, 1.0)).collect();
                 route.measures(shape.admittance(&v))
             };
             let Ok(fast) = at(&x) else { continue };
