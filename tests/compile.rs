@@ -208,3 +208,59 @@ fn a_checked_count_reads_the_networks_it_names_when_only_some_are_compiled() {
         assert_eq!(values, [2.0, 3.0], "asked for {networks:?}");
     }
 }
+
+/// A ladder of `n` elements, each its own parameter: ((((k1 | c2) -- b3) | k4) -- c5)…
+fn distinct_ladder(n: usize) -> (String, HashMap<String, f64>) {
+    let kinds =
+        [("spring", "k", "kN/m", 24.0, 1e3), ("damper", "c", "N*s/m", 1200.0, 1.0), ("inerter", "b", "kg", 20.0, 1.0)];
+    let (mut text, mut values, mut expr) = (String::new(), HashMap::new(), String::new());
+    for i in 0..n {
+        let (kind, p, unit, v, si) = kinds[i % 3];
+        let name = format!("{p}{}", i + 1);
+        let value = v * (1.0 + 0.05 * i as f64);
+        text += &format!("param {name} = {value} {unit}\n");
+        values.insert(name.clone(), value * si);
+        let e = format!("{kind}({name})");
+        expr = match i {
+            0 => e,
+            _ if i % 2 == 1 => format!("({expr}) | {e}"),
+            _ => format!("({expr}) -- {e}"),
+        };
+    }
+    (format!("{text}network ladder = {expr}\n"), values)
+}
+
+#[test]
+fn twenty_distinct_parameters_have_a_symbolic_form_and_more_terms_are_refused_at_once() {
+    // 20 parameters (a monomial once held 15). Each rung adds the previous two numerators'
+    // terms, so N and D have Fibonacci numbers of terms, F₂₁ = 10 946 and F₂₀ = 6 765 (every
+    // product of distinct parameters is its own term, none cancels); the value at the
+    // parameters' values is the exact Q(s)'s at every test frequency.
+    let (text, values) = distinct_ladder(20);
+    let m = compile(&text);
+    let network = m.network("ladder").unwrap();
+    let sym = network.reduction.admittance.symbolic.clone().unwrap().unwrap();
+    assert_eq!(sym.symbols.len(), 20);
+    assert_eq!((sym.function.num.terms().len(), sym.function.den.terms().len()), (10_946, 6_765));
+    let values: HashMap<&str, f64> = values.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+    let (num, den) = network.reduction.admittance.exact.coefficients_f64();
+    for w in [0.3, 2.0, 17.0, 150.0] {
+        let s = Complex64::new(0.0, w);
+        let horner = |c: &[f64]| c.iter().rev().fold(Complex64::new(0.0, 0.0), |acc, &x| acc * s + x);
+        let exact = horner(&num) / horner(&den);
+        let e = rel_err(eval_symbolic(&sym, &values, s), exact);
+        assert!(e < 1e-9, "ω = {w}: {e:e}");
+    }
+    // 64 parameters in parallel: 64 terms, a symbolic form.
+    let parallel: Vec<String> = (1..=64).map(|i| format!("spring(k{i})")).collect();
+    let params: String = (1..=64).map(|i| format!("param k{i} = {i} kN/m\n")).collect();
+    let m = compile(&format!("{params}network wide = {}\n", parallel.join(" | ")));
+    let wide = m.network("wide").unwrap().reduction.admittance.symbolic.clone().unwrap().unwrap();
+    assert_eq!((wide.symbols.len(), wide.function.num.terms().len()), (64, 64));
+    // A 40-element ladder's numerator would have 1.7·10⁸ terms: refused at the term limit,
+    // as soon as a sum passes it, while the exact form is computed.
+    let m = compile(&distinct_ladder(40).0);
+    let ladder = &m.network("ladder").unwrap().reduction.admittance;
+    assert_eq!(ladder.symbolic.clone().unwrap().err(), Some(mechnet::stages::algebra::SymbolicLimit::Terms));
+    assert!(ladder.exact.num().degree() > Some(10));
+}

@@ -168,7 +168,8 @@ fn smith_and_wang_layouts_are_candidates_and_the_search_beats_them() {
         let found =
             result.ranking.iter().find(|r| r.shape == shape.mnet(None)).unwrap_or_else(|| panic!("{name} ranked"));
         let (ours, theirs) = (found.objective / result.baseline, independent / own);
-        assert!((ours - theirs).abs() < 2e-3 * theirs, "{name}: search {ours}, grid {theirs}");
+        // The gradient route meets the grid to 2·10⁻⁷ (the derivative-free one did to 7·10⁻⁵).
+        assert!((ours - theirs).abs() < 1e-6 * theirs, "{name}: search {ours}, grid {theirs}");
         best_layout = best_layout.min(ours);
     }
     assert!(result.ranking[0].objective / result.baseline <= best_layout * (1.0 + 1e-9));

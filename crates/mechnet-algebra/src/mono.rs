@@ -1,24 +1,30 @@
-//! Monomials: exponent vectors over a small, fixed set of variables.
+//! Monomials: exponent vectors over a fixed set of variables, as many as a network that gets a
+//! symbolic form can have parameters.
 
 use crate::SymbolicLimit;
 
-const _: () = assert!(MAX_VARS == 16, "Mono's order reads the exponents as one u128");
-
-/// How many variables a monomial holds: `s` (index 0) and up to `MAX_VARS - 1` parameters.
-pub const MAX_VARS: usize = 16;
+/// How many variables a monomial holds: `s` (index 0) and up to `MAX_VARS - 1` parameters —
+/// one per element of the largest network given a symbolic form (64 elements), so that the
+/// number of parameters is never what stops one: the number of terms is.
+pub const MAX_VARS: usize = 65;
 
 /// A monomial `s^e0 · p1^e1 · … `, stored as exponents; variable 0 is always `s`.
 ///
 /// The derived order is lexicographic with `s` most significant, so sorting terms by
 /// monomial groups them by power of `s`.
-#[derive(Clone, Copy, PartialEq, Eq, Hash, Default, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub struct Mono(pub [u8; MAX_VARS]);
 
 impl Ord for Mono {
-    /// Lexicographic on the exponents, computed as one comparison of the bytes read as a
-    /// big-endian integer.
+    /// Lexicographic on the exponents (one comparison of the bytes).
     fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        u128::from_be_bytes(self.0).cmp(&u128::from_be_bytes(other.0))
+        self.0.cmp(&other.0)
+    }
+}
+
+impl Default for Mono {
+    fn default() -> Mono {
+        Mono::ONE
     }
 }
 

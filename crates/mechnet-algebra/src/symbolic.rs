@@ -96,6 +96,12 @@ impl SymbolicFn {
             SymbolicFn::new(num, self.den.mul(&rb)?.mul_term(&fa, &one)?)
         };
         let result = result.expect("nonzero denominator");
+        // A sum can have as many terms as both operands: the limit products have is kept here
+        // too, or a long ladder's numerator grows without bound (2.5 times the memory every
+        // two elements).
+        if result.num.terms().len() > MPoly::MAX_TERMS {
+            return Err(SymbolicLimit::Terms);
+        }
         // With operands in lowest terms, a common factor of the sum can only come from a
         // factor the two rests share; when one rest is a constant there is none.
         if ra != rb && (ra.is_monomial() || rb.is_monomial()) {
