@@ -62,11 +62,12 @@ pub(crate) fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>])
     let minus = -T::one();
     let e_eff = cm(&mech.e0).add_scaled(&damping.mul(&w), &minus)?;
     let ns = 2 * n + m_total;
+    let (mk, mc, mg, me) = (minv.mul(&stiffness), minv.mul(&damping), minv.mul(&g), minv.mul(&e_eff));
     let mut a: Mat<T> = Mat::zeros(ns, ns);
     a.set_block(0, n, &Mat::identity(n));
-    a.set_block(n, 0, &minv.mul(&stiffness).scale(&minus));
-    a.set_block(n, n, &minv.mul(&damping).scale(&minus));
-    a.set_block(n, 2 * n, &minv.mul(&g));
+    a.set_block(n, 0, &mk.scale(&minus));
+    a.set_block(n, n, &mc.scale(&minus));
+    a.set_block(n, 2 * n, &mg);
     let mut offset = 0;
     for (mount, &size) in mech.mounts.iter().zip(&sizes) {
         // ξ̇ = A ξ + e_m δ, δ = L x.
@@ -80,13 +81,9 @@ pub(crate) fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>])
     }
     let mut b: Mat<T> = Mat::zeros(ns, nu);
     b.set_block(0, 0, &w);
-    b.set_block(n, 0, &minv.mul(&e_eff));
+    b.set_block(n, 0, &me);
     let p = outputs.len();
     let (mut c, mut d, mut d_dot): (Mat<T>, Mat<T>, Mat<T>) = (Mat::zeros(p, ns), Mat::zeros(p, nu), Mat::zeros(p, nu));
-    let mk = minv.mul(&stiffness);
-    let mc = minv.mul(&damping);
-    let mg = minv.mul(&g);
-    let me = minv.mul(&e_eff);
     for (r, o) in outputs.iter().enumerate() {
         // Each output's rows have the model's shape, whichever branch below reads them.
         row_length(o.x.len(), n)?;

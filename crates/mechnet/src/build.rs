@@ -121,6 +121,13 @@ impl NetworkSpec {
         let reduction = mechnet_network::reduce(&network, &[], ReduceOptions::default(), Subnetworks::NONE)?;
         Ok(CompiledNetwork { network, reduction })
     }
+
+    /// Its exact admittance alone (no symbolic form: what a search's exact model reads).
+    pub fn exact_admittance(&self, name: &str) -> Result<mechnet_algebra::RationalFn, Diagnostic> {
+        let network = self.to_network(name)?;
+        let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
+        Ok(mechnet_network::reduce(&network, &[], options, Subnetworks::NONE)?.admittance.exact)
+    }
 }
 
 impl Module {

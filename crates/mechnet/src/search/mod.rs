@@ -592,7 +592,7 @@ fn optimise(
     let mut evaluate = |x: &[f64]| -> Result<Vec<f64>, CandidateError> {
         let v = values_at(x)?;
         const NAME: &str = "candidate";
-        let admittance = shape.spec(&v).compile(NAME).map_err(Box::new)?.reduction.admittance.exact;
+        let admittance = shape.spec(&v).exact_admittance(NAME).map_err(Box::new)?;
         let strut = crate::Strut { network: candidate, name: NAME.to_owned(), admittance };
         let vehicle = Module::with_strut(base, &base.vehicle.name, strut)?;
         Ok(crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle)?)
