@@ -74,8 +74,7 @@ pub fn direct<E: std::error::Error + Clone>(
 ) -> Result<DirectOutcome, OptimizeError<E>> {
     problem.check()?;
     let n = problem.dimension();
-    let mut starts_coded = vec![problem.to_coded(start).iter().map(|v| v.clamp(-1.0, 1.0)).collect::<Vec<f64>>()];
-    starts_coded.extend(latin_hypercube(n, options.starts.saturating_sub(1), options.seed));
+    let starts_coded = start_points(problem, start, options.starts, options.seed);
     // Scale the objective by its size at the start, so that COBYLA's merit weighs it and the
     // margins (relative to each limit) alike.
     let state = RefCell::new(State { evaluate, last: None, best: None, count: 0, error: None });
@@ -151,6 +150,21 @@ pub fn direct<E: std::error::Error + Clone>(
             evaluations: s.count,
         });
     }
+    Ok(outcome(problem, starts))
+}
+
+/// The coded points a multi-start search starts from: `start` (clamped into the box), then
+/// `count − 1` points of the Latin hypercube drawn from `seed`.
+pub(crate) fn start_points(problem: &Problem, start: &[f64], count: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut points = vec![problem.to_coded(start).iter().map(|v| v.clamp(-1.0, 1.0)).collect::<Vec<f64>>()];
+    points.extend(latin_hypercube(problem.dimension(), count.saturating_sub(1), seed));
+    points
+}
+
+/// What a multi-start search found: the best point of the starts (at least one), feasible
+/// first, and the evaluations in all (the first start's first point counted once more, as
+/// the objective's scale was taken there).
+pub(crate) fn outcome(problem: &Problem, starts: Vec<Start>) -> DirectOutcome {
     let evaluations = 1 + starts.iter().map(|s| s.evaluations).sum::<usize>();
     let best = starts
         .iter()
@@ -158,7 +172,7 @@ pub fn direct<E: std::error::Error + Clone>(
         .reduce(|a, b| if problem.better(&b.values, &a.values) { b } else { a })
         .expect("at least one start")
         .clone();
-    Ok(DirectOutcome { feasible: problem.feasible(&best.values), best, starts, evaluations })
+    DirectOutcome { feasible: problem.feasible(&best.values), best, starts, evaluations }
 }
 
 /// `count` points of a Latin hypercube in [−1, 1]ⁿ: each variable's range cut into `count`

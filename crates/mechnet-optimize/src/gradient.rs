@@ -8,7 +8,7 @@ use std::cell::RefCell;
 
 use slsqp::StopTols;
 
-use crate::direct::{DirectOutcome, Start, latin_hypercube};
+use crate::direct::{DirectOutcome, Start, outcome, start_points};
 use crate::{OptimizeError, Point, Problem};
 
 /// The model with its derivatives: at a point, the objective and every constrained measure
@@ -69,8 +69,7 @@ pub fn gradient<E: std::error::Error + Clone>(
 ) -> Result<DirectOutcome, OptimizeError<E>> {
     problem.check()?;
     let n = problem.dimension();
-    let mut starts_coded = vec![problem.to_coded(start).iter().map(|v| v.clamp(-1.0, 1.0)).collect::<Vec<f64>>()];
-    starts_coded.extend(latin_hypercube(n, options.starts.saturating_sub(1), options.seed));
+    let starts_coded = start_points(problem, start, options.starts, options.seed);
     // x = centre + half-width·ξ: each gradient in ξ is the gradient in x times the half-width.
     let half: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (u - l)).collect();
     let state = RefCell::new(State { evaluate, last: None, best: None, count: 0, error: None });
@@ -196,14 +195,7 @@ pub fn gradient<E: std::error::Error + Clone>(
         let s = state.borrow();
         return Err(OptimizeError::NothingNear { x: problem.from_coded(&starts_coded[0]), source: s.error.clone() });
     }
-    let evaluations = 1 + starts.iter().map(|s| s.evaluations).sum::<usize>();
-    let best = starts
-        .iter()
-        .map(|s| &s.reached)
-        .reduce(|a, b| if problem.better(&b.values, &a.values) { b } else { a })
-        .expect("at least one start")
-        .clone();
-    Ok(DirectOutcome { feasible: problem.feasible(&best.values), best, starts, evaluations })
+    Ok(outcome(problem, starts))
 }
 
 #[cfg(test)]
