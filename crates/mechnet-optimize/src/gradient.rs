@@ -21,7 +21,7 @@ pub type EvaluateGradient<'a, E> = dyn FnMut(&[f64]) -> Result<Differentiated, E
 pub struct Differentiated {
     /// The objective, then each constrained measure.
     pub values: Vec<f64>,
-    /// `gradients[m][i]`: ∂ values[m] / ∂ xᵢ.
+    /// `gradients[m][i]`: ∂`values[m]`/∂xᵢ.
     pub gradients: Vec<Vec<f64>>,
 }
 
