@@ -22,7 +22,7 @@ use crate::numeric::balance;
 use crate::{NumericError, RmsError, Wheel};
 
 /// The largest ratio of a variance's terms to itself accepted here, where
-/// [`crate::simulate::MAX_CANCELLATION`] (10⁷) guards a reported number: these variances steer
+/// 10⁷ guards a reported number ([`crate::white_road_rms_of`]): these variances steer
 /// an optimiser, whose optimum is measured again on the exact model before it is reported, and
 /// 10¹¹ leaves five digits to steer by. For the same reason the Lyapunov operator's condition
 /// number is not estimated (that costs a solve of its own): a model near an undamped mode,
