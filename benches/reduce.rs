@@ -238,7 +238,7 @@ fn quarter_car_j1_index(bencher: divan::Bencher) {
 /// dual numbers of `D` directions (0: values alone) and J1 and J3 with their gradients by the
 /// adjoint Lyapunov equation (`mechnet search`'s evaluation in its optimisation loop).
 mod fast_route {
-    use mechnet::stages::algebra::{Dual, Scalar};
+    use mechnet::stages::algebra::Dual;
     use mechnet::stages::eval::{Wheel, white_road_variances};
     use mechnet::stages::vehicle::matrices_in;
 
@@ -254,7 +254,6 @@ mod fast_route {
             let model = matrices_in::<Dual<D>>(&v.vehicle, [strut].as_slice()).unwrap();
             white_road_variances(&model, &outputs, &sides).unwrap()
         });
-        let _ = Dual::<D>::from_i64(0);
     }
 
     #[divan::bench]

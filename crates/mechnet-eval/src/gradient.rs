@@ -2,14 +2,14 @@
 //! matrices in dual numbers (the value and the derivative in each of `N` directions of every
 //! entry), one Schur form, one Lyapunov solve for the gramian and one adjoint solve per output.
 //!
-//! With β = Σ_sides βₛ βₛᵀ, βₛ = A⁻¹ Bₛ (the side's wheels' columns summed: no delays), the
-//! variance ‖T(s)/s‖₂² of output y = c x is v = c P cᵀ with A P + P Aᵀ + W = 0, W = Σ βₛ βₛᵀ
-//! (as [`crate::white_road_rms_of`] has it). Differentiating, and with the adjoint
+//! With βₛ = A⁻¹ Bₛ (the side's wheels' columns summed: no delays), the variance ‖T(s)/s‖₂²
+//! summed over the sides of output y = c x is v = c P cᵀ with A P + P Aᵀ + W = 0,
+//! W = Σₛ βₛ βₛᵀ (as [`crate::white_road_rms_of`] has it). Differentiating, and with the adjoint
 //! Aᵀ L + L A + cᵀc = 0:
 //! dv = 2 tr(L dA P) + 2 Σₛ βₛᵀ L dβₛ + 2 c P dcᵀ, dβₛ = A⁻¹(dBₛ − dA βₛ),
 //! with tr(L dA P) = Σⱼₖ dAⱼₖ (P L)ₖⱼ and βₛᵀ L dβₛ = zₛᵀ(dBₛ − dA βₛ), zₛ = A⁻ᵀ L βₛ — so
-//! the whole gradient costs two Lyapunov solves and a triangular pair per side, not a solve
-//! per direction. The checks are [`crate::white_road_rms_of`]'s, looser for steering
+//! the whole gradient costs one Lyapunov solve more per output and a triangular pair per side,
+//! not a solve per direction. The checks are [`crate::white_road_rms_of`]'s, looser for steering
 //! ([`MAX_STEERING_CANCELLATION`]): a model stable by its Schur form, outputs that return to 0
 //! at rest, each variance's cancellation; a point that fails one is refused.
 
@@ -81,9 +81,11 @@ pub fn white_road_variances<const N: usize>(
                 return Err(RmsError::Unbounded("an output responds to the road's rate directly".into()));
             }
             // The side's gain at 0 Hz, D − C A⁻¹ B, must vanish.
+            // By rounding's measure as `white_road_rms_of` takes it: |D| + ‖c‖‖β‖.
             let d: f64 = side.iter().map(|w| value(&model.d, y, w.input)).sum();
             let c_beta: f64 = (0..n).map(|j| value(&model.c, y, j) * beta[j]).sum();
-            let size = d.abs() + (0..n).map(|j| (value(&model.c, y, j) * beta[j]).abs()).sum::<f64>();
+            let c_norm = (0..n).map(|j| value(&model.c, y, j).powi(2)).sum::<f64>().sqrt();
+            let size = d.abs() + c_norm * beta.norm();
             if (d - c_beta).abs() > 1e-9 * size.max(f64::MIN_POSITIVE) {
                 return Err(RmsError::Unbounded("an output follows the road's height at rest".into()));
             }
@@ -111,7 +113,8 @@ pub fn white_road_variances<const N: usize>(
             .iter()
             .map(|beta| lu_transposed.solve(&(&l * beta)).ok_or(NumericError::OutOfRange))
             .collect::<Result<_, _>>()?;
-        // dv = 2 Σⱼₖ dAⱼₖ Gⱼₖ + 2 Σₛ zₛᵀ dBₛ + 2 (P c)ᵀ dc, with Gⱼₖ = (P L)ₖⱼ − Σₛ zₛⱼ βₛₖ.
+        // dv = 2 Σⱼₖ dAⱼₖ Gⱼₖ + 2 Σₛ zₛᵀ dBₛ + 2 (P c)ᵀ dc, with Gⱼₖ = (P L)ₖⱼ − Σₛ zₛⱼ βₛₖ
+        // (the product written out: at these sizes a library product costs more in setup).
         let mut g = DMatrix::<f64>::zeros(n, n);
         for j in 0..n {
             for k in 0..n {

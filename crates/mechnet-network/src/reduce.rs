@@ -110,6 +110,9 @@ impl ReduceOptions {
     pub const SYMBOLIC_MAX_ELEMENTS: usize = 64;
 }
 
+// A monomial holds a parameter for each element of the largest network given a symbolic form.
+const _: () = assert!(MAX_VARS > ReduceOptions::SYMBOLIC_MAX_ELEMENTS);
+
 impl Default for ReduceOptions {
     fn default() -> Self {
         ReduceOptions { symbolic: true, symbolic_max_elements: Self::SYMBOLIC_MAX_ELEMENTS }

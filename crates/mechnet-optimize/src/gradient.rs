@@ -76,10 +76,15 @@ pub fn gradient<E: std::error::Error + Clone>(
     // The objective scaled by its size at the first start where the model has a value, as
     // the margins are by their limits.
     let mut first = Err(None);
+    let mut probes = 0;
     for from in &starts_coded {
         let x = problem.from_coded(from);
-        match (state.borrow_mut().evaluate)(&x) {
+        probes += 1;
+        let mut s = state.borrow_mut();
+        match (s.evaluate)(&x) {
             Ok(d) => {
+                // SLSQP asks for its start first: it is this point.
+                s.last = Some((from.clone(), Some(d.clone())));
                 first = Ok(d);
                 break;
             }
@@ -92,29 +97,32 @@ pub fn gradient<E: std::error::Error + Clone>(
         Err(None) => return Err(OptimizeError::NoVariables),
     };
     let f_scale = if first.values[0].abs() > 0.0 { first.values[0].abs() } else { 1.0 };
+    // The model at coded `xi`: the last point's again when asked for it (SLSQP asks for the
+    // objective and then each constraint at one point), else evaluated; each start keeps the
+    // best point it met.
     let at = |xi: &[f64]| -> Option<Differentiated> {
         let mut s = state.borrow_mut();
-        if let Some((last, d)) = &s.last
-            && last.as_slice() == xi
-        {
-            return d.clone();
-        }
-        let x = problem.from_coded(xi);
-        s.count += 1;
-        let d = match (s.evaluate)(&x) {
-            Ok(d) if d.values.iter().chain(d.gradients.iter().flatten()).all(|v| v.is_finite()) => {
-                if s.best.as_ref().is_none_or(|b| problem.better(&d.values, &b.values)) {
-                    s.best = Some(Point { x, values: d.values.clone() });
-                }
-                Some(d)
-            }
-            Ok(_) => None,
-            Err(e) => {
-                s.error.get_or_insert(e);
-                None
+        let d = match &s.last {
+            Some((last, d)) if last.as_slice() == xi => d.clone(),
+            _ => {
+                s.count += 1;
+                let d = match (s.evaluate)(&problem.from_coded(xi)) {
+                    Ok(d) if d.values.iter().chain(d.gradients.iter().flatten()).all(|v| v.is_finite()) => Some(d),
+                    Ok(_) => None,
+                    Err(e) => {
+                        s.error.get_or_insert(e);
+                        None
+                    }
+                };
+                s.last = Some((xi.to_vec(), d.clone()));
+                d
             }
         };
-        s.last = Some((xi.to_vec(), d.clone()));
+        if let Some(d) = &d
+            && s.best.as_ref().is_none_or(|b| problem.better(&d.values, &b.values))
+        {
+            s.best = Some(Point { x: problem.from_coded(xi), values: d.values.clone() });
+        }
         d
     };
     let write = |gradient: Option<&mut [f64]>, d: Option<&[f64]>, scale: f64| {
@@ -171,6 +179,7 @@ pub fn gradient<E: std::error::Error + Clone>(
     let constraints: Vec<_> = (0..sides.len()).map(margin).collect();
     let bounds = vec![(-1.0, 1.0); n];
     let mut starts = Vec::with_capacity(starts_coded.len());
+    let mut skipped = 0;
     for from in &starts_coded {
         {
             let mut s = state.borrow_mut();
@@ -183,7 +192,10 @@ pub fn gradient<E: std::error::Error + Clone>(
         let _ = slsqp::minimize(objective, from, &bounds, &constraints, (), options.evaluations_per_start, Some(stop));
         let s = state.borrow();
         // A start where the model has no value is left out; the other starts may reach one.
-        let Some(reached) = s.best.clone() else { continue };
+        let Some(reached) = s.best.clone() else {
+            skipped += s.count;
+            continue;
+        };
         starts.push(Start {
             from: problem.from_coded(from),
             feasible: problem.feasible(&reached.values),
@@ -195,7 +207,10 @@ pub fn gradient<E: std::error::Error + Clone>(
         let s = state.borrow();
         return Err(OptimizeError::NothingNear { x: problem.from_coded(&starts_coded[0]), source: s.error.clone() });
     }
-    Ok(outcome(problem, starts))
+    let mut found = outcome(problem, starts);
+    // `outcome` counts one evaluation before the starts; here there were `probes`.
+    found.evaluations += probes - 1 + skipped;
+    Ok(found)
 }
 
 #[cfg(test)]

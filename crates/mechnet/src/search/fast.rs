@@ -6,7 +6,7 @@
 //! exact reduction, no exact verdict in the loop. The optimum found is measured again on the
 //! exact model before it is reported (docs/search.md, "Optimising each candidate").
 
-use mechnet_algebra::{Dual, Scalar};
+use mechnet_algebra::Dual;
 use mechnet_network::{MAX_SEARCH_ELEMENTS, Measure, NetworkId, Search, Vehicle};
 use mechnet_vehicle::Admittances;
 
@@ -64,14 +64,10 @@ impl FastRoute {
             .struts
             .iter()
             .filter(|s| vehicle.devices.values().any(|&d| d == s.network))
-            .map(|s| {
-                let constants = |c: &[mechnet_algebra::BigInt]| c.iter().map(f64::from_integer).collect();
-                let q = &s.admittance;
-                Device {
-                    network: s.network,
-                    name: s.name.clone(),
-                    q: (constants(q.num().coeffs()), constants(q.den().coeffs())),
-                }
+            .map(|s| Device {
+                network: s.network,
+                name: s.name.clone(),
+                q: Admittances::<f64>::admittance_in(base.struts.as_slice(), s.network),
             })
             .collect();
         Some(FastRoute { vehicle, candidate, devices, outputs, factors, sides })

@@ -598,12 +598,18 @@ fn optimise(
         Ok(crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle)?)
     };
     let start: Vec<f64> = problem.lower.iter().zip(&problem.upper).map(|(l, u)| 0.5 * (l + u)).collect();
-    if let Some(route) = route {
-        let (x, evaluations) = optimise_with_gradients(route, search, &problem, &start, &shape)?;
-        // The optimum's numbers are the exact model's.
-        let values = evaluate(&x).ok()?;
-        let feasible = problem.feasible(&values);
-        return Some(Outcome { x: values_at(&x).ok()?, shape, values, feasible, evaluations: evaluations + 1 });
+    // The gradient route's optimum, its numbers the exact model's; when the route reaches no
+    // point, or the exact model refuses the one it reached (its checks are stricter than the
+    // steering ones), or that point is out of range, the direct route decides.
+    let mut spent = 0;
+    if let Some(route) = route
+        && let Some((x, evaluations)) = optimise_with_gradients(route, search, &problem, &start, &shape)
+    {
+        spent = evaluations + 1;
+        if let (Ok(values), Ok(scaled)) = (evaluate(&x), values_at(&x)) {
+            let feasible = problem.feasible(&values);
+            return Some(Outcome { x: scaled, shape, values, feasible, evaluations: spent });
+        }
     }
     let options = DirectOptions {
         starts: search.starts,
@@ -618,7 +624,7 @@ fn optimise(
         x,
         values: outcome.best.values,
         feasible: outcome.feasible,
-        evaluations: outcome.evaluations,
+        evaluations: spent + outcome.evaluations,
     })
 }
 
@@ -735,10 +741,23 @@ mod tests {
     use super::*;
 
     /// The fast route's J1 and J3 against the exact model's, and their gradients against
-    /// central differences, for every candidate of the bundled search at random values.
+    /// central differences, for every candidate of the bundled search at random values, on
+    /// its quarter car and on a roll-plane half car (two road sides).
     #[test]
     fn the_fast_route_agrees_with_the_exact_model_and_its_gradients_with_differences() {
-        let module = crate::compile(include_str!("../../../../networks/search.mnet"), &Default::default()).unwrap();
+        let quarter = include_str!("../../../../networks/search.mnet");
+        let half = quarter.replace(
+            "quarter_car {\n  sprung_mass    = 250 kg\n",
+            "half_car {\n  body_mass      = 500 kg\n  roll_inertia   = 180 kg*m^2\n  half_track     = 0.75 m\n",
+        );
+        assert_ne!(half, quarter);
+        for source in [quarter, half.as_str()] {
+            check_fast_route(source);
+        }
+    }
+
+    fn check_fast_route(source: &str) {
+        let module = crate::compile(source, &Default::default()).unwrap();
         let search = &module.searches[0];
         let base = &module[search.vehicle];
         let measures: Vec<&Measure> = std::iter::once(&search.objective)
@@ -769,7 +788,15 @@ mod tests {
                     x.iter().enumerate().map(|(i, &value)| Dual::variable(value, i, 1.0)).collect();
                 route.measures(shape.admittance(&v))
             };
-            let Ok(fast) = at(&x) else { continue };
+            // Only a candidate without a damper (a lossless car, no white-road measure) has none.
+            let lossless = shape.counts()[Kind::Damper as usize] == 0;
+            let fast = match at(&x) {
+                Ok(fast) => fast,
+                Err(e) => {
+                    assert!(lossless, "{}: {e}", shape.mnet(Some(&x)));
+                    continue;
+                }
+            };
             let strut = crate::Strut {
                 network: candidate,
                 name: "candidate".into(),
@@ -781,22 +808,27 @@ mod tests {
                 assert!((f.value - e).abs() < 1e-9 * e, "{}: {} against {e}", shape.mnet(Some(&x)), f.value);
             }
             for i in 0..x.len() {
-                // A step of 10⁻³: the values carry rounding of up to ~10⁻¹⁰ of themselves
-                // (a stiff candidate's Lyapunov solve), which smaller steps amplify.
-                let h = 1e-3 * x[i];
-                let step = |sign: f64| {
-                    let mut y = x.clone();
-                    y[i] += sign * h;
-                    at(&y).unwrap()
+                // Central differences at steps of 10⁻³ and half that, extrapolated (Richardson:
+                // an error of order h⁴). The values carry rounding of up to ~10⁻⁷ of themselves
+                // at a stiff candidate's random point (a variance 10⁸ times smaller than its
+                // terms, which the steering route accepts), ~10⁻⁴·f/x in such a difference.
+                let central = |h: f64| -> Vec<f64> {
+                    let step = |sign: f64| {
+                        let mut y = x.clone();
+                        y[i] += sign * h;
+                        at(&y).unwrap()
+                    };
+                    let (up, down) = (step(1.0), step(-1.0));
+                    up.iter().zip(&down).map(|(u, d)| (u.value - d.value) / (2.0 * h)).collect()
                 };
-                let (up, down) = (step(1.0), step(-1.0));
+                let (coarse, fine) = (central(1e-3 * x[i]), central(0.5e-3 * x[i]));
                 for m in 0..fast.len() {
-                    let central = (up[m].value - down[m].value) / (2.0 * h);
+                    let extrapolated = (4.0 * fine[m] - coarse[m]) / 3.0;
                     let exact = fast[m].derivatives[i];
                     let size = fast[m].value / x[i];
                     assert!(
-                        (central - exact).abs() < 1e-5 * exact.abs() + 1e-7 * size,
-                        "{}: ∂{}/∂x{i} = {exact} against {central}",
+                        (extrapolated - exact).abs() < 1e-5 * exact.abs() + 1e-4 * size,
+                        "{}: ∂{}/∂x{i} = {exact} against {extrapolated}",
                         shape.mnet(Some(&x)),
                         measures[m]
                     );
@@ -804,6 +836,6 @@ mod tests {
             }
             checked += 1;
         }
-        assert!(checked >= 15, "{checked} candidates checked");
+        assert_eq!(checked, shapes.iter().filter(|s| s.counts()[Kind::Damper as usize] > 0).count());
     }
 }
