@@ -230,6 +230,45 @@ fn shards_merge_into_the_unsharded_ranking_bit_for_bit() {
 }
 
 #[test]
+fn a_candidate_the_gradient_route_cannot_start_is_optimised_on_the_direct_route() {
+    // At the centre start every value of a kind is equal, so the two (k | b) in series are equal
+    // and N(s)/D(s) built from the tree keeps their common factor b s² + k: an undamped mode
+    // the steering Lyapunov solve refuses (the exact reduction cancels it). With one start the
+    // gradient route reaches no point, and the candidate is optimised on the direct route.
+    let report = run(
+        "search one {\n  vehicle = car\n  elements = spring <= 2, damper <= 1, inerter <= 2, total <= 5\n  \
+         values = spring 10 kN/m .. 1000 kN/m, damper 300 N*s/m .. 30 kN*s/m, inerter 1 kg .. 500 kg\n  \
+         require = static_stiffness == 60 kN/m ± 0.5 %\n  minimize = J1\n  starts = 1\n  keep = 1000\n}\n",
+        &SearchOptions::default(),
+    );
+    let s = &report.searches[0];
+    let found = s.ranking.iter().find(|r| r.shape == "damper | ((spring | inerter) -- (spring | inerter))");
+    let found = found.expect("the candidate is ranked");
+    // More evaluations than one SLSQP start may take (40 per value and 40): COBYLA's.
+    assert!(found.evaluations > 40 * 6, "{} evaluations", found.evaluations);
+    // Its J1 against its own values, recomputed through the public API.
+    let strut = N::parallel([
+        N::damper(found.values[0].value),
+        N::series([
+            N::parallel([N::spring(found.values[1].value), N::inerter(found.values[2].value)]),
+            N::parallel([N::spring(found.values[3].value), N::inerter(found.values[4].value)]),
+        ]),
+    ]);
+    // Its J1 from `analyze` (the reported route, exact where f64 cannot solve it).
+    let mut module = mechnet::compile(CAR, &Default::default()).unwrap();
+    module.add_network("found", &strut).unwrap();
+    module.add_vehicle_with_strut("with_found", "car", "found").unwrap();
+    let options = mechnet::AnalyzeOptions {
+        vehicles: vec!["with_found".into()],
+        white_road: Some((5e-7, 25.0)),
+        ..Default::default()
+    };
+    let report = module.analyze(&options).unwrap();
+    let analysed = report.vehicles[0].indices.as_ref().and_then(|i| i.j1).expect("J1");
+    assert!((found.objective - analysed).abs() < 1e-9 * analysed, "{} against {analysed}", found.objective);
+}
+
+#[test]
 fn bad_searches_are_located_errors() {
     let bad = |block: &str| match mechnet::compile(&format!("{CAR}{block}"), &Default::default()) {
         Ok(_) => panic!("{block} compiled"),
