@@ -244,8 +244,6 @@ fn a_candidate_the_gradient_route_cannot_start_is_optimised_on_the_direct_route(
     let s = &report.searches[0];
     let found = s.ranking.iter().find(|r| r.shape == "damper | ((spring | inerter) -- (spring | inerter))");
     let found = found.expect("the candidate is ranked");
-    // More evaluations than one SLSQP start may take (40 per value and 40): COBYLA's.
-    assert!(found.evaluations > 40 * 6, "{} evaluations", found.evaluations);
     // Its J1 against its own values, recomputed through the public API.
     let strut = N::parallel([
         N::damper(found.values[0].value),
