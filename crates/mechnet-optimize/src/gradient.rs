@@ -102,8 +102,8 @@ pub fn gradient<E: std::error::Error + Clone>(
     // best point it met.
     let at = |xi: &[f64]| -> Option<Differentiated> {
         let mut s = state.borrow_mut();
-        let d = match &s.last {
-            Some((last, d)) if last.as_slice() == xi => d.clone(),
+        let (d, fresh) = match &s.last {
+            Some((last, d)) if last.as_slice() == xi => (d.clone(), false),
             _ => {
                 s.count += 1;
                 let d = match (s.evaluate)(&problem.from_coded(xi)) {
@@ -115,10 +115,12 @@ pub fn gradient<E: std::error::Error + Clone>(
                     }
                 };
                 s.last = Some((xi.to_vec(), d.clone()));
-                d
+                (d, true)
             }
         };
+        // A point met again was weighed when it was evaluated, unless it opens a start.
         if let Some(d) = &d
+            && (fresh || s.best.is_none())
             && s.best.as_ref().is_none_or(|b| problem.better(&d.values, &b.values))
         {
             s.best = Some(Point { x: problem.from_coded(xi), values: d.values.clone() });

@@ -601,14 +601,20 @@ fn optimise(
     // The gradient route's optimum, its numbers the exact model's; when the route reaches no
     // point, or the exact model refuses the one it reached (its checks are stricter than the
     // steering ones), or that point is out of range, the direct route decides.
+    // A candidate without a damper that the route finds no value for is a lossless car (the
+    // tyre undamped too), which the direct route would only find again, at length.
     let mut spent = 0;
-    if let Some(route) = route
-        && let Some((x, evaluations)) = optimise_with_gradients(route, search, &problem, &start, &shape)
-    {
-        spent = evaluations + 1;
-        if let (Ok(values), Ok(scaled)) = (evaluate(&x), values_at(&x)) {
-            let feasible = problem.feasible(&values);
-            return Some(Outcome { x: scaled, shape, values, feasible, evaluations: spent });
+    if let Some(route) = route {
+        match optimise_with_gradients(route, search, &problem, &start, &shape) {
+            Some((x, evaluations)) => {
+                spent = evaluations + 1;
+                if let (Ok(values), Ok(scaled)) = (evaluate(&x), values_at(&x)) {
+                    let feasible = problem.feasible(&values);
+                    return Some(Outcome { x: scaled, shape, values, feasible, evaluations: spent });
+                }
+            }
+            None if !kinds.contains(&Kind::Damper) => return None,
+            None => {}
         }
     }
     let options = DirectOptions {
