@@ -47,24 +47,10 @@ pub fn white_road_variances<const N: usize>(
     // Balanced coordinates x̃ = D⁻¹x (A ↦ D⁻¹AD, B ↦ D⁻¹B, C ↦ CD, D of powers of two, so
     // exactly), where the Lyapunov operator is best conditioned; the variances are the same.
     let scales = balance(&mut a)?;
-    let scaled = |m: &Mat<Dual<N>>, factor: &dyn Fn(usize, usize) -> f64| {
-        let mut out = m.clone();
-        for i in 0..m.rows {
-            for j in 0..m.cols {
-                let f = factor(i, j);
-                let x = m.get(i, j);
-                out.set(i, j, Dual { value: x.value * f, derivatives: x.derivatives.map(|d| d * f) });
-            }
-        }
-        out
-    };
-    let model = &Matrices {
-        a: scaled(&model.a, &|i, j| scales[j] / scales[i]),
-        b: scaled(&model.b, &|i, _| 1.0 / scales[i]),
-        c: scaled(&model.c, &|_, j| scales[j]),
-        d: model.d.clone(),
-        d_dot: model.d_dot.clone(),
-    };
+    // The balanced model's entries, read through the scales (no copy of the dual matrices).
+    let a_factor = |i: usize, j: usize| scales[j] / scales[i];
+    let b_value = |i: usize, input: usize| model.b.get(i, input).value / scales[i];
+    let c_value = |y: usize, j: usize| model.c.get(y, j).value * scales[j];
     let lu = a.clone().lu();
     if !lu.is_invertible() {
         return Err(RmsError::Unbounded("the model has a pole at s = 0".into()));
@@ -72,7 +58,7 @@ pub fn white_road_variances<const N: usize>(
     // βₛ = A⁻¹ Bₛ, Bₛ the side's input columns summed.
     let mut betas = Vec::with_capacity(sides.len());
     for side in sides {
-        let column = DVector::from_fn(n, |i, _| side.iter().map(|w| value(&model.b, i, w.input)).sum());
+        let column = DVector::from_fn(n, |i, _| side.iter().map(|w| b_value(i, w.input)).sum());
         betas.push(lu.solve(&column).ok_or(NumericError::OutOfRange)?);
     }
     for &y in ys {
@@ -83,8 +69,8 @@ pub fn white_road_variances<const N: usize>(
             // The side's gain at 0 Hz, D − C A⁻¹ B, must vanish.
             // By rounding's measure as `white_road_rms_of` takes it: |D| + ‖c‖‖β‖.
             let d: f64 = side.iter().map(|w| value(&model.d, y, w.input)).sum();
-            let c_beta: f64 = (0..n).map(|j| value(&model.c, y, j) * beta[j]).sum();
-            let c_norm = (0..n).map(|j| value(&model.c, y, j).powi(2)).sum::<f64>().sqrt();
+            let c_beta: f64 = (0..n).map(|j| c_value(y, j) * beta[j]).sum();
+            let c_norm = (0..n).map(|j| c_value(y, j).powi(2)).sum::<f64>().sqrt();
             let size = d.abs() + c_norm * beta.norm();
             if (d - c_beta).abs() > 1e-9 * size.max(f64::MIN_POSITIVE) {
                 return Err(RmsError::Unbounded("an output follows the road's height at rest".into()));
@@ -100,7 +86,7 @@ pub fn white_road_variances<const N: usize>(
     let lu_transposed = a.transpose().lu();
     let mut out = Vec::with_capacity(ys.len());
     for &y in ys {
-        let c = DVector::from_fn(n, |j, _| value(&model.c, y, j));
+        let c = DVector::from_fn(n, |j, _| c_value(y, j));
         let pc = &p * &c;
         let variance = c.dot(&pc);
         let terms = c.abs().dot(&(p.abs() * c.abs()));
@@ -128,14 +114,14 @@ pub fn white_road_variances<const N: usize>(
                 for k in 0..n {
                     let da = model.a.get(j, k).derivatives[d];
                     if da != 0.0 {
-                        total += da * g[(j, k)];
+                        total += da * a_factor(j, k) * g[(j, k)];
                     }
                 }
-                total += model.c.get(y, j).derivatives[d] * pc[j];
+                total += model.c.get(y, j).derivatives[d] * scales[j] * pc[j];
             }
             for (side, z) in sides.iter().zip(&zs) {
                 for w in side {
-                    total += (0..n).map(|j| z[j] * model.b.get(j, w.input).derivatives[d]).sum::<f64>();
+                    total += (0..n).map(|j| z[j] * model.b.get(j, w.input).derivatives[d] / scales[j]).sum::<f64>();
                 }
             }
             2.0 * total
