@@ -184,7 +184,7 @@ pub fn white_road_rms_of(
             for (g, &y) in gain.iter_mut().zip(ys) {
                 *g += raw_static_gain(ss, w.input, y).map_or(0.0, |(g, _)| g);
             }
-            let p = lyapunov.gramian(&beta)?;
+            let p = lyapunov.solve_outer(std::slice::from_ref(&beta), false)?;
             match wheels.get(j + 1).map(|next| next.delay - w.delay) {
                 // The tail, after the last wheel: its constant is 0 (checked above).
                 None => {
@@ -316,14 +316,6 @@ impl Lyapunov {
         Ok(p)
     }
 
-    /// P with A P + P Aᵀ + β βᵀ = 0.
-    fn gramian(&self, beta: &DVector<f64>) -> Result<DMatrix<f64>, NumericError> {
-        let u = &self.schur_vectors;
-        let w = u.tr_mul(beta);
-        let x = self.solve_schur(&DMatrix::from_fn(w.len(), w.len(), |i, j| -w[i] * w[j]), false)?;
-        Ok(symmetric(u * x * u.transpose()))
-    }
-
     /// X with T' X + X T'ᵀ = C for a symmetric C (so X is symmetric), T' the Schur form T
     /// (`transposed` false) or its transpose. For T, block (i, j) of the equation reads
     /// Tᵢᵢ Xᵢⱼ + Xᵢⱼ Tⱼⱼᵀ = Cᵢⱼ − Σ_{k>i} Tᵢₖ Xₖⱼ − Σ_{k>j} Xᵢₖ Tⱼₖᵀ: the block columns are
@@ -368,17 +360,6 @@ impl Lyapunov {
         }
         Ok(x)
     }
-}
-
-/// `p` made exactly symmetric (what rounding left of it, averaged).
-fn symmetric(mut p: DMatrix<f64>) -> DMatrix<f64> {
-    for i in 0..p.nrows() {
-        for j in 0..i {
-            let mean = 0.5 * (p[(i, j)] + p[(j, i)]);
-            (p[(i, j)], p[(j, i)]) = (mean, mean);
-        }
-    }
-    p
 }
 
 /// Y (p × q, the top-left of the result) with Tᵢ Y + Y Tⱼᵀ = R for diagonal blocks Tᵢ (p × p,
@@ -504,7 +485,7 @@ mod tests {
                 for &(_, size) in &lyapunov.blocks {
                     blocks[size] += 1;
                 }
-                let p = lyapunov.gramian(&beta).unwrap();
+                let p = lyapunov.solve_outer(std::slice::from_ref(&beta), false).unwrap();
                 let forcing = &beta * beta.transpose();
                 let residual = (&a * &p + &p * a.transpose() + &forcing).norm() / forcing.norm();
                 assert!(residual < 1e-12, "n = {n}: residual {residual:e}");
@@ -529,7 +510,7 @@ mod tests {
             let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -omega * omega, -2.0 * zeta * omega]);
             let p = Lyapunov::new(&a, Some(MAX_LYAPUNOV_CONDITION))
                 .unwrap()
-                .gramian(&DVector::from_column_slice(&[0.0, 1.0]))
+                .solve_outer(&[DVector::from_column_slice(&[0.0, 1.0])], false)
                 .unwrap();
             let expected = [1.0 / (4.0 * zeta * omega.powi(3)), 0.0, 0.0, 1.0 / (4.0 * zeta * omega)];
             for (got, want) in p.iter().zip(expected) {

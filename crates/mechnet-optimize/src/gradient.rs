@@ -9,7 +9,7 @@ use std::cell::RefCell;
 use slsqp::StopTols;
 
 use crate::direct::{DirectOutcome, Start, outcome, start_points};
-use crate::{OptimizeError, Point, Problem};
+use crate::{FEASIBILITY_TOLERANCE, OptimizeError, Point, Problem};
 
 /// The model with its derivatives: at a point, the objective and every constrained measure
 /// (as [`crate::Evaluate`] gives them) and the gradient of each in the problem's variables,
@@ -145,30 +145,19 @@ pub fn gradient<E: std::error::Error + Clone>(
             f64::MAX.sqrt()
         }
     };
-    // Each margin cⱼ ≥ 0 of [`Problem::target_margins`], as SLSQP's −cⱼ ≤ 0: which measure
-    // it reads and the sign of its slope.
-    let mut sides = Vec::new();
-    for (j, &(lo, hi)) in problem.limits.iter().enumerate() {
-        if lo.is_some() {
-            sides.push((j, 1.0));
-        }
-        if hi.is_some() {
-            sides.push((j, -1.0));
-        }
-    }
-    let scales: Vec<f64> = (0..problem.limits.len()).map(|j| problem.limit_scale(j)).collect();
+    // Each margin cⱼ ≥ 0 of [`Problem::target_margins`], as SLSQP's −cⱼ ≤ 0.
+    let sides = problem.sides();
     let margin = |k: usize| {
-        let (at, write, sides, scales) = (&at, &write, &sides, &scales);
+        let (at, write, side) = (&at, &write, sides[k]);
         move |xi: &[f64], g: Option<&mut [f64]>, _: &mut ()| {
-            let (j, sign) = sides[k];
             match at(xi) {
                 Some(d) => {
-                    write(g, Some(&d.gradients[1 + j]), -sign / scales[j]);
+                    write(g, Some(&d.gradients[1 + side.measure]), -side.sign / side.scale);
                     // SLSQP tests its stopping rules only at points it finds feasible with no
                     // tolerance, and an active constraint met to rounding is above 0 half the
                     // time: within [`ACTIVE`] of the boundary it is on it. The margin is
                     // [`crate::FEASIBILITY_TOLERANCE`] inside the limit, so the limit holds.
-                    let violation = -problem.target_margin(&d.values[1..], k);
+                    let violation = FEASIBILITY_TOLERANCE - side.margin(&d.values[1..]);
                     if violation > 0.0 && violation <= ACTIVE { 0.0 } else { violation }
                 }
                 None => {

@@ -10,7 +10,7 @@
 //! * [`gradient`]: the same starts by SLSQP, for a model that gives its gradient too
 //!   ([`EvaluateGradient`]): a few dozen evaluations a start where COBYLA takes hundreds.
 //!
-//! Both work in coded variables ξ ∈ [−1, 1]ⁿ, ξ = (2x − (lo + hi)) / (hi − lo), so that every
+//! All work in coded variables ξ ∈ [−1, 1]ⁿ, ξ = (2x − (lo + hi)) / (hi − lo), so that every
 //! variable has the same scale whatever its unit.
 
 mod direct;
@@ -31,6 +31,26 @@ use serde::Serialize;
 /// constraints to about this, so a point they accept lies inside the limit itself, where a
 /// `check` of the same limit passes. Feasibility is decided exactly ([`Problem::feasible`]).
 pub const FEASIBILITY_TOLERANCE: f64 = 1e-6;
+
+/// One side of a measure's limit: the constraint sign·(value − bound)/scale ≥ 0.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LimitSide {
+    /// Which constrained measure (0: the first after the objective).
+    pub(crate) measure: usize,
+    /// 1 for a lower limit, −1 for an upper one.
+    pub(crate) sign: f64,
+    /// The limit.
+    pub(crate) bound: f64,
+    /// What its violation is measured against ([`Problem`]'s limit scale).
+    pub(crate) scale: f64,
+}
+
+impl LimitSide {
+    /// The margin, from the constrained measures (the values after the objective).
+    pub(crate) fn margin(&self, measures: &[f64]) -> f64 {
+        self.sign * (measures[self.measure] - self.bound) / self.scale
+    }
+}
 
 /// The design space and the limits on the constrained measures.
 #[derive(Clone, Debug)]
@@ -134,7 +154,7 @@ impl Problem {
     }
 
     /// The scale a limit's violation is measured against.
-    pub(crate) fn limit_scale(&self, j: usize) -> f64 {
+    fn limit_scale(&self, j: usize) -> f64 {
         let (lo, hi) = self.limits[j];
         let s = lo.map_or(0.0, f64::abs).max(hi.map_or(0.0, f64::abs)).max(match (lo, hi) {
             (Some(l), Some(h)) => h - l,
@@ -143,36 +163,28 @@ impl Problem {
         if s > 0.0 { s } else { 1.0 }
     }
 
-    /// The constraints as margins cⱼ ≥ 0 (each limit's distance inside, relative to its scale),
-    /// from the constrained measures `measures` (the values after the objective).
-    pub fn margins(&self, measures: &[f64]) -> Vec<f64> {
+    /// Each side of each limit, in order (a measure's lower limit before its upper): the
+    /// constraints the optimisers keep, cₖ = sign·(measure − bound)/scale ≥ 0.
+    pub(crate) fn sides(&self) -> Vec<LimitSide> {
         let mut out = Vec::new();
-        for (j, &g) in measures.iter().enumerate().take(self.limits.len()) {
-            let s = self.limit_scale(j);
-            let (lo, hi) = self.limits[j];
-            if let Some(lo) = lo {
-                out.push((g - lo) / s);
-            }
-            if let Some(hi) = hi {
-                out.push((hi - g) / s);
-            }
+        for (measure, &(lo, hi)) in self.limits.iter().enumerate() {
+            let scale = self.limit_scale(measure);
+            out.extend(lo.map(|bound| LimitSide { measure, sign: 1.0, bound, scale }));
+            out.extend(hi.map(|bound| LimitSide { measure, sign: -1.0, bound, scale }));
         }
         out
     }
 
-    /// The `k`-th of [`Problem::target_margins`] alone.
-    pub fn target_margin(&self, measures: &[f64], k: usize) -> f64 {
-        let mut at = 0;
-        for (j, &(lo, hi)) in self.limits.iter().enumerate() {
-            for (bound, sign) in [(lo, 1.0), (hi, -1.0)] {
-                let Some(bound) = bound else { continue };
-                if at == k {
-                    return sign * (measures[j] - bound) / self.limit_scale(j) - FEASIBILITY_TOLERANCE;
-                }
-                at += 1;
-            }
-        }
-        f64::NAN
+    /// The constraints as margins cⱼ ≥ 0 (each limit's distance inside, relative to its scale),
+    /// from the constrained measures `measures` (the values after the objective).
+    pub fn margins(&self, measures: &[f64]) -> Vec<f64> {
+        self.sides().iter().map(|side| side.margin(measures)).collect()
+    }
+
+    /// The margins an optimiser keeps ≥ 0: [`Problem::margins`] less
+    /// [`FEASIBILITY_TOLERANCE`], so that meeting them to its own tolerance lands inside.
+    pub fn target_margins(&self, measures: &[f64]) -> Vec<f64> {
+        self.margins(measures).into_iter().map(|c| c - FEASIBILITY_TOLERANCE).collect()
     }
 
     /// Largest relative violation of the limits by these values (objective first); 0 when
@@ -184,12 +196,6 @@ impl Problem {
     /// Whether the values satisfy every limit, exactly as a `check` of it decides.
     pub fn feasible(&self, values: &[f64]) -> bool {
         self.violation(values) <= 0.0
-    }
-
-    /// The margins an optimiser keeps ≥ 0: [`Problem::margins`] less
-    /// [`FEASIBILITY_TOLERANCE`], so that meeting them to its own tolerance lands inside.
-    pub fn target_margins(&self, measures: &[f64]) -> Vec<f64> {
-        self.margins(measures).into_iter().map(|c| c - FEASIBILITY_TOLERANCE).collect()
     }
 
     /// Whether `a` is better than `b`: feasible before infeasible, then the lower objective
