@@ -10,7 +10,7 @@ pub const MAX_VARS: usize = 65;
 
 /// A monomial `s^e0 · p1^e1 · … `, stored as exponents; variable 0 is always `s`.
 ///
-/// The derived order is lexicographic with `s` most significant, so sorting terms by
+/// The order is lexicographic with `s` most significant, so sorting terms by
 /// monomial groups them by power of `s`.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug)]
 pub struct Mono(pub [u8; MAX_VARS]);

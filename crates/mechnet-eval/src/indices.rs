@@ -270,12 +270,16 @@ impl Lyapunov {
         Ok(lyapunov)
     }
 
-    /// Whether every eigenvalue of A (of a block of T) has a negative real part.
+    /// Whether every eigenvalue of A (of a block of T) has a real part below 0 by more than
+    /// rounding can account for (10⁻¹² of ‖A‖_F): an undamped mode's real part comes out of the
+    /// QR iteration as ±rounding, which is no evidence of stability.
     pub(crate) fn stable(&self) -> bool {
         let t = &self.schur_form;
-        self.blocks
-            .iter()
-            .all(|&(i, size)| if size == 1 { t[(i, i)] < 0.0 } else { t[(i, i)] + t[(i + 1, i + 1)] < 0.0 })
+        let margin = 1e-12 * t.norm();
+        self.blocks.iter().all(|&(i, size)| {
+            let real = if size == 1 { t[(i, i)] } else { 0.5 * (t[(i, i)] + t[(i + 1, i + 1)]) };
+            real < -margin
+        })
     }
 
     /// P with A P + P Aᵀ + Q = 0, or with Aᵀ P + P A + Q = 0 (`adjoint`), for Q = Σ vₖ vₖᵀ:

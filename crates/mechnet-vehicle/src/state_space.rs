@@ -1,5 +1,5 @@
 //! The built models: a first-order `StateSpace` in f64 with named signals, and the same
-//! model's matrices in exact rationals.
+//! model's matrices in any field (`Matrices`: exact rationals, or dual numbers).
 
 use mechnet_algebra::{BigRational, Mat};
 use nalgebra::DMatrix;

@@ -117,16 +117,19 @@ impl NetworkSpec {
     /// The network reduced: its exact and symbolic admittance (the symbolic one in no
     /// parameters: its values are numbers).
     pub fn compile(&self, name: &str) -> Result<CompiledNetwork, Diagnostic> {
-        let network = self.to_network(name)?;
-        let reduction = mechnet_network::reduce(&network, &[], ReduceOptions::default(), Subnetworks::NONE)?;
-        Ok(CompiledNetwork { network, reduction })
+        self.reduced(name, ReduceOptions::default())
     }
 
     /// Its exact admittance alone (no symbolic form: what a search's exact model reads).
     pub fn exact_admittance(&self, name: &str) -> Result<mechnet_algebra::RationalFn, Diagnostic> {
-        let network = self.to_network(name)?;
         let options = ReduceOptions { symbolic: false, ..ReduceOptions::default() };
-        Ok(mechnet_network::reduce(&network, &[], options, Subnetworks::NONE)?.admittance.exact)
+        Ok(self.reduced(name, options)?.reduction.admittance.exact)
+    }
+
+    fn reduced(&self, name: &str, options: ReduceOptions) -> Result<CompiledNetwork, Diagnostic> {
+        let network = self.to_network(name)?;
+        let reduction = mechnet_network::reduce(&network, &[], options, Subnetworks::NONE)?;
+        Ok(CompiledNetwork { network, reduction })
     }
 }
 

@@ -448,9 +448,7 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
         Some((i, n)) => all.into_iter().enumerate().filter(|(k, _)| k % n == i - 1).map(|(_, s)| s).collect(),
     };
     let evaluated = mine.len();
-    // The candidate is no network of the module: its handle is one past theirs.
-    let candidate = mechnet_network::NetworkId::new(module.arena.len());
-    let route = fast::FastRoute::new(base, search, &measures, candidate);
+    let route = fast::FastRoute::new(base, search, &measures, candidate_handle(module));
     use rayon::prelude::*;
     let done = std::sync::atomic::AtomicUsize::new(0);
     let best = std::sync::Mutex::new(None::<f64>);
@@ -530,6 +528,16 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     })
 }
 
+/// A search's value range of elements of `kind` (its ranges are in [`Kind::ALL`]'s order).
+fn value_range(search: &Search, kind: Kind) -> (f64, f64) {
+    search.ranges[Kind::ALL.iter().position(|&j| j == kind).expect("a kind")]
+}
+
+/// The handle a candidate's network takes: it is none of the module's, so one past theirs.
+fn candidate_handle(module: &Module) -> mechnet_network::NetworkId {
+    mechnet_network::NetworkId::new(module.arena.len())
+}
+
 /// Why a candidate has no model at a point of its values.
 #[derive(Clone, Debug, thiserror::Error)]
 enum CandidateError {
@@ -564,7 +572,7 @@ fn optimise(
     shape: Shape,
 ) -> Option<Outcome> {
     let kinds = shape.leaves();
-    let range = |k: Kind| search.ranges[Kind::ALL.iter().position(|&j| j == k).expect("a kind")];
+    let range = |k: Kind| value_range(search, k);
     let problem = Problem {
         lower: kinds.iter().map(|&k| range(k).0.ln()).collect(),
         upper: kinds.iter().map(|&k| range(k).1.ln()).collect(),
@@ -588,7 +596,7 @@ fn optimise(
         }
         Ok(v)
     };
-    let candidate = mechnet_network::NetworkId::new(module.arena.len());
+    let candidate = candidate_handle(module);
     let mut evaluate = |x: &[f64]| -> Result<Vec<f64>, CandidateError> {
         let v = values_at(x)?;
         const NAME: &str = "candidate";
@@ -693,7 +701,7 @@ fn optimise_with_gradients(
 ) -> Option<(Vec<f64>, usize)> {
     let kinds = shape.leaves();
     let springs: Vec<usize> = (0..kinds.len()).filter(|&i| kinds[i] == Kind::Spring).collect();
-    let spring_range = search.ranges[Kind::ALL.iter().position(|&j| j == Kind::Spring).expect("a kind")];
+    let spring_range = value_range(search, Kind::Spring);
     let scaled = search.static_stiffness.map(|(target, _)| target);
     // The variables optimised, each its index in `x`; the held spring at its value.
     let held = scaled.and(springs.first().copied());
@@ -769,23 +777,18 @@ mod tests {
         let measures: Vec<&Measure> = std::iter::once(&search.objective)
             .chain(search.constraints.iter().map(|c| &c.constraint.measure))
             .collect();
-        let candidate = mechnet_network::NetworkId::new(module.arena.len());
+        let candidate = candidate_handle(&module);
         let route = fast::FastRoute::new(base, search, &measures, candidate).expect("white-road measures");
         let (_, shapes) = candidates(search);
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = <rand_pcg::Pcg64Mcg as rand_core::SeedableRng>::seed_from_u64(1);
+        let mut uniform = move || (rand_core::Rng::next_u64(&mut rng) >> 11) as f64 / (1u64 << 53) as f64;
         let mut checked = 0;
         for shape in &shapes {
             let kinds = shape.leaves();
             let x: Vec<f64> = kinds
                 .iter()
                 .map(|&k| {
-                    let (lo, hi) = search.ranges[Kind::ALL.iter().position(|&j| j == k).unwrap()];
+                    let (lo, hi) = value_range(search, k);
                     (lo.ln() + (hi.ln() - lo.ln()) * uniform()).exp()
                 })
                 .collect();
@@ -806,12 +809,15 @@ mod tests {
             let strut = crate::Strut {
                 network: candidate,
                 name: "candidate".into(),
-                admittance: shape.spec(&x).compile("candidate").unwrap().reduction.admittance.exact,
+                admittance: shape.spec(&x).exact_admittance("candidate").unwrap(),
             };
             let vehicle = Module::with_strut(base, "car", strut).unwrap();
-            let exact = crate::measure::measure_values(&measures, search.settings, &module.roads, &vehicle).unwrap();
+            let exact = crate::measure::measure_values(&measures, search.settings, &module.roads, &vehicle)
+                .unwrap_or_else(|e| panic!("{}: {e}", shape.mnet(Some(&x))));
+            // To 10⁻⁸: a stiff candidate's steering solve (a 700 kN/m spring beside a 2 kg
+            // inerter) keeps about nine digits.
             for (f, e) in fast.iter().zip(&exact) {
-                assert!((f.value - e).abs() < 1e-9 * e, "{}: {} against {e}", shape.mnet(Some(&x)), f.value);
+                assert!((f.value - e).abs() < 1e-8 * e, "{}: {} against {e}", shape.mnet(Some(&x)), f.value);
             }
             for i in 0..x.len() {
                 // Central differences at steps of 10⁻³ and half that, extrapolated (Richardson:
