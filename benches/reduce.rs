@@ -383,14 +383,15 @@ mod full_car {
 }
 
 /// Topology search: every network of the limits, each optimised for J1 under a J3 limit.
-/// The best positive-real strut of each McMillan degree ≤ 4 for Smith & Wang's car (the
-/// bundled search's vehicle, objective, J3 limit and static stiffness): SLSQP over the
-/// positive-real family on the fast route, each optimum made exact, realised and measured on
-/// the exact model.
+/// The best positive-real strut of each McMillan degree ≤ 4 for Smith & Wang's car
+/// (networks/passive.mnet's `best_passive` at degree 4): SLSQP over the positive-real family
+/// on the fast route, each optimum made exact, realised and measured on the exact model.
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn best_passive_up_to_degree_4(bencher: divan::Bencher) {
-    let m = mechnet::compile(include_str!("../networks/search.mnet"), &Default::default()).unwrap();
-    bencher.bench(|| mechnet::search::passive::best_positive_real(&m, &m.searches()[0], 4).unwrap());
+    let text = include_str!("../networks/passive.mnet").replace("degree <= 3", "degree <= 4");
+    let m = mechnet::compile(&text, &Default::default()).unwrap();
+    let options = mechnet::search::SearchOptions { searches: vec!["best_passive".into()], ..Default::default() };
+    bencher.bench(|| m.search(&options).unwrap());
 }
 
 mod search {
@@ -420,7 +421,10 @@ mod search {
     #[divan::bench(sample_count = 5, sample_size = 1)]
     fn enumerate_seven(bencher: divan::Bencher) {
         let m = module("spring <= 7, damper <= 7, inerter <= 7, total <= 7");
-        bencher.bench(|| mechnet::search::candidates(&m.searches()[0]));
+        let mechnet::stages::network::SearchSpace::Layouts { limits, .. } = m.searches()[0].space else {
+            unreachable!("a layout search")
+        };
+        bencher.bench(|| mechnet::search::candidates(limits));
     }
 }
 

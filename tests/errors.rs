@@ -34,6 +34,17 @@ fn each_error_kind_renders_with_location_caret_and_help() {
     }
 }
 
+/// Each malformed positive-real search block is refused, located, on its own.
+#[test]
+fn positive_real_searches_are_checked_block_by_block() {
+    let src =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err/positive_real_search.mnet"))
+            .unwrap();
+    let codes: Vec<Code> = errors_of(&src).iter().map(|d| d.code).collect();
+    use Code::{BadValue, MissingField, Syntax};
+    assert_eq!(codes, [BadValue, BadValue, BadValue, BadValue, MissingField, Syntax, MissingField]);
+}
+
 #[test]
 fn several_errors_in_one_file_are_all_reported() {
     let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err/several.mnet")).unwrap();

@@ -153,10 +153,8 @@ fn smith_and_wang_layouts_are_candidates_and_the_search_beats_them() {
     let result = &report.searches[0];
     let module = mechnet::compile(CAR, &Default::default()).unwrap();
     let own = j1(&mut module.clone(), &N::parallel([N::spring(K), N::damper(3000.0)]));
-    let (enumerated, candidates) = mechnet::search::candidates(&mechnet::compile(&format!(
-        "{CAR}search sw {{\n  vehicle = car\n  elements = spring <= 2, damper <= 1, inerter <= 1\n  \
-         values = spring 10 kN/m .. 1000 kN/m, damper 300 N*s/m .. 30 kN*s/m, inerter 1 kg .. 500 kg\n  minimize = J1\n}}\n"
-    ), &Default::default()).unwrap().searches()[0]);
+    let limits = mechnet::stages::network::ElementLimits { spring: 2, damper: 1, inerter: 1, total: 4 };
+    let (enumerated, candidates) = mechnet::search::candidates(limits);
     assert_eq!((enumerated, candidates.len()), (result.enumerated, result.candidates));
     let mut best_layout = f64::INFINITY;
     for (name, shape, build, bounds) in &layouts {

@@ -139,7 +139,7 @@ fn a_biquadratic_minimum_function_is_realised_by_bott_and_duffin() {
     let src = "network n = admittance((s^2 + 4*s + 9) / (s^2 + s + 1))\n";
     let s = synthesize_as(src, Topology::SeriesParallel).unwrap();
     let r = s.realisation.unwrap();
-    assert_eq!((r.method, r.springs + r.inerters, r.dampers), ("bott-duffin", 6, 2), "{}", r.mnet);
+    assert_eq!((r.method.as_str(), r.springs + r.inerters, r.dampers), ("bott-duffin", 6, 2), "{}", r.mnet);
     let bound = s.lower_bound.unwrap();
     // Below what any network reaches, but Hughes & Smith's series-parallel bound is met.
     assert!(r.exact && r.series_parallel && !bound.reached);
@@ -147,7 +147,7 @@ fn a_biquadratic_minimum_function_is_realised_by_bott_and_duffin() {
     // With a bridge: one reactive element fewer, and the series-parallel bound is no claim.
     let s = synthesize(src).unwrap();
     let r = s.realisation.unwrap();
-    assert_eq!((r.method, r.springs + r.inerters, r.dampers), ("bott-duffin-bridge", 5, 2), "{}", r.mnet);
+    assert_eq!((r.method.as_str(), r.springs + r.inerters, r.dampers), ("bott-duffin-bridge", 5, 2), "{}", r.mnet);
     assert!(!r.series_parallel && r.mnet.contains("terminals top, bottom"));
     assert!(!s.lower_bound.unwrap().series_parallel_reached);
 }
@@ -172,9 +172,9 @@ fn a_minimum_function_at_an_irrational_frequency_is_realised_to_seventeen_digits
     assert!(r.mnet.contains("spring(0.61803398874989485 N/m)"), "{}", r.mnet);
     // One Bott–Duffin step (six reactive elements) and Pantell's bridge for each of its two
     // biquadratic remainders; series-parallel, Bott and Duffin's eight for each.
-    assert_eq!((r.method, r.elements, r.series_parallel), ("bott-duffin-bridge", 20, false));
+    assert_eq!((r.method.as_str(), r.elements, r.series_parallel), ("bott-duffin-bridge", 20, false));
     let sp = synthesize_as(&format!("network n = {q}\n"), Topology::SeriesParallel).unwrap().realisation.unwrap();
-    assert_eq!((sp.method, sp.elements, sp.series_parallel, sp.exact), ("bott-duffin", 22, true, false));
+    assert_eq!((sp.method.as_str(), sp.elements, sp.series_parallel, sp.exact), ("bott-duffin", 22, true, false));
     // Against Q evaluated on its own: the values' 17 digits are all that differ.
     let truth: Vec<Complex64> = SAMPLES
         .iter()

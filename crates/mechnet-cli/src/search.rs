@@ -29,7 +29,8 @@ pub(crate) struct SearchArgs {
     /// Write the ranking as CSV to this file.
     #[arg(long, value_name = "FILE")]
     csv: Option<PathBuf>,
-    /// Plot the first search's Pareto front and ranked candidates (`.svg` or `.png`).
+    /// Plot the first search (`.svg` or `.png`): a layout search's Pareto front and ranked
+    /// candidates, a positive-real search's best of each degree beside the layouts'.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
     /// Count the networks and the candidates left after pruning, and stop (to size a run).
@@ -96,15 +97,21 @@ pub(crate) fn search(cx: &Context, args: &SearchArgs) -> Result<String, Failure>
         let lines: Vec<String> = report
             .searches
             .iter()
-            .map(|s| {
-                format!("search {}: {} networks, {} candidates after pruning\n", s.name, s.enumerated, s.candidates)
+            .map(|s| match s.max_degree {
+                None => {
+                    format!("search {}: {} networks, {} candidates after pruning\n", s.name, s.enumerated, s.candidates)
+                }
+                Some(n) => format!(
+                    "search {}: every positive-real admittance of degree 1 to {n}, in {} forms\n",
+                    s.name, s.candidates
+                ),
             })
             .collect();
         return Ok(lines.concat());
     }
     if let Some(path) = &args.plot {
-        let image = mechnet_plot::pareto(&report.searches[0], flags::plot_format(path)?).map_err(|e| {
-            Failure::request(format!("--plot: {e}"), "give the search a constraint: the front is drawn against it")
+        let image = mechnet_plot::search(&report.searches[0], flags::plot_format(path)?).map_err(|e| {
+            Failure::request(format!("--plot: {e}"), "give a layout search a constraint: its front is drawn against it")
         })?;
         cx.write_file("plot", path, &image, &inputs(&args.file, &program))?;
     }
@@ -159,11 +166,7 @@ fn finish(
         None => report_text(report, json),
     };
     let complete = report.searches.iter().all(|s| s.shards.is_empty());
-    if complete && report.searches.iter().any(|s| s.ranking.is_empty()) {
-        Err(Failure::CheckFailed(out))
-    } else {
-        Ok(out)
-    }
+    if complete && report.searches.iter().any(|s| !s.found()) { Err(Failure::CheckFailed(out)) } else { Ok(out) }
 }
 
 fn report_text(report: &SearchReport, json: bool) -> String {
@@ -174,6 +177,10 @@ fn text(report: &SearchReport) -> String {
     let g = |v: f64| display::significant(v, 5);
     let mut out = String::new();
     for s in &report.searches {
+        if let Some(n) = s.max_degree {
+            out += &positive_real_text(s, n);
+            continue;
+        }
         let shard = match &s.shards[..] {
             [] => String::new(),
             [[i, n]] => format!(", shard {i}/{n}"),
@@ -209,6 +216,111 @@ fn text(report: &SearchReport) -> String {
         }
     }
     out
+}
+
+/// A positive-real search's report: each degree's bound, its admittance, its realisation and
+/// its gap to the best layout of a layout search run beside it.
+fn positive_real_text(s: &mechnet::search::SearchResult, max_degree: usize) -> String {
+    let g = |v: f64| display::significant(v, 5);
+    let mut out = format!(
+        "search {}: vehicle `{}`, every positive-real admittance of degree 1 to {max_degree} ({} forms), {} of {max_degree} degrees feasible; {} model evaluations in {:.2} s\n",
+        s.name, s.vehicle, s.candidates, s.feasible, s.evaluations, s.seconds
+    );
+    out += &format!("  minimise {}; the vehicle's own strut: {}\n", s.objective, g(s.baseline));
+    // Coefficients to 6 significant digits, D monic (the JSON has them exactly).
+    let poly = |c: &[f64]| {
+        display::signed_sum(
+            c.iter()
+                .enumerate()
+                .rev()
+                .filter(|(_, c)| **c != 0.0)
+                .map(|(p, c)| (*c < 0.0, display::term(&short(c.abs()), p))),
+        )
+    };
+    let counted = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    for d in &s.degrees {
+        let constraints: Vec<String> = d.constraints.iter().map(|c| format!("{} ({})", g(c.value), c.text)).collect();
+        let gap = match d.gap_percent {
+            Some(p) if p >= 0.0 => format!(", {p:.2} % below the best layout"),
+            Some(p) => format!(", {:.2} % above the best layout", -p),
+            None => String::new(),
+        };
+        let feasible = if d.feasible { "" } else { " (infeasible)" };
+        out += &format!(
+            "  degree <= {}: {} = {} ({:+.2} %{gap}){}{feasible}\n",
+            d.degree_limit,
+            s.objective,
+            g(d.objective),
+            d.improvement_percent,
+            if constraints.is_empty() { String::new() } else { format!("; {}", constraints.join(", ")) },
+        );
+        let verdict = if d.positive_real { "positive-real (exact)" } else { "NOT positive-real" };
+        out += &format!(
+            "    Q(s) = {}, degree {}, {verdict}\n",
+            display::ratio(poly(&d.admittance.num), poly(&d.admittance.den)),
+            d.degree
+        );
+        let r = &d.realisation;
+        let kind = if r.series_parallel { "series-parallel" } else { "bridge" };
+        let proof = if r.exact { "exactly" } else { "to its 17-digit values" };
+        out += &format!(
+            "    realised {proof} by {} ({}, {}, {}; {kind}, {}), its values here to 5 digits:\n",
+            counted(r.elements, "element"),
+            counted(r.springs, "spring"),
+            counted(r.dampers, "damper"),
+            counted(r.inerters, "inerter"),
+            r.method
+        );
+        for line in r.mnet.lines() {
+            out += &format!("      {}\n", rounded_literals(line));
+        }
+    }
+    if let Some(l) = &s.layouts {
+        out += &format!(
+            "  beside search `{}`: its best layout, of degree {}, {} = {}  {}\n",
+            l.search,
+            l.best.degree,
+            s.objective,
+            g(l.best.objective),
+            l.best.network
+        );
+        for p in &l.by_degree {
+            out += &format!("    best ranked of degree {}: {}  {}\n", p.degree, g(p.objective), p.network);
+        }
+    }
+    out
+}
+
+/// A coefficient to 6 significant digits, without trailing zeros.
+fn short(v: f64) -> String {
+    let shown = display::significant(v, 6);
+    match shown.split_once('e') {
+        Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+        None if shown.contains('.') => shown.trim_end_matches('0').trim_end_matches('.').to_owned(),
+        _ => shown,
+    }
+}
+
+/// A line of `.mnet` text with each element's value literal, `(VALUE UNIT)` with VALUE a
+/// decimal or a fraction, written to 5 significant digits (the JSON has the text in full).
+fn rounded_literals(line: &str) -> String {
+    let mut out = String::new();
+    let mut rest = line;
+    while let Some(at) = rest.find('(') {
+        out += &rest[..=at];
+        rest = &rest[at + 1..];
+        let Some((value, after)) = rest.split_once(' ') else { continue };
+        let parsed = match value.split_once('/') {
+            Some((n, d)) => n.parse::<f64>().ok().zip(d.parse::<f64>().ok()).map(|(n, d)| n / d),
+            None => value.parse::<f64>().ok(),
+        };
+        if let Some(v) = parsed.filter(|v| v.is_finite() && *v > 0.0) {
+            out += &display::significant(v, 5);
+            out.push(' ');
+            rest = after;
+        }
+    }
+    out + rest
 }
 
 /// The candidate's network with its values to 5 significant digits (the JSON has them in full).

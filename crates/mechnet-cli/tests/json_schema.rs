@@ -201,6 +201,7 @@ fn every_bundled_output_matches_its_documented_schema() {
         ("diagnostics", output(&["compile", "-", "--json"], Some("network a = spring(q) | damper(3 kg)\n"))),
         ("search", output(&["search", "networks/search.mnet", "--json"], None)),
         ("search", output(&["search", "networks/search.mnet", "--json", "--shard", "2/3"], None)),
+        ("search", output(&["search", "networks/passive.mnet", "--json"], None)),
         ("sweep", output(&["sweep", "networks/sweep.mnet", "--json"], None)),
     ];
     for (command, value) in runs {

@@ -23,9 +23,10 @@ pub use ir::{
     Assertion, AssertionKind, BumpShape, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
     ElementValue, FieldSource, FieldValueError, Form, ISO_8608_GD, Measure, MeasureKind, MeasureSettings, Method,
     ModalProperty, Network, NetworkProperty, Node, Operand, OperandValue, Parameter, PolyTerm, Road, RoadProfile,
-    Search, SearchConstraint, Statistic, Study, Sweep, SweepAxis, Tolerance, Variable, Vehicle, VehicleModel,
+    Search, SearchConstraint, SearchSpace, Statistic, Study, Sweep, SweepAxis, Tolerance, Variable, Vehicle,
+    VehicleModel,
 };
-pub use lower::{Files, Lowered, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, Override, lower};
+pub use lower::{Files, Lowered, MAX_POSITIVE_REAL_DEGREE, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, Override, lower};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, Subnetworks, SymbolicAdmittance, reduce};
 pub use table::{MAX_TABLE_ROWS, parse_table};
 

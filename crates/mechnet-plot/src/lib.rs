@@ -650,9 +650,70 @@ impl Figure for Pareto<'_> {
     }
 }
 
-/// A search's Pareto front and ranked candidates, in `format`.
-pub fn pareto(result: &mechnet::search::SearchResult, format: Format) -> Result<Vec<u8>, PlotError> {
-    encode(&Pareto { search: result }, format)
+/// A search's figure, in `format`: a layout search's Pareto front and ranked candidates, or
+/// a positive-real search's bounds against degree.
+pub fn search(result: &mechnet::search::SearchResult, format: Format) -> Result<Vec<u8>, PlotError> {
+    match result.max_degree {
+        None => encode(&Pareto { search: result }, format),
+        Some(_) => encode(&Bounds { search: result }, format),
+    }
+}
+
+/// A positive-real search's objective against the degree allowed (the bound any passive strut
+/// of that degree meets), with the layout search beside it: its best ranked layout of each
+/// degree, and its best as a level line.
+struct Bounds<'a> {
+    search: &'a mechnet::search::SearchResult,
+}
+
+impl Figure for Bounds<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 600)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let s = self.search;
+        let bounds: Vec<(f64, f64)> = s.degrees.iter().map(|d| (d.degree_limit as f64, d.objective)).collect();
+        let layouts: Vec<(f64, f64)> =
+            s.layouts.iter().flat_map(|l| &l.by_degree).map(|p| (p.degree as f64, p.objective)).collect();
+        let best = s.layouts.as_ref().map(|l| l.best.objective);
+        let ys = || bounds.iter().chain(&layouts).map(|p| p.1).chain(best);
+        let (y0, y1) = extent(ys()).ok_or(PlotError::Empty("the search has no degree to plot"))?;
+        let (y0, y1) = linear_axis(y0, y1, 1e-12)?;
+        let last = bounds.iter().chain(&layouts).map(|p| p.0).fold(1.0, f64::max);
+        let (x0, x1) = (0.5, last + 0.5);
+        let (plot, side) = root.split_horizontally(root.dim_in_pixel().0 - LEGEND_WIDTH);
+        let mut chart = ChartBuilder::on(&plot)
+            .caption(format!("search {}: the best {} of each degree", s.name, s.objective), ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(drawing)?;
+        chart
+            .configure_mesh()
+            .x_labels(last as usize + 1)
+            .x_label_formatter(&|x: &f64| if x.fract() == 0.0 { format!("{x}") } else { String::new() })
+            .y_label_formatter(&tick)
+            .x_desc("McMillan degree")
+            .y_desc(s.objective.clone())
+            .draw()
+            .map_err(drawing)?;
+        let mut series = vec![bounds];
+        let mut names = vec!["every passive strut".to_owned()];
+        if let Some(l) = &s.layouts {
+            series.push(layouts);
+            names.push(format!("layouts of `{}`", l.search));
+        }
+        overlay(&mut chart, &series)?;
+        if let Some(b) = best {
+            let c = color(series.len());
+            chart.draw_series(LineSeries::new([(x0, b), (x1, b)], c.stroke_width(1))).map_err(drawing)?;
+            names.push("the best layout".to_owned());
+        }
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        legend(&side, &names)
+    }
 }
 
 #[cfg(test)]

@@ -283,6 +283,8 @@ pub enum CallArg {
     Quantity(Quantity),
     /// `NAME = QUANTITY`, a setting such as `speed = 25 m/s` (in checks).
     Named(Ident, Quantity),
+    /// `NAME <= QUANTITY`, a bound such as `degree <= 3` (in `positive_real(…)`).
+    AtMost(Ident, Quantity),
 }
 
 /// `check NAME { … }`: assertions a CI job runs, one a line.

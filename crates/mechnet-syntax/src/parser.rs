@@ -772,6 +772,9 @@ impl<'s> Parser<'s> {
                 } else if let Some(r) = after.strip_prefix('=').filter(|r| !r.starts_with('=')) {
                     let (r, q) = self.quantity(inline_ws(r), &format!("a value for `{}`", id.name))?;
                     (r, CallArg::Named(id, q))
+                } else if let Some(r) = after.strip_prefix("<=") {
+                    let (r, q) = self.quantity(inline_ws(r), &format!("a bound for `{}`", id.name))?;
+                    (r, CallArg::AtMost(id, q))
                 } else {
                     (rest, CallArg::Name(id))
                 }

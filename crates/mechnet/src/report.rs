@@ -1,6 +1,6 @@
 //! Serialisable reports: the JSON the command line prints, available to library users.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::{CompiledNetwork, Module};
 
@@ -31,6 +31,20 @@ pub struct NetworkReport {
 /// Q(s) = N(s)/D(s).
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct AdmittanceReport {
+    /// The coefficients, as numbers and exactly.
+    #[serde(flatten)]
+    pub coefficients: Coefficients,
+    /// N in the parameters, e.g. `b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2`; null when not computed.
+    pub num_symbolic: Option<String>,
+    /// D in the parameters.
+    pub den_symbolic: Option<String>,
+    /// Why the symbolic form was given up, when it was.
+    pub symbolic_limit: Option<String>,
+}
+
+/// An exact admittance's coefficients, ascending powers of s.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct Coefficients {
     /// N's coefficients, ascending powers of s, scaled so that D's highest coefficient is 1;
     /// each is the exact lowest-terms coefficient rounded to the nearest f64.
     pub num: Vec<f64>,
@@ -40,20 +54,21 @@ pub struct AdmittanceReport {
     pub num_exact: Vec<String>,
     /// D's coefficients, likewise.
     pub den_exact: Vec<String>,
-    /// N in the parameters, e.g. `b*c*s^3 + b*k1*s^2 + c*k2*s + k1*k2`; null when not computed.
-    pub num_symbolic: Option<String>,
-    /// D in the parameters.
-    pub den_symbolic: Option<String>,
-    /// Why the symbolic form was given up, when it was.
-    pub symbolic_limit: Option<String>,
+}
+
+impl Coefficients {
+    /// Q's coefficients.
+    pub fn new(q: &mechnet_algebra::RationalFn) -> Coefficients {
+        let (num, den) = q.coefficients_f64();
+        let exact = |p: &mechnet_algebra::ZPoly| p.coeffs().iter().map(ToString::to_string).collect();
+        Coefficients { num, den, num_exact: exact(q.num()), den_exact: exact(q.den()) }
+    }
 }
 
 impl NetworkReport {
     /// The report for one compiled network.
     pub fn new(n: &CompiledNetwork) -> NetworkReport {
         let a = &n.reduction.admittance;
-        let (num, den) = a.exact.coefficients_f64();
-        let exact = |p: &mechnet_algebra::ZPoly| p.coeffs().iter().map(ToString::to_string).collect();
         let (num_symbolic, den_symbolic, symbolic_limit) = match &a.symbolic {
             Some(Ok(s)) => (Some(s.num_display()), Some(s.den_display()), None),
             Some(Err(limit)) => (None, None, Some(format!("symbolic form given up: {limit}"))),
@@ -65,10 +80,7 @@ impl NetworkReport {
             form: n.network.form.keyword(),
             elements: n.network.element_count(),
             admittance: AdmittanceReport {
-                num,
-                den,
-                num_exact: exact(a.exact.num()),
-                den_exact: exact(a.exact.den()),
+                coefficients: Coefficients::new(&a.exact),
                 num_symbolic,
                 den_symbolic,
                 symbolic_limit,

@@ -6,7 +6,7 @@ use mechnet_eval::Witness;
 use mechnet_syntax::{Code, Diagnostic};
 pub use mechnet_synth::Topology;
 use mechnet_synth::{SynthError, Synthesis};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::Module;
 
@@ -42,7 +42,7 @@ pub struct SynthesisEntry {
 
 /// A realisation, proven: its `.mnet` text compiles to the admittance asked for, exactly, or
 /// (`exact` false) within `relative_error` of it.
-#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
 pub struct Realisation {
     /// The name of the network in `mnet`.
     pub name: String,
@@ -72,7 +72,7 @@ pub struct Realisation {
     /// Duffin's step), `bott-duffin-bridge` (with a biquadratic minimum function realised by
     /// Pantell's and Reza, Fialkow and Gerst's bridge) or `search` (a small network found by
     /// search, smaller than those).
-    pub method: &'static str,
+    pub method: String,
 }
 
 /// A lower bound on the elements of every network realising Q(s).
@@ -155,7 +155,7 @@ pub(crate) fn realisation(
             series_parallel: synthesis.net.is_series_parallel(),
             exact: relative_error.is_none(),
             relative_error,
-            method: synthesis.method.keyword(),
+            method: synthesis.method.keyword().to_owned(),
         },
         admittance,
     ))

@@ -14,5 +14,7 @@ pub use check::{
 pub use measure::{Measure, MeasureKind, MeasureSettings, Statistic};
 pub use network::{Element, ElementKind, ElementValue, Form, Network, Node, Parameter, PolyTerm};
 pub use road::{BumpShape, ISO_8608_GD, ROAD_KINDS, Road, RoadFamily, RoadKind, RoadProfile};
-pub use study::{Constraint, ElementLimits, Method, Search, SearchConstraint, Study, Sweep, SweepAxis, Variable};
+pub use study::{
+    Constraint, ElementLimits, Method, Search, SearchConstraint, SearchSpace, Study, Sweep, SweepAxis, Variable,
+};
 pub use vehicle::{FieldSource, FieldValueError, Vehicle, VehicleModel};

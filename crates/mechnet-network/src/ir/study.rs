@@ -42,8 +42,9 @@ pub struct SweepAxis {
     pub values: Vec<f64>,
 }
 
-/// A search over series-parallel networks for a vehicle's strut (`search NAME { … }`): every
-/// network within the element limits, its element values optimised for the objective.
+/// A search for a vehicle's strut (`search NAME { … }`): over series-parallel networks within
+/// element limits, their values optimised for the objective, or over every positive-real
+/// admittance of a bounded degree.
 #[derive(Clone, PartialEq, Debug)]
 pub struct Search {
     /// Its name.
@@ -52,10 +53,8 @@ pub struct Search {
     pub span: Span,
     /// The vehicle whose struts are replaced by each candidate.
     pub vehicle: VehicleId,
-    /// Most elements of each kind (spring, damper, inerter), and in all.
-    pub limits: ElementLimits,
-    /// The range of each kind's values, SI: spring, damper, inerter.
-    pub ranges: [(f64, f64); 3],
+    /// What its candidates are.
+    pub space: SearchSpace,
     /// `(value, tolerance)`, SI: the static stiffness every candidate must have.
     pub static_stiffness: Option<(f64, f64)>,
     /// What to minimise.
@@ -70,6 +69,48 @@ pub struct Search {
     pub seed: u64,
     /// Starts per candidate.
     pub starts: usize,
+}
+
+impl Search {
+    /// Whether `other` asks what this search asks of its candidates, whatever they are: the
+    /// same vehicle, objective, constraints, static stiffness and settings (measures compared
+    /// by what they measure, not where they are written).
+    pub fn asks_the_same_as(&self, other: &Search) -> bool {
+        let same_constraint = |a: &SearchConstraint, b: &SearchConstraint| {
+            let (p, q) = (&a.constraint, &b.constraint);
+            p.measure.kind == q.measure.kind
+                && (p.lower, p.upper, p.dimension) == (q.lower, q.upper, q.dimension)
+                && match (&a.relative_to, &b.relative_to) {
+                    (None, None) => true,
+                    (Some((v, m)), Some((w, n))) => v == w && m.kind == n.kind,
+                    _ => false,
+                }
+        };
+        self.vehicle == other.vehicle
+            && self.objective.kind == other.objective.kind
+            && self.constraints.len() == other.constraints.len()
+            && self.constraints.iter().zip(&other.constraints).all(|(a, b)| same_constraint(a, b))
+            && self.static_stiffness == other.static_stiffness
+            && self.settings == other.settings
+    }
+}
+
+/// What a search's candidates are.
+#[derive(Clone, Copy, PartialEq, Debug)]
+pub enum SearchSpace {
+    /// `elements = …` and `values = …`: every series-parallel network within the limits.
+    Layouts {
+        /// Most elements of each kind (spring, damper, inerter), and in all.
+        limits: ElementLimits,
+        /// The range of each kind's values, SI: spring, damper, inerter.
+        ranges: [(f64, f64); 3],
+    },
+    /// `admittance = positive_real(degree <= N)`: every positive-real admittance of McMillan
+    /// degree 1 to N, the best of each degree.
+    PositiveReal {
+        /// N.
+        max_degree: usize,
+    },
 }
 
 /// Most elements a search's networks have, of each kind and in all.

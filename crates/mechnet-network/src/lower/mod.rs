@@ -12,7 +12,7 @@ mod study;
 mod sweep;
 mod vehicle;
 
-pub use search::MAX_SEARCH_ELEMENTS;
+pub use search::{MAX_POSITIVE_REAL_DEGREE, MAX_SEARCH_ELEMENTS};
 pub use study::MAX_RSM_VARIABLES;
 
 use std::collections::HashMap;

@@ -6,14 +6,17 @@ use mechnet_syntax::{Code, Diagnostic};
 use num_traits::ToPrimitive;
 
 use super::Lowerer;
-use crate::ir::{Constraint, ElementLimits, Measure, MeasureSettings, Road, Search, SearchConstraint, Vehicle};
+use crate::ir::{
+    Constraint, ElementLimits, Measure, MeasureSettings, Road, Search, SearchConstraint, SearchSpace, Vehicle,
+};
 use crate::suggest::suggest;
 use crate::units::Dimension;
 
 /// The fields a search takes.
-const FIELDS: [&str; 13] = [
+const FIELDS: [&str; 14] = [
     "vehicle",
     "elements",
+    "admittance",
     "values",
     "require",
     "minimize",
@@ -33,29 +36,176 @@ const KINDS: [ast::ElementKind; 3] = ast::ElementKind::ALL;
 /// Most elements a search may enumerate networks of (the count grows about 4× per element).
 pub const MAX_SEARCH_ELEMENTS: usize = 8;
 
+/// Most McMillan degree a positive-real search takes (its parameters grow as the degree's
+/// square; docs/search.md says where the time goes).
+pub const MAX_POSITIVE_REAL_DEGREE: usize = 4;
+
 impl Lowerer<'_> {
     /// A search, checked against the vehicles and roads that resolved; every error is reported.
     pub(super) fn search(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Search> {
         let (fields, mut ok) = self.block_fields(s, &FIELDS, "a search");
         let vehicle_field = self.required_field(&fields, s, "the search", ("vehicle", "NAME"));
-        let elements_field = self.required_field(
-            &fields,
-            s,
-            "the search",
-            ("elements", "spring <= 2, damper <= 2, inerter <= 1, total <= 5"),
-        );
-        let values_field = self.required_field(
-            &fields,
-            s,
-            "the search",
-            ("values", "spring 5 kN/m .. 100 kN/m, damper 200 N*s/m .. 5000 N*s/m, inerter 1 kg .. 60 kg"),
-        );
         let objective_field = self.required_field(&fields, s, "the search", ("minimize", "J1"));
-        ok &= [vehicle_field, elements_field, values_field, objective_field].iter().all(Option::is_some);
+        ok &= vehicle_field.is_some() && objective_field.is_some();
 
         let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
         let on = vehicle.map(|v| &vehicles[v.index()]);
 
+        let space = match (fields.get("elements").copied(), fields.get("admittance").copied()) {
+            (Some(_), Some(admittance)) => {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        "a search takes `elements` or `admittance`, not both",
+                        admittance.span,
+                        "second space",
+                    )
+                    .with_help("search layouts with `elements` in one block and every positive-real admittance with `admittance` in another"),
+                );
+                None
+            }
+            (Some(elements), None) => self.layouts(s, elements, fields.get("values").copied()),
+            (None, Some(admittance)) => self.positive_real(admittance, &fields),
+            (None, None) => {
+                self.diags.push(
+                    Diagnostic::new(Code::MissingField, "the search needs `elements` or `admittance`", s.name.span, "incomplete")
+                        .with_help("add `elements = spring <= 2, damper <= 2, inerter <= 1, total <= 5` (with `values`) to search layouts, or `admittance = positive_real(degree <= 3)` to search every passive strut"),
+                );
+                None
+            }
+        };
+        ok &= space.is_some();
+
+        // `require = static_stiffness == 24 kN/m ± 0.5 %`
+        let mut static_stiffness = None;
+        for term in fields.get("require").map_or(&[][..], |f| &f.terms[..]) {
+            let (TermHead::Name(id), Some(Limit::Equal(q, tolerance))) = (&term.head, &term.limit) else {
+                self.bad_term(term, "a requirement", "static_stiffness == 24 kN/m ± 0.5 %");
+                ok = false;
+                continue;
+            };
+            if id.name != "static_stiffness" {
+                self.unknown_kind(id, &["static_stiffness"]);
+                ok = false;
+                continue;
+            }
+            let Some(value) = self.value_in(q, Dimension::STIFFNESS) else {
+                ok = false;
+                continue;
+            };
+            let allowance = match tolerance {
+                None => 0.0,
+                Some(ast::Tolerance::Percent(p, _)) => p.parse::<f64>().map_or(f64::NAN, |p| p / 100.0 * value),
+                Some(ast::Tolerance::Absolute(t)) => self.value_in(t, Dimension::STIFFNESS).unwrap_or(f64::NAN),
+            };
+            if !(value > 0.0 && allowance >= 0.0) {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        "the static stiffness must be positive, its tolerance not negative",
+                        term.span,
+                        "here",
+                    )
+                    .with_help("write e.g. `static_stiffness == 24 kN/m ± 0.5 %`"),
+                );
+                ok = false;
+                continue;
+            }
+            static_stiffness = Some((value, allowance));
+        }
+
+        let objective = objective_field.and_then(|f| match &f.terms[..] {
+            [term] if term.limit.is_none() => self.measure(term, roads, on),
+            _ => {
+                self.diags.push(
+                    Diagnostic::new(Code::Syntax, "a search minimises one measure, without a limit", f.span, "here")
+                        .with_help("keep one measure in `minimize`; put limits in `subject_to`"),
+                );
+                None
+            }
+        });
+
+        let mut constraints = Vec::new();
+        for term in fields.get("subject_to").map_or(&[][..], |f| &f.terms[..]) {
+            match self.search_constraint(term, vehicles, roads, on) {
+                Some(c) => constraints.push(c),
+                None => ok = false,
+            }
+        }
+
+        let settings = self.measure_settings(&fields).unwrap_or_else(|| {
+            ok = false;
+            MeasureSettings::DEFAULT
+        });
+        let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
+            this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
+                ok = false;
+                default
+            })
+        };
+        let keep = setting(self, "keep", Dimension::NONE, 20.0, "20");
+        let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");
+        let starts = setting(self, "starts", Dimension::NONE, 4.0, "4");
+        let whole = |x: f64, max: f64| x >= 1.0 && x <= max && x.fract() == 0.0;
+        let counts_ok = whole(keep, 1e6) && whole(seed + 1.0, 2f64.powi(53)) && whole(starts, 100.0);
+        let horizon_ok = settings.until > 0.0 && settings.dt > 0.0 && settings.until / settings.dt <= 1e7;
+        if !(counts_ok && horizon_ok && settings.roughness > 0.0 && settings.speed > 0.0) {
+            self.diags.push(
+                Diagnostic::new(Code::BadValue, "a setting of the search is out of range", s.name.span, "here").with_help(
+                    "`keep` is a whole number from 1, `seed` a whole number, `starts` 1 to 100; the horizon, step, roughness and speed are positive",
+                ),
+            );
+            ok = false;
+        }
+        if matches!(space, Some(SearchSpace::PositiveReal { .. })) && static_stiffness.is_none() {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::MissingField,
+                    "a positive-real search needs a required static stiffness",
+                    s.name.span,
+                    "incomplete",
+                )
+                .with_help(
+                    "add `require = static_stiffness == 24 kN/m ± 0.5 %`: it fixes the admittance's residue at s = 0",
+                ),
+            );
+            ok = false;
+        }
+        let (Some(vehicle), Some(objective), Some(space), true) = (vehicle, objective, space, ok) else {
+            return None;
+        };
+        Some(Search {
+            name: s.name.name.clone(),
+            span: s.span,
+            vehicle,
+            space,
+            static_stiffness,
+            objective,
+            constraints,
+            keep: keep as usize,
+            settings,
+            seed: seed as u64,
+            starts: starts as usize,
+        })
+    }
+
+    /// `elements = spring <= 2, …` and `values = spring 5 kN/m .. 100 kN/m, …`.
+    fn layouts(
+        &mut self,
+        s: &ast::Study,
+        elements_field: &ast::StudyField,
+        values_field: Option<&ast::StudyField>,
+    ) -> Option<SearchSpace> {
+        let mut ok = true;
+        if values_field.is_none() {
+            self.diags.push(
+                Diagnostic::new(Code::MissingField, "the search needs `values`", s.name.span, "incomplete").with_help(
+                    "add `values = spring 5 kN/m .. 100 kN/m, damper 200 N*s/m .. 5000 N*s/m, inerter 1 kg .. 60 kg`",
+                ),
+            );
+            ok = false;
+        }
+        let elements_field = Some(elements_field);
         // `elements = spring <= 2, damper <= 2, inerter <= 1, total <= 5`
         let mut limits = ElementLimits { spring: 0, damper: 0, inerter: 0, total: 0 };
         let mut total = None;
@@ -154,105 +304,56 @@ impl Lowerer<'_> {
             }
         }
 
-        // `require = static_stiffness == 24 kN/m ± 0.5 %`
-        let mut static_stiffness = None;
-        for term in fields.get("require").map_or(&[][..], |f| &f.terms[..]) {
-            let (TermHead::Name(id), Some(Limit::Equal(q, tolerance))) = (&term.head, &term.limit) else {
-                self.bad_term(term, "a requirement", "static_stiffness == 24 kN/m ± 0.5 %");
-                ok = false;
-                continue;
-            };
-            if id.name != "static_stiffness" {
-                self.unknown_kind(id, &["static_stiffness"]);
-                ok = false;
-                continue;
-            }
-            let Some(value) = self.value_in(q, Dimension::STIFFNESS) else {
-                ok = false;
-                continue;
-            };
-            let allowance = match tolerance {
-                None => 0.0,
-                Some(ast::Tolerance::Percent(p, _)) => p.parse::<f64>().map_or(f64::NAN, |p| p / 100.0 * value),
-                Some(ast::Tolerance::Absolute(t)) => self.value_in(t, Dimension::STIFFNESS).unwrap_or(f64::NAN),
-            };
-            if !(value > 0.0 && allowance >= 0.0) {
-                self.diags.push(
-                    Diagnostic::new(
-                        Code::BadValue,
-                        "the static stiffness must be positive, its tolerance not negative",
-                        term.span,
-                        "here",
-                    )
-                    .with_help("write e.g. `static_stiffness == 24 kN/m ± 0.5 %`"),
-                );
-                ok = false;
-                continue;
-            }
-            static_stiffness = Some((value, allowance));
-        }
+        let ranges = ranges.map(|r| r.unwrap_or((1.0, 1.0)));
+        ok.then_some(SearchSpace::Layouts { limits, ranges })
+    }
 
-        let objective = objective_field.and_then(|f| match &f.terms[..] {
-            [term] if term.limit.is_none() => self.measure(term, roads, on),
-            _ => {
-                self.diags.push(
-                    Diagnostic::new(Code::Syntax, "a search minimises one measure, without a limit", f.span, "here")
-                        .with_help("keep one measure in `minimize`; put limits in `subject_to`"),
-                );
-                None
-            }
-        });
-
-        let mut constraints = Vec::new();
-        for term in fields.get("subject_to").map_or(&[][..], |f| &f.terms[..]) {
-            match self.search_constraint(term, vehicles, roads, on) {
-                Some(c) => constraints.push(c),
-                None => ok = false,
-            }
-        }
-
-        let settings = self.measure_settings(&fields).unwrap_or_else(|| {
-            ok = false;
-            MeasureSettings::DEFAULT
-        });
-        let mut setting = |this: &mut Self, key: &str, dim: Dimension, default: f64, example: &str| {
-            this.setting(&fields, key, dim, default, example).unwrap_or_else(|| {
-                ok = false;
-                default
-            })
-        };
-        let keep = setting(self, "keep", Dimension::NONE, 20.0, "20");
-        let seed = setting(self, "seed", Dimension::NONE, 1.0, "1");
-        let starts = setting(self, "starts", Dimension::NONE, 4.0, "4");
-        let whole = |x: f64, max: f64| x >= 1.0 && x <= max && x.fract() == 0.0;
-        let counts_ok = whole(keep, 1e6) && whole(seed + 1.0, 2f64.powi(53)) && whole(starts, 100.0);
-        let horizon_ok = settings.until > 0.0 && settings.dt > 0.0 && settings.until / settings.dt <= 1e7;
-        if !(counts_ok && horizon_ok && settings.roughness > 0.0 && settings.speed > 0.0) {
+    /// `admittance = positive_real(degree <= N)`, in a search without `values`.
+    fn positive_real(
+        &mut self,
+        field: &ast::StudyField,
+        fields: &std::collections::HashMap<&str, &ast::StudyField>,
+    ) -> Option<SearchSpace> {
+        let example = format!("positive_real(degree <= {MAX_POSITIVE_REAL_DEGREE})");
+        if let Some(values) = fields.get("values") {
             self.diags.push(
-                Diagnostic::new(Code::BadValue, "a setting of the search is out of range", s.name.span, "here").with_help(
-                    "`keep` is a whole number from 1, `seed` a whole number, `starts` 1 to 100; the horizon, step, roughness and speed are positive",
-                ),
+                Diagnostic::new(Code::BadValue, "a positive-real search takes no `values`", values.span, "not read")
+                    .with_help("remove `values`: the admittance's coefficients are free, and `require` fixes its static stiffness"),
             );
-            ok = false;
+            return None;
         }
-        let (Some(vehicle), Some(objective), true) = (vehicle, objective, ok) else {
+        let bound = match &field.terms[..] {
+            [StudyTerm { head: TermHead::Call(id, args), limit: None, .. }] if id.name == "positive_real" => {
+                match &args[..] {
+                    [ast::CallArg::AtMost(key, q)] if key.name == "degree" => Some(q),
+                    _ => None,
+                }
+            }
+            _ => None,
+        };
+        let Some(q) = bound else {
+            self.diags.push(
+                Diagnostic::new(Code::Syntax, "expected `positive_real(degree <= N)`", field.span, "here")
+                    .with_help(format!("write e.g. `admittance = {example}`: every positive-real admittance of McMillan degree at most N")),
+            );
             return None;
         };
-        let ranges = ranges.map(|r| r.unwrap_or((1.0, 1.0)));
-        Some(Search {
-            name: s.name.name.clone(),
-            span: s.span,
-            vehicle,
-            limits,
-            ranges,
-            static_stiffness,
-            objective,
-            constraints,
-            keep: keep as usize,
-            settings,
-            seed: seed as u64,
-            starts: starts as usize,
-        })
+        let n = self.value_in(q, Dimension::NONE)?;
+        if !(n >= 1.0 && n <= MAX_POSITIVE_REAL_DEGREE as f64 && n.fract() == 0.0) {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::BadValue,
+                    format!("a positive-real search takes a degree from 1 to {MAX_POSITIVE_REAL_DEGREE}"),
+                    q.span,
+                    "here",
+                )
+                .with_help(format!(
+                    "write `degree <= N` with N a whole number from 1 to {MAX_POSITIVE_REAL_DEGREE} (docs/search.md says why the limit)"
+                )),
+            );
+            return None;
+        }
+        Some(SearchSpace::PositiveReal { max_degree: n as usize })
     }
 
     /// `MEASURE <= HI`, `MEASURE in LO .. HI`, or `MEASURE <= F * MEASURE(VEHICLE)`.

@@ -120,7 +120,8 @@ mod tests {
             .chain(search.constraints.iter().map(|c| &c.constraint.measure))
             .collect();
         let route = FastRoute::new(&module[search.vehicle], search, &measures, candidate_handle(&module)).unwrap();
-        let (_, shapes) = candidates(search);
+        let mechnet_network::SearchSpace::Layouts { limits, .. } = search.space else { panic!("a layout search") };
+        let (_, shapes) = candidates(limits);
         let mut out = vec![Dual::<MAX_DIRECTIONS>::zero(); route.len()];
         let mut evaluated = 0;
         for shape in &shapes {

@@ -9,7 +9,7 @@ pub mod topology;
 use std::time::Instant;
 
 use mechnet_algebra::Dual;
-use mechnet_network::{MAX_SEARCH_ELEMENTS, Measure, Search};
+use mechnet_network::{ElementLimits, MAX_SEARCH_ELEMENTS, Measure, Search, SearchSpace};
 use mechnet_optimize::{DirectOptions, Problem};
 use mechnet_syntax::{Code, Diagnostic};
 use num_traits::Zero;
@@ -65,13 +65,14 @@ pub struct SearchResult {
     pub name: String,
     /// The vehicle whose strut is replaced.
     pub vehicle: String,
-    /// Networks within the element limits, each once.
+    /// Networks within the element limits, each once (a positive-real search: its degrees).
     pub enumerated: usize,
-    /// Those left after pruning.
+    /// Those left after pruning (a positive-real search: the forms of its degrees, each
+    /// with or without an inerter in parallel).
     pub candidates: usize,
     /// Candidates evaluated here (all, or this shard's).
     pub evaluated: usize,
-    /// Those with values meeting every constraint.
+    /// Those with values meeting every constraint (a positive-real search: its degrees).
     pub feasible: usize,
     /// Model evaluations in all.
     pub evaluations: usize,
@@ -99,6 +100,76 @@ pub struct SearchResult {
     /// The first constraint's measure, the Pareto front's second axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pareto_measure: Option<String>,
+    /// A positive-real search's N (`admittance = positive_real(degree <= N)`); absent for a
+    /// layout search.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_degree: Option<usize>,
+    /// A positive-real search's best strut of each degree 1 ..= N, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub degrees: Vec<DegreeOptimum>,
+    /// For a positive-real search, the layout search run with it on the same vehicle,
+    /// objective, limits, static stiffness and settings: its best layouts, which each
+    /// degree's gap is measured against.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layouts: Option<LayoutComparison>,
+}
+
+impl SearchResult {
+    /// Whether the search found a strut meeting every constraint.
+    pub fn found(&self) -> bool {
+        !self.ranking.is_empty() || self.degrees.iter().any(|d| d.feasible)
+    }
+}
+
+/// The best positive-real strut of one degree, its measures those of its realisation.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct DegreeOptimum {
+    /// The most McMillan degree it was allowed.
+    pub degree_limit: usize,
+    /// Its McMillan degree (lower when the degree gains nothing).
+    pub degree: usize,
+    /// Q(s) as found (the optimiser's values taken exactly).
+    pub admittance: crate::report::Coefficients,
+    /// Whether Q(s) is positive-real, decided exactly (always: the search stays in the class).
+    pub positive_real: bool,
+    /// The network realising Q(s), proven by compiling its text again.
+    pub realisation: crate::synthesis::Realisation,
+    /// The objective, on the realised network's exact model.
+    pub objective: f64,
+    /// Each constraint's measure there.
+    pub constraints: Vec<ConstraintValue>,
+    /// Whether every constraint holds.
+    pub feasible: bool,
+    /// (baseline − objective) / baseline × 100.
+    pub improvement_percent: f64,
+    /// (best layout's objective − objective) / best layout's × 100, when the run has a layout
+    /// search to compare: how much any passive strut of this degree improves on it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gap_percent: Option<f64>,
+    /// Model evaluations its optimisation took.
+    pub evaluations: usize,
+}
+
+/// A layout search's best, beside a positive-real search's bounds.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct LayoutComparison {
+    /// The layout search.
+    pub search: String,
+    /// Its best layout.
+    pub best: LayoutPoint,
+    /// Its best layout of each McMillan degree among those it ranked, by degree.
+    pub by_degree: Vec<LayoutPoint>,
+}
+
+/// A ranked layout, by its degree.
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct LayoutPoint {
+    /// The McMillan degree of its admittance.
+    pub degree: usize,
+    /// The network with its values.
+    pub network: String,
+    /// The objective.
+    pub objective: f64,
 }
 
 /// A candidate in the ranking.
@@ -120,6 +191,9 @@ pub struct Ranked {
     pub improvement_percent: f64,
     /// Model evaluations its optimisation took.
     pub evaluations: usize,
+    /// The McMillan degree of its admittance (absent in results written before it was).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub degree: Option<usize>,
 }
 
 /// An element's value.
@@ -155,10 +229,9 @@ pub struct ParetoPoint {
     pub feasible: bool,
 }
 
-/// The networks a search enumerates, and the candidates left after pruning (sorted: the
-/// order shards split).
-pub fn candidates(search: &Search) -> (usize, Vec<Shape>) {
-    let l = search.limits;
+/// The networks a layout search within `l` enumerates, and the candidates left after pruning
+/// (sorted: the order shards split).
+pub fn candidates(l: ElementLimits) -> (usize, Vec<Shape>) {
     let all = topology::shapes_within([l.spring, l.damper, l.inerter], l.total);
     let enumerated = all.len();
     let kept = all.into_iter().filter(|s| !s.has_like_pair() && s.has_spring_path()).collect();
@@ -205,11 +278,49 @@ pub(crate) fn search(module: &Module, options: &SearchOptions) -> Result<SearchR
             .with_help("write `--shard I/N` with 1 ≤ I ≤ N"));
     }
     let pool = thread_pool(options.threads)?;
+    let chosen: Vec<&Search> =
+        module.searches.iter().filter(|s| options.searches.is_empty() || options.searches.contains(&s.name)).collect();
     let mut searches = Vec::new();
-    for s in module.searches.iter().filter(|s| options.searches.is_empty() || options.searches.contains(&s.name)) {
+    for s in &chosen {
         searches.push(pool.install(|| run(module, s, options))?);
     }
+    compare_with_layouts(&chosen, &mut searches);
     Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
+}
+
+/// Puts each positive-real search's result beside the first layout search run with it that
+/// asks the same question — vehicle, objective, constraints, static stiffness and settings —
+/// and measures each degree's gap from that search's best layout.
+fn compare_with_layouts(searches: &[&Search], results: &mut [SearchResult]) {
+    for i in 0..searches.len() {
+        if !matches!(searches[i].space, SearchSpace::PositiveReal { .. }) {
+            continue;
+        }
+        let layout = (0..searches.len()).find(|&j| {
+            matches!(searches[j].space, SearchSpace::Layouts { .. }) && searches[i].asks_the_same_as(searches[j])
+        });
+        let Some(comparison) = layout.and_then(|j| layout_comparison(&results[j])) else { continue };
+        let best = comparison.best.objective;
+        for d in &mut results[i].degrees {
+            d.gap_percent = Some((best - d.objective) / best * 100.0);
+        }
+        results[i].layouts = Some(comparison);
+    }
+}
+
+/// A layout search's best layout, and its best of each degree, from its ranking.
+fn layout_comparison(result: &SearchResult) -> Option<LayoutComparison> {
+    let point =
+        |r: &Ranked| Some(LayoutPoint { degree: r.degree?, network: r.network.clone(), objective: r.objective });
+    let best = point(result.ranking.first()?)?;
+    let mut by_degree: Vec<LayoutPoint> = Vec::new();
+    for p in result.ranking.iter().filter_map(point) {
+        if !by_degree.iter().any(|q| q.degree == p.degree) {
+            by_degree.push(p);
+        }
+    }
+    by_degree.sort_by_key(|p| p.degree);
+    Some(LayoutComparison { search: result.name.clone(), best, by_degree })
 }
 
 /// Most worker threads a search or a sweep starts, whatever is asked: more than cores gain
@@ -311,6 +422,9 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
             ranking: rank(ranked, first.keep),
             pareto: front(pareto),
             pareto_measure: first.pareto_measure.clone(),
+            max_degree: first.max_degree,
+            degrees: Vec::new(),
+            layouts: None,
         });
     }
     Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
@@ -318,12 +432,17 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
 
 /// The best `keep` of `ranked`, by objective then network text, numbered from 1.
 fn rank(mut ranked: Vec<Ranked>, keep: usize) -> Vec<Ranked> {
-    ranked.sort_by(|a, b| a.objective.total_cmp(&b.objective).then_with(|| a.network.cmp(&b.network)));
+    ranked.sort_by(ranking_order);
     ranked.truncate(keep);
     for (k, r) in ranked.iter_mut().enumerate() {
         r.rank = k + 1;
     }
     ranked
+}
+
+/// The ranking's order: by objective, then network text.
+fn ranking_order(a: &Ranked, b: &Ranked) -> std::cmp::Ordering {
+    a.objective.total_cmp(&b.objective).then_with(|| a.network.cmp(&b.network))
 }
 
 /// The points no other point beats in both coordinates (lower is better), by objective.
@@ -378,12 +497,8 @@ fn identity(
         }
         text.push('\n');
     };
-    let Search { limits: elements, ranges, static_stiffness, keep, settings, seed, starts, .. } = search;
-    let _ = writeln!(
-        text,
-        "search {} {elements:?} {ranges:?} {static_stiffness:?} {keep} {settings:?} {seed} {starts}",
-        search.name
-    );
+    let Search { space, static_stiffness, keep, settings, seed, starts, .. } = search;
+    let _ = writeln!(text, "search {} {space:?} {static_stiffness:?} {keep} {settings:?} {seed} {starts}", search.name);
     measure(&mut text, &search.objective);
     for c in &search.constraints {
         measure(&mut text, &c.constraint.measure);
@@ -452,11 +567,24 @@ fn limits<'a>(module: &Module, search: &'a Search) -> Result<Limits<'a>, Diagnos
 }
 
 fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<SearchResult, Diagnostic> {
+    match &search.space {
+        SearchSpace::Layouts { limits, ranges } => run_layouts(module, search, *limits, ranges, options),
+        SearchSpace::PositiveReal { max_degree } => passive::run(module, search, *max_degree, options),
+    }
+}
+
+fn run_layouts(
+    module: &Module,
+    search: &Search,
+    elements: ElementLimits,
+    ranges: &Ranges,
+    options: &SearchOptions,
+) -> Result<SearchResult, Diagnostic> {
     let clock = Instant::now();
     let shard = options.shard;
     let base = &module[search.vehicle];
     let Limits { measures, baseline, limits, texts } = limits(module, search)?;
-    let (enumerated, all) = candidates(search);
+    let (enumerated, all) = candidates(elements);
     let candidates = all.len();
     let mine: Vec<Shape> = match shard {
         _ if options.count_only => Vec::new(),
@@ -471,7 +599,7 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     let outcomes: Vec<Option<Outcome>> = mine
         .into_par_iter()
         .map(|shape| {
-            let outcome = optimise(module, base, search, &measures, &limits, route.as_ref(), shape);
+            let outcome = optimise(module, search, ranges, &measures, &limits, route.as_ref(), shape);
             if let Some(report) = &options.progress {
                 let mut best = best.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
                 if let Some(o) = outcome.as_ref().filter(|o| o.feasible) {
@@ -485,28 +613,48 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
     let outcomes: Vec<Outcome> = outcomes.into_iter().flatten().collect();
     let evaluations = outcomes.iter().map(|o| o.evaluations).sum();
     let feasible = outcomes.iter().filter(|o| o.feasible).count();
-    let ranked = outcomes
+    let mut ranked: Vec<(Ranked, &Outcome)> = outcomes
         .iter()
         .filter(|o| o.feasible)
-        .map(|o| Ranked {
-            rank: 0,
-            network: o.shape.mnet(Some(&o.x)),
-            shape: o.shape.mnet(None),
-            values: o
-                .shape
-                .leaves()
-                .iter()
-                .zip(&o.x)
-                .map(|(k, &value)| ElementValue { element: k.keyword().into(), value, unit: topology::unit(*k) })
-                .collect(),
-            objective: o.values[0],
-            constraints: texts
-                .iter()
-                .zip(&o.values[1..])
-                .map(|(t, &value)| ConstraintValue { text: t.clone(), value })
-                .collect(),
-            improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
-            evaluations: o.evaluations,
+        .map(|o| {
+            (
+                Ranked {
+                    rank: 0,
+                    network: o.shape.mnet(Some(&o.x)),
+                    shape: o.shape.mnet(None),
+                    values: o
+                        .shape
+                        .leaves()
+                        .iter()
+                        .zip(&o.x)
+                        .map(|(k, &value)| ElementValue {
+                            element: k.keyword().into(),
+                            value,
+                            unit: topology::unit(*k),
+                        })
+                        .collect(),
+                    objective: o.values[0],
+                    constraints: texts
+                        .iter()
+                        .zip(&o.values[1..])
+                        .map(|(t, &value)| ConstraintValue { text: t.clone(), value })
+                        .collect(),
+                    improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
+                    evaluations: o.evaluations,
+                    degree: None,
+                },
+                o,
+            )
+        })
+        .collect();
+    // The kept candidates' degrees, from their exact admittances.
+    ranked.sort_by(|a, b| ranking_order(&a.0, &b.0));
+    ranked.truncate(search.keep);
+    let ranked: Vec<Ranked> = ranked
+        .into_iter()
+        .map(|(r, o)| {
+            let q = o.shape.spec(&o.x).exact_admittance("candidate");
+            Ranked { degree: q.ok().map(|q| mechnet_synth::mcmillan_degree(&q)), ..r }
         })
         .collect();
     let pareto = if search.constraints.is_empty() {
@@ -541,12 +689,18 @@ fn run(module: &Module, search: &Search, options: &SearchOptions) -> Result<Sear
         ranking: rank(ranked, search.keep),
         pareto,
         pareto_measure: search.constraints.first().map(|c| c.constraint.measure.to_string()),
+        max_degree: None,
+        degrees: Vec::new(),
+        layouts: None,
     })
 }
 
-/// A search's value range of elements of `kind` (its ranges are in [`Kind::ALL`]'s order).
-fn value_range(search: &Search, kind: Kind) -> (f64, f64) {
-    search.ranges[Kind::ALL.iter().position(|&j| j == kind).expect("a kind")]
+/// A layout search's range of each kind's values, in [`Kind::ALL`]'s order.
+type Ranges = [(f64, f64); 3];
+
+/// The value range of elements of `kind`.
+fn value_range(ranges: &Ranges, kind: Kind) -> (f64, f64) {
+    ranges[Kind::ALL.iter().position(|&j| j == kind).expect("a kind")]
 }
 
 /// The handle a candidate's network takes: it is none of the module's, so one past theirs.
@@ -583,15 +737,16 @@ enum CandidateError {
 /// exact model; `None` when no point within the ranges gives a model with every measure.
 fn optimise(
     module: &Module,
-    base: &CompiledVehicle,
     search: &Search,
+    ranges: &Ranges,
     measures: &[&Measure],
     limits: &[(Option<f64>, Option<f64>)],
     route: Option<&fast::FastRoute>,
     shape: Shape,
 ) -> Option<Outcome> {
+    let base = &module[search.vehicle];
     let kinds = shape.leaves();
-    let range = |k: Kind| value_range(search, k);
+    let range = |k: Kind| value_range(ranges, k);
     let problem = Problem {
         lower: kinds.iter().map(|&k| range(k).0.ln()).collect(),
         upper: kinds.iter().map(|&k| range(k).1.ln()).collect(),
@@ -632,7 +787,7 @@ fn optimise(
     // tyre undamped too), which the direct route would only find again, at length.
     let mut spent = 0;
     if let Some(route) = route {
-        match optimise_with_gradients(route, search, &problem, &start, &shape) {
+        match optimise_with_gradients(route, search, range(Kind::Spring), &problem, &start, &shape) {
             Some((x, evaluations)) => {
                 spent = evaluations + 1;
                 if let (Ok(values), Ok(scaled)) = (evaluate(&x), values_at(&x)) {
@@ -722,13 +877,13 @@ impl Candidate<'_> {
 fn optimise_with_gradients(
     route: &fast::FastRoute,
     search: &Search,
+    spring_range: (f64, f64),
     problem: &Problem,
     start: &[f64],
     shape: &Shape,
 ) -> Option<(Vec<f64>, usize)> {
     let kinds = shape.leaves();
     let springs: Vec<usize> = (0..kinds.len()).filter(|&i| kinds[i] == Kind::Spring).collect();
-    let spring_range = value_range(search, Kind::Spring);
     let scaled = search.static_stiffness.map(|(target, _)| target);
     // The variables optimised, each its index in `x`; the held spring at its value.
     let held = scaled.and(springs.first().copied());
@@ -806,7 +961,8 @@ mod tests {
             .collect();
         let candidate = candidate_handle(&module);
         let route = fast::FastRoute::new(base, search, &measures, candidate).expect("white-road measures");
-        let (_, shapes) = candidates(search);
+        let SearchSpace::Layouts { limits, ranges } = search.space else { panic!("a layout search") };
+        let (_, shapes) = candidates(limits);
         let mut rng = <rand_pcg::Pcg64Mcg as rand_core::SeedableRng>::seed_from_u64(1);
         let mut uniform = move || (rand_core::Rng::next_u64(&mut rng) >> 11) as f64 / (1u64 << 53) as f64;
         let mut checked = 0;
@@ -815,7 +971,7 @@ mod tests {
             let x: Vec<f64> = kinds
                 .iter()
                 .map(|&k| {
-                    let (lo, hi) = value_range(search, k);
+                    let (lo, hi) = value_range(&ranges, k);
                     (lo.ln() + (hi.ln() - lo.ln()) * uniform()).exp()
                 })
                 .collect();

@@ -15,12 +15,12 @@ use mechnet_syntax::{Code, Diagnostic};
 use mechnet_synth::PositiveRealFamily;
 use num_traits::Zero;
 
-use super::{Limits, fast};
+use super::{Limits, SearchResult, fast};
 use crate::synthesis::Realisation;
 use crate::{Module, Search};
 
 /// Most McMillan degree asked for (Q₁ of at most this less one states).
-pub const MAX_DEGREE: usize = 4;
+pub use mechnet_network::MAX_POSITIVE_REAL_DEGREE as MAX_DEGREE;
 
 /// Each parameter's range (in the units of [`Units`]: an admittance of K/ω₀, a frequency of
 /// ω₀).
@@ -48,14 +48,102 @@ pub struct PassiveOptimum {
     pub values: Vec<f64>,
     /// Whether every limit holds.
     pub feasible: bool,
+    /// Evaluations of the fast route its optimisation took.
+    pub evaluations: usize,
 }
 
 /// For each degree 1 ..= `max_degree`, the best positive-real strut for search `search`'s
-/// vehicle, objective, limits and static stiffness (its `elements` are not read).
+/// vehicle, objective, limits and static stiffness (whatever its candidates are).
 pub fn best_positive_real(
     module: &Module,
     search: &Search,
     max_degree: usize,
+) -> Result<Vec<PassiveOptimum>, Diagnostic> {
+    each_degree(module, search, max_degree, &mut |_| {})
+}
+
+/// A positive-real search run (`admittance = positive_real(degree <= N)`), reported as
+/// searches are; the gap to a layout search is added by the caller, which sees both.
+pub(super) fn run(
+    module: &Module,
+    search: &Search,
+    max_degree: usize,
+    options: &super::SearchOptions,
+) -> Result<SearchResult, Diagnostic> {
+    let clock = std::time::Instant::now();
+    if options.shard.is_some() {
+        return Err(Diagnostic::new(
+            Code::BadRequest,
+            format!("search `{}` is over positive-real admittances, which are not sharded", search.name),
+            search.span,
+            "this search",
+        )
+        .with_help("run it without `--shard`, or name the layout searches to shard with `--study`"));
+    }
+    let Limits { baseline, limits, texts, .. } = super::limits(module, search)?;
+    // Each degree's forms: Q₁ of degree − 1 states, and (from degree 2) degree − 2 states with B.
+    let forms = 2 * max_degree - 1;
+    let mut degrees = Vec::new();
+    if !options.count_only {
+        let mut best = None::<f64>;
+        let optima = each_degree(module, search, max_degree, &mut |o| {
+            if let Some(report) = &options.progress {
+                if o.feasible {
+                    best = Some(best.map_or(o.values[0], |b: f64| b.min(o.values[0])));
+                }
+                report(o.degree_limit, max_degree, best);
+            }
+        })?;
+        degrees = optima
+            .into_iter()
+            .map(|o| super::DegreeOptimum {
+                degree_limit: o.degree_limit,
+                degree: o.degree,
+                admittance: crate::report::Coefficients::new(&o.admittance),
+                positive_real: o.positive_real,
+                realisation: o.realisation,
+                objective: o.values[0],
+                constraints: texts
+                    .iter()
+                    .zip(&o.values[1..])
+                    .map(|(t, &value)| super::ConstraintValue { text: t.clone(), value })
+                    .collect(),
+                feasible: o.feasible,
+                improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
+                gap_percent: None,
+                evaluations: o.evaluations,
+            })
+            .collect();
+    }
+    let base = &module[search.vehicle];
+    Ok(SearchResult {
+        name: search.name.clone(),
+        vehicle: base.vehicle.name.clone(),
+        enumerated: max_degree,
+        candidates: forms,
+        evaluated: if options.count_only { 0 } else { forms },
+        feasible: degrees.iter().filter(|d| d.feasible).count(),
+        evaluations: degrees.iter().map(|d| d.evaluations).sum(),
+        seconds: clock.elapsed().as_secs_f64(),
+        keep: search.keep,
+        identity: super::identity(module, search, base, &limits, baseline),
+        shards: Vec::new(),
+        objective: search.objective.to_string(),
+        baseline,
+        ranking: Vec::new(),
+        pareto: Vec::new(),
+        pareto_measure: None,
+        max_degree: Some(max_degree),
+        degrees,
+        layouts: None,
+    })
+}
+
+fn each_degree(
+    module: &Module,
+    search: &Search,
+    max_degree: usize,
+    on_each: &mut dyn FnMut(&PassiveOptimum),
 ) -> Result<Vec<PassiveOptimum>, Diagnostic> {
     let fail = |why: String| {
         Diagnostic::new(Code::BadValue, format!("search `{}`: {why}", search.name), search.span, "this search")
@@ -86,6 +174,7 @@ pub fn best_positive_real(
     for degree in 1..=max_degree {
         // Q₁ of degree − 1 states without B, or degree − 2 with it.
         let mut best: Option<(Form, Vec<f64>, Vec<f64>)> = None;
+        let mut evaluations = 0;
         for with_inerter in [false, true] {
             let Some(states) = degree.checked_sub(1 + usize::from(with_inerter)) else { continue };
             let form = Form { family: PositiveRealFamily::new(states), with_inerter };
@@ -100,16 +189,23 @@ pub fn best_positive_real(
                 starts.push(nudged);
             }
             for start in &starts {
-                let Some((x, values)) = optimise(&route, search, &limits, &form, &units, start) else { continue };
+                let Some((x, values, spent)) = optimise(&route, search, &limits, &form, &units, start) else {
+                    continue;
+                };
+                evaluations += spent;
                 if best.as_ref().is_none_or(|(_, _, b)| ranking.better(&values, b)) {
                     best = Some((form, x, values));
                 }
             }
         }
-        let Some((form, x, _)) = best else {
+        let Some((form, x, values)) = best else {
             return Err(fail(format!("no positive-real strut of degree {degree} has every measure")));
         };
-        out.push(realise(module, search, &measures, &ranking, &form, &units, &x, degree)?);
+        let x = simplified(&route, &ranking, &form, &units, x, values);
+        let optimum =
+            PassiveOptimum { evaluations, ..realise(module, search, &measures, &ranking, &form, &units, &x, degree)? };
+        on_each(&optimum);
+        out.push(optimum);
         best_below = Some((form, x));
     }
     Ok(out)
@@ -248,7 +344,7 @@ fn optimise(
     form: &Form,
     units: &Units,
     start: &[f64],
-) -> Option<(Vec<f64>, Vec<f64>)> {
+) -> Option<(Vec<f64>, Vec<f64>, usize)> {
     let n = form.parameters();
     let problem = mechnet_optimize::Problem { lower: vec![-BOX; n], upper: vec![BOX; n], limits: limits.to_vec() };
     let mut evaluate = |x: &[f64]| -> Result<mechnet_optimize::Differentiated, mechnet_eval::RmsError> {
@@ -269,7 +365,45 @@ fn optimise(
     };
     let start: Vec<f64> = start.iter().map(|x| x.clamp(-BOX, BOX)).collect();
     let outcome = mechnet_optimize::gradient(&problem, &start, &mut evaluate, &options).ok()?;
-    Some((outcome.best.x, outcome.best.values))
+    Some((outcome.best.x, outcome.best.values, outcome.evaluations))
+}
+
+/// Parameters smaller than this (of order one) are tried at zero by [`simplified`].
+const NEGLIGIBLE: f64 = 1e-3;
+
+/// `x` with each negligible parameter set to zero, smallest first, where the objective does
+/// not get worse by more than 10⁻¹² of itself nor the limits break: an optimum on the edge of
+/// the class (a damper of 10⁻¹² N·s/m in parallel, a coupling the optimiser drove towards
+/// zero) then has the zero it tends to, and its realisation no element for it. Every point
+/// of the family is positive-real, so no zero can leave the class.
+fn simplified(
+    route: &fast::FastRoute,
+    ranking: &mechnet_optimize::Problem,
+    form: &Form,
+    units: &Units,
+    mut x: Vec<f64>,
+    mut values: Vec<f64>,
+) -> Vec<f64> {
+    let measured = |x: &[f64]| -> Option<Vec<f64>> {
+        let p: Vec<Dual<1>> = x.iter().map(|&v| Dual::constant(v)).collect();
+        let (num, den) = form.admittance(&p, units, &|v| Dual::constant(v));
+        let mut out = vec![Dual::<1>::zero(); route.len()];
+        route.measures((&num, &den), &mut out).ok()?;
+        Some(out.iter().map(|m| m.value).collect())
+    };
+    let mut order: Vec<usize> = (0..x.len()).filter(|&i| x[i] != 0.0 && x[i].abs() < NEGLIGIBLE).collect();
+    order.sort_by(|&a, &b| x[a].abs().total_cmp(&x[b].abs()));
+    for i in order {
+        let mut y = x.clone();
+        y[i] = 0.0;
+        if let Some(v) = measured(&y)
+            && (ranking.feasible(&v) || !ranking.feasible(&values))
+            && v[0] <= values[0] + 1e-12 * values[0].abs()
+        {
+            (x, values) = (y, v);
+        }
+    }
+    x
 }
 
 /// The optimum at `x` made exact, checked, realised and measured on the exact model.
@@ -320,7 +454,16 @@ fn realise(
     let values = crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle)
         .map_err(|e| bug(e.to_string()))?;
     let feasible = ranking.feasible(&values);
-    Ok(PassiveOptimum { degree_limit, degree, admittance: q, positive_real, realisation, values, feasible })
+    Ok(PassiveOptimum {
+        degree_limit,
+        degree,
+        admittance: q,
+        positive_real,
+        realisation,
+        values,
+        feasible,
+        evaluations: 0,
+    })
 }
 
 #[cfg(test)]
