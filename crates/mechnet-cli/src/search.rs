@@ -282,10 +282,15 @@ fn positive_real_text(s: &mechnet::search::SearchResult, max_degree: usize) -> S
             l.best.degree,
             s.objective,
             g(l.best.objective),
-            l.best.network
+            rounded_literals(&l.best.network)
         );
         for p in &l.by_degree {
-            out += &format!("    best ranked of degree {}: {}  {}\n", p.degree, g(p.objective), p.network);
+            out += &format!(
+                "    its best ranked of degree {}: {}  {}\n",
+                p.degree,
+                g(p.objective),
+                rounded_literals(&p.network)
+            );
         }
     }
     out

@@ -136,3 +136,162 @@ fn every_ranked_candidate_passes_a_check_of_the_searchs_constraint() {
     assert_eq!(ranking.len(), 10);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Papageorgiou & Smith's question on Smith & Wang's car (networks/passive.mnet), end to end:
+/// each degree's best positive-real strut is positive-real and of that degree at most, its
+/// realisation compiled again by `mechnet compile` has the admittance reported, its J1 and J3
+/// are a frequency-domain integral's with that admittance, and it bounds the layouts: degree 1
+/// is the optimally damped spring | damper (J1 1.759967), degree 3 no worse than the best
+/// layout of four elements, k | ((k2 | c) -- b) (J1 1.548016), each degree no worse than the
+/// one below; the gap is measured from the file's layout search, run for it when not asked.
+#[test]
+fn the_best_passive_strut_of_each_degree_is_realised_and_bounds_the_layouts() {
+    let (code, out, err) = run(&["search", "networks/passive.mnet", "--json", "--study", "best_passive"]);
+    assert_eq!(code, Some(0), "{err}");
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let s = &report["searches"][0];
+    assert_eq!((s["name"].as_str(), s["max_degree"].as_u64()), (Some("best_passive"), Some(3)));
+    // Its figure: the bound against degree, the layouts beside it.
+    let figure = std::env::temp_dir().join(format!("mechnet-bounds-{}.svg", std::process::id()));
+    let (code, text, err) =
+        run(&["search", "networks/passive.mnet", "--study", "best_passive", "--plot", figure.to_str().unwrap()]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(text.contains("beside search `best_layout`"), "{text}");
+    let svg = std::fs::read_to_string(&figure).unwrap();
+    assert!(svg.contains("McMillan degree") && svg.contains("passive bound") && svg.contains("best layouts"));
+    std::fs::remove_file(&figure).unwrap();
+    assert_eq!(report["searches"].as_array().unwrap().len(), 1, "only the search asked for is reported");
+    let degrees = s["degrees"].as_array().unwrap();
+    assert_eq!(degrees.len(), 3);
+    let number = |v: &serde_json::Value| v.as_f64().unwrap();
+    let j1: Vec<f64> = degrees.iter().map(|d| number(&d["objective"])).collect();
+    assert!((j1[0] - 1.759967).abs() < 2e-6, "{j1:?}");
+    assert!(j1[1] <= j1[0] * (1.0 + 1e-9) && j1[2] <= j1[1] * (1.0 + 1e-9), "{j1:?}");
+    assert!(j1[2] <= 1.548016 * (1.0 + 1e-6), "{j1:?}");
+    let best_layout = number(&s["layouts"]["best"]["objective"]);
+    assert!((best_layout - 1.548016).abs() < 2e-6, "{best_layout}");
+    assert_eq!(s["layouts"]["best"]["degree"].as_u64(), Some(3));
+    for (d, &j) in degrees.iter().zip(&j1) {
+        let gap = (best_layout - j) / best_layout * 100.0;
+        assert!((number(&d["gap_percent"]) - gap).abs() < 1e-9, "{d}");
+        assert_eq!(d["positive_real"].as_bool(), Some(true));
+        assert_eq!(d["feasible"].as_bool(), Some(true));
+        assert!(d["degree"].as_u64() <= d["degree_limit"].as_u64());
+
+        // Positive-real, seen independently of the exact verdict: Re Q(jω) ≥ 0 on a grid, and
+        // (the denominator's degree at most 3 here, s·D₁) D₁ Hurwitz by Routh: all its
+        // coefficients positive and, for a cubic, a₂a₁ > a₃a₀.
+        let q = &d["admittance"];
+        let c = |key: &str| -> Vec<f64> { q[key].as_array().unwrap().iter().map(number).collect() };
+        let (num, den) = (c("num"), c("den"));
+        for k in 0..=800 {
+            let omega = 10f64.powf(-2.0 + k as f64 / 100.0);
+            let value = divide(evaluate(&num, omega), evaluate(&den, omega));
+            assert!(value.0 >= -1e-12 * value.0.hypot(value.1), "Re Q(j{omega}) = {}", value.0);
+        }
+        assert_eq!(den[0], 0.0, "the spring's pole at 0");
+        let d1 = &den[1..];
+        assert!(d1.iter().all(|&a| a > 0.0), "{d1:?}");
+        if let [a0, a1, a2, a3] = d1[..] {
+            assert!(a2 * a1 > a3 * a0, "{d1:?}");
+        }
+
+        // The realisation, compiled again.
+        let r = &d["realisation"];
+        let mnet = r["mnet"].as_str().unwrap();
+        let out = mechnet().args(["compile", "-", "--json"]).write_stdin(mnet).output().unwrap();
+        assert!(out.status.success(), "{mnet}");
+        let compiled: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let a = &compiled["networks"][0]["admittance"];
+        let reported = &d["admittance"];
+        if r["exact"].as_bool().unwrap() {
+            assert_eq!((&a["num_exact"], &a["den_exact"]), (&reported["num_exact"], &reported["den_exact"]), "{mnet}");
+        } else {
+            // Values of 17 digits: the same Q(jω) to within 10⁻⁹ from 0.1 to 1000 rad/s (its
+            // cancelling pole-zero pairs no longer cancel exactly, so the coefficients differ).
+            let at = |v: &serde_json::Value, omega: f64| {
+                let c = |key: &str| -> Vec<f64> { v[key].as_array().unwrap().iter().map(number).collect() };
+                let (n, d) = (evaluate(&c("num"), omega), evaluate(&c("den"), omega));
+                divide(n, d)
+            };
+            for k in 0..=400 {
+                let omega = 10f64.powf(-1.0 + k as f64 / 100.0);
+                let (x, y) = (at(a, omega), at(reported, omega));
+                let error = (x.0 - y.0).hypot(x.1 - y.1) / y.0.hypot(y.1);
+                assert!(error < 1e-9, "at {omega} rad/s: {x:?} against {y:?}");
+            }
+        }
+
+        // J1 and J3 by the frequency-domain integral of the two-mass equations with the
+        // recompiled Q(jω), under Smith & Wang's white road velocity.
+        let coefficients = |key: &str| -> Vec<f64> { a[key].as_array().unwrap().iter().map(number).collect() };
+        let (j1_integral, j3_integral) = quarter_car_h2(&coefficients("num"), &coefficients("den"));
+        let j3 = number(&d["constraints"][0]["value"]);
+        assert!((j - j1_integral).abs() < 1e-5 * j, "J1 {j} against the integral's {j1_integral}");
+        assert!((j3 - j3_integral).abs() < 1e-5 * j3, "J3 {j3} against the integral's {j3_integral}");
+    }
+}
+
+/// J1 and J3 of Smith & Wang's quarter car with admittance num/den (ascending) under a white
+/// road velocity of two-sided spectrum 4π²κv (κ = 5·10⁻⁷ m³, v = 25 m/s): 2π√(κv) times
+/// ‖H‖₂ = √(∫₀^∞ |H(jω)|² dω / π), H the body acceleration s·zs/zr and the tyre load
+/// kt(zu − zr)/(s·zr) per unit road velocity, with zs/zr = kt·q / (ms s²(mu s² + kt) +
+/// q((ms + mu)s² + kt)), q = s·Q, zu/zr = (zs/zr)(ms s² + q)/q; the integrals by the
+/// trapezoidal rule in ln ω from 10⁻² to 10⁵ rad/s, the tyre's tail beyond, kt²/ω², in closed
+/// form.
+fn quarter_car_h2(num: &[f64], den: &[f64]) -> (f64, f64) {
+    let (ms, mu, kt) = (250.0, 35.0, 150e3);
+    #[derive(Clone, Copy)]
+    struct C(f64, f64);
+    impl std::ops::Add for C {
+        type Output = C;
+        fn add(self, o: C) -> C {
+            C(self.0 + o.0, self.1 + o.1)
+        }
+    }
+    impl std::ops::Mul for C {
+        type Output = C;
+        fn mul(self, o: C) -> C {
+            C(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+        }
+    }
+    impl std::ops::Div for C {
+        type Output = C;
+        fn div(self, o: C) -> C {
+            let d = o.0 * o.0 + o.1 * o.1;
+            C((self.0 * o.0 + self.1 * o.1) / d, (self.1 * o.0 - self.0 * o.1) / d)
+        }
+    }
+    let real = |x: f64| C(x, 0.0);
+    let poly = |c: &[f64], s: C| c.iter().rev().fold(real(0.0), |acc, &k| acc * s + real(k));
+    let (mut j1, mut j3) = (0.0, 0.0);
+    let steps = 200_000;
+    let (lo, hi) = (1e-2f64.ln(), 1e5f64.ln());
+    let h = (hi - lo) / steps as f64;
+    for i in 0..=steps {
+        let omega = (lo + h * i as f64).exp();
+        let s = C(0.0, omega);
+        let q = s * poly(num, s) / poly(den, s);
+        let s2 = s * s;
+        let zs = real(kt) * q / (real(ms) * s2 * (real(mu) * s2 + real(kt)) + q * (real(ms + mu) * s2 + real(kt)));
+        let zu = zs * (real(ms) * s2 + q) / q;
+        let weight = if i == 0 || i == steps { 0.5 } else { 1.0 } * h * omega;
+        let (a, t) = (s * zs, real(kt) * (zu + real(-1.0)) / s);
+        j1 += weight * (a.0 * a.0 + a.1 * a.1);
+        j3 += weight * (t.0 * t.0 + t.1 * t.1);
+    }
+    j3 += kt * kt / hi.exp();
+    let scale = 2.0 * std::f64::consts::PI * (5e-7f64 * 25.0).sqrt();
+    (scale * (j1 / std::f64::consts::PI).sqrt(), scale * (j3 / std::f64::consts::PI).sqrt())
+}
+
+/// p(jω), p ascending, as (re, im).
+fn evaluate(p: &[f64], omega: f64) -> (f64, f64) {
+    p.iter().rev().fold((0.0, 0.0), |(re, im), &c| (-im * omega + c, re * omega))
+}
+
+/// a / b, complex.
+fn divide(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    let d = b.0 * b.0 + b.1 * b.1;
+    ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}

@@ -700,18 +700,17 @@ impl Figure for Bounds<'_> {
             .draw()
             .map_err(drawing)?;
         let mut series = vec![bounds];
-        let mut names = vec!["every passive strut".to_owned()];
-        if let Some(l) = &s.layouts {
+        let mut names = vec!["passive bound"];
+        if s.layouts.is_some() {
             series.push(layouts);
-            names.push(format!("layouts of `{}`", l.search));
+            names.push("best layouts");
         }
         overlay(&mut chart, &series)?;
         if let Some(b) = best {
             let c = color(series.len());
             chart.draw_series(LineSeries::new([(x0, b), (x1, b)], c.stroke_width(1))).map_err(drawing)?;
-            names.push("the best layout".to_owned());
+            names.push("the best layout");
         }
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
         legend(&side, &names)
     }
 }

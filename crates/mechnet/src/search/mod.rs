@@ -107,9 +107,9 @@ pub struct SearchResult {
     /// A positive-real search's best strut of each degree 1 ..= N, in order.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub degrees: Vec<DegreeOptimum>,
-    /// For a positive-real search, the layout search run with it on the same vehicle,
-    /// objective, limits, static stiffness and settings: its best layouts, which each
-    /// degree's gap is measured against.
+    /// For a positive-real search, the file's first layout search on the same vehicle,
+    /// objective, limits, static stiffness and settings (run for the comparison when not
+    /// asked for): its best layouts, which each degree's gap is measured against.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layouts: Option<LayoutComparison>,
 }
@@ -284,28 +284,35 @@ pub(crate) fn search(module: &Module, options: &SearchOptions) -> Result<SearchR
     for s in &chosen {
         searches.push(pool.install(|| run(module, s, options))?);
     }
-    compare_with_layouts(&chosen, &mut searches);
-    Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
-}
-
-/// Puts each positive-real search's result beside the first layout search run with it that
-/// asks the same question — vehicle, objective, constraints, static stiffness and settings —
-/// and measures each degree's gap from that search's best layout.
-fn compare_with_layouts(searches: &[&Search], results: &mut [SearchResult]) {
-    for i in 0..searches.len() {
-        if !matches!(searches[i].space, SearchSpace::PositiveReal { .. }) {
+    // Each positive-real search beside the first layout search of the file that asks the
+    // same question: its result in this run, or (not asked for) run for the comparison alone.
+    for i in 0..chosen.len() {
+        if !matches!(chosen[i].space, SearchSpace::PositiveReal { .. }) || options.count_only {
             continue;
         }
-        let layout = (0..searches.len()).find(|&j| {
-            matches!(searches[j].space, SearchSpace::Layouts { .. }) && searches[i].asks_the_same_as(searches[j])
-        });
-        let Some(comparison) = layout.and_then(|j| layout_comparison(&results[j])) else { continue };
-        let best = comparison.best.objective;
-        for d in &mut results[i].degrees {
-            d.gap_percent = Some((best - d.objective) / best * 100.0);
+        let Some(layout) = module
+            .searches
+            .iter()
+            .find(|l| matches!(l.space, SearchSpace::Layouts { .. }) && chosen[i].asks_the_same_as(l))
+        else {
+            continue;
+        };
+        let comparison = match chosen.iter().position(|s| std::ptr::eq(*s, layout)) {
+            Some(j) => layout_comparison(&searches[j]),
+            None => {
+                let quiet = SearchOptions { progress: None, ..options.clone() };
+                layout_comparison(&pool.install(|| run(module, layout, &quiet))?)
+            }
+        };
+        if let Some(comparison) = comparison {
+            let best = comparison.best.objective;
+            for d in &mut searches[i].degrees {
+                d.gap_percent = Some((best - d.objective) / best * 100.0);
+            }
+            searches[i].layouts = Some(comparison);
         }
-        results[i].layouts = Some(comparison);
     }
+    Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
 }
 
 /// A layout search's best layout, and its best of each degree, from its ranking.
