@@ -388,8 +388,10 @@ mod full_car {
 /// on the fast route, each optimum made exact, realised and measured on the exact model.
 #[divan::bench(sample_count = 3, sample_size = 1)]
 fn best_passive_up_to_degree_4(bencher: divan::Bencher) {
+    // The file without its layout search, which would otherwise run for the comparison.
     let text = include_str!("../networks/passive.mnet").replace("degree <= 3", "degree <= 4");
-    let m = mechnet::compile(&text, &Default::default()).unwrap();
+    let text = text.split("search best_layout").next().unwrap();
+    let m = mechnet::compile(text, &Default::default()).unwrap();
     let options = mechnet::search::SearchOptions { searches: vec!["best_passive".into()], ..Default::default() };
     bencher.bench(|| m.search(&options).unwrap());
 }

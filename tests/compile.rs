@@ -146,10 +146,8 @@ fn springs_in_series_cancel_exactly() {
 #[test]
 fn overrides_change_the_exact_value_only() {
     let src = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\nparam c = 1200 Ns/m\nnetwork base = spring(k) | damper(c)\n";
-    let options = mechnet::CompileOptions {
-        overrides: vec![mechnet::Override { name: "k".into(), value: "25kN/m".into() }],
-        ..Default::default()
-    };
+    let options =
+        mechnet::CompileOptions { overrides: vec![mechnet::Override::flag("k", "25kN/m")], ..Default::default() };
     let m = mechnet::compile(src, &options).unwrap();
     assert_eq!(exact(&m, "base"), (vec![25000.0, 1200.0], vec![0.0, 1.0]));
     assert_eq!(symbolic(&m, "base").0, "c*s + k");
@@ -159,7 +157,7 @@ fn overrides_change_the_exact_value_only() {
 fn bare_decimal_overrides_keep_their_fraction() {
     // A unitless override ends its text: every digit must survive the tokenizer.
     let src = "param k = 24 kN/m\nparam b = 20 kg\nnetwork n = spring(k) | inerter(b)\n";
-    let o = |name: &str, value: &str| mechnet::Override { name: name.into(), value: value.into() };
+    let o = |name: &str, value: &str| mechnet::Override::flag(name, value);
     let options =
         mechnet::CompileOptions { overrides: vec![o("k", "24000.5"), o("b", "23.6688")], ..Default::default() };
     let m = mechnet::compile(src, &options).unwrap();

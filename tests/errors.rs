@@ -41,8 +41,25 @@ fn positive_real_searches_are_checked_block_by_block() {
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/in/err/positive_real_search.mnet"))
             .unwrap();
     let codes: Vec<Code> = errors_of(&src).iter().map(|d| d.code).collect();
-    use Code::{BadValue, MissingField, Syntax};
-    assert_eq!(codes, [BadValue, BadValue, BadValue, BadValue, MissingField, Syntax, MissingField]);
+    use Code::{BadValue, MissingField, UndefinedName};
+    assert_eq!(
+        codes,
+        [
+            BadValue,
+            BadValue,
+            BadValue,
+            BadValue,
+            MissingField,
+            BadValue,
+            MissingField,
+            UndefinedName,
+            UndefinedName,
+            BadValue,
+            BadValue,
+            BadValue,
+            BadValue
+        ]
+    );
 }
 
 #[test]
@@ -111,7 +128,7 @@ fn long_chains_of_references_and_long_series_compile() {
 fn overrides_are_checked() {
     let src = "param k = 24 kN/m in 20 kN/m .. 28 kN/m\nnetwork a = spring(k)\n";
     let with = |name: &str, value: &str| {
-        let o = vec![mechnet::Override { name: name.into(), value: value.into() }];
+        let o = vec![mechnet::Override::flag(name, value)];
         compile(src, &CompileOptions { overrides: o, ..Default::default() }).err().unwrap_or_default()
     };
     assert!(with("k", "25000").is_empty());
@@ -143,7 +160,7 @@ fn a_parameter_without_a_unit_has_the_dimension_of_its_first_use() {
     assert_eq!(d[0].span().unwrap().start as usize, two.rfind("x)").unwrap());
     // `--set` must agree with the dimension the use gave it; a plain number is in SI.
     let set = |value: &str| {
-        let overrides = vec![mechnet::Override { name: "x".into(), value: value.into() }];
+        let overrides = vec![mechnet::Override::flag("x", value)];
         compile(src, &CompileOptions { overrides, ..CompileOptions::default() })
     };
     for wrong in ["5kg", "5 lbf*s/in"] {
@@ -189,7 +206,7 @@ fn implausible_values_compile_with_warnings() {
 #[test]
 fn a_bad_set_is_reported_once_and_suggestions_ignore_case_first() {
     let set = |name: &str, value: &str| CompileOptions {
-        overrides: vec![mechnet::Override { name: name.into(), value: value.into() }],
+        overrides: vec![mechnet::Override::flag(name, value)],
         ..CompileOptions::default()
     };
     // k2 appears in two networks: one error, naming --set.

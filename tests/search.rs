@@ -306,3 +306,46 @@ fn a_search_is_known_by_what_it_means_not_by_where_it_is_declared() {
     let stiffer_tyre = CAR.replace("150 kN/m", "160 kN/m");
     assert_ne!(identity(&format!("{stiffer_tyre}{other}{SHARDED}")), written);
 }
+
+/// A positive-real search is compared with a layout search that asks the same question, and
+/// only with one: its constraints in any order, its static stiffness's tolerance and the
+/// settings no measure of it reads aside; another objective, limit, stiffness, speed or
+/// vehicle is another question.
+#[test]
+fn a_positive_real_search_pairs_with_the_layout_searches_that_ask_its_question() {
+    let pr = "search pr {\n  vehicle = car\n  admittance = positive_real(degree <= 2)\n  \
+              require = static_stiffness == 60 kN/m\n  minimize = J1\n  subject_to = J3 <= 1.0 * J3(car), J1 <= 3\n}\n";
+    let layout = |changes: &[(&str, &str)]| {
+        let mut text = "search LAYOUT {\n  vehicle = car\n  elements = spring <= 1, damper <= 1\n  \
+                        values = spring 10 kN/m .. 1000 kN/m, damper 300 N*s/m .. 30 kN*s/m\n  \
+                        require = static_stiffness == 60 kN/m ± 0.5 %\n  minimize = J1\n  \
+                        subject_to = J1 <= 3, J3 <= 1.0 * J3(car)\n  until = 10 s\n}\n"
+            .to_owned();
+        for (from, to) in changes {
+            assert!(text.contains(from), "{from}");
+            text = text.replace(from, to);
+        }
+        text
+    };
+    let other_car = CAR
+        .lines()
+        .skip(1)
+        .map(|l| l.replace("vehicle car", "vehicle other").replace("250 kg", "260 kg") + "\n")
+        .collect::<String>();
+    let cases: [(&[(&str, &str)], bool); 7] = [
+        (&[], true),
+        (&[("minimize = J1", "minimize = J3")], false),
+        (&[("J1 <= 3,", "J1 <= 2.9,")], false),
+        (&[("== 60 kN/m ± 0.5 %", "== 61 kN/m")], false),
+        (&[("until = 10 s", "speed = 20 m/s")], false),
+        (&[("J3(car)", "J3(other)")], false),
+        (&[("vehicle = car", "vehicle = other")], false),
+    ];
+    for (changes, same) in cases {
+        let text = format!("{CAR}{other_car}{pr}{}", layout(changes));
+        let module = mechnet::compile(&text, &Default::default()).unwrap();
+        let [a, b] = module.searches() else { panic!("two searches") };
+        assert_eq!(a.asks_the_same_as(b), same, "{changes:?}");
+        assert_eq!(b.asks_the_same_as(a), same, "{changes:?}");
+    }
+}

@@ -33,10 +33,8 @@ fn each_row_is_the_file_compiled_at_its_point() {
     assert_eq!(s.parameters.iter().map(|c| c.unit.as_str()).collect::<Vec<_>>(), ["N/m", "kg"]);
     assert_eq!(s.measures.iter().map(|c| c.unit.as_str()).collect::<Vec<_>>(), ["m/s^2", "N"]);
     for row in s.rows.iter().step_by(7) {
-        let overrides = vec![
-            Override { name: "k".into(), value: format!("{}", row.at[0]) },
-            Override { name: "b".into(), value: format!("{}", row.at[1]) },
-        ];
+        let overrides =
+            vec![Override::flag("k", format!("{}", row.at[0])), Override::flag("b", format!("{}", row.at[1]))];
         let compiled = mechnet::compile(CAR, &CompileOptions { overrides, ..Default::default() }).unwrap();
         let options =
             AnalyzeOptions { vehicles: vec!["new".into()], white_road: Some((5e-7, 25.0)), ..Default::default() };

@@ -36,7 +36,7 @@ road hump = bump(height = h, length = 0.6 m, speed = 10 m/s)
 ";
 
 fn compiled(values: &[(&str, f64)]) -> Module {
-    let overrides = values.iter().map(|(n, v)| Override { name: (*n).to_owned(), value: format!("{v}") }).collect();
+    let overrides = values.iter().map(|(n, v)| Override::flag(*n, format!("{v}"))).collect();
     mechnet::compile(SRC, &CompileOptions { overrides, ..CompileOptions::default() }).unwrap()
 }
 
@@ -142,10 +142,7 @@ fn the_optimiser_evaluates_without_lowering_again() {
     let j1 = |c: f64| {
         let m = mechnet::compile(
             &src,
-            &CompileOptions {
-                overrides: vec![Override { name: "c".into(), value: format!("{c}") }],
-                ..Default::default()
-            },
+            &CompileOptions { overrides: vec![Override::flag("c", format!("{c}"))], ..Default::default() },
         )
         .unwrap();
         let model = &m.vehicle("q").unwrap().model;

@@ -29,7 +29,7 @@ struct Paper {
 }
 
 fn compile(src: &str, overrides: &[(&str, f64)]) -> Module {
-    let overrides = overrides.iter().map(|(n, v)| Override { name: (*n).into(), value: format!("{v}") }).collect();
+    let overrides = overrides.iter().map(|(n, v)| Override::flag(*n, format!("{v}"))).collect();
     mechnet::compile(src, &CompileOptions { overrides, ..Default::default() }).expect("the paper's files compile")
 }
 

@@ -11,7 +11,7 @@ use crate::context::Failure;
 /// `--set NAME=VALUE`, as clap's value parser.
 pub(crate) fn parse_override(text: &str) -> Result<Override, String> {
     let (name, value) = text.split_once('=').ok_or_else(|| format!("expected NAME=VALUE, got `{text}`"))?;
-    Ok(Override { name: name.trim().to_owned(), value: value.trim().to_owned() })
+    Ok(Override::flag(name.trim(), value.trim()))
 }
 
 /// A command-line value with an optional unit, in SI: `25`, `25 m/s`, `90 km/h`.

@@ -102,8 +102,10 @@ pub(crate) fn search(cx: &Context, args: &SearchArgs) -> Result<String, Failure>
                     format!("search {}: {} networks, {} candidates after pruning\n", s.name, s.enumerated, s.candidates)
                 }
                 Some(n) => format!(
-                    "search {}: every positive-real admittance of degree 1 to {n}, in {} forms\n",
-                    s.name, s.candidates
+                    "search {}: every positive-real admittance of degree 1 to {n}, in {} form{}\n",
+                    s.name,
+                    s.candidates,
+                    if s.candidates == 1 { "" } else { "s" }
                 ),
             })
             .collect();
@@ -222,9 +224,17 @@ fn text(report: &SearchReport) -> String {
 /// its gap to the best layout of a layout search run beside it.
 fn positive_real_text(s: &mechnet::search::SearchResult, max_degree: usize) -> String {
     let g = |v: f64| display::significant(v, 5);
+    let counted = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+    let degrees = if max_degree == 1 { "degree 1".to_owned() } else { format!("degree 1 to {max_degree}") };
     let mut out = format!(
-        "search {}: vehicle `{}`, every positive-real admittance of degree 1 to {max_degree} ({} forms), {} of {max_degree} degrees feasible; {} model evaluations in {:.2} s\n",
-        s.name, s.vehicle, s.candidates, s.feasible, s.evaluations, s.seconds
+        "search {}: vehicle `{}`, every positive-real admittance of {degrees} ({}), {} of {} feasible; {} in {:.2} s\n",
+        s.name,
+        s.vehicle,
+        counted(s.candidates, "form"),
+        s.feasible,
+        counted(max_degree, "degree"),
+        counted(s.evaluations, "model evaluation"),
+        s.seconds
     );
     out += &format!("  minimise {}; the vehicle's own strut: {}\n", s.objective, g(s.baseline));
     // Coefficients to 6 significant digits, D monic (the JSON has them exactly).
@@ -237,17 +247,31 @@ fn positive_real_text(s: &mechnet::search::SearchResult, max_degree: usize) -> S
                 .map(|(p, c)| (*c < 0.0, display::term(&short(c.abs()), p))),
         )
     };
-    let counted = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
     for d in &s.degrees {
         let constraints: Vec<String> = d.constraints.iter().map(|c| format!("{} ({})", g(c.value), c.text)).collect();
-        let gap = match d.gap_percent {
-            Some(p) if p >= 0.0 => format!(", {p:.2} % below the best layout"),
-            Some(p) => format!(", {:.2} % above the best layout", -p),
-            None => String::new(),
+        // The bound against the best layout of degree at most its own (its question), and
+        // against the best layout when that is of a higher degree.
+        let relative = |p: f64, what: &str| match p {
+            p if p.abs() < 5e-3 => format!(", as good as {what}"),
+            p if p > 0.0 => format!(", {p:.2} % below {what}"),
+            p => format!(", {:.2} % above {what}", -p),
         };
+        let mut gap = d
+            .degree_gap_percent
+            .map_or(String::new(), |p| relative(p, &format!("the best layout of degree <= {}", d.degree_limit)));
+        if let (Some(p), Some(l)) = (d.gap_percent, &s.layouts)
+            && l.best.degree > d.degree_limit
+        {
+            gap += &format!("; the best layout, of degree {}, is {:.2} % better", l.best.degree, -p);
+        }
         let feasible = if d.feasible { "" } else { " (infeasible)" };
+        let limited = if d.limited_by_range {
+            " (limited by the parameters' widest range: the best point within it, not a bound)"
+        } else {
+            ""
+        };
         out += &format!(
-            "  degree <= {}: {} = {} ({:+.2} %{gap}){}{feasible}\n",
+            "  degree <= {}: {} = {} ({:+.2} %{gap}){}{feasible}{limited}\n",
             d.degree_limit,
             s.objective,
             g(d.objective),
@@ -275,9 +299,13 @@ fn positive_real_text(s: &mechnet::search::SearchResult, max_degree: usize) -> S
             out += &format!("      {}\n", rounded_literals(line));
         }
     }
+    if let Some(stop) = &s.stopped {
+        out += &format!("  degree <= {}: not found: {}\n", stop.degree, stop.reason);
+    }
     if let Some(l) = &s.layouts {
+        let run = l.run_for_comparison.map_or(String::new(), |t| format!(" (run for this comparison: {t:.2} s)"));
         out += &format!(
-            "  beside search `{}`: its best layout, of degree {}, {} = {}  {}\n",
+            "  beside search `{}`{run}: its best layout, of degree {}, {} = {}  {}\n",
             l.search,
             l.best.degree,
             s.objective,
@@ -285,12 +313,8 @@ fn positive_real_text(s: &mechnet::search::SearchResult, max_degree: usize) -> S
             rounded_literals(&l.best.network)
         );
         for p in &l.by_degree {
-            out += &format!(
-                "    its best ranked of degree {}: {}  {}\n",
-                p.degree,
-                g(p.objective),
-                rounded_literals(&p.network)
-            );
+            out +=
+                &format!("    its best of degree {}: {}  {}\n", p.degree, g(p.objective), rounded_literals(&p.network));
         }
     }
     out
@@ -357,6 +381,21 @@ fn ranking_csv(report: &SearchReport) -> String {
     let mut out = String::from("search,rank,objective,value,improvement_percent,constraints,network\n");
     let quote = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
     for s in &report.searches {
+        // A positive-real search's rows: one per degree, its rank `degree<=N`, its network the
+        // realisation's text.
+        for d in &s.degrees {
+            let constraints: Vec<String> = d.constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
+            out += &format!(
+                "{},degree<={},{},{},{},{},{}\n",
+                quote(&s.name),
+                d.degree_limit,
+                quote(&s.objective),
+                d.objective,
+                d.improvement_percent,
+                quote(&constraints.join("; ")),
+                quote(&d.realisation.mnet)
+            );
+        }
         for r in &s.ranking {
             let constraints: Vec<String> = r.constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
             out += &format!(

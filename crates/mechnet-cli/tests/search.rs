@@ -168,19 +168,38 @@ fn the_best_passive_strut_of_each_degree_is_realised_and_bounds_the_layouts() {
     assert!((j1[0] - 1.759967).abs() < 2e-6, "{j1:?}");
     assert!(j1[1] <= j1[0] * (1.0 + 1e-9) && j1[2] <= j1[1] * (1.0 + 1e-9), "{j1:?}");
     assert!(j1[2] <= 1.548016 * (1.0 + 1e-6), "{j1:?}");
+    // The optima themselves, as an independent SciPy computation over the same class found
+    // them: degree 2 is k | (b -- c) (3 elements, its vestigial parallel damper snapped to
+    // zero), degree 3 beats every layout.
+    assert!((j1[1] - 1.585094).abs() < 2e-6 && (j1[2] - 1.542673).abs() < 2e-6, "{j1:?}");
+    assert_eq!(degrees[1]["realisation"]["elements"].as_u64(), Some(3));
     let best_layout = number(&s["layouts"]["best"]["objective"]);
     assert!((best_layout - 1.548016).abs() < 2e-6, "{best_layout}");
     assert_eq!(s["layouts"]["best"]["degree"].as_u64(), Some(3));
+    // The layouts' best of each degree: the optimally damped k | c, k | (c -- b), and the best.
+    let by_degree: Vec<(u64, f64)> = s["layouts"]["by_degree"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p["degree"].as_u64().unwrap(), number(&p["objective"])))
+        .collect();
+    assert_eq!(by_degree.iter().map(|p| p.0).collect::<Vec<_>>(), [1, 2, 3]);
     for (d, &j) in degrees.iter().zip(&j1) {
         let gap = (best_layout - j) / best_layout * 100.0;
         assert!((number(&d["gap_percent"]) - gap).abs() < 1e-9, "{d}");
+        let limit = d["degree_limit"].as_u64().unwrap();
+        let layout = by_degree.iter().filter(|p| p.0 <= limit).map(|p| p.1).fold(f64::INFINITY, f64::min);
+        assert!((number(&d["degree_gap_percent"]) - (layout - j) / layout * 100.0).abs() < 1e-9, "{d}");
+        // A bound: no layout of its degree does better (to the optimisers' tolerance).
+        assert!(j <= layout * (1.0 + 1e-6), "degree {limit}: {j} against the layouts' {layout}");
         assert_eq!(d["positive_real"].as_bool(), Some(true));
         assert_eq!(d["feasible"].as_bool(), Some(true));
-        assert!(d["degree"].as_u64() <= d["degree_limit"].as_u64());
+        assert_eq!(d["limited_by_range"].as_bool(), Some(false));
+        assert!(d["degree"].as_u64().unwrap() <= limit);
 
         // Positive-real, seen independently of the exact verdict: Re Q(jω) ≥ 0 on a grid, and
-        // (the denominator's degree at most 3 here, s·D₁) D₁ Hurwitz by Routh: all its
-        // coefficients positive and, for a cubic, a₂a₁ > a₃a₀.
+        // D = s·D₁ with D₁ of degree at most 2 here, Hurwitz (by Routh) as its coefficients
+        // are all positive.
         let q = &d["admittance"];
         let c = |key: &str| -> Vec<f64> { q[key].as_array().unwrap().iter().map(number).collect() };
         let (num, den) = (c("num"), c("den"));
@@ -191,10 +210,7 @@ fn the_best_passive_strut_of_each_degree_is_realised_and_bounds_the_layouts() {
         }
         assert_eq!(den[0], 0.0, "the spring's pole at 0");
         let d1 = &den[1..];
-        assert!(d1.iter().all(|&a| a > 0.0), "{d1:?}");
-        if let [a0, a1, a2, a3] = d1[..] {
-            assert!(a2 * a1 > a3 * a0, "{d1:?}");
-        }
+        assert!(d1.len() <= 3 && d1.iter().all(|&a| a > 0.0), "{d1:?}");
 
         // The realisation, compiled again.
         let r = &d["realisation"];
@@ -294,4 +310,28 @@ fn evaluate(p: &[f64], omega: f64) -> (f64, f64) {
 fn divide(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
     let d = b.0 * b.0 + b.1 * b.1;
     ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+}
+
+/// A positive-real search whose degree-4 optimum's realisation f64 cannot measure on the
+/// exact model (the roll-plane car's Lyapunov equation is conditioned beyond 10⁹): the search
+/// stops at degree 4 and says why, keeping degrees 1 to 3; a positive-real result is whole,
+/// and `merge` says so rather than looking for shards.
+#[test]
+fn a_positive_real_search_keeps_the_degrees_below_one_it_cannot_measure() {
+    let text = "import \"networks/fsae.mnet\"\nsearch s {\n  vehicle = base_roll\n  \
+                admittance = positive_real(degree <= 4)\n  require = static_stiffness == 24 kN/m\n  minimize = J1\n}\n";
+    let out = mechnet().args(["search", "-", "--json"]).write_stdin(text).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = &report["searches"][0];
+    assert_eq!(s["degrees"].as_array().unwrap().len(), 3);
+    assert_eq!(s["stopped"]["degree"].as_u64(), Some(4));
+    assert!(s["stopped"]["reason"].as_str().unwrap().contains("Lyapunov"), "{}", s["stopped"]);
+
+    let path = std::env::temp_dir().join(format!("mechnet-pr-{}.json", std::process::id()));
+    std::fs::write(&path, &out.stdout).unwrap();
+    let (code, _, err) = run(&["merge", path.to_str().unwrap()]);
+    std::fs::remove_file(&path).unwrap();
+    assert_eq!(code, Some(2));
+    assert!(err.contains("never sharded"), "{err}");
 }

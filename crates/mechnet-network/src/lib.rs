@@ -26,7 +26,9 @@ pub use ir::{
     Search, SearchConstraint, SearchSpace, Statistic, Study, Sweep, SweepAxis, Tolerance, Variable, Vehicle,
     VehicleModel,
 };
-pub use lower::{Files, Lowered, MAX_POSITIVE_REAL_DEGREE, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, Override, lower};
+pub use lower::{
+    Files, Lowered, MAX_POSITIVE_REAL_DEGREE, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, Override, Spelling, lower,
+};
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, Subnetworks, SymbolicAdmittance, reduce};
 pub use table::{MAX_TABLE_ROWS, parse_table};
 

@@ -52,7 +52,7 @@ fn overrides(set: Option<HashMap<String, Bound<'_, PyAny>>>) -> PyResult<Vec<mec
                 .extract::<String>()
                 .map_err(|_| PyValueError::new_err(format!("set[{name:?}]: a number or a string such as '25 kN/m'")))?,
         };
-        out.push(mechnet::Override { name, value });
+        out.push(mechnet::Override { name, value, spelling: mechnet::Spelling::Mapping });
     }
     out.sort_by(|a, b| a.name.cmp(&b.name));
     Ok(out)

@@ -49,8 +49,8 @@ pub use mechnet_network::{
     Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
     ElementValue, FieldSource, FieldValueError, Files, Form, InputId, Measure, MeasureKind, MeasureSettings, Method,
     ModalProperty, Network, NetworkId, NetworkProperty, Operand, OperandValue, OutputId, Override, Parameter,
-    Reduction, Road, RoadId, RoadProfile, Search, SearchConstraint, Statistic, Structure, Study, Sweep, SweepAxis,
-    SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleId, VehicleModel, display_rational,
+    Reduction, Road, RoadId, RoadProfile, Search, SearchConstraint, Spelling, Statistic, Structure, Study, Sweep,
+    SweepAxis, SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleId, VehicleModel, display_rational,
 };
 pub use mechnet_syntax::{Code, Diagnostic, Label, Severity, Span, escape_name};
 pub use mechnet_vehicle::{CodegenError, StateSpace, Strut, input_unit, output_unit, response_unit};

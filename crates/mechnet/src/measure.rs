@@ -175,6 +175,19 @@ pub(crate) fn measure_values(
     Ok(values)
 }
 
+impl crate::Module {
+    /// The value of `measure` on vehicle `v` with `settings`, as studies, sweeps and checks
+    /// measure it: for library callers (the Python package's `j1`, `j3`, `white_rms`).
+    pub fn measure(
+        &self,
+        v: &CompiledVehicle,
+        measure: &Measure,
+        settings: MeasureSettings,
+    ) -> Result<f64, MeasureError> {
+        Ok(measure_values(&[measure], settings, &self.roads, v)?[0])
+    }
+}
+
 /// A white-road measure's output (its row of the model) and the factor its RMS is
 /// multiplied by (J3's tyre stiffness, else 1); `None` for a measure of another kind.
 pub(crate) fn white_output(m: &Measure, v: &CompiledVehicle) -> Option<(usize, f64)> {

@@ -72,6 +72,30 @@ pub enum ValueError {
         /// Why.
         diagnostic: Diagnostic,
     },
+    /// A value's text is not a number with an optional unit.
+    #[error("parameter `{name}` = {text:?}: {why}; write a number in SI, or a string with a unit such as \"25 kN/m\"")]
+    Unreadable {
+        /// The parameter.
+        name: String,
+        /// The text given.
+        text: String,
+        /// Why it does not read.
+        why: String,
+    },
+    /// A value's unit is of another dimension than the parameter's.
+    #[error(
+        "parameter `{name}` is {expected}, but {text:?} is {found}; give it in a unit of {expected}, or as a number in SI"
+    )]
+    WrongDimension {
+        /// The parameter.
+        name: String,
+        /// The text given.
+        text: String,
+        /// The parameter's dimension, described.
+        expected: String,
+        /// The value's, described.
+        found: String,
+    },
 }
 
 /// What re-evaluation needs beyond a module's public fields.
@@ -149,6 +173,37 @@ impl Module {
     /// ```
     pub fn with_values(&self, values: &[(&str, f64)]) -> Result<Module, ValueError> {
         self.at_values(values, None)
+    }
+
+    /// Parameter `name`'s value written as `text`, in SI: a number (taken as SI) or a number
+    /// with a unit of the parameter's dimension, as `--set` takes it.
+    ///
+    /// ```
+    /// let module = mechnet::compile("param k = 24 kN/m\n", &Default::default()).unwrap();
+    /// assert_eq!(module.value_of("k", "25 kN/m").unwrap(), 25e3);
+    /// assert!(module.value_of("k", "25 kg").is_err());
+    /// ```
+    pub fn value_of(&self, name: &str, text: &str) -> Result<f64, ValueError> {
+        let parameter = self
+            .parameters
+            .iter()
+            .find(|p| p.name == name)
+            .ok_or_else(|| ValueError::UnknownParameter(name.to_owned()))?;
+        let unreadable = |why: String| ValueError::Unreadable { name: name.to_owned(), text: text.to_owned(), why };
+        let quantity = mechnet_syntax::parse_quantity(text).map_err(|d| unreadable(d.message))?;
+        let (value, dimension) =
+            mechnet_network::units::resolve_quantity(&quantity).map_err(|d| unreadable(d.message))?;
+        if let (Some(expected), Some(found)) = (parameter.dimension, dimension)
+            && expected != found
+        {
+            return Err(ValueError::WrongDimension {
+                name: name.to_owned(),
+                text: text.to_owned(),
+                expected: expected.describe(),
+                found: found.describe(),
+            });
+        }
+        value.to_f64().filter(|v| v.is_finite()).ok_or_else(|| unreadable("it is beyond the range of f64".into()))
     }
 
     /// [`Module::with_values`] for vehicle `only` (when given): in the module returned, that
@@ -273,9 +328,7 @@ impl Module {
         let roads_change = context.road_parameters.iter().any(|&p| changed[p]);
         let roads = if roads_change {
             let mut overrides = context.overrides.clone();
-            overrides.extend(
-                values.iter().map(|&(name, value)| Override { name: name.to_owned(), value: format!("{value}") }),
-            );
+            overrides.extend(values.iter().map(|&(name, value)| Override::flag(name, format!("{value}"))));
             let (lowered, diagnostics) = mechnet_network::lower(&context.roads, &overrides, &context.tables);
             if let Some(d) = diagnostics.into_iter().find(Diagnostic::is_error) {
                 return Err(ValueError::Road { diagnostic: d });

@@ -73,8 +73,10 @@ pub struct Search {
 
 impl Search {
     /// Whether `other` asks what this search asks of its candidates, whatever they are: the
-    /// same vehicle, objective, constraints, static stiffness and settings (measures compared
-    /// by what they measure, not where they are written).
+    /// same vehicle and static stiffness (its tolerance aside: every candidate is scaled to
+    /// the value itself), the same objective, the same constraints in any order, and the
+    /// same value of each setting its measures read (measures compared by what they
+    /// measure, not where they are written).
     pub fn asks_the_same_as(&self, other: &Search) -> bool {
         let same_constraint = |a: &SearchConstraint, b: &SearchConstraint| {
             let (p, q) = (&a.constraint, &b.constraint);
@@ -86,12 +88,26 @@ impl Search {
                     _ => false,
                 }
         };
+        // The same constraints as multisets: each of one matched to a distinct one of the other.
+        let mut unmatched: Vec<&SearchConstraint> = other.constraints.iter().collect();
+        let constraints_match = self.constraints.len() == other.constraints.len()
+            && self.constraints.iter().all(|c| match unmatched.iter().position(|d| same_constraint(c, d)) {
+                Some(k) => {
+                    unmatched.swap_remove(k);
+                    true
+                }
+                None => false,
+            });
+        let read = std::iter::once(&self.objective)
+            .chain(self.constraints.iter().map(|c| &c.constraint.measure))
+            .flat_map(|m| m.kind.description().settings.iter());
+        let (mut mine, mut theirs) = (self.settings, other.settings);
+        let settings_match = read.into_iter().all(|key| mine.slot(key).map(|v| *v) == theirs.slot(key).map(|v| *v));
         self.vehicle == other.vehicle
             && self.objective.kind == other.objective.kind
-            && self.constraints.len() == other.constraints.len()
-            && self.constraints.iter().zip(&other.constraints).all(|(a, b)| same_constraint(a, b))
-            && self.static_stiffness == other.static_stiffness
-            && self.settings == other.settings
+            && constraints_match
+            && self.static_stiffness.map(|(k, _)| k) == other.static_stiffness.map(|(k, _)| k)
+            && settings_match
     }
 }
 

@@ -88,7 +88,7 @@ impl Lowerer<'_> {
             )
             .with_help("passive elements have positive values (zero leaves the element open); to test a non-passive admittance, write it out");
             if let (Some((span, _)), ElementValue::Param(i)) = (declared, &element_value) {
-                let from_set = if self.params[*i].overridden { "; its value is the --set one" } else { "" };
+                let from_set = self.set_from.get(i).map_or(String::new(), |w| format!("; its value is `{w}`'s"));
                 diag = diag.with_label(span, format!("declared here{from_set}"));
             }
             self.diags.push(diag);

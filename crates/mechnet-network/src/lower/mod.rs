@@ -25,13 +25,48 @@ use crate::ir::{Network, Parameter, Road, Study, Vehicle};
 use crate::suggest::suggest;
 use crate::units::Dimension;
 
-/// A `--set NAME=VALUE` override of a parameter's value; `value` may carry a unit.
+/// An override of a parameter's value from outside the file (`--set NAME=VALUE`, or the
+/// Python package's `set={NAME: VALUE}`); `value` may carry a unit.
 #[derive(Clone, PartialEq, Eq, Debug)]
 pub struct Override {
     /// The parameter.
     pub name: String,
     /// The new value as written, e.g. `25 kN/m` or `25000`.
     pub value: String,
+    /// How the caller wrote it, so that messages quote it so.
+    pub spelling: Spelling,
+}
+
+/// How an [`Override`] was written.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Spelling {
+    /// `--set NAME=VALUE` on the command line.
+    Flag,
+    /// `set={"NAME": VALUE}` in Python.
+    Mapping,
+}
+
+impl Override {
+    /// `--set NAME=VALUE`.
+    pub fn flag(name: impl Into<String>, value: impl Into<String>) -> Override {
+        Override { name: name.into(), value: value.into(), spelling: Spelling::Flag }
+    }
+
+    /// The override as its caller wrote it, e.g. `--set k=25kN/m` or `set={"k": "25kN/m"}`.
+    pub fn written(&self) -> String {
+        match self.spelling {
+            Spelling::Flag => format!("--set {}={}", self.name, self.value),
+            Spelling::Mapping => format!("set={{{:?}: {:?}}}", self.name, self.value),
+        }
+    }
+
+    /// An example of the form, for help texts.
+    fn example(&self) -> &'static str {
+        match self.spelling {
+            Spelling::Flag => "`--set k=25kN/m`",
+            Spelling::Mapping => "`set={\"k\": \"25 kN/m\"}` or `set={\"k\": 25e3}` (SI)",
+        }
+    }
 }
 
 /// The resolved content of a file.
@@ -139,6 +174,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         lowered: HashMap::new(),
         uses: Vec::new(),
         unit_overrides: Vec::new(),
+        set_from: HashMap::new(),
         warned: std::collections::HashSet::new(),
         negative: std::collections::HashSet::new(),
         derived: HashMap::new(),
@@ -248,6 +284,8 @@ struct Lowerer<'a> {
     /// `--set` values with a unit for parameters declared without one, checked once the
     /// parameter's dimension is known.
     unit_overrides: Vec<(usize, Dimension, String)>,
+    /// Each overridden parameter's override, as its caller wrote it (for messages).
+    set_from: HashMap<usize, String>,
     /// Where an `implausible` warning was given (a parameter's declaration, or a value).
     warned: std::collections::HashSet<Span>,
     /// Parameters (by declaration) already reported as negative element values.

@@ -86,7 +86,7 @@ impl Lowerer<'_> {
 
     pub(super) fn apply_overrides(&mut self, overrides: &[Override]) {
         for o in overrides {
-            let what = format!("--set {}={}", o.name, o.value);
+            let what = o.written();
             let fail = |message: String| Diagnostic::unlocated(Code::BadOverride, format!("{what}: {message}"));
             let index = match self.names.get(o.name.as_str()) {
                 Some((Entry::Param(i), _)) => *i,
@@ -99,7 +99,7 @@ impl Lowerer<'_> {
                     let what = entry.word();
                     self.diags.push(
                         fail(format!("`{}` is a {what}, not a parameter", o.name))
-                            .with_help("--set changes parameters only"),
+                            .with_help("only a file's parameters (`param`) can be set"),
                     );
                     continue;
                 }
@@ -119,8 +119,10 @@ impl Lowerer<'_> {
             let (value, dim) = match resolved {
                 Ok(v) => v,
                 Err(d) => {
-                    self.diags
-                        .push(fail(d.message).with_help("write a number with an optional unit, e.g. `--set k=25kN/m`"));
+                    self.diags.push(
+                        fail(d.message)
+                            .with_help(format!("write a number with an optional unit, e.g. {}", o.example())),
+                    );
                     continue;
                 }
             };
@@ -155,6 +157,7 @@ impl Lowerer<'_> {
             let p = &mut self.params[index];
             p.value = value;
             p.overridden = true;
+            self.set_from.insert(index, what.clone());
         }
     }
 

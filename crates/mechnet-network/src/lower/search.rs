@@ -2,13 +2,17 @@
 //! objective and constraints (absolute, or relative to another vehicle's measure).
 
 use mechnet_syntax::ast::{self, Limit, StudyTerm, TermHead};
-use mechnet_syntax::{Code, Diagnostic};
+use std::collections::HashMap;
+
+use mechnet_syntax::{Code, Diagnostic, Span};
 use num_traits::ToPrimitive;
 
 use super::Lowerer;
 use crate::ir::{
     Constraint, ElementLimits, Measure, MeasureSettings, Road, Search, SearchConstraint, SearchSpace, Vehicle,
 };
+use crate::measures::Family;
+use crate::models::Delay;
 use crate::suggest::suggest;
 use crate::units::Dimension;
 
@@ -40,6 +44,12 @@ pub const MAX_SEARCH_ELEMENTS: usize = 8;
 /// square; docs/search.md says where the time goes).
 pub const MAX_POSITIVE_REAL_DEGREE: usize = 4;
 
+/// `admittance = positive_real(degree <= N)`: the call and its bound's name.
+const POSITIVE_REAL: &str = "positive_real";
+const DEGREE: &str = "degree";
+/// The example the messages give.
+const POSITIVE_REAL_EXAMPLE: &str = "positive_real(degree <= 3)";
+
 impl Lowerer<'_> {
     /// A search, checked against the vehicles and roads that resolved; every error is reported.
     pub(super) fn search(&mut self, s: &ast::Study, vehicles: &[Vehicle], roads: &[Road]) -> Option<Search> {
@@ -69,7 +79,7 @@ impl Lowerer<'_> {
             (None, None) => {
                 self.diags.push(
                     Diagnostic::new(Code::MissingField, "the search needs `elements` or `admittance`", s.name.span, "incomplete")
-                        .with_help("add `elements = spring <= 2, damper <= 2, inerter <= 1, total <= 5` (with `values`) to search layouts, or `admittance = positive_real(degree <= 3)` to search every passive strut"),
+                        .with_help(format!("add `elements = spring <= 2, damper <= 2, inerter <= 1, total <= 5` (with `values`) to search layouts, or `admittance = {POSITIVE_REAL_EXAMPLE}` to search every passive strut")),
                 );
                 None
             }
@@ -170,6 +180,13 @@ impl Lowerer<'_> {
                 ),
             );
             ok = false;
+        }
+        if let (Some(SearchSpace::PositiveReal { .. }), Some(v), Some(field), Some(objective)) =
+            (space, on, vehicle_field, &objective)
+        {
+            let mut measures = vec![objective];
+            measures.extend(constraints.iter().map(|c: &SearchConstraint| &c.constraint.measure));
+            ok &= self.positive_real_needs((v, field.span), &measures);
         }
         let (Some(vehicle), Some(objective), Some(space), true) = (vehicle, objective, space, ok) else {
             return None;
@@ -308,35 +325,67 @@ impl Lowerer<'_> {
         ok.then_some(SearchSpace::Layouts { limits, ranges })
     }
 
-    /// `admittance = positive_real(degree <= N)`, in a search without `values`.
+    /// `admittance = positive_real(degree <= N)`, in a search without `values` or `keep`.
     fn positive_real(
         &mut self,
         field: &ast::StudyField,
-        fields: &std::collections::HashMap<&str, &ast::StudyField>,
+        fields: &HashMap<&str, &ast::StudyField>,
     ) -> Option<SearchSpace> {
-        let example = format!("positive_real(degree <= {MAX_POSITIVE_REAL_DEGREE})");
-        if let Some(values) = fields.get("values") {
-            self.diags.push(
-                Diagnostic::new(Code::BadValue, "a positive-real search takes no `values`", values.span, "not read")
-                    .with_help("remove `values`: the admittance's coefficients are free, and `require` fixes its static stiffness"),
+        for (key, why) in [
+            ("values", "the admittance's coefficients are free, and `require` fixes its static stiffness"),
+            ("keep", "it reports the best strut of each degree"),
+        ] {
+            if let Some(f) = fields.get(key) {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        format!("a positive-real search takes no `{key}`"),
+                        f.span,
+                        "not read",
+                    )
+                    .with_help(format!("remove `{key}`: {why}")),
+                );
+                return None;
+            }
+        }
+        let expected = |this: &mut Self, span, what: &str| {
+            this.diags.push(
+                Diagnostic::new(Code::BadValue, format!("expected `{POSITIVE_REAL_EXAMPLE}`, {what}"), span, "here")
+                    .with_help(format!(
+                        "write e.g. `admittance = {POSITIVE_REAL_EXAMPLE}`: every positive-real admittance of McMillan degree 1 to N"
+                    )),
             );
+        };
+        let [term] = &field.terms[..] else {
+            expected(self, field.span, "one term");
+            return None;
+        };
+        let (TermHead::Call(id, args), None) = (&term.head, &term.limit) else {
+            expected(self, term.span, "a call without a limit");
+            return None;
+        };
+        if id.name != POSITIVE_REAL {
+            self.unknown_kind(id, &[POSITIVE_REAL]);
             return None;
         }
-        let bound = match &field.terms[..] {
-            [StudyTerm { head: TermHead::Call(id, args), limit: None, .. }] if id.name == "positive_real" => {
-                match &args[..] {
-                    [ast::CallArg::AtMost(key, q)] if key.name == "degree" => Some(q),
-                    _ => None,
-                }
+        let q = match &args[..] {
+            [ast::CallArg::AtMost(key, q)] if key.name == DEGREE => q,
+            [ast::CallArg::AtMost(key, _)] => {
+                self.unknown_kind(key, &[DEGREE]);
+                return None;
             }
-            _ => None,
-        };
-        let Some(q) = bound else {
-            self.diags.push(
-                Diagnostic::new(Code::Syntax, "expected `positive_real(degree <= N)`", field.span, "here")
-                    .with_help(format!("write e.g. `admittance = {example}`: every positive-real admittance of McMillan degree at most N")),
-            );
-            return None;
+            [] => {
+                expected(self, term.span, "with its bound");
+                return None;
+            }
+            [_] => {
+                expected(self, term.span, "its bound written `degree <= N`");
+                return None;
+            }
+            [_, ..] => {
+                expected(self, term.span, "with one bound");
+                return None;
+            }
         };
         let n = self.value_in(q, Dimension::NONE)?;
         if !(n >= 1.0 && n <= MAX_POSITIVE_REAL_DEGREE as f64 && n.fract() == 0.0) {
@@ -354,6 +403,45 @@ impl Lowerer<'_> {
             return None;
         }
         Some(SearchSpace::PositiveReal { max_degree: n as usize })
+    }
+
+    /// What a positive-real search needs of its vehicle and measures: wheels that meet the
+    /// road at once (no wheelbase delay) and white-road measures only, which its gradients
+    /// are of; every breach is reported, at the vehicle field or at the measure.
+    fn positive_real_needs(&mut self, vehicle: (&Vehicle, Span), measures: &[&Measure]) -> bool {
+        let mut ok = true;
+        let (v, span) = vehicle;
+        if v.model.description().inputs.iter().any(|i| matches!(i.delay, Delay::Wheelbase(..))) {
+            self.diags.push(
+                Diagnostic::new(
+                    Code::BadValue,
+                    format!(
+                        "a positive-real search needs wheels that meet the road at once, but vehicle `{}` is a {}, whose rear wheels follow the front by the wheelbase",
+                        v.name,
+                        v.model.keyword()
+                    ),
+                    span,
+                    "delayed wheels",
+                )
+                .with_help("search every passive strut of a quarter_car or a half_car, or search layouts (`elements`) of this one"),
+            );
+            ok = false;
+        }
+        for m in measures {
+            if !matches!(m.kind.family(), Family::J1 | Family::J3 | Family::WhiteRms) {
+                self.diags.push(
+                    Diagnostic::new(
+                        Code::BadValue,
+                        format!("a positive-real search optimises white-road measures by their gradients, and `{m}` is not one"),
+                        m.span,
+                        "not a white-road measure",
+                    )
+                    .with_help("use J1, J3 or white_rms(OUTPUT) here, or search layouts (`elements`), which take every measure"),
+                );
+                ok = false;
+            }
+        }
+        ok
     }
 
     /// `MEASURE <= HI`, `MEASURE in LO .. HI`, or `MEASURE <= F * MEASURE(VEHICLE)`.

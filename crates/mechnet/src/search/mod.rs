@@ -100,13 +100,21 @@ pub struct SearchResult {
     /// The first constraint's measure, the Pareto front's second axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pareto_measure: Option<String>,
+    /// A layout search's best feasible candidate of each McMillan degree, by degree (a
+    /// sharded run's: its shard's).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub by_degree: Vec<LayoutPoint>,
     /// A positive-real search's N (`admittance = positive_real(degree <= N)`); absent for a
     /// layout search.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_degree: Option<usize>,
-    /// A positive-real search's best strut of each degree 1 ..= N, in order.
+    /// A positive-real search's best strut of each degree 1 ..= N, in order (up to the
+    /// degree it stopped at, if it did).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub degrees: Vec<DegreeOptimum>,
+    /// The degree a positive-real search stopped at, and why.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<Stopped>,
     /// For a positive-real search, the file's first layout search on the same vehicle,
     /// objective, limits, static stiffness and settings (run for the comparison when not
     /// asked for): its best layouts, which each degree's gap is measured against.
@@ -142,12 +150,30 @@ pub struct DegreeOptimum {
     pub feasible: bool,
     /// (baseline − objective) / baseline × 100.
     pub improvement_percent: f64,
-    /// (best layout's objective − objective) / best layout's × 100, when the run has a layout
-    /// search to compare: how much any passive strut of this degree improves on it.
+    /// (best layout's objective − objective) / best layout's × 100, when a layout search is
+    /// compared: how much any passive strut of this degree improves on the best layout.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gap_percent: Option<f64>,
+    /// The same against the best layout of degree at most this one among those compared,
+    /// when there is one: the bound's own question.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub degree_gap_percent: Option<f64>,
     /// Model evaluations its optimisation took.
     pub evaluations: usize,
+    /// Whether the optimum presses against the parameters' widest range: the best point
+    /// within it, not a bound (no gap is given).
+    #[serde(default)]
+    pub limited_by_range: bool,
+}
+
+/// Where a positive-real search stopped, and why: the degree whose optimum could not be
+/// realised or measured (the degrees below are reported).
+#[derive(Clone, Debug, Serialize, Deserialize, schemars::JsonSchema, PartialEq)]
+pub struct Stopped {
+    /// The degree.
+    pub degree: usize,
+    /// Why.
+    pub reason: String,
 }
 
 /// A layout search's best, beside a positive-real search's bounds.
@@ -157,8 +183,12 @@ pub struct LayoutComparison {
     pub search: String,
     /// Its best layout.
     pub best: LayoutPoint,
-    /// Its best layout of each McMillan degree among those it ranked, by degree.
+    /// Its best layout of each McMillan degree, by degree.
     pub by_degree: Vec<LayoutPoint>,
+    /// Whether it was run for this comparison alone (not asked for), and then its wall
+    /// time, s, which the positive-real search's `seconds` leaves out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_for_comparison: Option<f64>,
 }
 
 /// A ranked layout, by its degree.
@@ -284,50 +314,70 @@ pub(crate) fn search(module: &Module, options: &SearchOptions) -> Result<SearchR
     for s in &chosen {
         searches.push(pool.install(|| run(module, s, options))?);
     }
-    // Each positive-real search beside the first layout search of the file that asks the
-    // same question: its result in this run, or (not asked for) run for the comparison alone.
+    // Each positive-real search beside a layout search that asks the same question: one run
+    // with it if there is one, else the file's first, run for the comparison alone.
+    let is_layouts = |s: &Search| matches!(s.space, SearchSpace::Layouts { .. });
     for i in 0..chosen.len() {
-        if !matches!(chosen[i].space, SearchSpace::PositiveReal { .. }) || options.count_only {
+        if is_layouts(chosen[i]) || options.count_only {
             continue;
         }
-        let Some(layout) = module
-            .searches
-            .iter()
-            .find(|l| matches!(l.space, SearchSpace::Layouts { .. }) && chosen[i].asks_the_same_as(l))
-        else {
-            continue;
-        };
-        let comparison = match chosen.iter().position(|s| std::ptr::eq(*s, layout)) {
-            Some(j) => layout_comparison(&searches[j]),
+        let asked = (0..chosen.len()).find(|&j| is_layouts(chosen[j]) && chosen[i].asks_the_same_as(chosen[j]));
+        let comparison = match asked {
+            Some(j) => layout_comparison(&searches[j], None),
             None => {
+                let Some(layout) = module.searches.iter().find(|l| is_layouts(l) && chosen[i].asks_the_same_as(l))
+                else {
+                    continue;
+                };
                 let quiet = SearchOptions { progress: None, ..options.clone() };
-                layout_comparison(&pool.install(|| run(module, layout, &quiet))?)
+                let result = pool.install(|| run(module, layout, &quiet))?;
+                layout_comparison(&result, Some(result.seconds))
             }
         };
         if let Some(comparison) = comparison {
-            let best = comparison.best.objective;
-            for d in &mut searches[i].degrees {
-                d.gap_percent = Some((best - d.objective) / best * 100.0);
-            }
-            searches[i].layouts = Some(comparison);
+            compare(&mut searches[i], comparison);
         }
     }
     Ok(SearchReport { schema: crate::JSON_SCHEMA.to_owned(), searches })
 }
 
-/// A layout search's best layout, and its best of each degree, from its ranking.
-fn layout_comparison(result: &SearchResult) -> Option<LayoutComparison> {
-    let point =
-        |r: &Ranked| Some(LayoutPoint { degree: r.degree?, network: r.network.clone(), objective: r.objective });
-    let best = point(result.ranking.first()?)?;
-    let mut by_degree: Vec<LayoutPoint> = Vec::new();
-    for p in result.ranking.iter().filter_map(point) {
-        if !by_degree.iter().any(|q| q.degree == p.degree) {
-            by_degree.push(p);
+/// A layout search's best layout and its best of each degree, `seconds` when it was run for
+/// the comparison alone.
+fn layout_comparison(result: &SearchResult, seconds: Option<f64>) -> Option<LayoutComparison> {
+    let first = result.ranking.first()?;
+    let best = LayoutPoint { degree: first.degree?, network: first.network.clone(), objective: first.objective };
+    Some(LayoutComparison {
+        search: result.name.clone(),
+        best,
+        by_degree: result.by_degree.clone(),
+        run_for_comparison: seconds,
+    })
+}
+
+/// Each degree's gaps to the layouts compared: to the best layout, and to the best of degree
+/// at most its own; none for a degree whose optimum is limited by the parameters' range.
+fn compare(result: &mut SearchResult, layouts: LayoutComparison) {
+    let gap = |layout: f64, bound: f64| (layout - bound) / layout * 100.0;
+    for d in result.degrees.iter_mut().filter(|d| !d.limited_by_range) {
+        d.gap_percent = Some(gap(layouts.best.objective, d.objective));
+        let below = layouts.by_degree.iter().filter(|p| p.degree <= d.degree_limit).map(|p| p.objective);
+        d.degree_gap_percent = below.reduce(f64::min).map(|l| gap(l, d.objective));
+    }
+    result.layouts = Some(layouts);
+}
+
+/// The best of each degree among `points`, by degree.
+fn best_by_degree(points: impl IntoIterator<Item = LayoutPoint>) -> Vec<LayoutPoint> {
+    let mut best: Vec<LayoutPoint> = Vec::new();
+    for p in points {
+        match best.iter_mut().find(|q| q.degree == p.degree) {
+            Some(q) if (p.objective, &p.network) < (q.objective, &q.network) => *q = p,
+            Some(_) => {}
+            None => best.push(p),
         }
     }
-    by_degree.sort_by_key(|p| p.degree);
-    Some(LayoutComparison { search: result.name.clone(), best, by_degree })
+    best.sort_by_key(|p| p.degree);
+    best
 }
 
 /// Most worker threads a search or a sweep starts, whatever is asked: more than cores gain
@@ -393,6 +443,11 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
                 && p.baseline.to_bits() == first.baseline.to_bits()
                 && p.pareto_measure == first.pareto_measure
         };
+        if parts.iter().any(|p| p.max_degree.is_some()) {
+            return Err(MergeError::Mismatch(format!(
+                "search `{name}` is over positive-real admittances, which is never sharded: its result is whole as it is"
+            )));
+        }
         if parts.iter().any(|p| p.identity.is_empty()) {
             return Err(MergeError::Mismatch(format!(
                 "search `{name}`: a result without the identity of its search (written by an earlier mechnet); run its shards again"
@@ -429,8 +484,10 @@ pub fn merge(reports: &[SearchReport]) -> Result<SearchReport, MergeError> {
             ranking: rank(ranked, first.keep),
             pareto: front(pareto),
             pareto_measure: first.pareto_measure.clone(),
-            max_degree: first.max_degree,
+            by_degree: best_by_degree(parts.iter().flat_map(|p| p.by_degree.iter().cloned())),
+            max_degree: None,
             degrees: Vec::new(),
+            stopped: None,
             layouts: None,
         });
     }
@@ -620,48 +677,43 @@ fn run_layouts(
     let outcomes: Vec<Outcome> = outcomes.into_iter().flatten().collect();
     let evaluations = outcomes.iter().map(|o| o.evaluations).sum();
     let feasible = outcomes.iter().filter(|o| o.feasible).count();
-    let mut ranked: Vec<(Ranked, &Outcome)> = outcomes
-        .iter()
-        .filter(|o| o.feasible)
+    // Each feasible candidate's McMillan degree, from its exact admittance.
+    let degrees: Vec<Option<usize>> = outcomes
+        .par_iter()
         .map(|o| {
-            (
-                Ranked {
-                    rank: 0,
-                    network: o.shape.mnet(Some(&o.x)),
-                    shape: o.shape.mnet(None),
-                    values: o
-                        .shape
-                        .leaves()
-                        .iter()
-                        .zip(&o.x)
-                        .map(|(k, &value)| ElementValue {
-                            element: k.keyword().into(),
-                            value,
-                            unit: topology::unit(*k),
-                        })
-                        .collect(),
-                    objective: o.values[0],
-                    constraints: texts
-                        .iter()
-                        .zip(&o.values[1..])
-                        .map(|(t, &value)| ConstraintValue { text: t.clone(), value })
-                        .collect(),
-                    improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
-                    evaluations: o.evaluations,
-                    degree: None,
-                },
-                o,
-            )
+            o.feasible
+                .then(|| o.shape.spec(&o.x).exact_admittance("candidate").ok())
+                .flatten()
+                .map(|q| mechnet_synth::mcmillan_degree(&q))
         })
         .collect();
-    // The kept candidates' degrees, from their exact admittances.
-    ranked.sort_by(|a, b| ranking_order(&a.0, &b.0));
-    ranked.truncate(search.keep);
-    let ranked: Vec<Ranked> = ranked
-        .into_iter()
-        .map(|(r, o)| {
-            let q = o.shape.spec(&o.x).exact_admittance("candidate");
-            Ranked { degree: q.ok().map(|q| mechnet_synth::mcmillan_degree(&q)), ..r }
+    let by_degree = best_by_degree(outcomes.iter().zip(&degrees).filter_map(|(o, d)| {
+        Some(LayoutPoint { degree: (*d)?, network: o.shape.mnet(Some(&o.x)), objective: o.values[0] })
+    }));
+    let ranked: Vec<Ranked> = outcomes
+        .iter()
+        .zip(&degrees)
+        .filter(|(o, _)| o.feasible)
+        .map(|(o, &degree)| Ranked {
+            rank: 0,
+            network: o.shape.mnet(Some(&o.x)),
+            shape: o.shape.mnet(None),
+            values: o
+                .shape
+                .leaves()
+                .iter()
+                .zip(&o.x)
+                .map(|(k, &value)| ElementValue { element: k.keyword().into(), value, unit: topology::unit(*k) })
+                .collect(),
+            objective: o.values[0],
+            constraints: texts
+                .iter()
+                .zip(&o.values[1..])
+                .map(|(t, &value)| ConstraintValue { text: t.clone(), value })
+                .collect(),
+            improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
+            evaluations: o.evaluations,
+            degree,
         })
         .collect();
     let pareto = if search.constraints.is_empty() {
@@ -696,8 +748,10 @@ fn run_layouts(
         ranking: rank(ranked, search.keep),
         pareto,
         pareto_measure: search.constraints.first().map(|c| c.constraint.measure.to_string()),
+        by_degree,
         max_degree: None,
         degrees: Vec::new(),
+        stopped: None,
         layouts: None,
     })
 }

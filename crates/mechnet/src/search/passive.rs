@@ -22,9 +22,13 @@ use crate::{Module, Search};
 /// Most McMillan degree asked for (Q₁ of at most this less one states).
 pub use mechnet_network::MAX_POSITIVE_REAL_DEGREE as MAX_DEGREE;
 
-/// Each parameter's range (in the units of [`Units`]: an admittance of K/ω₀, a frequency of
-/// ω₀).
+/// Each parameter's first range (in the units of [`Units`]: an admittance of K/ω₀, a
+/// frequency of ω₀), widened 4× at a time, [`WIDENINGS`] times, while the optimum presses
+/// against it.
 const BOX: f64 = 8.0;
+
+/// How many times the range is widened.
+const WIDENINGS: usize = 3;
 
 /// Directions of the dual numbers: the most parameters a family of [`MAX_DEGREE`] − 1
 /// states has, and B's.
@@ -50,15 +54,25 @@ pub struct PassiveOptimum {
     pub feasible: bool,
     /// Evaluations of the fast route its optimisation took.
     pub evaluations: usize,
+    /// Whether the optimum still presses against the parameters' range after it was widened
+    /// three times: the best point within the range, not a bound (the infimum is
+    /// approached as an element value grows without end).
+    pub limited_by_range: bool,
+}
+
+/// Each degree's best, lowest first, up to the first degree that could not be found.
+#[derive(Clone, Debug)]
+pub struct Ladder {
+    /// The optima found, degree 1 first.
+    pub optima: Vec<PassiveOptimum>,
+    /// The degree the ladder stopped at, and why (its optimum could not be realised or
+    /// measured), when it stopped before the last.
+    pub stopped: Option<(usize, String)>,
 }
 
 /// For each degree 1 ..= `max_degree`, the best positive-real strut for search `search`'s
 /// vehicle, objective, limits and static stiffness (whatever its candidates are).
-pub fn best_positive_real(
-    module: &Module,
-    search: &Search,
-    max_degree: usize,
-) -> Result<Vec<PassiveOptimum>, Diagnostic> {
+pub fn best_positive_real(module: &Module, search: &Search, max_degree: usize) -> Result<Ladder, Diagnostic> {
     each_degree(module, search, max_degree, &mut |_| {})
 }
 
@@ -84,9 +98,10 @@ pub(super) fn run(
     // Each degree's forms: Q₁ of degree − 1 states, and (from degree 2) degree − 2 states with B.
     let forms = 2 * max_degree - 1;
     let mut degrees = Vec::new();
+    let mut stopped = None;
     if !options.count_only {
         let mut best = None::<f64>;
-        let optima = each_degree(module, search, max_degree, &mut |o| {
+        let ladder = each_degree(module, search, max_degree, &mut |o| {
             if let Some(report) = &options.progress {
                 if o.feasible {
                     best = Some(best.map_or(o.values[0], |b: f64| b.min(o.values[0])));
@@ -94,7 +109,9 @@ pub(super) fn run(
                 report(o.degree_limit, max_degree, best);
             }
         })?;
-        degrees = optima
+        stopped = ladder.stopped;
+        degrees = ladder
+            .optima
             .into_iter()
             .map(|o| super::DegreeOptimum {
                 degree_limit: o.degree_limit,
@@ -111,7 +128,9 @@ pub(super) fn run(
                 feasible: o.feasible,
                 improvement_percent: (baseline - o.values[0]) / baseline * 100.0,
                 gap_percent: None,
+                degree_gap_percent: None,
                 evaluations: o.evaluations,
+                limited_by_range: o.limited_by_range,
             })
             .collect();
     }
@@ -133,8 +152,10 @@ pub(super) fn run(
         ranking: Vec::new(),
         pareto: Vec::new(),
         pareto_measure: None,
+        by_degree: Vec::new(),
         max_degree: Some(max_degree),
         degrees,
+        stopped: stopped.map(|(degree, reason)| super::Stopped { degree, reason }),
         layouts: None,
     })
 }
@@ -144,24 +165,37 @@ fn each_degree(
     search: &Search,
     max_degree: usize,
     on_each: &mut dyn FnMut(&PassiveOptimum),
-) -> Result<Vec<PassiveOptimum>, Diagnostic> {
-    let fail = |why: String| {
+) -> Result<Ladder, Diagnostic> {
+    let fail = |why: String, help: &str| {
         Diagnostic::new(Code::BadValue, format!("search `{}`: {why}", search.name), search.span, "this search")
+            .with_help(help)
     };
     if max_degree == 0 || max_degree > MAX_DEGREE {
-        return Err(fail(format!("a positive-real search takes a degree of 1 to {MAX_DEGREE}, not {max_degree}")));
+        return Err(fail(
+            format!("a positive-real search takes a degree of 1 to {MAX_DEGREE}, not {max_degree}"),
+            "write `admittance = positive_real(degree <= N)` with N from 1 to 4",
+        ));
     }
     let Some((stiffness, _)) = search.static_stiffness else {
-        return Err(fail("a positive-real search needs a required static stiffness".into()));
+        return Err(fail(
+            "a positive-real search needs a required static stiffness".into(),
+            "add `require = static_stiffness == 24 kN/m`",
+        ));
     };
     let Limits { measures, limits, .. } = super::limits(module, search)?;
     let base = &module[search.vehicle];
     let candidate = super::candidate_handle(module);
+    // Lowering has refused delayed wheels and measures other than white-road ones; what is
+    // left is size.
     let route = fast::FastRoute::new(base, search, &measures, candidate).ok_or_else(|| {
-        fail("a positive-real search takes white-road measures on a road without delayed wheels".into())
+        fail(
+            format!("the vehicle's transfer functions for these {} measures cannot be found", measures.len()),
+            "take at most 16 measures, on a vehicle with at most 16 outputs per road side",
+        )
     })?;
     // Units: s = ω₀σ with ω₀ a power of two near the car's modes, Q = (K/ω₀)·q(σ).
-    let poles = mechnet_eval::poles(&base.model).map_err(|e| fail(e.to_string()))?;
+    let poles = mechnet_eval::poles(&base.model)
+        .map_err(|e| fail(e.to_string(), "the vehicle with its own strut must have poles f64 can find"))?;
     let sizes: Vec<f64> = poles.iter().map(|p| p.re.hypot(p.im)).filter(|&r| r > 0.0).collect();
     let middle =
         (sizes.iter().fold(f64::INFINITY, |a, &b| a.min(b)) * sizes.iter().fold(0.0f64, |a, &b| a.max(b))).sqrt();
@@ -173,7 +207,7 @@ fn each_degree(
     let mut best_below: Option<(Form, Vec<f64>)> = None;
     for degree in 1..=max_degree {
         // Q₁ of degree − 1 states without B, or degree − 2 with it.
-        let mut best: Option<(Form, Vec<f64>, Vec<f64>)> = None;
+        let mut best: Option<(Form, Vec<f64>, Vec<f64>, bool)> = None;
         let mut evaluations = 0;
         for with_inerter in [false, true] {
             let Some(states) = degree.checked_sub(1 + usize::from(with_inerter)) else { continue };
@@ -189,26 +223,30 @@ fn each_degree(
                 starts.push(nudged);
             }
             for start in &starts {
-                let Some((x, values, spent)) = optimise(&route, search, &limits, &form, &units, start) else {
+                let Some(o) = optimise(&route, search, &limits, &form, &units, start) else {
                     continue;
                 };
-                evaluations += spent;
-                if best.as_ref().is_none_or(|(_, _, b)| ranking.better(&values, b)) {
-                    best = Some((form, x, values));
+                evaluations += o.evaluations;
+                if best.as_ref().is_none_or(|(_, _, b, _)| ranking.better(&o.values, b)) {
+                    best = Some((form, o.x, o.values, o.at_edge));
                 }
             }
         }
-        let Some((form, x, values)) = best else {
-            return Err(fail(format!("no positive-real strut of degree {degree} has every measure")));
+        let Some((form, x, values, limited_by_range)) = best else {
+            let why = "no point of the class has every measure (the car is not stable with any)".to_owned();
+            return Ok(Ladder { optima: out, stopped: Some((degree, why)) });
         };
         let x = simplified(&route, &ranking, &form, &units, x, values);
-        let optimum =
-            PassiveOptimum { evaluations, ..realise(module, search, &measures, &ranking, &form, &units, &x, degree)? };
+        let optimum = match realise(module, search, &measures, &ranking, &form, &units, &x, degree) {
+            Ok(o) => PassiveOptimum { evaluations, limited_by_range, ..o },
+            Err(Unrealised::Bug(d)) => return Err(d),
+            Err(Unrealised::Unmeasured(why)) => return Ok(Ladder { optima: out, stopped: Some((degree, why)) }),
+        };
         on_each(&optimum);
         out.push(optimum);
         best_below = Some((form, x));
     }
-    Ok(out)
+    Ok(Ladder { optima: out, stopped: None })
 }
 
 /// The search's units: the static stiffness K and the frequency ω₀, a power of two.
@@ -335,8 +373,18 @@ impl Form {
     }
 }
 
+/// A form's optimum: its point, its steering values, the evaluations it took, and whether it
+/// still presses against the widest range.
+struct Optimum {
+    x: Vec<f64>,
+    values: Vec<f64>,
+    evaluations: usize,
+    at_edge: bool,
+}
+
 /// SLSQP from `start` and the search's other starts over the form's parameters (each in
-/// −[`BOX`] .. [`BOX`]), on the fast route: the best point and its steering values.
+/// −[`BOX`] .. [`BOX`], widened 4× from the optimum while it presses against the range), on
+/// the fast route.
 fn optimise(
     route: &fast::FastRoute,
     search: &Search,
@@ -344,9 +392,8 @@ fn optimise(
     form: &Form,
     units: &Units,
     start: &[f64],
-) -> Option<(Vec<f64>, Vec<f64>, usize)> {
+) -> Option<Optimum> {
     let n = form.parameters();
-    let problem = mechnet_optimize::Problem { lower: vec![-BOX; n], upper: vec![BOX; n], limits: limits.to_vec() };
     let mut evaluate = |x: &[f64]| -> Result<mechnet_optimize::Differentiated, mechnet_eval::RmsError> {
         let p: Vec<Dual<DIRECTIONS>> = x.iter().enumerate().map(|(i, &v)| Dual::variable(v, i, 1.0)).collect();
         let (num, den) = form.admittance(&p, units, &|v| Dual::constant(v));
@@ -363,19 +410,35 @@ fn optimise(
         evaluations_per_start: 60 * (1 + n),
         tolerance: 1e-10,
     };
-    let start: Vec<f64> = start.iter().map(|x| x.clamp(-BOX, BOX)).collect();
-    let outcome = mechnet_optimize::gradient(&problem, &start, &mut evaluate, &options).ok()?;
-    Some((outcome.best.x, outcome.best.values, outcome.evaluations))
+    let mut bound = BOX;
+    let mut from: Vec<f64> = start.iter().map(|x| x.clamp(-bound, bound)).collect();
+    let mut evaluations = 0;
+    for widening in 0..=WIDENINGS {
+        let problem =
+            mechnet_optimize::Problem { lower: vec![-bound; n], upper: vec![bound; n], limits: limits.to_vec() };
+        let outcome = mechnet_optimize::gradient(&problem, &from, &mut evaluate, &options).ok()?;
+        evaluations += outcome.evaluations;
+        let at_edge = outcome.best.x.iter().any(|x| x.abs() >= bound * (1.0 - 1e-9));
+        if !at_edge || widening == WIDENINGS {
+            return Some(Optimum { x: outcome.best.x, values: outcome.best.values, evaluations, at_edge });
+        }
+        from = outcome.best.x;
+        bound *= 4.0;
+    }
+    None
 }
 
 /// Parameters smaller than this (of order one) are tried at zero by [`simplified`].
 const NEGLIGIBLE: f64 = 1e-3;
 
-/// `x` with each negligible parameter set to zero, smallest first, where the objective does
-/// not get worse by more than 10⁻¹² of itself nor the limits break: an optimum on the edge of
-/// the class (a damper of 10⁻¹² N·s/m in parallel, a coupling the optimiser drove towards
-/// zero) then has the zero it tends to, and its realisation no element for it. Every point
-/// of the family is positive-real, so no zero can leave the class.
+/// `x` with each negligible parameter set to zero, smallest first, where the point does not
+/// get worse — the objective by no more than 10⁻¹² of itself, the limits' violation not at
+/// all — and Q₁ gains no pole at s = 0 (which would change the static stiffness): an optimum
+/// on the edge of the class, a parameter the optimiser drove towards zero (at degree 2 here,
+/// Q(∞) of 10⁻¹² N·s/m, a damper in parallel), then has the zero it tends to, and its
+/// realisation no element for it. Every point of the family is positive-real, so no zero can
+/// leave the class. A vestige that is no single parameter (a minimum of Re Q(jω) just above
+/// zero, which the synthesis extracts as a parallel damper) is left as it is.
 fn simplified(
     route: &fast::FastRoute,
     ranking: &mechnet_optimize::Problem,
@@ -387,6 +450,11 @@ fn simplified(
     let measured = |x: &[f64]| -> Option<Vec<f64>> {
         let p: Vec<Dual<1>> = x.iter().map(|&v| Dual::constant(v)).collect();
         let (num, den) = form.admittance(&p, units, &|v| Dual::constant(v));
+        // A zero that leaves Q₁ a pole at s = 0 (D = s·D₁ with D₁(0) = 0) would add to the
+        // static stiffness: refused.
+        if den.get(1).is_none_or(|d| d.value == 0.0) {
+            return None;
+        }
         let mut out = vec![Dual::<1>::zero(); route.len()];
         route.measures((&num, &den), &mut out).ok()?;
         Some(out.iter().map(|m| m.value).collect())
@@ -396,10 +464,15 @@ fn simplified(
     for i in order {
         let mut y = x.clone();
         y[i] = 0.0;
-        if let Some(v) = measured(&y)
-            && (ranking.feasible(&v) || !ranking.feasible(&values))
-            && v[0] <= values[0] + 1e-12 * values[0].abs()
-        {
+        let Some(v) = measured(&y) else { continue };
+        let close = v[0] <= values[0] + 1e-12 * values[0].abs();
+        let keep = match (ranking.feasible(&v), ranking.feasible(&values)) {
+            (true, false) => true,
+            (false, true) => false,
+            (true, true) => close,
+            (false, false) => close && ranking.violation(&v) <= ranking.violation(&values),
+        };
+        if keep {
             (x, values) = (y, v);
         }
     }
@@ -417,10 +490,14 @@ fn realise(
     units: &Units,
     x: &[f64],
     degree_limit: usize,
-) -> Result<PassiveOptimum, Diagnostic> {
+) -> Result<PassiveOptimum, Unrealised> {
     let bug = |why: String| {
-        Diagnostic::new(Code::BadRequest, format!("search `{}`: {why}", search.name), search.span, "this search")
+        Unrealised::Bug(
+            Diagnostic::new(Code::BadRequest, format!("search `{}`: {why}", search.name), search.span, "this search")
+                .with_help("report it with the file: the search's optimum is positive-real by construction"),
+        )
     };
+    let unmeasured = |what: &str, why: String| Unrealised::Unmeasured(format!("{what}: {why}"));
     let exact = |v: f64| BigRational::from_float(v).unwrap_or_else(BigRational::zero);
     let p: Vec<BigRational> = x.iter().map(|&v| exact(v)).collect();
     let (num, den) = form.admittance(&p, units, &exact);
@@ -445,14 +522,17 @@ fn realise(
              the {target} N/m required: a pole of its own at s = 0"
         )));
     }
-    let synthesis = mechnet_synth::synthesize(&q, mechnet_synth::Topology::Any).map_err(|e| bug(e.to_string()))?;
+    let synthesis = mechnet_synth::synthesize(&q, mechnet_synth::Topology::Any)
+        .map_err(|e| unmeasured("its optimum cannot be realised", e.to_string()))?;
     let name = format!("{}_degree_{degree_limit}", search.name);
-    let (realisation, admittance) = crate::synthesis::realisation(&synthesis, &name, &q)?;
+    let (realisation, admittance) = crate::synthesis::realisation(&synthesis, &name, &q)
+        .map_err(|d| unmeasured("its optimum cannot be realised", d.message))?;
     let strut = crate::Strut { network: super::candidate_handle(module), name: name.clone(), admittance };
     let base = &module[search.vehicle];
-    let vehicle = Module::with_strut(base, &base.vehicle.name, strut).map_err(|e| bug(e.to_string()))?;
+    let vehicle = Module::with_strut(base, &base.vehicle.name, strut)
+        .map_err(|e| unmeasured("its realised optimum gives the car no model", e.to_string()))?;
     let values = crate::measure::measure_values(measures, search.settings, &module.roads, &vehicle)
-        .map_err(|e| bug(e.to_string()))?;
+        .map_err(|e| unmeasured("its realised optimum cannot be measured on the exact model", e.to_string()))?;
     let feasible = ranking.feasible(&values);
     Ok(PassiveOptimum {
         degree_limit,
@@ -463,7 +543,18 @@ fn realise(
         values,
         feasible,
         evaluations: 0,
+        limited_by_range: false,
     })
+}
+
+/// Why a degree's optimum was not reported.
+enum Unrealised {
+    /// An invariant broke (the optimum not positive-real, of too high a degree, of another
+    /// static stiffness): a bug, which ends the search.
+    Bug(Diagnostic),
+    /// Its realisation could not be found or measured (f64 cannot solve the realised car's
+    /// Lyapunov equation, say): the ladder stops there, the degrees below kept.
+    Unmeasured(String),
 }
 
 #[cfg(test)]
@@ -478,7 +569,9 @@ mod tests {
     #[test]
     fn each_degree_bounds_the_layouts_of_that_degree() {
         let module = crate::compile(include_str!("../../../../networks/search.mnet"), &Default::default()).unwrap();
-        let optima = best_positive_real(&module, &module.searches[0], 3).unwrap();
+        let ladder = best_positive_real(&module, &module.searches[0], 3).unwrap();
+        assert!(ladder.stopped.is_none());
+        let optima = ladder.optima;
         let j1: Vec<f64> = optima.iter().map(|o| o.values[0]).collect();
         for o in &optima {
             assert!(o.positive_real && o.degree <= o.degree_limit && o.feasible, "{o:?}");
