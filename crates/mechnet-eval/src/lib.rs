@@ -25,4 +25,6 @@ pub use polynomial::{MAX_COEFFICIENTS, MIN_ROUTH_REMAINDER, candidate_variances,
 pub use positive_real::{PositiveReal, Witness, positive_real, real_part_nonnegative, real_part_polynomial};
 pub use response::{Peak, Response, frequency_response, peak_gain};
 pub use simulate::{InputFn, OutputHistory, Simulation, Summary, simulate};
-pub use stability::{Pole, Stability, StabilityReport, certified_poles, poles, polynomial_roots, stability};
+pub use stability::{
+    Pole, Stability, StabilityReport, certified_poles, placed_roots, poles, polynomial_roots, stability,
+};

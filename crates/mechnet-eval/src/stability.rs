@@ -154,6 +154,46 @@ pub fn poles(ss: &StateSpace) -> Result<Vec<Pole>, NumericError> {
     eigenvalues(&ss.a).map(|e| e.into_iter().map(|z| Pole { re: z.re, im: z.im }).collect())
 }
 
+/// The roots of `p`, those that are exactly at 0 or on the imaginary axis placed there: `p`'s
+/// factor symmetric under s ↦ −s, gcd(q(s), q(−s)) = H(s²), has its axis roots at the
+/// negative real roots of H, whose number is found exactly (by Sturm's sequence) and whose
+/// nearest numeric roots become s = ±j√(−x); the rest are [`polynomial_roots`]'. Sorted by
+/// real part, then imaginary part.
+pub fn placed_roots(p: &ZPoly) -> Vec<Complex64> {
+    let Some(_) = p.degree() else { return Vec::new() };
+    let m = p.s_valuation();
+    let q = p.shift_down(m);
+    let h = q.gcd(&q.reflect());
+    let rest = q.exact_div(&h);
+    let mut roots = vec![Complex64::new(0.0, 0.0); m];
+    match (h.degree(), rest) {
+        (Some(d), Some(rest)) if d > 0 && d % 2 == 0 => {
+            let big_h = h.even_part_in_square();
+            let zero = BigRational::from_integer(BigInt::from(0));
+            let on_axis = big_h.count_real_roots(None, Some(&zero));
+            let mut xs = polynomial_roots(&big_h);
+            // The negative real roots: the `on_axis` nearest the negative real axis.
+            xs.sort_by(|a, b| {
+                let off = |z: &Complex64| if z.re < 0.0 { z.im.abs() / z.norm() } else { f64::INFINITY };
+                off(a).total_cmp(&off(b))
+            });
+            for (k, x) in xs.iter().enumerate() {
+                if k < on_axis {
+                    let root = Complex64::new(0.0, (-x.re).sqrt());
+                    roots.extend([root, root.conj()]);
+                } else {
+                    let root = x.sqrt();
+                    roots.extend([root, -root]);
+                }
+            }
+            roots.extend(polynomial_roots(&rest));
+        }
+        _ => roots.extend(polynomial_roots(&q)),
+    }
+    roots.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+    roots
+}
+
 /// Numeric roots of an integer polynomial, from its companion matrix after the substitution
 /// s = σ·t (σ a power of two near the geometric mean of the roots' sizes), made exactly, so
 /// that coefficients of any size reach f64 without overflow. Empty if they cannot.
@@ -185,4 +225,41 @@ pub fn polynomial_roots(p: &ZPoly) -> Vec<Complex64> {
     }
     let scale = 2f64.powi(k as i32);
     eigenvalues(&m).map(|e| e.into_iter().map(|z| z * scale).collect()).unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly(coeffs: &[i64]) -> ZPoly {
+        ZPoly::new(coeffs.iter().map(|&c| BigInt::from(c)).collect())
+    }
+
+    /// s·(s² + 1200)(s + 40)(s² − 4): the zero at 0, ±j√1200 exactly on the axis (their real
+    /// parts 0, not a rounding's 10⁻¹⁵), ±2 and −40.
+    #[test]
+    fn roots_on_the_axis_are_placed_on_it() {
+        // (s² + 1200)(s + 40) = s³ + 40s² + 1200s + 48000; times (s² − 4), times s.
+        let cubic = [48000, 1200, 40, 1];
+        let mut p = vec![0i64; 7];
+        for (i, &a) in cubic.iter().enumerate() {
+            for (j, &b) in [-4i64, 0, 1].iter().enumerate() {
+                p[i + j + 1] += a * b;
+            }
+        }
+        let roots = placed_roots(&poly(&p));
+        assert_eq!(roots.len(), 6);
+        let on_axis: Vec<&Complex64> = roots.iter().filter(|z| z.im != 0.0).collect();
+        assert_eq!(on_axis.len(), 2);
+        for z in on_axis {
+            assert_eq!(z.re, 0.0);
+            assert!((z.im.abs() - 1200f64.sqrt()).abs() < 1e-12 * 1200f64.sqrt());
+        }
+        let mut real: Vec<f64> = roots.iter().filter(|z| z.im == 0.0).map(|z| z.re).collect();
+        real.sort_by(f64::total_cmp);
+        let expected = [-40.0, -2.0, 0.0, 2.0];
+        for (r, e) in real.iter().zip(expected) {
+            assert!((r - e).abs() < 1e-12 * (1.0 + e.abs()), "{real:?}");
+        }
+    }
 }

@@ -8,7 +8,9 @@ use std::sync::Arc;
 
 use mechnet::synthesis::Topology;
 use pyo3::create_exception;
-use pyo3::exceptions::{PyException, PyKeyError, PyValueError};
+use pyo3::exceptions::{
+    PyException, PyFileNotFoundError, PyIsADirectoryError, PyKeyError, PyPermissionError, PyValueError,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -93,7 +95,15 @@ fn load(py: Python<'_>, path: &str, set: Option<HashMap<String, Bound<'_, PyAny>
         let identity = std::fs::canonicalize(p)?.display().to_string();
         mechnet::Loaded::from_bytes(identity, std::fs::read(p)?)
     };
-    let root = read(path).map_err(|e| PyValueError::new_err(format!("cannot read {path}: {e}")))?;
+    let root = read(path).map_err(|e| {
+        let message = format!("cannot read {path:?}: {e}");
+        match e {
+            mechnet::ReadError::NotFound => PyFileNotFoundError::new_err(message),
+            mechnet::ReadError::Directory => PyIsADirectoryError::new_err(message),
+            mechnet::ReadError::Refused(_) => PyPermissionError::new_err(message),
+            _ => PyValueError::new_err(message),
+        }
+    })?;
     let program = mechnet::Program::load(path, root, &mut |p: &str| read(p));
     compile_program(py, program, overrides(set)?)
 }
@@ -107,7 +117,39 @@ fn bad_request(d: mechnet::Diagnostic) -> PyErr {
     PyValueError::new_err(format!("{}{help}", d.message))
 }
 
+/// Which white-road measure [`Module::white_road`] takes.
+#[derive(Clone, Copy)]
+enum WhiteMeasure {
+    J1,
+    J3,
+    WhiteRms,
+}
+
+impl<'py> FromPyObject<'_, 'py> for WhiteMeasure {
+    type Error = PyErr;
+
+    fn extract(ob: Borrowed<'_, 'py, PyAny>) -> PyResult<Self> {
+        match ob.extract::<String>()?.as_str() {
+            "j1" => Ok(WhiteMeasure::J1),
+            "j3" => Ok(WhiteMeasure::J3),
+            "white_rms" => Ok(WhiteMeasure::WhiteRms),
+            other => Err(PyValueError::new_err(format!("{other:?}: one of \"j1\", \"j3\", \"white_rms\""))),
+        }
+    }
+}
+
 impl Module {
+    /// A value error in Python's words: an unknown parameter is a `KeyError` naming those
+    /// the file has.
+    fn value_error(&self, e: mechnet::ValueError) -> PyErr {
+        match e {
+            mechnet::ValueError::UnknownParameter(name) => {
+                not_found("parameter", &name, self.module.parameters().iter().map(|p| p.name.clone()).collect())
+            }
+            e => PyValueError::new_err(e.to_string()),
+        }
+    }
+
     fn vehicle(&self, name: &str) -> PyResult<&mechnet::CompiledVehicle> {
         self.module.vehicle(name).ok_or_else(|| {
             not_found("vehicle", name, self.module.vehicles().iter().map(|v| v.vehicle.name.clone()).collect())
@@ -192,6 +234,16 @@ impl Module {
         Ok((re, im))
     }
 
+    /// The invariant zeros of the channel `input` → `output` as (re, im) pairs.
+    fn zeros(&self, vehicle: &str, input: &str, output: &str) -> PyResult<Vec<(f64, f64)>> {
+        let v = self.vehicle(vehicle)?;
+        let model = v.vehicle.model;
+        let u = mechnet::InputId::of(model, input).ok_or_else(|| not_found("input", input, v.model.inputs.clone()))?;
+        let y =
+            mechnet::OutputId::of(model, output).ok_or_else(|| not_found("output", output, v.model.outputs.clone()))?;
+        Ok(v.zeros(u, y).iter().map(|z| (z.re, z.im)).collect())
+    }
+
     /// The certified poles as (re, im) pairs, and the exact stability verdict in words.
     fn poles(&self, vehicle: &str) -> PyResult<(Vec<(f64, f64)>, String)> {
         let options = mechnet::AnalyzeOptions { vehicles: vec![vehicle.to_owned()], ..Default::default() };
@@ -225,19 +277,128 @@ impl Module {
         Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
-    /// The module at new parameter values (SI), without parsing or lowering again.
-    fn with_values(&self, py: Python<'_>, values: HashMap<String, f64>) -> PyResult<Module> {
-        let mut values: Vec<(&str, f64)> = values.iter().map(|(n, v)| (n.as_str(), *v)).collect();
-        values.sort_by(|a, b| a.0.cmp(b.0));
+    /// The module at new parameter values, without parsing or lowering again: each a number
+    /// (SI) or a string with a unit of the parameter's dimension, as `set=` takes them.
+    fn with_values(&self, py: Python<'_>, values: HashMap<String, Bound<'_, PyAny>>) -> PyResult<Module> {
+        let mut si: Vec<(String, f64)> = Vec::new();
+        for (name, value) in values {
+            let v = match value.extract::<f64>() {
+                Ok(x) => x,
+                Err(_) => {
+                    let text = value.extract::<String>().map_err(|_| {
+                        PyValueError::new_err(format!("values[{name:?}]: a number (SI) or a string such as '25 kN/m'"))
+                    })?;
+                    self.module.value_of(&name, &text).map_err(|e| self.value_error(e))?
+                }
+            };
+            si.push((name, v));
+        }
+        si.sort_by(|a, b| a.0.cmp(&b.0));
+        let values: Vec<(&str, f64)> = si.iter().map(|(n, v)| (n.as_str(), *v)).collect();
         let module = &self.module;
         let result = py.detach(|| module.with_values(&values));
         match result {
             Ok(m) => Ok(Module { module: Arc::new(m), sources: self.sources.clone() }),
-            Err(mechnet::ValueError::UnknownParameter(name)) => {
-                Err(not_found("parameter", &name, self.module.parameters().iter().map(|p| p.name.clone()).collect()))
-            }
-            Err(e) => Err(PyValueError::new_err(e.to_string())),
+            Err(e) => Err(self.value_error(e)),
         }
+    }
+
+    /// J1 (RMS body acceleration, m/s²), J3 (RMS dynamic tyre load, N) or `white_rms` of
+    /// `output` (its unit) of vehicle `vehicle` under a white road velocity of roughness
+    /// κ (m³/cycle) at `speed` (m/s): `measure` is `"j1"`, `"j3"` or `"white_rms"`.
+    #[pyo3(signature = (vehicle, measure, roughness, speed, output = None))]
+    fn white_road(
+        &self,
+        py: Python<'_>,
+        vehicle: &str,
+        measure: WhiteMeasure,
+        roughness: f64,
+        speed: f64,
+        output: Option<&str>,
+    ) -> PyResult<f64> {
+        let v = self.vehicle(vehicle)?;
+        if !(roughness > 0.0 && roughness.is_finite() && speed > 0.0 && speed.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "roughness={roughness}, speed={speed}: give a positive roughness (m^3, e.g. 5e-7) and speed (m/s)"
+            )));
+        }
+        let model = v.vehicle.model;
+        let (kind, text) = match (measure, output) {
+            (WhiteMeasure::J1, _) => (mechnet::MeasureKind::J1, "J1".to_owned()),
+            (WhiteMeasure::J3, _) => (mechnet::MeasureKind::J3, "J3".to_owned()),
+            (WhiteMeasure::WhiteRms, Some(name)) => {
+                let output = mechnet::OutputId::of(model, name)
+                    .ok_or_else(|| not_found("output", name, v.model.outputs.clone()))?;
+                (mechnet::MeasureKind::WhiteRms { output }, format!("white_rms({name})"))
+            }
+            (WhiteMeasure::WhiteRms, None) => {
+                return Err(PyValueError::new_err("white_rms needs an output, e.g. white_rms(\"travel\")"));
+            }
+        };
+        let measure = mechnet::Measure { kind, span: Default::default(), text };
+        let settings = mechnet::MeasureSettings { roughness, speed, ..mechnet::MeasureSettings::DEFAULT };
+        let module = &self.module;
+        py.detach(|| module.measure(v, &measure, settings)).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// A network (SPICE) or a vehicle (SPICE, MATLAB, JSON) as `mechnet export` writes it.
+    #[pyo3(signature = (to, network = None, vehicle = None, from_hz = 0.1, to_hz = 100.0, wrdata = None))]
+    fn export(
+        &self,
+        to: &str,
+        network: Option<&str>,
+        vehicle: Option<&str>,
+        from_hz: f64,
+        to_hz: f64,
+        wrdata: Option<String>,
+    ) -> PyResult<String> {
+        use mechnet::export::{Analysis, Exported, Target};
+        let target = Target::from_keyword(to).ok_or_else(|| {
+            let known: Vec<&str> = Target::ALL.iter().map(|t| t.keyword()).collect();
+            PyValueError::new_err(format!("to={to:?}: export to one of {}", known.join(", ")))
+        })?;
+        let what = match (network, vehicle) {
+            (Some(n), None) => {
+                self.network(n)?;
+                Exported::Network(n)
+            }
+            (None, Some(v)) => {
+                self.vehicle(v)?;
+                Exported::Vehicle(v)
+            }
+            _ => return Err(PyValueError::new_err("give network= or vehicle=, one of them")),
+        };
+        if !(from_hz > 0.0 && from_hz < to_hz && to_hz.is_finite()) {
+            return Err(PyValueError::new_err(format!("from_hz={from_hz}, to_hz={to_hz}: give 0 < from_hz < to_hz")));
+        }
+        let analysis = Analysis { from_hz, to_hz, per_decade: 20, output: wrdata };
+        self.module.export(what, target, &analysis).map_err(bad_request)
+    }
+
+    /// The file's sweeps (or those named) as `mechnet sweep --json` reports them.
+    #[pyo3(signature = (sweeps = None, threads = None))]
+    fn sweep(&self, py: Python<'_>, sweeps: Option<Vec<String>>, threads: Option<usize>) -> PyResult<String> {
+        let options = mechnet::sweep::SweepOptions { sweeps: sweeps.unwrap_or_default(), threads };
+        let module = &self.module;
+        let report = py.detach(|| module.sweep(&options)).map_err(bad_request)?;
+        Ok(serde_json::to_string(&report).expect("reports serialise"))
+    }
+
+    /// The analysis `mechnet analyze --json` prints for `vehicles` (all when empty), with
+    /// the white-road indices at (roughness, speed).
+    #[pyo3(signature = (vehicles = None, roughness = 5e-7, speed = 25.0))]
+    fn analyze(&self, py: Python<'_>, vehicles: Option<Vec<String>>, roughness: f64, speed: f64) -> PyResult<String> {
+        let vehicles = match vehicles {
+            Some(v) => v,
+            None => self.module.vehicles().iter().map(|v| v.vehicle.name.clone()).collect(),
+        };
+        for v in &vehicles {
+            self.vehicle(v)?;
+        }
+        let options = mechnet::AnalyzeOptions { vehicles, white_road: Some((roughness, speed)), ..Default::default() };
+        let module = &self.module;
+        let report = py.detach(|| module.analyze(&options)).map_err(bad_request)?;
+        Ok(serde_json::to_string(&report).expect("reports serialise"))
     }
 
     /// The file's studies (or those named) optimised, as `mechnet optimize --json` reports them.

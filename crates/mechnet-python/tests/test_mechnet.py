@@ -36,11 +36,11 @@ def test_state_space_poles_and_responses_equal_python_control(fsae):
         assert a.shape == (len(car.states), len(car.states))
         sys = control.ss(a, b, c, d)
         theirs = np.sort_complex(control.poles(sys))
-        ours = np.sort_complex(car.poles)
+        ours = np.sort_complex(car.poles())
         assert np.allclose(theirs, ours, rtol=1e-9, atol=1e-9), name
         hz = np.logspace(0, 1.3, 40)
         u, y = 0, car.outputs.index(car.outputs[0])
-        h = car.frequency_response(car.inputs[u], car.outputs[y], hz)
+        h = car.frequency_response(car.inputs[u], car.outputs[y], hz=hz).response
         g = control.ss(a, b[:, [u]], c[[y], :], d[[y], [u]])
         ref = np.array([complex(control.evalfr(g, 2j * np.pi * f)) for f in hz]).ravel()
         assert np.allclose(h, ref, rtol=1e-9, atol=1e-12), name
@@ -56,10 +56,11 @@ def test_simulation_equals_scipy_lsim():
     car = m.vehicle("series_quarter")
     a, b, c, d = car.state_space()
     u, y = car.inputs.index("zr"), car.outputs.index("zs")
-    t = sim["t"]
+    t = sim.time
     _, out, _ = signal.lsim((a, b[:, [u]], c[[y], :], d[[y], [u]]), U=np.full(len(t), 0.02), T=t)
-    assert np.allclose(sim["outputs"]["zs"], out, rtol=1e-6, atol=1e-9)
-    assert sim["summaries"]["zs"]["peak"] == pytest.approx(np.max(np.abs(out)), rel=1e-6)
+    assert np.allclose(sim["zs"], out, rtol=1e-6, atol=1e-9)
+    assert sim.output_labels == ["zs"] and np.array_equal(sim.outputs, sim["zs"])
+    assert sim.summaries["zs"]["peak"] == pytest.approx(np.max(np.abs(out)), rel=1e-6)
 
 
 def test_bad_input_raises_compile_error_with_located_diagnostics():
@@ -185,7 +186,7 @@ vehicle q = quarter_car {
     m = np.array([[ms * s**2 + q * s, -q * s], [-q * s, mu * s**2 + q * s + kt + ct * s]])
     zs, _ = np.linalg.solve(m, np.array([0.0, kt + ct * s]))
     assert abs(whole - s**2 * zs) < 1e-9 * abs(s**2 * zs)
-    h = car.frequency_response("zr", "zs_acc", [5.0])[0]
+    h = car.frequency_response("zr", "zs_acc", hz=[5.0]).response[0]
     assert abs(h - whole) < 1e-9 * abs(whole)
 
 

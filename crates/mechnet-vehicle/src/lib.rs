@@ -27,5 +27,5 @@ pub use build::{
 pub use dynamics::Dynamics;
 pub use error::CodegenError;
 pub use state_space::{ExactStateSpace, Matrices, Matrix, StateSpace};
-pub use transfer::{Bivariate, CandidateTransfer, Channel, candidate_transfer};
+pub use transfer::{Bivariate, CandidateTransfer, Channel, candidate_transfer, channel_transfer};
 pub use units::{input_unit, output_dimension, output_unit, response_unit};

@@ -15,7 +15,7 @@ use mechnet_algebra::{BigRational, QMat, RationalFn};
 use mechnet_network::{NetworkId, Vehicle};
 use num_traits::{One, Zero};
 
-use crate::{CodegenError, Struts, matrices_in};
+use crate::{CodegenError, Matrices, Struts, matrices_in};
 
 /// What a transfer function is taken of: an output, driven by the sum of some inputs at once
 /// (the wheels of one side of a road).
@@ -76,25 +76,7 @@ pub fn candidate_transfer(
         let m = matrices_in::<BigRational>(vehicle, &probe)?;
         let det = monic_characteristic(&m.a);
         for (channel, numerator) in channels.iter().zip(&mut numerators) {
-            let sum = |row: &dyn Fn(usize) -> BigRational| channel.inputs.iter().map(|&u| row(u)).sum::<BigRational>();
-            let y = channel.output;
-            // c·adj(sI − A)·b = det(sI − A + b c) − det(sI − A), then the feedthrough D + s·D₁.
-            let mut shifted = m.a.clone();
-            for i in 0..shifted.rows {
-                let b_i = sum(&|u| m.b.get(i, u).clone());
-                for j in 0..shifted.cols {
-                    let entry = shifted.get(i, j) - &b_i * m.c.get(y, j);
-                    shifted.set(i, j, entry);
-                }
-            }
-            let mut n = monic_characteristic(&shifted);
-            let (d, d_dot) = (sum(&|u| m.d.get(y, u).clone()), sum(&|u| m.d_dot.get(y, u).clone()));
-            n.resize(det.len() + 1, BigRational::zero());
-            for (i, c) in det.iter().enumerate() {
-                n[i] += c * &d - c;
-                n[i + 1] += c * &d_dot;
-            }
-            numerator.push(n);
+            numerator.push(channel_numerator(&m, &det, &channel.inputs, channel.output));
         }
         denominators.push(det);
     }
@@ -102,6 +84,41 @@ pub fn candidate_transfer(
         denominator: interpolate(&probes, &denominators),
         numerators: numerators.iter().map(|n| interpolate(&probes, n)).collect(),
     })
+}
+
+/// The channel from the sum of `inputs` to `output` of `m` as (N, D), ascending, exactly and
+/// not reduced: D = det(sI − A), monic, and N = c·adj(sI − A)·b + (d + s·d₁)·D, the
+/// determinant of Rosenbrock's system matrix [[sI − A, −b], [c, d + s·d₁]], whose roots are
+/// the channel's invariant zeros (those a pole cancels among them).
+pub fn channel_transfer(
+    m: &Matrices<BigRational>,
+    inputs: &[usize],
+    output: usize,
+) -> (Vec<BigRational>, Vec<BigRational>) {
+    let det = monic_characteristic(&m.a);
+    (channel_numerator(m, &det, inputs, output), det)
+}
+
+/// [`channel_transfer`]'s N, given D = `det`.
+fn channel_numerator(m: &Matrices<BigRational>, det: &[BigRational], inputs: &[usize], y: usize) -> Vec<BigRational> {
+    let sum = |row: &dyn Fn(usize) -> BigRational| inputs.iter().map(|&u| row(u)).sum::<BigRational>();
+    // c·adj(sI − A)·b = det(sI − A + b c) − det(sI − A), then the feedthrough D + s·D₁.
+    let mut shifted = m.a.clone();
+    for i in 0..shifted.rows {
+        let b_i = sum(&|u| m.b.get(i, u).clone());
+        for j in 0..shifted.cols {
+            let entry = shifted.get(i, j) - &b_i * m.c.get(y, j);
+            shifted.set(i, j, entry);
+        }
+    }
+    let mut n = monic_characteristic(&shifted);
+    let (d, d_dot) = (sum(&|u| m.d.get(y, u).clone()), sum(&|u| m.d_dot.get(y, u).clone()));
+    n.resize(det.len() + 1, BigRational::zero());
+    for (i, c) in det.iter().enumerate() {
+        n[i] += c * &d - c;
+        n[i + 1] += c * &d_dot;
+    }
+    n
 }
 
 /// det(sI − a), ascending, exactly.

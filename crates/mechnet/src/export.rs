@@ -20,6 +20,14 @@ pub enum Target {
 }
 
 impl Target {
+    /// Every target, in the order help lists them.
+    pub const ALL: [Target; 3] = [Target::Spice, Target::Matlab, Target::Json];
+
+    /// The target named `keyword` (`spice`, `matlab`, `json`).
+    pub fn from_keyword(keyword: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.keyword() == keyword)
+    }
+
     /// The target's name, as `--to` takes it.
     pub fn keyword(self) -> &'static str {
         match self {

@@ -154,6 +154,22 @@ impl CompiledVehicle {
             .expect("the f64 model of the same vehicle was built")
     }
 
+    /// The invariant zeros of the channel `input` → `output`: the roots of the determinant
+    /// of Rosenbrock's system matrix, found exactly as a polynomial and rooted in f64, those
+    /// at 0 or on the imaginary axis placed there exactly (a pole and zero that cancel are
+    /// both kept), sorted by real then imaginary part.
+    pub fn zeros(&self, input: InputId, output: OutputId) -> Vec<num_complex::Complex64> {
+        let (numerator, _) =
+            mechnet_vehicle::channel_transfer(&self.exact_state_space(), &[input.index()], output.index());
+        let Some(n) = mechnet_algebra::RationalFn::from_rational_coefficients(
+            &numerator,
+            &[<BigRational as num_traits::One>::one()],
+        ) else {
+            return Vec::new();
+        };
+        mechnet_eval::placed_roots(n.num())
+    }
+
     /// The exact admittance of network `id`, one its struts or devices name.
     ///
     /// # Panics
