@@ -235,20 +235,21 @@ impl Module {
     }
 
     /// The invariant zeros of the channel `input` → `output` as (re, im) pairs.
-    fn zeros(&self, vehicle: &str, input: &str, output: &str) -> PyResult<Vec<(f64, f64)>> {
+    fn zeros(&self, py: Python<'_>, vehicle: &str, input: &str, output: &str) -> PyResult<Vec<(f64, f64)>> {
         let v = self.vehicle(vehicle)?;
         let model = v.vehicle.model;
         let u = mechnet::InputId::of(model, input).ok_or_else(|| not_found("input", input, v.model.inputs.clone()))?;
         let y =
             mechnet::OutputId::of(model, output).ok_or_else(|| not_found("output", output, v.model.outputs.clone()))?;
-        Ok(v.zeros(u, y).iter().map(|z| (z.re, z.im)).collect())
+        Ok(py.detach(|| v.zeros(u, y)).iter().map(|z| (z.re, z.im)).collect())
     }
 
     /// The certified poles as (re, im) pairs, and the exact stability verdict in words.
-    fn poles(&self, vehicle: &str) -> PyResult<(Vec<(f64, f64)>, String)> {
+    fn poles(&self, py: Python<'_>, vehicle: &str) -> PyResult<(Vec<(f64, f64)>, String)> {
         let options = mechnet::AnalyzeOptions { vehicles: vec![vehicle.to_owned()], ..Default::default() };
         self.vehicle(vehicle)?;
-        let report = self.module.analyze(&options).map_err(bad_request)?;
+        let module = &self.module;
+        let report = py.detach(|| module.analyze(&options)).map_err(bad_request)?;
         let v = &report.vehicles[0];
         Ok((v.poles.iter().map(|p| (p.re, p.im)).collect(), v.stability.to_owned()))
     }
