@@ -263,3 +263,49 @@ fn a_strut_without_static_stiffness_has_finite_indices() {
     assert!(!reports[0].passed, "{:?}", reports[0].assertions);
     assert!(reports[0].assertions[0].message.contains("unbounded"), "{:?}", reports[0].assertions);
 }
+
+/// A strut without static stiffness whose f64 poles put the body's pole at 0 a rounding away
+/// from it (on either side, at 10⁻¹⁴): `damper | (spring -- damper)`, for springs from 10 to
+/// 60 kN/m. The pole must not pass as "clearly stable" (its size beside the others' says it
+/// may be 0), so the exact verdict decides and each channel's minimal realisation gives J1;
+/// it equals a quadrature of |s·zs/zr|² from the two-mass equations, zs/zr =
+/// kt·q / (ms s²(mu s² + kt) + q((ms + mu)s² + kt)) with q = s·Q(s).
+#[test]
+fn a_pole_at_zero_rounded_either_way_still_gives_the_exact_indices() {
+    use num_complex::Complex64;
+    let (ms, mu, kt, c1, c2) = (250.0, 35.0, 150e3, 2000.0, 1000.0);
+    for k in (10..=60).step_by(5).map(|k| f64::from(k) * 1e3) {
+        let src = format!(
+            "network s = damper({c1} N*s/m) | (spring({k} N/m) -- damper({c2} N*s/m))\n\
+             vehicle car = quarter_car {{\n  sprung_mass = {ms} kg\n  unsprung_mass = {mu} kg\n  \
+             tyre_stiffness = {kt} N/m\n  strut = s\n}}\n"
+        );
+        let m = support::compile(&src);
+        let options = mechnet::AnalyzeOptions {
+            vehicles: vec!["car".into()],
+            white_road: Some((5e-7, 25.0)),
+            ..Default::default()
+        };
+        let report = m.analyze(&options).unwrap_or_else(|d| panic!("k = {k}: {}", d.message));
+        let j1 = report.vehicles[0].indices.as_ref().unwrap().j1.unwrap();
+        // ∫₀^∞ |s·zs/zr|² dω by the trapezoidal rule in ln ω from 10⁻³ to 10⁵ rad/s (the
+        // integrand falls as ω⁻² above the wheel hop, its tail beyond taken as ∫ a²/ω² dω).
+        let (steps, lo, hi) = (200_000, 1e-3f64.ln(), 1e5f64.ln());
+        let h = (hi - lo) / f64::from(steps);
+        let at = |omega: f64| {
+            let s = Complex64::new(0.0, omega);
+            let q = s * (c1 + 1.0 / (s / k + 1.0 / c2));
+            let zs = kt * q / (ms * s * s * (mu * s * s + kt) + q * ((ms + mu) * s * s + kt));
+            (s * zs).norm_sqr()
+        };
+        let mut integral = 0.0;
+        for i in 0..=steps {
+            let omega = (lo + h * f64::from(i)).exp();
+            integral += if i == 0 || i == steps { 0.5 } else { 1.0 } * h * omega * at(omega);
+        }
+        let top = hi.exp();
+        integral += at(top) * top;
+        let quadrature = mechnet::stages::eval::white_road_scale(5e-7, 25.0) * (integral / std::f64::consts::PI).sqrt();
+        assert!((j1 - quadrature).abs() < 1e-6 * quadrature, "k = {k}: J1 {j1} against the quadrature's {quadrature}");
+    }
+}

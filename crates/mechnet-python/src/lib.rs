@@ -24,6 +24,20 @@ struct Module {
 }
 
 fn diagnostics_error(py: Python<'_>, diagnostics: &[mechnet::Diagnostic], sources: &mechnet::Sources) -> PyErr {
+    let list = diagnostics_list(py, diagnostics, sources);
+    let first = diagnostics.first().map_or_else(|| "the file does not compile".to_owned(), |d| d.message.clone());
+    let more = if diagnostics.len() > 1 { format!(" (and {} more)", diagnostics.len() - 1) } else { String::new() };
+    let err = CompileError::new_err(format!("{first}{more}"));
+    let _ = err.value(py).setattr("diagnostics", list);
+    err
+}
+
+/// Each diagnostic as a dict: severity, code, message, file, line, column, help, rendered.
+fn diagnostics_list<'py>(
+    py: Python<'py>,
+    diagnostics: &[mechnet::Diagnostic],
+    sources: &mechnet::Sources,
+) -> Bound<'py, PyList> {
     let list = PyList::empty(py);
     for d in diagnostics {
         let located = mechnet::LocatedDiagnostic::in_sources(d, sources);
@@ -38,11 +52,7 @@ fn diagnostics_error(py: Python<'_>, diagnostics: &[mechnet::Diagnostic], source
         let _ = item.set_item("rendered", mechnet::render_in(std::slice::from_ref(d), sources));
         let _ = list.append(item);
     }
-    let first = diagnostics.first().map_or_else(|| "the file does not compile".to_owned(), |d| d.message.clone());
-    let more = if diagnostics.len() > 1 { format!(" (and {} more)", diagnostics.len() - 1) } else { String::new() };
-    let err = CompileError::new_err(format!("{first}{more}"));
-    let _ = err.value(py).setattr("diagnostics", list);
-    err
+    list
 }
 
 fn overrides(set: Option<HashMap<String, Bound<'_, PyAny>>>) -> PyResult<Vec<mechnet::Override>> {
@@ -165,6 +175,34 @@ impl Module {
 
 #[pymethods]
 impl Module {
+    /// The warnings the file compiled with, as dicts like `CompileError.diagnostics`'.
+    fn warnings<'py>(&self, py: Python<'py>) -> Bound<'py, PyList> {
+        diagnostics_list(py, self.module.warnings(), &self.sources)
+    }
+
+    /// Each parameter's (name, value in SI, unit of its dimension).
+    fn parameters(&self) -> Vec<(String, f64, String)> {
+        self.module
+            .parameters()
+            .iter()
+            .map(|p| {
+                let value = mechnet::stages::algebra::display::f64_from_rational(&p.value);
+                (p.name.clone(), value, p.dimension.map_or(String::new(), |d| d.si_unit()))
+            })
+            .collect()
+    }
+
+    /// The names of the roads, studies, searches and sweeps, in the file's order.
+    fn names(&self) -> (Vec<String>, Vec<String>, Vec<String>, Vec<String>) {
+        let m = &self.module;
+        (
+            m.roads().iter().map(|r| r.name.clone()).collect(),
+            m.studies().iter().map(|s| s.name.clone()).collect(),
+            m.searches().iter().map(|s| s.name.clone()).collect(),
+            m.sweeps().iter().map(|s| s.name.clone()).collect(),
+        )
+    }
+
     /// The networks' names, in the file's order.
     fn networks(&self) -> Vec<String> {
         self.module.networks().iter().map(|n| n.network.name.clone()).collect()
@@ -241,7 +279,12 @@ impl Module {
         let u = mechnet::InputId::of(model, input).ok_or_else(|| not_found("input", input, v.model.inputs.clone()))?;
         let y =
             mechnet::OutputId::of(model, output).ok_or_else(|| not_found("output", output, v.model.outputs.clone()))?;
-        Ok(py.detach(|| v.zeros(u, y)).iter().map(|z| (z.re, z.im)).collect())
+        let zeros = py.detach(|| v.zeros(u, y)).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "the channel {input} -> {output} of vehicle {vehicle:?} is identically zero: every s is a zero"
+            ))
+        })?;
+        Ok(zeros.iter().map(|z| (z.re, z.im)).collect())
     }
 
     /// The certified poles as (re, im) pairs, and the exact stability verdict in words.
@@ -265,6 +308,10 @@ impl Module {
         dt: f64,
         outputs: Option<Vec<String>>,
     ) -> PyResult<String> {
+        self.vehicle(vehicle)?;
+        if self.module.road(road).is_none() {
+            return Err(not_found("road", road, self.module.roads().iter().map(|r| r.name.clone()).collect()));
+        }
         let options = mechnet::SimulateOptions {
             vehicles: vec![vehicle.to_owned()],
             road: road.to_owned(),
@@ -379,6 +426,10 @@ impl Module {
     /// The file's sweeps (or those named) as `mechnet sweep --json` reports them.
     #[pyo3(signature = (sweeps = None, threads = None))]
     fn sweep(&self, py: Python<'_>, sweeps: Option<Vec<String>>, threads: Option<usize>) -> PyResult<String> {
+        let known: Vec<String> = self.module.sweeps().iter().map(|s| s.name.clone()).collect();
+        if let Some(name) = sweeps.iter().flatten().find(|n| !known.contains(n)) {
+            return Err(not_found("sweep", name, known));
+        }
         let options = mechnet::sweep::SweepOptions { sweeps: sweeps.unwrap_or_default(), threads };
         let module = &self.module;
         let report = py.detach(|| module.sweep(&options)).map_err(bad_request)?;
@@ -421,6 +472,10 @@ impl Module {
         shard: Option<(usize, usize)>,
         threads: Option<usize>,
     ) -> PyResult<String> {
+        let known: Vec<String> = self.module.searches().iter().map(|s| s.name.clone()).collect();
+        if let Some(name) = searches.iter().flatten().find(|n| !known.contains(n)) {
+            return Err(not_found("search", name, known));
+        }
         let options = mechnet::search::SearchOptions {
             searches: searches.unwrap_or_default(),
             threads,

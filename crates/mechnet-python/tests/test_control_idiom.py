@@ -228,3 +228,48 @@ def test_the_best_passive_strut_from_python():
     [s] = report["searches"]
     j1 = [d["objective"] for d in s["degrees"]]
     assert j1[2] == pytest.approx(1.542673, abs=2e-6) and s["layouts"]["best"]["objective"] > j1[2]
+
+
+def test_what_a_notebook_user_tries_next(tmp_path):
+    # Warnings reach Python, once, as CompileWarning, and stay on the module.
+    with pytest.warns(mechnet.CompileWarning, match="unit"):
+        m = mechnet.compile("network n = spring(60)\n")
+    assert m.warnings and m.warnings[0]["code"]
+    fsae = mechnet.load(FSAE)
+    assert fsae.parameters["kt"] == 70e3 and fsae.parameter_units["kt"] == "N/m"
+    assert "hump" in fsae.roads
+    # `.frequency` is rad/s, as python-control's; Hz is `.hz`.
+    resp = fsae.vehicle("base_quarter").frequency_response("zr", "zs", omega=[2.0, 20.0])
+    assert np.array_equal(resp.frequency, resp.omega) and np.allclose(resp.hz * 2 * np.pi, resp.omega)
+    assert np.array_equal(resp.to_control().frequency, resp.frequency)
+    # A lone name is a name, not its letters.
+    assert list(fsae.analyze("base_quarter").vehicles) == ["base_quarter"]
+    sim = fsae.simulate("base_quarter", road="hump", until=0.2, outputs="zs")
+    assert sim.output_labels == ["zs"]
+    # Every output by default, and `t, y = sim` as python-control's.
+    sim = fsae.simulate("base_quarter", road="hump", until=0.2)
+    assert sim.output_labels == fsae.vehicle("base_quarter").output_labels
+    t, y = sim
+    assert np.array_equal(t, sim.time) and y.shape == (len(sim.output_labels), len(t))
+    # Unknown names are KeyErrors naming the known ones, whatever the call.
+    for call, known in [
+        (lambda: fsae.simulate("base_quarter", road="nowhere"), "hump"),
+        (lambda: fsae.simulate("nowhere", road="hump"), "base_quarter"),
+        (lambda: mechnet.load(ROOT / "networks" / "sweep.mnet").sweep("nowhere"), "k_and_b"),
+        (lambda: mechnet.load(ROOT / "networks" / "passive.mnet").search("nowhere"), "best_passive"),
+    ]:
+        with pytest.raises(KeyError, match=known):
+            call()
+    # An infinite response is refused, not NaN: a strut without static stiffness leaves the
+    # body a pole at 0, which a force on it sees.
+    floating = mechnet.compile(
+        "network d = damper(2 kN*s/m)\nvehicle q = quarter_car {\n  sprung_mass = 250 kg\n  "
+        "unsprung_mass = 35 kg\n  tyre_stiffness = 150 kN/m\n  strut = d\n}\n"
+    ).vehicle("q")
+    with pytest.raises(ValueError, match="infinite"):
+        floating.frequency_response("fs", "zs", omega=[0.0, 1.0])
+    # MATLAB's ss cannot hold D₁: the export refuses rather than write another system.
+    with pytest.raises(ValueError, match="rate"):
+        mechnet.compile(CARS).export(vehicle="damped_tyre", to="matlab")
+    # Paths of any kind.
+    assert mechnet.load(str(FSAE).encode()).vehicles == fsae.vehicles

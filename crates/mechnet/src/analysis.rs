@@ -239,7 +239,14 @@ pub(crate) fn certify(v: &CompiledVehicle) -> Result<(StabilityReport, Vec<Pole>
 /// its verb ("J1 and J3 are"). Poles clearly inside it (by a relative margin far above f64's
 /// error) settle it; otherwise the exact verdict decides, and its cause is the error.
 pub(crate) fn require_asymptotically_stable(v: &CompiledVehicle, what: &str) -> Result<(), Diagnostic> {
-    let clear = poles(&v.model).is_ok_and(|p| p.iter().all(|z| z.re < -1e-6 * z.re.hypot(z.im)));
+    // Clearly stable in f64: every pole well inside the left half-plane for its size, and none
+    // so small beside the largest that it may be a pole at 0 rounded (a strut without static
+    // stiffness): those the exact verdict decides.
+    let clear = poles(&v.model).is_ok_and(|p| {
+        let size = |z: &mechnet_eval::Pole| z.re.hypot(z.im);
+        let largest = p.iter().map(size).fold(0.0, f64::max);
+        p.iter().all(|z| z.re < -1e-6 * size(z) && size(z) > 1e-8 * largest)
+    });
     if clear {
         return Ok(());
     }

@@ -120,7 +120,26 @@ fn vehicle(module: &Module, name: &str, target: Target, analysis: &Analysis) -> 
     match target {
         Target::Spice => mechnet_export::quarter_car_netlist(&v.vehicle, &module.arena, &module.parameters, analysis)
             .map_err(refused),
-        Target::Matlab => Ok(mechnet_export::state_space_script(name, v.vehicle.model.keyword(), &v.model)),
+        Target::Matlab => {
+            // MATLAB's `ss` holds no D₁: a script without it would be another system.
+            let rate: Vec<String> = (0..v.model.outputs.len())
+                .flat_map(|y| (0..v.model.inputs.len()).map(move |u| (y, u)))
+                .filter(|&(y, u)| v.model.d_dot[(y, u)] != 0.0)
+                .map(|(y, u)| format!("{} -> {}", v.model.inputs[u], v.model.outputs[y]))
+                .collect();
+            if !rate.is_empty() {
+                return Err(crate::analysis::at_vehicle(
+                    v,
+                    Code::BadRequest,
+                    format!(
+                        "its outputs respond to an input's rate ({}), which MATLAB's ss(A, B, C, D) cannot hold",
+                        rate.join(", ")
+                    ),
+                    "export it as JSON, whose d_dot holds D₁ (H(s) = C(sI - A)⁻¹B + D + s·D₁), or drop the tyre damping",
+                ));
+            }
+            Ok(mechnet_export::state_space_script(name, v.vehicle.model.keyword(), &v.model))
+        }
         Target::Json => {
             let doc = state_space(module, name)?;
             Ok(serde_json::to_string_pretty(&doc).expect("exports serialise") + "\n")

@@ -157,17 +157,15 @@ impl CompiledVehicle {
     /// The invariant zeros of the channel `input` → `output`: the roots of the determinant
     /// of Rosenbrock's system matrix, found exactly as a polynomial and rooted in f64, those
     /// at 0 or on the imaginary axis placed there exactly (a pole and zero that cancel are
-    /// both kept), sorted by real then imaginary part.
-    pub fn zeros(&self, input: InputId, output: OutputId) -> Vec<num_complex::Complex64> {
+    /// both kept), sorted by real then imaginary part; `None` for a channel that is
+    /// identically zero.
+    pub fn zeros(&self, input: InputId, output: OutputId) -> Option<Vec<num_complex::Complex64>> {
         let (numerator, _) =
             mechnet_vehicle::channel_transfer(&self.exact_state_space(), &[input.index()], output.index());
-        let Some(n) = mechnet_algebra::RationalFn::from_rational_coefficients(
-            &numerator,
-            &[<BigRational as num_traits::One>::one()],
-        ) else {
-            return Vec::new();
-        };
-        mechnet_eval::placed_roots(n.num())
+        let one = <BigRational as num_traits::One>::one();
+        let n = mechnet_algebra::RationalFn::from_rational_coefficients(&numerator, &[one])?;
+        // A channel that is identically zero has every s as a zero: none to list.
+        (!n.is_zero()).then(|| mechnet_eval::placed_roots(n.num()))
     }
 
     /// The exact admittance of network `id`, one its struts or devices name.

@@ -32,7 +32,9 @@ value a parameter cannot take ``ValueError`` with the rule it breaks.
 from __future__ import annotations
 
 import json
-from typing import Any, Iterator, Mapping, Optional, Sequence
+import os
+import warnings
+from typing import Any, Iterator, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
@@ -41,6 +43,7 @@ from ._native import CompileError
 
 __all__ = [
     "CompileError",
+    "CompileWarning",
     "Module",
     "Network",
     "Admittance",
@@ -60,18 +63,41 @@ ROUGHNESS = 5e-7
 SPEED = 25.0
 
 
+class CompileWarning(UserWarning):
+    """A file that compiles but looks wrong (a value without a unit, an implausible one): each
+    is issued once by :func:`compile` and :func:`load` through :mod:`warnings`, and kept in
+    ``Module.warnings``."""
+
+
+def _warned(module: "Module") -> "Module":
+    for w in module.warnings:
+        where = f"{w['file']}:{w['line']}:{w['column']}: " if w.get("line") else ""
+        help = f" ({w['help']})" if w.get("help") else ""
+        warnings.warn(f"{where}{w['message']}{help}", CompileWarning, stacklevel=3)
+    return module
+
+
 def compile(text: str, files: Optional[Mapping[str, str]] = None, set: Optional[Mapping[str, Any]] = None) -> "Module":
     """Compiles `.mnet` source text. ``files`` gives the text of each file it imports or names
     (by its path relative to the source); ``set`` overrides parameters (``{"k": 25e3}`` in SI,
-    or ``{"k": "25 kN/m"}``)."""
-    return Module(_native.compile(text, dict(files or {}), dict(set or {})))
+    or ``{"k": "25 kN/m"}``). Warnings are issued as :class:`CompileWarning`."""
+    return _warned(Module(_native.compile(text, dict(files or {}), dict(set or {}))))
 
 
 def load(path, set: Optional[Mapping[str, Any]] = None) -> "Module":
-    """Reads and compiles the `.mnet` file at ``path`` (a string or a path), with the files it
-    imports and names. ``FileNotFoundError``, ``IsADirectoryError`` or ``PermissionError``
-    when it cannot be read; ``CompileError`` when it does not compile."""
-    return Module(_native.load(str(path), dict(set or {})))
+    """Reads and compiles the `.mnet` file at ``path`` (a string or any path-like object),
+    with the files it imports and names. ``FileNotFoundError``, ``IsADirectoryError`` or
+    ``PermissionError`` when it cannot be read; ``CompileError`` when it does not compile;
+    warnings are issued as :class:`CompileWarning`."""
+    path = os.fsdecode(os.fspath(path))
+    return _warned(Module(_native.load(path, dict(set or {}))))
+
+
+def _names(names: Union[str, Sequence[str], None]) -> Optional[list]:
+    """A name or names as a list (a lone string is one name, not its letters)."""
+    if names is None:
+        return None
+    return [names] if isinstance(names, str) else [str(n) for n in names]
 
 
 def merge(results: Sequence[Mapping[str, Any]]) -> dict:
@@ -167,6 +193,11 @@ class FrequencyResponse:
 
     @property
     def frequency(self) -> np.ndarray:
+        """The frequencies in rad/s, as python-control's ``frequency`` (``omega``)."""
+        return self.omega
+
+    @property
+    def hz(self) -> np.ndarray:
         """The frequencies in Hz."""
         return self.omega / (2 * np.pi)
 
@@ -182,17 +213,16 @@ class FrequencyResponse:
         )
 
     def __repr__(self) -> str:
-        return (
-            f"FrequencyResponse({self.input_labels[0]} -> {self.output_labels[0]}, "
-            f"{len(self.omega)} points, {self.omega.min():.4g} .. {self.omega.max():.4g} rad/s)"
-        )
+        span = f", {self.omega.min():.4g} .. {self.omega.max():.4g} rad/s" if len(self.omega) else ""
+        return f"FrequencyResponse({self.input_labels[0]} -> {self.output_labels[0]}, {len(self.omega)} points{span})"
 
 
 class TimeResponse:
     """A simulation from rest, shaped as python-control's ``TimeResponseData``: ``time`` (s),
     ``outputs`` (one row per output, or one row alone as a 1-D array), ``output_labels``, and
     each output's statistics in ``summaries`` (``peak``, ``max``, ``min``, ``rms``, …).
-    ``response["zs"]`` is one output's samples."""
+    ``response["zs"]`` is one output's samples; ``t, y = response`` unpacks as
+    python-control's does."""
 
     def __init__(self, vehicle: str, road: str, time: np.ndarray, outputs: dict, summaries: dict):
         self.vehicle = vehicle
@@ -207,8 +237,11 @@ class TimeResponse:
     def __getitem__(self, name: str) -> np.ndarray:
         try:
             return self._by_name[name]
-        except KeyError:
+        except (KeyError, TypeError):
             raise KeyError(f"no output named {name!r}; the response has {', '.join(self.output_labels)}") from None
+
+    def __iter__(self) -> Iterator[np.ndarray]:
+        return iter((self.time, self.outputs))
 
     def __repr__(self) -> str:
         return (
@@ -299,7 +332,14 @@ class Vehicle:
             raise ValueError("give the frequencies as omega= (rad/s) or as hz=, one of them")
         w = np.ravel(np.asarray(omega, dtype=float)) if hz is None else 2 * np.pi * np.ravel(np.asarray(hz, dtype=float))
         re, im = self._module._native.frequency_response(self.name, input, output, [float(x) for x in w / (2 * np.pi)])
-        return FrequencyResponse(w, np.asarray(re) + 1j * np.asarray(im), input, output)
+        response = np.asarray(re) + 1j * np.asarray(im)
+        if not np.all(np.isfinite(response)):
+            at = w[~np.isfinite(response)][0]
+            raise ValueError(
+                f"the response {input} -> {output} of {self.name!r} is infinite at {at:g} rad/s: a pole there "
+                "(a strut without static stiffness has one at 0); leave that frequency out"
+            )
+        return FrequencyResponse(w, response, input, output)
 
     def j1(self, roughness: float = ROUGHNESS, speed: float = SPEED) -> float:
         """J1: the RMS body acceleration (m/s²) under a white road velocity of roughness κ
@@ -307,7 +347,9 @@ class Vehicle:
         return self._module._native.white_road(self.name, "j1", float(roughness), float(speed))
 
     def j3(self, roughness: float = ROUGHNESS, speed: float = SPEED) -> float:
-        """J3: the RMS dynamic tyre load (N) under the same road."""
+        """J3: the RMS dynamic tyre load (N) under the same road, of the tyre the model's J3
+        names: a quarter car's, a half car's left, a pitch car's front, a full car's front
+        left (``white_rms`` of another tyre's deflection, times its stiffness, for the rest)."""
         return self._module._native.white_road(self.name, "j3", float(roughness), float(speed))
 
     def white_rms(self, output: str, roughness: float = ROUGHNESS, speed: float = SPEED) -> float:
@@ -418,6 +460,41 @@ class Module:
         self._vehicles: dict = {}
 
     @property
+    def warnings(self) -> list:
+        """The warnings the file compiled with, each a dict as ``CompileError.diagnostics``'."""
+        return list(self._native.warnings())
+
+    @property
+    def parameters(self) -> dict:
+        """Each parameter's value in SI, by name (its unit in ``parameter_units``)."""
+        return {name: value for name, value, _ in self._native.parameters()}
+
+    @property
+    def parameter_units(self) -> dict:
+        """Each parameter's SI unit, by name ('' for a pure number)."""
+        return {name: unit for name, _, unit in self._native.parameters()}
+
+    @property
+    def roads(self) -> list:
+        """The roads' names."""
+        return list(self._native.names()[0])
+
+    @property
+    def studies(self) -> list:
+        """The ``optimize`` studies' names."""
+        return list(self._native.names()[1])
+
+    @property
+    def searches(self) -> list:
+        """The searches' names."""
+        return list(self._native.names()[2])
+
+    @property
+    def sweeps(self) -> list:
+        """The sweeps' names."""
+        return list(self._native.names()[3])
+
+    @property
     def networks(self) -> list:
         """The networks' names."""
         return list(self._native.networks())
@@ -443,13 +520,14 @@ class Module:
                 speed: float = SPEED) -> Analysis:
         """``mechnet analyze`` of ``vehicles`` (all when not given), with J1 and J3 at
         ``roughness`` and ``speed``. The GIL is released while it runs."""
-        names = list(vehicles) if vehicles is not None else None
-        return Analysis(json.loads(self._native.analyze(names, float(roughness), float(speed))))
+        return Analysis(json.loads(self._native.analyze(_names(vehicles), float(roughness), float(speed))))
 
     def simulate(self, vehicle: str, road: str, until: float = 5.0, dt: float = 1e-3, outputs=None) -> TimeResponse:
-        """Simulates ``vehicle`` from rest over ``road`` for ``until`` seconds at step ``dt``
-        (every output, or those named). The GIL is released while it runs."""
-        report = json.loads(self._native.simulate(vehicle, road, float(until), float(dt), list(outputs or [])))
+        """Simulates ``vehicle`` from rest over ``road`` for ``until`` seconds at step ``dt``:
+        every output of the vehicle, or those named (a name, or a list). ``KeyError`` for an
+        unknown vehicle, road or output. The GIL is released while it runs."""
+        wanted = _names(outputs) or self.vehicle(vehicle).output_labels
+        report = json.loads(self._native.simulate(vehicle, road, float(until), float(dt), wanted))
         sim = report["simulations"][0]
         by_name = {o["name"]: np.asarray(o["y"]) for o in sim["outputs"]}
         summaries = {o["name"]: {k: v for k, v in o.items() if k not in ("name", "y", "t")} for o in sim["outputs"]}
@@ -477,7 +555,7 @@ class Module:
         """Runs the file's ``optimize`` studies (or those named), as ``mechnet optimize
         --json`` reports them: ``{"studies": [{"name", "objective", "variables": [...], …}],
         "errors": [...]}``. The GIL is released while it runs."""
-        return json.loads(self._native.optimize(list(studies) if studies is not None else None))
+        return json.loads(self._native.optimize(_names(studies)))
 
     def sweep(self, name: Optional[str] = None, threads: Optional[int] = None) -> SweepResult:
         """Runs sweep ``name`` (the file's only one when not given) over its grid or sample,
@@ -492,11 +570,10 @@ class Module:
                threads: Optional[int] = None) -> dict:
         """Runs the file's ``search`` blocks (or those named), as ``mechnet search --json``
         reports them — layout searches and positive-real (``admittance =
-        positive_real(degree <= N)``) ones; ``shard=(i, n)`` evaluates the i-th of n shares of
-        a layout search's candidates (merge them with ``mechnet.merge``). The GIL is released
-        while it runs."""
-        return json.loads(self._native.search(list(searches) if searches is not None else None,
-                                              tuple(shard) if shard is not None else None, threads))
+        positive_real(degree <= N)``) ones; ``shard=(i, n)``, 1 ≤ i ≤ n, evaluates the i-th of
+        n shares of a layout search's candidates (merge them with ``mechnet.merge``).
+        ``KeyError`` for an unknown search. The GIL is released while it runs."""
+        return json.loads(self._native.search(_names(searches), tuple(shard) if shard is not None else None, threads))
 
     def synthesize(self, network: str, series_parallel: bool = False) -> dict:
         """Network ``network``'s admittance realised as springs, dampers and inerters, as one
