@@ -12,7 +12,7 @@ use pyo3::exceptions::{
     PyException, PyFileNotFoundError, PyIsADirectoryError, PyKeyError, PyPermissionError, PyValueError,
 };
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList};
 
 create_exception!(mechnet, CompileError, PyException, "A file that does not compile; `.diagnostics` lists why.");
 
@@ -126,6 +126,9 @@ fn bad_request(d: mechnet::Diagnostic) -> PyErr {
     let help = d.help.map(|h| format!(" ({h})")).unwrap_or_default();
     PyValueError::new_err(format!("{}{help}", d.message))
 }
+
+/// A simulation's times, and each output's name, samples and statistics (JSON).
+type SimulationData<'py> = (Bound<'py, PyBytes>, Vec<(String, Bound<'py, PyBytes>, String)>);
 
 /// Which white-road measure [`Module::white_road`] takes.
 #[derive(Clone, Copy)]
@@ -297,17 +300,19 @@ impl Module {
         Ok((v.poles.iter().map(|p| (p.re, p.im)).collect(), v.stability.to_owned()))
     }
 
-    /// A simulation over `road` as the JSON `mechnet simulate --json --histories` prints.
+    /// A simulation over `road`: the times and each output's (name, samples, statistics as
+    /// JSON), the samples as little-endian f64 bytes (numpy reads them without a copy per
+    /// number; a long run's JSON would hold the GIL for seconds).
     #[pyo3(signature = (vehicle, road, until = 5.0, dt = 1e-3, outputs = None))]
-    fn simulate(
+    fn simulate<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         vehicle: &str,
         road: &str,
         until: f64,
         dt: f64,
         outputs: Option<Vec<String>>,
-    ) -> PyResult<String> {
+    ) -> PyResult<SimulationData<'py>> {
         self.vehicle(vehicle)?;
         if self.module.road(road).is_none() {
             return Err(not_found("road", road, self.module.roads().iter().map(|r| r.name.clone()).collect()));
@@ -322,7 +327,13 @@ impl Module {
         };
         let module = &self.module;
         let report = py.detach(|| module.simulate(&options)).map_err(bad_request)?;
-        Ok(serde_json::to_string(&report).expect("reports serialise"))
+        let bytes = |v: &[f64]| PyBytes::new(py, &v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>());
+        let outputs = report.simulations[0]
+            .outputs
+            .iter()
+            .map(|o| (o.name.clone(), bytes(&o.y), serde_json::to_string(&o.summary).expect("summaries serialise")))
+            .collect();
+        Ok((bytes(&report.t), outputs))
     }
 
     /// The module at new parameter values, without parsing or lowering again: each a number

@@ -65,7 +65,7 @@ fn refused(e: ExportError) -> Diagnostic {
         ExportError::Admittance { .. } => {
             "export the network's elements instead of a rational admittance, or its vehicle as MATLAB or JSON"
         }
-        ExportError::NotACircuit { .. } => "export the vehicle with `--to matlab` or `--to json`",
+        ExportError::NotACircuit { .. } => "export the vehicle to MATLAB or JSON instead",
         ExportError::BadValue { .. } => "check the network's element values",
     };
     Diagnostic::unlocated(Code::BadRequest, e.to_string()).with_help(help)

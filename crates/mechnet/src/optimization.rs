@@ -273,7 +273,7 @@ fn run(module: &Module, study: &Study, method: Method) -> Result<StudyReport, Di
             study.span,
             "too many for rsm",
         )
-        .with_help("vary fewer parameters, or use `--method direct`"));
+        .with_help("vary fewer parameters, or use the direct method (`method = direct`)"));
     }
     let to_f64 = mechnet_algebra::display::f64_from_rational;
     let model = Model::new(study, module);

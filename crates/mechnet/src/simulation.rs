@@ -167,7 +167,7 @@ pub(crate) fn simulate(module: &Module, options: &SimulateOptions) -> Result<Sim
     if options.dt > options.until {
         return Err(request(
             format!("the step {} s is longer than the horizon {} s", options.dt, options.until),
-            "choose a step shorter than the horizon, e.g. `--dt 1ms`".into(),
+            "choose a step shorter than the horizon, e.g. 1 ms".into(),
         ));
     }
     let mut simulations = Vec::new();

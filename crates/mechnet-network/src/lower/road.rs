@@ -171,7 +171,7 @@ impl Lowerer<'_> {
                 let Some(text) = self.files.get(path) else {
                     self.diags.push(
                         Diagnostic::new(Code::Io, format!("the file `{}` was not read", mechnet_syntax::escape_name(path)), *span, "not read")
-                            .with_help("the command line reads it relative to the .mnet file; a library caller passes its text in `CompileOptions::files`"),
+                            .with_help("the command line reads it relative to the .mnet file; from a library, give its text with the file's (`CompileOptions::files` in Rust, `files={…}` in Python)"),
                     );
                     return None;
                 };

@@ -527,11 +527,11 @@ class Module:
         every output of the vehicle, or those named (a name, or a list). ``KeyError`` for an
         unknown vehicle, road or output. The GIL is released while it runs."""
         wanted = _names(outputs) or self.vehicle(vehicle).output_labels
-        report = json.loads(self._native.simulate(vehicle, road, float(until), float(dt), wanted))
-        sim = report["simulations"][0]
-        by_name = {o["name"]: np.asarray(o["y"]) for o in sim["outputs"]}
-        summaries = {o["name"]: {k: v for k, v in o.items() if k not in ("name", "y", "t")} for o in sim["outputs"]}
-        return TimeResponse(vehicle, road, np.asarray(report["t"]), by_name, summaries)
+        t, histories = self._native.simulate(vehicle, road, float(until), float(dt), wanted)
+        samples = lambda b: np.frombuffer(b, dtype="<f8").copy()  # noqa: E731
+        by_name = {name: samples(y) for name, y, _ in histories}
+        summaries = {name: json.loads(summary) for name, _, summary in histories}
+        return TimeResponse(vehicle, road, samples(t), by_name, summaries)
 
     def with_values(self, values: Mapping[str, Any]) -> "Module":
         """The module at new parameter values, without parsing or lowering the file again:

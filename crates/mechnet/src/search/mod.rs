@@ -305,7 +305,7 @@ pub(crate) fn search(module: &Module, options: &SearchOptions) -> Result<SearchR
         && !(n >= 1 && (1..=n).contains(&i))
     {
         return Err(Diagnostic::unlocated(Code::BadRequest, format!("no shard {i} of {n}"))
-            .with_help("write `--shard I/N` with 1 ≤ I ≤ N"));
+            .with_help("ask for shard i of n with 1 ≤ i ≤ n"));
     }
     let pool = thread_pool(options.threads)?;
     let chosen: Vec<&Search> =
@@ -390,7 +390,7 @@ pub(crate) fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, D
     let threads = threads.map_or(0, |n| n.min(MAX_THREADS));
     rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| {
         Diagnostic::unlocated(Code::BadRequest, format!("cannot start the worker threads: {e}"))
-            .with_help("ask for fewer with `--threads N`")
+            .with_help("ask for fewer threads")
     })
 }
 

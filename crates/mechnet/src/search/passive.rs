@@ -92,7 +92,7 @@ pub(super) fn run(
             search.span,
             "this search",
         )
-        .with_help("run it without `--shard`, or name the layout searches to shard with `--study`"));
+        .with_help("run it unsharded, or shard only the layout searches, naming them"));
     }
     let Limits { baseline, limits, texts, .. } = super::limits(module, search)?;
     // Each degree's forms: Q₁ of degree − 1 states, and (from degree 2) degree − 2 states with B.
