@@ -13,6 +13,8 @@ mod edges;
 mod errors;
 #[path = "../examples.rs"]
 mod examples;
+#[path = "../format.rs"]
+mod format;
 #[path = "../fuzz.rs"]
 mod fuzz;
 #[path = "../generated.rs"]

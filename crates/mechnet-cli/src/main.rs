@@ -7,6 +7,7 @@ mod compile;
 mod context;
 mod export;
 mod flags;
+mod fmt;
 mod io;
 mod list;
 mod optimize;
@@ -72,6 +73,9 @@ enum Command {
     /// Realise a network's admittance as springs, dampers and inerters, proven by compiling
     /// the result again. Exits 1 when an admittance is not positive-real.
     Synthesize(synthesize::SynthesizeArgs),
+    /// Rewrite `.mnet` files in the one canonical layout (comments and meaning kept); with
+    /// `--check`, name those that would change and exit 1.
+    Fmt(fmt::FmtArgs),
 }
 
 fn main() -> ExitCode {
@@ -89,6 +93,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => args.json,
         Command::Sweep(args) => args.json,
         Command::Synthesize(args) => args.json,
+        Command::Fmt(_) => false,
     };
     let result = match cli.command {
         Command::Compile(args) => compile::compile(&cx, &args),
@@ -102,6 +107,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => search::merge(&cx, &args),
         Command::Sweep(args) => sweep::sweep(&cx, &args),
         Command::Synthesize(args) => synthesize::synthesize(&cx, &args),
+        Command::Fmt(args) => fmt::fmt(&cx, &args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),

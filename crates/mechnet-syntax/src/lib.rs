@@ -6,11 +6,13 @@
 
 pub mod ast;
 mod diagnostic;
+pub mod format;
 pub mod limits;
 mod parser;
 mod span;
 
 pub use diagnostic::{Code, Diagnostic, Label, Severity, escape_name};
+pub use format::format;
 pub use parser::{Parsed, parse, parse_at, parse_quantity};
 pub use span::Span;
 
