@@ -380,34 +380,30 @@ fn rounded(r: &mechnet::search::Ranked) -> String {
 fn ranking_csv(report: &SearchReport) -> String {
     let mut out = String::from("search,rank,objective,value,improvement_percent,constraints,network\n");
     let quote = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
+    let mut row = |s: &mechnet::search::SearchResult,
+                   rank: String,
+                   objective: f64,
+                   improvement: f64,
+                   constraints: &[mechnet::search::ConstraintValue],
+                   network: &str| {
+        let constraints: Vec<String> = constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
+        out += &format!(
+            "{},{rank},{},{objective},{improvement},{},{}\n",
+            quote(&s.name),
+            quote(&s.objective),
+            quote(&constraints.join("; ")),
+            quote(network)
+        );
+    };
     for s in &report.searches {
         // A positive-real search's rows: one per degree, its rank `degree<=N`, its network the
         // realisation's text.
         for d in &s.degrees {
-            let constraints: Vec<String> = d.constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
-            out += &format!(
-                "{},degree<={},{},{},{},{},{}\n",
-                quote(&s.name),
-                d.degree_limit,
-                quote(&s.objective),
-                d.objective,
-                d.improvement_percent,
-                quote(&constraints.join("; ")),
-                quote(&d.realisation.mnet)
-            );
+            let rank = format!("degree<={}", d.degree_limit);
+            row(s, rank, d.objective, d.improvement_percent, &d.constraints, &d.realisation.mnet);
         }
         for r in &s.ranking {
-            let constraints: Vec<String> = r.constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
-            out += &format!(
-                "{},{},{},{},{},{},{}\n",
-                quote(&s.name),
-                r.rank,
-                quote(&s.objective),
-                r.objective,
-                r.improvement_percent,
-                quote(&constraints.join("; ")),
-                quote(&r.network)
-            );
+            row(s, r.rank.to_string(), r.objective, r.improvement_percent, &r.constraints, &r.network);
         }
     }
     out
