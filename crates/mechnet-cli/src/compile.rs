@@ -5,7 +5,6 @@ use std::path::PathBuf;
 
 use clap::Args;
 use mechnet::report::CompileReport;
-use mechnet::stages::algebra::display;
 use mechnet::{CompileOptions, CompiledNetwork, Override};
 
 use crate::context::{Context, Failure, check_network_names};
@@ -73,52 +72,17 @@ fn network_text(n: &CompiledNetwork) -> String {
     out
 }
 
-/// Digits up to which exact coefficients are printed as they are; longer ones are rounded.
-const EXACT_DIGITS: usize = 24;
-
-/// `N(s) / D(s)` exactly when that reads well: D monic with terminating decimals, else the
-/// integer coefficients (not monic); when those are too long, f64 coefficients with D monic
-/// and a note that they are rounded (or the exact integers, with a note, when f64 cannot
-/// hold the monic form at all).
+/// `N(s) / D(s)` as [`mechnet::report::admittance_text`] writes it, with a note when it is not
+/// the monic form exactly.
 fn numeric_text(a: &mechnet::Admittance) -> String {
-    use mechnet::stages::algebra::{BigRational, ZPoly};
-    let (n, d) = (a.exact.num(), a.exact.den());
-    let lead = d.leading();
-    let monic = |p: &ZPoly| -> Option<Vec<String>> {
-        p.coeffs()
-            .iter()
-            .map(|c| {
-                let q = BigRational::new(c.clone(), lead.clone());
-                let text = mechnet::display_rational(&q);
-                // Exact only when the decimal terminates (display_rational falls back to f64).
-                let digits = text.chars().filter(char::is_ascii_digit).count();
-                let exact = !text.contains('e')
-                    && digits <= EXACT_DIGITS
-                    && mechnet::stages::algebra::parse_decimal(&text).is_ok_and(|back| back == q);
-                exact.then_some(text)
-            })
-            .collect()
-    };
-    let poly = |coeffs: &[String]| {
-        display::signed_sum(coeffs.iter().enumerate().rev().filter(|(_, c)| c.as_str() != "0").map(|(p, c)| {
-            let negative = c.starts_with('-');
-            (negative, display::term(c.trim_start_matches('-'), p))
-        }))
-    };
-    if let (Some(num), Some(den)) = (monic(n), monic(d)) {
-        return display::ratio(poly(&num), poly(&den));
-    }
-    let short = |p: &ZPoly| p.coeffs().iter().all(|c| c.to_string().trim_start_matches('-').len() <= EXACT_DIGITS);
-    if short(n) && short(d) {
-        return display::ratio(n.display(), d.display())
-            + "\n         (exact integer coefficients: the monic form's decimals do not terminate)";
-    }
-    let (num, den) = a.exact.coefficients_f64();
-    if num.iter().chain(&den).all(|c| c.is_finite() && (*c == 0.0 || c.abs() >= f64::MIN_POSITIVE)) {
-        display::ratio(display::f64_poly(&num), display::f64_poly(&den))
-            + "\n         (coefficients rounded to f64; `--json` has them exactly, as num_exact and den_exact)"
-    } else {
-        display::ratio(n.display(), d.display())
-            + "\n         (exact integer coefficients: the monic form exceeds the range of f64)"
+    use mechnet::report::Written;
+    let (text, written) = mechnet::report::admittance_text(&a.exact);
+    text + match written {
+        Written::Monic => "",
+        Written::Integers => "\n         (exact integer coefficients: the monic form's decimals do not terminate)",
+        Written::Rounded => {
+            "\n         (coefficients rounded to f64; `--json` has them exactly, as num_exact and den_exact)"
+        }
+        Written::BeyondF64 => "\n         (exact integer coefficients: the monic form exceeds the range of f64)",
     }
 }

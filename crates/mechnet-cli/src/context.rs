@@ -108,7 +108,7 @@ impl Context {
 
 /// A regular file the run reads (the source, an import, a table): inside `root`, within the
 /// source size limit, UTF-8, known by its canonical path.
-fn read_text(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, mechnet::ReadError> {
+pub(crate) fn read_text(path: &Path, root: &io::Root) -> Result<mechnet::Loaded, mechnet::ReadError> {
     let canonical = root.admit(path).map_err(mechnet::ReadError::Refused)?;
     let bytes = io::read_capped(&canonical, mechnet::stages::syntax::limits::MAX_SOURCE_BYTES)
         .map_err(mechnet::ReadError::Refused)?;

@@ -10,6 +10,7 @@ mod flags;
 mod fmt;
 mod io;
 mod list;
+mod lsp;
 mod optimize;
 mod search;
 mod simulate;
@@ -76,6 +77,9 @@ enum Command {
     /// Rewrite `.mnet` files in the one canonical layout (comments and meaning kept); with
     /// `--check`, name those that would change and exit 1.
     Fmt(fmt::FmtArgs),
+    /// Serve the Language Server Protocol over standard input and output, for editors:
+    /// diagnostics, hover, definitions, references, rename, outline, completion, formatting.
+    Lsp(lsp::LspArgs),
 }
 
 fn main() -> ExitCode {
@@ -93,7 +97,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => args.json,
         Command::Sweep(args) => args.json,
         Command::Synthesize(args) => args.json,
-        Command::Fmt(_) => false,
+        Command::Fmt(_) | Command::Lsp(_) => false,
     };
     let result = match cli.command {
         Command::Compile(args) => compile::compile(&cx, &args),
@@ -108,6 +112,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::sweep(&cx, &args),
         Command::Synthesize(args) => synthesize::synthesize(&cx, &args),
         Command::Fmt(args) => fmt::fmt(&cx, &args),
+        Command::Lsp(args) => lsp::lsp(&cx, &args),
     };
     let (out, code) = match result {
         Ok(out) => (out, ExitCode::SUCCESS),

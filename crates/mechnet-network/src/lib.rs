@@ -27,7 +27,8 @@ pub use ir::{
     VehicleModel,
 };
 pub use lower::{
-    Files, Lowered, MAX_POSITIVE_REAL_DEGREE, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, Override, Spelling, lower,
+    Files, Lowered, MAX_POSITIVE_REAL_DEGREE, MAX_RSM_VARIABLES, MAX_SEARCH_ELEMENTS, NameUse, Override, Spelling,
+    every_measure, lower,
 };
 pub use reduce::{Admittance, ReduceOptions, Reduction, Structure, Subnetworks, SymbolicAdmittance, reduce};
 pub use table::{MAX_TABLE_ROWS, parse_table};

@@ -60,6 +60,18 @@ impl Item {
         }
     }
 
+    /// The whole declaration.
+    pub fn span(&self) -> Span {
+        match self {
+            Item::Param(p) => p.span,
+            Item::Network(n) => n.span,
+            Item::Vehicle(v) => v.span,
+            Item::Road(r) => r.span,
+            Item::Optimize(o) | Item::Search(o) | Item::Sweep(o) => o.span,
+            Item::Check(c) => c.span,
+        }
+    }
+
     /// What kind of item this is, in words.
     pub fn kind_name(&self) -> &'static str {
         match self {

@@ -18,6 +18,7 @@ mod analysis;
 mod build;
 mod checks;
 pub mod export;
+pub mod inspect;
 mod listing;
 mod measure;
 mod optimization;
@@ -36,6 +37,7 @@ pub use analysis::{
 };
 pub use build::NetworkSpec;
 pub use checks::{AssertionReport, CheckFileReport, CheckReport, CheckRunReport};
+pub use inspect::{Inspection, inspect};
 pub use listing::{ListedKind, ListedNetwork, ListedParameter, ListedVehicle, Listing, list, list_program};
 pub use measure::MeasureError;
 // Exact numbers and polynomials: Q(s) and its coefficients.
@@ -48,7 +50,7 @@ pub use mechnet_eval::{
 pub use mechnet_network::{
     Admittance, Assertion, AssertionKind, Check, CheckMeasure, Constraint, Element, ElementKind, ElementLimits,
     ElementValue, FieldSource, FieldValueError, Files, Form, InputId, Measure, MeasureKind, MeasureSettings, Method,
-    ModalProperty, Network, NetworkId, NetworkProperty, Operand, OperandValue, OutputId, Override, Parameter,
+    ModalProperty, NameUse, Network, NetworkId, NetworkProperty, Operand, OperandValue, OutputId, Override, Parameter,
     Reduction, Road, RoadId, RoadProfile, Search, SearchConstraint, Spelling, Statistic, Structure, Study, Sweep,
     SweepAxis, SymbolicAdmittance, Tolerance, Variable, Vehicle, VehicleId, VehicleModel, display_rational,
 };
@@ -500,7 +502,22 @@ pub fn compile(source: &str, options: &CompileOptions) -> Result<Module, Vec<Dia
 /// Resolves and reduces a program read with [`Program::load`] (`options.files` is not used:
 /// the program has read its files).
 pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Module, Vec<Diagnostic>> {
-    let (lowered, mut diagnostics) = parse_and_lower(program, options);
+    build(program, options).module
+}
+
+/// A program compiled as far as it goes: the module, or every diagnostic with what did
+/// resolve and reduce ([`inspect()`]).
+pub(crate) struct Built {
+    pub(crate) module: Result<Module, Vec<Diagnostic>>,
+    /// Every resolved use of a name.
+    pub(crate) uses: Vec<mechnet_network::NameUse>,
+    /// When the module failed: the parameters that resolved and the networks that reduced.
+    pub(crate) partial: Option<(Vec<Parameter>, Vec<CompiledNetwork>)>,
+}
+
+fn build(program: &Program, options: &CompileOptions) -> Built {
+    let (mut lowered, mut diagnostics) = parse_and_lower(program, options);
+    let uses = std::mem::take(&mut lowered.uses);
     let reduce_options =
         mechnet_network::ReduceOptions { symbolic: !options.numeric_only, ..mechnet_network::ReduceOptions::default() };
     let mut networks = Vec::with_capacity(lowered.networks.len());
@@ -581,7 +598,7 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
     }
     diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
     if !diagnostics.iter().any(Diagnostic::is_error) {
-        Ok(Module {
+        let module = Module {
             parameters: lowered.parameters,
             networks,
             vehicles,
@@ -595,12 +612,12 @@ pub fn compile_program(program: &Program, options: &CompileOptions) -> Result<Mo
             arena: std::sync::Arc::new(lowered.networks),
             network_places,
             context: std::sync::Arc::new(context),
-        })
+        };
+        Built { module: Ok(module), uses, partial: None }
     } else {
-        diagnostics.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
         // A parse that hit the cap already ends with the `limit` diagnostic; sorting kept it last.
         mechnet_syntax::limits::cap_diagnostics(&mut diagnostics);
-        Err(diagnostics)
+        Built { module: Err(diagnostics), uses, partial: Some((lowered.parameters, networks)) }
     }
 }
 

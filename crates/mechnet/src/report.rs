@@ -101,3 +101,62 @@ impl CompileReport {
         CompileReport { schema: crate::JSON_SCHEMA, networks }
     }
 }
+
+/// How [`admittance_text`] wrote Q(s).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Written {
+    /// Monic, every coefficient an exact terminating decimal.
+    Monic,
+    /// Exact integer coefficients, not monic: the monic form's decimals do not terminate.
+    Integers,
+    /// Monic, coefficients rounded to f64: the exact ones are too long to read.
+    Rounded,
+    /// Exact integer coefficients: the monic form exceeds the range of f64.
+    BeyondF64,
+}
+
+/// Digits up to which exact coefficients are written as they are; longer ones are rounded.
+const EXACT_DIGITS: usize = 24;
+
+/// `N(s) / D(s)` exactly when that reads well: D monic with terminating decimals, else the
+/// integer coefficients (not monic); when those are too long, f64 coefficients with D monic
+/// (or the exact integers, when f64 cannot hold the monic form at all). Says which.
+pub fn admittance_text(q: &mechnet_algebra::RationalFn) -> (String, Written) {
+    use mechnet_algebra::{BigRational, ZPoly, display};
+    let (n, d) = (q.num(), q.den());
+    let lead = d.leading();
+    let monic = |p: &ZPoly| -> Option<Vec<String>> {
+        p.coeffs()
+            .iter()
+            .map(|c| {
+                let q = BigRational::new(c.clone(), lead.clone());
+                let text = crate::display_rational(&q);
+                // Exact only when the decimal terminates (display_rational falls back to f64).
+                let digits = text.chars().filter(char::is_ascii_digit).count();
+                let exact = !text.contains('e')
+                    && digits <= EXACT_DIGITS
+                    && mechnet_algebra::parse_decimal(&text).is_ok_and(|back| back == q);
+                exact.then_some(text)
+            })
+            .collect()
+    };
+    let poly = |coeffs: &[String]| {
+        display::signed_sum(coeffs.iter().enumerate().rev().filter(|(_, c)| c.as_str() != "0").map(|(p, c)| {
+            let negative = c.starts_with('-');
+            (negative, display::term(c.trim_start_matches('-'), p))
+        }))
+    };
+    if let (Some(num), Some(den)) = (monic(n), monic(d)) {
+        return (display::ratio(poly(&num), poly(&den)), Written::Monic);
+    }
+    let short = |p: &ZPoly| p.coeffs().iter().all(|c| c.to_string().trim_start_matches('-').len() <= EXACT_DIGITS);
+    if short(n) && short(d) {
+        return (display::ratio(n.display(), d.display()), Written::Integers);
+    }
+    let (num, den) = q.coefficients_f64();
+    if num.iter().chain(&den).all(|c| c.is_finite() && (*c == 0.0 || c.abs() >= f64::MIN_POSITIVE)) {
+        (display::ratio(display::f64_poly(&num), display::f64_poly(&den)), Written::Rounded)
+    } else {
+        (display::ratio(n.display(), d.display()), Written::BeyondF64)
+    }
+}

@@ -17,8 +17,8 @@ use crate::measures::MeasureDescription;
 use crate::suggest::suggest;
 use crate::units::Dimension;
 
-/// Every name a check can call, for suggestions.
-fn every_measure() -> impl Iterator<Item = &'static str> {
+/// Every name a check can call: verdicts, measures, network and modal properties.
+pub fn every_measure() -> impl Iterator<Item = &'static str> {
     ["positive_real", "stable"]
         .into_iter()
         .chain(MeasureDescription::keywords())
@@ -169,8 +169,8 @@ impl Lowerer<'_> {
 
     /// A network of this file that lowered; `None` after reporting what it is instead.
     fn network_name(&mut self, id: &ast::Ident) -> Option<NetworkId> {
-        match self.names.get(id.name.as_str()) {
-            Some((Entry::Network(i), _)) => self.network_ids.get(i).copied(), // else reported there
+        match self.lookup(id) {
+            Some((Entry::Network(i), _)) => self.network_ids.get(&i).copied(), // else reported there
             _ => {
                 let help = "name a network declared in this file";
                 self.misnamed(id, Kind::Network, help.into(), |_| help.into());
@@ -182,7 +182,7 @@ impl Lowerer<'_> {
     /// A vehicle of this file that lowered (reported when it is not one; one that failed to
     /// lower was reported there).
     fn vehicle_name(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> Option<VehicleId> {
-        match self.names.get(id.name.as_str()) {
+        match self.lookup(id) {
             Some((Entry::Vehicle(_), _)) => vehicles.iter().position(|v| v.name == id.name).map(VehicleId::new),
             _ => {
                 let help = "name a vehicle declared in this file";

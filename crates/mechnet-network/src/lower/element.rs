@@ -17,9 +17,8 @@ impl Lowerer<'_> {
                 let (v, d) = self.resolve(q)?;
                 (ElementValue::Literal(v.clone()), v, d, None)
             }
-            Value::Name(id) => match self.names.get(id.name.as_str()) {
+            Value::Name(id) => match self.lookup(id) {
                 Some((Entry::Param(i), _)) => {
-                    let i = *i;
                     let dim = self.dimension_of_use(i, need, id.span);
                     let p = &self.params[i];
                     (ElementValue::Param(i), p.value.clone(), dim, Some((p.span, p.name.clone())))
@@ -144,8 +143,8 @@ impl Lowerer<'_> {
                         }
                     },
                     ast::Factor::S(p, _) => s_power += p,
-                    ast::Factor::Param(id) => match self.names.get(id.name.as_str()) {
-                        Some((Entry::Param(i), _)) => params.push(*i),
+                    ast::Factor::Param(id) => match self.lookup(id) {
+                        Some((Entry::Param(i), _)) => params.push(i),
                         _ => {
                             let help = "the coefficients of an admittance are numbers and parameters";
                             self.misnamed(id, Kind::Parameter, help.into(), |_| help.into());

@@ -12,6 +12,7 @@ mod study;
 mod sweep;
 mod vehicle;
 
+pub use check::every_measure;
 pub use search::{MAX_POSITIVE_REAL_DEGREE, MAX_SEARCH_ELEMENTS};
 pub use study::MAX_RSM_VARIABLES;
 
@@ -88,6 +89,18 @@ pub struct Lowered {
     pub searches: Vec<crate::ir::Search>,
     /// Parameter sweeps that resolved, in source order.
     pub sweeps: Vec<crate::ir::Sweep>,
+    /// Every use of a declared name that resolved, in source order: what an editor's
+    /// definition, references and rename read.
+    pub uses: Vec<NameUse>,
+}
+
+/// A name used where a declaration is referred to, and the declaration it resolved to.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct NameUse {
+    /// The name as written at the use.
+    pub at: Span,
+    /// The name in its declaration.
+    pub declaration: Span,
 }
 
 /// What a name refers to.
@@ -179,6 +192,7 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         negative: std::collections::HashSet::new(),
         derived: HashMap::new(),
         network_ids: HashMap::new(),
+        resolved: std::cell::RefCell::new(Vec::new()),
     };
     l.declare();
     l.apply_overrides(overrides);
@@ -261,10 +275,14 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         checks,
         searches,
         sweeps,
+        uses: Vec::new(),
     };
+    let mut uses = l.resolved.into_inner();
+    uses.sort_unstable_by_key(|u| (u.at.start, u.at.end));
+    uses.dedup();
     let mut diags = l.diags;
     diags.sort_by_key(|d| d.span().map_or(u32::MAX, |s| s.start));
-    (lowered, diags)
+    (Lowered { uses, ..lowered }, diags)
 }
 
 /// The text of files a source refers to, keyed by the path as written in the source.
@@ -294,9 +312,23 @@ struct Lowerer<'a> {
     derived: HashMap<Span, Option<(ast::Ident, Vec<ast::Field>)>>,
     /// Each lowered network's handle, by item index (set once every network is lowered).
     network_ids: HashMap<usize, crate::handle::NetworkId>,
+    /// Each use of a name that resolved ([`Lowerer::lookup`]).
+    resolved: std::cell::RefCell<Vec<NameUse>>,
 }
 
 impl<'a> Lowerer<'a> {
+    /// What the name `id` refers to, its use recorded: every reference to a declaration is
+    /// resolved through here.
+    fn lookup(&self, id: &ast::Ident) -> Option<(Entry, Span)> {
+        let found = self.names.get(id.name.as_str()).copied();
+        if let Some((entry, declaration)) = found
+            && entry.kind().is_some()
+        {
+            self.resolved.borrow_mut().push(NameUse { at: id.span, declaration });
+        }
+        found
+    }
+
     fn declare(&mut self) {
         // Reserved exactly: a file may be a million parameters, and a doubled vector's slack
         // would be a third of its memory.
@@ -344,7 +376,7 @@ impl<'a> Lowerer<'a> {
     /// it is declared as another kind, which the message names and points at (`instead`
     /// gives the help for that kind). A name broken by an earlier error is not reported again.
     fn misnamed(&mut self, id: &ast::Ident, wanted: Kind, undeclared: String, instead: impl Fn(Kind) -> String) {
-        let found = self.names.get(id.name.as_str()).copied();
+        let found = self.lookup(id);
         let d = match found.and_then(|(entry, at)| Some((entry.kind()?, at))) {
             Some((kind, at)) => {
                 let (real, wanted) = (kind.word(), wanted.word());

@@ -108,8 +108,8 @@ impl<'a> Lowerer<'a> {
             match &e.kind {
                 ExprKind::Parallel(parts) | ExprKind::Series(parts) => stack.extend(parts),
                 ExprKind::Ref(id) => {
-                    if let Some((Entry::Network(i), _)) = self.names.get(id.name.as_str()) {
-                        out.push((*i, id.span));
+                    if let Some((Entry::Network(i), _)) = self.lookup(id) {
+                        out.push((i, id.span));
                     }
                 }
                 ExprKind::Element(..) | ExprKind::Admittance(_) => {}
@@ -338,12 +338,12 @@ impl<'a> Lowerer<'a> {
                 }
                 None => *ok = false,
             },
-            ExprKind::Ref(id) => match self.names.get(id.name.as_str()) {
-                Some((Entry::Network(i), _)) => match self.lowered.get(i) {
+            ExprKind::Ref(id) => match self.lookup(id) {
+                Some((Entry::Network(i), _)) => match self.lowered.get(&i) {
                     // Named, not copied: its reduced Q(s) stands in for it. The handle is the
                     // item's index until every network has lowered ([`super::lower`] fixes it).
                     Some(sub) => {
-                        let network = crate::handle::NetworkId::new(*i);
+                        let network = crate::handle::NetworkId::new(i);
                         let value = ElementValue::Network { network, elements: sub.element_count() };
                         graph.add_edge(from, to, Element { kind: ElementKind::Network, value, span: id.span });
                     }

@@ -67,7 +67,10 @@ impl Lowerer<'_> {
             match v {
                 Value::Name(id) if id.name == "flat" => Some((RoadProfile::Flat, RoadProfile::Flat)),
                 Value::Name(id) => match earlier.iter().find(|e| e.name == id.name) {
-                    Some(e) => Some((e.left.clone(), e.right.clone())),
+                    Some(e) => {
+                        this.lookup(id);
+                        Some((e.left.clone(), e.right.clone()))
+                    }
                     None => {
                         this.diags.push(
                             Diagnostic::new(
@@ -202,7 +205,10 @@ impl Lowerer<'_> {
                 (side(self, "left")?, side(self, "right")?)
             }
             None => match earlier.iter().find(|e| e.name == r.kind.name) {
-                Some(e) if r.args.is_empty() => (e.left.clone(), e.right.clone()),
+                Some(e) if r.args.is_empty() => {
+                    self.lookup(&r.kind);
+                    (e.left.clone(), e.right.clone())
+                }
                 _ => {
                     let other = r.kind.name.as_str();
                     let help = suggest(other, ROAD_KINDS.iter().map(|k| k.keyword), || format!("a road is {kinds}"));
@@ -267,11 +273,8 @@ impl Lowerer<'_> {
         };
         let (value, dim) = match v {
             Value::Literal(q) => self.resolve(q)?,
-            Value::Name(id) => match self.names.get(id.name.as_str()) {
-                Some((Entry::Param(i), _)) => {
-                    let i = *i;
-                    (self.params[i].value.clone(), self.dimension_of_use(i, need, id.span))
-                }
+            Value::Name(id) => match self.lookup(id) {
+                Some((Entry::Param(i), _)) => (self.params[i].value.clone(), self.dimension_of_use(i, need, id.span)),
                 _ => {
                     let example = if need == Dimension::TIME { "1 s" } else { "0.05 m" };
                     self.misnamed(id, Kind::Parameter, format!("write a value such as `{example}`"), |_| {

@@ -232,10 +232,11 @@ impl Lowerer<'_> {
     /// Whether `id` names a vehicle that resolved; a name that is no vehicle is reported (one
     /// that failed to resolve was reported where it is declared).
     pub(super) fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> Option<VehicleId> {
+        let found = self.lookup(id);
         if let Some(i) = vehicles.iter().position(|v| v.name == id.name) {
             return Some(VehicleId::new(i));
         }
-        if !matches!(self.names.get(id.name.as_str()), Some((Entry::Vehicle(_), _))) {
+        if !matches!(found, Some((Entry::Vehicle(_), _))) {
             let help = "name a vehicle declared in this file";
             self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
         }
@@ -337,8 +338,8 @@ impl Lowerer<'_> {
             );
             return None;
         };
-        let index = match self.names.get(id.name.as_str()) {
-            Some((Entry::Param(i), _)) => *i,
+        let index = match self.lookup(id) {
+            Some((Entry::Param(i), _)) => i,
             _ => {
                 let help = "vary parameters declared with `param`";
                 self.misnamed(id, Kind::Parameter, help.into(), |_| help.into());
@@ -470,8 +471,9 @@ impl Lowerer<'_> {
                 let [CallArg::Name(output), CallArg::Name(road)] = args else {
                     return misuse(self, described.example);
                 };
+                let found = self.lookup(road);
                 let Some(r) = roads.iter().position(|r| r.name == road.name) else {
-                    if !matches!(self.names.get(road.name.as_str()), Some((Entry::Road(_), _))) {
+                    if !matches!(found, Some((Entry::Road(_), _))) {
                         let help = "name a road declared in this file";
                         self.misnamed(road, Kind::Road, help.into(), |_| help.into());
                     }

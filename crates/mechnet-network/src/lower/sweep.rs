@@ -50,8 +50,8 @@ impl Lowerer<'_> {
                 ok = false;
                 continue;
             };
-            let index = match self.names.get(id.name.as_str()) {
-                Some((Entry::Param(i), _)) => *i,
+            let index = match self.lookup(id) {
+                Some((Entry::Param(i), _)) => i,
                 _ => {
                     let help = "vary parameters declared with `param`";
                     self.misnamed(id, Kind::Parameter, help.into(), |_| help.into());

@@ -55,7 +55,7 @@ impl Lowerer<'_> {
             if VehicleModel::from_keyword(&current.model.name).is_some() {
                 break Some((current.model.clone(), Vec::new()));
             }
-            let Some((Entry::Vehicle(j), _)) = self.names.get(current.model.name.as_str()).copied() else {
+            let Some((Entry::Vehicle(j), _)) = self.lookup(&current.model) else {
                 // Not a vehicle: the unknown model is reported at the declaration that names it,
                 // so that one is not kept as failed (its derivers are).
                 if chain.len() == 1 {
@@ -145,8 +145,8 @@ impl Lowerer<'_> {
         let mut sources: std::collections::BTreeMap<&'static str, FieldSource> = std::collections::BTreeMap::new();
         // The parameter a field's value names, if it names one.
         let parameter_of = |this: &Self, f: &ast::Field| match &f.value {
-            Value::Name(id) => match this.names.get(id.name.as_str()) {
-                Some((Entry::Param(i), _)) => Some(*i),
+            Value::Name(id) => match this.lookup(id) {
+                Some((Entry::Param(i), _)) => Some(i),
                 _ => None,
             },
             Value::Literal(_) => None,
@@ -190,9 +190,9 @@ impl Lowerer<'_> {
             }
             match kind {
                 FieldKind::Strut => match &f.value {
-                    Value::Name(id) => match self.names.get(id.name.as_str()) {
+                    Value::Name(id) => match self.lookup(id) {
                         Some((Entry::Network(i), _)) => {
-                            if let Some(&network) = self.network_ids.get(i) {
+                            if let Some(&network) = self.network_ids.get(&i) {
                                 struts.insert(name, network);
                             } else {
                                 ok = false; // reported where the network is
@@ -221,12 +221,12 @@ impl Lowerer<'_> {
                 FieldKind::Quantity(_)
                     if roll_track.is_some()
                         && matches!(&f.value, Value::Name(id)
-                            if matches!(self.names.get(id.name.as_str()), Some((Entry::Network(_), _)))) =>
+                            if matches!(self.lookup(id), Some((Entry::Network(_), _)))) =>
                 {
                     let Value::Name(id) = &f.value else { unreachable!("matched above") };
-                    match self.names.get(id.name.as_str()) {
-                        Some((Entry::Network(i), _)) if self.network_ids.contains_key(i) => {
-                            devices.insert(name, self.network_ids[i]);
+                    match self.lookup(id) {
+                        Some((Entry::Network(i), _)) if self.network_ids.contains_key(&i) => {
+                            devices.insert(name, self.network_ids[&i]);
                         }
                         _ => ok = false, // reported where the network is
                     }
@@ -379,8 +379,8 @@ impl Lowerer<'_> {
     fn value_dimension(&self, v: &Value) -> Option<Dimension> {
         match v {
             Value::Literal(q) => resolve_quantity(q).ok()?.1,
-            Value::Name(id) => match self.names.get(id.name.as_str()) {
-                Some((Entry::Param(i), _)) => self.params[*i].dimension,
+            Value::Name(id) => match self.lookup(id) {
+                Some((Entry::Param(i), _)) => self.params[i].dimension,
                 _ => None,
             },
         }
@@ -394,9 +394,8 @@ impl Lowerer<'_> {
                 let (v, d) = self.resolve(q)?;
                 (v, d, None)
             }
-            Value::Name(id) => match self.names.get(id.name.as_str()) {
+            Value::Name(id) => match self.lookup(id) {
                 Some((Entry::Param(i), _)) => {
-                    let i = *i;
                     let dim = self.dimension_of_use(i, need, id.span);
                     let p = &self.params[i];
                     (p.value.clone(), dim, Some(p.span))
