@@ -3,11 +3,11 @@
 
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
 use lsp_types::notification::{
-    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Notification as _, PublishDiagnostics,
+    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Exit, Notification as _, PublishDiagnostics,
 };
 use lsp_types::request::{
     Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, PrepareRenameRequest, References,
-    Rename, Request as _,
+    Rename, Request as _, Shutdown,
 };
 use lsp_types::{
     CompletionOptions, CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse, HoverProviderCapability,
@@ -24,6 +24,12 @@ pub enum ServeError {
     /// The client broke the protocol (e.g. closed the stream without `shutdown`).
     #[error("the language client broke the protocol: {0}")]
     Protocol(#[from] lsp_server::ProtocolError),
+    /// The client said `exit` without asking the server to shut down first.
+    #[error("the language client said `exit` before `shutdown`")]
+    ExitBeforeShutdown,
+    /// The client closed the stream without asking the server to shut down.
+    #[error("the language client closed the connection without `shutdown`")]
+    Closed,
     /// A message could not be sent: the client has gone.
     #[error("the language client has gone: {0}")]
     Gone(String),
@@ -68,13 +74,20 @@ pub fn serve(connection: &Connection, mut world: World) -> Result<(), ServeError
     let capabilities = serde_json::to_value(capabilities()).expect("capabilities serialise");
     connection.initialize(capabilities)?;
     let send = |m: Message| connection.sender.send(m).map_err(|e| ServeError::Gone(e.to_string()));
+    let mut shut_down = false;
     for message in &connection.receiver {
         match message {
-            Message::Request(request) => {
-                if connection.handle_shutdown(&request)? {
-                    return Ok(());
-                }
-                send(Message::Response(respond(&world, request)))?;
+            Message::Request(request) if request.method == Shutdown::METHOD => {
+                shut_down = true;
+                send(Message::Response(Response::new_ok(request.id, Value::Null)))?;
+            }
+            Message::Request(request) if shut_down => {
+                let message = "the server is shutting down: it answers nothing after `shutdown`".to_owned();
+                send(Message::Response(Response::new_err(request.id, ErrorCode::InvalidRequest as i32, message)))?;
+            }
+            Message::Request(request) => send(Message::Response(respond(&world, request)))?,
+            Message::Notification(n) if n.method == Exit::METHOD => {
+                return if shut_down { Ok(()) } else { Err(ServeError::ExitBeforeShutdown) };
             }
             Message::Notification(n) => {
                 if notify(&mut world, n) {
@@ -87,7 +100,8 @@ pub fn serve(connection: &Connection, mut world: World) -> Result<(), ServeError
             Message::Response(_) => {}
         }
     }
-    Ok(())
+    // The client closed the stream: an orderly end once it has asked the server to shut down.
+    if shut_down { Ok(()) } else { Err(ServeError::Closed) }
 }
 
 /// Applies a notification; whether it changed a document.
