@@ -15,13 +15,13 @@ pub(crate) fn hover(analysis: &Analysis, position: Position) -> Option<Hover> {
     let local = (offset as usize).min(text.len());
     let word = word_at(text, local)?;
     let inspection = &analysis.inspection;
-    let value = match inspection.declaration_at(offset).and_then(|d| inspection.item(d)) {
-        Some(item) => declared(analysis, item),
-        None => documented(text, word.clone())?,
+    let (value, range) = match inspection.declaration_at(offset).and_then(|d| inspection.item(d)) {
+        Some(item) => (declared(analysis, item), word),
+        None => documented(text, word)?,
     };
     Some(Hover {
         contents: HoverContents::Markup(MarkupContent { kind: MarkupKind::Markdown, value }),
-        range: Some(analysis.root_range(word)),
+        range: Some(analysis.root_range(range)),
     })
 }
 
@@ -153,14 +153,18 @@ fn vehicle_text(module: &mechnet::Module, v: &mechnet::CompiledVehicle) -> Strin
     out
 }
 
-/// What a word that names no declaration means: a unit after a number, a keyword, a model, a
-/// field, a measure.
-fn documented(text: &str, word: std::ops::Range<usize>) -> Option<String> {
-    let w = &text[word.clone()];
-    let unit = unit_at(text, word);
+/// What a word that names no declaration means (a unit after a number, a keyword, a model, a
+/// field, a measure), and the text it describes (a whole unit, such as `N*s/m`).
+fn documented(text: &str, word: std::ops::Range<usize>) -> Option<(String, std::ops::Range<usize>)> {
+    let unit = unit_at(text, word.clone());
     if after_number(text, unit.start) {
-        return unit_doc(&text[unit]);
+        return Some((unit_doc(&text[unit.clone()])?, unit));
     }
+    Some((word_doc(&text[word.clone()])?, word))
+}
+
+/// What a word of the language means.
+fn word_doc(w: &str) -> Option<String> {
     if let Some(model) = VehicleModel::from_keyword(w) {
         let d = model.description();
         let fields: Vec<&str> = d.fields.iter().map(|f| f.name).collect();

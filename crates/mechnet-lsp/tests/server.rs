@@ -103,8 +103,11 @@ fn hover_shows_a_parameters_value_and_bounds_and_what_words_mean() {
     let h = hover_text(&client.at("textDocument/hover", &a, line, column, json!({})));
     assert!(h.contains("1 kN/m = 1000 N/m"), "{h}");
     let (line, column) = position_of(CAR, "N*s/m", 2);
-    let h = hover_text(&client.at("textDocument/hover", &a, line, column, json!({})));
-    assert!(h.contains("1 N*s/m = 1 N*s/m"), "{h}");
+    let hover = client.at("textDocument/hover", &a, line, column, json!({}));
+    assert!(hover_text(&hover).contains("1 N*s/m = 1 N*s/m"), "{hover}");
+    // The range is the whole unit, not the word under the cursor.
+    assert_eq!(hover["range"]["start"]["character"], column - 2);
+    assert_eq!(hover["range"]["end"]["character"], column + 3);
     let (line, column) = position_of(CAR, "quarter_car", 2);
     assert!(hover_text(&client.at("textDocument/hover", &a, line, column, json!({}))).contains("sprung_mass"));
     // Nothing under a comment's words or a number.
