@@ -104,6 +104,18 @@ fn mechnet_lsp_speaks_the_protocol_over_pipes_and_confines_imports() {
     assert!(status.success(), "an orderly exit: {status:?}");
 }
 
+#[test]
+fn mechnet_lsp_fails_when_the_client_exits_without_shutdown() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut server = Server::start(dir.path());
+    server.send(json!({"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"capabilities": {}}}));
+    server.until(|m| m["id"] == 1);
+    server.send(json!({"jsonrpc": "2.0", "method": "initialized", "params": {}}));
+    server.send(json!({"jsonrpc": "2.0", "method": "exit", "params": null}));
+    let status = server.child.wait().expect("it exits");
+    assert_eq!(status.code(), Some(2), "`exit` before `shutdown` is a broken protocol");
+}
+
 /// The Lua that Neovim runs: its built-in client starts `mechnet lsp` on the open buffer, waits
 /// for diagnostics, asks for a hover and a definition, stops the server, and writes what it got
 /// (and the server's exit code) as JSON.

@@ -29,8 +29,10 @@ enum Place {
 /// The completions at `position`.
 pub(crate) fn complete(analysis: &Analysis, position: Position) -> Vec<CompletionItem> {
     let text = analysis.text();
-    let offset = (analysis.offset(position) - analysis.inspection.sources.files.first().map_or(0, |f| f.base)) as usize;
-    let offset = offset.min(text.len());
+    let offset = analysis.local(position);
+    if crate::hover::in_comment(text, offset) {
+        return Vec::new();
+    }
     let place = place(analysis, text, offset);
     let items = &analysis.inspection.items;
     let names = |keep: &dyn Fn(&Item) -> bool| -> Vec<CompletionItem> {
@@ -119,7 +121,7 @@ fn place(analysis: &Analysis, text: &str, offset: usize) -> Place {
     let partial = before.trim_end_matches(|c: char| c.is_ascii_alphanumeric() || c == '_' || c == '/' || c == '*');
     let line = &partial[partial.rfind('\n').map_or(0, |i| i + 1)..];
     let line = line.split('#').next().unwrap_or(line);
-    if partial.trim_end_matches(' ').ends_with(|c: char| c.is_ascii_digit() || c == '.') && !line.trim().is_empty() {
+    if crate::hover::after_number(text, partial.len()) && !line.trim().is_empty() {
         return Place::Unit;
     }
     // The innermost block the cursor is in: the last unclosed `{`, and the line that opens it.
@@ -136,13 +138,20 @@ fn place(analysis: &Analysis, text: &str, offset: usize) -> Place {
             _ => {}
         }
     }
+    // The words of the line that opens the block, each with its offset.
     let header = |at: usize| {
         let start = text[..at].rfind('\n').map_or(0, |i| i + 1);
-        text[start..at].split_whitespace().map(str::to_owned).collect::<Vec<String>>()
+        let line = &text[start..at];
+        line.split_whitespace()
+            .map(|w| (w.to_owned(), start + w.as_ptr() as usize - line.as_ptr() as usize))
+            .collect::<Vec<(String, usize)>>()
     };
-    match open.map(header) {
-        Some(words) if words.first().is_some_and(|w| w == "vehicle") => {
-            let model = words.get(3).and_then(|m| model_of(analysis, m, 0));
+    let words = open.map(header);
+    let first = words.as_ref().and_then(|w| w.first()).map(|(w, _)| w.as_str());
+    match (words.as_ref(), first) {
+        (Some(words), Some("vehicle")) => {
+            // `vehicle NAME = MODEL {`: the model, or the vehicle it derives from.
+            let model = words.get(3).and_then(|(m, at)| model_of(analysis, m, *at));
             match line.split_once('=') {
                 None => Place::Field(model),
                 Some((key, _)) => {
@@ -155,28 +164,33 @@ fn place(analysis: &Analysis, text: &str, offset: usize) -> Place {
                 }
             }
         }
-        Some(words) if words.first().is_some_and(|w| w == "network") => Place::Network,
-        Some(words)
-            if words.first().is_some_and(|w| ["check", "optimize", "search", "sweep"].contains(&w.as_str())) =>
-        {
-            Place::Measure
-        }
-        Some(_) => Place::Name,
-        None if line.trim().is_empty() => Place::Item,
-        None if line.trim_start().starts_with("network") => Place::Network,
-        None => Place::Name,
+        (Some(_), Some("network")) => Place::Network,
+        (Some(_), Some("check" | "optimize" | "search" | "sweep")) => Place::Measure,
+        (Some(_), _) => Place::Name,
+        (None, _) if line.trim().is_empty() => Place::Item,
+        (None, _) if line.trim_start().starts_with("network") => Place::Network,
+        (None, _) => Place::Name,
     }
 }
 
-/// The model of the vehicle or model keyword `name` (a vehicle derived from another takes its
-/// model), through at most a few derivations.
-fn model_of(analysis: &Analysis, name: &str, depth: usize) -> Option<VehicleModel> {
-    if let Some(m) = VehicleModel::from_keyword(name) {
+/// The model a vehicle block's `MODEL` (the word `word` at byte `at` of the root file) names:
+/// a model keyword, or a vehicle it derives from, followed through the names lowering
+/// resolved (a chain of derivations is at most as long as the file's vehicles).
+fn model_of(analysis: &Analysis, word: &str, at: usize) -> Option<VehicleModel> {
+    if let Some(m) = VehicleModel::from_keyword(word) {
         return Some(m);
     }
-    let base = analysis.inspection.items.iter().find_map(|i| match i {
-        Item::Vehicle(v) if v.name.name == name => Some(v.model.name.clone()),
-        _ => None,
-    })?;
-    (depth < 16).then(|| model_of(analysis, &base, depth + 1)).flatten()
+    let inspection = &analysis.inspection;
+    let base = inspection.sources.files.first().map_or(0, |f| f.base);
+    let mut declaration = inspection.declaration_at(base + at as u32)?;
+    for _ in 0..inspection.items.len() {
+        let Some(Item::Vehicle(v)) = inspection.item(declaration) else {
+            return None;
+        };
+        if let Some(m) = VehicleModel::from_keyword(&v.model.name) {
+            return Some(m);
+        }
+        declaration = inspection.declaration_at(v.model.span.start)?;
+    }
+    None
 }

@@ -2,9 +2,9 @@
 //! what a keyword, a model, a field, a measure or a unit means.
 
 use lsp_types::{Hover, HoverContents, MarkupContent, MarkupKind, Position};
+use mechnet::report::Written;
 use mechnet::stages::network::{self as network, VehicleModel, models, units};
 use mechnet::stages::syntax::ast::{ElementKind, Item};
-use mechnet::{AnalyzeOptions, FrequencyGrid};
 
 use crate::world::Analysis;
 
@@ -12,7 +12,10 @@ use crate::world::Analysis;
 pub(crate) fn hover(analysis: &Analysis, position: Position) -> Option<Hover> {
     let offset = analysis.offset(position);
     let text = analysis.text();
-    let local = (offset as usize).min(text.len());
+    let local = analysis.local(position);
+    if in_comment(text, local) {
+        return None;
+    }
     let word = word_at(text, local)?;
     let inspection = &analysis.inspection;
     let (value, range) = match inspection.declaration_at(offset).and_then(|d| inspection.item(d)) {
@@ -25,7 +28,22 @@ pub(crate) fn hover(analysis: &Analysis, position: Position) -> Option<Hover> {
     })
 }
 
-/// The identifier (or unit, such as `N*s/m`) around byte `at`.
+/// Whether byte `at` of `text` is inside a comment: after a `#` on its line that no string
+/// holds.
+pub(crate) fn in_comment(text: &str, at: usize) -> bool {
+    let line = &text[text[..at].rfind('\n').map_or(0, |i| i + 1)..at];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            '#' if !quoted => return true,
+            _ => {}
+        }
+    }
+    false
+}
+
+/// The identifier around byte `at`.
 pub(crate) fn word_at(text: &str, at: usize) -> Option<std::ops::Range<usize>> {
     let part = |c: char| c.is_ascii_alphanumeric() || c == '_';
     let start = text[..at].char_indices().rev().take_while(|&(_, c)| part(c)).last().map_or(at, |(i, _)| i);
@@ -48,12 +66,10 @@ fn declared(analysis: &Analysis, item: &Item) -> String {
             None => "not reduced: the file has an error in it or in a network it names".to_owned(),
         },
         Item::Vehicle(_) => {
-            let compiled = inspection.module.as_ref().and_then(|m| {
-                let v = m.vehicles().iter().find(|v| v.vehicle.span == item.span())?;
-                Some((m, v))
-            });
+            let compiled =
+                inspection.module.as_ref().and_then(|m| m.vehicles().iter().find(|v| v.vehicle.span == item.span()));
             match compiled {
-                Some((module, v)) => vehicle_text(module, v),
+                Some(v) => vehicle_text(v),
                 None => "not built: the file has errors (its poles show once it compiles)".to_owned(),
             }
         }
@@ -103,10 +119,20 @@ fn network_text(n: &mechnet::CompiledNetwork) -> String {
     let elements = n.network.element_count();
     let mut out =
         format!("{}, {elements} element{}\n\n", n.reduction.structure.as_str(), if elements == 1 { "" } else { "s" });
-    let (numeric, _) = mechnet::report::admittance_text(&a.exact);
+    let (numeric, written) = mechnet::report::admittance_text(&a.exact);
     match &a.symbolic {
         Some(Ok(s)) => out.push_str(&format!("```\nQ(s) = {}\n     = {numeric}\n```\n", s.display())),
         _ => out.push_str(&format!("```\nQ(s) = {numeric}\n```\n")),
+    }
+    match written {
+        Written::Monic => {}
+        Written::Integers => out.push_str("\n(exact integer coefficients: the monic form's decimals do not terminate)\n"),
+        Written::Rounded => out.push_str(
+            "\n(**coefficients rounded to f64**: `mechnet compile --json` has them exactly, as num_exact and den_exact)\n",
+        ),
+        Written::BeyondF64 => {
+            out.push_str("\n(exact integer coefficients: the monic form exceeds the range of f64)\n")
+        }
     }
     let verdict = mechnet::stages::eval::positive_real(&a.exact);
     out.push_str(&format!("\n**{}** (decided exactly)", verdict.describe()));
@@ -120,27 +146,18 @@ fn network_text(n: &mechnet::CompiledNetwork) -> String {
     out
 }
 
-/// A vehicle's model, exact stability and poles with their natural frequencies.
-fn vehicle_text(module: &mechnet::Module, v: &mechnet::CompiledVehicle) -> String {
+/// A vehicle's model, exact stability and poles with their natural frequencies (certified
+/// once, and kept with the vehicle until the file changes).
+fn vehicle_text(v: &mechnet::CompiledVehicle) -> String {
     let model = v.vehicle.model.description();
     let mut out = format!("{} ({}), {} states", model.keyword, model.summary, v.model.a.nrows());
-    let options = AnalyzeOptions {
-        vehicles: vec![v.vehicle.name.clone()],
-        responses: Vec::new(),
-        grid: FrequencyGrid::list(vec![1.0]).expect("one finite frequency is a grid"),
-        white_road: None,
-        state_space: false,
-    };
-    let report = match module.analyze(&options) {
-        Ok(r) => r,
+    let (stability, poles) = match v.certified() {
+        Ok(certified) => certified,
         Err(d) => return out + &format!("\n\nnot analysed: {}", d.message),
     };
-    let Some(r) = report.vehicles.first() else {
-        return out;
-    };
-    out.push_str(&format!("\n\n**{}** (decided exactly)\n\n", r.stability));
+    out.push_str(&format!("\n\n**{}** (decided exactly)\n\n", stability.stability.as_str()));
     out.push_str("| pole (1/s) | natural frequency | damping ratio |\n|---|---|---|\n");
-    for p in r.poles.iter().filter(|p| p.im >= 0.0) {
+    for p in poles.iter().filter(|p| p.im >= 0.0) {
         let magnitude = p.re.hypot(p.im);
         let pole = if p.im == 0.0 { format!("{:.4}", p.re) } else { format!("{:.4} ± {:.4}j", p.re, p.im) };
         let (hz, zeta) = if p.im == 0.0 {
@@ -195,9 +212,20 @@ fn word_doc(w: &str) -> Option<String> {
     keyword_doc(w).map(|d| format!("`{w}`: {d}"))
 }
 
-/// Whether the word at `start` follows a number (it is then a unit).
-fn after_number(text: &str, start: usize) -> bool {
-    text[..start].trim_end_matches(' ').ends_with(|c: char| c.is_ascii_digit() || c == '.')
+/// Whether the text at `start` follows a number (a unit does): digits that end no name.
+pub(crate) fn after_number(text: &str, start: usize) -> bool {
+    let before = text[..start].trim_end_matches(' ');
+    let number = before.trim_end_matches(|c: char| c.is_ascii_digit() || c == '.');
+    // `1.2e4 kN`: an exponent's digits, after its `e` and sign.
+    let number = match number.strip_suffix(['+', '-']).unwrap_or(number).strip_suffix(['e', 'E']) {
+        Some(mantissa)
+            if mantissa.ends_with(|c: char| c.is_ascii_digit() || c == '.') && number.len() < before.len() =>
+        {
+            mantissa.trim_end_matches(|c: char| c.is_ascii_digit() || c == '.')
+        }
+        _ => number,
+    };
+    number.len() < before.len() && !number.ends_with(|c: char| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// The whole unit expression the word at `word` is part of, e.g. `N*s/m`.

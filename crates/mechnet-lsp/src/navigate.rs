@@ -12,9 +12,12 @@ pub(crate) fn definition(analysis: &Analysis, position: Position) -> Option<Loca
     let offset = analysis.offset(position);
     let inspection = &analysis.inspection;
     if let Some(import) = inspection.imports.iter().find(|i| i.path_span.start <= offset && offset <= i.path_span.end) {
-        // The imported file, by its place among the sources (the first file it brought in).
-        let file = inspection.sources.files.iter().find(|f| f.imported_at == Some(import.span))?;
-        return Some(Location::new(crate::world::uri_of(&file.path)?, Range::default()));
+        // The path resolved against the folder of the file that holds the import, as the
+        // program read it.
+        let importer = inspection.sources.file_at(import.span.start)?;
+        let folder = std::path::Path::new(&importer.path).parent().unwrap_or(std::path::Path::new(""));
+        let path = mechnet::lexically_normal(&folder.join(&import.path));
+        return Some(Location::new(analysis.uri(&path.display().to_string())?, Range::default()));
     }
     analysis.location(inspection.declaration_at(offset)?)
 }
@@ -51,6 +54,26 @@ pub(crate) enum RenameError {
     Keyword(String),
     #[error("`{0}` is declared already: names share one namespace, so choose another")]
     Taken(String),
+    #[error("`{0}` is a word the language reads itself ({1}): choose another name")]
+    Reserved(String, &'static str),
+    #[error("renaming to `{0}` would change what the file means ({1}): choose another name")]
+    ChangesMeaning(String, String),
+}
+
+/// The words the language reads in places where a name may stand, so that no declaration
+/// should take them: what each is.
+fn reserved(word: &str) -> Option<&'static str> {
+    use mechnet::stages::network::{VehicleModel, every_measure};
+    if word == "s" {
+        return Some("the Laplace variable of an admittance");
+    }
+    if VehicleModel::ALL.iter().any(|m| m.keyword() == word) {
+        return Some("a vehicle model");
+    }
+    if every_measure().any(|m| m == word) {
+        return Some("a measure");
+    }
+    ["flat", "cosine", "half_sine", "trapezoid"].contains(&word).then_some("a road's profile or shape")
 }
 
 /// The edits that rename the declaration at `position` and every use of it to `new_name`.
@@ -70,12 +93,36 @@ pub(crate) fn rename(
     if mechnet::ast_keywords().any(|k| k == new_name) {
         return Err(RenameError::Keyword(new_name.to_owned()));
     }
+    if let Some(what) = reserved(new_name) {
+        return Err(RenameError::Reserved(new_name.to_owned(), what));
+    }
     if analysis.inspection.items.iter().any(|i| i.name().name == new_name) {
         return Err(RenameError::Taken(new_name.to_owned()));
     }
+    let edits: Vec<(Location, String)> =
+        world.occurrences(analysis, declaration).into_iter().map(|l| (l, new_name.to_owned())).collect();
+    // The program compiled again with the edits: every use still resolves, and nothing is
+    // reported that was not (a use of the new name that was undeclared would now resolve).
+    let root = analysis.root_uri().ok_or(RenameError::NoName)?;
+    if let Some(after) = world.inspect_edited(&root, &analysis.edited(&edits)) {
+        let codes = |i: &mechnet::Inspection| {
+            let mut codes: Vec<&str> = i.diagnostics.iter().map(|d| d.code.as_str()).collect();
+            codes.sort_unstable();
+            codes
+        };
+        let before = &analysis.inspection;
+        if after.uses.len() != before.uses.len() {
+            let why = format!("{} uses of names resolve before, {} after", before.uses.len(), after.uses.len());
+            return Err(RenameError::ChangesMeaning(new_name.to_owned(), why));
+        }
+        if codes(&after) != codes(before) {
+            let why = "the diagnostics change: the name is used already where it is not declared".to_owned();
+            return Err(RenameError::ChangesMeaning(new_name.to_owned(), why));
+        }
+    }
     let mut changes: HashMap<Url, Vec<TextEdit>> = HashMap::new();
-    for location in world.occurrences(analysis, declaration) {
-        changes.entry(location.uri).or_default().push(TextEdit::new(location.range, new_name.to_owned()));
+    for (location, new) in edits {
+        changes.entry(location.uri).or_default().push(TextEdit::new(location.range, new));
     }
     Ok(WorkspaceEdit::new(changes))
 }

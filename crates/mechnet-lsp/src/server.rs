@@ -4,6 +4,7 @@
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
 use lsp_types::notification::{
     DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Exit, Notification as _, PublishDiagnostics,
+    ShowMessage,
 };
 use lsp_types::request::{
     Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, PrepareRenameRequest, References,
@@ -11,8 +12,8 @@ use lsp_types::request::{
 };
 use lsp_types::{
     CompletionOptions, CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse, HoverProviderCapability,
-    OneOf, PrepareRenameResponse, RenameOptions, ServerCapabilities, TextDocumentSyncCapability, TextDocumentSyncKind,
-    TextEdit, Url,
+    MessageType, OneOf, PrepareRenameResponse, RenameOptions, ServerCapabilities, ShowMessageParams,
+    TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Url,
 };
 use serde_json::Value;
 
@@ -85,68 +86,94 @@ pub fn serve(connection: &Connection, mut world: World) -> Result<(), ServeError
                 let message = "the server is shutting down: it answers nothing after `shutdown`".to_owned();
                 send(Message::Response(Response::new_err(request.id, ErrorCode::InvalidRequest as i32, message)))?;
             }
-            Message::Request(request) => send(Message::Response(respond(&world, request)))?,
+            Message::Request(request) => {
+                // A request is answered from the documents as they are now.
+                if world.is_stale() {
+                    publish(&mut world, &send)?;
+                }
+                send(Message::Response(respond(&world, request)))?;
+            }
             Message::Notification(n) if n.method == Exit::METHOD => {
                 return if shut_down { Ok(()) } else { Err(ServeError::ExitBeforeShutdown) };
             }
-            Message::Notification(n) => {
-                if notify(&mut world, n) {
-                    for params in world.diagnostics() {
-                        let value = serde_json::to_value(params).expect("diagnostics serialise");
-                        send(Message::Notification(Notification::new(PublishDiagnostics::METHOD.into(), value)))?;
-                    }
-                }
-            }
+            Message::Notification(n) => notify(&mut world, n),
             Message::Response(_) => {}
+        }
+        // Changes are compiled once the messages that have arrived are read: a burst of
+        // keystrokes costs one compilation.
+        if world.is_stale() && connection.receiver.is_empty() {
+            publish(&mut world, &send)?;
         }
     }
     // The client closed the stream: an orderly end once it has asked the server to shut down.
     if shut_down { Ok(()) } else { Err(ServeError::Closed) }
 }
 
-/// Applies a notification; whether it changed a document.
-fn notify(world: &mut World, n: Notification) -> bool {
+/// Compiles what changed and sends the diagnostics that changed, and a message for each bug.
+fn publish(world: &mut World, send: &dyn Fn(Message) -> Result<(), ServeError>) -> Result<(), ServeError> {
+    for params in world.diagnostics() {
+        let value = serde_json::to_value(params).expect("diagnostics serialise");
+        send(Message::Notification(Notification::new(PublishDiagnostics::METHOD.into(), value)))?;
+    }
+    for bug in world.take_bugs() {
+        let message = ShowMessageParams { typ: MessageType::ERROR, message: bug_report(&bug) };
+        let value = serde_json::to_value(message).expect("messages serialise");
+        send(Message::Notification(Notification::new(ShowMessage::METHOD.into(), value)))?;
+    }
+    Ok(())
+}
+
+/// Applies a notification that changes the documents (others are ignored, as the protocol
+/// allows).
+fn notify(world: &mut World, n: Notification) {
     match n.method.as_str() {
-        DidOpenTextDocument::METHOD => match serde_json::from_value::<lsp_types::DidOpenTextDocumentParams>(n.params) {
-            Ok(p) => {
+        DidOpenTextDocument::METHOD => {
+            if let Ok(p) = serde_json::from_value::<lsp_types::DidOpenTextDocumentParams>(n.params) {
                 world.set(p.text_document.uri, p.text_document.text);
-                true
             }
-            Err(_) => false,
-        },
+        }
         DidChangeTextDocument::METHOD => {
-            match serde_json::from_value::<lsp_types::DidChangeTextDocumentParams>(n.params) {
-                // Full synchronisation: the last change is the whole text.
-                Ok(mut p) => match p.content_changes.pop() {
-                    Some(change) => {
-                        world.set(p.text_document.uri, change.text);
-                        true
-                    }
-                    None => false,
-                },
-                Err(_) => false,
+            // Full synchronisation: the last change is the whole text.
+            if let Ok(mut p) = serde_json::from_value::<lsp_types::DidChangeTextDocumentParams>(n.params)
+                && let Some(change) = p.content_changes.pop()
+            {
+                world.set(p.text_document.uri, change.text);
             }
         }
         DidCloseTextDocument::METHOD => {
-            match serde_json::from_value::<lsp_types::DidCloseTextDocumentParams>(n.params) {
-                Ok(p) => {
-                    world.close(&p.text_document.uri);
-                    true
-                }
-                Err(_) => false,
+            if let Ok(p) = serde_json::from_value::<lsp_types::DidCloseTextDocumentParams>(n.params) {
+                world.close(&p.text_document.uri);
             }
         }
-        _ => false,
+        _ => {}
     }
 }
 
-/// The response to a request.
+/// The response to a request; a panic while answering (a bug) is an error response, and the
+/// server goes on.
 fn respond(world: &World, request: Request) -> Response {
-    let id = request.id.clone();
-    match answer(world, request) {
-        Ok(value) => Response::new_ok(id, value),
-        Err((code, message)) => Response::new_err(id, code as i32, message),
+    let (id, method) = (request.id.clone(), request.method.clone());
+    let answered = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| answer(world, request)));
+    match answered {
+        Ok(Ok(value)) => Response::new_ok(id, value),
+        Ok(Err((code, message))) => Response::new_err(id, code as i32, message),
+        Err(panic) => {
+            let message = format!("answering `{method}`: {}", panic_message(&panic));
+            Response::new_err(id, ErrorCode::InternalError as i32, bug_report(&message))
+        }
     }
+}
+
+/// What a panic said.
+pub(crate) fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
+    (panic.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "a panic".to_owned())
+}
+
+/// The message of a bug in mechnet, for the user.
+pub(crate) fn bug_report(what: &str) -> String {
+    format!("mechnet's language server hit a bug {what}; please report it with the file")
 }
 
 type Answer = Result<Value, (ErrorCode, String)>;

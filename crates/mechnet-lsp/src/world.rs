@@ -26,15 +26,27 @@ struct Document {
 pub(crate) struct Analysis {
     pub(crate) inspection: Inspection,
     lines: Vec<LineIndex>,
+    /// The URI of each file of the program that is open, as the client spells it (its
+    /// percent-encoding, an unsaved buffer's scheme); the root's always.
+    uris: HashMap<String, Url>,
 }
 
 impl Analysis {
+    /// The URI of the program's file at `path`: the client's own for an open one.
+    pub(crate) fn uri(&self, path: &str) -> Option<Url> {
+        self.uris.get(path).cloned().or_else(|| Url::from_file_path(path).ok())
+    }
+
     /// The URI and range of `span` (in the program's offsets).
     pub(crate) fn location(&self, span: Span) -> Option<Location> {
         let (file, range) = self.inspection.sources.locate(span)?;
         let index = self.inspection.sources.files.iter().position(|f| std::ptr::eq(f, file))?;
-        let uri = uri_of(&file.path)?;
-        Some(Location::new(uri, self.lines[index].range(&file.text, range)))
+        Some(Location::new(self.uri(&file.path)?, self.lines[index].range(&file.text, range)))
+    }
+
+    /// The root file's URI.
+    pub(crate) fn root_uri(&self) -> Option<Url> {
+        self.uri(&self.inspection.sources.files.first()?.path)
     }
 
     /// The root file's text.
@@ -42,17 +54,49 @@ impl Analysis {
         self.inspection.sources.files.first().map_or("", |f| f.text.as_str())
     }
 
-    /// The program offset of `position` in the root file.
+    /// The byte offset of `position` in the root file's text.
+    pub(crate) fn local(&self, position: Position) -> usize {
+        self.lines.first().map_or(0, |index| index.offset(self.text(), position))
+    }
+
+    /// The program offset of `position` in the root file: its offset in the text plus the
+    /// file's base (0 for the root, which is read first).
     pub(crate) fn offset(&self, position: Position) -> u32 {
-        let Some(root) = self.inspection.sources.files.first() else {
-            return 0;
-        };
-        root.base + self.lines[0].offset(&root.text, position) as u32
+        let base = self.inspection.sources.files.first().map_or(0, |f| f.base);
+        base + self.local(position) as u32
     }
 
     /// The range of bytes `range` of the root file.
     pub(crate) fn root_range(&self, range: std::ops::Range<usize>) -> Range {
         self.lines[0].range(self.text(), range)
+    }
+
+    /// The text of each file of the program with the `edits` that fall in it applied, by path
+    /// (files no edit touches are left out).
+    pub(crate) fn edited(&self, edits: &[(Location, String)]) -> HashMap<String, String> {
+        let mut out = HashMap::new();
+        for (i, file) in self.inspection.sources.files.iter().enumerate() {
+            let Some(uri) = self.uri(&file.path) else {
+                continue;
+            };
+            let mut here: Vec<(usize, usize, &str)> = (edits.iter())
+                .filter(|(l, _)| l.uri == uri)
+                .map(|(l, new)| {
+                    let start = self.lines[i].offset(&file.text, l.range.start);
+                    (start, self.lines[i].offset(&file.text, l.range.end).max(start), new.as_str())
+                })
+                .collect();
+            if here.is_empty() {
+                continue;
+            }
+            here.sort_unstable();
+            let mut text = file.text.clone();
+            for (start, end, new) in here.into_iter().rev() {
+                text.replace_range(start..end, new);
+            }
+            out.insert(file.path.clone(), text);
+        }
+        out
     }
 
     /// The span of `span`'s file and its bytes there, for telling occurrences in several
@@ -74,40 +118,66 @@ pub struct World {
     documents: BTreeMap<Url, Document>,
     analyses: HashMap<Url, Analysis>,
     reader: Box<Reader>,
-    /// What was last published for each URI.
+    /// What was last published for each URI (none: nothing, or an empty list).
     published: HashMap<Url, Vec<lsp_types::Diagnostic>>,
+    /// Whether a document changed since the analyses were made.
+    stale: bool,
+    /// Failures of the compiler's own (a panic), to tell the user: each is a bug.
+    bugs: Vec<String>,
 }
 
 impl World {
     /// No document open; files that are not open are read with `reader`.
     pub fn new(reader: Box<Reader>) -> World {
-        World { documents: BTreeMap::new(), analyses: HashMap::new(), reader, published: HashMap::new() }
-    }
-
-    /// Opens `uri` with `text`, or replaces its text; every open document that reads it is
-    /// compiled again.
-    pub fn set(&mut self, uri: Url, text: String) {
-        self.documents.insert(uri.clone(), Document { text });
-        let path = path_of(&uri);
-        let stale: Vec<Url> = (self.analyses.iter())
-            .filter(|(other, a)| {
-                **other != uri && a.inspection.sources.files.iter().any(|f| Path::new(&f.path) == path)
-            })
-            .map(|(other, _)| other.clone())
-            .collect();
-        for u in std::iter::once(uri).chain(stale) {
-            self.analyse(&u);
+        World {
+            documents: BTreeMap::new(),
+            analyses: HashMap::new(),
+            reader,
+            published: HashMap::new(),
+            stale: false,
+            bugs: Vec::new(),
         }
     }
 
-    /// Closes `uri`.
+    /// Opens `uri` with `text`, or replaces its text. Nothing is compiled until
+    /// [`World::refresh`].
+    pub fn set(&mut self, uri: Url, text: String) {
+        self.documents.insert(uri, Document { text });
+        self.stale = true;
+    }
+
+    /// Closes `uri`: the documents that import it read it from disk again.
     pub fn close(&mut self, uri: &Url) {
         self.documents.remove(uri);
         self.analyses.remove(uri);
+        self.stale = true;
+    }
+
+    /// What failed since the last call because of a bug in mechnet (a panic while compiling).
+    pub fn take_bugs(&mut self) -> Vec<String> {
+        std::mem::take(&mut self.bugs)
+    }
+
+    /// Whether a change awaits [`World::refresh`].
+    pub fn is_stale(&self) -> bool {
+        self.stale
+    }
+
+    /// Compiles every open document again, once for any number of changes since the last
+    /// time: any document may read any other (an import that was missing may be open now, one
+    /// that was open may be closed), so all are redone.
+    pub fn refresh(&mut self) {
+        if !std::mem::replace(&mut self.stale, false) {
+            return;
+        }
+        let uris: Vec<Url> = self.documents.keys().cloned().collect();
+        for uri in uris {
+            self.analyse(&uri);
+        }
     }
 
     /// The text of an open document.
-    pub fn text(&self, uri: &Url) -> Option<&str> {
+    pub(crate) fn text(&self, uri: &Url) -> Option<&str> {
         self.documents.get(uri).map(|d| d.text.as_str())
     }
 
@@ -116,52 +186,96 @@ impl World {
     }
 
     fn analyse(&mut self, uri: &Url) {
-        let Some(doc) = self.documents.get(uri) else {
+        let Some((program, name)) = self.load(uri, &HashMap::new()) else {
             return;
         };
-        let root = path_of(uri);
-        let name = root.display().to_string();
-        let open: HashMap<PathBuf, &str> = self.documents.iter().map(|(u, d)| (path_of(u), d.text.as_str())).collect();
-        let reader = &self.reader;
-        let mut read = |wanted: &str| match open.get(Path::new(wanted)) {
-            Some(text) => Ok(Loaded::new(wanted, (*text).to_owned())),
-            None => reader(&root, Path::new(wanted)),
+        let compiled = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            mechnet::inspect(&program, &CompileOptions::default())
+        }));
+        let inspection = match compiled {
+            Ok(inspection) => inspection,
+            Err(panic) => {
+                self.analyses.remove(uri);
+                self.bugs.push(format!("compiling {uri}: {}", crate::server::panic_message(&panic)));
+                return;
+            }
         };
-        let program = Program::load(&name, Loaded::new(&name, doc.text.clone()), &mut read);
-        let inspection = mechnet::inspect(&program, &CompileOptions::default());
         let lines = inspection.sources.files.iter().map(|f| LineIndex::new(&f.text)).collect();
-        self.analyses.insert(uri.clone(), Analysis { inspection, lines });
+        let open: HashMap<PathBuf, &Url> = self.documents.keys().map(|u| (path_of(u), u)).collect();
+        let mut uris: HashMap<String, Url> = (inspection.sources.files.iter())
+            .filter_map(|f| Some((f.path.clone(), (*open.get(Path::new(&f.path))?).clone())))
+            .collect();
+        uris.insert(name, uri.clone());
+        self.analyses.insert(uri.clone(), Analysis { inspection, lines, uris });
     }
 
-    /// The diagnostics to publish that differ from what was published last: each open
-    /// document's own, and those of the files it imports that are not open; a URI whose
-    /// diagnostics are gone gets an empty list.
+    /// The program of the open document `uri` compiled with `texts` in place of the text of
+    /// the files at those paths (the edits of a rename, to check them), or `None` when it is
+    /// not open.
+    pub(crate) fn inspect_edited(&self, uri: &Url, texts: &HashMap<String, String>) -> Option<Inspection> {
+        let (program, _) = self.load(uri, texts)?;
+        Some(mechnet::inspect(&program, &CompileOptions::default()))
+    }
+
+    /// The program of the open document `uri` read (with `texts` in place of some files'),
+    /// and the name of its root.
+    fn load(&self, uri: &Url, texts: &HashMap<String, String>) -> Option<(Program, String)> {
+        let doc = self.documents.get(uri)?;
+        let root = path_of(uri);
+        // A buffer that is no file (never saved) is the client's own text, by its word.
+        let (name, identity) = match uri.to_file_path() {
+            Ok(path) => (path.display().to_string(), path.display().to_string()),
+            Err(()) => (uri.to_string(), format!("<{uri}>")),
+        };
+        let open: HashMap<PathBuf, &str> = self.documents.iter().map(|(u, d)| (path_of(u), d.text.as_str())).collect();
+        let reader = &self.reader;
+        // Every file is admitted by the reader, as the command line admits it (inside the
+        // project); an open one is then read from its buffer, and so is one not saved yet.
+        let mut read = |wanted: &str| {
+            let buffer = (texts.get(wanted).map(String::as_str))
+                .or_else(|| open.get(Path::new(wanted)).copied())
+                .map(str::to_owned);
+            match (reader(&root, Path::new(wanted)), buffer) {
+                (Ok(disk), Some(text)) => Ok(Loaded { identity: disk.identity, text }),
+                (Err(ReadError::NotFound), Some(text)) => Ok(Loaded::new(wanted, text)),
+                (read, _) => read,
+            }
+        };
+        let text = texts.get(&name).cloned().unwrap_or_else(|| doc.text.clone());
+        Some((Program::load(&name, Loaded { identity, text }, &mut read), name))
+    }
+
+    /// The diagnostics to publish that differ from what was published last, after compiling
+    /// what changed: every open document's, each in the file it points at (an imported file's
+    /// too); a URI whose diagnostics are gone gets an empty list.
     pub fn diagnostics(&mut self) -> Vec<PublishDiagnosticsParams> {
+        self.refresh();
+        // Every program is current, so what two of them say of one file is the same thing:
+        // each diagnostic is published once.
         let mut now: HashMap<Url, Vec<lsp_types::Diagnostic>> = HashMap::new();
         for (root, analysis) in &self.analyses {
             now.entry(root.clone()).or_default();
             for d in &analysis.inspection.diagnostics {
                 let (uri, diagnostic) = lsp_diagnostic(d, root, analysis);
-                if uri == *root || !self.documents.contains_key(&uri) {
-                    let list = now.entry(uri).or_default();
-                    if !list.contains(&diagnostic) {
-                        list.push(diagnostic);
-                    }
+                let list = now.entry(uri).or_default();
+                if !list.contains(&diagnostic) {
+                    list.push(diagnostic);
                 }
             }
         }
         let mut changed = Vec::new();
-        for uri in self.published.keys() {
-            if !now.contains_key(uri) {
+        for (uri, old) in &self.published {
+            if !old.is_empty() && !now.contains_key(uri) {
                 changed.push(PublishDiagnosticsParams::new(uri.clone(), Vec::new(), None));
             }
         }
         for (uri, list) in &now {
-            if self.published.get(uri) != Some(list) {
+            let old = self.published.get(uri);
+            if old.map_or(!list.is_empty(), |old| old != list) || old.is_none() && self.documents.contains_key(uri) {
                 changed.push(PublishDiagnosticsParams::new(uri.clone(), list.clone(), None));
             }
         }
-        self.published = now.into_iter().filter(|(_, l)| !l.is_empty()).collect();
+        self.published = now;
         changed.sort_by(|a, b| a.uri.cmp(&b.uri));
         changed
     }
@@ -189,11 +303,6 @@ impl World {
         }
         out
     }
-}
-
-/// A path's URI (`None` for a name that is no path, such as `<input>`).
-pub(crate) fn uri_of(path: &str) -> Option<Url> {
-    Url::from_file_path(path).ok()
 }
 
 /// A document's path: its file's for a `file:` URI, else the URI itself (a document that is

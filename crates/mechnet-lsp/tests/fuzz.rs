@@ -43,6 +43,7 @@ fn exercise(client: &mut Client, uri: &Url, version: i32, text: &str) {
             let context = json!({"context": {"includeDeclaration": true}});
             client.at("textDocument/references", uri, line, character, context);
             client.at("textDocument/prepareRename", uri, line, character, json!({}));
+            client.at("textDocument/rename", uri, line, character, json!({"newName": "renamed_x"}));
         }
     }
     client.request("textDocument/documentSymbol", json!({"textDocument": {"uri": uri}}));
@@ -70,7 +71,7 @@ proptest! {
     #[test]
     fn random_edits_of_a_file_are_answered(
         file in 0usize..1000,
-        edits in prop::collection::vec((0usize..100_000, 0usize..12, "[a-z_{}()=|,.0-9 \\n#\"/*-]{0,8}"), 1..6),
+        edits in prop::collection::vec((0usize..100_000, 0usize..12, "[a-z_{}()=|,.0-9 \\n#\"/*é𝑘-]{0,8}"), 1..6),
     ) {
         let corpus = corpus();
         let (path, text) = &corpus[file % corpus.len()];

@@ -218,6 +218,8 @@ fn definition_references_and_rename_reach_across_imports() {
                 let col = start["character"].as_u64().expect("character") as usize;
                 let at = source.split_inclusive('\n').take(line).map(str::len).sum::<usize>() + col;
                 assert_eq!(e["newText"], "k_main");
+                // The edit covers exactly the old name, on its line.
+                assert_eq!(e["range"]["end"], json!({"line": line, "character": col + 1}), "{e}");
                 (at, at + 1)
             })
             .collect();
@@ -337,4 +339,129 @@ fn requests_for_unknown_documents_and_methods_are_errors_not_crashes() {
     assert!(r["error"].as_str().is_some_and(|e| e.contains("does not answer")), "{r}");
     let r = client.request("textDocument/hover", json!({"nonsense": true}));
     assert!(r["error"].is_string(), "{r}");
+}
+
+#[test]
+fn rename_refuses_what_would_change_the_meaning() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let a = uri(dir.path(), "a.mnet");
+    let mut client = Client::start();
+    // `s` is the Laplace variable: `b*s^2` would become `s*s^2`.
+    let text = "param b = 20 kg\nnetwork n = admittance((b*s^2 + 1200*s) / (s + 50))\nroad r = sides(left = flat, right = flat)\nroad q = r\n";
+    client.open(&a, text);
+    let (line, column) = position_of(text, "b*s", 0);
+    let refused = client.at("textDocument/rename", &a, line, column, json!({"newName": "s"}));
+    assert!(refused["error"].as_str().is_some_and(|e| e.contains("Laplace")), "{refused}");
+    let (line, column) = position_of(text, "road q = r", 9);
+    let refused = client.at("textDocument/rename", &a, line, column, json!({"newName": "flat"}));
+    assert!(refused["error"].as_str().is_some_and(|e| e.contains("profile")), "{refused}");
+    // A use of the new name that was undeclared would resolve to the renamed parameter.
+    let typo = "param k = 24 kN/m\nnetwork n = spring(k) | spring(k2)\n";
+    client.change(&a, 2, typo);
+    let refused = client.at("textDocument/rename", &a, 0, 6, json!({"newName": "k2"}));
+    assert!(refused["error"].as_str().is_some_and(|e| e.contains("would change what the file means")), "{refused}");
+    // A declaration with an error in it is renamed with its uses.
+    let broken = "param k = 24 kN/q\nnetwork n = spring(k) | damper(k)\n";
+    client.change(&a, 3, broken);
+    let def = client.at("textDocument/definition", &a, 1, 19, json!({}));
+    assert_eq!(def["range"]["start"], json!({"line": 0, "character": 6}), "{def}");
+    let edit = client.at("textDocument/rename", &a, 0, 6, json!({"newName": "stiffness"}));
+    assert_eq!(edit["changes"][a.as_str()].as_array().map(Vec::len), Some(3), "{edit}");
+}
+
+#[test]
+fn open_documents_see_each_other_as_they_change_and_close() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let a = uri(dir.path(), "a.mnet");
+    let b = uri(dir.path(), "b.mnet");
+    let mut client = Client::start();
+    let text = "import \"b.mnet\"\nnetwork n = spring(k)\n";
+    client.open(&a, text);
+    // b.mnet exists nowhere: the import fails.
+    assert!(client.published[&a].iter().any(|d| d.message.contains("cannot read")), "{:?}", client.published);
+    // Opened (not saved), it is read from its buffer: the import works, `k` is missing.
+    client.open(&b, "param c = 1200 N*s/m\n");
+    let messages: Vec<&str> = client.published[&a].iter().map(|d| d.message.as_str()).collect();
+    assert_eq!(messages.len(), 1, "{messages:?}");
+    assert!(messages[0].contains("`k`"), "{messages:?}");
+    // Declared in b's buffer: a is clean.
+    client.change(&b, 2, "param k = 24 kN/m\n");
+    assert!(client.published[&a].is_empty(), "{:?}", client.published[&a]);
+    assert!(client.published[&b].is_empty(), "{:?}", client.published[&b]);
+    // An error in b, seen from both programs, is published once, in b.
+    client.change(&b, 3, "param k = 24 kN/q\n");
+    assert_eq!(client.published[&b].len(), 1, "{:?}", client.published[&b]);
+    // Closed, b is read from disk again, where it does not exist.
+    client.notify("textDocument/didClose", json!({"textDocument": {"uri": b}}));
+    client.settle();
+    assert!(client.published[&a].iter().any(|d| d.message.contains("cannot read")), "{:?}", client.published);
+    assert!(client.published[&b].is_empty(), "b's own diagnostics are cleared when it is closed");
+}
+
+#[test]
+fn an_imported_files_diagnostics_are_cleared_when_it_is_no_longer_read() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("parts.mnet"), "param k = 24 kN/q\n").expect("write");
+    let root = uri(dir.path(), "root.mnet");
+    let parts = uri(dir.path(), "parts.mnet");
+    let mut client = Client::start();
+    client.open(&root, "import \"parts.mnet\"\nparam c = 1\n");
+    assert_eq!(client.published[&parts].len(), 1);
+    client.change(&root, 2, "param c = 1\n");
+    assert!(client.published[&parts].is_empty(), "{:?}", client.published[&parts]);
+}
+
+#[test]
+fn unsaved_buffers_and_percent_encoded_uris_keep_the_clients_uri() {
+    let mut client = Client::start();
+    let untitled = Url::parse("untitled:Untitled-1").expect("a URI");
+    let text = "param k = 24 kN/m\nnetwork n = spring(k)\nnetwork m = spring(k) |\n";
+    client.open(&untitled, text);
+    let d = &client.published[&untitled];
+    assert_eq!(d.len(), 1, "{d:?}");
+    assert_eq!(d[0].code, Some(lsp_types::NumberOrString::String("syntax".into())), "{d:?}");
+    assert_ne!(d[0].range.start, lsp_types::Position::new(0, 0), "{d:?}");
+    let def = client.at("textDocument/definition", &untitled, 1, 19, json!({}));
+    assert_eq!(def["uri"], json!(untitled));
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::create_dir_all(dir.path().join("a+b")).expect("mkdir");
+    let spelt = Url::parse(&format!("{}/a%2Bb/r.mnet", Url::from_file_path(dir.path()).expect("dir"))).expect("a URI");
+    client.open(&spelt, "network n = spring(q)\n");
+    assert_eq!(client.published[&spelt].len(), 1, "{:?}", client.published);
+    assert_eq!(client.published.len(), 2, "nothing is published under another spelling: {:?}", client.published.keys());
+}
+
+#[test]
+fn hover_says_when_coefficients_are_rounded_and_vehicles_are_cached_per_change() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let a = uri(dir.path(), "a.mnet");
+    let mut client = Client::start();
+    // Thirty springs of 7 N/m in series with a damper each: coefficients beyond 24 digits.
+    let mut text = String::from("network n = ");
+    let parts: Vec<String> =
+        (1..=30).map(|i| format!("(spring({i}.000000000007 N/m) | damper({i}.3 N*s/m))")).collect();
+    text.push_str(&parts.join(" -- "));
+    text.push('\n');
+    client.open(&a, &text);
+    let h = hover_text(&client.at("textDocument/hover", &a, 0, 9, json!({})));
+    assert!(h.contains("rounded to f64"), "{h}");
+    let digits = mechnet::compile(&text, &Default::default()).expect("compiles");
+    let (_, written) = mechnet::report::admittance_text(&digits.network("n").expect("n").reduction.admittance.exact);
+    assert_eq!(written, mechnet::report::Written::Rounded);
+    // Nothing is offered or explained inside a comment.
+    client.change(&a, 2, "# spring network\nparam k = 1\n");
+    assert_eq!(client.at("textDocument/hover", &a, 0, 3, json!({})), Value::Null);
+    assert_eq!(client.at("textDocument/completion", &a, 0, 3, json!({})), json!([]));
+}
+
+#[test]
+fn definition_on_an_import_finds_the_file_however_it_was_first_read() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("b.mnet"), "param k = 1\n").expect("write");
+    std::fs::write(dir.path().join("c.mnet"), "import \"b.mnet\"\n").expect("write");
+    let root = uri(dir.path(), "root.mnet");
+    let mut client = Client::start();
+    client.open(&root, "import \"c.mnet\"\nimport \"b.mnet\"\n");
+    let def = client.at("textDocument/definition", &root, 1, 9, json!({}));
+    assert_eq!(def["uri"], json!(uri(dir.path(), "b.mnet")), "{def}");
 }

@@ -170,6 +170,12 @@ impl CompiledVehicle {
         (!n.is_zero()).then(|| mechnet_eval::placed_roots(n.num()))
     }
 
+    /// Its exact stability verdict and its poles certified against it, computed once and kept
+    /// with the vehicle (a model f64 cannot evaluate is refused, located at the vehicle).
+    pub fn certified(&self) -> Result<(mechnet_eval::StabilityReport, Vec<mechnet_eval::Pole>), Diagnostic> {
+        analysis::certify(self)
+    }
+
     /// The exact admittance of network `id`, one its struts or devices name.
     ///
     /// # Panics

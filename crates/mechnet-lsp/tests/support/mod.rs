@@ -52,6 +52,8 @@ impl Client {
             match self.connection.receiver.recv_timeout(Duration::from_secs(60)).expect("the server answers") {
                 Message::Response(r) if r.id == id => {
                     return match r.error {
+                        // A bug of the server's (a panic it caught) fails every test.
+                        Some(e) if e.message.contains("hit a bug") => panic!("{method}: {}", e.message),
                         Some(e) => json!({"error": e.message}),
                         None => r.result.unwrap_or(Value::Null),
                     };
@@ -63,6 +65,7 @@ impl Client {
     }
 
     fn keep(&mut self, n: Notification) {
+        assert_ne!(n.method, "window/showMessage", "the server reports a bug: {}", n.params);
         if n.method == "textDocument/publishDiagnostics" {
             let p: lsp_types::PublishDiagnosticsParams = serde_json::from_value(n.params).expect("diagnostics");
             self.published.insert(p.uri, p.diagnostics);

@@ -62,7 +62,7 @@ impl Lowerer<'_> {
                 );
                 return None;
             };
-            let kind = self.predicate(m, vehicles)?;
+            let kind = self.predicate(m)?;
             return Some(Assertion { kind, span: a.span });
         };
         if let Some(m) = predicate {
@@ -140,7 +140,7 @@ impl Lowerer<'_> {
     }
 
     /// `positive_real(NETWORK)` or `stable(VEHICLE)`.
-    fn predicate(&mut self, m: &MeasureCall, vehicles: &[Vehicle]) -> Option<AssertionKind> {
+    fn predicate(&mut self, m: &MeasureCall) -> Option<AssertionKind> {
         let network = m.name.name == "positive_real";
         let [CallArg::Name(id)] = &m.args[..] else {
             return self.wrong_arguments(m, if network { "positive_real(strut)" } else { "stable(car)" });
@@ -155,7 +155,7 @@ impl Lowerer<'_> {
         if network {
             Some(AssertionKind::PositiveReal { network: self.network_name(id)? })
         } else {
-            Some(AssertionKind::Stable { vehicle: self.vehicle_name(id, vehicles)? })
+            Some(AssertionKind::Stable { vehicle: self.vehicle_name(id)? })
         }
     }
 
@@ -181,9 +181,9 @@ impl Lowerer<'_> {
 
     /// A vehicle of this file that lowered (reported when it is not one; one that failed to
     /// lower was reported there).
-    fn vehicle_name(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> Option<VehicleId> {
+    fn vehicle_name(&mut self, id: &ast::Ident) -> Option<VehicleId> {
         match self.lookup(id) {
-            Some((Entry::Vehicle(_), _)) => vehicles.iter().position(|v| v.name == id.name).map(VehicleId::new),
+            Some((Entry::Vehicle(_), _)) => self.vehicle_id(id),
             _ => {
                 let help = "name a vehicle declared in this file";
                 self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
@@ -246,7 +246,7 @@ impl Lowerer<'_> {
             let Some(vehicle) = first else {
                 return self.wrong_arguments(m, &format!("{name}(car, …): the vehicle first"));
             };
-            let vehicle = self.vehicle_name(vehicle, vehicles)?;
+            let vehicle = self.vehicle_name(vehicle)?;
             let mut settings = MeasureSettings::DEFAULT;
             let mut positional = Vec::new();
             for arg in &m.args[1..] {
@@ -340,7 +340,7 @@ impl Lowerer<'_> {
             let (Some(vehicle), 1) = (first, m.args.len()) else {
                 return self.wrong_arguments(m, &format!("{name}(car)"));
             };
-            let vehicle = self.vehicle_name(vehicle, vehicles)?;
+            let vehicle = self.vehicle_name(vehicle)?;
             return Some((CheckMeasure::Modal { vehicle, property }, Some(property.dimension())));
         }
         let help = suggest(name, every_measure(), || {

@@ -192,6 +192,8 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
         negative: std::collections::HashSet::new(),
         derived: HashMap::new(),
         network_ids: HashMap::new(),
+        vehicle_ids: HashMap::new(),
+        road_ids: HashMap::new(),
         resolved: std::cell::RefCell::new(Vec::new()),
     };
     l.declare();
@@ -235,26 +237,31 @@ pub fn lower(file: &ast::File, overrides: &[Override], files: &Files) -> (Lowere
     }
     // The items that own their name, in source order (a second declaration of a name was
     // reported in `declare`), each kind lowered after the kinds it refers to.
-    let owned: Vec<&Item> = (file.items.iter().enumerate())
+    let owned: Vec<(usize, &Item)> = (file.items.iter().enumerate())
         .filter(|(i, item)| l.names.get(item.name().name.as_str()).is_some_and(|(e, _)| e.item() == Some(*i)))
-        .map(|(_, item)| item)
         .collect();
-    let vehicles: Vec<Vehicle> = (owned.iter())
-        .filter_map(|item| match item {
-            Item::Vehicle(v) => l.vehicle(v),
-            _ => None,
-        })
-        .collect();
+    // Each vehicle and road that lowered, with its handle by item, so that a name resolves to
+    // its handle through the namespace.
+    let mut vehicles: Vec<Vehicle> = Vec::new();
+    for &(i, item) in &owned {
+        if let Item::Vehicle(v) = item
+            && let Some(vehicle) = l.vehicle(v)
+        {
+            l.vehicle_ids.insert(i, crate::handle::VehicleId::new(vehicles.len()));
+            vehicles.push(vehicle);
+        }
+    }
     let mut roads: Vec<Road> = Vec::new();
-    for item in &owned {
+    for &(i, item) in &owned {
         if let Item::Road(r) = item
             && let Some(road) = l.road(r, &roads)
         {
+            l.road_ids.insert(i, crate::handle::RoadId::new(roads.len()));
             roads.push(road);
         }
     }
     let (mut studies, mut searches, mut sweeps, mut checks) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for item in &owned {
+    for (_, item) in &owned {
         match item {
             Item::Optimize(s) => studies.extend(l.study(s, &vehicles, &roads)),
             Item::Search(s) => searches.extend(l.search(s, &vehicles, &roads)),
@@ -312,21 +319,39 @@ struct Lowerer<'a> {
     derived: HashMap<Span, Option<(ast::Ident, Vec<ast::Field>)>>,
     /// Each lowered network's handle, by item index (set once every network is lowered).
     network_ids: HashMap<usize, crate::handle::NetworkId>,
+    /// Each lowered vehicle's handle, by item index (set as the vehicles lower).
+    vehicle_ids: HashMap<usize, crate::handle::VehicleId>,
+    /// Each lowered road's handle, by item index (set as the roads lower, in source order).
+    road_ids: HashMap<usize, crate::handle::RoadId>,
     /// Each use of a name that resolved ([`Lowerer::lookup`]).
     resolved: std::cell::RefCell<Vec<NameUse>>,
 }
 
 impl<'a> Lowerer<'a> {
-    /// What the name `id` refers to, its use recorded: every reference to a declaration is
-    /// resolved through here.
+    /// What the name `id` refers to, its use recorded (a declaration broken by an error too, so
+    /// that renaming it renames its uses): every reference to a declaration is resolved here.
     fn lookup(&self, id: &ast::Ident) -> Option<(Entry, Span)> {
         let found = self.names.get(id.name.as_str()).copied();
-        if let Some((entry, declaration)) = found
-            && entry.kind().is_some()
-        {
+        if let Some((_, declaration)) = found {
             self.resolved.borrow_mut().push(NameUse { at: id.span, declaration });
         }
         found
+    }
+
+    /// The vehicle `id` names, when it is one that lowered.
+    fn vehicle_id(&self, id: &ast::Ident) -> Option<crate::handle::VehicleId> {
+        match self.lookup(id) {
+            Some((Entry::Vehicle(item), _)) => self.vehicle_ids.get(&item).copied(),
+            _ => None,
+        }
+    }
+
+    /// The road `id` names, when it is one that lowered (above the one lowering now).
+    fn road_id(&self, id: &ast::Ident) -> Option<crate::handle::RoadId> {
+        match self.lookup(id) {
+            Some((Entry::Road(item), _)) => self.road_ids.get(&item).copied(),
+            _ => None,
+        }
     }
 
     fn declare(&mut self) {

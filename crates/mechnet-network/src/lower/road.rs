@@ -66,11 +66,8 @@ impl Lowerer<'_> {
         let road_named = |this: &mut Self, v: &Value| -> Option<(RoadProfile, RoadProfile)> {
             match v {
                 Value::Name(id) if id.name == "flat" => Some((RoadProfile::Flat, RoadProfile::Flat)),
-                Value::Name(id) => match earlier.iter().find(|e| e.name == id.name) {
-                    Some(e) => {
-                        this.lookup(id);
-                        Some((e.left.clone(), e.right.clone()))
-                    }
+                Value::Name(id) => match this.road_id(id).map(|r| &earlier[r.index()]) {
+                    Some(e) => Some((e.left.clone(), e.right.clone())),
                     None => {
                         this.diags.push(
                             Diagnostic::new(
@@ -204,11 +201,8 @@ impl Lowerer<'_> {
                 };
                 (side(self, "left")?, side(self, "right")?)
             }
-            None => match earlier.iter().find(|e| e.name == r.kind.name) {
-                Some(e) if r.args.is_empty() => {
-                    self.lookup(&r.kind);
-                    (e.left.clone(), e.right.clone())
-                }
+            None => match self.road_id(&r.kind).map(|id| &earlier[id.index()]) {
+                Some(e) if r.args.is_empty() => (e.left.clone(), e.right.clone()),
                 _ => {
                     let other = r.kind.name.as_str();
                     let help = suggest(other, ROAD_KINDS.iter().map(|k| k.keyword), || format!("a road is {kinds}"));
@@ -228,7 +222,7 @@ impl Lowerer<'_> {
         // Given here, or kept from the earlier road this one names.
         let rear_delay = match args.get("wheelbase_delay") {
             Some(_) => Some(self.road_quantity(r, &args, "wheelbase_delay", Dimension::TIME, None)?),
-            None => earlier.iter().find(|e| e.name == r.kind.name).and_then(|e| e.rear_delay),
+            None => self.road_id(&r.kind).and_then(|id| earlier[id.index()].rear_delay),
         };
         if let Some(delay) = rear_delay
             && (delay < 0.0 || left.speed().is_some() || right.speed().is_some())

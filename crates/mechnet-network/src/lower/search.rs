@@ -58,7 +58,7 @@ impl Lowerer<'_> {
         let objective_field = self.required_field(&fields, s, "the search", ("minimize", "J1"));
         ok &= vehicle_field.is_some() && objective_field.is_some();
 
-        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id));
         let on = vehicle.map(|v| &vehicles[v.index()]);
 
         let space = match (fields.get("elements").copied(), fields.get("admittance").copied()) {
@@ -479,7 +479,7 @@ impl Lowerer<'_> {
             );
             return None;
         };
-        let other = self.known_vehicle(&vehicle, vehicles)?;
+        let other = self.known_vehicle(&vehicle)?;
         let other_measure = self.measure(&unlimited, roads, Some(&vehicles[other.index()]))?;
         let f = self.value_in(factor, Dimension::NONE)?;
         if !(f > 0.0 && f.is_finite()) {

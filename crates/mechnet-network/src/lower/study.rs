@@ -8,7 +8,7 @@ use mechnet_syntax::{Code, Diagnostic, Span};
 use num_traits::ToPrimitive;
 
 use super::{Entry, Kind, Lowerer};
-use crate::handle::{InputId, OutputId, RoadId, VehicleId};
+use crate::handle::{InputId, OutputId, VehicleId};
 use crate::ir::{Constraint, Measure, MeasureKind, MeasureSettings, Method, Road, Study, Variable, Vehicle};
 use crate::measures::{Family, MeasureDescription};
 use crate::suggest::suggest;
@@ -33,7 +33,7 @@ impl Lowerer<'_> {
         let vary_field = self.required_field(&fields, s, "the study", ("vary", "k, c"));
         let objective_field = self.required_field(&fields, s, "the study", ("minimize", "peak(zs, hump)"));
 
-        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id));
         let on = vehicle.map(|v| &vehicles[v.index()]);
 
         let method = match fields.get("method").map(|f| self.single_name(f)) {
@@ -231,12 +231,11 @@ impl Lowerer<'_> {
 
     /// Whether `id` names a vehicle that resolved; a name that is no vehicle is reported (one
     /// that failed to resolve was reported where it is declared).
-    pub(super) fn known_vehicle(&mut self, id: &ast::Ident, vehicles: &[Vehicle]) -> Option<VehicleId> {
-        let found = self.lookup(id);
-        if let Some(i) = vehicles.iter().position(|v| v.name == id.name) {
-            return Some(VehicleId::new(i));
+    pub(super) fn known_vehicle(&mut self, id: &ast::Ident) -> Option<VehicleId> {
+        if let Some(vehicle) = self.vehicle_id(id) {
+            return Some(vehicle);
         }
-        if !matches!(found, Some((Entry::Vehicle(_), _))) {
+        if !matches!(self.lookup(id), Some((Entry::Vehicle(_), _))) {
             let help = "name a vehicle declared in this file";
             self.misnamed(id, Kind::Vehicle, help.into(), |_| help.into());
         }
@@ -471,16 +470,15 @@ impl Lowerer<'_> {
                 let [CallArg::Name(output), CallArg::Name(road)] = args else {
                     return misuse(self, described.example);
                 };
-                let found = self.lookup(road);
-                let Some(r) = roads.iter().position(|r| r.name == road.name) else {
-                    if !matches!(found, Some((Entry::Road(_), _))) {
+                let Some(r) = self.road_id(road) else {
+                    if !matches!(self.lookup(road), Some((Entry::Road(_), _))) {
                         let help = "name a road declared in this file";
                         self.misnamed(road, Kind::Road, help.into(), |_| help.into());
                     }
                     return None;
                 };
                 let output = self.output(output, on, term.span)?;
-                MeasureKind::Time { statistic, output, road: RoadId::new(r) }
+                MeasureKind::Time { statistic, output, road: r }
             }
             Family::WhiteRms => {
                 let [CallArg::Name(output)] = args else {

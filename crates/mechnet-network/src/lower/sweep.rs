@@ -23,7 +23,7 @@ impl Lowerer<'_> {
         let vary_field = self.required_field(&fields, s, "the sweep", ("vary", "k 20 kN/m .. 28 kN/m by 0.5 kN/m"));
         let measure_field = self.required_field(&fields, s, "the sweep", ("measure", "J1, J3"));
         ok &= [vehicle_field, vary_field, measure_field].iter().all(Option::is_some);
-        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id, vehicles));
+        let vehicle = vehicle_field.and_then(|f| self.single_name(f)).and_then(|id| self.known_vehicle(&id));
         let on = vehicle.map(|v| &vehicles[v.index()]);
 
         let settings = self.measure_settings(&fields).unwrap_or_else(|| {
