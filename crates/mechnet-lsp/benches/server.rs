@@ -44,6 +44,20 @@ fn hover_on_a_full_car(bencher: divan::Bencher) {
 }
 
 #[divan::bench(sample_count = 20)]
+fn keystroke_then_hover_on_a_full_car(bencher: divan::Bencher) {
+    let (mut client, uri) = opened();
+    let (line, character) = support::position_of(FULL_CAR, "\nvehicle fsae ", 9);
+    let mut version = 1;
+    bencher.bench_local(|| {
+        // Each change compiles the file anew, so the hover certifies the car's poles anew.
+        version += 1;
+        client.change(&uri, version, &format!("{FULL_CAR}# {version}\n"));
+        let h = client.at("textDocument/hover", &uri, line, character, json!({}));
+        assert!(h["contents"]["value"].as_str().is_some_and(|v| v.contains("Hz")), "{h}");
+    });
+}
+
+#[divan::bench(sample_count = 20)]
 fn completion_of_a_field(bencher: divan::Bencher) {
     let (mut client, uri) = opened();
     let (line, _) = support::position_of(FULL_CAR, "\nvehicle fsae ", 1);
