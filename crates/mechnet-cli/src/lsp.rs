@@ -18,6 +18,10 @@ pub(crate) struct LspArgs {
 pub(crate) fn lsp(cx: &Context, _args: &LspArgs) -> Result<String, Failure> {
     let explicit = cx.root.clone();
     let reader = Box::new(move |document: &Path, wanted: &Path| {
+        // Nothing on disk: the server may read an unsaved buffer of that path instead.
+        if std::fs::symlink_metadata(wanted).is_err() {
+            return Err(mechnet::ReadError::NotFound);
+        }
         let root = io::Root::of(document, explicit.as_deref()).map_err(mechnet::ReadError::Refused)?;
         read_text(wanted, &root)
     });

@@ -91,6 +91,21 @@ fn mechnet_lsp_speaks_the_protocol_over_pipes_and_confines_imports() {
     assert_eq!(diagnostics[0]["range"]["start"], json!({"line": 0, "character": 7}));
     assert!(diagnostics[0]["message"].as_str().expect("message").contains("outside"), "{published}");
 
+    // A document that imports a file not on disk: refused until a buffer of it is open.
+    let uses = format!("file://{}", project.join("uses.mnet").display());
+    let parts = format!("file://{}", project.join("parts.mnet").display());
+    let item = json!({"uri": uses, "languageId": "mnet", "version": 1, "text": "import \"parts.mnet\"\nnetwork n = spring(k)\n"});
+    server.send(json!({"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": item}}));
+    let published = server.until(|m| m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uses);
+    assert!(
+        published["params"]["diagnostics"][0]["message"].as_str().is_some_and(|m| m.contains("cannot read")),
+        "{published}"
+    );
+    let item = json!({"uri": parts, "languageId": "mnet", "version": 1, "text": "param k = 24 kN/m\n"});
+    server.send(json!({"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": item}}));
+    let published = server.until(|m| m["method"] == "textDocument/publishDiagnostics" && m["params"]["uri"] == uses);
+    assert_eq!(published["params"]["diagnostics"], json!([]), "the unsaved buffer is read: {published}");
+
     let at = json!({"textDocument": {"uri": uri}, "position": {"line": 2, "character": 9}});
     server.send(json!({"jsonrpc": "2.0", "id": 2, "method": "textDocument/hover", "params": at}));
     let hover = server.until(|m| m["id"] == 2);

@@ -101,23 +101,30 @@ pub(crate) fn rename(
     }
     let edits: Vec<(Location, String)> =
         world.occurrences(analysis, declaration).into_iter().map(|l| (l, new_name.to_owned())).collect();
-    // The program compiled again with the edits: every use still resolves, and nothing is
-    // reported that was not (a use of the new name that was undeclared would now resolve).
-    let root = analysis.root_uri().ok_or(RenameError::NoName)?;
-    if let Some(after) = world.inspect_edited(&root, &analysis.edited(&edits)) {
-        let codes = |i: &mechnet::Inspection| {
-            let mut codes: Vec<&str> = i.diagnostics.iter().map(|d| d.code.as_str()).collect();
-            codes.sort_unstable();
-            codes
+    // Every program that holds the declaration, compiled again with the edits: each of its
+    // uses still resolves, no use resolves that did not (an undeclared use of the new name
+    // would be captured), and nothing is reported that was not (what goes away may).
+    for program in world.programs_with(analysis, declaration) {
+        let Some(after) = program.root_uri().and_then(|root| world.inspect_edited(&root, &program.edited(&edits)))
+        else {
+            continue;
         };
-        let before = &analysis.inspection;
+        let before = &program.inspection;
         if after.uses.len() != before.uses.len() {
             let why = format!("{} uses of names resolve before, {} after", before.uses.len(), after.uses.len());
             return Err(RenameError::ChangesMeaning(new_name.to_owned(), why));
         }
-        if codes(&after) != codes(before) {
-            let why = "the diagnostics change: the name is used already where it is not declared".to_owned();
-            return Err(RenameError::ChangesMeaning(new_name.to_owned(), why));
+        let mut was: Vec<&str> = before.diagnostics.iter().map(|d| d.code.as_str()).collect();
+        for d in &after.diagnostics {
+            match was.iter().position(|c| *c == d.code.as_str()) {
+                Some(i) => {
+                    was.swap_remove(i);
+                }
+                None => {
+                    let why = format!("it would be reported: {}", d.message);
+                    return Err(RenameError::ChangesMeaning(new_name.to_owned(), why));
+                }
+            }
         }
     }
     let mut changes: HashMap<Url, Vec<TextEdit>> = HashMap::new();

@@ -3,8 +3,8 @@
 
 use lsp_server::{Connection, ErrorCode, Message, Notification, Request, Response};
 use lsp_types::notification::{
-    DidChangeTextDocument, DidCloseTextDocument, DidOpenTextDocument, Exit, Notification as _, PublishDiagnostics,
-    ShowMessage,
+    DidChangeTextDocument, DidChangeWatchedFiles, DidCloseTextDocument, DidOpenTextDocument, DidSaveTextDocument, Exit,
+    Notification as _, PublishDiagnostics, ShowMessage,
 };
 use lsp_types::request::{
     Completion, DocumentSymbolRequest, Formatting, GotoDefinition, HoverRequest, PrepareRenameRequest, References,
@@ -13,7 +13,8 @@ use lsp_types::request::{
 use lsp_types::{
     CompletionOptions, CompletionResponse, DocumentSymbolResponse, GotoDefinitionResponse, HoverProviderCapability,
     MessageType, OneOf, PrepareRenameResponse, RenameOptions, ServerCapabilities, ShowMessageParams,
-    TextDocumentSyncCapability, TextDocumentSyncKind, TextEdit, Url,
+    TextDocumentSyncCapability, TextDocumentSyncKind, TextDocumentSyncOptions, TextDocumentSyncSaveOptions, TextEdit,
+    Url,
 };
 use serde_json::Value;
 
@@ -51,7 +52,12 @@ pub fn stdio(world: World) -> Result<(), ServeError> {
 /// What the server can do.
 fn capabilities() -> ServerCapabilities {
     ServerCapabilities {
-        text_document_sync: Some(TextDocumentSyncCapability::Kind(TextDocumentSyncKind::FULL)),
+        text_document_sync: Some(TextDocumentSyncCapability::Options(TextDocumentSyncOptions {
+            open_close: Some(true),
+            change: Some(TextDocumentSyncKind::FULL),
+            save: Some(TextDocumentSyncSaveOptions::Supported(true)),
+            ..Default::default()
+        })),
         hover_provider: Some(HoverProviderCapability::Simple(true)),
         definition_provider: Some(OneOf::Left(true)),
         references_provider: Some(OneOf::Left(true)),
@@ -111,7 +117,12 @@ pub fn serve(connection: &Connection, mut world: World) -> Result<(), ServeError
 
 /// Compiles what changed and sends the diagnostics that changed, and a message for each bug.
 fn publish(world: &mut World, send: &dyn Fn(Message) -> Result<(), ServeError>) -> Result<(), ServeError> {
-    for params in world.diagnostics() {
+    let changed = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| world.diagnostics()));
+    let changed = changed.unwrap_or_else(|panic| {
+        world.note_bug(format!("publishing diagnostics: {}", panic_message(&panic)));
+        Vec::new()
+    });
+    for params in changed {
         let value = serde_json::to_value(params).expect("diagnostics serialise");
         send(Message::Notification(Notification::new(PublishDiagnostics::METHOD.into(), value)))?;
     }
@@ -143,6 +154,20 @@ fn notify(world: &mut World, n: Notification) {
         DidCloseTextDocument::METHOD => {
             if let Ok(p) = serde_json::from_value::<lsp_types::DidCloseTextDocumentParams>(n.params) {
                 world.close(&p.text_document.uri);
+            }
+        }
+        // A file saved, or changed on disk by another program (for clients that watch files):
+        // the documents that read it are compiled again.
+        DidSaveTextDocument::METHOD => {
+            if let Ok(p) = serde_json::from_value::<lsp_types::DidSaveTextDocumentParams>(n.params) {
+                world.changed(&p.text_document.uri);
+            }
+        }
+        DidChangeWatchedFiles::METHOD => {
+            if let Ok(p) = serde_json::from_value::<lsp_types::DidChangeWatchedFilesParams>(n.params) {
+                for change in p.changes {
+                    world.changed(&change.uri);
+                }
             }
         }
         _ => {}

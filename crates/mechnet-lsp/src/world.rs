@@ -1,7 +1,7 @@
 //! The open documents, each compiled as far as it goes whenever it or a file it imports
 //! changes, and the diagnostics published for them.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use lsp_types::{
@@ -29,6 +29,9 @@ pub(crate) struct Analysis {
     /// The URI of each file of the program that is open, as the client spells it (its
     /// percent-encoding, an unsaved buffer's scheme); the root's always.
     uris: HashMap<String, Url>,
+    /// Every path the program read or tried to read, so that it is compiled again when one
+    /// of them changes.
+    reads: HashSet<PathBuf>,
 }
 
 impl Analysis {
@@ -120,8 +123,8 @@ pub struct World {
     reader: Box<Reader>,
     /// What was last published for each URI (none: nothing, or an empty list).
     published: HashMap<Url, Vec<lsp_types::Diagnostic>>,
-    /// Whether a document changed since the analyses were made.
-    stale: bool,
+    /// The open documents to compile again: changed, or reading a file that changed.
+    dirty: BTreeSet<Url>,
     /// Failures of the compiler's own (a panic), to tell the user: each is a bug.
     bugs: Vec<String>,
 }
@@ -134,7 +137,7 @@ impl World {
             analyses: HashMap::new(),
             reader,
             published: HashMap::new(),
-            stale: false,
+            dirty: BTreeSet::new(),
             bugs: Vec::new(),
         }
     }
@@ -142,15 +145,29 @@ impl World {
     /// Opens `uri` with `text`, or replaces its text. Nothing is compiled until
     /// [`World::refresh`].
     pub fn set(&mut self, uri: Url, text: String) {
-        self.documents.insert(uri, Document { text });
-        self.stale = true;
+        self.documents.insert(uri.clone(), Document { text });
+        self.changed(&uri);
+        self.dirty.insert(uri);
     }
 
     /// Closes `uri`: the documents that import it read it from disk again.
     pub fn close(&mut self, uri: &Url) {
         self.documents.remove(uri);
         self.analyses.remove(uri);
-        self.stale = true;
+        self.changed(uri);
+    }
+
+    /// The file of `uri` changed (in a buffer, or on disk: saved, or changed by another
+    /// program): every open document that read it, or tried to, is compiled again.
+    pub fn changed(&mut self, uri: &Url) {
+        let path = path_of(uri);
+        let readers = self.analyses.iter().filter(|(_, a)| a.reads.contains(&path)).map(|(u, _)| u.clone());
+        self.dirty.extend(readers.collect::<Vec<Url>>());
+    }
+
+    /// Records a bug of mechnet's (a panic caught), to tell the user.
+    pub(crate) fn note_bug(&mut self, what: String) {
+        self.bugs.push(what);
     }
 
     /// What failed since the last call because of a bug in mechnet (a panic while compiling).
@@ -160,19 +177,17 @@ impl World {
 
     /// Whether a change awaits [`World::refresh`].
     pub fn is_stale(&self) -> bool {
-        self.stale
+        !self.dirty.is_empty()
     }
 
-    /// Compiles every open document again, once for any number of changes since the last
-    /// time: any document may read any other (an import that was missing may be open now, one
-    /// that was open may be closed), so all are redone.
+    /// Compiles again each open document that changed or read (or tried to read: an import
+    /// that was missing may be open now) a file that changed, once for any number of changes
+    /// since the last time.
     pub fn refresh(&mut self) {
-        if !std::mem::replace(&mut self.stale, false) {
-            return;
-        }
-        let uris: Vec<Url> = self.documents.keys().cloned().collect();
-        for uri in uris {
-            self.analyse(&uri);
+        for uri in std::mem::take(&mut self.dirty) {
+            if self.documents.contains_key(&uri) {
+                self.analyse(&uri);
+            }
         }
     }
 
@@ -186,14 +201,13 @@ impl World {
     }
 
     fn analyse(&mut self, uri: &Url) {
-        let Some((program, name)) = self.load(uri, &HashMap::new()) else {
-            return;
-        };
         let compiled = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            mechnet::inspect(&program, &CompileOptions::default())
+            let (program, name, reads) = self.load(uri, &HashMap::new())?;
+            Some((mechnet::inspect(&program, &CompileOptions::default()), name, reads))
         }));
-        let inspection = match compiled {
-            Ok(inspection) => inspection,
+        let (inspection, name, reads) = match compiled {
+            Ok(Some(compiled)) => compiled,
+            Ok(None) => return,
             Err(panic) => {
                 self.analyses.remove(uri);
                 self.bugs.push(format!("compiling {uri}: {}", crate::server::panic_message(&panic)));
@@ -206,32 +220,39 @@ impl World {
             .filter_map(|f| Some((f.path.clone(), (*open.get(Path::new(&f.path))?).clone())))
             .collect();
         uris.insert(name, uri.clone());
-        self.analyses.insert(uri.clone(), Analysis { inspection, lines, uris });
+        self.analyses.insert(uri.clone(), Analysis { inspection, lines, uris, reads });
     }
 
     /// The program of the open document `uri` compiled with `texts` in place of the text of
     /// the files at those paths (the edits of a rename, to check them), or `None` when it is
     /// not open.
     pub(crate) fn inspect_edited(&self, uri: &Url, texts: &HashMap<String, String>) -> Option<Inspection> {
-        let (program, _) = self.load(uri, texts)?;
+        let (program, ..) = self.load(uri, texts)?;
         Some(mechnet::inspect(&program, &CompileOptions::default()))
     }
 
     /// The program of the open document `uri` read (with `texts` in place of some files'),
-    /// and the name of its root.
-    fn load(&self, uri: &Url, texts: &HashMap<String, String>) -> Option<(Program, String)> {
+    /// the name of its root, and every path it read or tried to.
+    fn load(&self, uri: &Url, texts: &HashMap<String, String>) -> Option<(Program, String, HashSet<PathBuf>)> {
         let doc = self.documents.get(uri)?;
         let root = path_of(uri);
-        // A buffer that is no file (never saved) is the client's own text, by its word.
+        // The root is known by its canonical path, as every file it imports is, so that an
+        // import of it through another spelling is the same file; a buffer that is no file
+        // (never saved) is the client's own text, by its word.
         let (name, identity) = match uri.to_file_path() {
-            Ok(path) => (path.display().to_string(), path.display().to_string()),
+            Ok(path) => {
+                let canonical = std::fs::canonicalize(&path).unwrap_or_else(|_| path.clone());
+                (path.display().to_string(), canonical.display().to_string())
+            }
             Err(()) => (uri.to_string(), format!("<{uri}>")),
         };
+        let reads = std::cell::RefCell::new(HashSet::new());
         let open: HashMap<PathBuf, &str> = self.documents.iter().map(|(u, d)| (path_of(u), d.text.as_str())).collect();
         let reader = &self.reader;
         // Every file is admitted by the reader, as the command line admits it (inside the
         // project); an open one is then read from its buffer, and so is one not saved yet.
         let mut read = |wanted: &str| {
+            reads.borrow_mut().insert(PathBuf::from(wanted));
             let buffer = (texts.get(wanted).map(String::as_str))
                 .or_else(|| open.get(Path::new(wanted)).copied())
                 .map(str::to_owned);
@@ -242,7 +263,8 @@ impl World {
             }
         };
         let text = texts.get(&name).cloned().unwrap_or_else(|| doc.text.clone());
-        Some((Program::load(&name, Loaded { identity, text }, &mut read), name))
+        let program = Program::load(&name, Loaded { identity, text }, &mut read);
+        Some((program, name, reads.into_inner()))
     }
 
     /// The diagnostics to publish that differ from what was published last, after compiling
@@ -278,6 +300,16 @@ impl World {
         self.published = now;
         changed.sort_by(|a, b| a.uri.cmp(&b.uri));
         changed
+    }
+
+    /// Every open document's program that holds the file of `declaration` (a span of
+    /// `from`'s program), `from`'s first.
+    pub(crate) fn programs_with<'a>(&'a self, from: &'a Analysis, declaration: Span) -> Vec<&'a Analysis> {
+        let Some(place) = from.place(declaration) else {
+            return Vec::new();
+        };
+        let others = self.analyses.values().filter(|a| !std::ptr::eq(*a, from));
+        std::iter::once(from).chain(others).filter(|a| a.span_of(&place).is_some()).collect()
     }
 
     /// Every occurrence of the name declared at `declaration` (a span of `from`'s program) in

@@ -465,3 +465,48 @@ fn definition_on_an_import_finds_the_file_however_it_was_first_read() {
     let def = client.at("textDocument/definition", &root, 1, 9, json!({}));
     assert_eq!(def["uri"], json!(uri(dir.path(), "b.mnet")), "{def}");
 }
+
+#[test]
+fn a_road_kinds_keyword_is_no_use_of_a_name_that_spells_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let a = uri(dir.path(), "a.mnet");
+    let mut client = Client::start();
+    let text =
+        "param bump = 0.05 m\nroad r = bump(height = bump, length = 0.6 m, speed = 10 m/s, at = 1 s, shape = cosine)\n";
+    client.open(&a, text);
+    assert!(client.published[&a].is_empty(), "{:?}", client.published[&a]);
+    let refs = client.at("textDocument/references", &a, 0, 7, json!({"context": {"includeDeclaration": true}}));
+    let columns: Vec<(u64, u64)> = (refs.as_array().expect("references").iter())
+        .map(|r| {
+            (
+                r["range"]["start"]["line"].as_u64().expect("line"),
+                r["range"]["start"]["character"].as_u64().expect("character"),
+            )
+        })
+        .collect();
+    assert_eq!(columns, [(0, 6), (1, 23)], "the declaration and the height, not the keyword: {refs}");
+    assert_eq!(client.at("textDocument/definition", &a, 1, 10, json!({})), Value::Null);
+    let edit = client.at("textDocument/rename", &a, 0, 7, json!({"newName": "height"}));
+    assert_eq!(edit["changes"][a.as_str()].as_array().map(Vec::len), Some(2), "{edit}");
+}
+
+#[test]
+fn rename_is_checked_in_every_open_program_and_may_remove_an_error() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("lib.mnet"), "param k = 24 kN/m\n").expect("write");
+    let a = uri(dir.path(), "a.mnet");
+    let b = uri(dir.path(), "b.mnet");
+    let mut client = Client::start();
+    client.open(&a, "import \"lib.mnet\"\nnetwork n = spring(k)\n");
+    client.open(&b, "import \"lib.mnet\"\nparam kk = 1 N/m\nnetwork m = spring(k) | spring(kk)\n");
+    // From a, `kk` is free; in b, which also reads lib.mnet, it is declared.
+    let refused = client.at("textDocument/rename", &a, 1, 19, json!({"newName": "kk"}));
+    assert!(refused["error"].as_str().is_some_and(|e| e.contains("would change what the file means")), "{refused}");
+    // Renaming the second of two declarations of a name removes an error: allowed.
+    let c = uri(dir.path(), "c.mnet");
+    client.open(&c, "param k2 = 1 N/m\nparam k2 = 2 N/m\nnetwork n = spring(k2)\n");
+    let duplicate = Some(lsp_types::NumberOrString::String("duplicate-name".into()));
+    assert!(client.published[&c].iter().any(|d| d.code == duplicate), "{:?}", client.published[&c]);
+    let edit = client.at("textDocument/rename", &c, 1, 7, json!({"newName": "k3"}));
+    assert_eq!(edit["changes"][c.as_str()].as_array().map(Vec::len), Some(1), "{edit}");
+}

@@ -222,7 +222,9 @@ impl Lowerer<'_> {
         // Given here, or kept from the earlier road this one names.
         let rear_delay = match args.get("wheelbase_delay") {
             Some(_) => Some(self.road_quantity(r, &args, "wheelbase_delay", Dimension::TIME, None)?),
-            None => self.road_id(&r.kind).and_then(|id| earlier[id.index()].rear_delay),
+            // Only a road that names an earlier road (no kind of its own) keeps its delay.
+            None if kind.is_none() => self.road_id(&r.kind).and_then(|id| earlier[id.index()].rear_delay),
+            None => None,
         };
         if let Some(delay) = rear_delay
             && (delay < 0.0 || left.speed().is_some() || right.speed().is_some())
