@@ -997,3 +997,166 @@ fn a_full_car_of_dynamic_index_one_splits_in_heave_but_not_in_roll() {
         assert!(rolled.norm() > 1e-3, "a front roll input does not reach the rear axle: {rolled} at {hz} Hz");
     }
 }
+
+/// The modes of the second-order system M ẍ + C ẋ + K x = 0 found here: each eigenvalue λ
+/// (Im λ > 0) of its companion matrix, the eigenvector's displacement part x (the null vector
+/// of the companion matrix less λ, by SVD), and the kinetic energy of each named motion
+/// (a coordinate, or the sum or difference of an axle's two wheels) as |wᵀ M x|² / wᵀ M w,
+/// shares of their total. Named as docs/models.md says: the motion holding more than half,
+/// else the two largest joined by `+`. Returns (name, Hz, ζ), lowest frequency first.
+fn modes_of_second_order(
+    mass: &nalgebra::DMatrix<f64>,
+    damping: &nalgebra::DMatrix<f64>,
+    stiffness: &nalgebra::DMatrix<f64>,
+    motions: &[(&str, &[(usize, f64)])],
+) -> Vec<(String, f64, f64)> {
+    let n = mass.nrows();
+    let minv = mass.clone().try_inverse().unwrap();
+    let mut companion = nalgebra::DMatrix::<f64>::zeros(2 * n, 2 * n);
+    companion.view_mut((0, n), (n, n)).copy_from(&nalgebra::DMatrix::identity(n, n));
+    companion.view_mut((n, 0), (n, n)).copy_from(&(-&minv * stiffness));
+    companion.view_mut((n, n), (n, n)).copy_from(&(-&minv * damping));
+    let mut out = Vec::new();
+    for lambda in companion.complex_eigenvalues().iter().filter(|l| l.im > 0.0) {
+        let shifted = companion.map(|a| Complex64::new(a, 0.0))
+            - nalgebra::DMatrix::<Complex64>::identity(2 * n, 2 * n) * *lambda;
+        let svd = shifted.svd(false, true);
+        let v_t = svd.v_t.unwrap();
+        let k = (0..2 * n).min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j])).unwrap();
+        let x: Vec<Complex64> = (0..n).map(|i| v_t[(k, i)].conj()).collect();
+        let mut energy: Vec<(&str, f64)> = motions
+            .iter()
+            .map(|(name, w)| {
+                let projection: Complex64 = w.iter().map(|&(i, wi)| x[i] * (wi * mass[(i, i)])).sum();
+                let norm: f64 = w.iter().map(|&(i, wi)| wi * wi * mass[(i, i)]).sum();
+                (*name, projection.norm_sqr() / norm)
+            })
+            .collect();
+        let total: f64 = energy.iter().map(|e| e.1).sum();
+        energy.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let name =
+            if energy[0].1 / total > 0.5 { energy[0].0.to_owned() } else { format!("{}+{}", energy[0].0, energy[1].0) };
+        out.push((name, lambda.norm() / PI2, -lambda.re / lambda.norm()));
+    }
+    out.sort_by(|a, b| a.1.total_cmp(&b.1));
+    out
+}
+
+fn assert_modes_equal(got: &mechnet::modes::Modes, want: &[(String, f64, f64)]) {
+    assert!(got.non_oscillating.is_empty(), "{:?}", got.non_oscillating);
+    assert_eq!(got.oscillating.len(), want.len(), "{got:?}");
+    for (m, (name, hz, zeta)) in got.oscillating.iter().zip(want) {
+        assert_eq!(&m.name, name, "{got:?} against {want:?}");
+        assert!((m.hz - hz).abs() <= 1e-9 * hz, "{} Hz against {hz}", m.hz);
+        assert!((m.damping_ratio - zeta).abs() <= 1e-9, "ζ {} against {zeta}", m.damping_ratio);
+        let total: f64 = m.energy.iter().map(|e| e.share).sum();
+        assert!((total - 1.0).abs() < 1e-12, "{total}");
+    }
+}
+
+#[test]
+fn the_quarter_cars_modes_are_named_by_their_kinetic_energy() {
+    // M = diag(Ms, Mu); the strut k ∥ c between body and wheel, the tyre kt under the wheel.
+    let (ms, mu, k, c, kt) = (63.0, 12.0, 24e3, 1200.0, 70e3);
+    let m = compile(&quarter("spring(24 kN/m) | damper(1200 N*s/m)", ""));
+    let v = m.vehicle("q").unwrap();
+    let mass = nalgebra::DMatrix::from_row_slice(2, 2, &[ms, 0.0, 0.0, mu]);
+    let damping = nalgebra::DMatrix::from_row_slice(2, 2, &[c, -c, -c, c]);
+    let stiffness = nalgebra::DMatrix::from_row_slice(2, 2, &[k, -k, -k, k + kt]);
+    let want = modes_of_second_order(&mass, &damping, &stiffness, &[("body", &[(0, 1.0)]), ("wheel_hop", &[(1, 1.0)])]);
+    assert_eq!(want.iter().map(|w| w.0.as_str()).collect::<Vec<_>>(), ["body", "wheel_hop"]);
+    assert_modes_equal(&mechnet::modes::modes(v).unwrap(), &want);
+}
+
+#[test]
+fn the_full_cars_modes_are_named_by_their_kinetic_energy() {
+    // The full car of full_car_poles_equal_the_eigenvalues_of_its_second_order_system, its
+    // M, C and K assembled from the force equations (full_car_forces).
+    let (a, b, tf, tr) = (0.84, 0.71, 1.22, 1.18);
+    let src = spring_full_car(a, b, (24e3, 22e3), (90e3, 95e3), (12e3, 8e3))
+        .replace("front_track = 1.2 m", "front_track = 1.22 m")
+        .replace("rear_track = 1.1 m", "rear_track = 1.18 m");
+    let m = compile(&src);
+    let v = m.vehicle("car").unwrap();
+    let r2 = 0.81;
+    let assemble = |z: [f64; 4], tyre: [f64; 4], bars: (f64, f64)| {
+        let c = |x: f64| Complex64::new(x, 0.0);
+        let (z, tyre) = (z.map(c), tyre.map(c));
+        let mut k = nalgebra::DMatrix::<f64>::zeros(7, 7);
+        for j in 0..7 {
+            let mut e = vec![c(0.0); 7];
+            e[j] = c(1.0);
+            let g = full_car_forces(&e, &[c(0.0); 4], (a, b, tf, tr), &z, &tyre, bars);
+            for i in 0..7 {
+                k[(i, j)] = -g[i].re;
+            }
+        }
+        k
+    };
+    let stiffness = assemble([24e3 * r2, 24e3 * r2, 22e3 * r2, 22e3 * r2], [90e3, 90e3, 95e3, 95e3], (12e3, 8e3));
+    let damping = assemble([1000.0 * r2; 4], [0.0; 4], (0.0, 0.0));
+    let mass =
+        nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![230.0, 95.0, 28.0, 11.0, 11.0, 12.0, 12.0]));
+    let motions: [(&str, &[(usize, f64)]); 7] = [
+        ("heave", &[(0, 1.0)]),
+        ("pitch", &[(1, 1.0)]),
+        ("roll", &[(2, 1.0)]),
+        ("front_hop", &[(3, 1.0), (4, 1.0)]),
+        ("front_tramp", &[(3, 1.0), (4, -1.0)]),
+        ("rear_hop", &[(5, 1.0), (6, 1.0)]),
+        ("rear_tramp", &[(5, 1.0), (6, -1.0)]),
+    ];
+    let want = modes_of_second_order(&mass, &damping, &stiffness, &motions);
+    // The body's three motions come first, each dominated by its own coordinate.
+    assert_eq!(want.iter().take(3).map(|w| w.0.as_str()).collect::<Vec<_>>(), ["heave", "pitch", "roll"]);
+    assert_modes_equal(&mechnet::modes::modes(v).unwrap(), &want);
+    // The same figures as a check's measures: the mode in which the named shape holds most.
+    let check = format!(
+        "check modes {{\n  natural_frequency(car, heave) == {} Hz ± 1e-7 %\n  damping_ratio(car, roll) == {} ± 1e-7 %\n  \
+         natural_frequency(car, pitch) == {} Hz ± 1e-7 %\n}}\n",
+        want[0].1, want[2].2, want[1].1
+    );
+    let m = compile(&format!("{src}{check}"));
+    let report = m.check();
+    assert!(report[0].passed, "{:?}", report[0].assertions);
+    // A mode the model does not have is refused, with the ones it has.
+    let bad = format!("{src}check bad {{\n  damping_ratio(car, bounce) > 0.2\n}}\n");
+    let Err(wrong) = mechnet::compile(&bad, &Default::default()) else {
+        panic!("a full car has no bounce mode");
+    };
+    assert!(wrong[0].message.contains("no mode `bounce`"), "{wrong:?}");
+    assert!(wrong[0].help.as_deref().is_some_and(|h| h.contains("front_tramp")), "{wrong:?}");
+}
+
+#[test]
+fn the_half_cars_modes_are_named_by_their_kinetic_energy() {
+    // Body points z ∓ a·roll over the left and right wheels; each strut k ∥ c pulls its body
+    // point towards its wheel (docs/models.md), each tyre kt holds its wheel.
+    let (mb, ir, a, mu, k, c, kt) = (460.0, 75.0, 0.6, 12.0, 24e3, 1200.0, 70e3);
+    let src = "network s = spring(24 kN/m) | damper(1200 N*s/m)\nvehicle h = half_car {\n  body_mass = 460 kg\n  \
+               roll_inertia = 75 kg*m^2\n  half_track = 0.6 m\n  unsprung_mass = 12 kg\n  tyre_stiffness = 70 kN/m\n  strut = s\n}\n";
+    let m = compile(src);
+    let forces = |x: &[f64], z: f64, tyre: f64| {
+        let (left, right) = (x[2] - (x[0] - a * x[1]), x[3] - (x[0] + a * x[1]));
+        let (fl, fr) = (z * left, z * right);
+        [fl + fr, a * fr - a * fl, -tyre * x[2] - fl, -tyre * x[3] - fr]
+    };
+    let matrix = |z: f64, tyre: f64| {
+        nalgebra::DMatrix::from_fn(4, 4, |i, j| {
+            let mut e = [0.0; 4];
+            e[j] = 1.0;
+            -forces(&e, z, tyre)[i]
+        })
+    };
+    let mass = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![mb, ir, mu, mu]));
+    let motions: [(&str, &[(usize, f64)]); 4] = [
+        ("heave", &[(0, 1.0)]),
+        ("roll", &[(1, 1.0)]),
+        ("hop", &[(2, 1.0), (3, 1.0)]),
+        ("tramp", &[(2, 1.0), (3, -1.0)]),
+    ];
+    let want = modes_of_second_order(&mass, &matrix(c, 0.0), &matrix(k, kt), &motions);
+    let names: Vec<&str> = want.iter().map(|w| w.0.as_str()).collect();
+    assert!(names.contains(&"heave") && names.contains(&"roll") && names.contains(&"hop"), "{names:?}");
+    assert_modes_equal(&mechnet::modes::modes(m.vehicle("h").unwrap()).unwrap(), &want);
+}

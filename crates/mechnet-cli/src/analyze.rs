@@ -141,6 +141,23 @@ pub(crate) fn analyze(cx: &Context, args: &AnalyzeArgs) -> Result<String, Failur
             let zeta = if w > 0.0 { format!("{:.4}", -p.re / w) } else { "—".into() };
             out.push_str(&format!("    {pole:<32}  {:>7.3} Hz   {zeta}\n", w / (2.0 * std::f64::consts::PI)));
         }
+        // The modes, named by where their kinetic energy lies (docs/models.md).
+        out.push_str("  modes                             frequency   damping ratio   kinetic energy\n");
+        for m in &v.modes.oscillating {
+            let energy: Vec<String> =
+                m.energy.iter().take(2).map(|e| format!("{} {:.0} %", e.shape, 100.0 * e.share)).collect();
+            out.push_str(&format!(
+                "    {:<32}  {:>7.3} Hz   {:.4}          {}\n",
+                m.name,
+                m.hz,
+                m.damping_ratio,
+                energy.join(", ")
+            ));
+        }
+        if !v.modes.non_oscillating.is_empty() {
+            let real: Vec<String> = v.modes.non_oscillating.iter().map(|p| format!("{p:.4}")).collect();
+            out.push_str(&format!("    non-oscillating (real poles, 1/s): {}\n", real.join(", ")));
+        }
         if args.state_space {
             let m = &module.vehicle(&v.name).expect("analysed").model;
             out.push_str(&state_space_text(m));

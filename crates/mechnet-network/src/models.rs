@@ -42,6 +42,27 @@ pub struct Model {
     /// Modal road inputs for frequency responses: a name and the weight of each road input
     /// (heave: every wheel up; warp: one diagonal up, the other down).
     pub modes: &'static [Mode],
+    /// The field holding each coordinate's mass or moment of inertia: (coordinate, field).
+    pub inertias: &'static [(&'static str, &'static str)],
+    /// The motions that name the vehicle's modes of vibration, each a pattern of coordinates;
+    /// together they span the coordinates and are orthogonal under the mass matrix (the two
+    /// wheels of an axle have one mass), so a mode's kinetic energy splits among them.
+    pub mode_shapes: &'static [ModeShape],
+}
+
+/// A named motion of a vehicle's coordinates, such as `front_tramp` (the front wheels in
+/// opposition): a mode whose kinetic energy lies mostly in it takes its name.
+#[derive(Clone, Copy, Debug)]
+pub struct ModeShape {
+    /// Its name.
+    pub name: &'static str,
+    /// (coordinate, weight).
+    pub weights: &'static [(&'static str, f64)],
+}
+
+/// A mode shape of one coordinate.
+const fn alone(name: &'static str, coordinate: &'static [(&'static str, f64)]) -> ModeShape {
+    ModeShape { name, weights: coordinate }
 }
 
 /// A modal road input: a pattern of the road inputs, each with its weight.
@@ -275,6 +296,8 @@ pub const QUARTER_CAR: Model = Model {
     responses: &[("zr", "zs"), ("zr", "zs_acc"), ("zr", "travel"), ("zr", "tyre")],
     simulated: &["zs", "zs_acc", "zu", "travel", "tyre"],
     modes: &[],
+    inertias: &[("zs", "sprung_mass"), ("zu", "unsprung_mass")],
+    mode_shapes: &[alone("body", &[("zs", 1.0)]), alone("wheel_hop", &[("zu", 1.0)])],
 };
 
 /// Roll plane: body heave and roll, two wheels.
@@ -324,6 +347,18 @@ pub const HALF_CAR: Model = Model {
     modes: &[
         Mode { name: "heave", weights: &[("zr_left", 1.0), ("zr_right", 1.0)] },
         Mode { name: "roll", weights: &[("zr_left", -1.0), ("zr_right", 1.0)] },
+    ],
+    inertias: &[
+        ("z", "body_mass"),
+        ("roll", "roll_inertia"),
+        ("zu_left", "unsprung_mass"),
+        ("zu_right", "unsprung_mass"),
+    ],
+    mode_shapes: &[
+        alone("heave", &[("z", 1.0)]),
+        alone("roll", &[("roll", 1.0)]),
+        ModeShape { name: "hop", weights: &[("zu_left", 1.0), ("zu_right", 1.0)] },
+        ModeShape { name: "tramp", weights: &[("zu_left", 1.0), ("zu_right", -1.0)] },
     ],
 };
 
@@ -381,6 +416,18 @@ pub const PITCH_CAR: Model = Model {
     modes: &[
         Mode { name: "heave", weights: &[("zr_front", 1.0), ("zr_rear", 1.0)] },
         Mode { name: "pitch", weights: &[("zr_front", 1.0), ("zr_rear", -1.0)] },
+    ],
+    inertias: &[
+        ("z", "body_mass"),
+        ("pitch", "pitch_inertia"),
+        ("zu_front", "front_unsprung_mass"),
+        ("zu_rear", "rear_unsprung_mass"),
+    ],
+    mode_shapes: &[
+        alone("bounce", &[("z", 1.0)]),
+        alone("pitch", &[("pitch", 1.0)]),
+        alone("front_hop", &[("zu_front", 1.0)]),
+        alone("rear_hop", &[("zu_rear", 1.0)]),
     ],
 };
 
@@ -464,6 +511,24 @@ pub const FULL_CAR: Model = Model {
         Mode { name: "pitch", weights: &[("zr_fl", 1.0), ("zr_fr", 1.0), ("zr_rl", -1.0), ("zr_rr", -1.0)] },
         Mode { name: "roll", weights: &[("zr_fl", -1.0), ("zr_fr", 1.0), ("zr_rl", -1.0), ("zr_rr", 1.0)] },
         Mode { name: "warp", weights: &[("zr_fl", 1.0), ("zr_fr", -1.0), ("zr_rl", -1.0), ("zr_rr", 1.0)] },
+    ],
+    inertias: &[
+        ("z", "body_mass"),
+        ("pitch", "pitch_inertia"),
+        ("roll", "roll_inertia"),
+        ("zu_fl", "front_unsprung_mass"),
+        ("zu_fr", "front_unsprung_mass"),
+        ("zu_rl", "rear_unsprung_mass"),
+        ("zu_rr", "rear_unsprung_mass"),
+    ],
+    mode_shapes: &[
+        alone("heave", &[("z", 1.0)]),
+        alone("pitch", &[("pitch", 1.0)]),
+        alone("roll", &[("roll", 1.0)]),
+        ModeShape { name: "front_hop", weights: &[("zu_fl", 1.0), ("zu_fr", 1.0)] },
+        ModeShape { name: "front_tramp", weights: &[("zu_fl", 1.0), ("zu_fr", -1.0)] },
+        ModeShape { name: "rear_hop", weights: &[("zu_rl", 1.0), ("zu_rr", 1.0)] },
+        ModeShape { name: "rear_tramp", weights: &[("zu_rl", 1.0), ("zu_rr", -1.0)] },
     ],
 };
 
@@ -579,6 +644,48 @@ mod tests {
             for o in d.outputs {
                 let other = any_output(o.name).unwrap();
                 assert_eq!((other.dimension, other.unit), (o.dimension, o.unit), "{}", o.name);
+            }
+        }
+    }
+
+    /// Each coordinate has one mass or inertia field; the mode shapes are as many as the
+    /// coordinates, every coordinate of one shape shares one inertia (so that shapes are
+    /// orthogonal under the mass matrix whatever the values), and distinct shapes are
+    /// orthogonal.
+    #[test]
+    fn mode_shapes_span_the_coordinates_and_are_orthogonal_under_the_masses() {
+        for m in VehicleModel::ALL {
+            let d = m.description();
+            let inertia = |c: &str| {
+                let found: Vec<&str> = d.inertias.iter().filter(|(x, _)| *x == c).map(|(_, f)| *f).collect();
+                assert_eq!(found.len(), 1, "{}: coordinate {c}", d.keyword);
+                let field = found[0];
+                assert_eq!(
+                    d.field(field).map(|f| f.kind),
+                    Some(match c {
+                        "roll" | "pitch" => FieldKind::Quantity(Dimension::MOMENT_OF_INERTIA),
+                        _ => FieldKind::Quantity(Dimension::MASS),
+                    }),
+                    "{}: {field}",
+                    d.keyword
+                );
+                field
+            };
+            assert_eq!(d.inertias.len(), d.coordinates.len(), "{}", d.keyword);
+            assert_eq!(d.mode_shapes.len(), d.coordinates.len(), "{}", d.keyword);
+            for shape in d.mode_shapes {
+                let fields: Vec<&str> = shape.weights.iter().map(|(c, _)| inertia(c)).collect();
+                assert!(fields.windows(2).all(|w| w[0] == w[1]), "{}: {} mixes inertias", d.keyword, shape.name);
+            }
+            for (i, a) in d.mode_shapes.iter().enumerate() {
+                for b in &d.mode_shapes[i + 1..] {
+                    let dot: f64 = (a.weights.iter())
+                        .flat_map(|(ca, wa)| {
+                            b.weights.iter().filter(move |(cb, _)| cb == ca).map(move |(_, wb)| wa * wb)
+                        })
+                        .sum();
+                    assert_eq!(dot, 0.0, "{}: {} and {}", d.keyword, a.name, b.name);
+                }
             }
         }
     }

@@ -479,6 +479,10 @@ pub struct VehicleReport {
     pub struts: Vec<NetworkVerdict>,
     /// Poles of the balanced state matrix.
     pub poles: Vec<mechnet_eval::Pole>,
+    /// Its modes (`modes`): each pair of complex poles named by where its kinetic energy lies
+    /// ([`crate::modes`]), and the real poles (`non_oscillating`).
+    #[serde(flatten)]
+    pub modes: crate::modes::Modes,
     /// `stable`, `marginally stable` or `unstable` (exact).
     pub stability: &'static str,
     /// The exact analysis behind it.
@@ -617,6 +621,7 @@ pub(crate) fn analyze(module: &Module, options: &AnalyzeOptions) -> Result<Analy
             model: v.vehicle.model.keyword(),
             states: ss.a.nrows(),
             struts,
+            modes: crate::modes::modes(v)?,
             poles,
             stability: detail.stability.as_str(),
             stability_detail: detail,

@@ -258,8 +258,14 @@ fn side_text(module: &Module, o: &Operand) -> String {
                 p => format!("{}({network})", p.keyword()),
             }
         }
-        OperandValue::Measure(CheckMeasure::Modal { vehicle, property }) => {
-            format!("{}({})", property.keyword(), module[*vehicle].vehicle.name)
+        OperandValue::Measure(CheckMeasure::Modal { vehicle, property, mode }) => {
+            let v = &module[*vehicle].vehicle;
+            match mode {
+                Some(i) => {
+                    format!("{}({}, {})", property.keyword(), v.name, v.model.description().mode_shapes[*i].name)
+                }
+                None => format!("{}({})", property.keyword(), v.name),
+            }
         }
     };
     if o.factor == 1.0 { base } else { format!("{} * {base}", o.factor) }
@@ -277,7 +283,7 @@ fn value(module: &Module, o: &Operand, cache: &mut HashMap<Key, Result<f64, Chec
             Key::Vehicle(*vehicle, measure.text.clone(), settings)
         }
         CheckMeasure::Network { network, property } => Key::Network(*network, *property),
-        CheckMeasure::Modal { vehicle, property } => Key::Modal(*vehicle, *property),
+        CheckMeasure::Modal { vehicle, property, mode } => Key::Modal(*vehicle, *property, *mode),
     };
     let v = cache.entry(key).or_insert_with(|| measure(module, m)).clone()?;
     Ok(o.factor * v)
@@ -317,7 +323,7 @@ enum Key {
     /// A vehicle, a measure as written, and its settings' bits.
     Vehicle(VehicleId, String, [u64; 4]),
     Network(NetworkId, NetworkProperty),
-    Modal(VehicleId, ModalProperty),
+    Modal(VehicleId, ModalProperty, Option<usize>),
 }
 
 /// A network a check names: compiled, since checks run on modules compiled with every network.
@@ -332,7 +338,7 @@ fn measure(module: &Module, m: &CheckMeasure) -> Result<f64, CheckError> {
             Ok(values?[0])
         }
         CheckMeasure::Network { network, property } => network_property(module, *network, *property),
-        CheckMeasure::Modal { vehicle, property } => modal_property(&module[*vehicle], *property),
+        CheckMeasure::Modal { vehicle, property, mode } => modal_property(&module[*vehicle], *property, *mode),
     }
 }
 
@@ -391,9 +397,22 @@ fn count(module: &Module, root: NetworkId, kind: Option<ElementKind>) -> usize {
     memo[root.index()].unwrap_or(0)
 }
 
-fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, CheckError> {
+fn modal_property(v: &CompiledVehicle, property: ModalProperty, mode: Option<usize>) -> Result<f64, CheckError> {
     if property == ModalProperty::States {
         return Ok(v.model.a.nrows() as f64);
+    }
+    if let Some(shape) = mode {
+        // The mode in which that shape holds the largest share of the kinetic energy.
+        let name = v.vehicle.model.description().mode_shapes[shape].name;
+        let modes = crate::modes::modes(v).map_err(|d| CheckError::Refused(Box::new(d)))?;
+        let share = |m: &crate::modes::NamedMode| m.energy.iter().find(|e| e.shape == name).map_or(0.0, |e| e.share);
+        let m = (modes.oscillating.iter())
+            .max_by(|a, b| share(a).total_cmp(&share(b)))
+            .ok_or_else(|| CheckError::Overdamped(v.vehicle.name.clone()))?;
+        return Ok(match property {
+            ModalProperty::NaturalFrequency => m.hz,
+            _ => m.damping_ratio,
+        });
     }
     let (_, poles) = certify(v).map_err(|d| CheckError::Refused(Box::new(d)))?;
     let nonzero: Vec<&mechnet_eval::Pole> = poles.iter().filter(|p| p.re != 0.0 || p.im != 0.0).collect();
@@ -415,5 +434,6 @@ fn modal_property(v: &CompiledVehicle, property: ModalProperty) -> Result<f64, C
             poles.iter().map(|p| -p.re).min_by(f64::total_cmp).ok_or(CheckError::NoStates)
         }
         ModalProperty::States => unreachable!("answered above"),
+        ModalProperty::DampingRatio => unreachable!("lowering gives it a mode"),
     }
 }

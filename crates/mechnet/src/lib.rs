@@ -21,6 +21,7 @@ pub mod export;
 pub mod inspect;
 mod listing;
 mod measure;
+pub mod modes;
 mod optimization;
 mod render;
 pub mod report;

@@ -118,6 +118,9 @@ pub enum CheckMeasure {
         vehicle: VehicleId,
         /// Which.
         property: ModalProperty,
+        /// The mode it is of, when one is named: an index into the vehicle model's
+        /// `mode_shapes` (the mode holding the largest share of that shape's kinetic energy).
+        mode: Option<usize>,
     },
 }
 
@@ -181,7 +184,10 @@ pub enum ModalProperty {
     LeastDamping,
     /// `natural_frequency(V)`: the lowest undamped frequency |p|/2π of its oscillatory poles,
     /// Hz; refused when every pole is real (an overdamped car has no natural frequency).
+    /// `natural_frequency(V, MODE)`: that of the mode named (`heave`, `front_hop`, …).
     NaturalFrequency,
+    /// `damping_ratio(V, MODE)`: the damping ratio −Re p/|p| of the mode named.
+    DampingRatio,
     /// `stability_margin(V)`: −max Re p, 1/s (negative when unstable).
     StabilityMargin,
     /// `states(V)`: the number of states of its minimal model.
@@ -190,13 +196,15 @@ pub enum ModalProperty {
 
 impl ModalProperty {
     /// Every property's keyword.
-    pub const KEYWORDS: [&'static str; 4] = ["least_damping", "natural_frequency", "stability_margin", "states"];
+    pub const KEYWORDS: [&'static str; 5] =
+        ["least_damping", "natural_frequency", "damping_ratio", "stability_margin", "states"];
 
     /// The property named `keyword`.
     pub fn from_keyword(keyword: &str) -> Option<ModalProperty> {
         Some(match keyword {
             "least_damping" => ModalProperty::LeastDamping,
             "natural_frequency" => ModalProperty::NaturalFrequency,
+            "damping_ratio" => ModalProperty::DampingRatio,
             "stability_margin" => ModalProperty::StabilityMargin,
             "states" => ModalProperty::States,
             _ => return None,
@@ -208,6 +216,7 @@ impl ModalProperty {
         match self {
             ModalProperty::LeastDamping => "least_damping",
             ModalProperty::NaturalFrequency => "natural_frequency",
+            ModalProperty::DampingRatio => "damping_ratio",
             ModalProperty::StabilityMargin => "stability_margin",
             ModalProperty::States => "states",
         }
@@ -216,16 +225,26 @@ impl ModalProperty {
     /// The unit its value is printed in.
     pub fn unit(self) -> &'static str {
         match self {
-            ModalProperty::LeastDamping | ModalProperty::States => "",
+            ModalProperty::LeastDamping | ModalProperty::DampingRatio | ModalProperty::States => "",
             ModalProperty::NaturalFrequency => "Hz",
             ModalProperty::StabilityMargin => "1/s",
+        }
+    }
+
+    /// Whether it takes a mode (`Some(true)`: it must; `Some(false)`: it may; `None`: it
+    /// takes none).
+    pub fn takes_mode(self) -> Option<bool> {
+        match self {
+            ModalProperty::DampingRatio => Some(true),
+            ModalProperty::NaturalFrequency => Some(false),
+            ModalProperty::LeastDamping | ModalProperty::StabilityMargin | ModalProperty::States => None,
         }
     }
 
     /// The dimension of its value.
     pub fn dimension(self) -> Dimension {
         match self {
-            ModalProperty::LeastDamping | ModalProperty::States => Dimension::NONE,
+            ModalProperty::LeastDamping | ModalProperty::DampingRatio | ModalProperty::States => Dimension::NONE,
             ModalProperty::NaturalFrequency | ModalProperty::StabilityMargin => Dimension::new(0, 0, -1),
         }
     }

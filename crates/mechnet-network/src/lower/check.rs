@@ -337,11 +337,48 @@ impl Lowerer<'_> {
             return Some((CheckMeasure::Network { network, property }, Some(property.dimension())));
         }
         if let Some(property) = ModalProperty::from_keyword(name) {
-            let (Some(vehicle), 1) = (first, m.args.len()) else {
-                return self.wrong_arguments(m, &format!("{name}(car)"));
+            let example = match property.takes_mode() {
+                Some(true) => format!("{name}(car, heave)"),
+                Some(false) => format!("{name}(car) or {name}(car, heave)"),
+                None => format!("{name}(car)"),
+            };
+            let shape = match (property.takes_mode(), m.args.get(1)) {
+                (_, Some(ast::CallArg::Name(shape))) if m.args.len() == 2 && property.takes_mode().is_some() => {
+                    Some(shape)
+                }
+                (Some(false) | None, None) if m.args.len() == 1 => None,
+                _ => return self.wrong_arguments(m, &example),
+            };
+            let Some(vehicle) = first else {
+                return self.wrong_arguments(m, &example);
             };
             let vehicle = self.vehicle_name(vehicle)?;
-            return Some((CheckMeasure::Modal { vehicle, property }, Some(property.dimension())));
+            let mode = match shape {
+                None => None,
+                Some(shape) => {
+                    let model = vehicles[vehicle.index()].model.description();
+                    match model.mode_shapes.iter().position(|s| s.name == shape.name) {
+                        Some(i) => Some(i),
+                        None => {
+                            let names: Vec<&str> = model.mode_shapes.iter().map(|s| s.name).collect();
+                            let help = suggest(&shape.name, names.iter().copied(), || {
+                                format!("the modes of a {} are {}", model.keyword, names.join(", "))
+                            });
+                            self.diags.push(
+                                Diagnostic::new(
+                                    Code::UndefinedName,
+                                    format!("a {} has no mode `{}`", model.keyword, shape.name),
+                                    shape.span,
+                                    "no such mode",
+                                )
+                                .with_help(help),
+                            );
+                            return None;
+                        }
+                    }
+                }
+            };
+            return Some((CheckMeasure::Modal { vehicle, property, mode }, Some(property.dimension())));
         }
         let help = suggest(name, every_measure(), || {
             format!("a check measures with {}", every_measure().collect::<Vec<_>>().join(", "))
