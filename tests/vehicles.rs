@@ -836,16 +836,14 @@ fn full_car_heave_and_pitch_decouple_statically_and_the_bars_add_roll_stiffness(
     }
 }
 
-#[test]
-fn full_car_poles_equal_the_eigenvalues_of_its_second_order_system() {
-    // Spring ∥ damper struts: the model is M ẍ + C ẋ + K x = 0 with K and C assembled here from
-    // the force equations (full_car_forces) with Z = k (for K) and Z = c (for C).
+/// A full car with spring ∥ damper struts and anti-roll bars (its source), and its M, C and K
+/// assembled here from the force equations (`full_car_forces`, with Z = k for K and Z = c for
+/// C): the model is M ẍ + C ẋ + K x = 0.
+fn full_car_second_order() -> (String, [nalgebra::DMatrix<f64>; 3]) {
     let (a, b, tf, tr) = (0.84, 0.71, 1.22, 1.18);
     let src = spring_full_car(a, b, (24e3, 22e3), (90e3, 95e3), (12e3, 8e3))
         .replace("front_track = 1.2 m", "front_track = 1.22 m")
         .replace("rear_track = 1.1 m", "rear_track = 1.18 m");
-    let m = compile(&src);
-    let ss = &m.vehicle("car").unwrap().model;
     let r2 = 0.81;
     let assemble = |z: [f64; 4], tyre: [f64; 4], bars: (f64, f64)| {
         let c = |x: f64| Complex64::new(x, 0.0);
@@ -865,6 +863,14 @@ fn full_car_poles_equal_the_eigenvalues_of_its_second_order_system() {
     let damping = assemble([1000.0 * r2; 4], [0.0; 4], (0.0, 0.0));
     let mass =
         nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![230.0, 95.0, 28.0, 11.0, 11.0, 12.0, 12.0]));
+    (src, [mass, damping, stiffness])
+}
+
+#[test]
+fn full_car_poles_equal_the_eigenvalues_of_its_second_order_system() {
+    let (src, [mass, damping, stiffness]) = full_car_second_order();
+    let m = compile(&src);
+    let ss = &m.vehicle("car").unwrap().model;
     let minv = mass.try_inverse().unwrap();
     let mut companion = nalgebra::DMatrix::<f64>::zeros(14, 14);
     companion.view_mut((0, 7), (7, 7)).copy_from(&nalgebra::DMatrix::identity(7, 7));
@@ -1070,33 +1076,9 @@ fn the_quarter_cars_modes_are_named_by_their_kinetic_energy() {
 
 #[test]
 fn the_full_cars_modes_are_named_by_their_kinetic_energy() {
-    // The full car of full_car_poles_equal_the_eigenvalues_of_its_second_order_system, its
-    // M, C and K assembled from the force equations (full_car_forces).
-    let (a, b, tf, tr) = (0.84, 0.71, 1.22, 1.18);
-    let src = spring_full_car(a, b, (24e3, 22e3), (90e3, 95e3), (12e3, 8e3))
-        .replace("front_track = 1.2 m", "front_track = 1.22 m")
-        .replace("rear_track = 1.1 m", "rear_track = 1.18 m");
+    let (src, [mass, damping, stiffness]) = full_car_second_order();
     let m = compile(&src);
     let v = m.vehicle("car").unwrap();
-    let r2 = 0.81;
-    let assemble = |z: [f64; 4], tyre: [f64; 4], bars: (f64, f64)| {
-        let c = |x: f64| Complex64::new(x, 0.0);
-        let (z, tyre) = (z.map(c), tyre.map(c));
-        let mut k = nalgebra::DMatrix::<f64>::zeros(7, 7);
-        for j in 0..7 {
-            let mut e = vec![c(0.0); 7];
-            e[j] = c(1.0);
-            let g = full_car_forces(&e, &[c(0.0); 4], (a, b, tf, tr), &z, &tyre, bars);
-            for i in 0..7 {
-                k[(i, j)] = -g[i].re;
-            }
-        }
-        k
-    };
-    let stiffness = assemble([24e3 * r2, 24e3 * r2, 22e3 * r2, 22e3 * r2], [90e3, 90e3, 95e3, 95e3], (12e3, 8e3));
-    let damping = assemble([1000.0 * r2; 4], [0.0; 4], (0.0, 0.0));
-    let mass =
-        nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![230.0, 95.0, 28.0, 11.0, 11.0, 12.0, 12.0]));
     let motions: [(&str, &[(usize, f64)]); 7] = [
         ("heave", &[(0, 1.0)]),
         ("pitch", &[(1, 1.0)]),
