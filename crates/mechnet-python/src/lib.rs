@@ -290,6 +290,13 @@ impl Module {
         Ok(zeros.iter().map(|z| (z.re, z.im)).collect())
     }
 
+    /// The named modes (`mechnet::modes::modes`) as JSON: `{"modes": [...], "non_oscillating": [...]}`.
+    fn modes(&self, py: Python<'_>, vehicle: &str) -> PyResult<String> {
+        let v = self.vehicle(vehicle)?;
+        let modes = py.detach(|| mechnet::modes::modes(v)).map_err(bad_request)?;
+        Ok(serde_json::to_string(&modes).expect("modes serialise"))
+    }
+
     /// The certified poles as (re, im) pairs, and the exact stability verdict in words.
     fn poles(&self, py: Python<'_>, vehicle: &str) -> PyResult<(Vec<(f64, f64)>, String)> {
         let options = mechnet::AnalyzeOptions { vehicles: vec![vehicle.to_owned()], ..Default::default() };

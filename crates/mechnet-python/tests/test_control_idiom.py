@@ -273,3 +273,37 @@ def test_what_a_notebook_user_tries_next(tmp_path):
         mechnet.compile(CARS).export(vehicle="damped_tyre", to="matlab")
     # Paths of any kind.
     assert mechnet.load(str(FSAE).encode()).vehicles == fsae.vehicles
+
+
+def test_modes_are_named_by_kinetic_energy_as_an_eigen_analysis_says(fsae):
+    # The quarter car's M, C, K from its equations (docs/models.md), eigen-analysed here.
+    ms, mu, k, c, kt = 63.0, 12.0, 24e3, 1200.0, 70e3
+    M = np.diag([ms, mu])
+    C = np.array([[c, -c], [-c, c]])
+    K = np.array([[k, -k], [-k, k + kt]])
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    values, vectors = np.linalg.eig(A)
+    want = []
+    for lam, v in zip(values, vectors.T):
+        if lam.imag <= 0:
+            continue
+        energy = {"body": ms * abs(v[0]) ** 2, "wheel_hop": mu * abs(v[1]) ** 2}
+        total = sum(energy.values())
+        name = max(energy, key=energy.get)
+        assert energy[name] / total > 0.5
+        want.append((name, abs(lam) / (2 * np.pi), -lam.real / abs(lam), energy["body"] / total))
+    want.sort(key=lambda w: w[1])
+    modes = fsae.vehicle("base_quarter").modes
+    assert [m.name for m in modes] == [w[0] for w in want] == ["body", "wheel_hop"]
+    for m, (_, hz, zeta, body) in zip(modes, want):
+        assert m.hz == pytest.approx(hz, rel=1e-9)
+        assert m.damping_ratio == pytest.approx(zeta, abs=1e-9)
+        assert m.energy["body"] == pytest.approx(body, abs=1e-9)
+        assert sum(m.energy.values()) == pytest.approx(1.0, abs=1e-12)
+    assert "Mode('body'" in repr(modes[0])
+    # The same document as the command line's.
+    document = json.loads(cli("analyze", str(FSAE), "--vehicle", "base_pitch", "--json"))
+    pitch = fsae.vehicle("base_pitch").modes
+    assert [(m.name, m.hz, m.damping_ratio) for m in pitch] == [
+        (m["name"], m["hz"], m["damping_ratio"]) for m in document["vehicles"][0]["modes"]
+    ]

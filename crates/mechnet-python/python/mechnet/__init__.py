@@ -48,6 +48,7 @@ __all__ = [
     "Network",
     "Admittance",
     "Vehicle",
+    "Mode",
     "FrequencyResponse",
     "TimeResponse",
     "Analysis",
@@ -250,6 +251,19 @@ class TimeResponse:
         )
 
 
+class Mode:
+    """A mode of vibration: a pair of complex poles, named by where its kinetic energy lies
+    (``heave``, ``front_tramp``, or the two largest shares, ``roll+front_tramp``), with its
+    natural frequency |p|/2π in Hz, its damping ratio −Re p/|p|, and ``energy``, each mode
+    shape's share of its kinetic energy (summing to 1, largest first)."""
+
+    def __init__(self, name: str, hz: float, damping_ratio: float, energy: dict):
+        self.name, self.hz, self.damping_ratio, self.energy = name, hz, damping_ratio, energy
+
+    def __repr__(self) -> str:
+        return f"Mode({self.name!r}, hz={self.hz:.4g}, damping_ratio={self.damping_ratio:.4g})"
+
+
 class Vehicle:
     """A vehicle of the file: its minimal state-space model with named states, inputs and
     outputs, its certified poles and exact stability verdict, and its responses."""
@@ -269,6 +283,7 @@ class Vehicle:
         self._d1 = np.asarray(d1, dtype=float).reshape(p, m)
         poles, self.stability = module._native.poles(name)
         self._poles = np.array([complex(re, im) for re, im in poles])
+        self._modes: Optional[list] = None
 
     @property
     def states(self) -> list:
@@ -284,6 +299,19 @@ class Vehicle:
     def outputs(self) -> list:
         """``output_labels``."""
         return self.output_labels
+
+    @property
+    def modes(self) -> list:
+        """The oscillating modes, lowest frequency first, each a :class:`Mode` named by where
+        its kinetic energy lies (docs/models.md, "Named modes"); the real poles are in
+        ``poles()``."""
+        if self._modes is None:
+            document = json.loads(self._module._native.modes(self.name))
+            self._modes = [
+                Mode(m["name"], m["hz"], m["damping_ratio"], {e["shape"]: e["share"] for e in m["energy"]})
+                for m in document["modes"]
+            ]
+        return list(self._modes)
 
     def poles(self) -> np.ndarray:
         """The poles, each certified against the exact characteristic polynomial (a pole the

@@ -9,6 +9,7 @@ __all__ = [
     "Network",
     "Admittance",
     "Vehicle",
+    "Mode",
     "FrequencyResponse",
     "TimeResponse",
     "Analysis",
@@ -77,6 +78,13 @@ class TimeResponse:
     def __getitem__(self, name: str) -> np.ndarray: ...
     def __iter__(self) -> Iterator[np.ndarray]: ...
 
+class Mode:
+    name: str
+    hz: float
+    damping_ratio: float
+    energy: dict[str, float]
+    def __init__(self, name: str, hz: float, damping_ratio: float, energy: dict[str, float]) -> None: ...
+
 class Vehicle:
     name: str
     state_labels: list[str]
@@ -90,6 +98,8 @@ class Vehicle:
     def inputs(self) -> list[str]: ...
     @property
     def outputs(self) -> list[str]: ...
+    @property
+    def modes(self) -> list[Mode]: ...
     def poles(self) -> np.ndarray: ...
     def zeros(self, input: str, output: str) -> np.ndarray: ...
     def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]: ...
