@@ -1015,3 +1015,48 @@ fn synthesize_realises_proves_emits_and_exits_by_verdict() {
     let series_parallel = stdout(&["synthesize", "networks/fsae.mnet", "--network", "bridge", "--series-parallel"]);
     assert!(series_parallel.contains("series-parallel, values to 17 digits"), "{series_parallel}");
 }
+
+/// Every `mechnet …` line of the README's code blocks (a `$ ` prompt and a trailing `# …`
+/// comment aside), run as written by a shell in a copy of the repository's `networks/`, with
+/// the binary first on `PATH`: each exits 0, or 1 where its comment says "exits 1".
+#[test]
+fn every_mechnet_line_of_the_readme_runs_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let mut in_block = false;
+    let mut lines = Vec::new();
+    for line in readme.lines() {
+        if line.trim_start().starts_with("```") {
+            in_block = !in_block;
+            continue;
+        }
+        let command = line.trim_start().trim_start_matches("$ ");
+        if in_block && command.starts_with("mechnet ") {
+            let (command, comment) = command.split_once(" # ").unwrap_or((command, ""));
+            lines.push((command.trim().to_owned(), comment.contains("exits 1")));
+        }
+    }
+    assert!(lines.len() >= 8, "the README's commands: {lines:?}");
+    let dir = tempfile::tempdir().unwrap();
+    let copy =
+        std::process::Command::new("cp").arg("-r").arg(root().join("networks")).arg(dir.path()).status().unwrap();
+    assert!(copy.success());
+    let bin = std::path::Path::new(env!("CARGO_BIN_EXE_mechnet")).parent().unwrap().to_owned();
+    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    for (command, fails) in &lines {
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(command)
+            .current_dir(dir.path())
+            .env("PATH", &path)
+            .output()
+            .unwrap();
+        let want = if *fails { 1 } else { 0 };
+        assert_eq!(
+            out.status.code(),
+            Some(want),
+            "`{command}`: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
