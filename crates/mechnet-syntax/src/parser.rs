@@ -586,10 +586,31 @@ impl<'s> Parser<'s> {
         self.item_name = Some(name.clone());
         let (i, _) = self.expect_punct(ws(i), "=", "after the vehicle name")?;
         let (i, model) = self.expect_ident(ws(i), "a vehicle model (`quarter_car` or `half_car`)")?;
+        let vehicle = name.name.clone();
         let (rest, (fields, span)) = self.block(start, ws(i), "vehicle", |this, line| {
             let (rest, key) = this.expect_ident(line, "a field name such as `sprung_mass`")?;
             let (rest, _) = this.expect_punct(ws(rest), "=", "after the field name")?;
-            let (rest, value) = this.value(ws(rest), "a value such as `63 kg`, a parameter or a network")?;
+            let at = ws(rest);
+            let (rest, value) = this.value(at, "a value such as `63 kg`, a parameter or a network")?;
+            // A network written in place (`strut = spring(…) | damper(…)`): a field names one.
+            let after = inline_ws(rest);
+            if matches!(value, Value::Name(_)) && (after.starts_with(['(', '|']) || after.starts_with("--")) {
+                let end = at.find(['\n', '#']).unwrap_or(at.len());
+                let written = at[..end].trim_end();
+                let network = format!("{vehicle}_{}", key.name);
+                return Err(this.fail(
+                    Diagnostic::new(
+                        Code::Syntax,
+                        format!("a network is written in the field `{}`, which names one declared above", key.name),
+                        this.span(at, &at[written.len()..]),
+                        "a network written in a vehicle's field",
+                    )
+                    .with_help(format!(
+                        "declare it above the vehicle, `network {network} = {written}`, and write `{} = {network}` here",
+                        key.name
+                    )),
+                ));
+            }
             Ok((rest, Field { key, value, span: this.span(line, rest) }))
         })?;
         Ok((rest, Vehicle { name, model, fields, span }))
@@ -1282,6 +1303,25 @@ mod tests {
     }
     fn errors(src: &str) -> Vec<String> {
         parse(src).diagnostics.into_iter().map(|d| d.message).collect()
+    }
+
+    #[test]
+    fn a_network_written_in_a_vehicle_field_says_what_to_write() {
+        let src = "vehicle car = quarter_car {\n  sprung_mass = 63 kg\n  strut = spring(24 kN/m) | damper(c) # the strut\n  unsprung_mass = 12 kg\n}\n";
+        let p = parse(src);
+        assert_eq!(p.diagnostics.len(), 1, "{:#?}", p.diagnostics);
+        let d = &p.diagnostics[0];
+        assert!(d.message.contains("field `strut`"), "{}", d.message);
+        assert_eq!(
+            d.help.as_deref(),
+            Some(
+                "declare it above the vehicle, `network car_strut = spring(24 kN/m) | damper(c)`, and write `strut = car_strut` here"
+            )
+        );
+        assert_eq!(&src[d.span().unwrap().range()], "spring(24 kN/m) | damper(c)");
+        // A series written in place, and a plain name, which is right.
+        assert_eq!(errors("vehicle car = quarter_car {\n  strut = a -- b\n}\n").len(), 1);
+        assert!(ok("vehicle car = quarter_car {\n  strut = base\n}\n").items.len() == 1);
     }
 
     #[test]
