@@ -378,7 +378,10 @@ fn rounded(r: &mechnet::search::Ranked) -> String {
 
 /// One row per ranked candidate of every search.
 fn ranking_csv(report: &SearchReport) -> String {
-    let mut out = String::from("search,rank,objective,value,improvement_percent,constraints,network\n");
+    // Constraints as written and their values at the candidate, in two columns (each
+    // `; `-separated, in the same order), so that a value reads as a number.
+    let mut out =
+        String::from("search,rank,objective,value,improvement_percent,constraints,constraint_values,network\n");
     let quote = |t: &str| format!("\"{}\"", t.replace('"', "\"\""));
     let mut row = |s: &mechnet::search::SearchResult,
                    rank: String,
@@ -386,12 +389,14 @@ fn ranking_csv(report: &SearchReport) -> String {
                    improvement: f64,
                    constraints: &[mechnet::search::ConstraintValue],
                    network: &str| {
-        let constraints: Vec<String> = constraints.iter().map(|c| format!("{} = {}", c.text, c.value)).collect();
+        let texts: Vec<&str> = constraints.iter().map(|c| c.text.as_str()).collect();
+        let values: Vec<String> = constraints.iter().map(|c| c.value.to_string()).collect();
         out += &format!(
-            "{},{rank},{},{objective},{improvement},{},{}\n",
+            "{},{rank},{},{objective},{improvement},{},{},{}\n",
             quote(&s.name),
             quote(&s.objective),
-            quote(&constraints.join("; ")),
+            quote(&texts.join("; ")),
+            quote(&values.join("; ")),
             quote(network)
         );
     };

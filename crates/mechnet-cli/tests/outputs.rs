@@ -31,7 +31,16 @@ fn csv_to_standard_output_is_the_csv_alone_and_no_file_named_dash() {
     assert_eq!(out.lines().count(), 1 + 5 * 5, "{out}");
     let (code, out, err) = run_in(&dir, &["search", "search.mnet", "--csv", "-"]);
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.starts_with("search,rank,objective,value,improvement_percent,constraints,network\n"), "{out}");
+    assert!(
+        out.starts_with("search,rank,objective,value,improvement_percent,constraints,constraint_values,network\n"),
+        "{out}"
+    );
+    // The constraint as written in one column, its value, a number, in the next.
+    let first = out.lines().nth(1).expect("a ranked row");
+    let quoted: Vec<&str> = first.split('"').collect();
+    let (text, value) = (quoted[5], quoted[7]);
+    assert!(text.starts_with("J3 <= ") && !text.contains(" = "), "{first}");
+    assert!(value.parse::<f64>().is_ok_and(f64::is_finite), "{first}");
     assert!(!dir.join("-").exists(), "no file named `-`");
 }
 

@@ -44,7 +44,10 @@ fn the_bundled_search_ranks_and_its_shards_merge_into_the_same_result() {
     assert_eq!(code, Some(0), "{err}");
     assert_eq!(without_seconds(&merged), without_seconds(&whole));
     let rows = std::fs::read_to_string(&csv).unwrap();
-    assert!(rows.starts_with("search,rank,objective,value,improvement_percent,constraints,network\n"), "{rows}");
+    assert!(
+        rows.starts_with("search,rank,objective,value,improvement_percent,constraints,constraint_values,network\n"),
+        "{rows}"
+    );
     assert_eq!(rows.lines().count(), 1 + 10, "{rows}");
 
     // A shard missing is bad input, exit 2.
