@@ -1142,3 +1142,25 @@ fn the_half_cars_modes_are_named_by_their_kinetic_energy() {
     assert!(names.contains(&"heave") && names.contains(&"roll") && names.contains(&"hop"), "{names:?}");
     assert_modes_equal(&mechnet::modes::modes(m.vehicle("h").unwrap()).unwrap(), &want);
 }
+
+#[test]
+fn a_state_that_is_not_a_velocity_is_not_named_one() {
+    // The state's second half is ẋ − M⁻¹E₁u; tyre damping makes E₁ ≠ 0 at the wheel, and an
+    // inerter couples the masses, so M⁻¹E₁ reaches the body too.
+    let states = |strut: &str, damped: bool| {
+        let src = quarter(strut, "");
+        let src = if damped { with_tyre_damping(&src) } else { src };
+        compile(&src).vehicle("q").unwrap().model.states[..4].to_vec()
+    };
+    assert_eq!(states("base", false), ["zs", "zu", "zs_dot", "zu_dot"]);
+    assert_eq!(states("parallel", false), ["zs", "zu", "zs_dot", "zu_dot"]);
+    assert_eq!(states("base", true), ["zs", "zu", "zs_dot", "zu_dot_shifted"]);
+    assert_eq!(states("parallel", true), ["zs", "zu", "zs_dot_shifted", "zu_dot_shifted"]);
+    // What the name says: with tyre damping ct the wheel's state is żu − (ct/mu)·zr, so
+    // żu = state + (ct/mu)·zr: the zu row of B holds ct/mu (200 / 12), the zs row 0.
+    let m = compile(&with_tyre_damping(&quarter("base", "")));
+    let ss = &m.vehicle("q").unwrap().model;
+    let zr = ss.input("zr").unwrap();
+    assert!((ss.b[(1, zr)] - 200.0 / 12.0).abs() < 1e-12, "{}", ss.b[(1, zr)]);
+    assert_eq!(ss.b[(0, zr)], 0.0);
+}

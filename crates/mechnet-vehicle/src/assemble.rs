@@ -121,7 +121,12 @@ pub(crate) fn assemble<T: Scalar>(mech: &Mechanics<T>, outputs: &[OutputDef<T>])
         d_dot.set_block(r, 0, &acc.mul(&w));
     }
     let mut states: Vec<String> = mech.coords.iter().map(|s| (*s).to_owned()).collect();
-    states.extend(mech.coords.iter().map(|s| format!("{s}_dot")));
+    // The second half of the state is ẋ − M⁻¹E₁u: a coordinate's velocity only where no input's
+    // rate pushes it directly (tyre damping does, through the wheel and whatever an inerter
+    // couples to it); elsewhere its name says it is shifted (docs/models.md).
+    states.extend(mech.coords.iter().enumerate().map(|(i, s)| {
+        if (0..nu).all(|j| w.get(i, j).is_zero()) { format!("{s}_dot") } else { format!("{s}_dot_shifted") }
+    }));
     for (mount, &size) in mech.mounts.iter().zip(&sizes) {
         states.extend((1..=size).map(|k| format!("{}_{k}", mount.label)));
     }
