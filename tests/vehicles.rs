@@ -1164,3 +1164,36 @@ fn a_state_that_is_not_a_velocity_is_not_named_one() {
     assert!((ss.b[(1, zr)] - 200.0 / 12.0).abs() < 1e-12, "{}", ss.b[(1, zr)]);
     assert_eq!(ss.b[(0, zr)], 0.0);
 }
+
+#[test]
+fn the_pitch_cars_modes_are_named_by_their_kinetic_energy() {
+    // Body points z + a·pitch (front) and z − b·pitch (rear); each axle's strut k ∥ c pulls
+    // its body point towards its wheel (docs/models.md), each tyre holds its wheel.
+    let (mb, ip, a, b, mf, mr) = (230.0, 95.0, 0.84, 0.71, 22.0, 24.0);
+    let ((kf, cf), (kr, cr), (ktf, ktr)) = ((48e3, 2400.0), (44e3, 2400.0), (180e3, 190e3));
+    let src = "network f = spring(48 kN/m) | damper(2400 N*s/m)\nnetwork r = spring(44 kN/m) | damper(2400 N*s/m)\n\
+               vehicle p = pitch_car {\n  body_mass = 230 kg\n  pitch_inertia = 95 kg*m^2\n  front_axle = 0.84 m\n  \
+               rear_axle = 0.71 m\n  front_unsprung_mass = 22 kg\n  rear_unsprung_mass = 24 kg\n  \
+               front_tyre_stiffness = 180 kN/m\n  rear_tyre_stiffness = 190 kN/m\n  front_strut = f\n  rear_strut = r\n}\n";
+    let m = compile(src);
+    let forces = |x: &[f64], (zf, zr): (f64, f64), (tf, tr): (f64, f64)| {
+        let (front, rear) = (x[2] - (x[0] + a * x[1]), x[3] - (x[0] - b * x[1]));
+        let (ff, fr) = (zf * front, zr * rear);
+        [ff + fr, a * ff - b * fr, -tf * x[2] - ff, -tr * x[3] - fr]
+    };
+    let matrix = |z: (f64, f64), tyre: (f64, f64)| {
+        nalgebra::DMatrix::from_fn(4, 4, |i, j| {
+            let mut e = [0.0; 4];
+            e[j] = 1.0;
+            -forces(&e, z, tyre)[i]
+        })
+    };
+    let mass = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![mb, ip, mf, mr]));
+    let motions: [(&str, &[(usize, f64)]); 4] =
+        [("bounce", &[(0, 1.0)]), ("pitch", &[(1, 1.0)]), ("front_hop", &[(2, 1.0)]), ("rear_hop", &[(3, 1.0)])];
+    let want = modes_of_second_order(&mass, &matrix((cf, cr), (0.0, 0.0)), &matrix((kf, kr), (ktf, ktr)), &motions);
+    let mut names: Vec<&str> = want.iter().map(|w| w.0.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["bounce", "front_hop", "pitch", "rear_hop"], "{want:?}");
+    assert_modes_equal(&mechnet::modes::modes(m.vehicle("p").unwrap()).unwrap(), &want);
+}
