@@ -136,10 +136,9 @@ pub(crate) fn analyze(cx: &Context, args: &AnalyzeArgs) -> Result<String, Failur
         }
         out.push_str("  poles (1/s)                       frequency   damping ratio\n");
         for p in v.poles.iter().filter(|p| p.im >= 0.0) {
-            let w = p.re.hypot(p.im);
             let pole = if p.im > 0.0 { format!("{:.4} ± {:.4}j", p.re, p.im) } else { format!("{:.4}", p.re) };
-            let zeta = if w > 0.0 { format!("{:.4}", -p.re / w) } else { "—".into() };
-            out.push_str(&format!("    {pole:<32}  {:>7.3} Hz   {zeta}\n", w / (2.0 * std::f64::consts::PI)));
+            let zeta = p.damping_ratio().map_or("—".into(), |z| format!("{z:.4}"));
+            out.push_str(&format!("    {pole:<32}  {:>7.3} Hz   {zeta}\n", p.hz()));
         }
         // The modes, named by where their kinetic energy lies (docs/models.md).
         out.push_str("  modes                             frequency   damping ratio   kinetic energy\n");

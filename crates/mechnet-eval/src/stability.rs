@@ -20,6 +20,19 @@ pub struct Pole {
     pub im: f64,
 }
 
+impl Pole {
+    /// Its natural frequency |p|/2π, Hz.
+    pub fn hz(&self) -> f64 {
+        self.re.hypot(self.im) / std::f64::consts::TAU
+    }
+
+    /// Its damping ratio −Re p/|p| (`None` for a pole at 0).
+    pub fn damping_ratio(&self) -> Option<f64> {
+        let w = self.re.hypot(self.im);
+        (w > 0.0).then(|| -self.re / w)
+    }
+}
+
 /// The stability class.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, schemars::JsonSchema)]
 pub enum Stability {

@@ -158,12 +158,11 @@ fn vehicle_text(v: &mechnet::CompiledVehicle) -> String {
     out.push_str(&format!("\n\n**{}** (decided exactly)\n\n", stability.stability.as_str()));
     out.push_str("| pole (1/s) | natural frequency | damping ratio |\n|---|---|---|\n");
     for p in poles.iter().filter(|p| p.im >= 0.0) {
-        let magnitude = p.re.hypot(p.im);
         let pole = if p.im == 0.0 { format!("{:.4}", p.re) } else { format!("{:.4} ± {:.4}j", p.re, p.im) };
         let (hz, zeta) = if p.im == 0.0 {
             ("—".to_owned(), "(real)".to_owned())
         } else {
-            (format!("{:.3} Hz", magnitude / std::f64::consts::TAU), format!("{:.4}", -p.re / magnitude))
+            (format!("{:.3} Hz", p.hz()), p.damping_ratio().map_or("—".into(), |z| format!("{z:.4}")))
         };
         out.push_str(&format!("| {pole} | {hz} | {zeta} |\n"));
     }
